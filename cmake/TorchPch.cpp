@@ -1,0 +1,1 @@
+// Carries the shared precompiled <torch/torch.h>; see IctusHelpers.cmake.

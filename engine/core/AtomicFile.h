@@ -1,0 +1,13 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace ictus
+{
+
+/** Writes a file atomically: the writer fills a temporary file beside the target, which is renamed over it only
+    when the writer returns normally. On any exception the temporary file is removed and the target is untouched. */
+void writeFileAtomically (const std::string& path, const std::function<void (const std::string& tempPath)>& writer);
+
+} // namespace ictus

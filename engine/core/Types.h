@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace ictus
+{
+
+/** Rates and sizes fixed by ConductorMotion100 (spec §1, §2). */
+namespace layout
+{
+constexpr int joints = 13;          ///< the first 13 COCO keypoints
+constexpr int coords = 2;           ///< x, y (image convention: y down)
+constexpr int motionFps = 30;       ///< motion frames per second
+constexpr int melFps = 90;          ///< mel frames per second (3 per motion frame)
+constexpr int melBins = 128;        ///< mel bands (row 0 = highest band after the flip)
+constexpr int melPerMotion = melFps / motionFps;
+constexpr int sampleRate = 22050;   ///< the rate audio is resampled to before the mel
+} // namespace layout
+
+/** A mel spectrogram as ConductorMotion100 stores it: frames x 128 values in [0, 1] at 90 Hz, row-major. */
+struct MelFrames
+{
+    int frames = 0;
+    std::vector<float> values; ///< frames * layout::melBins
+
+    /** The value of one bin of one frame. */
+    float at (int frame, int bin) const { return values[std::size_t (frame) * layout::melBins + std::size_t (bin)]; }
+};
+
+/** Conductor motion as ConductorMotion100 stores it: frames x 13 joints x (x, y) at 30 fps, row-major. */
+struct Motion
+{
+    int frames = 0;
+    std::vector<float> xy; ///< frames * layout::joints * layout::coords
+
+    /** The x coordinate of a joint in a frame. */
+    float x (int frame, int joint) const { return xy[(std::size_t (frame) * layout::joints + std::size_t (joint)) * 2]; }
+
+    /** The y coordinate of a joint in a frame. */
+    float y (int frame, int joint) const { return xy[(std::size_t (frame) * layout::joints + std::size_t (joint)) * 2 + 1]; }
+
+    /** The duration in seconds. */
+    double seconds() const { return frames / double (layout::motionFps); }
+};
+
+} // namespace ictus

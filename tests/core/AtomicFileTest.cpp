@@ -1,0 +1,32 @@
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "TestSupport.h"
+
+#include <filesystem>
+#include <fstream>
+
+using namespace ictus;
+
+TEST (AtomicFile, FailedWriteLeavesOldFileAndNoTemporary)
+{
+    const auto dir = test::tempDir ("atomic");
+    const auto path = dir + "/f.txt";
+    std::ofstream (path) << "old";
+    EXPECT_THROW (writeFileAtomically (path, [] (const std::string& temp) {
+        std::ofstream (temp) << "half";
+        throw Error ("crash while writing");
+    }), Error);
+    std::string content;
+    std::ifstream (path) >> content;
+    EXPECT_EQ (content, "old");
+    EXPECT_EQ (std::distance (std::filesystem::directory_iterator (dir), std::filesystem::directory_iterator()), 1);
+}
+
+TEST (AtomicFile, SuccessfulWriteReplacesFile)
+{
+    const auto path = test::tempDir ("atomic2") + "/f.txt";
+    writeFileAtomically (path, [] (const std::string& temp) { std::ofstream (temp) << "new"; });
+    std::string content;
+    std::ifstream (path) >> content;
+    EXPECT_EQ (content, "new");
+}

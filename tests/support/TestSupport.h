@@ -1,0 +1,27 @@
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace ictus::test
+{
+
+/** The repository's root folder. */
+std::string repoPath (const std::string& relative = {});
+
+/** The authors' reference material (../shared/reference beside the repository), or empty when absent. */
+std::string referencePath (const std::string& relative = {});
+
+/** A fresh, empty temporary folder for one test, removed when the process exits. */
+std::string tempDir (const std::string& name);
+
+} // namespace ictus::test
+
+/** Skips the current test with a message when ../shared/reference is absent (a user's fresh clone). */
+#define ICTUS_REQUIRE_REFERENCE()                                                                              \
+    do                                                                                                         \
+    {                                                                                                          \
+        if (ictus::test::referencePath().empty())                                                              \
+            GTEST_SKIP() << "../shared/reference is absent: the authors' reference files are not here";      \
+    } while (false)
