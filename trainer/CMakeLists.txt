@@ -1,1 +1,15 @@
-# Filled by the trainer work.
+# The `ictus` command: thin subcommands over the engine and exporters.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
+  add_subdirectory(synth)
+endif()
+
+file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+add_executable(ictus main.cpp ${ictus_command_sources})
+target_include_directories(ictus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ictus PRIVATE ictus_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+foreach(lib ictus_synth ictus_exporters)
+  if(TARGET ${lib})
+    target_link_libraries(ictus PRIVATE ${lib})
+  endif()
+endforeach()
+ictus_warnings(ictus)

@@ -1,0 +1,31 @@
+// ictus: train, evaluate, generate, import, make synthetic data. Every subcommand is a thin layer over the engine.
+#include "commands/Commands.h"
+#include "core/Error.h"
+
+#include <cstdio>
+#include <exception>
+
+int main (int argc, char** argv)
+{
+    CLI::App app { "Ictus: music in, orchestral conductor motion out (Diffusion-Conductor)", "ictus" };
+    app.require_subcommand (1);
+    try
+    {
+        app.parse (argc, argv);
+    }
+    catch (const CLI::ParseError& e)
+    {
+        if (e.get_exit_code() != 0)
+        {
+            std::fprintf (stderr, "error: %s\n", e.what());
+            return e.get_exit_code();
+        }
+        return app.exit (e);
+    }
+    catch (const std::exception& e)
+    {
+        std::fprintf (stderr, "error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
