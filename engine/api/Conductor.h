@@ -1,0 +1,94 @@
+#pragma once
+
+// The torch-free facade of the engine for the JUCE plugin and the CLI: load a model, turn mel frames into
+// conductor motion (any length), continue a piece as more audio arrives. libtorch is used only in the .cpp.
+
+#include "core/Types.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace ictus
+{
+
+/** How to sample motion: DDIM steps, classifier-free guidance, noise, seed and long-form windowing. */
+struct GenerateOptions
+{
+    int steps = 50;          ///< DDIM steps on the respaced schedule, 1..1000 (the reference uses 1000)
+    float guidance = 1.0f;   ///< classifier-free guidance scale; 1 = plain conditional sampling (one call per step)
+    float eta = 0.0f;        ///< DDIM eta: 0 = deterministic given the seed, 1 = DDPM-like noise
+    uint64_t seed = 0;       ///< the same seed, mel and options give the same motion on the same machine
+    bool trailing = false;   ///< respacing: false = evenly spaced steps including t = 0, true = trailing (from 999)
+    int windowFrames = 0;    ///< long-form window in motion frames; 0 = the model's trained window
+    int overlapFrames = 0;   ///< frames each window shares with the previous one; 0 = a quarter of the window
+};
+
+/** Called from the generating thread with the fraction done, 0..1 (monotonic, at least once per window). */
+using GenerateProgress = std::function<void (double)>;
+
+/** What a loaded model is: its identity and the limits of generation. */
+struct ConductorInfo
+{
+    std::string modelId;        ///< a readable id: kind and name from the checkpoint (or the imported file's name)
+    std::string modelHash;      ///< hex SHA-256 of the checkpoint file's bytes
+    int maxWindowFrames = 0;    ///< the longest window generated at once (trained window, <= position table)
+    bool supportsGuidance = false; ///< trained with whole-sample condition dropout (otherwise guidance != 1 is refused)
+};
+
+/**
+    A loaded Diffusion-Conductor model that generates 30 fps conductor motion from a 90 Hz 128-bin mel.
+
+    Threads: one instance may be used from any one thread at a time (a background worker); calls on the same
+    instance from several threads are serialized by an internal mutex. Instances are independent.
+    Errors: every failure (bad file, bad input such as an empty mel, NaN/Inf values, a Motion whose size does not
+    match its frame count, options out of range) throws ictus::Error with a message saying what was wrong.
+    Cancellation: when *cancel becomes true the call stops at the next denoising step and returns the motion of
+    the windows already finished (for generate: a prefix, possibly 0 frames; for extend: `sofar` plus the finished
+    new windows). Finished frames are final: calling extend with the returned motion continues seamlessly.
+*/
+class Conductor
+{
+public:
+    /** Loads an Ictus diffusion checkpoint, or imports a reference Diffusion-Conductor .tar on the fly. */
+    static std::unique_ptr<Conductor> load (const std::string& checkpointPath);
+
+    ~Conductor();
+
+    /** The model's readable id. */
+    std::string modelId() const;
+
+    /** The hex SHA-256 of the checkpoint the model was loaded from. */
+    std::string modelHash() const;
+
+    /** Identity and limits of the loaded model. */
+    ConductorInfo info() const;
+
+    /** The number of motion frames produced for a mel of this many frames: ceil(melFrames / 3). */
+    static int motionFramesFor (int melFrames);
+
+    /** Generates motion for a whole piece of any length (windows with overlaps inpainted at every step). */
+    Motion generate (const MelFrames& mel, const GenerateOptions& options, const GenerateProgress& progress = {},
+                     const std::atomic<bool>* cancel = nullptr);
+
+    /**
+        Continues a piece: `sofar` is motion already generated for the start of `melSoFar` (the whole mel so far,
+        from the piece's start). Returns `sofar` unchanged followed by new frames up to motionFramesFor(mel
+        frames), the first new window's overlap constrained to the end of `sofar` so the join has no seam.
+        With an empty `sofar` this equals generate().
+    */
+    Motion extend (const Motion& sofar, const MelFrames& melSoFar, const GenerateOptions& options,
+                   const GenerateProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+    struct Impl;
+
+    /** Wraps an engine model (used by load and by tests); not for plugin or CLI code. */
+    explicit Conductor (std::unique_ptr<Impl> impl);
+
+private:
+    std::unique_ptr<Impl> impl;
+};
+
+} // namespace ictus
