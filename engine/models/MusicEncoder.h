@@ -1,0 +1,61 @@
+#pragma once
+
+#include <torch/torch.h>
+
+namespace ictus
+{
+
+/** Conv2dResLayer (spec §3.1): reflect-padded 3x3 conv + BN + ReLU, plus no / identity / 1x1 conv + BN residual.
+    Parameter names follow the reference: `conv2d_layer.{0,1}` and, for the 1x1 residual, `residual.{0,1}`. */
+class Conv2dResLayerImpl : public torch::nn::Module
+{
+public:
+    /** What the residual branch is. */
+    enum class Residual { none, identity, projection };
+
+    /** A layer from cin to cout channels with the given residual kind. */
+    Conv2dResLayerImpl (int64_t cin, int64_t cout, Residual residualKind);
+
+    /** (B, cin, H, W) -> (B, cout, H, W); H and W must be at least 2 (reflect padding). */
+    torch::Tensor forward (const torch::Tensor& x);
+
+private:
+    Residual kind;
+    torch::nn::Sequential conv2d_layer { nullptr };
+    torch::nn::Sequential residual { nullptr };
+};
+TORCH_MODULE (Conv2dResLayer);
+
+/** The contrastive stage's music encoder (spec §3.1): (B, Tm, 128) mel -> (B, ceil(Tm/3), 64), 71,104 parameters.
+    Music feature frame t lines up with motion frame t. Parameter and buffer names equal the reference state_dict
+    keys (`conv1.0.conv2d_layer.0.weight`, ..., `conv4.1.running_var`). */
+class MusicEncoderImpl : public torch::nn::Module
+{
+public:
+    /** The fewest mel frames the encoder accepts (reflect padding needs 2 rows after the stride-3 pool). */
+    static constexpr int64_t minFrames = 4;
+
+    /** Builds the encoder with PyTorch's default initialisation. */
+    MusicEncoderImpl();
+
+    /** (B, Tm, 128) mel in [0, 1] -> (B, ceil(Tm/3), 64) features. Throws ictus::Error on a bad shape. */
+    torch::Tensor forward (const torch::Tensor& mel);
+
+    /** The number of feature frames for Tm mel frames: ceil(Tm / 3). */
+    static int64_t outputFrames (int64_t melFrames) { return (melFrames + 2) / 3; }
+
+    /** Applies the reference init_weight (kaiming_normal_, fan_out, relu) to every conv weight (spec §3.3). */
+    void initReference();
+
+private:
+    torch::nn::Sequential conv1 { nullptr }, conv2 { nullptr }, conv3 { nullptr }, conv4 { nullptr };
+};
+TORCH_MODULE (MusicEncoder);
+
+/** The number of elements over all registered parameters of a module (learnable ones only). */
+int64_t parameterCount (const torch::nn::Module& module);
+
+/** Applies kaiming_normal_ (mode fan_out, nonlinearity relu) to every Conv1d/Conv2d/Linear weight under a module. */
+void kaimingInitReference (torch::nn::Module& module);
+
+} // namespace ictus

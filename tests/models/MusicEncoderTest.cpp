@@ -1,0 +1,99 @@
+#include "models/MusicEncoder.h"
+
+#include "core/Error.h"
+
+#include <gtest/gtest.h>
+
+using namespace ictus;
+
+TEST (MusicEncoder, ParameterCountEqualsReference)
+{
+    MusicEncoder encoder;
+    EXPECT_EQ (parameterCount (*encoder), 71104);
+}
+
+TEST (MusicEncoder, ParameterNamesEqualReferenceKeys)
+{
+    MusicEncoder encoder;
+    const auto params = encoder->named_parameters();
+    const auto buffers = encoder->named_buffers();
+    for (const char* key : { "conv1.0.conv2d_layer.0.weight", "conv1.2.conv2d_layer.1.bias", "conv2.0.residual.0.weight",
+                             "conv2.0.residual.1.weight", "conv3.1.conv2d_layer.0.bias", "conv4.0.weight", "conv4.1.bias" })
+        EXPECT_NE (params.find (key), nullptr) << key;
+    for (const char* key : { "conv1.0.conv2d_layer.1.running_mean", "conv2.0.residual.1.running_var", "conv4.1.num_batches_tracked" })
+        EXPECT_NE (buffers.find (key), nullptr) << key;
+    EXPECT_EQ (params.size(), 36u);
+    EXPECT_EQ (buffers.size(), 27u);
+}
+
+TEST (MusicEncoder, OutputFramesAreCeilOfThirdForOddLengths)
+{
+    torch::manual_seed (1);
+    MusicEncoder encoder;
+    encoder->eval();
+    torch::NoGradGuard noGrad;
+    for (int64_t frames : { 4, 5, 89, 90, 91, 901, 902 })
+    {
+        const auto out = encoder->forward (torch::rand ({ 2, frames, 128 }));
+        EXPECT_EQ (out.sizes(), (std::vector<int64_t> { 2, (frames + 2) / 3, 64 })) << frames;
+    }
+}
+
+TEST (MusicEncoder, SixHundredSecondsGiveEighteenThousandFrames)
+{
+    MusicEncoder encoder;
+    encoder->eval();
+    c10::InferenceMode inference;
+    const auto out = encoder->forward (torch::rand ({ 1, 600 * 90, 128 }));
+    EXPECT_EQ (out.sizes(), (std::vector<int64_t> { 1, 18000, 64 }));
+    EXPECT_TRUE (torch::isfinite (out).all().item<bool>());
+}
+
+TEST (MusicEncoder, TooShortMelIsAClearError)
+{
+    MusicEncoder encoder;
+    torch::NoGradGuard noGrad;
+    EXPECT_THROW (encoder->forward (torch::rand ({ 1, 3, 128 })), Error);
+    EXPECT_THROW (encoder->forward (torch::rand ({ 1, 90, 64 })), Error);
+    EXPECT_THROW (encoder->forward (torch::rand ({ 90, 128 })), Error);
+}
+
+TEST (MusicEncoder, ConvolutionPadsByReflectionAtShortInputs)
+{
+    // A constant input stays constant under reflection (zero padding would change the edge rows).
+    torch::manual_seed (2);
+    Conv2dResLayer layer (1, 4, Conv2dResLayerImpl::Residual::none);
+    layer->eval();
+    torch::NoGradGuard noGrad;
+    const auto x = torch::full ({ 1, 1, 2, 5 }, 0.7f);
+    const auto y = layer->forward (x);
+    const auto expected = y.index ({ 0, torch::indexing::Slice(), 0, 2 }).reshape ({ 1, 4, 1, 1 }).expand_as (y);
+    EXPECT_LT ((y - expected).abs().max().item<float>(), 1e-6f);
+
+    auto* conv = layer->modules (false)[0]->as<torch::nn::Sequential>();
+    ASSERT_NE (conv, nullptr);
+    const auto manual = torch::nn::functional::conv2d (torch::nn::functional::pad (x, torch::nn::functional::PadFuncOptions ({ 1, 1, 1, 1 }).mode (torch::kReflect)),
+                                                       (*conv)[0]->named_parameters()["weight"], torch::nn::functional::Conv2dFuncOptions().bias ((*conv)[0]->named_parameters()["bias"]));
+    const auto bnReLU = (*conv)[2]->as<torch::nn::ReLU>()->forward ((*conv)[1]->as<torch::nn::BatchNorm2d>()->forward (manual));
+    EXPECT_LT ((y - bnReLU).abs().max().item<float>(), 1e-6f);
+}
+
+TEST (MusicEncoder, BatchNormTrainModeUsesBatchStatisticsAndEvalModeRunningOnes)
+{
+    torch::manual_seed (3);
+    MusicEncoder encoder;
+    torch::NoGradGuard noGrad;
+    const auto mel = torch::rand ({ 2, 30, 128 }) * 0.1f + 0.5f;
+    encoder->eval();
+    const auto evalBefore = encoder->forward (mel);
+    encoder->train();
+    const auto trainOut = encoder->forward (mel);
+    // Train mode normalises the head's output with batch statistics: per channel mean ~0 over (B, T).
+    EXPECT_LT (trainOut.mean (std::vector<int64_t> { 0, 1 }).abs().max().item<float>(), 1e-4f);
+    EXPECT_GT ((trainOut - evalBefore).abs().max().item<float>(), 1e-3f);
+    encoder->eval();
+    const auto evalAfter = encoder->forward (mel);
+    // The train-mode pass updated the running statistics, so eval output moved.
+    EXPECT_GT ((evalAfter - evalBefore).abs().max().item<float>(), 1e-6f);
+    EXPECT_TRUE (torch::allclose (evalAfter, encoder->forward (mel)));
+}
