@@ -1,0 +1,165 @@
+#include "audio/AudioDecoder.h"
+
+#include "core/Error.h"
+
+#include <filesystem>
+#include <memory>
+
+extern "C"
+{
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/error.h>
+}
+
+namespace ictus
+{
+
+namespace
+{
+std::string avError (int code)
+{
+    char text[AV_ERROR_MAX_STRING_SIZE] = {};
+    av_strerror (code, text, sizeof (text));
+    return text;
+}
+
+struct FormatCloser { void operator() (AVFormatContext* f) const { avformat_close_input (&f); } };
+struct CodecCloser { void operator() (AVCodecContext* c) const { avcodec_free_context (&c); } };
+struct PacketFree { void operator() (AVPacket* p) const { av_packet_free (&p); } };
+struct FrameFree { void operator() (AVFrame* f) const { av_frame_free (&f); } };
+
+/** Sample i of channel c of a decoded frame, as float (integer formats scaled like FFmpeg/libsndfile: / 2^(bits-1)). */
+float sampleAt (const AVFrame& frame, int channel, int i, int channels)
+{
+    const auto format = AVSampleFormat (frame.format);
+    const bool planar = av_sample_fmt_is_planar (format) != 0;
+    const uint8_t* base = frame.extended_data[planar ? channel : 0];
+    const int index = planar ? i : i * channels + channel;
+    switch (av_get_packed_sample_fmt (format))
+    {
+        case AV_SAMPLE_FMT_U8:  return (float (base[index]) - 128.0f) / 128.0f;
+        case AV_SAMPLE_FMT_S16: return float (reinterpret_cast<const int16_t*> (base)[index]) / 32768.0f;
+        case AV_SAMPLE_FMT_S32: return float (double (reinterpret_cast<const int32_t*> (base)[index]) / 2147483648.0);
+        case AV_SAMPLE_FMT_S64: return float (double (reinterpret_cast<const int64_t*> (base)[index]) / 9223372036854775808.0);
+        case AV_SAMPLE_FMT_FLT: return reinterpret_cast<const float*> (base)[index];
+        case AV_SAMPLE_FMT_DBL: return float (reinterpret_cast<const double*> (base)[index]);
+        default: return 0.0f;
+    }
+}
+
+class Decoder
+{
+public:
+    explicit Decoder (const std::string& p) : path (p) { open(); }
+
+    AudioBuffer run()
+    {
+        std::unique_ptr<AVPacket, PacketFree> packet (av_packet_alloc());
+        std::unique_ptr<AVFrame, FrameFree> frame (av_frame_alloc());
+        while (av_read_frame (format.get(), packet.get()) >= 0)
+        {
+            if (packet->stream_index == stream)
+                send (packet.get(), frame.get());
+            av_packet_unref (packet.get());
+        }
+        send (nullptr, frame.get());
+        if (audio.samples.empty())
+            throw Error (path, "contains no audio samples (zero-length audio)");
+        return std::move (audio);
+    }
+
+private:
+    void open()
+    {
+        std::error_code ec;
+        if (! std::filesystem::exists (path, ec))
+            throw Error (path, "audio file not found");
+        if (! std::filesystem::is_regular_file (path, ec))
+            throw Error (path, "not a regular file");
+        AVFormatContext* raw = nullptr;
+        if (const int rc = avformat_open_input (&raw, path.c_str(), nullptr, nullptr); rc < 0)
+            throw Error (path, "not a readable audio file (FFmpeg: " + avError (rc) + ")");
+        format.reset (raw);
+        if (const int rc = avformat_find_stream_info (raw, nullptr); rc < 0)
+            throw Error (path, "cannot read stream information (FFmpeg: " + avError (rc) + ")");
+        openCodec();
+    }
+
+    void openCodec()
+    {
+        const AVCodec* codec = nullptr;
+        stream = av_find_best_stream (format.get(), AVMEDIA_TYPE_AUDIO, -1, -1, &codec, 0);
+        if (stream < 0 || codec == nullptr)
+            throw Error (path, stream == AVERROR_DECODER_NOT_FOUND ? "no decoder for its audio stream" : "no audio stream");
+        codecContext.reset (avcodec_alloc_context3 (codec));
+        avcodec_parameters_to_context (codecContext.get(), format->streams[stream]->codecpar);
+        if (const int rc = avcodec_open2 (codecContext.get(), codec, nullptr); rc < 0)
+            throw Error (path, "cannot open the audio decoder (FFmpeg: " + avError (rc) + ")");
+    }
+
+    void send (const AVPacket* packet, AVFrame* frame)
+    {
+        const int rc = avcodec_send_packet (codecContext.get(), packet);
+        if (rc < 0 && rc != AVERROR_EOF)
+            return; // a corrupt packet is skipped, as ffmpeg does
+        while (avcodec_receive_frame (codecContext.get(), frame) >= 0)
+        {
+            append (*frame);
+            av_frame_unref (frame);
+        }
+    }
+
+    void append (const AVFrame& frame)
+    {
+        const int channels = frame.ch_layout.nb_channels;
+        if (audio.channels == 0)
+        {
+            audio.channels = channels;
+            audio.sampleRate = frame.sample_rate;
+        }
+        if (channels != audio.channels || frame.sample_rate != audio.sampleRate)
+            throw Error (path, "the audio stream changes its channel count or rate mid-stream");
+        audio.samples.reserve (audio.samples.size() + std::size_t (frame.nb_samples * channels));
+        for (int i = 0; i < frame.nb_samples; ++i)
+            for (int c = 0; c < channels; ++c)
+                audio.samples.push_back (sampleAt (frame, c, i, channels));
+    }
+
+    std::string path;
+    std::unique_ptr<AVFormatContext, FormatCloser> format;
+    std::unique_ptr<AVCodecContext, CodecCloser> codecContext;
+    int stream = -1;
+    AudioBuffer audio;
+};
+} // namespace
+
+AudioBuffer decodeAudio (const std::string& path)
+{
+    return Decoder (path).run();
+}
+
+MonoAudio mixToMono (const AudioBuffer& audio)
+{
+    MonoAudio mono;
+    mono.sampleRate = audio.sampleRate;
+    mono.sourceChannels = audio.channels;
+    const std::size_t frames = audio.frames();
+    const auto channels = std::size_t (audio.channels);
+    mono.samples.resize (frames);
+    for (std::size_t i = 0; i < frames; ++i)
+    {
+        float sum = 0.0f;
+        for (std::size_t c = 0; c < channels; ++c)
+            sum += audio.samples[i * channels + c];
+        mono.samples[i] = channels == 1 ? sum : sum / float (channels);
+    }
+    return mono;
+}
+
+MonoAudio decodeMono (const std::string& path)
+{
+    return mixToMono (decodeAudio (path));
+}
+
+} // namespace ictus

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace ictus
+{
+
+/** Decoded audio with its channels kept interleaved (frame-major: L R L R ...), at the file's own rate. */
+struct AudioBuffer
+{
+    std::vector<float> samples; ///< frames() * channels values, nominally in [-1, 1]
+    int sampleRate = 0;         ///< samples per second per channel
+    int channels = 0;           ///< channel count of the source
+
+    /** The number of sample frames (samples per channel). */
+    std::size_t frames() const { return channels > 0 ? samples.size() / std::size_t (channels) : 0; }
+
+    /** The duration in seconds. */
+    double seconds() const { return sampleRate > 0 ? double (frames()) / sampleRate : 0.0; }
+};
+
+/** Decoded audio mixed to one channel (the channel mean, as librosa does), at the file's own rate. */
+struct MonoAudio
+{
+    std::vector<float> samples; ///< one value per sample frame
+    int sampleRate = 0;         ///< samples per second
+    int sourceChannels = 0;     ///< how many channels the file had before the mix
+
+    /** The duration in seconds. */
+    double seconds() const { return sampleRate > 0 ? double (samples.size()) / sampleRate : 0.0; }
+};
+
+/** Decodes the first audio stream of any file FFmpeg reads (wav, flac, mp3, ogg, m4a ...), channels interleaved.
+    Throws ictus::Error naming the file for a missing or unreadable file, no audio stream, or zero-length audio. */
+AudioBuffer decodeAudio (const std::string& path);
+
+/** Decodes like decodeAudio and mixes to mono by the channel mean. Same errors. */
+MonoAudio decodeMono (const std::string& path);
+
+/** The channel mean of interleaved audio. */
+MonoAudio mixToMono (const AudioBuffer& audio);
+
+} // namespace ictus
