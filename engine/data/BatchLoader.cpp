@@ -1,0 +1,222 @@
+#include "data/BatchLoader.h"
+#include "core/Error.h"
+
+#include <chrono>
+#include <sstream>
+
+namespace ictus
+{
+
+namespace
+{
+double nowSeconds()
+{
+    return std::chrono::duration<double> (std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+uint64_t settingsFingerprint (const ConductorDataset& d, const LoaderOptions& o, int frames)
+{
+    auto h = counterHash (d.fingerprint(), uint64_t (frames), uint64_t (o.sampling.scheme));
+    return counterHash (h, uint64_t (o.batchSize), (o.sampling.shuffle ? 2u : 0u) | (o.dropLast ? 1u : 0u));
+}
+
+uint64_t parseField (const std::string& token, const std::string& key, const std::string& text)
+{
+    if (token.rfind (key + "=", 0) != 0 || token.size() == key.size() + 1)
+        throw Error ("not a loader position: '" + text + "' (expected ictus-loader-v1 seed=N epoch=N batch=N fingerprint=N)");
+    try
+    {
+        std::size_t used = 0;
+        const auto v = std::stoull (token.substr (key.size() + 1), &used);
+        if (used == token.size() - key.size() - 1)
+            return v;
+    }
+    catch (const std::exception&)
+    {
+    }
+    throw Error ("not a loader position: bad number in '" + token + "'");
+}
+} // namespace
+
+std::string LoaderPosition::toString() const
+{
+    return "ictus-loader-v1 seed=" + std::to_string (seed) + " epoch=" + std::to_string (epoch) + " batch="
+           + std::to_string (batch) + " fingerprint=" + std::to_string (fingerprint);
+}
+
+LoaderPosition LoaderPosition::fromString (const std::string& text)
+{
+    std::istringstream in (text);
+    std::string magic, s, e, b, f, extra;
+    in >> magic >> s >> e >> b >> f;
+    if (magic != "ictus-loader-v1" || (in >> extra))
+        throw Error ("not a loader position: '" + text + "' (expected ictus-loader-v1 seed=N epoch=N batch=N fingerprint=N)");
+    LoaderPosition p;
+    p.seed = parseField (s, "seed", text);
+    p.epoch = int64_t (parseField (e, "epoch", text));
+    p.batch = int64_t (parseField (b, "batch", text));
+    p.fingerprint = parseField (f, "fingerprint", text);
+    return p;
+}
+
+Batch loadWindows (const ConductorDataset& dataset, const std::vector<WindowRef>& windows, int frames)
+{
+    const auto b = int64_t (windows.size());
+    Batch batch;
+    batch.mel = torch::empty ({ b, int64_t (frames) * layout::melPerMotion, layout::melBins }, torch::kFloat32);
+    batch.motion = torch::empty ({ b, frames, layout::joints, layout::coords }, torch::kFloat32);
+    const auto melStride = int64_t (frames) * layout::melPerMotion * layout::melBins;
+    const auto motionStride = int64_t (frames) * layout::joints * layout::coords;
+    for (int64_t i = 0; i < b; ++i)
+    {
+        const auto& w = windows[std::size_t (i)];
+        dataset.readWindow (w.clip, w.start, frames, batch.mel.data_ptr<float>() + i * melStride,
+                            batch.motion.data_ptr<float>() + i * motionStride);
+    }
+    batch.windows = windows;
+    return batch;
+}
+
+BatchLoader::BatchLoader (std::shared_ptr<const ConductorDataset> dataset, LoaderOptions options)
+    : data (std::move (dataset)), opts (options), windows (*data, options.sampling)
+{
+    check (opts.batchSize > 0, "batch size must be positive, got " + std::to_string (opts.batchSize));
+    check (opts.workers > 0 && opts.prefetch > 0, "the loader needs at least one worker and one prefetched batch");
+    const auto items = windows.itemsPerEpoch();
+    perEpoch = opts.dropLast ? items / opts.batchSize : (items + opts.batchSize - 1) / opts.batchSize;
+    if (perEpoch == 0)
+        throw Error (data->folder(), "an epoch holds no complete batch (drop_last)", std::to_string (opts.batchSize) + " windows or more",
+                     std::to_string (items));
+    print = settingsFingerprint (*data, opts, windows.windowFrames());
+    startWorkers();
+}
+
+BatchLoader::~BatchLoader() { stopWorkers(); }
+
+void BatchLoader::startWorkers()
+{
+    stopping = false;
+    for (int i = 0; i < opts.workers; ++i)
+        threads.emplace_back ([this] { workerLoop(); });
+}
+
+void BatchLoader::stopWorkers()
+{
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        stopping = true;
+    }
+    spaceCv.notify_all();
+    for (auto& t : threads)
+        t.join();
+    threads.clear();
+}
+
+Batch BatchLoader::build (int64_t globalBatch) const
+{
+    const auto epoch = globalBatch / perEpoch, index = globalBatch % perEpoch;
+    const auto first = index * opts.batchSize;
+    const auto count = std::min<int64_t> (opts.batchSize, windows.itemsPerEpoch() - first);
+    auto batch = loadWindows (*data, windows.items (epoch, first, count), windows.windowFrames());
+    batch.epoch = epoch;
+    batch.index = index;
+    return batch;
+}
+
+void BatchLoader::workerLoop()
+{
+    for (;;)
+    {
+        int64_t g = 0;
+        {
+            std::unique_lock<std::mutex> guard (lock);
+            spaceCv.wait (guard, [this] { return stopping || nextClaim < nextConsume + opts.prefetch; });
+            if (stopping)
+                return;
+            g = nextClaim++;
+        }
+        Batch batch;
+        std::exception_ptr error;
+        try
+        {
+            batch = build (g);
+        }
+        catch (...)
+        {
+            error = std::current_exception();
+        }
+        {
+            std::lock_guard<std::mutex> guard (lock);
+            if (error)
+                failed[g] = error;
+            else
+                ready[g] = std::move (batch);
+        }
+        readyCv.notify_all();
+    }
+}
+
+Batch BatchLoader::next()
+{
+    const double start = nowSeconds();
+    std::unique_lock<std::mutex> guard (lock);
+    if (statsStart < 0.0)
+        statsStart = start;
+    const auto g = nextConsume;
+    readyCv.wait (guard, [this, g] { return ready.count (g) > 0 || failed.count (g) > 0; });
+    ++nextConsume;
+    waited += nowSeconds() - start;
+    ++returned;
+    if (auto f = failed.find (g); f != failed.end())
+    {
+        auto error = f->second;
+        failed.erase (f);
+        guard.unlock();
+        spaceCv.notify_all();
+        std::rethrow_exception (error);
+    }
+    auto batch = std::move (ready[g]);
+    ready.erase (g);
+    guard.unlock();
+    spaceCv.notify_all();
+    return batch;
+}
+
+LoaderPosition BatchLoader::position() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return { opts.sampling.seed, nextConsume / perEpoch, nextConsume % perEpoch, print };
+}
+
+void BatchLoader::seek (const LoaderPosition& p)
+{
+    if (p.fingerprint != print || p.seed != opts.sampling.seed)
+        throw Error ("cannot resume the data loader: the saved position belongs to other data or loader settings (dataset, window, "
+                     "scheme, shuffle, batch size, drop_last or seed changed)");
+    check (p.epoch >= 0 && p.batch >= 0 && p.batch < perEpoch, "cannot resume the data loader: position out of range");
+    stopWorkers();
+    ready.clear();
+    failed.clear();
+    nextClaim = nextConsume = p.epoch * perEpoch + p.batch;
+    startWorkers();
+}
+
+DataWaitStats BatchLoader::waitStats() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    DataWaitStats s;
+    s.batches = returned;
+    s.waitSeconds = waited;
+    s.elapsedSeconds = statsStart < 0.0 ? 0.0 : nowSeconds() - statsStart;
+    return s;
+}
+
+void BatchLoader::resetWaitStats()
+{
+    std::lock_guard<std::mutex> guard (lock);
+    waited = 0.0;
+    returned = 0;
+    statsStart = nowSeconds();
+}
+
+} // namespace ictus

@@ -1,0 +1,222 @@
+#include "data/Dataset.h"
+#include "core/Error.h"
+#include "core/Npy.h"
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <sys/mman.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace ictus
+{
+
+namespace
+{
+constexpr int motionValues = layout::joints * layout::coords;
+
+bool isNumber (const std::string& s)
+{
+    return ! s.empty() && s.size() < 19 && std::all_of (s.begin(), s.end(), [] (char c) { return c >= '0' && c <= '9'; });
+}
+
+bool folderOrder (const std::string& a, const std::string& b)
+{
+    if (isNumber (a) && isNumber (b))
+        return std::stoll (a) != std::stoll (b) ? std::stoll (a) < std::stoll (b) : a < b;
+    if (isNumber (a) != isNumber (b))
+        return isNumber (a);
+    return a < b;
+}
+
+std::string typeName (NpyType t)
+{
+    return t == NpyType::float32 ? "float32" : t == NpyType::float64 ? "float64" : "int64";
+}
+
+NpyArray openArray (const std::string& path)
+{
+    std::error_code ec;
+    if (! fs::exists (path, ec))
+        throw Error (path, "missing file");
+    if (! fs::is_regular_file (path, ec))
+        throw Error (path, "not a regular file");
+    auto array = readNpy (path, true);
+    if (array.type() == NpyType::int64)
+        throw Error (path, "unsupported element type", "float32 or float64", typeName (array.type()));
+    return array;
+}
+
+int64_t checkMelShape (const NpyArray& mel, const std::string& path)
+{
+    const auto& s = mel.shape();
+    if (s.size() != 2 || s[1] != layout::melBins)
+        throw Error (path, "wrong mel shape", "(90 x seconds, 128)", mel.shapeText());
+    if (s[0] <= 0 || s[0] % layout::melFps != 0)
+        throw Error (path, "mel length is not a positive whole number of seconds at 90 Hz", "a multiple of 90 frames", std::to_string (s[0]));
+    return s[0];
+}
+
+int64_t checkMotionShape (const NpyArray& motion, const std::string& path)
+{
+    const auto& s = motion.shape();
+    if (s.size() != 3 || s[1] != layout::joints || s[2] != layout::coords)
+        throw Error (path, "wrong motion shape", "(30 x seconds, 13, 2)", motion.shapeText());
+    if (s[0] <= 0 || s[0] % layout::motionFps != 0)
+        throw Error (path, "motion length is not a positive whole number of seconds at 30 fps", "a multiple of 30 frames", std::to_string (s[0]));
+    return s[0];
+}
+
+/** Asks the kernel to read a mapped range ahead (page-aligned; harmless when it is cached already). */
+void prefetch (const void* start, std::size_t bytes)
+{
+    static const auto page = std::size_t (::sysconf (_SC_PAGESIZE));
+    const auto begin = reinterpret_cast<std::uintptr_t> (start) & ~(page - 1);
+    const auto end = reinterpret_cast<std::uintptr_t> (start) + bytes;
+    ::madvise (reinterpret_cast<void*> (begin), end - begin, MADV_WILLNEED);
+}
+
+void copyRows (const NpyArray& array, int64_t firstValue, int64_t count, float* out)
+{
+    if (array.type() == NpyType::float32)
+    {
+        const auto* src = static_cast<const float*> (array.data()) + firstValue;
+        prefetch (src, std::size_t (count) * sizeof (float));
+        std::memcpy (out, src, std::size_t (count) * sizeof (float));
+        return;
+    }
+    const auto* src = static_cast<const double*> (array.data()) + firstValue;
+    prefetch (src, std::size_t (count) * sizeof (double));
+    for (int64_t i = 0; i < count; ++i)
+        out[i] = float (src[i]);
+}
+
+NpyArray openChecked (const std::string& path, const std::vector<int64_t>& shape)
+{
+    auto array = readNpy (path, true);
+    if (array.shape() != shape || array.type() == NpyType::int64)
+        throw Error (path, "file changed since the dataset was opened", shapeToString (shape), array.shapeText());
+    return array;
+}
+} // namespace
+
+ConductorDataset::ConductorDataset (const std::string& root, const std::string& split, BadFolderPolicy policy)
+{
+    std::error_code ec;
+    if (! fs::is_directory (root, ec))
+        throw Error (root, "dataset root is not a folder (expected <root>/{train,val,test}/<k>/{mel.npy, motion.npy})");
+    splitFolder = (fs::path (root) / split).string();
+    scan (policy);
+}
+
+ConductorDataset ConductorDataset::openFolder (const std::string& folder, BadFolderPolicy policy)
+{
+    ConductorDataset d;
+    d.splitFolder = folder;
+    d.scan (policy);
+    return d;
+}
+
+void ConductorDataset::scan (BadFolderPolicy policy)
+{
+    std::error_code ec;
+    if (! fs::is_directory (splitFolder, ec))
+        throw Error (splitFolder, "split folder is missing (expected <root>/<split>/<k>/{mel.npy, motion.npy})");
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator (splitFolder))
+        if (entry.is_directory() && entry.path().filename().string().front() != '.')
+            names.push_back (entry.path().filename().string());
+    std::sort (names.begin(), names.end(), folderOrder);
+    for (const auto& name : names)
+    {
+        try
+        {
+            clips.push_back (inspectFolder ((fs::path (splitFolder) / name).string()));
+        }
+        catch (const Error& e)
+        {
+            if (policy == BadFolderPolicy::fail)
+                throw;
+            skipped.push_back (e.what());
+        }
+    }
+    if (clips.empty())
+        throw Error (splitFolder, "no valid clip folder <k>/{mel.npy, motion.npy} among " + std::to_string (names.size())
+                                      + " folders" + (skipped.empty() ? std::string() : "; first problem: " + skipped.front()));
+}
+
+ClipInfo ConductorDataset::inspectFolder (const std::string& folder)
+{
+    ClipInfo c;
+    c.folder = folder;
+    c.name = fs::path (folder).filename().string();
+    c.melPath = (fs::path (folder) / "mel.npy").string();
+    c.motionPath = (fs::path (folder) / "motion.npy").string();
+    const auto melFrames = checkMelShape (openArray (c.melPath), c.melPath);
+    const auto motionFrames = checkMotionShape (openArray (c.motionPath), c.motionPath);
+    if (melFrames != motionFrames * layout::melPerMotion)
+        throw Error (c.melPath, "mel and motion lengths disagree",
+                     std::to_string (motionFrames * layout::melPerMotion) + " mel frames (3 per motion frame)", std::to_string (melFrames));
+    c.motionFrames = int (motionFrames);
+    return c;
+}
+
+const ClipInfo& ConductorDataset::clip (int index) const
+{
+    check (index >= 0 && index < size(), "clip index " + std::to_string (index) + " out of range for " + splitFolder);
+    return clips[std::size_t (index)];
+}
+
+int64_t ConductorDataset::totalSeconds() const
+{
+    int64_t s = 0;
+    for (const auto& c : clips)
+        s += c.seconds();
+    return s;
+}
+
+uint64_t ConductorDataset::fingerprint() const
+{
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&h] (const std::string& s) {
+        for (unsigned char ch : s)
+            h = (h ^ ch) * 1099511628211ull;
+        h = (h ^ 0xff) * 1099511628211ull;
+    };
+    for (const auto& c : clips)
+        mix (c.name + ":" + std::to_string (c.motionFrames));
+    return h;
+}
+
+void ConductorDataset::readWindow (int clipIndex, int startFrame, int frames, float* mel, float* motion) const
+{
+    const auto& c = clip (clipIndex);
+    if (startFrame < 0 || frames <= 0 || startFrame + frames > c.motionFrames)
+        throw Error (c.folder, "window outside the clip", "frames within [0, " + std::to_string (c.motionFrames) + ")",
+                     "[" + std::to_string (startFrame) + ", " + std::to_string (startFrame + frames) + ")");
+    const auto melArray = openChecked (c.melPath, { c.melFrames(), layout::melBins });
+    const auto motionArray = openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords });
+    const int64_t m = layout::melPerMotion;
+    copyRows (melArray, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
+    copyRows (motionArray, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
+}
+
+MelFrames ConductorDataset::readMel (int clipIndex) const
+{
+    const auto& c = clip (clipIndex);
+    MelFrames m { c.melFrames(), std::vector<float> (std::size_t (c.melFrames()) * layout::melBins) };
+    copyRows (openChecked (c.melPath, { c.melFrames(), layout::melBins }), 0, int64_t (m.values.size()), m.values.data());
+    return m;
+}
+
+Motion ConductorDataset::readMotion (int clipIndex) const
+{
+    const auto& c = clip (clipIndex);
+    Motion m { c.motionFrames, std::vector<float> (std::size_t (c.motionFrames) * motionValues) };
+    copyRows (openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords }), 0, int64_t (m.xy.size()), m.xy.data());
+    return m;
+}
+
+} // namespace ictus
