@@ -1,1 +1,1 @@
-ictus_add_test(test_models TORCH SOURCES MusicEncoderTest.cpp LIBS ictus_models)
+ictus_add_test(test_models TORCH SOURCES MusicEncoderTest.cpp TorchArchiveTest.cpp LIBS ictus_models)
