@@ -3,10 +3,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
   add_subdirectory(synth)
 endif()
 
+# What the subcommands share (progress, logs, signals): a library so the CLI tests can link it too.
+add_library(ictus_cli_support STATIC support/Progress.cpp support/Interrupt.cpp support/JsonLog.cpp)
+target_include_directories(ictus_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ictus_cli_support PUBLIC ictus_core nlohmann_json::nlohmann_json)
+ictus_warnings(ictus_cli_support)
+
 file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_executable(ictus main.cpp ${ictus_command_sources})
-target_include_directories(ictus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ictus PRIVATE ictus_engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ictus PRIVATE ictus_cli_support ictus_engine CLI11::CLI11)
 foreach(lib ictus_synth ictus_exporters)
   if(TARGET ${lib})
     target_link_libraries(ictus PRIVATE ${lib})
