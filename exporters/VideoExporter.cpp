@@ -1,0 +1,126 @@
+#include "VideoExporter.h"
+
+#include "VideoEncoder.h"
+#include "audio/AudioDecoder.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "data/Smoothing.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ictus
+{
+
+namespace
+{
+void checkOptions (const std::string& path, const VideoOptions& options)
+{
+    const bool sizeOk = options.width >= 16 && options.height >= 16 && options.width <= 8192 && options.height <= 8192
+                        && options.width % 2 == 0 && options.height % 2 == 0;
+    if (! sizeOk)
+        throw Error (path, "bad video size", "even width and height from 16 to 8192",
+                     std::to_string (options.width) + "x" + std::to_string (options.height));
+    if (options.crf < 0 || options.crf > 51)
+        throw Error (path, "bad H.264 quality (crf)", "0 to 51", std::to_string (options.crf));
+}
+
+void checkAudio (const std::string& path, const VideoAudio& audio)
+{
+    if (audio.samples == nullptr || audio.frames == 0)
+        return;
+    if (audio.channels < 1 || audio.channels > 64)
+        throw Error (path, "bad audio channel count", "1 to 64", std::to_string (audio.channels));
+    if (audio.sampleRate < 8000 || audio.sampleRate > 384000)
+        throw Error (path, "bad audio sample rate", "8000 to 384000 Hz", std::to_string (audio.sampleRate));
+    const std::size_t count = audio.frames * std::size_t (audio.channels);
+    for (std::size_t i = 0; i < count; ++i)
+        if (! std::isfinite (audio.samples[i]))
+            throw Error (path, "audio has a non-finite sample at frame " + std::to_string (i / std::size_t (audio.channels)));
+}
+
+/** The overlay of one frame: beat flash, elapsed time, title. */
+PainterOverlay overlayAt (const VideoOptions& options, const std::vector<double>& beats, int frame)
+{
+    PainterOverlay overlay;
+    const double seconds = frame / double (layout::motionFps);
+    overlay.beatFlash = beatFlashAt (beats, seconds, options.beatFlashSeconds);
+    overlay.title = options.title;
+    if (options.showElapsed)
+        overlay.elapsed = formatElapsed (seconds);
+    return overlay;
+}
+
+/** Draws and encodes every frame, feeding the audio that belongs to each frame's time span. */
+void encodeAll (const std::string& temp, const std::string& path, const Motion& motion, const VideoAudio& audio,
+                const VideoOptions& options, const ExportControl& control)
+{
+    const bool withAudio = audio.samples != nullptr && audio.frames > 0;
+    video::EncoderSettings settings;
+    settings.width = options.width;
+    settings.height = options.height;
+    settings.fps = layout::motionFps;
+    settings.totalFrames = motion.frames;
+    settings.crf = options.crf;
+    settings.preset = options.preset;
+    settings.audioChannels = withAudio ? audio.channels : 0;
+    settings.audioInputRate = audio.sampleRate;
+    settings.audioBitrate = options.audioBitrate;
+    video::Mp4Encoder encoder (temp, path, settings);
+    std::vector<double> beats = options.beatTimes;
+    std::sort (beats.begin(), beats.end());
+    const ConductorPainter painter (options.style);
+    PixelImage image (options.width, options.height);
+    std::size_t audioDone = 0;
+    for (int f = 0; f < motion.frames; ++f)
+    {
+        if (f % 8 == 0)
+            control.update (double (f) / motion.frames, path);
+        painter.paint (image, motion, f, overlayAt (options, beats, f));
+        encoder.addVideoFrame (image.data.data(), image.stride);
+        if (withAudio)
+        {
+            const auto end = std::min (audio.frames, std::size_t (std::llround ((f + 1.0) * audio.sampleRate / layout::motionFps)));
+            if (end > audioDone)
+                encoder.addAudio (audio.samples + audioDone * std::size_t (audio.channels), end - audioDone);
+            audioDone = std::max (audioDone, end);
+        }
+    }
+    control.throwIfCancelled (path);
+    encoder.finish();
+    control.update (1.0, path);
+}
+} // namespace
+
+double beatFlashAt (const std::vector<double>& sortedBeats, double seconds, double fade)
+{
+    if (sortedBeats.empty() || fade <= 0)
+        return 0.0;
+    auto after = std::upper_bound (sortedBeats.begin(), sortedBeats.end(), seconds + 1e-9);
+    if (after == sortedBeats.begin())
+        return 0.0;
+    const double since = seconds - *(after - 1);
+    return since < fade ? 1.0 - std::max (since, 0.0) / fade : 0.0;
+}
+
+void exportVideo (const std::string& path, const Motion& motion, const VideoAudio& audio, const VideoOptions& options,
+                  const ExportControl& control)
+{
+    checkExportableMotion (motion, path);
+    checkOptions (path, options);
+    checkAudio (path, audio);
+    const Motion smoothed = options.smooth ? smoothing::smoothMotion (motion) : Motion {};
+    const Motion& drawn = options.smooth ? smoothed : motion;
+    writeFileAtomically (path, [&] (const std::string& temp) { encodeAll (temp, path, drawn, audio, options, control); });
+}
+
+void exportVideoWithAudioFile (const std::string& path, const Motion& motion, const std::string& audioPath,
+                               const VideoOptions& options, const ExportControl& control)
+{
+    checkExportableMotion (motion, path);
+    const AudioBuffer music = decodeAudio (audioPath);
+    VideoAudio audio { music.samples.data(), music.frames(), music.channels, music.sampleRate };
+    exportVideo (path, motion, audio, options, control);
+}
+
+} // namespace ictus
