@@ -1,0 +1,161 @@
+// Batch-loader throughput: batch 32 x 30 s windows (mel 2700 x 128, motion 900 x 13 x 2, ~47 MB a batch) from a
+// generated ~1 GB folder set in ConductorMotion100 layout (340 clips of 60 s), 2 workers.
+// ICTUS_BENCH_DATA_CLIPS overrides the clip count. The folder is made in /tmp at start and deleted at exit.
+
+#include "core/Npy.h"
+#include "data/BatchLoader.h"
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <iostream>
+#include <unistd.h>
+
+using namespace ictus;
+namespace fs = std::filesystem;
+
+namespace
+{
+std::string benchRoot;
+std::shared_ptr<const ConductorDataset> dataset;
+
+int clipCount()
+{
+    const char* env = std::getenv ("ICTUS_BENCH_DATA_CLIPS");
+    return env ? std::max (1, std::atoi (env)) : 340;
+}
+
+void makeFolders()
+{
+    benchRoot = (fs::temp_directory_path() / ("ictus-bench-data-" + std::to_string (::getpid()))).string();
+    const int clips = clipCount();
+    std::vector<float> mel (5400 * 128), motion (1800 * 26);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < clips; ++k)
+    {
+        for (std::size_t i = 0; i < mel.size(); ++i)
+            mel[i] = float ((i * 2654435761u + std::size_t (k)) % 1000) / 1000.0f;
+        for (std::size_t i = 0; i < motion.size(); ++i)
+            motion[i] = 0.5f + float ((i + std::size_t (k)) % 97) / 970.0f;
+        const auto folder = benchRoot + "/train/" + std::to_string (k);
+        fs::create_directories (folder);
+        writeNpy (folder + "/mel.npy", mel.data(), { 5400, 128 });
+        writeNpy (folder + "/motion.npy", motion.data(), { 1800, 13, 2 });
+    }
+    const double s = std::chrono::duration<double> (std::chrono::steady_clock::now() - t0).count();
+    const double gb = double (clips) * (mel.size() + motion.size()) * 4 / 1e9;
+    std::cout << "generated " << clips << " clips of 60 s (" << gb << " GB) in " << benchRoot << " in " << s << " s\n";
+    const auto o0 = std::chrono::steady_clock::now();
+    dataset = std::make_shared<const ConductorDataset> (benchRoot, "train", BadFolderPolicy::fail);
+    std::cout << "opened the dataset (header checks of " << dataset->size() << " folders) in "
+              << std::chrono::duration<double> (std::chrono::steady_clock::now() - o0).count() << " s\n";
+}
+
+void removeFolders()
+{
+    dataset.reset();
+    std::error_code ec;
+    if (! benchRoot.empty())
+        fs::remove_all (benchRoot, ec);
+}
+
+/** Drops the generated files from the page cache (only ours: posix_fadvise per file). */
+void evictFromPageCache()
+{
+    for (const auto& c : dataset->clipList())
+        for (const auto& path : { c.melPath, c.motionPath })
+        {
+            const int fd = ::open (path.c_str(), O_RDONLY);
+            if (fd >= 0)
+            {
+                ::fdatasync (fd);
+                ::posix_fadvise (fd, 0, 0, POSIX_FADV_DONTNEED);
+                ::close (fd);
+            }
+        }
+}
+
+LoaderOptions benchOptions (int workers)
+{
+    LoaderOptions o;
+    o.sampling = { 30.0, SamplingScheme::randomStart, true, 1 };
+    o.batchSize = 32;
+    o.workers = workers;
+    o.prefetch = 4;
+    return o;
+}
+
+void busyFor (double seconds)
+{
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double> (seconds);
+    volatile double x = 1.0;
+    while (std::chrono::steady_clock::now() < end)
+        for (int i = 0; i < 1000; ++i)
+            x = x * 1.0000001 + 1e-9;
+}
+
+void report (benchmark::State& state, BatchLoader& loader)
+{
+    const auto stats = loader.waitStats();
+    state.counters["batches_per_s"] = benchmark::Counter (double (state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["MB_per_s"] = benchmark::Counter (double (state.iterations()) * 32 * (2700 * 128 + 900 * 26) * 4 / 1e6,
+                                                     benchmark::Counter::kIsRate);
+    state.counters["data_wait_fraction"] = stats.waitFraction();
+    state.counters["wait_ms_per_batch"] = stats.batches ? 1e3 * stats.waitSeconds / double (stats.batches) : 0.0;
+}
+
+/** Pure loader throughput (page cache warm): the consumer only takes batches. */
+void BM_LoaderThroughput (benchmark::State& state)
+{
+    BatchLoader loader (dataset, benchOptions (int (state.range (0))));
+    loader.next(); // workers started and the queue filling
+    loader.resetWaitStats();
+    for (auto _ : state)
+        benchmark::DoNotOptimize (loader.next().mel.data_ptr());
+    report (state, loader);
+}
+
+/** Throughput with the files evicted from the page cache first (read from disk). */
+void BM_LoaderColdCache (benchmark::State& state)
+{
+    evictFromPageCache();
+    BatchLoader loader (dataset, benchOptions (int (state.range (0))));
+    loader.resetWaitStats();
+    for (auto _ : state)
+        benchmark::DoNotOptimize (loader.next().mel.data_ptr());
+    report (state, loader);
+}
+
+/** A consumer that computes for range(1) ms per step on one core: the loader's measured data-wait fraction. */
+void BM_LoaderWithTrainingStep (benchmark::State& state)
+{
+    BatchLoader loader (dataset, benchOptions (int (state.range (0))));
+    const double step = double (state.range (1)) / 1000.0;
+    loader.next();
+    loader.resetWaitStats();
+    for (auto _ : state)
+    {
+        auto b = loader.next();
+        busyFor (step);
+        benchmark::DoNotOptimize (b.mel.data_ptr());
+    }
+    report (state, loader);
+}
+} // namespace
+
+BENCHMARK (BM_LoaderThroughput)->Arg (2)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
+BENCHMARK (BM_LoaderColdCache)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (20);
+BENCHMARK (BM_LoaderWithTrainingStep)->Args ({ 2, 100 })->Args ({ 2, 300 })->Args ({ 2, 1000 })->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (12);
+
+int main (int argc, char** argv)
+{
+    benchmark::Initialize (&argc, argv);
+    makeFolders();
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    removeFolders();
+    return 0;
+}
