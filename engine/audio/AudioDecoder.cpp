@@ -2,8 +2,10 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <type_traits>
 
 extern "C"
 {
@@ -29,22 +31,55 @@ struct CodecCloser { void operator() (AVCodecContext* c) const { avcodec_free_co
 struct PacketFree { void operator() (AVPacket* p) const { av_packet_free (&p); } };
 struct FrameFree { void operator() (AVFrame* f) const { av_frame_free (&f); } };
 
-/** Sample i of channel c of a decoded frame, as float (integer formats scaled like FFmpeg/libsndfile: / 2^(bits-1)). */
-float sampleAt (const AVFrame& frame, int channel, int i, int channels)
+/** One integer or float sample as float (integers scaled like FFmpeg and libsndfile: / 2^(bits - 1)). */
+template <typename T>
+float toFloat (T v)
+{
+    if constexpr (std::is_same_v<T, uint8_t>)
+        return (float (v) - 128.0f) / 128.0f;
+    else if constexpr (std::is_same_v<T, int16_t>)
+        return float (v) / 32768.0f;
+    else if constexpr (std::is_same_v<T, int32_t>)
+        return float (double (v) / 2147483648.0);
+    else if constexpr (std::is_same_v<T, int64_t>)
+        return float (double (v) / 9223372036854775808.0);
+    else
+        return float (v);
+}
+
+/** Appends a decoded frame's samples, interleaved, to out (planar layouts are interleaved on the way). */
+template <typename T>
+void appendFrame (const AVFrame& frame, int channels, bool planar, float* out)
+{
+    const auto n = std::size_t (frame.nb_samples), c = std::size_t (channels);
+    if (! planar)
+    {
+        const auto* src = reinterpret_cast<const T*> (frame.extended_data[0]);
+        for (std::size_t i = 0; i < n * c; ++i)
+            out[i] = toFloat (src[i]);
+        return;
+    }
+    for (std::size_t ch = 0; ch < c; ++ch)
+    {
+        const auto* src = reinterpret_cast<const T*> (frame.extended_data[ch]);
+        for (std::size_t i = 0; i < n; ++i)
+            out[i * c + ch] = toFloat (src[i]);
+    }
+}
+
+void convertFrame (const AVFrame& frame, int channels, float* out)
 {
     const auto format = AVSampleFormat (frame.format);
     const bool planar = av_sample_fmt_is_planar (format) != 0;
-    const uint8_t* base = frame.extended_data[planar ? channel : 0];
-    const int index = planar ? i : i * channels + channel;
     switch (av_get_packed_sample_fmt (format))
     {
-        case AV_SAMPLE_FMT_U8:  return (float (base[index]) - 128.0f) / 128.0f;
-        case AV_SAMPLE_FMT_S16: return float (reinterpret_cast<const int16_t*> (base)[index]) / 32768.0f;
-        case AV_SAMPLE_FMT_S32: return float (double (reinterpret_cast<const int32_t*> (base)[index]) / 2147483648.0);
-        case AV_SAMPLE_FMT_S64: return float (double (reinterpret_cast<const int64_t*> (base)[index]) / 9223372036854775808.0);
-        case AV_SAMPLE_FMT_FLT: return reinterpret_cast<const float*> (base)[index];
-        case AV_SAMPLE_FMT_DBL: return float (reinterpret_cast<const double*> (base)[index]);
-        default: return 0.0f;
+        case AV_SAMPLE_FMT_U8:  appendFrame<uint8_t> (frame, channels, planar, out); break;
+        case AV_SAMPLE_FMT_S16: appendFrame<int16_t> (frame, channels, planar, out); break;
+        case AV_SAMPLE_FMT_S32: appendFrame<int32_t> (frame, channels, planar, out); break;
+        case AV_SAMPLE_FMT_S64: appendFrame<int64_t> (frame, channels, planar, out); break;
+        case AV_SAMPLE_FMT_FLT: appendFrame<float> (frame, channels, planar, out); break;
+        case AV_SAMPLE_FMT_DBL: appendFrame<double> (frame, channels, planar, out); break;
+        default: throw Error ("decoder: unsupported sample format " + std::to_string (frame.format));
     }
 }
 
@@ -96,6 +131,16 @@ private:
         avcodec_parameters_to_context (codecContext.get(), format->streams[stream]->codecpar);
         if (const int rc = avcodec_open2 (codecContext.get(), codec, nullptr); rc < 0)
             throw Error (path, "cannot open the audio decoder (FFmpeg: " + avError (rc) + ")");
+        reserveForDuration();
+    }
+
+    /** Reserves the expected output size (from the container's duration, capped at 2 hours) to avoid regrowth. */
+    void reserveForDuration()
+    {
+        const AVCodecParameters* p = format->streams[stream]->codecpar;
+        const double seconds = format->duration > 0 ? double (format->duration) / AV_TIME_BASE : 0.0;
+        if (seconds > 0.0 && seconds < 7200.0 && p->sample_rate > 0)
+            audio.samples.reserve (std::size_t ((seconds + 1.0) * p->sample_rate * std::max (1, p->ch_layout.nb_channels)));
     }
 
     void send (const AVPacket* packet, AVFrame* frame)
@@ -120,10 +165,9 @@ private:
         }
         if (channels != audio.channels || frame.sample_rate != audio.sampleRate)
             throw Error (path, "the audio stream changes its channel count or rate mid-stream");
-        audio.samples.reserve (audio.samples.size() + std::size_t (frame.nb_samples * channels));
-        for (int i = 0; i < frame.nb_samples; ++i)
-            for (int c = 0; c < channels; ++c)
-                audio.samples.push_back (sampleAt (frame, c, i, channels));
+        const std::size_t at = audio.samples.size();
+        audio.samples.resize (at + std::size_t (frame.nb_samples) * std::size_t (channels));
+        convertFrame (frame, channels, audio.samples.data() + at);
     }
 
     std::string path;

@@ -1,0 +1,3 @@
+add_executable(bench_audio AudioBench.cpp)
+target_link_libraries(bench_audio PRIVATE ictus_audio ictus_core benchmark::benchmark)
+ictus_warnings(bench_audio)
