@@ -315,7 +315,8 @@ void exportGltf (const std::string& path, const Motion& motion, const GltfOption
     Document doc;
     const Rig rig = buildRig (motion, map);
     addMaterial (doc, "conductor", { 0.0, 0.216, 1.0, 1.0 });
-    addMaterial (doc, "marker", { 1.0, 0.022, 0.033, 1.0 });
+    if (options.markers)
+        addMaterial (doc, "marker", { 1.0, 0.022, 0.033, 1.0 });
     addArmature (doc, rig);
     const std::vector<int> markers = options.markers ? addMarkers (doc) : std::vector<int> {};
     addAnimation (doc, motion, rig, map, markers, control, path);

@@ -229,6 +229,8 @@ struct Mp4Encoder::State
 Mp4Encoder::Mp4Encoder (const std::string& path, const std::string& shownPath, const EncoderSettings& settings)
     : state (std::make_unique<State>())
 {
+    if (av_log_get_level() == AV_LOG_INFO)
+        av_log_set_level (AV_LOG_WARNING); // FFmpeg's default level prints x264's statistics on every export
     State& s = *state;
     s.shown = shownPath;
     s.settings = settings;

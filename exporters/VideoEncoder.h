@@ -25,7 +25,8 @@ struct EncoderSettings
 class Mp4Encoder
 {
 public:
-    /** Opens the file (format mp4 whatever its name) and writes the header; throws ictus::Error naming `shownPath`. */
+    /** Opens the file (format mp4 whatever its name) and writes the header; throws ictus::Error naming `shownPath`.
+        Lowers FFmpeg's global log level from its default (info) to warning, so encoders do not print statistics. */
     Mp4Encoder (const std::string& path, const std::string& shownPath, const EncoderSettings& settings);
     ~Mp4Encoder();
 
