@@ -1,0 +1,224 @@
+#include "CaptureTimeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ictus
+{
+
+static bool isSilent (const float* samples, int n) noexcept
+{
+    for (int i = 0; i < n; ++i)
+        if (std::abs (samples[i]) > 1.0e-6f)
+            return false;
+    return true;
+}
+
+double CaptureTimeline::segmentEndSeconds() const
+{
+    return seg.originSeconds + double (seg.hostCount) / seg.hostRate;
+}
+
+void CaptureTimeline::file (const CaptureBlock& block, const float* samples)
+{
+    const auto& pos = block.position;
+    if (block.numSamples <= 0 || pos.sampleRate <= 0.0)
+        return;
+    std::lock_guard<std::mutex> guard (lock);
+    ++revisions;
+    const bool positioned = pos.hasTime && pos.playing;
+    if (positioned)
+    {
+        const double start = pos.seconds();
+        const bool continuous = seg.active && seg.positioned && seg.hostRate == pos.sampleRate
+                                && std::abs (start - segmentEndSeconds()) * pos.sampleRate < 1.5;
+        if (! continuous)
+            startSegment (std::max (0.0, start), pos.sampleRate, true);
+    }
+    else
+    {
+        if (pos.hasTime && isSilent (samples, block.numSamples))
+            return; // a stopped host's silence is not music
+        if (! seg.active || seg.hostRate != pos.sampleRate || seg.positioned)
+            startSegment (seg.active ? segmentEndSeconds() : double (furthest) / rate, pos.sampleRate, false);
+    }
+    appendFiltered (samples, block.numSamples);
+    produceOutputs();
+}
+
+void CaptureTimeline::startSegment (double originSeconds, double hostRate, bool positioned)
+{
+    seg.active = true;
+    seg.positioned = positioned;
+    seg.originSeconds = originSeconds;
+    seg.hostRate = hostRate;
+    seg.hostCount = 0;
+    seg.nextOutput = (std::int64_t) std::ceil (originSeconds * rate - 1.0e-9);
+    seg.warmupEnd = seg.nextOutput + 2 * hop;
+    seg.pending.clear();
+    seg.pendingStart = 0;
+    const double cutoff = std::min (10000.0, 0.45 * hostRate);
+    for (auto& f : seg.lowpass)
+    {
+        f.setCoefficients (juce::IIRCoefficients::makeLowPass (hostRate, cutoff, 0.7071));
+        f.reset();
+    }
+}
+
+void CaptureTimeline::appendFiltered (const float* samples, int n)
+{
+    const auto first = seg.pending.size();
+    seg.pending.insert (seg.pending.end(), samples, samples + n);
+    if (seg.hostRate > rate * 1.05)
+        for (auto& f : seg.lowpass)
+            f.processSamples (seg.pending.data() + first, n);
+    seg.hostCount += n;
+}
+
+/** Cubic (Catmull-Rom) interpolation between b and c at fraction t. */
+static float cubic (float a, float b, float c, float d, float t) noexcept
+{
+    return b + 0.5f * t * (c - a + t * (2.0f * a - 5.0f * b + 4.0f * c - d + t * (3.0f * (b - c) + d - a)));
+}
+
+void CaptureTimeline::produceOutputs()
+{
+    const auto available = seg.pendingStart + std::int64_t (seg.pending.size());
+    auto at = [this] (std::int64_t i)
+    {
+        i = std::clamp<std::int64_t> (i - seg.pendingStart, 0, std::int64_t (seg.pending.size()) - 1);
+        return seg.pending[std::size_t (i)];
+    };
+    for (;; ++seg.nextOutput)
+    {
+        const double p = (double (seg.nextOutput) / rate - seg.originSeconds) * seg.hostRate;
+        const auto i = (std::int64_t) std::floor (p);
+        if (i + 2 >= available)
+            break;
+        const float t = float (p - double (i));
+        writeSample (seg.nextOutput, cubic (at (i - 1), at (i), at (i + 1), at (i + 2), t));
+    }
+    const double p = (double (seg.nextOutput) / rate - seg.originSeconds) * seg.hostRate;
+    const auto keepFrom = std::max<std::int64_t> (seg.pendingStart, (std::int64_t) std::floor (p) - 2);
+    const auto erase = std::min<std::int64_t> (keepFrom - seg.pendingStart, std::int64_t (seg.pending.size()));
+    if (erase > 4096)
+    {
+        seg.pending.erase (seg.pending.begin(), seg.pending.begin() + erase);
+        seg.pendingStart += erase;
+    }
+}
+
+void CaptureTimeline::writeSample (std::int64_t k, float value)
+{
+    if (k < 0 || k >= maxSamples)
+    {
+        ++dropped;
+        return;
+    }
+    if (std::size_t (k) >= audio.size())
+    {
+        const auto size = std::min<std::int64_t> (maxSamples, std::max<std::int64_t> (k + 1, std::int64_t (audio.size()) * 3 / 2 + rate * 10));
+        audio.resize (std::size_t (size), 0.0f);
+        covered.resize (std::size_t (size / hop + 1), 0);
+    }
+    const auto h = std::size_t (k / hop);
+    float& slot = audio[std::size_t (k)];
+    if (covered[h] && k >= seg.warmupEnd && k < furthest && std::abs (value - slot) > 0.01f + 0.05f * std::abs (slot))
+        changedFrom = changedFrom < 0 ? k : std::min (changedFrom, k);
+    slot = value;
+    covered[h] = 1;
+    furthest = std::max (furthest, k + 1);
+}
+
+std::int64_t CaptureTimeline::end() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return furthest;
+}
+
+std::int64_t CaptureTimeline::takeChangedFrom()
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return std::exchange (changedFrom, -1);
+}
+
+std::uint64_t CaptureTimeline::revision() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return revisions;
+}
+
+std::int64_t CaptureTimeline::overflowed() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return dropped;
+}
+
+std::vector<float> CaptureTimeline::copy (std::int64_t start, std::int64_t count) const
+{
+    std::vector<float> out (std::size_t (std::max<std::int64_t> (count, 0)), 0.0f);
+    std::lock_guard<std::mutex> guard (lock);
+    for (std::int64_t i = std::max<std::int64_t> (start, 0); i < start + count && i < furthest; ++i)
+        out[std::size_t (i - start)] = audio[std::size_t (i)];
+    return out;
+}
+
+void CaptureTimeline::clear()
+{
+    std::lock_guard<std::mutex> guard (lock);
+    audio.clear();
+    covered.clear();
+    seg.active = false;
+    seg.pending.clear();
+    furthest = 0;
+    changedFrom = -1;
+    ++revisions;
+}
+
+static constexpr juce::int32 cacheMagic = 0x49435443; // "ICTC"
+
+bool CaptureTimeline::save (const juce::File& file) const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    file.getParentDirectory().createDirectory();
+    juce::TemporaryFile temp (file);
+    {
+        juce::FileOutputStream out (temp.getFile());
+        if (! out.openedOk())
+            return false;
+        out.writeInt (cacheMagic);
+        out.writeInt (rate);
+        out.writeInt64 (furthest);
+        out.write (audio.data(), std::size_t (furthest) * sizeof (float));
+        out.write (covered.data(), std::size_t (furthest / hop + (furthest > 0 ? 1 : 0)));
+        out.flush();
+        if (out.getStatus().failed())
+            return false;
+    }
+    return temp.overwriteTargetFileWithTemporary();
+}
+
+bool CaptureTimeline::load (const juce::File& file)
+{
+    juce::FileInputStream in (file);
+    if (! in.openedOk() || in.readInt() != cacheMagic || in.readInt() != rate)
+        return false;
+    const auto length = in.readInt64();
+    const auto hops = std::size_t (length / hop + (length > 0 ? 1 : 0));
+    if (length < 0 || length > maxSamples || in.getTotalLength() != 16 + length * 4 + std::int64_t (hops))
+        return false;
+    std::vector<float> a (static_cast<std::size_t> (length));
+    std::vector<std::uint8_t> c (hops);
+    in.read (a.data(), int (a.size() * sizeof (float)));
+    in.read (c.data(), int (c.size()));
+    std::lock_guard<std::mutex> guard (lock);
+    audio = std::move (a);
+    covered = std::move (c);
+    furthest = length;
+    seg.active = false;
+    seg.pending.clear();
+    ++revisions;
+    return true;
+}
+
+} // namespace ictus

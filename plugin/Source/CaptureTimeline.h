@@ -1,0 +1,80 @@
+#pragma once
+
+#include "CaptureFifo.h"
+
+#include <juce_audio_basics/juce_audio_basics.h>
+
+#include <cstdint>
+#include <mutex>
+#include <vector>
+
+namespace ictus
+{
+
+/** The captured audio filed by host timeline position: mono at the model's 22.05 kHz, up to an hour.
+    A block played again replaces what was there (and marks the place changed when it differs); a jump or a
+    rate change starts a new segment; blocks without a playing transport continue a free-running timeline. */
+class CaptureTimeline
+{
+public:
+    static constexpr int rate = 22050;                  ///< the timeline's sample rate
+    static constexpr int hop = 245;                     ///< samples per mel frame (90 Hz)
+    static constexpr std::int64_t maxSamples = std::int64_t (rate) * 3600; ///< one hour
+
+    /** Files one popped block (called by the capture writer only). */
+    void file (const CaptureBlock& block, const float* samples);
+
+    /** The end of the furthest captured audio, in timeline samples. */
+    std::int64_t end() const;
+
+    /** The earliest sample re-captured with different audio since the last call, or -1 when none. */
+    std::int64_t takeChangedFrom();
+
+    /** How many times anything was filed (for idle detection). */
+    std::uint64_t revision() const;
+
+    /** A copy of [start, start + count) (silence where nothing was captured). */
+    std::vector<float> copy (std::int64_t start, std::int64_t count) const;
+
+    /** Blocks dropped because they lay beyond an hour. */
+    std::int64_t overflowed() const;
+
+    /** Forgets everything. */
+    void clear();
+
+    /** Writes the audio to a cache file (atomically); false on failure. */
+    bool save (const juce::File& file) const;
+
+    /** Reads a cache file written by save(); false (timeline unchanged) when missing or invalid. */
+    bool load (const juce::File& file);
+
+private:
+    struct Segment
+    {
+        bool active = false;
+        bool positioned = false;
+        double originSeconds = 0.0;
+        double hostRate = 0.0;
+        std::int64_t hostCount = 0;      // host samples filed in this segment
+        std::int64_t nextOutput = 0;     // next timeline sample to produce
+        std::int64_t warmupEnd = 0;      // changes before this are ignored (filter start-up)
+        std::vector<float> pending;      // recent host samples, pending[0] is host index pendingStart
+        std::int64_t pendingStart = 0;
+        juce::IIRFilter lowpass[2];
+    };
+
+    void startSegment (double originSeconds, double hostRate, bool positioned);
+    void appendFiltered (const float* samples, int n);
+    void produceOutputs();
+    void writeSample (std::int64_t k, float value);
+    double segmentEndSeconds() const;
+
+    mutable std::mutex lock;
+    std::vector<float> audio;
+    std::vector<std::uint8_t> covered;   // one flag per hop
+    Segment seg;
+    std::int64_t furthest = 0, changedFrom = -1, dropped = 0;
+    std::uint64_t revisions = 0;
+};
+
+} // namespace ictus

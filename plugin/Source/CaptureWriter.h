@@ -1,0 +1,52 @@
+#pragma once
+
+#include "CaptureFifo.h"
+#include "CaptureTimeline.h"
+
+#include <juce_core/juce_core.h>
+
+#include <mutex>
+
+namespace ictus
+{
+
+/** The background thread that drains the capture FIFO into the timeline and keeps the audio cache file. */
+class CaptureWriter : private juce::Thread
+{
+public:
+    /** A writer from fifo into timeline (not started). */
+    CaptureWriter (CaptureFifo& fifo, CaptureTimeline& timeline);
+
+    /** Stops the thread, saving the cache. */
+    ~CaptureWriter() override;
+
+    /** Starts draining. */
+    void start();
+
+    /** Stops draining and writes the cache file if the audio changed. */
+    void stop();
+
+    /** Wakes the thread now (used by the audio thread only in offline mode, where waiting is allowed). */
+    void wake() { notify(); }
+
+    /** Drains whatever is in the FIFO on the calling thread (for tests and shutdown). */
+    void drain();
+
+    /** Sets the cache file the captured audio is kept in (empty: none). */
+    void setCacheFile (const juce::File& file);
+
+private:
+    void run() override;
+    void saveCacheIfIdle (bool force);
+
+    CaptureFifo& fifo;
+    CaptureTimeline& timeline;
+    std::vector<float> buffer;
+    CaptureBlock header;
+    std::mutex drainLock, cacheLock;
+    juce::File cacheFile;
+    std::uint64_t savedRevision = 0, seenRevision = 0;
+    juce::uint32 lastChangeMs = 0;
+};
+
+} // namespace ictus

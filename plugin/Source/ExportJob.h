@@ -1,0 +1,68 @@
+#pragma once
+
+#include "core/Types.h"
+
+#include <juce_core/juce_core.h>
+
+#include <atomic>
+#include <mutex>
+
+namespace ictus
+{
+
+/** One export (glTF or MP4) running on its own background thread, with progress and cancel. */
+class ExportJob : private juce::Thread
+{
+public:
+    enum class Kind { gltf, mp4 };
+
+    /** What an export needs: the motion, the captured audio (mono 22.05 kHz) and names for the metadata. */
+    struct Request
+    {
+        Kind kind = Kind::gltf;
+        juce::File target;
+        Motion motion;
+        std::vector<float> audio;
+        std::string modelId;
+        bool smooth = true;
+        std::vector<double> beatTimes;
+    };
+
+    ExportJob() : juce::Thread ("Ictus export") {}
+
+    /** Cancels a running export and waits for it. */
+    ~ExportJob() override { cancelAndWait(); }
+
+    /** Starts an export; false when one is already running. */
+    bool start (Request request);
+
+    /** Asks the running export to stop (it deletes its partial file). */
+    void cancel() { cancelled = true; }
+
+    /** Cancels and joins. */
+    void cancelAndWait();
+
+    /** Whether an export runs now. */
+    bool running() const { return isThreadRunning(); }
+
+    /** The fraction done, 0..1. */
+    double progress() const { return fraction.load(); }
+
+    /** The last result: "Exported <file>", "Export cancelled", or the error. */
+    juce::String message() const;
+
+    /** Whether this build has the exporters. */
+    static bool available();
+
+private:
+    void run() override;
+    void setMessage (const juce::String& m);
+
+    Request job;
+    std::atomic<bool> cancelled { false };
+    std::atomic<double> fraction { 0.0 };
+    mutable std::mutex lock;
+    juce::String lastMessage;
+};
+
+} // namespace ictus

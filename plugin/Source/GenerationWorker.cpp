@@ -1,0 +1,224 @@
+#include "GenerationWorker.h"
+
+#include <algorithm>
+
+namespace ictus
+{
+
+GenerationWorker::GenerationWorker (CaptureTimeline& t, GeneratorFactory f, std::unique_ptr<MotionGenerator> initial)
+    : juce::Thread ("Ictus generation"), timeline (t), factory (std::move (f)), generator (std::move (initial)),
+      current (std::make_shared<const Motion>())
+{
+    modelInfo = generator != nullptr ? generator->info() : ModelInfo { "none", {}, {} };
+    stat.text = "Listening";
+}
+
+GenerationWorker::~GenerationWorker()
+{
+    stop();
+}
+
+void GenerationWorker::start()
+{
+    cancel = false;
+    if (! isThreadRunning())
+        startThread (juce::Thread::Priority::low);
+}
+
+void GenerationWorker::stop()
+{
+    signalThreadShouldExit();
+    cancel = true;
+    notify();
+    stopThread (10000);
+}
+
+void GenerationWorker::requestModel (const std::string& path)
+{
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        pendingModel = path;
+        stat.notice = "Loading model " + path;
+    }
+    cancel = true;
+    notify();
+}
+
+void GenerationWorker::setSettings (const GenerationSettings& s)
+{
+    std::lock_guard<std::mutex> guard (lock);
+    if (s == settings)
+        return;
+    settings = s;
+    restartRequested = true;
+    cancel = true;
+    notify();
+}
+
+void GenerationWorker::setMotion (Motion m)
+{
+    std::lock_guard<std::mutex> guard (lock);
+    current = std::make_shared<const Motion> (std::move (m));
+    stat.motionFrames = current->frames;
+    usedSettings = settings;
+    restartRequested = false;
+}
+
+void GenerationWorker::regenerateAll()
+{
+    std::lock_guard<std::mutex> guard (lock);
+    restartRequested = true;
+    cancel = true;
+    notify();
+}
+
+std::shared_ptr<const Motion> GenerationWorker::motion() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return current;
+}
+
+WorkerStatus GenerationWorker::status() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    auto s = stat;
+    s.progress = progress.load();
+    return s;
+}
+
+ModelInfo GenerationWorker::model() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return modelInfo;
+}
+
+void GenerationWorker::setState (WorkerStatus::State state, const std::string& text)
+{
+    std::lock_guard<std::mutex> guard (lock);
+    stat.state = state;
+    stat.text = text;
+}
+
+void GenerationWorker::run()
+{
+    while (! threadShouldExit())
+    {
+        loadRequestedModel();
+        if (settingsSource)
+            setSettings (settingsSource());
+        bool worked = false;
+        try
+        {
+            worked = generateStep();
+        }
+        catch (const std::exception& e)
+        {
+            setState (WorkerStatus::State::error, std::string ("Generation failed: ") + e.what());
+        }
+        catch (...)
+        {
+            setState (WorkerStatus::State::error, "Generation failed: unknown error");
+        }
+        if (! worked)
+            wait (100);
+    }
+}
+
+void GenerationWorker::loadRequestedModel()
+{
+    std::optional<std::string> path;
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        std::swap (path, pendingModel);
+    }
+    if (! path)
+        return;
+    cancel = false;
+    try
+    {
+        auto loaded = factory ? factory (*path) : nullptr;
+        if (loaded == nullptr)
+            throw std::runtime_error ("no model loader is available");
+        generator = std::move (loaded);
+        std::lock_guard<std::mutex> guard (lock);
+        modelInfo = generator->info();
+        stat.notice = "Loaded model " + modelInfo.id;
+        restartRequested = true;
+    }
+    catch (const std::exception& e)
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        stat.notice = "Model refused: " + std::string (e.what()) + " (still using " + modelInfo.id + ")";
+    }
+    catch (...)
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        stat.notice = "Model refused: unknown error (still using " + modelInfo.id + ")";
+    }
+}
+
+int GenerationWorker::framesToKeep (int currentFrames)
+{
+    const auto changed = timeline.takeChangedFrom();
+    std::lock_guard<std::mutex> guard (lock);
+    if (restartRequested)
+    {
+        restartRequested = false;
+        usedSettings = settings;
+        return 0;
+    }
+    if (changed >= 0)
+        return std::min (currentFrames, int (changed / samplesPerMotionFrame));
+    return currentFrames;
+}
+
+bool GenerationWorker::generateStep()
+{
+    auto have = motion();
+    const int keep = framesToKeep (have->frames);
+    const int target = int (timeline.end() / samplesPerMotionFrame);
+    if (generator == nullptr || target <= keep)
+    {
+        if (keep < have->frames)
+            publish (Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } }, keep);
+        setState (WorkerStatus::State::ready, target > 0 ? "Ready" : "Listening");
+        return false;
+    }
+    const int chunkEnd = std::min (target, keep + 20 * layout::motionFps);
+    Motion sofar { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } };
+    AudioSpan span { std::int64_t (chunkEnd) * samplesPerMotionFrame,
+                     [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); } };
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        stat.state = WorkerStatus::State::generating;
+        stat.behindSeconds = double (target - keep) / layout::motionFps;
+        stat.text = "Generating, " + juce::String (stat.behindSeconds, 1).toStdString() + " s behind";
+    }
+    cancel = false;
+    GenerationSettings s;
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        s = usedSettings = settings;
+        if (threadShouldExit() || pendingModel || restartRequested)
+            cancel = true; // a request that raced with the reset above still cancels
+    }
+    progress = 0.0f;
+    auto result = generator->extend (sofar, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
+    progress = 1.0f;
+    if (result.frames < keep || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
+        throw std::runtime_error ("the generator returned malformed motion");
+    const bool progressed = result.frames > keep;
+    framesProduced += result.frames - keep;
+    publish (std::move (result), target);
+    return progressed; // no new frames (the mel needs more audio): wait for it
+}
+
+void GenerationWorker::publish (Motion m, int targetFrames)
+{
+    std::lock_guard<std::mutex> guard (lock);
+    current = std::make_shared<const Motion> (std::move (m));
+    stat.motionFrames = current->frames;
+    stat.behindSeconds = double (std::max (0, targetFrames - current->frames)) / layout::motionFps;
+}
+
+} // namespace ictus

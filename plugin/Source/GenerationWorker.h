@@ -1,0 +1,96 @@
+#pragma once
+
+#include "CaptureTimeline.h"
+#include "MotionGenerator.h"
+
+#include <juce_core/juce_core.h>
+
+#include <memory>
+#include <mutex>
+#include <optional>
+
+namespace ictus
+{
+
+/** What the worker is doing, for the editor's status line. */
+struct WorkerStatus
+{
+    enum class State { listening, generating, ready, error };
+    State state = State::listening;
+    std::string text;          ///< "Listening", "Generating, 3.2 s behind", "Ready", or the error
+    std::string notice;        ///< the last model message (loaded, refused with the reason), may be empty
+    float progress = 0.0f;     ///< of the current generation call, 0..1
+    double behindSeconds = 0;  ///< captured audio without motion yet
+    int motionFrames = 0;      ///< frames of motion ready
+};
+
+/** The background thread (below audio priority) that extends the motion as captured audio arrives, regenerates
+    re-captured sections, and loads models. Every exception from a generator becomes a status message. */
+class GenerationWorker : private juce::Thread
+{
+public:
+    /** A worker reading timeline; factory makes generators from model files. Starts with `initial`. */
+    GenerationWorker (CaptureTimeline& timeline, GeneratorFactory factory, std::unique_ptr<MotionGenerator> initial);
+
+    /** Cancels and joins. */
+    ~GenerationWorker() override;
+
+    /** Starts the thread at low priority. */
+    void start();
+
+    /** Cancels the current generation and joins the thread. */
+    void stop();
+
+    /** Asks for a model file to be loaded on the worker; a failure keeps the current model. */
+    void requestModel (const std::string& path);
+
+    /** New settings; a change regenerates the motion from the start. */
+    void setSettings (const GenerationSettings& settings);
+
+    /** Where the worker reads the settings before each step (the plugin's parameters); set before start(). */
+    void setSettingsSource (std::function<GenerationSettings()> source) { settingsSource = std::move (source); }
+
+    /** Replaces the motion (restored state); generation continues after it. */
+    void setMotion (Motion motion);
+
+    /** Drops the motion so that everything is generated again. */
+    void regenerateAll();
+
+    /** The motion ready now (never null). */
+    std::shared_ptr<const Motion> motion() const;
+
+    /** The status now. */
+    WorkerStatus status() const;
+
+    /** The model in use. */
+    ModelInfo model() const;
+
+    /** Counts of generation calls made and motion frames produced (for tests and the benchmark). */
+    std::int64_t generatedFrames() const { return framesProduced.load(); }
+
+private:
+    void run() override;
+    void loadRequestedModel();
+    bool generateStep();
+    int framesToKeep (int current);
+    void publish (Motion m, int targetFrames);
+    void setState (WorkerStatus::State state, const std::string& text);
+
+    CaptureTimeline& timeline;
+    GeneratorFactory factory;
+    std::function<GenerationSettings()> settingsSource;
+    std::unique_ptr<MotionGenerator> generator; // worker thread only (and construction)
+    std::atomic<bool> cancel { false };
+    std::atomic<std::int64_t> framesProduced { 0 };
+    std::atomic<float> progress { 0.0f };
+
+    mutable std::mutex lock; // guards everything below
+    std::shared_ptr<const Motion> current;
+    std::optional<std::string> pendingModel;
+    GenerationSettings settings, usedSettings;
+    bool restartRequested = false;
+    WorkerStatus stat;
+    ModelInfo modelInfo;
+};
+
+} // namespace ictus

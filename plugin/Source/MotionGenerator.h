@@ -1,0 +1,69 @@
+#pragma once
+
+#include "core/Types.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ictus
+{
+
+/** The user's generation settings (the plugin's parameters). */
+struct GenerationSettings
+{
+    int steps = 50;          ///< DDIM steps
+    float guidance = 2.0f;   ///< classifier-free guidance scale
+    int seed = 0;            ///< sampling seed
+    bool smoothing = true;   ///< Savitzky-Golay smoothing before display/export
+
+    /** Whether two settings give the same motion. */
+    bool operator== (const GenerationSettings& o) const
+    {
+        return steps == o.steps && guidance == o.guidance && seed == o.seed && smoothing == o.smoothing;
+    }
+};
+
+/** What a loaded model is, as saved in the host project. */
+struct ModelInfo
+{
+    std::string id;          ///< a readable name
+    std::string hash;        ///< content hash of the checkpoint (empty for built-in generators)
+    std::string path;        ///< where it was loaded from (empty for built-in generators)
+};
+
+/** Captured audio handed to a generator: mono 22.05 kHz from the timeline's start up to `end`. */
+struct AudioSpan
+{
+    std::int64_t end = 0; ///< timeline samples available
+    /** Reads [start, start + count) (silence where nothing was captured). */
+    std::function<std::vector<float> (std::int64_t start, std::int64_t count)> read;
+};
+
+/** Turns captured audio into conductor motion, incrementally. Implementations may throw ictus::Error or any
+    std::exception: the worker turns every one into a status message. Called from the worker thread only. */
+class MotionGenerator
+{
+public:
+    virtual ~MotionGenerator() = default;
+
+    /** The model's identity. */
+    virtual ModelInfo info() const = 0;
+
+    /** Returns `sofar` extended to targetFrames frames (30 fps) for the audio, leaving sofar's frames as they are;
+        returns what it has (at least sofar) when cancel becomes true. progress gets 0..1. */
+    virtual Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames,
+                           const GenerationSettings& settings, const std::function<void (float)>& progress,
+                           const std::atomic<bool>& cancel) = 0;
+};
+
+/** Makes a generator from a checkpoint path; throws with the reason when the file is not a usable model. */
+using GeneratorFactory = std::function<std::unique_ptr<MotionGenerator> (const std::string& path)>;
+
+/** Timeline samples (22.05 kHz) per motion frame (30 fps). */
+constexpr int samplesPerMotionFrame = 735;
+
+} // namespace ictus

@@ -1,0 +1,165 @@
+#include "PluginEditor.h"
+
+#include "ExportJob.h"
+
+namespace ictus
+{
+
+IctusEditor::IctusEditor (IctusProcessor& p) : juce::AudioProcessorEditor (p), ictus (p)
+{
+    standalone = p.wrapperType == juce::AudioProcessor::wrapperType_Standalone;
+    addAndMakeVisible (view);
+    addSlider (steps, stepsLabel, "steps", "Steps");
+    addSlider (guidance, guidanceLabel, "guidance", "Guidance");
+    addSlider (seed, seedLabel, "seed", "Seed");
+    smoothingAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "smoothing", smoothing);
+    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &modelButton, &gltfButton, &mp4Button, &cancelButton, &status, &progressBar })
+        addAndMakeVisible (c);
+    if (standalone)
+        addAndMakeVisible (openButton), addAndMakeVisible (playButton);
+    modelButton.onClick = [this] { chooseModel(); };
+    gltfButton.onClick = [this] { exportMotion (false); };
+    mp4Button.onClick = [this] { exportMotion (true); };
+    cancelButton.onClick = [this] { ictus.exporter().cancel(); };
+    openButton.onClick = [this] { openAudio(); };
+    playButton.onClick = [this] { ictus.player().isPlaying() ? ictus.player().stop() : ictus.player().play(); };
+    status.setFont (juce::Font (14.0f));
+    setResizable (true, true);
+    setResizeLimits (360, 300, 3840, 2160);
+    const auto remembered = p.editorSize();
+    setSize (remembered.getWidth() >= 360 ? remembered.getWidth() : 720, remembered.getHeight() >= 300 ? remembered.getHeight() : 560);
+    refresh();
+    startTimerHz (60);
+}
+
+IctusEditor::~IctusEditor()
+{
+    stopTimer();
+}
+
+void IctusEditor::addSlider (juce::Slider& slider, juce::Label& label, const juce::String& id, const juce::String& name)
+{
+    slider.setSliderStyle (juce::Slider::LinearHorizontal);
+    slider.setTextBoxStyle (juce::Slider::TextBoxRight, false, 50, 20);
+    label.setText (name, juce::dontSendNotification);
+    label.attachToComponent (&slider, true);
+    addAndMakeVisible (slider);
+    if (id == "steps")
+        stepsAttachment = std::make_unique<SliderAttachment> (ictus.parameters(), id, slider);
+    else if (id == "guidance")
+        guidanceAttachment = std::make_unique<SliderAttachment> (ictus.parameters(), id, slider);
+    else
+        seedAttachment = std::make_unique<SliderAttachment> (ictus.parameters(), id, slider);
+}
+
+void IctusEditor::paint (juce::Graphics& g)
+{
+    g.fillAll (juce::Colour (0xff2b3038));
+}
+
+void IctusEditor::resized()
+{
+    auto area = getLocalBounds().reduced (6);
+    auto row1 = area.removeFromTop (26);
+    auto row2 = area.removeFromTop (30).withTrimmedTop (4);
+    const int third = row1.getWidth() / 3;
+    steps.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
+    guidance.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
+    seed.setBounds (row1.withTrimmedLeft (50));
+    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &modelButton, &gltfButton, &mp4Button, &cancelButton })
+        c->setBounds (row2.removeFromLeft (juce::jmin (100, row2.getWidth() / 7)).reduced (2, 0));
+    if (standalone)
+        for (auto* c : std::initializer_list<juce::Component*> { &openButton, &playButton })
+            c->setBounds (row2.removeFromLeft (juce::jmin (100, row2.getWidth() / 2)).reduced (2, 0));
+    auto bottom = area.removeFromBottom (24);
+    progressBar.setBounds (bottom.removeFromRight (juce::jmin (160, bottom.getWidth() / 3)));
+    status.setBounds (bottom);
+    view.setBounds (area.withTrimmedTop (4).withTrimmedBottom (4));
+    ictus.setEditorSize (getWidth(), getHeight());
+}
+
+ViewFrame IctusEditor::currentFrame() const
+{
+    ViewFrame f;
+    f.motion = ictus.worker().motion();
+    const auto t = ictus.transport();
+    const double now = juce::Time::getMillisecondCounterHiRes();
+    const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (now - t.stampMs) / 1000.0) : 0.0;
+    const double seconds = t.seconds >= 0.0 ? t.seconds + ahead : f.motion->seconds();
+    f.frame = juce::jmax (0.0, seconds * layout::motionFps);
+    f.elapsed = juce::String (int (seconds) / 60) + ":" + juce::String (std::fmod (juce::jmax (0.0, seconds), 60.0), 1).paddedLeft ('0', 4);
+    if (t.bpm > 0.0 && t.hasPpq)
+    {
+        const double beat = t.ppq + ahead * t.bpm / 60.0, secondsPerBeat = 60.0 / t.bpm;
+        f.beatFlash = juce::jmax (0.0, 1.0 - (beat - std::floor (beat)) * secondsPerBeat / 0.15);
+        for (double b = std::ceil (beat - 2.0 / secondsPerBeat); b <= beat + 2.0 / secondsPerBeat; b += 1.0)
+        {
+            f.beatOffsets.push_back ((b - beat) * secondsPerBeat);
+            f.downbeats.push_back (std::fmod (b, double (juce::jmax (1, t.numerator))) == 0.0);
+        }
+    }
+    return f;
+}
+
+juce::String IctusEditor::composeStatus() const
+{
+    const auto w = ictus.worker().status();
+    juce::String text = juce::String (w.text) + "  |  model: " + juce::String (ictus.worker().model().id);
+    if (! w.notice.empty())
+        text << "  |  " << juce::String (w.notice);
+    if (ictus.stateMessage().isNotEmpty())
+        text << "  |  " << ictus.stateMessage();
+    if (ictus.exporter().message().isNotEmpty())
+        text << "  |  " << ictus.exporter().message();
+    if (ictus.droppedBlocks() > 0)
+        text << "  |  " << juce::String (ictus.droppedBlocks()) << " blocks dropped";
+    return text;
+}
+
+void IctusEditor::refresh()
+{
+    view.show (currentFrame());
+    status.setText (composeStatus(), juce::dontSendNotification);
+    const auto w = ictus.worker().status();
+    progressValue = ictus.exporter().running() ? ictus.exporter().progress()
+                                                : (w.state == WorkerStatus::State::generating ? double (w.progress) : 1.0);
+    cancelButton.setEnabled (ictus.exporter().running());
+    gltfButton.setEnabled (ExportJob::available() && ! ictus.exporter().running());
+    mp4Button.setEnabled (ExportJob::available() && ! ictus.exporter().running());
+    playButton.setButtonText (ictus.player().isPlaying() ? "Stop" : "Play");
+}
+
+void IctusEditor::chooseModel()
+{
+    chooser = std::make_unique<juce::FileChooser> ("Load an Ictus checkpoint or a Diffusion-Conductor .tar", juce::File(), "*");
+    chooser->launchAsync (juce::FileBrowserComponent::openMode | juce::FileBrowserComponent::canSelectFiles,
+                          [this] (const juce::FileChooser& c)
+                          {
+                              if (c.getResult() != juce::File())
+                                  ictus.loadModel (c.getResult().getFullPathName());
+                          });
+}
+
+void IctusEditor::exportMotion (bool video)
+{
+    chooser = std::make_unique<juce::FileChooser> (video ? "Export MP4" : "Export glTF", juce::File(), video ? "*.mp4" : "*.glb;*.gltf");
+    chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
+                          [this, video] (const juce::FileChooser& c)
+                          {
+                              if (c.getResult() != juce::File())
+                                  ictus.startExport (c.getResult(), video);
+                          });
+}
+
+void IctusEditor::openAudio()
+{
+    chooser = std::make_unique<juce::FileChooser> ("Open an audio file", juce::File(), "*.wav;*.aif;*.aiff;*.flac;*.ogg");
+    chooser->launchAsync (juce::FileBrowserComponent::openMode | juce::FileBrowserComponent::canSelectFiles,
+                          [this] (const juce::FileChooser& c)
+                          {
+                              if (c.getResult() != juce::File())
+                                  ictus.openAudioFile (c.getResult());
+                          });
+}
+
+} // namespace ictus

@@ -1,0 +1,60 @@
+#pragma once
+
+#include "ConductorView.h"
+#include "PluginProcessor.h"
+
+#include <juce_audio_processors/juce_audio_processors.h>
+
+namespace ictus
+{
+
+/** The editor: the conductor moving with the host playhead, beat markers, status, progress, the parameters,
+    the model file, and glTF / MP4 export (and, in the Standalone, an audio file player). */
+class IctusEditor : public juce::AudioProcessorEditor, private juce::Timer
+{
+public:
+    /** An editor for the processor, at the remembered size. */
+    explicit IctusEditor (IctusProcessor& processor);
+    ~IctusEditor() override;
+
+    void paint (juce::Graphics& g) override;
+    void resized() override;
+
+    /** The moment the view shows now (host playhead, extrapolated while playing). */
+    ViewFrame currentFrame() const;
+
+    /** The status line's text now. */
+    juce::String statusText() const { return status.getText(); }
+
+    /** Updates the view and the status (the timer's work; public for tests). */
+    void refresh();
+
+private:
+    void timerCallback() override { refresh(); }
+    void addSlider (juce::Slider& slider, juce::Label& label, const juce::String& id, const juce::String& name);
+    void chooseModel();
+    void exportMotion (bool video);
+    void openAudio();
+    juce::String composeStatus() const;
+
+    using SliderAttachment = juce::AudioProcessorValueTreeState::SliderAttachment;
+    using ButtonAttachment = juce::AudioProcessorValueTreeState::ButtonAttachment;
+
+    IctusProcessor& ictus;
+    ConductorView view;
+    juce::Label status, stepsLabel, guidanceLabel, seedLabel;
+    juce::Slider steps, guidance, seed;
+    juce::ToggleButton smoothing { "Smoothing" };
+    juce::TextButton modelButton { "Model..." }, gltfButton { "Export glTF" }, mp4Button { "Export MP4" },
+        cancelButton { "Cancel" }, openButton { "Open audio..." }, playButton { "Play" };
+    double progressValue = 0.0;
+    juce::ProgressBar progressBar { progressValue };
+    std::unique_ptr<SliderAttachment> stepsAttachment, guidanceAttachment, seedAttachment;
+    std::unique_ptr<ButtonAttachment> smoothingAttachment;
+    std::unique_ptr<juce::FileChooser> chooser;
+    bool standalone = false;
+
+    JUCE_DECLARE_NON_COPYABLE_WITH_LEAK_DETECTOR (IctusEditor)
+};
+
+} // namespace ictus

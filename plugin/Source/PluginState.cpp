@@ -1,0 +1,105 @@
+#include "PluginState.h"
+
+namespace ictus
+{
+
+static constexpr juce::uint32 stateMagic = 0x53544349; // "ICTS"
+static constexpr size_t headerBytes = 4 + 4 + 8 + 8;
+
+static juce::uint64 fnv1a (const void* data, size_t size)
+{
+    juce::uint64 h = 14695981039346656037ull;
+    auto* p = static_cast<const juce::uint8*> (data);
+    for (size_t i = 0; i < size; ++i)
+        h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+static juce::ValueTree toTree (const PluginState& s)
+{
+    juce::ValueTree tree ("IctusState");
+    tree.setProperty ("editorWidth", s.editorWidth, nullptr);
+    tree.setProperty ("editorHeight", s.editorHeight, nullptr);
+    tree.setProperty ("modelId", s.modelId, nullptr);
+    tree.setProperty ("modelHash", s.modelHash, nullptr);
+    tree.setProperty ("modelPath", s.modelPath, nullptr);
+    tree.setProperty ("instanceId", s.instanceId, nullptr);
+    tree.setProperty ("motionFrames", s.motion.frames, nullptr);
+    tree.setProperty ("motion", juce::var (juce::MemoryBlock (s.motion.xy.data(), s.motion.xy.size() * sizeof (float))), nullptr);
+    if (s.parameters.isValid())
+        tree.addChild (s.parameters.createCopy(), -1, nullptr);
+    return tree;
+}
+
+juce::MemoryBlock PluginState::write() const
+{
+    juce::MemoryOutputStream payload;
+    toTree (*this).writeToStream (payload);
+    juce::MemoryOutputStream out;
+    out.writeInt ((int) stateMagic);
+    out.writeInt (currentVersion);
+    out.writeInt64 ((juce::int64) payload.getDataSize());
+    out.writeInt64 ((juce::int64) fnv1a (payload.getData(), payload.getDataSize()));
+    out.write (payload.getData(), payload.getDataSize());
+    return out.getMemoryBlock();
+}
+
+static bool fail (juce::String& error, const juce::String& why)
+{
+    error = "The saved plugin state was not restored (" + why + "); starting fresh.";
+    return false;
+}
+
+static bool readMotion (const juce::ValueTree& tree, Motion& motion, juce::String& error)
+{
+    const int frames = tree.getProperty ("motionFrames", 0);
+    const auto* block = tree.getProperty ("motion").getBinaryData();
+    const size_t expected = size_t (std::max (frames, 0)) * layout::joints * 2 * sizeof (float);
+    if (frames < 0 || (frames > 0 && (block == nullptr || block->getSize() != expected)))
+        return fail (error, "the motion is " + juce::String (block != nullptr ? (juce::int64) block->getSize() : 0)
+                                + " bytes, expected " + juce::String ((juce::int64) expected));
+    motion.frames = frames;
+    motion.xy.assign (size_t (frames) * layout::joints * 2, 0.0f);
+    if (frames > 0)
+        std::memcpy (motion.xy.data(), block->getData(), expected);
+    for (float v : motion.xy)
+        if (! std::isfinite (v))
+            return fail (error, "the motion holds a non-finite coordinate");
+    return true;
+}
+
+bool PluginState::read (const void* data, size_t size, PluginState& out, juce::String& error)
+{
+    if (data == nullptr || size < headerBytes)
+        return fail (error, "only " + juce::String ((juce::int64) size) + " bytes");
+    juce::MemoryInputStream in (data, size, false);
+    if ((juce::uint32) in.readInt() != stateMagic)
+        return fail (error, "not an Ictus state");
+    const int version = in.readInt();
+    if (version != currentVersion)
+        return fail (error, "state version " + juce::String (version) + ", this plugin reads version " + juce::String (currentVersion));
+    const auto payloadSize = (juce::uint64) in.readInt64();
+    const auto checksum = (juce::uint64) in.readInt64();
+    if (payloadSize != size - headerBytes)
+        return fail (error, "truncated: " + juce::String ((juce::int64) (size - headerBytes)) + " of " + juce::String ((juce::int64) payloadSize) + " bytes");
+    const auto* payload = static_cast<const char*> (data) + headerBytes;
+    if (fnv1a (payload, payloadSize) != checksum)
+        return fail (error, "checksum mismatch: the data is corrupt");
+    auto tree = juce::ValueTree::readFromData (payload, payloadSize);
+    if (! tree.hasType ("IctusState"))
+        return fail (error, "no IctusState tree");
+    PluginState s;
+    if (! readMotion (tree, s.motion, error))
+        return false;
+    s.editorWidth = tree.getProperty ("editorWidth", 0);
+    s.editorHeight = tree.getProperty ("editorHeight", 0);
+    s.modelId = tree["modelId"].toString();
+    s.modelHash = tree["modelHash"].toString();
+    s.modelPath = tree["modelPath"].toString();
+    s.instanceId = tree["instanceId"].toString();
+    s.parameters = tree.getChild (0).createCopy();
+    out = std::move (s);
+    return true;
+}
+
+} // namespace ictus

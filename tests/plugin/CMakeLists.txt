@@ -1,0 +1,32 @@
+# Plugin tests, headless (run under xvfb-run so that editors can be created).
+#   test_plugin      : the processor, capture, worker, state and editor, linked with the plugin's static library.
+#   test_plugin_vst3 : the built Ictus.vst3 loaded through JUCE's VST3 hosting, as JUCE-based hosts load it.
+if(NOT TARGET ictus_plugin)
+  return()
+endif()
+find_program(ICTUS_XVFB_RUN xvfb-run)
+set(ictus_xvfb)
+if(ICTUS_XVFB_RUN)
+  set(ictus_xvfb ${ICTUS_XVFB_RUN} -a -s "-screen 0 1280x1024x24")
+endif()
+
+add_executable(test_plugin
+  ProcessorTests.cpp StateTests.cpp EditorTests.cpp MatrixTests.cpp AllocationCounter.cpp)
+target_link_libraries(test_plugin PRIVATE ictus_plugin ictus_testsupport GTest::gtest_main)
+target_include_directories(test_plugin PRIVATE $<TARGET_PROPERTY:ictus_plugin,INCLUDE_DIRECTORIES>)
+ictus_warnings(test_plugin)
+add_test(NAME plugin.processor COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin>)
+set_tests_properties(plugin.processor PROPERTIES TIMEOUT 600)
+
+juce_add_console_app(test_plugin_vst3 PRODUCT_NAME "IctusVst3HostTest")
+target_sources(test_plugin_vst3 PRIVATE Vst3HostTests.cpp ${PROJECT_SOURCE_DIR}/plugin/Source/PluginState.cpp)
+target_include_directories(test_plugin_vst3 PRIVATE ${PROJECT_SOURCE_DIR}/plugin/Source ${PROJECT_SOURCE_DIR}/engine)
+target_compile_definitions(test_plugin_vst3 PRIVATE
+  JUCE_PLUGINHOST_VST3=1 JUCE_WEB_BROWSER=0 JUCE_USE_CURL=0 JUCE_DISPLAY_SPLASH_SCREEN=0 JUCE_MODAL_LOOPS_PERMITTED=0
+  ICTUS_VST3_BUNDLE="${ICTUS_VST3_BUNDLE}")
+find_package(X11 REQUIRED)
+target_link_libraries(test_plugin_vst3 PRIVATE
+  juce::juce_audio_processors juce::juce_recommended_config_flags X11::X11 GTest::gtest_main)
+add_dependencies(test_plugin_vst3 ictus_plugin_VST3)
+add_test(NAME plugin.vst3 COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin_vst3> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900)

@@ -1,0 +1,87 @@
+#pragma once
+
+#include "PluginProcessor.h"
+#include "ProceduralGenerator.h"
+
+#include <juce_audio_processors/juce_audio_processors.h>
+
+#include <cmath>
+#include <functional>
+
+namespace ictus::test
+{
+
+/** A play head the test moves by hand; every field can be left out. */
+class FakePlayHead : public juce::AudioPlayHead
+{
+public:
+    juce::Optional<PositionInfo> getPosition() const override { return present ? juce::Optional<PositionInfo> (info) : juce::nullopt; }
+
+    PositionInfo info;
+    bool present = true;
+
+    /** A playing transport at a time in samples, 120 bpm 4/4. */
+    void playAt (juce::int64 samples, double rate)
+    {
+        info = {};
+        info.setTimeInSamples (samples);
+        info.setIsPlaying (true);
+        info.setBpm (120.0);
+        info.setPpqPosition (double (samples) / rate * 2.0);
+        info.setTimeSignature (juce::AudioPlayHead::TimeSignature { 4, 4 });
+    }
+};
+
+/** A test signal: a sine whose frequency identifies the take, at an absolute time in seconds. */
+inline float tone (double seconds, double frequency) { return 0.5f * float (std::sin (2.0 * juce::MathConstants<double>::pi * frequency * seconds)); }
+
+/** Plays `seconds` of a tone through the processor from host sample `startSample`, in blocks; the play head
+    (may be null) follows along; returns false if any output sample differed from its input. */
+inline bool play (IctusProcessor& p, FakePlayHead* head, double rate, int block, juce::int64 startSample, double seconds,
+                  double frequency, int channels = 2, const std::function<void()>& everyBlock = {})
+{
+    juce::AudioBuffer<float> buffer (channels, block);
+    juce::MidiBuffer midi;
+    bool unchanged = true;
+    const auto total = juce::int64 (seconds * rate);
+    for (juce::int64 done = 0; done < total; done += block)
+    {
+        const int n = int (juce::jmin<juce::int64> (block, total - done));
+        buffer.setSize (channels, n, false, false, true);
+        for (int c = 0; c < channels; ++c)
+            for (int i = 0; i < n; ++i)
+                buffer.setSample (c, i, tone (double (startSample + done + i) / rate, frequency) * (c == 0 ? 1.0f : 0.9f));
+        if (head != nullptr)
+            head->playAt (startSample + done, rate);
+        p.processBlock (buffer, midi);
+        for (int c = 0; c < channels && unchanged; ++c)
+            for (int i = 0; i < n && unchanged; ++i)
+                unchanged = buffer.getSample (c, i) == tone (double (startSample + done + i) / rate, frequency) * (c == 0 ? 1.0f : 0.9f);
+        if (everyBlock)
+            everyBlock();
+    }
+    return unchanged;
+}
+
+/** Waits (polling) until the condition holds or the timeout passes; returns the condition. */
+inline bool waitFor (const std::function<bool()>& condition, int timeoutMs = 20000)
+{
+    const auto end = juce::Time::getMillisecondCounter() + juce::uint32 (timeoutMs);
+    while (! condition())
+    {
+        if (juce::Time::getMillisecondCounter() > end)
+            return false;
+        juce::Thread::sleep (10);
+    }
+    return true;
+}
+
+/** A processor with the procedural generator and a loader that refuses everything. */
+inline std::unique_ptr<IctusProcessor> makeProcessor (GeneratorFactory factory = {})
+{
+    if (! factory)
+        factory = [] (const std::string& path) -> std::unique_ptr<MotionGenerator> { throw std::runtime_error (path + ": not a model (test loader)"); };
+    return std::make_unique<IctusProcessor> (std::move (factory), std::make_unique<ProceduralGenerator>());
+}
+
+} // namespace ictus::test

@@ -1,0 +1,124 @@
+// Saving and restoring with the host project: parameters, editor size, model, motion; corrupt state resets.
+
+#include "PluginState.h"
+#include "PluginTestSupport.h"
+
+#include <gtest/gtest.h>
+
+using namespace ictus;
+using namespace ictus::test;
+
+namespace
+{
+void setParameter (IctusProcessor& p, const char* id, float plainValue)
+{
+    auto* parameter = p.parameters().getParameter (id);
+    parameter->setValueNotifyingHost (parameter->convertTo0to1 (plainValue));
+}
+
+float parameter (IctusProcessor& p, const char* id)
+{
+    return p.parameters().getRawParameterValue (id)->load();
+}
+
+Motion someMotion (int frames)
+{
+    Motion m;
+    m.frames = frames;
+    for (int i = 0; i < frames * layout::joints * 2; ++i)
+        m.xy.push_back (0.5f + 0.001f * float (i % 97));
+    return m;
+}
+} // namespace
+
+TEST (State, RoundTripKeepsParametersEditorSizeModelAndMotion)
+{
+    auto a = makeProcessor();
+    setParameter (*a, "steps", 20);
+    setParameter (*a, "guidance", 2.5f);
+    setParameter (*a, "seed", 1234);
+    setParameter (*a, "smoothing", 0);
+    a->setEditorSize (800, 600);
+    a->worker().setMotion (someMotion (45));
+    juce::MemoryBlock saved;
+    a->getStateInformation (saved);
+
+    auto b = makeProcessor();
+    b->setStateInformation (saved.getData(), int (saved.getSize()));
+    EXPECT_TRUE (b->stateMessage().isEmpty()) << b->stateMessage();
+    EXPECT_EQ (parameter (*b, "steps"), 20.0f);
+    EXPECT_NEAR (parameter (*b, "guidance"), 2.5f, 1.0e-6);
+    EXPECT_EQ (parameter (*b, "seed"), 1234.0f);
+    EXPECT_EQ (parameter (*b, "smoothing"), 0.0f);
+    EXPECT_EQ (b->editorSize(), juce::Rectangle<int> (800, 600));
+    EXPECT_EQ (b->worker().motion()->xy, someMotion (45).xy);
+    EXPECT_EQ (b->cacheFile(), a->cacheFile()) << "the same instance id names the audio cache";
+    PluginState parsed;
+    juce::String error;
+    ASSERT_TRUE (PluginState::read (saved.getData(), saved.getSize(), parsed, error)) << error;
+    EXPECT_EQ (parsed.modelId, juce::String (a->worker().model().id));
+}
+
+TEST (State, CapturedAudioIsKeptInACacheFileAndComesBack)
+{
+    const auto dir = juce::File (tempDir ("plugin-cache"));
+    setenv ("ICTUS_CACHE_DIR", dir.getFullPathName().toRawUTF8(), 1);
+    juce::MemoryBlock saved;
+    juce::File cache;
+    {
+        auto a = makeProcessor();
+        FakePlayHead head;
+        a->setPlayHead (&head);
+        a->setRateAndBufferSizeDetails (44100, 512);
+        a->prepareToPlay (44100, 512);
+        play (*a, &head, 44100, 512, 0, 2.0, 440.0);
+        a->writer().drain();
+        a->getStateInformation (saved);
+        cache = a->cacheFile();
+        a->setPlayHead (nullptr);
+    } // the destructor writes the cache
+    ASSERT_TRUE (cache.existsAsFile());
+    EXPECT_LT (saved.getSize(), 200000u) << "audio is not in the state";
+    auto b = makeProcessor();
+    b->setStateInformation (saved.getData(), int (saved.getSize()));
+    EXPECT_EQ (b->timeline().end(), 2 * CaptureTimeline::rate);
+    unsetenv ("ICTUS_CACHE_DIR");
+}
+
+TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
+{
+    auto a = makeProcessor();
+    a->worker().setMotion (someMotion (30));
+    setParameter (*a, "steps", 7);
+    juce::MemoryBlock good;
+    a->getStateInformation (good);
+
+    std::vector<juce::MemoryBlock> bad;
+    bad.emplace_back (good.getData(), good.getSize() / 2);                  // truncated
+    bad.emplace_back (good.getData(), size_t (5));                          // a few bytes
+    bad.emplace_back();                                                     // nothing
+    auto flipped = good;
+    static_cast<char*> (flipped.getData())[good.getSize() - 10] ^= 0x5a;    // one corrupt byte
+    bad.push_back (flipped);
+    auto version = good;
+    static_cast<char*> (version.getData())[4] = 9;                          // a future version
+    bad.push_back (version);
+    juce::Random random (42);
+    juce::MemoryBlock noise (4096);
+    random.fillBitsRandomly (noise.getData(), noise.getSize());
+    bad.push_back (noise);
+    juce::MemoryOutputStream xml;                                           // a plain JUCE XML state
+    juce::AudioProcessor::copyXmlToBinary (juce::XmlElement ("OtherPlugin"), good);
+    bad.push_back (good);
+
+    for (size_t i = 0; i < bad.size(); ++i)
+    {
+        auto b = makeProcessor();
+        setParameter (*b, "steps", 99);
+        b->setStateInformation (bad[i].getData(), int (bad[i].getSize()));
+        EXPECT_FALSE (b->stateMessage().isEmpty()) << "case " << i;
+        EXPECT_EQ (parameter (*b, "steps"), 50.0f) << "case " << i << ": parameters reset to their defaults";
+        EXPECT_EQ (b->worker().motion()->frames, 0) << "case " << i;
+        std::printf ("[ message  ] case %zu: %s\n", i, b->stateMessage().toRawUTF8());
+    }
+}

@@ -1,0 +1,241 @@
+// (b) The built Ictus.vst3 loaded through JUCE's own VST3 hosting (AudioPluginFormatManager + VST3PluginFormat),
+// as JUCE-based hosts load it: instantiate, prepare, process in realtime and offline over rates x blocks (c),
+// wait for motion, save and restore state, open the editor under Xvfb and write a snapshot PNG.
+
+#include "PluginState.h"
+
+#include <juce_audio_processors/juce_audio_processors.h>
+
+#include <gtest/gtest.h>
+
+#include <X11/Xlib.h>
+#include <X11/Xutil.h>
+
+#include <cmath>
+
+namespace
+{
+class JuceEnvironment : public ::testing::Environment
+{
+public:
+    void SetUp() override
+    {
+        cache = juce::File::createTempFile ("ictus-vst3-cache");
+        cache.createDirectory();
+        setenv ("ICTUS_CACHE_DIR", cache.getFullPathName().toRawUTF8(), 1);
+        juce = std::make_unique<juce::ScopedJuceInitialiser_GUI>();
+    }
+    void TearDown() override
+    {
+        juce.reset();
+        cache.deleteRecursively();
+    }
+    std::unique_ptr<juce::ScopedJuceInitialiser_GUI> juce;
+    juce::File cache;
+};
+const auto* environment = ::testing::AddGlobalTestEnvironment (new JuceEnvironment);
+
+class PlayHead : public juce::AudioPlayHead
+{
+public:
+    juce::Optional<PositionInfo> getPosition() const override { return info; }
+    PositionInfo info;
+};
+
+/** The bundle, found through the build (ICTUS_VST3_BUNDLE). */
+juce::File bundle() { return juce::File (ICTUS_VST3_BUNDLE); }
+
+/** Loads the plugin; fails the test with the host's message when it cannot. */
+std::unique_ptr<juce::AudioPluginInstance> load (double rate, int block)
+{
+    juce::AudioPluginFormatManager formats;
+    formats.addFormat (new juce::VST3PluginFormat());
+    juce::OwnedArray<juce::PluginDescription> types;
+    juce::VST3PluginFormat vst3;
+    vst3.findAllTypesForFile (types, bundle().getFullPathName());
+    if (types.isEmpty())
+        return nullptr;
+    juce::String error;
+    auto instance = formats.createPluginInstance (*types[0], rate, block, error);
+    EXPECT_TRUE (instance != nullptr) << error;
+    return instance;
+}
+
+/** Music with clear beats: a 440 Hz tone with a click every half second (120 bpm). */
+float music (juce::int64 sample, double rate)
+{
+    const double t = double (sample) / rate;
+    const double click = std::fmod (t, 0.5) < 0.01 ? 0.8 : 0.0;
+    return float (0.3 * std::sin (2.0 * juce::MathConstants<double>::pi * 440.0 * t) + click);
+}
+
+/** Plays seconds of music through the instance, the play head following; false if any output changed. */
+bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds)
+{
+    juce::AudioBuffer<float> buffer (2, block);
+    juce::MidiBuffer midi;
+    bool unchanged = true;
+    const auto total = juce::int64 (seconds * rate);
+    for (juce::int64 done = 0; done < total; done += block)
+    {
+        for (int c = 0; c < 2; ++c)
+            for (int i = 0; i < block; ++i)
+                buffer.setSample (c, i, music (done + i, rate));
+        head.info = {};
+        head.info.setTimeInSamples (done);
+        head.info.setIsPlaying (true);
+        head.info.setBpm (120.0);
+        head.info.setPpqPosition (double (done) / rate * 2.0);
+        plugin.processBlock (buffer, midi);
+        for (int i = 0; i < block && unchanged; ++i)
+            unchanged = buffer.getSample (0, i) == music (done + i, rate) && buffer.getSample (1, i) == music (done + i, rate);
+    }
+    return unchanged;
+}
+
+/** The plugin's saved state, parsed. */
+ictus::PluginState stateOf (juce::AudioPluginInstance& plugin)
+{
+    juce::MemoryBlock data;
+    plugin.getStateInformation (data);
+    ictus::PluginState s;
+    juce::String error;
+    EXPECT_TRUE (ictus::PluginState::read (data.getData(), data.getSize(), s, error)) << error;
+    return s;
+}
+
+/** Waits, running the message loop, until the plugin's saved motion has `frames` frames. */
+int waitForMotion (juce::AudioPluginInstance& plugin, int frames, int timeoutMs = 60000)
+{
+    const auto end = juce::Time::getMillisecondCounter() + juce::uint32 (timeoutMs);
+    int have = 0;
+    while ((have = stateOf (plugin).motion.frames) < frames && juce::Time::getMillisecondCounter() < end)
+        juce::MessageManager::getInstance()->runDispatchLoopUntil (50);
+    return have;
+}
+} // namespace
+
+TEST (Vst3, TheBundleIsFoundAndDescribed)
+{
+    ASSERT_TRUE (bundle().isDirectory()) << bundle().getFullPathName();
+    juce::OwnedArray<juce::PluginDescription> types;
+    juce::VST3PluginFormat().findAllTypesForFile (types, bundle().getFullPathName());
+    ASSERT_EQ (types.size(), 1);
+    EXPECT_EQ (types[0]->name, "Ictus");
+    EXPECT_FALSE (types[0]->isInstrument);
+}
+
+class Vst3RateBlock : public ::testing::TestWithParam<std::tuple<double, int>>
+{
+};
+
+TEST_P (Vst3RateBlock, ProcessesRealtimeAndOfflineAndGeneratesMotion)
+{
+    const auto [rate, block] = GetParam();
+    for (bool offline : { false, true })
+    {
+        auto plugin = load (rate, block);
+        ASSERT_TRUE (plugin != nullptr);
+        EXPECT_EQ (plugin->getLatencySamples(), 0);
+        PlayHead head;
+        plugin->setPlayHead (&head);
+        plugin->setNonRealtime (offline);
+        plugin->prepareToPlay (rate, block);
+        EXPECT_TRUE (process (*plugin, head, rate, block, 2.0)) << "audio passes through unchanged";
+        EXPECT_EQ (waitForMotion (*plugin, 60), 60) << (offline ? "offline" : "realtime") << ": 2 s give 60 frames";
+        plugin->releaseResources();
+        plugin->setPlayHead (nullptr);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P (Vst3, Vst3RateBlock,
+                          ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0), ::testing::Values (1, 64, 512, 4096)));
+
+TEST (Vst3, SavedStateRestoresInANewInstance)
+{
+    auto a = load (48000, 512);
+    ASSERT_TRUE (a != nullptr);
+    PlayHead head;
+    a->setPlayHead (&head);
+    a->prepareToPlay (48000, 512);
+    process (*a, head, 48000, 512, 3.0);
+    ASSERT_EQ (waitForMotion (*a, 90), 90);
+    a->getParameters()[0]->setValueNotifyingHost (0.25f);
+    juce::MemoryBlock saved;
+    a->getStateInformation (saved);
+    const auto original = stateOf (*a);
+    a->setPlayHead (nullptr);
+
+    auto b = load (48000, 512);
+    ASSERT_TRUE (b != nullptr);
+    b->setStateInformation (saved.getData(), int (saved.getSize()));
+    const auto restored = stateOf (*b);
+    EXPECT_EQ (restored.motion.xy, original.motion.xy);
+    EXPECT_EQ (restored.instanceId, original.instanceId);
+    EXPECT_NEAR (b->getParameters()[0]->getValue(), a->getParameters()[0]->getValue(), 1.0e-6);
+}
+
+namespace
+{
+/** Grabs a screen rectangle from the X server (Xvfb in CI) as a JUCE image. */
+juce::Image grabScreen (juce::Rectangle<int> area)
+{
+    Display* display = XOpenDisplay (nullptr);
+    if (display == nullptr)
+        return {};
+    XImage* x = XGetImage (display, DefaultRootWindow (display), area.getX(), area.getY(), (unsigned) area.getWidth(),
+                           (unsigned) area.getHeight(), AllPlanes, ZPixmap);
+    juce::Image image (juce::Image::RGB, area.getWidth(), area.getHeight(), true);
+    if (x != nullptr)
+    {
+        for (int py = 0; py < area.getHeight(); ++py)
+            for (int px = 0; px < area.getWidth(); ++px)
+            {
+                const auto v = XGetPixel (x, px, py);
+                image.setPixelAt (px, py, juce::Colour (juce::uint8 ((v >> 16) & 0xff), juce::uint8 ((v >> 8) & 0xff), juce::uint8 (v & 0xff)));
+            }
+        XDestroyImage (x);
+    }
+    XCloseDisplay (display);
+    return image;
+}
+} // namespace
+
+TEST (Vst3, TheEditorOpensUnderXvfbAndIsSnapshot)
+{
+    if (juce::SystemStats::getEnvironmentVariable ("DISPLAY", {}).isEmpty())
+        GTEST_SKIP() << "no X display (run under xvfb-run, as ctest does)";
+    auto plugin = load (44100, 512);
+    ASSERT_TRUE (plugin != nullptr);
+    PlayHead head;
+    plugin->setPlayHead (&head);
+    plugin->prepareToPlay (44100, 512);
+    process (*plugin, head, 44100, 512, 3.0);
+    ASSERT_EQ (waitForMotion (*plugin, 90), 90);
+    std::unique_ptr<juce::AudioProcessorEditor> editor (plugin->createEditorIfNeeded());
+    ASSERT_TRUE (editor != nullptr);
+    editor->setTopLeftPosition (0, 0);
+    editor->addToDesktop (0);
+    editor->setVisible (true);
+    std::atomic<bool> stop { false };
+    std::thread audio ([&] { while (! stop) process (*plugin, head, 44100, 512, 0.05); }); // audio keeps running
+    juce::MessageManager::getInstance()->runDispatchLoopUntil (2000);
+    const auto shot = grabScreen (editor->getScreenBounds());
+    const auto file = juce::File::getCurrentWorkingDirectory().getChildFile ("plugin-editor-vst3.png");
+    {
+        file.deleteFile();
+        juce::FileOutputStream out (file);
+        ASSERT_TRUE (juce::PNGImageFormat().writeImageToStream (shot, out));
+    }
+    std::printf ("[ snapshot ] %s (%d x %d)\n", file.getFullPathName().toRawUTF8(), shot.getWidth(), shot.getHeight());
+    juce::Colour first = shot.getPixelAt (0, 0);
+    int different = 0;
+    for (int y = 0; y < shot.getHeight(); y += 4)
+        for (int x = 0; x < shot.getWidth(); x += 4)
+            different += shot.getPixelAt (x, y) != first ? 1 : 0;
+    EXPECT_GT (different, 100) << "the editor drew something";
+    editor.reset(); // closing while audio runs
+    stop = true;
+    audio.join();
+    plugin->setPlayHead (nullptr);
+}
