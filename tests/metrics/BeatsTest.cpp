@@ -80,7 +80,7 @@ TEST (MotionBeats, SpeedIsTheSumOfJointSpeedsWithZeroFirstFrame)
 TEST (MotionBeats, StrictMinimaLikeArgrelextremaClip)
 {
     // Order 2: index 2 is a strict minimum; the plateau 6-7 is not; endpoints never count (clip compares to itself).
-    const std::vector<double> v { 0, 5, 1, 5, 6, 7, 2, 2, 9, 9, 3, 8, 0 };
+    const std::vector<double> v { 3, 5, 1, 5, 6, 7, 2, 2, 9, 9, 3, 8, 4 };
     EXPECT_EQ (ictus::strictLocalMinima (v, 2), (std::vector<int> { 2, 10 }));
     // Near the start, clipped neighbours repeat v[0]: index 1 (value 1) is below v[0] = 4 and its right side.
     EXPECT_EQ (ictus::strictLocalMinima ({ 4, 1, 3, 5 }, 3), (std::vector<int> { 1 }));
@@ -89,14 +89,19 @@ TEST (MotionBeats, StrictMinimaLikeArgrelextremaClip)
 
 TEST (MotionBeats, SinusoidalSwingGivesMinimaAtTurningPoints)
 {
-    // One joint swinging x = sin(2 pi t / 1 s): speed minima at the turning points, every 0.5 s (15 frames).
+    // One joint swinging x = sin(2 pi t / 1 s): speed minima at the turning points, every 0.5 s (15 frames). (With a
+    // half-frame phase the two frames around each turning point tie, and strict minima find nothing, as scipy does.)
     const int frames = 300;
     std::vector<float> xy (std::size_t (frames) * 13 * 2, 0.5f);
     for (int t = 0; t < frames; ++t)
-        xy[std::size_t (t) * 26 + 18] = float (0.5 + 0.1 * std::sin (2.0 * M_PI * (t + 0.5) / 30.0));
+        xy[std::size_t (t) * 26 + 18] = float (0.5 + 0.1 * std::sin (2.0 * M_PI * t / 30.0));
     ictus::Motion motion { frames, xy };
     const auto beats = ictus::motionBeats (motion);
-    ASSERT_GE (beats.frames.size(), 15u);
+    // Turning points at frames 8 + 15 k (k = 0..19); frame 8 is not a strict minimum because speed[0] = 0 is within
+    // 10 frames of it, so 19 beats remain, the last at 293.
+    ASSERT_EQ (beats.frames.size(), 19u);
+    EXPECT_EQ (beats.frames.front(), 23);
+    EXPECT_EQ (beats.frames.back(), 293);
     for (std::size_t i = 1; i < beats.frames.size(); ++i)
         EXPECT_NEAR (beats.seconds[i] - beats.seconds[i - 1], 0.5, 1.0 / 30.0 + 1e-9);
     EXPECT_DOUBLE_EQ (beats.seconds[0], beats.frames[0] / 30.0);
@@ -111,13 +116,18 @@ TEST_P (ClickTrack, TempoAndBeatsFollowTheClicks)
     const double bpm = GetParam();
     const auto clicks = clickFrames (bpm, 0.5, 60.0);
     const auto beats = ictus::musicBeats (clickMel (clicks, 5400));
-    // The tempo grid is 5400 / lag; these tempi are on it exactly.
-    EXPECT_NEAR (beats.tempo, bpm, 1e-9);
-    ASSERT_GE (beats.frames.size(), clicks.size() - 3) << "at most the trimmed first/last beats are missing";
+    // The tempo grid is 5400 / lag; these tempi are on it exactly. librosa's prior (log-normal around 120 BPM, one
+    // octave std) makes a pure 180 BPM click train read as 90 BPM (the lag-60 autocorrelation is nearly as strong
+    // and the prior favours it); the numpy port agrees (scripts/fixtures/beats_fixtures.py). Beats then fall on
+    // every other click.
+    const double expectedTempo = bpm > 170.0 ? bpm / 2.0 : bpm;
+    EXPECT_NEAR (beats.tempo, expectedTempo, 1e-9);
+    const std::size_t expectedBeats = std::size_t (std::lround (clicks.size() * expectedTempo / bpm));
+    ASSERT_GE (beats.frames.size(), expectedBeats - 3) << "at most the trimmed first/last beats are missing";
     for (int f : beats.frames)
         EXPECT_LE (nearest (f, clicks), 3) << "beat " << f << " is more than one motion frame from a click";
     for (std::size_t i = 1; i < beats.frames.size(); ++i)
-        EXPECT_NEAR (beats.seconds[i] - beats.seconds[i - 1], 60.0 / bpm, 1.0 / 30.0 + 1e-9);
+        EXPECT_NEAR (beats.seconds[i] - beats.seconds[i - 1], 60.0 / expectedTempo, 1.0 / 30.0 + 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P (Tempi, ClickTrack, ::testing::Values (60.0, 90.0, 120.0, 150.0, 180.0));
@@ -128,8 +138,12 @@ TEST (MusicBeats, ClickOnsetLandsTwoFramesLateAsInTheReference)
     const auto clicks = clickFrames (120.0, 0.5, 60.0);
     const auto env = ictus::onsetStrength (clickMel (clicks, 5400));
     for (int c : clicks)
+    {
         if (c + 2 < 5400)
+        {
             EXPECT_DOUBLE_EQ (env[std::size_t (c + 2)], 1.0);
+        }
+    }
     const auto beats = ictus::musicBeats (clickMel (clicks, 5400));
     for (int f : beats.frames)
         EXPECT_EQ (nearest (f - 2, clicks), 0);
