@@ -93,3 +93,40 @@ TEST (Resampler, RejectsImpossibleRates)
     EXPECT_THROW (resample ({ 0.0f }, -44100), Error);
     EXPECT_THROW (StreamingResampler (44100, 0), Error);
 }
+
+extern "C"
+{
+#include <soxr.h>
+}
+
+TEST (Resampler, MatchesLibsoxrHqOneShot)
+{
+    // librosa 0.10's soxr_hq is libsoxr with soxr_quality_spec(SOXR_HQ, 0); call libsoxr directly and compare.
+    for (int from : { 8000, 44100, 48000, 192000 })
+    {
+        auto input = test::synthMusic (2.0, from);
+        const auto tone = test::sine (3000.0, 0.5, input.size(), from);
+        for (std::size_t i = 0; i < input.size(); ++i)
+            input[i] += tone[i];
+        const auto ours = resample (input, from);
+        std::vector<float> theirs (ours.size() + 64);
+        const soxr_io_spec_t io = soxr_io_spec (SOXR_FLOAT32_I, SOXR_FLOAT32_I);
+        const soxr_quality_spec_t quality = soxr_quality_spec (SOXR_HQ, 0);
+        std::size_t done = 0;
+        ASSERT_EQ (soxr_oneshot (from, 22050, 1, input.data(), input.size(), nullptr, theirs.data(), theirs.size(), &done,
+                                 &io, &quality, nullptr), nullptr);
+        theirs.resize (ours.size(), 0.0f); // librosa's fix_length to ceil(n * ratio)
+        const double diff = test::maxAbsDiff (ours, theirs);
+        std::size_t worstAt = 0;
+        for (std::size_t i = 0; i < ours.size(); ++i)
+            if (std::abs (ours[i] - theirs[i]) >= diff)
+                worstAt = i;
+        std::printf ("%6d Hz: swr(soxr) vs soxr_oneshot(HQ): %zu vs %zu samples, max |diff| %.3g at %zu, middle %.3g (peak %.3g)\n",
+                     from, ours.size(), done, diff, worstAt, test::maxAbsDiff (ours, theirs, 2205, ours.size() - 2205),
+                     double (*std::max_element (input.begin(), input.end())));
+        // measured: up to 1.4e-6 away from the ends (float32 rounding); only the very first sample differs more
+        // (up to 2.4e-4 at 8 kHz: swr primes the filter slightly differently at the start)
+        EXPECT_LT (test::maxAbsDiff (ours, theirs, 1), 1e-5);
+        EXPECT_LT (diff, 1e-3);
+    }
+}
