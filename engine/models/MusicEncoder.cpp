@@ -83,7 +83,7 @@ int64_t parameterCount (const torch::nn::Module& module)
 void kaimingInitReference (torch::nn::Module& module)
 {
     torch::NoGradGuard noGrad;
-    for (auto& m : module.modules())
+    for (auto& m : module.modules (false))
         if (m->as<torch::nn::Conv1d>() || m->as<torch::nn::Conv2d>() || m->as<torch::nn::Linear>())
             torch::nn::init::kaiming_normal_ (*m->named_parameters (false).find ("weight"), 0.0, torch::kFanOut, torch::kReLU);
 }
