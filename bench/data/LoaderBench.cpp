@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace
 {
 std::string benchRoot;
-std::shared_ptr<const ConductorDataset> dataset;
+std::shared_ptr<const ConductorDataset> dataset, mappedDataset;
 
 int clipCount()
 {
@@ -52,11 +52,15 @@ void makeFolders()
     dataset = std::make_shared<const ConductorDataset> (benchRoot, "train", BadFolderPolicy::fail);
     std::cout << "opened the dataset (header checks of " << dataset->size() << " folders) in "
               << std::chrono::duration<double> (std::chrono::steady_clock::now() - o0).count() << " s\n";
+    auto mapped = std::make_shared<ConductorDataset> (benchRoot, "train", BadFolderPolicy::fail);
+    mapped->setWindowReads (WindowReads::memoryMap);
+    mappedDataset = mapped;
 }
 
 void removeFolders()
 {
     dataset.reset();
+    mappedDataset.reset();
     std::error_code ec;
     if (! benchRoot.empty())
         fs::remove_all (benchRoot, ec);
@@ -118,6 +122,17 @@ void BM_LoaderThroughput (benchmark::State& state)
     report (state, loader);
 }
 
+/** The same through core/Npy.h memory maps instead of one pread per window. */
+void BM_LoaderThroughputMemoryMap (benchmark::State& state)
+{
+    BatchLoader loader (mappedDataset, benchOptions (int (state.range (0))));
+    loader.next();
+    loader.resetWaitStats();
+    for (auto _ : state)
+        benchmark::DoNotOptimize (loader.next().mel.data_ptr());
+    report (state, loader);
+}
+
 /** Throughput with the files evicted from the page cache first (read from disk). */
 void BM_LoaderColdCache (benchmark::State& state)
 {
@@ -147,6 +162,7 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
 } // namespace
 
 BENCHMARK (BM_LoaderThroughput)->Arg (2)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
+BENCHMARK (BM_LoaderThroughputMemoryMap)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
 BENCHMARK (BM_LoaderColdCache)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (20);
 BENCHMARK (BM_LoaderWithTrainingStep)->Args ({ 2, 100 })->Args ({ 2, 300 })->Args ({ 2, 1000 })->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (12);
 

@@ -2,6 +2,7 @@
 #include "core/Error.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <sstream>
 
 namespace ictus
@@ -59,12 +60,64 @@ LoaderPosition LoaderPosition::fromString (const std::string& text)
     return p;
 }
 
-Batch loadWindows (const ConductorDataset& dataset, const std::vector<WindowRef>& windows, int frames)
+/** Float32 CPU tensors whose buffers go back to the pool when the last tensor using them is freed. */
+class TensorPool : public std::enable_shared_from_this<TensorPool>
+{
+public:
+    explicit TensorPool (std::size_t keep) : maxKept (keep) {}
+
+    ~TensorPool()
+    {
+        for (auto& [bytes, p] : spare)
+            std::free (p);
+    }
+
+    torch::Tensor take (const std::vector<int64_t>& sizes)
+    {
+        std::size_t count = 1;
+        for (auto s : sizes)
+            count *= std::size_t (s);
+        const std::size_t bytes = std::max<std::size_t> (count * sizeof (float), 64);
+        void* p = reuse (bytes);
+        if (p == nullptr && ::posix_memalign (&p, 64, bytes) != 0)
+            throw Error ("out of memory for a batch of " + std::to_string (bytes) + " bytes");
+        auto self = shared_from_this();
+        return torch::from_blob (p, sizes, [self, bytes] (void* q) { self->give (q, bytes); }, torch::kFloat32);
+    }
+
+private:
+    void* reuse (std::size_t bytes)
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        for (auto it = spare.begin(); it != spare.end(); ++it)
+            if (it->first == bytes)
+            {
+                void* p = it->second;
+                spare.erase (it);
+                return p;
+            }
+        return nullptr;
+    }
+
+    void give (void* p, std::size_t bytes)
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        if (spare.size() < maxKept)
+            spare.emplace_back (bytes, p);
+        else
+            std::free (p);
+    }
+
+    std::mutex lock;
+    std::size_t maxKept;
+    std::vector<std::pair<std::size_t, void*>> spare;
+};
+
+namespace
+{
+void fillWindows (const ConductorDataset& dataset, const std::vector<WindowRef>& windows, int frames, Batch& batch)
 {
     const auto b = int64_t (windows.size());
-    Batch batch;
-    batch.mel = torch::empty ({ b, int64_t (frames) * layout::melPerMotion, layout::melBins }, torch::kFloat32);
-    batch.motion = torch::empty ({ b, frames, layout::joints, layout::coords }, torch::kFloat32);
     const auto melStride = int64_t (frames) * layout::melPerMotion * layout::melBins;
     const auto motionStride = int64_t (frames) * layout::joints * layout::coords;
     for (int64_t i = 0; i < b; ++i)
@@ -74,12 +127,23 @@ Batch loadWindows (const ConductorDataset& dataset, const std::vector<WindowRef>
                             batch.motion.data_ptr<float>() + i * motionStride);
     }
     batch.windows = windows;
+}
+} // namespace
+
+Batch loadWindows (const ConductorDataset& dataset, const std::vector<WindowRef>& windows, int frames)
+{
+    const auto b = int64_t (windows.size());
+    Batch batch;
+    batch.mel = torch::empty ({ b, int64_t (frames) * layout::melPerMotion, layout::melBins }, torch::kFloat32);
+    batch.motion = torch::empty ({ b, frames, layout::joints, layout::coords }, torch::kFloat32);
+    fillWindows (dataset, windows, frames, batch);
     return batch;
 }
 
 BatchLoader::BatchLoader (std::shared_ptr<const ConductorDataset> dataset, LoaderOptions options)
     : data (std::move (dataset)), opts (options), windows (*data, options.sampling)
 {
+    pool = std::make_shared<TensorPool> (std::size_t (2 * (std::max (options.prefetch, 1) + std::max (options.workers, 1) + 2)));
     check (opts.batchSize > 0, "batch size must be positive, got " + std::to_string (opts.batchSize));
     check (opts.workers > 0 && opts.prefetch > 0, "the loader needs at least one worker and one prefetched batch");
     const auto items = windows.itemsPerEpoch();
@@ -117,7 +181,11 @@ Batch BatchLoader::build (int64_t globalBatch) const
     const auto epoch = globalBatch / perEpoch, index = globalBatch % perEpoch;
     const auto first = index * opts.batchSize;
     const auto count = std::min<int64_t> (opts.batchSize, windows.itemsPerEpoch() - first);
-    auto batch = loadWindows (*data, windows.items (epoch, first, count), windows.windowFrames());
+    const int frames = windows.windowFrames();
+    Batch batch;
+    batch.mel = pool->take ({ count, int64_t (frames) * layout::melPerMotion, layout::melBins });
+    batch.motion = pool->take ({ count, frames, layout::joints, layout::coords });
+    fillWindows (*data, windows.items (epoch, first, count), frames, batch);
     batch.epoch = epoch;
     batch.index = index;
     return batch;

@@ -18,6 +18,8 @@
 namespace ictus
 {
 
+class TensorPool;
+
 /** How the loader batches the sampler's windows. */
 struct LoaderOptions
 {
@@ -120,6 +122,7 @@ private:
     Batch build (int64_t globalBatch) const;
 
     std::shared_ptr<const ConductorDataset> data;
+    std::shared_ptr<TensorPool> pool; ///< recycled batch buffers (no fresh, zero-filled pages per batch)
     LoaderOptions opts;
     WindowSampler windows;
     int64_t perEpoch = 0;

@@ -3,8 +3,12 @@
 #include "core/Npy.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <filesystem>
+#include <fstream>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -93,6 +97,54 @@ void copyRows (const NpyArray& array, int64_t firstValue, int64_t count, float* 
         out[i] = float (src[i]);
 }
 
+/** The data offset and size of an .npy file that readNpy has accepted (the header length is in bytes 8..11). */
+ClipInfo::FileLayout layoutOf (const std::string& path, const NpyArray& array)
+{
+    ClipInfo::FileLayout f;
+    std::ifstream in (path, std::ios::binary);
+    unsigned char prefix[12] {};
+    in.read (reinterpret_cast<char*> (prefix), 12);
+    const bool v1 = prefix[6] == 1;
+    const std::size_t headerLen = v1 ? std::size_t (prefix[8] | (prefix[9] << 8))
+                                     : std::size_t (prefix[8] | (prefix[9] << 8) | (prefix[10] << 16)) | (std::size_t (prefix[11]) << 24);
+    f.dataOffset = (v1 ? 10 : 12) + headerLen;
+    f.fileBytes = std::size_t (fs::file_size (path));
+    f.float64 = array.type() == NpyType::float64;
+    return f;
+}
+
+/** Reads count values from value index first of an .npy file with one positioned read, checking the file is unchanged. */
+void preadValues (const std::string& path, const ClipInfo::FileLayout& f, int64_t first, int64_t count, float* out)
+{
+    const int fd = ::open (path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        throw Error (path, std::string ("cannot open file: ") + std::strerror (errno));
+    struct stat st {};
+    ::fstat (fd, &st);
+    if (std::size_t (st.st_size) != f.fileBytes)
+    {
+        ::close (fd);
+        throw Error (path, "file changed since the dataset was opened", std::to_string (f.fileBytes) + " bytes", std::to_string (st.st_size) + " bytes");
+    }
+    const std::size_t element = f.float64 ? 8 : 4, bytes = std::size_t (count) * element;
+    std::vector<double> wide (f.float64 ? std::size_t (count) : 0);
+    auto* dest = f.float64 ? static_cast<void*> (wide.data()) : static_cast<void*> (out);
+    std::size_t done = 0;
+    while (done < bytes)
+    {
+        const auto got = ::pread (fd, static_cast<char*> (dest) + done, bytes - done, off_t (f.dataOffset + std::size_t (first) * element + done));
+        if (got <= 0 && ! (got < 0 && errno == EINTR))
+        {
+            ::close (fd);
+            throw Error (path, got == 0 ? "file ended early (truncated since opening)" : std::string ("read failed: ") + std::strerror (errno));
+        }
+        done += std::size_t (std::max<ssize_t> (got, 0));
+    }
+    ::close (fd);
+    for (std::size_t i = 0; i < wide.size(); ++i)
+        out[i] = float (wide[i]);
+}
+
 NpyArray openChecked (const std::string& path, const std::vector<int64_t>& shape)
 {
     auto array = readNpy (path, true);
@@ -154,8 +206,12 @@ ClipInfo ConductorDataset::inspectFolder (const std::string& folder)
     c.name = fs::path (folder).filename().string();
     c.melPath = (fs::path (folder) / "mel.npy").string();
     c.motionPath = (fs::path (folder) / "motion.npy").string();
-    const auto melFrames = checkMelShape (openArray (c.melPath), c.melPath);
-    const auto motionFrames = checkMotionShape (openArray (c.motionPath), c.motionPath);
+    const auto mel = openArray (c.melPath);
+    const auto melFrames = checkMelShape (mel, c.melPath);
+    const auto motion = openArray (c.motionPath);
+    const auto motionFrames = checkMotionShape (motion, c.motionPath);
+    c.melFile = layoutOf (c.melPath, mel);
+    c.motionFile = layoutOf (c.motionPath, motion);
     if (melFrames != motionFrames * layout::melPerMotion)
         throw Error (c.melPath, "mel and motion lengths disagree",
                      std::to_string (motionFrames * layout::melPerMotion) + " mel frames (3 per motion frame)", std::to_string (melFrames));
@@ -196,9 +252,15 @@ void ConductorDataset::readWindow (int clipIndex, int startFrame, int frames, fl
     if (startFrame < 0 || frames <= 0 || startFrame + frames > c.motionFrames)
         throw Error (c.folder, "window outside the clip", "frames within [0, " + std::to_string (c.motionFrames) + ")",
                      "[" + std::to_string (startFrame) + ", " + std::to_string (startFrame + frames) + ")");
+    const int64_t m = layout::melPerMotion;
+    if (reads == WindowReads::positioned)
+    {
+        preadValues (c.melPath, c.melFile, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
+        preadValues (c.motionPath, c.motionFile, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
+        return;
+    }
     const auto melArray = openChecked (c.melPath, { c.melFrames(), layout::melBins });
     const auto motionArray = openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords });
-    const int64_t m = layout::melPerMotion;
     copyRows (melArray, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
     copyRows (motionArray, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
 }

@@ -2,6 +2,7 @@
 
 #include "core/Types.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,6 +26,15 @@ struct ClipInfo
     std::string motionPath; ///< <folder>/motion.npy, (30 s, 13, 2)
     int motionFrames = 0;   ///< 30 s (whole seconds)
 
+    /** Where the data lies in each file (from its header), so windows are read with one pread. */
+    struct FileLayout
+    {
+        std::size_t dataOffset = 0; ///< bytes before the first element
+        std::size_t fileBytes = 0;  ///< the file size when opened (a change means the file was replaced)
+        bool float64 = false;       ///< stored as float64 (converted to float32 on reading)
+    };
+    FileLayout melFile, motionFile;
+
     /** The length in whole seconds. */
     int seconds() const { return motionFrames / layout::motionFps; }
 
@@ -32,10 +42,17 @@ struct ClipInfo
     int melFrames() const { return motionFrames * layout::melPerMotion; }
 };
 
+/** How windows are read from the files. */
+enum class WindowReads
+{
+    positioned, ///< one pread per window into the destination (default: measured faster, no page-table churn)
+    memoryMap   ///< core/Npy.h readNpy memory maps, copied from
+};
+
 /**
  * One split of ConductorMotion100 (spec §1): <root>/<split>/<k>/{mel.npy, motion.npy}. Opening checks every
  * folder from the .npy headers only (memory-mapped, so the ~15 GB train split is never read at open and never held
- * in memory); windows are read on demand from memory maps. Thread-safe for concurrent reads.
+ * in memory); windows are read on demand, only their own bytes. Thread-safe for concurrent reads.
  */
 class ConductorDataset
 {
@@ -74,6 +91,9 @@ public:
      */
     void readWindow (int clipIndex, int startFrame, int frames, float* mel, float* motion) const;
 
+    /** Chooses how windows are read (before sharing the dataset between threads). */
+    void setWindowReads (WindowReads mode) { reads = mode; }
+
     /** A whole clip's mel. */
     MelFrames readMel (int clipIndex) const;
 
@@ -90,6 +110,7 @@ private:
     std::string splitFolder;
     std::vector<ClipInfo> clips;
     std::vector<std::string> skipped;
+    WindowReads reads = WindowReads::positioned;
 };
 
 } // namespace ictus

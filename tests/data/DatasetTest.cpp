@@ -85,6 +85,20 @@ TEST (Dataset, ReadWindowTakesTheSameSecondsOfMelAndMotion)
     EXPECT_THROW (d.readWindow (1, -1, 10, mel.data(), motion.data()), Error);
 }
 
+TEST (Dataset, MemoryMappedAndPositionedReadsGiveTheSameWindow)
+{
+    const auto root = test::tempDir ("ds-modes");
+    test::writeSplit (root, "train", { 5 });
+    ConductorDataset positioned (root, "train"), mapped (root, "train");
+    mapped.setWindowReads (WindowReads::memoryMap);
+    std::vector<float> melA (40 * 3 * 128), melB (melA.size()), motionA (40 * 26), motionB (motionA.size());
+    positioned.readWindow (0, 101, 40, melA.data(), motionA.data());
+    mapped.readWindow (0, 101, 40, melB.data(), motionB.data());
+    EXPECT_EQ (melA, melB);
+    EXPECT_EQ (motionA, motionB);
+    EXPECT_EQ (melA[0], test::melValue (0, 303, 0));
+}
+
 TEST (Dataset, WholeClipsReadBackAsWritten)
 {
     const auto root = test::tempDir ("ds-whole");

@@ -4,6 +4,7 @@
 #include "TestSupport.h"
 
 #include <cmath>
+#include <sstream>
 
 using namespace ictus;
 using namespace ictus::smoothing;
@@ -52,7 +53,9 @@ TEST (Smoothing, FilterWithInterpEdgesMatchesNumpyFixture)
         const auto in = fixture ("savgol_input_" + std::to_string (n) + ".npy");
         const auto diff = maxAbsDiff (savgolFilter (in, 19, 5), fixture ("savgol_output_" + std::to_string (n) + "_19_5.npy"));
         EXPECT_LT (diff, 1e-10) << "length " << n;
-        RecordProperty ("max_diff_" + std::to_string (n), std::to_string (diff));
+        std::ostringstream text;
+        text << std::scientific << diff;
+        RecordProperty ("max_diff_" + std::to_string (n), text.str());
     }
     EXPECT_LT (maxAbsDiff (savgolFilter (fixture ("savgol_input_40.npy"), 11, 3), fixture ("savgol_output_40_11_3.npy")), 1e-10);
 }
