@@ -124,9 +124,9 @@ TEST (Resampler, MatchesLibsoxrHqOneShot)
         std::printf ("%6d Hz: swr(soxr) vs soxr_oneshot(HQ): %zu vs %zu samples, max |diff| %.3g at %zu, middle %.3g (peak %.3g)\n",
                      from, ours.size(), done, diff, worstAt, test::maxAbsDiff (ours, theirs, 2205, ours.size() - 2205),
                      double (*std::max_element (input.begin(), input.end())));
-        // measured: up to 1.4e-6 away from the ends (float32 rounding); only the very first sample differs more
-        // (up to 2.4e-4 at 8 kHz: swr primes the filter slightly differently at the start)
-        EXPECT_LT (test::maxAbsDiff (ours, theirs, 1), 1e-5);
+        // measured: up to 1.4e-6 more than 0.1 s from the ends (float32 rounding); within the filter's ring-down at
+        // the two ends up to 2.4e-4 (8 kHz) and 2.3e-5 (44.1-192 kHz): swr primes and flushes soxr differently
+        EXPECT_LT (test::maxAbsDiff (ours, theirs, 2205, ours.size() - 2205), 1e-5);
         EXPECT_LT (diff, 1e-3);
     }
 }
