@@ -62,6 +62,7 @@ void GenerationWorker::setMotion (Motion m)
     stat.motionFrames = current->frames;
     usedSettings = settings;
     restartRequested = false;
+    ++epoch;
 }
 
 void GenerationWorker::regenerateAll()
@@ -157,10 +158,11 @@ void GenerationWorker::loadRequestedModel()
     }
 }
 
-int GenerationWorker::framesToKeep (int currentFrames)
+int GenerationWorker::framesToKeep (int currentFrames, std::uint64_t& startedEpoch)
 {
     const auto changed = timeline.takeChangedFrom();
     std::lock_guard<std::mutex> guard (lock);
+    startedEpoch = epoch;
     if (restartRequested)
     {
         restartRequested = false;
@@ -175,12 +177,13 @@ int GenerationWorker::framesToKeep (int currentFrames)
 bool GenerationWorker::generateStep()
 {
     auto have = motion();
-    const int keep = framesToKeep (have->frames);
+    std::uint64_t started = 0;
+    const int keep = framesToKeep (have->frames, started);
     const int target = int (timeline.end() / samplesPerMotionFrame);
     if (generator == nullptr || target <= keep)
     {
         if (keep < have->frames)
-            publish (Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } }, keep);
+            publish (Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } }, keep, started);
         setState (WorkerStatus::State::ready, target > 0 ? "Ready" : "Listening");
         return false;
     }
@@ -209,13 +212,15 @@ bool GenerationWorker::generateStep()
         throw std::runtime_error ("the generator returned malformed motion");
     const bool progressed = result.frames > keep;
     framesProduced += result.frames - keep;
-    publish (std::move (result), target);
+    publish (std::move (result), target, started);
     return progressed; // no new frames (the mel needs more audio): wait for it
 }
 
-void GenerationWorker::publish (Motion m, int targetFrames)
+void GenerationWorker::publish (Motion m, int targetFrames, std::uint64_t startedEpoch)
 {
     std::lock_guard<std::mutex> guard (lock);
+    if (startedEpoch != epoch)
+        return; // the motion was replaced (restored state) while this step ran
     current = std::make_shared<const Motion> (std::move (m));
     stat.motionFrames = current->frames;
     stat.behindSeconds = double (std::max (0, targetFrames - current->frames)) / layout::motionFps;

@@ -72,8 +72,8 @@ private:
     void run() override;
     void loadRequestedModel();
     bool generateStep();
-    int framesToKeep (int current);
-    void publish (Motion m, int targetFrames);
+    int framesToKeep (int current, std::uint64_t& startedEpoch);
+    void publish (Motion m, int targetFrames, std::uint64_t startedEpoch);
     void setState (WorkerStatus::State state, const std::string& text);
 
     CaptureTimeline& timeline;
@@ -89,6 +89,7 @@ private:
     std::optional<std::string> pendingModel;
     GenerationSettings settings, usedSettings;
     bool restartRequested = false;
+    std::uint64_t epoch = 0; // bumped by setMotion: results of steps begun before are dropped
     WorkerStatus stat;
     ModelInfo modelInfo;
 };

@@ -20,10 +20,10 @@ struct GenerationSettings
     int seed = 0;            ///< sampling seed
     bool smoothing = true;   ///< Savitzky-Golay smoothing before display/export
 
-    /** Whether two settings give the same motion. */
+    /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, not here). */
     bool operator== (const GenerationSettings& o) const
     {
-        return steps == o.steps && guidance == o.guidance && seed == o.seed && smoothing == o.smoothing;
+        return steps == o.steps && guidance == o.guidance && seed == o.seed;
     }
 };
 

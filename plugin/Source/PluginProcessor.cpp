@@ -227,6 +227,7 @@ void IctusProcessor::resetToDefaults (const juce::String& message)
 {
     for (auto* p : getParameters())
         p->setValueNotifyingHost (p->getDefaultValue());
+    generation.setMotion ({});
     std::lock_guard<std::mutex> guard (messageLock);
     lastStateMessage = message;
 }

@@ -20,7 +20,9 @@ TEST_P (RateBlock, PassesThroughCapturesEveryBlockAndGenerates)
     p->setRateAndBufferSizeDetails (rate, block);
     p->setNonRealtime (offline);
     p->prepareToPlay (rate, block);
-    EXPECT_TRUE (play (*p, &head, rate, block, 0, 2.0, 440.0));
+    // The test feeds faster than real time; in realtime mode it drains now and then, as real time would allow.
+    int blocks = 0;
+    EXPECT_TRUE (play (*p, &head, rate, block, 0, 2.0, 440.0, 2, [&] { if (! offline && ++blocks % 4096 == 0) p->writer().drain(); }));
     p->writer().drain();
     EXPECT_EQ (p->droppedBlocks(), 0);
     EXPECT_NEAR (double (p->timeline().end()) / CaptureTimeline::rate, 2.0, 0.001);

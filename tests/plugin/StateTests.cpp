@@ -107,9 +107,8 @@ TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
     juce::MemoryBlock noise (4096);
     random.fillBitsRandomly (noise.getData(), noise.getSize());
     bad.push_back (noise);
-    juce::MemoryOutputStream xml;                                           // a plain JUCE XML state
     juce::AudioProcessor::copyXmlToBinary (juce::XmlElement ("OtherPlugin"), good);
-    bad.push_back (good);
+    bad.push_back (good);                                                   // a plain JUCE XML state
 
     for (size_t i = 0; i < bad.size(); ++i)
     {

@@ -69,9 +69,11 @@ float music (juce::int64 sample, double rate)
     return float (0.3 * std::sin (2.0 * juce::MathConstants<double>::pi * 440.0 * t) + click);
 }
 
-/** Plays seconds of music through the instance, the play head following; false if any output changed. */
-bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds)
+/** Plays seconds of music through the instance, the play head following, paced at real time unless offline;
+    false if any output changed. */
+bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds, bool paced = false)
 {
+    const double startMs = juce::Time::getMillisecondCounterHiRes();
     juce::AudioBuffer<float> buffer (2, block);
     juce::MidiBuffer midi;
     bool unchanged = true;
@@ -89,6 +91,9 @@ bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, in
         plugin.processBlock (buffer, midi);
         for (int i = 0; i < block && unchanged; ++i)
             unchanged = buffer.getSample (0, i) == music (done + i, rate) && buffer.getSample (1, i) == music (done + i, rate);
+        const double aheadMs = double (done + block) / rate * 1000.0 - (juce::Time::getMillisecondCounterHiRes() - startMs);
+        if (paced && aheadMs > 2.0)
+            juce::Thread::sleep (int (aheadMs));
     }
     return unchanged;
 }
@@ -141,7 +146,7 @@ TEST_P (Vst3RateBlock, ProcessesRealtimeAndOfflineAndGeneratesMotion)
         plugin->setPlayHead (&head);
         plugin->setNonRealtime (offline);
         plugin->prepareToPlay (rate, block);
-        EXPECT_TRUE (process (*plugin, head, rate, block, 2.0)) << "audio passes through unchanged";
+        EXPECT_TRUE (process (*plugin, head, rate, block, 2.0, ! offline)) << "audio passes through unchanged";
         EXPECT_EQ (waitForMotion (*plugin, 60), 60) << (offline ? "offline" : "realtime") << ": 2 s give 60 frames";
         plugin->releaseResources();
         plugin->setPlayHead (nullptr);
