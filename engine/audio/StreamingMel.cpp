@@ -97,6 +97,7 @@ struct StreamingMel::Impl
     int normalizedBase = 0;
     int emitted = 0;
     float runningMax = 0.0f;
+    std::vector<float> scratch;     ///< resampled block
 };
 
 StreamingMel::StreamingMel (const StreamingMelOptions& options) : impl (std::make_unique<Impl> (options)) {}
@@ -106,7 +107,8 @@ StreamingMel& StreamingMel::operator= (StreamingMel&&) noexcept = default;
 
 void StreamingMel::push (const float* samples, std::size_t count, MelFrames& out)
 {
-    std::vector<float> y;
+    std::vector<float>& y = impl->scratch; // reused: no allocation per block once warmed up
+    y.clear();
     impl->resampler.push (samples, count, y);
     impl->fed += count;
     impl->addSamples (y);

@@ -20,7 +20,14 @@ namespace ictus
     For a given reference, the streaming frames equal normalizeMel(melPower(whole signal), ref) at the STFT rate
     exactly (same kernel), and the 90 Hz output uses the nominal ratio 245/256 STFT frames per 90 Hz frame, where
     the whole-file resize uses (1 + floor(n/256)) / floor(n*90/22050): the two time grids drift apart by at most
-    about 2 STFT frames (23 ms) over a whole file. */
+    about 2 STFT frames (23 ms) over a whole file.
+
+    Measured (tests/audio/StreamingMelTest.cpp, 30 s of synthetic music with a quiet 2-s intro and a ~27 dB crescendo
+    peaking at 16.5 s, fed at 44.1 kHz), against the whole-file §2 mel, values in [0, 1]:
+    - grid only (Fixed at the whole-file max): mean |diff| 0.0001, max 0.0067;
+    - RunningMax: mean 0.081, max 0.35 overall; 0 (bit-identical up to the grid) after the loudest frame;
+    - Fixed = 100 (ref 9 dB below this piece's max 812): mean 0.10 (a constant +9/80 offset where unclipped).
+    Output frames are emitted about 4 frames (45 ms) after their audio arrives; latencySamples() gives the bound. */
 struct StreamingMelOptions
 {
     enum class Normalization { RunningMax, Fixed };
