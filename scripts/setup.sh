@@ -15,6 +15,7 @@ packages=(
   libcairo2-dev                                # the painter (video frames and the editor)
   libfluidsynth-dev fluid-soundfont-gm         # synthetic training data
   libgtest-dev libgmock-dev libbenchmark-dev xvfb python3-numpy nodejs npm
+  libssl-dev                                   # SHA-256 of model files (engine/api model hash)
 )
 
 missing=()

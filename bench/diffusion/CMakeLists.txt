@@ -1,0 +1,4 @@
+add_executable(bench_diffusion DiffusionBench.cpp)
+target_link_libraries(bench_diffusion PRIVATE ictus_diffusion benchmark::benchmark)
+ictus_link_torch(bench_diffusion PRIVATE)
+ictus_warnings(bench_diffusion)

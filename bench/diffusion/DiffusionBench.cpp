@@ -1,0 +1,103 @@
+// The paper preset on this machine, batch 1: one denoiser call on 1800 frames (conditional, as in the sampler's
+// inner loop) with GFLOP/s, and a whole 50-step guided generation of 60 s of music (music encoder included), in
+// fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
+#include "core/Threads.h"
+#include "diffusion/DiffusionModel.h"
+#include "diffusion/LongForm.h"
+
+#include <benchmark/benchmark.h>
+
+using namespace ictus;
+
+namespace
+{
+/** Multiply-adds x 2 of one denoiser call on T frames (everything but the O(1) time embedding). */
+double denoiserFlops (const DenoiserConfig& c, double T)
+{
+    const double D = c.latent, E = c.timeEmbed(), F = c.ffn, d = double (c.latent) / c.heads, L = c.layers;
+    const double styl = T * E * 2 * D * 2 * 3 * L + 3 * L * T * D * D * 2;
+    const double sa = 3 * T * D * D * 2 + 2 * T * D * d * 2;
+    const double ca = T * D * D * 2 + T * D * d * 2;
+    const double ffn = 2 * T * D * F * 2;
+    return styl + L * (sa + ca + ffn) + T * 26 * D * 2 * 2;
+}
+
+DiffusionModel& paperModel()
+{
+    static DiffusionModel* m = []
+    {
+        auto* r = new DiffusionModel (DiffusionModelConfig());
+        torch::manual_seed (1);
+        torch::NoGradGuard noGrad;
+        for (auto& p : (*r)->denoiser->parameters())
+            p.copy_ (torch::randn_like (p) * 0.05);
+        (*r)->eval();
+        return r;
+    }();
+    return *m;
+}
+
+void denoiserCall (benchmark::State& state)
+{
+    setThreadCount();
+    auto& m = paperModel();
+    const int T = static_cast<int> (state.range (0));
+    torch::NoGradGuard noGrad;
+    auto cond = m->denoiser->encode (torch::randn ({ 1, T, 64 }));
+    auto x = torch::randn ({ 1, T, 26 });
+    auto t = torch::tensor ({ int64_t (500) });
+    m->denoiser->forward (x, t, cond); // warm-up: fused weights, allocator
+    for (auto _ : state)
+        benchmark::DoNotOptimize (m->denoiser->forward (x, t, cond));
+    const double flops = denoiserFlops (m->config.denoiser, T);
+    state.counters["GFLOP"] = flops / 1e9;
+    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+    state.counters["threads"] = torch::get_num_threads();
+}
+
+void unconditionalCall (benchmark::State& state)
+{
+    setThreadCount();
+    auto& m = paperModel();
+    torch::NoGradGuard noGrad;
+    auto cond = m->denoiser->unconditional (1);
+    auto x = torch::randn ({ 1, 1800, 26 });
+    auto t = torch::tensor ({ int64_t (500) });
+    for (auto _ : state)
+        benchmark::DoNotOptimize (m->denoiser->forward (x, t, cond));
+}
+
+void generate60s (benchmark::State& state)
+{
+    setThreadCount();
+    auto& m = paperModel();
+    auto mel = torch::rand ({ 5400, 128 });
+    LongFormOptions o;
+    o.sample.steps = 50;
+    o.sample.guidance = 2.5;
+    o.window = static_cast<int> (state.range (0));
+    int windows = 0;
+    for (auto _ : state)
+    {
+        auto x = generateLongForm (m->denoiser, m->diffusion, m->featurizer(), mel, {}, o);
+        benchmark::DoNotOptimize (x);
+        windows = static_cast<int> (planWindows (0, 1800, o.window, o.overlapFrames()).size());
+    }
+    state.counters["windows"] = windows;
+}
+
+void musicEncoder60s (benchmark::State& state)
+{
+    setThreadCount();
+    auto& m = paperModel();
+    auto mel = torch::rand ({ 1, 5400, 128 });
+    for (auto _ : state)
+        benchmark::DoNotOptimize (m->musicFeatures (mel));
+}
+} // namespace
+
+BENCHMARK (denoiserCall)->Arg (1800)->Arg (900)->Unit (benchmark::kMillisecond)->MinTime (3.0);
+BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0);
+BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3);
+BENCHMARK (generate60s)->Arg (900)->Arg (1800)->Unit (benchmark::kSecond)->Iterations (1);
+BENCHMARK_MAIN();

@@ -1,0 +1,36 @@
+#pragma once
+
+// The engine side of the Conductor facade (includes libtorch): for engine code and tests, never for the plugin.
+
+#include "api/Conductor.h"
+#include "diffusion/DiffusionModel.h"
+
+#include <mutex>
+
+namespace ictus
+{
+
+/** What a Conductor holds: the model, its identity and the lock that serializes calls. */
+struct Conductor::Impl
+{
+    DiffusionModel model { nullptr };
+    std::string id, hash;
+    std::mutex mutex;
+    MusicFeaturizer featurizer; ///< the model's music encoder unless a test substitutes a cheaper one
+};
+
+/** A Conductor around an in-memory model (tests, the trainer's previews). */
+std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::string& id, const std::string& hash,
+                                          MusicFeaturizer featurizer = {});
+
+/** The hex SHA-256 of a file's bytes; throws ictus::Error when it cannot be read. */
+std::string fileSha256 (const std::string& path);
+
+/** Converts motion (N, 26) to and from the torch-free Motion, checking sizes and values. */
+Motion toMotion (const torch::Tensor& xy);
+torch::Tensor fromMotion (const Motion& motion);
+
+/** Converts a torch-free mel to (frames, 128), refusing empty, mis-sized or non-finite input. */
+torch::Tensor fromMel (const MelFrames& mel);
+
+} // namespace ictus

@@ -1,0 +1,293 @@
+#include "diffusion/Denoiser.h"
+
+#include "core/Error.h"
+
+#include <cmath>
+
+namespace ictus
+{
+namespace nn = torch::nn;
+
+namespace
+{
+nn::Linear zeroLinear (int in, int out)
+{
+    nn::Linear l (in, out);
+    torch::NoGradGuard noGrad;
+    l->weight.zero_();
+    l->bias.zero_();
+    return l;
+}
+
+nn::LayerNorm layerNorm (int width)
+{
+    return nn::LayerNorm (nn::LayerNormOptions ({ width }).eps (1e-5));
+}
+
+/** Splits (B, T, H*d) into heads (B, H, T, d). */
+torch::Tensor toHeads (const torch::Tensor& x, int heads)
+{
+    return x.view ({ x.size (0), x.size (1), heads, -1 }).transpose (1, 2);
+}
+
+/** Merges heads (B, H, T, d) back into (B, T, H*d). */
+torch::Tensor fromHeads (const torch::Tensor& y)
+{
+    return y.transpose (1, 2).reshape ({ y.size (0), y.size (2), -1 });
+}
+
+/** softmax over each head's features of Q, times the per-head context C (B, H, d, d). */
+torch::Tensor attend (const torch::Tensor& q, const torch::Tensor& context, int heads)
+{
+    return fromHeads (torch::matmul (toHeads (q, heads).softmax (-1), context));
+}
+
+/** The per-head context softmax_T(K)^T V, (B, H, d, d), from K and V (B, T, H*d). */
+torch::Tensor contextOf (const torch::Tensor& k, const torch::Tensor& v, int heads)
+{
+    auto kh = toHeads (k, heads).softmax (2);
+    return torch::matmul (kh.transpose (2, 3), toHeads (v, heads));
+}
+} // namespace
+
+void DenoiserConfig::validate() const
+{
+    check (inputFeats > 0 && numFrames > 0 && layers > 0 && ffn > 0 && musicFeats > 0,
+           "denoiser config: every size must be positive");
+    check (heads > 0 && latent % heads == 0, "denoiser config: latent " + std::to_string (latent)
+                                                 + " is not a multiple of heads " + std::to_string (heads));
+}
+
+nlohmann::json DenoiserConfig::toJson() const
+{
+    return { { "input_feats", inputFeats }, { "num_frames", numFrames }, { "num_layers", layers },
+             { "latent_dim", latent },      { "ff_size", ffn },          { "num_heads", heads },
+             { "music_feats", musicFeats } };
+}
+
+DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
+{
+    DenoiserConfig c;
+    c.inputFeats = j.value ("input_feats", c.inputFeats);
+    c.numFrames = j.value ("num_frames", c.numFrames);
+    c.layers = j.value ("num_layers", c.layers);
+    c.latent = j.value ("latent_dim", c.latent);
+    c.ffn = j.value ("ff_size", c.ffn);
+    c.heads = j.value ("num_heads", c.heads);
+    c.musicFeats = j.value ("music_feats", c.musicFeats);
+    c.validate();
+    return c;
+}
+
+torch::Tensor timestepEmbedding (const torch::Tensor& t, int dim)
+{
+    const int half = dim / 2;
+    auto freqs = torch::exp (-std::log (10000.0) * torch::arange (0, half, torch::kFloat32) / half);
+    auto args = t.to (torch::kFloat32).unsqueeze (1) * freqs.unsqueeze (0);
+    return torch::cat ({ torch::cos (args), torch::sin (args) }, -1);
+}
+
+StylizationBlockImpl::StylizationBlockImpl (int latent, int timeEmbed)
+{
+    embLinear = nn::Linear (timeEmbed, 2 * latent);
+    outLinear = zeroLinear (latent, latent);
+    emb_layers = register_module ("emb_layers", nn::Sequential (nn::SiLU(), embLinear));
+    norm = register_module ("norm", layerNorm (latent));
+    out_layers = register_module ("out_layers", nn::Sequential (nn::SiLU(), nn::Dropout (0.0), outLinear));
+}
+
+torch::Tensor StylizationBlockImpl::forward (const torch::Tensor& y, const torch::Tensor& scaleShift)
+{
+    auto parts = scaleShift.chunk (2, -1);
+    auto z = torch::addcmul (parts[1], norm (y), parts[0] + 1.0);
+    return outLinear (torch::silu (z));
+}
+
+SelfAttentionImpl::SelfAttentionImpl (int latent, int heads_, int timeEmbed) : heads (heads_)
+{
+    norm = register_module ("norm", layerNorm (latent));
+    query = register_module ("query", nn::Linear (latent, latent));
+    key = register_module ("key", nn::Linear (latent, latent));
+    value = register_module ("value", nn::Linear (latent, latent));
+    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed));
+}
+
+torch::Tensor SelfAttentionImpl::forward (const torch::Tensor& h, const torch::Tensor& scaleShift,
+                                          const torch::Tensor& mask)
+{
+    auto xn = norm (h);
+    auto k = key (xn);
+    auto v = value (xn);
+    if (mask.defined())
+    {
+        k = k + (1.0 - mask) * -1000000.0;
+        v = v * mask;
+    }
+    auto y = attend (query (xn), contextOf (k, v, heads), heads);
+    return h + proj_out (y, scaleShift);
+}
+
+CrossAttentionImpl::CrossAttentionImpl (int latent, int heads_, int timeEmbed) : heads (heads_)
+{
+    norm = register_module ("norm", layerNorm (latent));
+    text_norm = register_module ("text_norm", layerNorm (timeEmbed));
+    query = register_module ("query", nn::Linear (latent, latent));
+    key = register_module ("key", nn::Linear (timeEmbed, latent));
+    value = register_module ("value", nn::Linear (timeEmbed, latent));
+    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed));
+}
+
+torch::Tensor CrossAttentionImpl::context (const torch::Tensor& xf)
+{
+    auto xn = text_norm (xf);
+    return contextOf (key (xn), value (xn), heads);
+}
+
+torch::Tensor CrossAttentionImpl::forward (const torch::Tensor& h, const torch::Tensor& scaleShift,
+                                           const torch::Tensor& ctx)
+{
+    return h + proj_out (attend (query (norm (h)), ctx, heads), scaleShift);
+}
+
+FeedForwardImpl::FeedForwardImpl (int latent, int ffnWidth, int timeEmbed)
+{
+    linear1 = register_module ("linear1", nn::Linear (latent, ffnWidth));
+    linear2 = register_module ("linear2", zeroLinear (ffnWidth, latent));
+    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed));
+}
+
+torch::Tensor FeedForwardImpl::forward (const torch::Tensor& h, const torch::Tensor& scaleShift)
+{
+    return h + proj_out (linear2 (torch::gelu (linear1 (h))), scaleShift);
+}
+
+DecoderLayerImpl::DecoderLayerImpl (const DenoiserConfig& c)
+{
+    sa_block = register_module ("sa_block", SelfAttention (c.latent, c.heads, c.timeEmbed()));
+    ca_block = register_module ("ca_block", CrossAttention (c.latent, c.heads, c.timeEmbed()));
+    ffn = register_module ("ffn", FeedForward (c.latent, c.ffn, c.timeEmbed()));
+}
+
+DenoiserImpl::DenoiserImpl (const DenoiserConfig& c) : config (c)
+{
+    config.validate();
+    sequence_embedding = register_parameter ("sequence_embedding", torch::randn ({ c.numFrames, c.latent }));
+    joint_embed = register_module ("joint_embed", nn::Linear (c.inputFeats, c.latent));
+    proj = register_module ("proj", nn::Linear (c.musicFeats, c.musicFeats));
+    linear = register_module ("linear", nn::Linear (c.musicFeats, c.timeEmbed()));
+    time_embed = register_module ("time_embed", nn::Sequential (nn::Linear (c.latent, c.timeEmbed()), nn::SiLU(),
+                                                                nn::Linear (c.timeEmbed(), c.timeEmbed())));
+    temporal_decoder_blocks = register_module ("temporal_decoder_blocks", nn::ModuleList());
+    for (int i = 0; i < c.layers; ++i)
+    {
+        layers.push_back (DecoderLayer (c));
+        temporal_decoder_blocks->push_back (layers.back());
+    }
+    out = register_module ("out", zeroLinear (c.latent, c.inputFeats));
+}
+
+MusicCondition DenoiserImpl::conditionFrom (const torch::Tensor& m)
+{
+    MusicCondition c;
+    c.frames = static_cast<int> (m.size (1));
+    c.emb = linear (proj (m));
+    auto xf = linear (m);
+    for (auto& layer : layers)
+        c.crossContext.push_back (layer->ca_block->context (xf));
+    return c;
+}
+
+MusicCondition DenoiserImpl::encode (const torch::Tensor& features)
+{
+    check (features.dim() == 3 && features.size (2) == config.musicFeats,
+           "denoiser: music features must be (B, T, " + std::to_string (config.musicFeats) + "), got "
+               + c10::str (features.sizes()));
+    return conditionFrom (features);
+}
+
+MusicCondition DenoiserImpl::unconditional (int64_t batch)
+{
+    auto c = conditionFrom (torch::zeros ({ batch, 1, config.musicFeats }));
+    c.frames = 0;
+    return c;
+}
+
+std::vector<nn::Linear> DenoiserImpl::embLinears() const
+{
+    std::vector<nn::Linear> out;
+    for (const auto& l : layers)
+        for (const auto* s : { &l->sa_block->proj_out, &l->ca_block->proj_out, &l->ffn->proj_out })
+            out.push_back ((*s)->embLinear);
+    return out;
+}
+
+int64_t DenoiserImpl::embWeightsVersion() const
+{
+    int64_t v = 0;
+    for (const auto& l : embLinears())
+        v += static_cast<int64_t> (l->weight._version() + l->bias._version());
+    return v;
+}
+
+void DenoiserImpl::fuseEmbWeights()
+{
+    std::vector<torch::Tensor> w, b;
+    for (const auto& l : embLinears())
+    {
+        w.push_back (l->weight);
+        b.push_back (l->bias);
+    }
+    fusedEmbWeight = torch::cat (w, 0).t().contiguous();
+    fusedEmbBias = torch::cat (b, 0);
+    fusedVersion = embWeightsVersion();
+}
+
+std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& emb)
+{
+    auto act = torch::silu (emb);
+    const bool fuse = ! torch::GradMode::is_enabled();
+    if (fuse && (! fusedEmbWeight.defined() || fusedVersion != embWeightsVersion()))
+        fuseEmbWeights();
+    if (fuse)
+        return torch::addmm (fusedEmbBias, act.reshape ({ -1, act.size (-1) }), fusedEmbWeight)
+            .view ({ act.size (0), act.size (1), -1 })
+            .chunk (3 * config.layers, -1);
+    std::vector<torch::Tensor> params;
+    for (auto& l : embLinears())
+        params.push_back (l (act));
+    return params;
+}
+
+torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor& t, const MusicCondition& cond,
+                                     const torch::Tensor& mask)
+{
+    const auto frames = x.size (1);
+    check (x.dim() == 3 && x.size (2) == config.inputFeats, "denoiser: x must be (B, T, 26), got " + c10::str (x.sizes()));
+    check (frames <= config.numFrames, "denoiser: " + std::to_string (frames) + " frames exceed the position table of "
+                                           + std::to_string (config.numFrames));
+    check (cond.emb.size (1) == 1 || cond.emb.size (1) == frames,
+           "denoiser: condition has " + std::to_string (cond.emb.size (1)) + " frames, motion has " + std::to_string (frames));
+    check (t.dim() == 1 && t.size (0) == x.size (0), "denoiser: t must be (B)");
+    auto emb = time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb;
+    auto styl = stylizationParams (emb);
+    auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
+    auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
+    for (size_t i = 0; i < layers.size(); ++i)
+    {
+        h = layers[i]->sa_block (h, styl[3 * i], m);
+        h = layers[i]->ca_block (h, styl[3 * i + 1], cond.crossContext[i]);
+        h = layers[i]->ffn (h, styl[3 * i + 2]);
+    }
+    return out (h);
+}
+
+int64_t DenoiserImpl::parameterCount() const
+{
+    int64_t n = 0;
+    for (const auto& p : parameters())
+        if (p.requires_grad())
+            n += p.numel();
+    return n;
+}
+
+} // namespace ictus

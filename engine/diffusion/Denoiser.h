@@ -1,0 +1,159 @@
+#pragma once
+
+// The Diffusion-Conductor denoiser (spec §4): MotionDiffuse's linear-attention transformer conditioned on
+// per-frame music features. Parameter names equal the reference MotionTransformer state_dict keys (without the
+// music encoder, which a DiffusionModel owns beside it), so importing is a name mapping.
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include <vector>
+
+namespace ictus
+{
+
+/** Sizes of the denoiser (spec §4.1). */
+struct DenoiserConfig
+{
+    int inputFeats = 26;     ///< 13 joints x 2, joint-major
+    int numFrames = 1800;    ///< rows of the learned position table: the longest window
+    int layers = 8;
+    int latent = 128;        ///< model width D
+    int ffn = 64;            ///< FFN hidden width
+    int heads = 8;           ///< D / heads is the head width (16)
+    int musicFeats = 64;     ///< the music encoder's feature width
+
+    /** The time-embedding (and music) width, 4 x latent = 512 in the paper preset. */
+    int timeEmbed() const { return 4 * latent; }
+
+    /** The paper's sizes: 8 layers, latent 128, FFN 64, 8 heads, 1800 positions. */
+    static DenoiserConfig paper() { return {}; }
+
+    /** Throws ictus::Error when the sizes are inconsistent. */
+    void validate() const;
+
+    nlohmann::json toJson() const;
+    static DenoiserConfig fromJson (const nlohmann::json& json);
+};
+
+/** The music condition of one piece (or window), computed once and reused by every denoising step. */
+struct MusicCondition
+{
+    torch::Tensor emb;                      ///< linear(proj(m)): (B, T, 512), or (B, 1, 512) when constant
+    std::vector<torch::Tensor> crossContext; ///< per layer: softmax_T(K)^T V per head, (B, H, d, d)
+    int frames = 0;                         ///< T of the music features it came from
+
+    /** The batch size. */
+    int64_t batch() const { return emb.size (0); }
+};
+
+/** StylizationBlock: LN(Y)(1 + scale) + shift from the embedding, then SiLU and a zero-initialised Linear. */
+struct StylizationBlockImpl : torch::nn::Module
+{
+    StylizationBlockImpl (int latent, int timeEmbed);
+
+    /** Applies the block given its (scale, shift) parameters, (B, T|1, 2D). */
+    torch::Tensor forward (const torch::Tensor& y, const torch::Tensor& scaleShift);
+
+    torch::nn::Linear embLinear { nullptr }, outLinear { nullptr };
+    torch::nn::Sequential emb_layers { nullptr }, out_layers { nullptr };
+    torch::nn::LayerNorm norm { nullptr };
+};
+TORCH_MODULE (StylizationBlock);
+
+/** Linear self-attention over time with a key/value mask (spec §4.4). */
+struct SelfAttentionImpl : torch::nn::Module
+{
+    SelfAttentionImpl (int latent, int heads, int timeEmbed);
+
+    /** h + Styl(Y); mask (B, T, 1) of 0/1 or undefined for all frames valid. */
+    torch::Tensor forward (const torch::Tensor& h, const torch::Tensor& scaleShift, const torch::Tensor& mask);
+
+    int heads;
+    torch::nn::LayerNorm norm { nullptr };
+    torch::nn::Linear query { nullptr }, key { nullptr }, value { nullptr };
+    StylizationBlock proj_out { nullptr };
+};
+TORCH_MODULE (SelfAttention);
+
+/** Linear cross-attention over the music features; its context depends only on the music. */
+struct CrossAttentionImpl : torch::nn::Module
+{
+    CrossAttentionImpl (int latent, int heads, int timeEmbed);
+
+    /** The per-head context softmax_N(K)^T V from the 512-wide music stream xf (B, N, 512): (B, H, d, d). */
+    torch::Tensor context (const torch::Tensor& xf);
+
+    /** h + Styl(softmax(Q) C). */
+    torch::Tensor forward (const torch::Tensor& h, const torch::Tensor& scaleShift, const torch::Tensor& context);
+
+    int heads;
+    torch::nn::LayerNorm norm { nullptr }, text_norm { nullptr };
+    torch::nn::Linear query { nullptr }, key { nullptr }, value { nullptr };
+    StylizationBlock proj_out { nullptr };
+};
+TORCH_MODULE (CrossAttention);
+
+/** The FFN without pre-norm: h + Styl(W2 GELU(W1 h)). */
+struct FeedForwardImpl : torch::nn::Module
+{
+    FeedForwardImpl (int latent, int ffn, int timeEmbed);
+
+    torch::Tensor forward (const torch::Tensor& h, const torch::Tensor& scaleShift);
+
+    torch::nn::Linear linear1 { nullptr }, linear2 { nullptr };
+    StylizationBlock proj_out { nullptr };
+};
+TORCH_MODULE (FeedForward);
+
+/** One decoder layer: self-attention, cross-attention, FFN. */
+struct DecoderLayerImpl : torch::nn::Module
+{
+    DecoderLayerImpl (const DenoiserConfig& config);
+
+    SelfAttention sa_block { nullptr };
+    CrossAttention ca_block { nullptr };
+    FeedForward ffn { nullptr };
+};
+TORCH_MODULE (DecoderLayer);
+
+/** The denoiser: predicts x0 (or epsilon) from x_t, t and a MusicCondition. */
+struct DenoiserImpl : torch::nn::Module
+{
+    explicit DenoiserImpl (const DenoiserConfig& config = DenoiserConfig::paper());
+
+    /** The condition from music features (B, T, 64) (zeroed samples or frames act as dropped conditions). */
+    MusicCondition encode (const torch::Tensor& musicFeatures);
+
+    /** The condition of "no music" (all features zero), batch B: constant over time, so cheap. */
+    MusicCondition unconditional (int64_t batch);
+
+    /** x (B, T, 26), t (B) int64 in 0..999, mask (B, T) of 0/1 or undefined = all valid. Returns (B, T, 26). */
+    torch::Tensor forward (const torch::Tensor& x, const torch::Tensor& t, const MusicCondition& condition,
+                           const torch::Tensor& mask = {});
+
+    /** The number of trainable parameters. */
+    int64_t parameterCount() const;
+
+    DenoiserConfig config;
+    torch::Tensor sequence_embedding;
+    torch::nn::Linear joint_embed { nullptr }, proj { nullptr }, linear { nullptr }, out { nullptr };
+    torch::nn::Sequential time_embed { nullptr };
+    torch::nn::ModuleList temporal_decoder_blocks { nullptr };
+    std::vector<DecoderLayer> layers;
+
+private:
+    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& emb);
+    MusicCondition conditionFrom (const torch::Tensor& m);
+    std::vector<torch::nn::Linear> embLinears() const;
+    int64_t embWeightsVersion() const;
+    void fuseEmbWeights();
+    torch::Tensor fusedEmbWeight, fusedEmbBias; ///< all 3L stylization emb Linears as one GEMM (inference only)
+    int64_t fusedVersion = -1;                 ///< the weights' version counters when fused (refused when stale)
+};
+TORCH_MODULE (Denoiser);
+
+/** The sinusoidal timestep embedding, cosine half first (spec §4.3): (B) -> (B, dim). */
+torch::Tensor timestepEmbedding (const torch::Tensor& t, int dim);
+
+} // namespace ictus

@@ -1,0 +1,160 @@
+#include "diffusion/DiffusionModel.h"
+
+#include "core/Error.h"
+#include "models/TorchArchive.h"
+
+#include <map>
+#include <set>
+
+namespace ictus
+{
+
+nlohmann::json DiffusionModelConfig::toJson() const
+{
+    return { { "denoiser", denoiser.toJson() },
+             { "diffusion_steps", diffusionSteps },
+             { "prediction", prediction == Prediction::x0 ? "x0" : "epsilon" },
+             { "trained_frames", trainedFrames },
+             { "guidance_trained", guidanceTrained } };
+}
+
+DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
+{
+    DiffusionModelConfig c;
+    c.denoiser = DenoiserConfig::fromJson (j.at ("denoiser"));
+    c.diffusionSteps = j.value ("diffusion_steps", c.diffusionSteps);
+    const auto p = j.value ("prediction", std::string ("x0"));
+    check (p == "x0" || p == "epsilon", "diffusion config: prediction must be x0 or epsilon, got " + p);
+    c.prediction = p == "x0" ? Prediction::x0 : Prediction::epsilon;
+    c.trainedFrames = j.value ("trained_frames", c.trainedFrames);
+    c.guidanceTrained = j.value ("guidance_trained", c.guidanceTrained);
+    check (c.trainedFrames >= 2, "diffusion config: trained_frames must be at least 2");
+    return c;
+}
+
+DiffusionModelImpl::DiffusionModelImpl (const DiffusionModelConfig& c)
+    : config (c), diffusion (c.diffusionSteps, c.prediction)
+{
+    music_encoder = register_module ("music_encoder", MusicEncoder());
+    denoiser = register_module ("denoiser", Denoiser (c.denoiser));
+    for (auto& p : music_encoder->parameters())
+        p.set_requires_grad (false);
+}
+
+torch::Tensor DiffusionModelImpl::musicFeatures (const torch::Tensor& mel, bool batchNormTrainMode)
+{
+    torch::NoGradGuard noGrad;
+    const bool was = music_encoder->is_training();
+    music_encoder->train (batchNormTrainMode);
+    auto f = music_encoder->forward (mel);
+    music_encoder->train (was);
+    return f;
+}
+
+MusicFeaturizer DiffusionModelImpl::featurizer()
+{
+    return [this] (const torch::Tensor& mel) { return musicFeatures (mel, false); };
+}
+
+std::vector<torch::Tensor> DiffusionModelImpl::trainableParameters()
+{
+    return denoiser->parameters();
+}
+
+LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const torch::Tensor& x0,
+                        const TrainingStepOptions& options, torch::Generator& gen)
+{
+    check (mel.dim() == 3 && x0.dim() == 3 && (mel.size (1) + 2) / 3 == x0.size (1),
+           "training step: mel " + c10::str (mel.sizes()) + " must be (B, 3T, 128) for motion " + c10::str (x0.sizes()));
+    auto features = model->musicFeatures (mel, options.switches.faithfulEncoderBatchNorm);
+    return trainingStep (model->denoiser, model->diffusion, x0, features, options, gen);
+}
+
+namespace
+{
+std::string stripModule (const std::string& key)
+{
+    return key.rfind ("module.", 0) == 0 ? key.substr (7) : key;
+}
+
+std::string ourName (const std::string& referenceKey)
+{
+    const auto k = stripModule (referenceKey);
+    return k.rfind ("music_encoder.", 0) == 0 ? k : "denoiser." + k;
+}
+
+std::string shapeText (const torch::Tensor& t)
+{
+    return c10::str (t.sizes());
+}
+} // namespace
+
+void loadReferenceStateDict (DiffusionModel& model, const std::vector<std::pair<std::string, torch::Tensor>>& tensors,
+                             const std::string& source)
+{
+    std::map<std::string, torch::Tensor> ours;
+    for (auto& p : model->named_parameters())
+        ours[p.key()] = p.value();
+    for (auto& b : model->named_buffers())
+        ours[b.key()] = b.value();
+    std::set<std::string> loaded;
+    torch::NoGradGuard noGrad;
+    for (const auto& [key, value] : tensors)
+    {
+        const auto name = ourName (key);
+        auto it = ours.find (name);
+        if (it == ours.end())
+            throw Error (source, "unexpected tensor '" + key + "' for a Diffusion-Conductor model");
+        if (it->second.sizes() != value.sizes())
+            throw Error (source, "tensor '" + key + "' has the wrong shape", shapeText (it->second), shapeText (value));
+        it->second.copy_ (value.to (it->second.scalar_type()));
+        loaded.insert (name);
+    }
+    for (const auto& [name, value] : ours)
+        if (! loaded.count (name))
+            throw Error (source, "missing tensor '" + name + "' (as reference key without the denoiser. prefix)");
+}
+
+DiffusionModelConfig referenceConfigFromTensors (const std::vector<std::pair<std::string, torch::Tensor>>& tensors,
+                                                 const std::string& source)
+{
+    std::map<std::string, torch::Tensor> byKey;
+    for (const auto& [k, v] : tensors)
+        byKey[stripModule (k)] = v;
+    auto get = [&] (const std::string& k) -> const torch::Tensor&
+    {
+        auto it = byKey.find (k);
+        if (it == byKey.end())
+            throw Error (source, "not a Diffusion-Conductor checkpoint: no '" + k + "'");
+        return it->second;
+    };
+    DiffusionModelConfig c;
+    const auto& table = get ("sequence_embedding");
+    c.denoiser.numFrames = static_cast<int> (table.size (0));
+    c.denoiser.latent = static_cast<int> (table.size (1));
+    c.denoiser.inputFeats = static_cast<int> (get ("joint_embed.weight").size (1));
+    c.denoiser.musicFeats = static_cast<int> (get ("proj.weight").size (0));
+    c.denoiser.ffn = static_cast<int> (get ("temporal_decoder_blocks.0.ffn.linear1.weight").size (0));
+    int layers = 0;
+    while (byKey.count ("temporal_decoder_blocks." + std::to_string (layers) + ".ffn.linear1.weight"))
+        ++layers;
+    c.denoiser.layers = layers;
+    c.denoiser.validate();
+    c.trainedFrames = std::min (c.denoiser.numFrames, 900);
+    c.guidanceTrained = false;
+    return c;
+}
+
+DiffusionModel importReferenceDiffusion (const std::string& path)
+{
+    const auto archive = readTorchArchive (path);
+    auto tensors = archive.tensorsUnder ("encoder.");
+    if (tensors.empty())
+        tensors = archive.tensors;
+    DiffusionModel model (referenceConfigFromTensors (tensors, path));
+    loadReferenceStateDict (model, tensors, path);
+    model->eval();
+    return model;
+}
+
+} // namespace ictus

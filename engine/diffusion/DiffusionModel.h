@@ -1,0 +1,81 @@
+#pragma once
+
+// The whole diffusion-stage model: the (frozen) contrastive music encoder, the denoiser, the Gaussian diffusion
+// and what the model was trained with. Import of the authors' Diffusion-Conductor checkpoints.
+
+#include "diffusion/Denoiser.h"
+#include "diffusion/GaussianDiffusion.h"
+#include "diffusion/LongForm.h"
+#include "diffusion/Losses.h"
+#include "models/MusicEncoder.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace ictus
+{
+
+/** Everything that defines a diffusion model besides its weights. */
+struct DiffusionModelConfig
+{
+    DenoiserConfig denoiser;
+    int diffusionSteps = 1000;
+    Prediction prediction = Prediction::x0;
+    int trainedFrames = 900;      ///< the window length it was trained on (B2 fixed: never generate longer windows)
+    bool guidanceTrained = false; ///< trained with whole-sample condition dropout, so guidance != 1 is meaningful
+
+    nlohmann::json toJson() const;
+    static DiffusionModelConfig fromJson (const nlohmann::json& json);
+
+    /** The longest window that may be generated: min(trainedFrames, position table). */
+    int maxWindow() const { return std::min (trainedFrames, denoiser.numFrames); }
+};
+
+/** Music encoder + denoiser; parameter names `music_encoder.*` and `denoiser.*`. */
+struct DiffusionModelImpl : torch::nn::Module
+{
+    explicit DiffusionModelImpl (const DiffusionModelConfig& config = {});
+
+    /** Music features (B, ceil(Tm/3), 64) of a mel (B, Tm, 128), without gradient; BN in train mode for B10. */
+    torch::Tensor musicFeatures (const torch::Tensor& mel, bool batchNormTrainMode = false);
+
+    /** The featurizer for long-form generation (eval-mode music encoder). */
+    MusicFeaturizer featurizer();
+
+    /** The trainable parameters (the denoiser's; the music encoder is frozen). */
+    std::vector<torch::Tensor> trainableParameters();
+
+    DiffusionModelConfig config;
+    GaussianDiffusion diffusion;
+    MusicEncoder music_encoder { nullptr };
+    Denoiser denoiser { nullptr };
+};
+TORCH_MODULE (DiffusionModel);
+
+/**
+    One training step from a batch of mel (B, 3T, 128) and motion (B, T, 26): music features through the frozen
+    encoder (BatchNorm in train mode only under the faithful B10 switch), then Losses' trainingStep. The CLI's
+    training loop calls this, then total.backward(), gradient clipping and the optimizer step.
+*/
+LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const torch::Tensor& x0,
+                        const TrainingStepOptions& options, torch::Generator& gen);
+
+/** Loads named tensors (reference keys, optional `module.` prefix) into the model; throws on missing/extra/shape. */
+void loadReferenceStateDict (DiffusionModel& model, const std::vector<std::pair<std::string, torch::Tensor>>& tensors,
+                             const std::string& source);
+
+/** The config implied by a reference state dict's shapes (heads 8, as the reference constructs it). */
+DiffusionModelConfig referenceConfigFromTensors (const std::vector<std::pair<std::string, torch::Tensor>>& tensors,
+                                                 const std::string& source);
+
+/**
+    Imports the authors' Diffusion-Conductor checkpoint (the trainer's {encoder, opt_encoder, ep, total_it} .tar,
+    or a bare MotionTransformer state_dict), keys with or without `module.`, the `music_encoder.*` keys included.
+    The imported model: trainedFrames = min(table, 900) (the reference trains on 900 frames), no guidance.
+*/
+DiffusionModel importReferenceDiffusion (const std::string& path);
+
+} // namespace ictus

@@ -1,0 +1,98 @@
+#include "diffusion/LongForm.h"
+
+#include "core/Error.h"
+
+#include <algorithm>
+
+namespace ictus
+{
+
+void LongFormOptions::validate (int positionTable) const
+{
+    check (window >= 2 && window <= positionTable, "long-form: window of " + std::to_string (window)
+                                                       + " frames must be in 2.." + std::to_string (positionTable));
+    check (overlap >= 0 && overlapFrames() < window, "long-form: overlap " + std::to_string (overlapFrames())
+                                                         + " must be smaller than the window " + std::to_string (window));
+    check (melMargin >= 0, "long-form: negative mel margin");
+}
+
+std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap)
+{
+    std::vector<WindowPlan> plan;
+    while (done < total)
+    {
+        const int start = done == 0 ? 0 : std::max (0, std::min (done - overlap, total - window));
+        const int end = std::min (start + window, total);
+        plan.push_back ({ start, end, done - start });
+        done = end;
+    }
+    return plan;
+}
+
+namespace
+{
+uint64_t windowSeed (uint64_t seed, int start)
+{
+    uint64_t z = seed + 0x9E3779B97F4A7C15ull * (uint64_t (start) + 1);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/** The music features of motion frames [start, end), computed from the mel with a margin of context. */
+torch::Tensor windowFeatures (const MusicFeaturizer& music, const torch::Tensor& mel, const WindowPlan& w, int margin)
+{
+    const int64_t from = std::max (0, w.start - margin);
+    const int64_t melFrom = 3 * from, melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (w.end + margin));
+    auto f = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
+    check (f.dim() == 3 && f.size (1) >= w.end - from, "long-form: the music featurizer returned "
+                                                           + c10::str (f.sizes()) + " for " + std::to_string (melTo - melFrom)
+                                                           + " mel frames");
+    return f.narrow (1, w.start - from, w.end - w.start);
+}
+} // namespace
+
+torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusion, const MusicFeaturizer& music,
+                                const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& o,
+                                const LongFormControl& control)
+{
+    o.validate (den->config.numFrames);
+    o.sample.validate (diffusion.steps());
+    check (mel.dim() == 2 && mel.size (1) == 128, "long-form: mel must be (frames, 128), got " + c10::str (mel.sizes()));
+    const int total = static_cast<int> ((mel.size (0) + 2) / 3);
+    const int done = sofar.defined() ? static_cast<int> (sofar.size (0)) : 0;
+    check (done <= total, "long-form: " + std::to_string (done) + " frames of motion so far, but the mel covers only "
+                              + std::to_string (total));
+    torch::NoGradGuard noGrad;
+    auto out = torch::zeros ({ total, den->config.inputFeats });
+    if (done > 0)
+        out.narrow (0, 0, done).copy_ (sofar);
+    const auto plan = planWindows (done, total, o.window, o.overlapFrames());
+    auto uncond = o.sample.guidance != 1.0 ? den->unconditional (1) : MusicCondition();
+    int finished = done;
+    for (size_t w = 0; w < plan.size(); ++w)
+    {
+        const auto& p = plan[w];
+        auto cond = den->encode (windowFeatures (music, mel, p, o.melMargin));
+        auto gen = seededGenerator (windowSeed (o.seed, p.start));
+        auto xT = torch::randn ({ 1, p.end - p.start, den->config.inputFeats }, gen);
+        auto known = p.known > 0 ? out.narrow (0, p.start, p.known).unsqueeze (0) : torch::Tensor();
+        auto onStep = [&] (int i, int n)
+        {
+            if (control.progress)
+                control.progress ((double (w) + double (i) / n) / double (plan.size()));
+            return ! (control.cancel && control.cancel->load());
+        };
+        auto x = ddimSample (den, diffusion, cond, o.sample.guidance != 1.0 ? &uncond : nullptr, xT, o.sample, gen,
+                             known, onStep);
+        if (! x.defined())
+            break;
+        out.narrow (0, p.start + p.known, p.end - p.start - p.known).copy_ (x[0].narrow (0, p.known, p.end - p.start - p.known));
+        finished = p.end;
+    }
+    if (control.progress && finished == total)
+        control.progress (1.0);
+    return out.narrow (0, 0, finished).clone();
+}
+
+} // namespace ictus

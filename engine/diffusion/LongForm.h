@@ -1,0 +1,58 @@
+#pragma once
+
+// Motion of any length: overlapping windows no longer than the trained window, each window's overlap inpainted
+// to the previous window's result at every denoising step (as EDGE does), generated one after another so memory
+// is bounded by one window. The same machinery continues a piece as more mel frames arrive.
+
+#include "diffusion/Sampler.h"
+
+#include <atomic>
+#include <functional>
+
+namespace ictus
+{
+
+/** Music features of a mel slice: (1, Tm, 128) -> (1, ceil(Tm / 3), 64). The music encoder in production. */
+using MusicFeaturizer = std::function<torch::Tensor (const torch::Tensor&)>;
+
+/** Windowing and sampling of a long piece. */
+struct LongFormOptions
+{
+    SampleOptions sample;
+    int window = 900;       ///< motion frames per window (<= the position table and the trained length)
+    int overlap = 0;        ///< frames shared with the previous window; 0 = window / 4
+    int melMargin = 16;     ///< extra motion frames of mel context on each side of a window for the encoder
+    uint64_t seed = 0;      ///< each window's noise comes from (seed, window start): reproducible per window
+
+    /** Throws ictus::Error when the windowing is impossible. */
+    void validate (int positionTable) const;
+
+    /** The overlap in use. */
+    int overlapFrames() const { return overlap > 0 ? overlap : window / 4; }
+};
+
+/** One window of the plan: motion frames [start, end), of which [start, start + known) already exist. */
+struct WindowPlan
+{
+    int start = 0, end = 0, known = 0;
+};
+
+/** The windows that take a piece from `done` existing frames to `total` frames. */
+std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap);
+
+/** Progress (0..1) and cancellation for a long generation. */
+struct LongFormControl
+{
+    std::function<void (double)> progress;
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+/**
+    Extends `sofar` (K, 26), possibly empty or undefined, to ceil(Tm / 3) frames for the whole mel (Tm, 128) of
+    the piece. Returns (N, 26) whose first K rows equal `sofar`; when cancelled, the frames of finished windows.
+*/
+torch::Tensor generateLongForm (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicFeaturizer& music,
+                                const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& options,
+                                const LongFormControl& control = {});
+
+} // namespace ictus

@@ -1,0 +1,95 @@
+#include "diffusion/Losses.h"
+
+#include "core/Error.h"
+
+namespace ictus
+{
+
+torch::Tensor headDims()
+{
+    return torch::arange (0, 10, torch::kInt64);
+}
+
+torch::Tensor elbowDims()
+{
+    return torch::arange (14, 22, torch::kInt64);
+}
+
+namespace
+{
+torch::Tensor frameDiff (const torch::Tensor& x)
+{
+    const auto T = x.size (1);
+    return x.narrow (1, 1, T - 1) - x.narrow (1, 0, T - 1);
+}
+
+/** Σ mask · mean over features of (a - b)^2, divided by Σ mask (all frames when mask is undefined). */
+torch::Tensor maskedMse (const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& mask)
+{
+    auto perFrame = (a - b).pow (2).mean (-1);
+    if (! mask.defined())
+        return perFrame.mean();
+    auto m = mask.to (perFrame.dtype());
+    return (perFrame * m).sum() / m.sum();
+}
+} // namespace
+
+LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& mask,
+                           const LossWeights& w, const MotionFeatureFn& features)
+{
+    check (pred.sizes() == x0.sizes() && pred.dim() == 3 && pred.size (2) == 26 && pred.size (1) >= 2,
+           "losses: prediction and target must both be (B, T >= 2, 26), got " + c10::str (pred.sizes()) + " and "
+               + c10::str (x0.sizes()));
+    LossTerms l;
+    l.mse = (x0 - pred).pow (2).mean();
+    l.reconstruction = maskedMse (pred, x0, mask);
+    auto dp = frameDiff (pred);
+    l.velocity = (frameDiff (x0) - dp).pow (2).mean();
+    l.elbow = dp.index_select (2, elbowDims()).pow (2).mean();
+    l.head = dp.index_select (2, headDims()).pow (2).mean();
+    l.feature = features ? (features (pred) - features (x0)).abs().mean() : torch::zeros ({}, pred.options());
+    const double elbowSign = w.elbowSign == ElbowSign::code ? -1.0 : 1.0;
+    l.total = w.reconstruction * l.reconstruction + w.feature * l.feature + w.velocity * l.velocity
+              + elbowSign * w.elbow * l.elbow.clamp (-w.elbowClamp, w.elbowClamp) + w.head * l.head;
+    return l;
+}
+
+torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& s, torch::Generator& gen)
+{
+    if (s.conditionDropout <= 0.0)
+        return features;
+    const auto B = features.size (0), T = features.size (1);
+    auto shape = s.faithfulFrameDropout ? std::vector<int64_t> { B, T, 1 } : std::vector<int64_t> { B, 1, 1 };
+    auto drop = torch::rand (shape, gen, features.options()) < s.conditionDropout;
+    return features * (1.0 - drop.to (features.dtype()));
+}
+
+LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
+                        const torch::Tensor& musicFeatures, const TrainingStepOptions& o, torch::Generator& gen)
+{
+    check (x0.dim() == 3 && musicFeatures.dim() == 3 && x0.size (1) == musicFeatures.size (1)
+               && x0.size (0) == musicFeatures.size (0),
+           "training step: motion " + c10::str (x0.sizes()) + " and music features " + c10::str (musicFeatures.sizes())
+               + " must be (B, T, 26) and (B, T, 64)");
+    const auto B = x0.size (0), T = x0.size (1);
+    auto t = torch::randint (0, diffusion.steps(), { B }, gen, torch::kInt64);
+    auto noise = torch::randn (x0.sizes(), gen, x0.options());
+    auto xt = diffusion.qSample (x0, t, noise);
+    torch::Tensor mask;
+    if (o.switches.faithfulMask60)
+        mask = (torch::arange (T, torch::kInt64) < std::min<int64_t> (T, 60)).to (x0.dtype()).unsqueeze (0).expand ({ B, T });
+    auto cond = denoiser->encode (dropCondition (musicFeatures, o.switches, gen));
+    auto out = denoiser->forward (xt, t, cond, mask);
+    auto pred = diffusion.predictX0 (out, xt, t);
+    auto terms = diffusionLosses (pred, x0, mask, o.weights, o.motionFeatures);
+    if (diffusion.prediction() == Prediction::epsilon)
+    {
+        // the epsilon ablation regresses the noise; the other terms act on the implied x0
+        auto eps = maskedMse (out, noise, mask);
+        terms.total = terms.total + o.weights.reconstruction * (eps - terms.reconstruction);
+        terms.reconstruction = eps;
+    }
+    return terms;
+}
+
+} // namespace ictus

@@ -1,0 +1,80 @@
+#include "diffusion/Sampler.h"
+
+#include "core/Error.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <cmath>
+
+namespace ictus
+{
+
+void SampleOptions::validate (int T) const
+{
+    check (steps >= 1 && steps <= T, "sampler: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
+    check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0, "sampler: eta must be in [0, 1], got " + std::to_string (eta));
+    check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
+           "sampler: guidance must be in [0, 20], got " + std::to_string (guidance));
+}
+
+torch::Generator seededGenerator (uint64_t seed)
+{
+    return at::make_generator<at::CPUGeneratorImpl> (seed);
+}
+
+namespace
+{
+/** Replaces the first K frames of x by the known frames noised to step t (fresh noise), or exactly when t < 0. */
+torch::Tensor constrain (const torch::Tensor& x, const torch::Tensor& known, const GaussianDiffusion& d, int64_t t,
+                         torch::Generator& gen)
+{
+    if (! known.defined() || known.size (1) == 0)
+        return x;
+    auto fixed = known;
+    if (t >= 0)
+    {
+        auto noise = torch::randn (known.sizes(), gen, known.options());
+        fixed = d.qSample (known, torch::full ({ known.size (0) }, t, torch::kInt64), noise);
+    }
+    const auto K = known.size (1);
+    return torch::cat ({ fixed, x.narrow (1, K, x.size (1) - K) }, 1);
+}
+
+torch::Tensor predict (Denoiser& den, const GaussianDiffusion& d, const torch::Tensor& x, int64_t t,
+                       const MusicCondition& cond, const MusicCondition* uncond, double guidance)
+{
+    auto tt = torch::full ({ x.size (0) }, t, torch::kInt64);
+    auto x0 = d.predictX0 (den->forward (x, tt, cond), x, tt);
+    if (guidance == 1.0)
+        return x0;
+    auto x0u = d.predictX0 (den->forward (x, tt, *uncond), x, tt);
+    return x0u + (x0 - x0u) * guidance;
+}
+} // namespace
+
+torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const MusicCondition& cond,
+                          const MusicCondition* uncond, const torch::Tensor& xT, const SampleOptions& o,
+                          torch::Generator& gen, const torch::Tensor& known, const StepCallback& onStep)
+{
+    o.validate (d.steps());
+    check (o.guidance == 1.0 || uncond != nullptr, "sampler: guidance needs the unconditional condition");
+    check (! known.defined() || (known.size (1) <= xT.size (1) && known.size (0) == xT.size (0)),
+           "sampler: the known prefix " + (known.defined() ? c10::str (known.sizes()) : std::string())
+               + " does not fit x_T " + c10::str (xT.sizes()));
+    torch::NoGradGuard noGrad;
+    const auto ts = respacedTimesteps (d.steps(), o.steps, o.spacing);
+    auto x = xT;
+    for (size_t i = 0; i < ts.size(); ++i)
+    {
+        if (onStep && ! onStep (static_cast<int> (i), static_cast<int> (ts.size())))
+            return {};
+        x = constrain (x, known, d, ts[i], gen);
+        auto x0 = predict (den, d, x, ts[i], cond, uncond, o.guidance);
+        const int64_t tPrev = i + 1 < ts.size() ? ts[i + 1] : -1;
+        auto noise = o.eta > 0.0 ? torch::randn (x.sizes(), gen, x.options()) : torch::Tensor();
+        x = d.ddimStep (x, x0, ts[i], tPrev, o.eta, noise);
+    }
+    return constrain (x, known, d, -1, gen);
+}
+
+} // namespace ictus

@@ -1,0 +1,42 @@
+#pragma once
+
+// DDIM sampling on respaced schedules with classifier-free guidance and prefix inpainting (the long-form and
+// incremental machinery constrains each window's first frames to motion that already exists).
+
+#include "diffusion/Denoiser.h"
+#include "diffusion/GaussianDiffusion.h"
+
+#include <functional>
+
+namespace ictus
+{
+
+/** The sampler's settings. */
+struct SampleOptions
+{
+    int steps = 50;                  ///< 1..T
+    Spacing spacing = Spacing::evenly;
+    double eta = 0.0;
+    double guidance = 1.0;           ///< x0 = x0(uncond) + s (x0(cond) - x0(uncond)); 1 = conditional only
+
+    /** Throws ictus::Error when out of range for a T-step diffusion. */
+    void validate (int T) const;
+};
+
+/** Called before each step with (step index, number of steps); returning false cancels the sampling. */
+using StepCallback = std::function<bool (int, int)>;
+
+/**
+    DDIM from x_T (B, T, 26) under the condition. When `known` (B, K, 26) is given, the first K frames are
+    inpainted: at every step they are replaced by q_sample(known, t) before the network sees them, and the
+    result's first K frames equal `known` exactly. `uncond` is the condition for guidance (needed when guidance
+    != 1). Returns the sample, or an undefined tensor when the callback cancelled.
+*/
+torch::Tensor ddimSample (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicCondition& cond,
+                          const MusicCondition* uncond, const torch::Tensor& xT, const SampleOptions& options,
+                          torch::Generator& gen, const torch::Tensor& known = {}, const StepCallback& onStep = {});
+
+/** A CPU generator seeded deterministically. */
+torch::Generator seededGenerator (uint64_t seed);
+
+} // namespace ictus

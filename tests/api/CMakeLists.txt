@@ -1,0 +1,3 @@
+ictus_add_test(test_api TORCH
+  SOURCES ConductorTest.cpp
+  LIBS ictus_api)

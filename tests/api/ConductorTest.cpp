@@ -1,0 +1,200 @@
+#include "api/ConductorImpl.h"
+#include "core/Error.h"
+#include "diffusion/DiffusionCheckpoint.h"
+#include "TestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+using namespace ictus;
+
+namespace
+{
+DiffusionModel tinyModel (bool guidanceTrained)
+{
+    DiffusionModelConfig c;
+    c.denoiser.layers = 1;
+    c.denoiser.latent = 32;
+    c.denoiser.ffn = 32;
+    c.denoiser.heads = 4;
+    c.denoiser.numFrames = 90;
+    c.trainedFrames = 60;
+    c.guidanceTrained = guidanceTrained;
+    DiffusionModel m (c);
+    torch::manual_seed (4);
+    torch::NoGradGuard noGrad;
+    for (auto& p : m->denoiser->parameters())
+        p.copy_ (torch::randn_like (p) * 0.2);
+    return m;
+}
+
+std::unique_ptr<Conductor> tinyConductor (bool guidanceTrained = true)
+{
+    return makeConductor (tinyModel (guidanceTrained), "test:tiny", "0");
+}
+
+MelFrames mel (int frames)
+{
+    MelFrames m;
+    m.frames = frames;
+    for (int i = 0; i < frames * 128; ++i)
+        m.values.push_back (0.5f + 0.4f * std::sin (0.01f * i));
+    return m;
+}
+
+GenerateOptions fast()
+{
+    GenerateOptions o;
+    o.steps = 3;
+    return o;
+}
+
+void expectErrorMentioning (const std::function<void()>& f, const std::string& words)
+{
+    try
+    {
+        f();
+        ADD_FAILURE() << "no error; expected one about " << words;
+    }
+    catch (const Error& e)
+    {
+        EXPECT_NE (std::string (e.what()).find (words), std::string::npos) << e.what();
+    }
+}
+
+std::string sha256sumOf (const std::string& path)
+{
+    std::string out;
+    if (auto* p = popen (("sha256sum '" + path + "'").c_str(), "r"))
+    {
+        char buf[128] = {};
+        if (fgets (buf, sizeof buf, p))
+            out = std::string (buf).substr (0, 64);
+        pclose (p);
+    }
+    return out;
+}
+} // namespace
+
+TEST (Conductor, GeneratesOneMotionFramePerThreeMelFrames)
+{
+    auto c = tinyConductor();
+    EXPECT_EQ (Conductor::motionFramesFor (900), 300);
+    EXPECT_EQ (Conductor::motionFramesFor (901), 301);
+    auto m = c->generate (mel (400), fast());
+    EXPECT_EQ (m.frames, 134);
+    EXPECT_EQ (m.xy.size(), size_t (134 * 26));
+    EXPECT_EQ (c->info().maxWindowFrames, 60);
+}
+
+TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)
+{
+    auto c = tinyConductor();
+    auto o = fast();
+    o.guidance = 2.0f;
+    auto a = c->generate (mel (300), o);
+    EXPECT_EQ (a.xy, c->generate (mel (300), o).xy);
+    auto more = c->extend (a, mel (600), o);
+    ASSERT_EQ (more.frames, 200);
+    EXPECT_TRUE (std::equal (a.xy.begin(), a.xy.end(), more.xy.begin()));
+}
+
+TEST (Conductor, BadInputsGiveClearErrors)
+{
+    auto c = tinyConductor (false);
+    expectErrorMentioning ([&] { c->generate (MelFrames(), fast()); }, "empty");
+    auto nan = mel (30);
+    nan.values[130] = std::nanf ("");
+    expectErrorMentioning ([&] { c->generate (nan, fast()); }, "NaN");
+    auto shortValues = mel (30);
+    shortValues.values.pop_back();
+    expectErrorMentioning ([&] { c->generate (shortValues, fast()); }, "values");
+    auto o = fast();
+    o.guidance = 3.0f;
+    expectErrorMentioning ([&] { c->generate (mel (30), o); }, "guidance");
+    o = fast();
+    o.steps = 0;
+    expectErrorMentioning ([&] { c->generate (mel (30), o); }, "steps");
+    o = fast();
+    o.windowFrames = 61;
+    expectErrorMentioning ([&] { c->generate (mel (300), o); }, "window");
+    Motion wrong;
+    wrong.frames = 5;
+    wrong.xy.resize (26 * 4);
+    expectErrorMentioning ([&] { c->extend (wrong, mel (300), fast()); }, "motion");
+    Motion tooLong;
+    tooLong.frames = 20;
+    tooLong.xy.resize (26 * 20);
+    expectErrorMentioning ([&] { c->extend (tooLong, mel (30), fast()); }, "motion so far");
+}
+
+TEST (Conductor, CancelFromAnotherThreadReturnsFinishedWindows)
+{
+    auto c = tinyConductor();
+    std::atomic<bool> cancel { false };
+    std::vector<double> progress;
+    Motion m;
+    std::thread worker ([&] {
+        m = c->generate (mel (90 * 60), fast(), [&] (double p) { progress.push_back (p); if (p > 0.3) cancel = true; }, &cancel);
+    });
+    worker.join();
+    EXPECT_GT (m.frames, 0);
+    EXPECT_LT (m.frames, 1800);
+    EXPECT_TRUE (std::is_sorted (progress.begin(), progress.end()));
+    auto rest = c->extend (m, mel (90 * 60), fast());
+    EXPECT_EQ (rest.frames, 1800);
+}
+
+TEST (Conductor, LoadsTheAuthorsCheckpointWithItsHash)
+{
+    ICTUS_REQUIRE_REFERENCE();
+    const auto path = test::referencePath ("golden/dc_denoiser_2layer_T300.tar");
+    auto c = Conductor::load (path);
+    EXPECT_EQ (c->info().maxWindowFrames, 300);
+    EXPECT_FALSE (c->info().supportsGuidance);
+    EXPECT_EQ (c->modelHash(), sha256sumOf (path));
+    EXPECT_NE (c->modelId().find ("dc_denoiser_2layer_T300"), std::string::npos);
+    auto m = c->generate (mel (450), fast());
+    EXPECT_EQ (m.frames, 150);
+}
+
+TEST (Conductor, RefusesFilesThatAreNotModels)
+{
+    expectErrorMentioning ([] { Conductor::load ("/nonexistent/model.ckpt"); }, "/nonexistent/model.ckpt");
+    const auto dir = test::tempDir ("conductor");
+    const auto path = dir + "/junk.ckpt";
+    std::FILE* f = std::fopen (path.c_str(), "wb");
+    std::fputs ("not a model", f);
+    std::fclose (f);
+    expectErrorMentioning ([&] { Conductor::load (path); }, "junk.ckpt");
+}
+
+TEST (Conductor, SavedCheckpointLoadsAndGeneratesTheSameMotion)
+{
+    auto model = tinyModel (true);
+    const auto path = test::tempDir ("conductor-ckpt") + "/tiny.ictus";
+    auto checkpoint = makeDiffusionCheckpoint (model, { { "name", "tiny-test-model" } });
+    saveCheckpoint (path, checkpoint);
+    auto loaded = Conductor::load (path);
+    EXPECT_EQ (loaded->modelId(), "tiny-test-model");
+    EXPECT_EQ (loaded->modelHash(), sha256sumOf (path));
+    EXPECT_TRUE (loaded->info().supportsGuidance);
+    auto o = fast();
+    o.guidance = 1.5f;
+    EXPECT_EQ (loaded->generate (mel (200), o).xy, makeConductor (model, "x", "0")->generate (mel (200), o).xy);
+}
+
+TEST (Conductor, ConvertedAuthorsCheckpointEqualsTheImportedOne)
+{
+    ICTUS_REQUIRE_REFERENCE();
+    const auto tar = test::referencePath ("golden/dc_denoiser_2layer_T300.tar");
+    const auto path = test::tempDir ("conductor-convert") + "/dc.ictus";
+    convertReferenceDiffusion (tar, path);
+    auto a = Conductor::load (tar)->generate (mel (300), fast());
+    auto b = Conductor::load (path)->generate (mel (300), fast());
+    EXPECT_EQ (a.xy, b.xy);
+    EXPECT_THROW (diffusionModelFrom (loadCheckpoint (path, "m2snet")), Error);
+}

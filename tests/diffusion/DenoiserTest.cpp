@@ -1,0 +1,133 @@
+#include "core/Error.h"
+#include "diffusion/Denoiser.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace ictus;
+
+namespace
+{
+DenoiserConfig smallConfig()
+{
+    DenoiserConfig c;
+    c.layers = 2;
+    c.latent = 32;
+    c.ffn = 16;
+    c.heads = 4;
+    c.numFrames = 64;
+    return c;
+}
+
+/** Gives every parameter (zero-initialised ones included) random values so no output is trivially zero. */
+void randomize (torch::nn::Module& m, uint64_t seed)
+{
+    torch::manual_seed (seed);
+    torch::NoGradGuard noGrad;
+    for (auto& p : m.parameters())
+        p.copy_ (torch::randn_like (p) * 0.2);
+}
+} // namespace
+
+TEST (Denoiser, PaperPresetHas5881562TrainableParameters)
+{
+    Denoiser d (DenoiserConfig::paper());
+    EXPECT_EQ (d->parameterCount(), 5881562); // spec §4.2
+}
+
+TEST (Denoiser, ParameterNamesAreTheReferenceKeys)
+{
+    Denoiser d (smallConfig());
+    auto params = d->named_parameters();
+    for (const auto* key : { "sequence_embedding", "joint_embed.weight", "time_embed.0.weight", "time_embed.2.bias",
+                             "proj.weight", "linear.bias", "out.weight",
+                             "temporal_decoder_blocks.0.sa_block.proj_out.emb_layers.1.weight",
+                             "temporal_decoder_blocks.1.ca_block.text_norm.weight",
+                             "temporal_decoder_blocks.1.ca_block.proj_out.out_layers.2.bias",
+                             "temporal_decoder_blocks.0.ffn.linear2.weight" })
+        EXPECT_TRUE (params.contains (key)) << key;
+    EXPECT_EQ (params.size(), size_t (13 + 2 * (14 + 16 + 10))); // top level 13; per layer sa 14, ca 16, ffn 10
+}
+
+TEST (Denoiser, FreshModelPredictsZeroBecauseOutputsAreZeroInitialised)
+{
+    Denoiser d (smallConfig());
+    auto cond = d->encode (torch::randn ({ 2, 40, 64 }));
+    auto y = d->forward (torch::randn ({ 2, 40, 26 }), torch::tensor ({ 3, 900 }, torch::kInt64), cond);
+    EXPECT_EQ (y.sizes(), (std::vector<int64_t> { 2, 40, 26 }));
+    EXPECT_EQ (y.abs().max().item<float>(), 0.0f);
+}
+
+TEST (Denoiser, FusedInferencePathEqualsTrainingPath)
+{
+    Denoiser d (smallConfig());
+    randomize (*d, 1);
+    auto x = torch::randn ({ 2, 40, 26 });
+    auto t = torch::tensor ({ 10, 700 }, torch::kInt64);
+    auto f = torch::randn ({ 2, 40, 64 });
+    auto train = d->forward (x, t, d->encode (f));
+    torch::NoGradGuard noGrad;
+    auto infer = d->forward (x, t, d->encode (f));
+    EXPECT_GT (train.abs().max().item<float>(), 1e-2f);
+    EXPECT_LT ((train - infer).abs().max().item<float>(), 1e-5f);
+}
+
+TEST (Denoiser, MaskedFramesDoNotInfluenceValidFrames)
+{
+    Denoiser d (smallConfig());
+    randomize (*d, 2);
+    torch::NoGradGuard noGrad;
+    auto x = torch::randn ({ 1, 30, 26 });
+    auto cond = d->encode (torch::randn ({ 1, 30, 64 }));
+    auto mask = (torch::arange (30) < 20).to (torch::kFloat32).unsqueeze (0);
+    auto t = torch::tensor ({ 500 }, torch::kInt64);
+    auto a = d->forward (x, t, cond, mask);
+    auto x2 = x.clone();
+    x2.narrow (1, 20, 10).normal_();
+    auto b = d->forward (x2, t, cond, mask);
+    EXPECT_LT ((a.narrow (1, 0, 20) - b.narrow (1, 0, 20)).abs().max().item<float>(), 1e-5f);
+    EXPECT_GT ((a.narrow (1, 20, 10) - b.narrow (1, 20, 10)).abs().max().item<float>(), 1e-3f);
+}
+
+TEST (Denoiser, UnconditionalEqualsZeroMusicFeatures)
+{
+    Denoiser d (smallConfig());
+    randomize (*d, 3);
+    torch::NoGradGuard noGrad;
+    auto x = torch::randn ({ 1, 25, 26 });
+    auto t = torch::tensor ({ 123 }, torch::kInt64);
+    auto a = d->forward (x, t, d->unconditional (1));
+    auto b = d->forward (x, t, d->encode (torch::zeros ({ 1, 25, 64 })));
+    EXPECT_LT ((a - b).abs().max().item<float>(), 1e-5f);
+}
+
+TEST (Denoiser, TimestepEmbeddingIsCosineHalfFirst)
+{
+    auto e = timestepEmbedding (torch::tensor ({ 0, 7 }, torch::kInt64), 128);
+    EXPECT_FLOAT_EQ (e[0][0].item<float>(), 1.0f);
+    EXPECT_FLOAT_EQ (e[0][64].item<float>(), 0.0f);
+    const double f1 = std::exp (-std::log (10000.0) / 64.0);
+    EXPECT_NEAR (e[1][1].item<float>(), std::cos (7.0 * f1), 1e-6);
+    EXPECT_NEAR (e[1][65].item<float>(), std::sin (7.0 * f1), 1e-6);
+}
+
+TEST (Denoiser, RefusesMoreFramesThanThePositionTable)
+{
+    Denoiser d (smallConfig());
+    auto cond = d->unconditional (1);
+    EXPECT_THROW (d->forward (torch::zeros ({ 1, 65, 26 }), torch::zeros ({ 1 }, torch::kInt64), cond), Error);
+    EXPECT_THROW (d->encode (torch::zeros ({ 1, 10, 63 })), Error);
+}
+
+TEST (Denoiser, ConfigRoundTripsThroughJson)
+{
+    auto c = smallConfig();
+    auto back = DenoiserConfig::fromJson (c.toJson());
+    EXPECT_EQ (back.layers, 2);
+    EXPECT_EQ (back.latent, 32);
+    EXPECT_EQ (back.numFrames, 64);
+    DenoiserConfig bad = c;
+    bad.heads = 5;
+    EXPECT_THROW (bad.validate(), Error);
+}

@@ -1,0 +1,143 @@
+// Motion of any length and incremental generation, with a tiny denoiser (2 layers, width 32, 120-frame windows)
+// trained here for a few hundred steps on smooth synthetic motion so that its samples are smooth: a seam would
+// then show as a jump larger than the steps inside windows. The music encoder is replaced by a cheap pooling
+// featurizer (the same 3:1 frame alignment) so that a 10-minute input runs in CI time on 2 cores.
+#include "core/Error.h"
+#include "diffusion/Losses.h"
+#include "TestModels.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace ictus;
+
+namespace
+{
+constexpr int window = 120, overlap = 30;
+
+struct Trained
+{
+    Denoiser den { test::smallDenoiser (window) };
+    GaussianDiffusion diffusion;
+};
+
+Trained& trained()
+{
+    static Trained* t = []
+    {
+        auto* r = new Trained();
+        torch::manual_seed (21);
+        auto gen = seededGenerator (21);
+        torch::optim::Adam adam (r->den->parameters(), torch::optim::AdamOptions (2e-3));
+        auto features = test::cheapFeaturizer() (test::syntheticMel (3 * window).unsqueeze (0)).expand ({ 16, window, 64 });
+        TrainingStepOptions o;
+        float last = 0;
+        for (int step = 0; step < 300; ++step)
+        {
+            auto x0 = test::syntheticMotion (16, window, gen);
+            auto terms = trainingStep (r->den, r->diffusion, x0, features, o, gen);
+            adam.zero_grad();
+            terms.total.backward();
+            torch::nn::utils::clip_grad_norm_ (r->den->parameters(), 0.5);
+            adam.step();
+            last = terms.reconstruction.item<float>();
+        }
+        std::printf ("[long-form] tiny model trained 300 steps, last x0 loss %.3g\n", last);
+        return r;
+    }();
+    return *t;
+}
+
+LongFormOptions options()
+{
+    LongFormOptions o;
+    o.window = window;
+    o.overlap = overlap;
+    o.sample.steps = 10;
+    o.seed = 3;
+    return o;
+}
+
+/** Largest per-frame step max_d |x[t+1] - x[t]| at the given boundary frames and elsewhere. */
+std::pair<float, float> boundaryAndInnerSteps (const torch::Tensor& x, const std::vector<WindowPlan>& plan)
+{
+    auto steps = (x.narrow (0, 1, x.size (0) - 1) - x.narrow (0, 0, x.size (0) - 1)).abs().amax (1);
+    auto isBoundary = torch::zeros ({ steps.size (0) }, torch::kBool);
+    for (const auto& w : plan)
+        if (w.known > 0)
+            isBoundary[w.start + w.known - 1] = true;
+    return { steps.masked_select (isBoundary).max().item<float>(), steps.masked_select (~isBoundary).max().item<float>() };
+}
+} // namespace
+
+TEST (LongForm, TenMinutesGive18000FramesWithoutSeams)
+{
+    auto& t = trained();
+    auto mel = test::syntheticMel (10 * 60 * 90);
+    auto o = options();
+    double lastProgress = -1;
+    bool monotonic = true;
+    LongFormControl control { [&] (double p) { monotonic = monotonic && p >= lastProgress; lastProgress = p; } };
+    auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, {}, o, control);
+    ASSERT_EQ (x.sizes(), (std::vector<int64_t> { 18000, 26 }));
+    EXPECT_TRUE (torch::isfinite (x).all().item<bool>());
+    auto plan = planWindows (0, 18000, window, overlap);
+    auto [boundary, inner] = boundaryAndInnerSteps (x, plan);
+    std::printf ("[long-form] %zu windows: largest step at boundaries %.4g, inside windows %.4g\n", plan.size(),
+                 boundary, inner);
+    EXPECT_LE (boundary, inner);
+    EXPECT_TRUE (monotonic);
+    EXPECT_DOUBLE_EQ (lastProgress, 1.0);
+}
+
+TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
+{
+    auto& t = trained();
+    auto mel = test::syntheticMel (90 * 40); // 40 s, arriving in pieces of 7, 13 and 20 s
+    auto o = options();
+    torch::Tensor sofar;
+    std::vector<WindowPlan> plan;
+    for (int seconds : { 7, 20, 40 })
+    {
+        auto part = mel.narrow (0, 0, 90 * seconds);
+        auto more = planWindows (sofar.defined() ? int (sofar.size (0)) : 0, 30 * seconds, window, overlap);
+        plan.insert (plan.end(), more.begin(), more.end());
+        auto next = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), part, sofar, o);
+        ASSERT_EQ (next.size (0), 30 * seconds);
+        if (sofar.defined())
+            EXPECT_TRUE (torch::equal (next.narrow (0, 0, sofar.size (0)), sofar)) << "the past was regenerated";
+        sofar = next;
+    }
+    auto [boundary, inner] = boundaryAndInnerSteps (sofar, plan);
+    std::printf ("[long-form] incremental: largest step at joins %.4g, elsewhere %.4g\n", boundary, inner);
+    EXPECT_LE (boundary, inner);
+}
+
+TEST (LongForm, CancelReturnsOnlyFinishedWindows)
+{
+    auto& t = trained();
+    std::atomic<bool> cancel { false };
+    int windowsSeen = 0;
+    LongFormControl control { [&] (double p) { if (p >= 2.0 / 10.0) cancel = true; ++windowsSeen; }, &cancel };
+    auto o = options();
+    auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (90 * 30), {}, o, control);
+    EXPECT_LT (x.size (0), 900);
+    EXPECT_GE (x.size (0), window);
+    EXPECT_EQ ((x.size (0) - window) % (window - overlap), 0) << "a partial window was returned";
+}
+
+TEST (LongForm, RefusesWindowsLongerThanThePositionTable)
+{
+    auto& t = trained();
+    auto o = options();
+    o.window = window + 1;
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (900), {}, o), Error);
+    o.window = window;
+    o.overlap = window;
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (900), {}, o), Error);
+    o.overlap = overlap;
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (90),
+                                    torch::zeros ({ 31, 26 }), o),
+                  Error);
+}

@@ -1,0 +1,106 @@
+#include "core/Error.h"
+#include "diffusion/Losses.h"
+#include "diffusion/Sampler.h"
+
+#include <gtest/gtest.h>
+
+using namespace ictus;
+
+namespace
+{
+/** (1, T, 26) with every value equal to `step` * frame index. */
+torch::Tensor ramp (int T, float step)
+{
+    return (torch::arange (T, torch::kFloat32) * step).view ({ 1, T, 1 }).expand ({ 1, T, 26 }).contiguous();
+}
+
+float value (const torch::Tensor& t)
+{
+    return t.item<float>();
+}
+} // namespace
+
+TEST (Losses, PerfectPredictionOfARampLeavesOnlyTheElbowAndHeadTerms)
+{
+    auto x = ramp (3, 0.01f);
+    auto l = diffusionLosses (x, x, {}, LossWeights());
+    EXPECT_FLOAT_EQ (value (l.reconstruction), 0.0f);
+    EXPECT_FLOAT_EQ (value (l.velocity), 0.0f);
+    EXPECT_NEAR (value (l.elbow), 1e-4, 1e-9);
+    EXPECT_NEAR (value (l.head), 1e-4, 1e-9);
+    EXPECT_NEAR (value (l.total), -0.1 * 1e-4 + 0.1 * 1e-4, 1e-10); // code sign: the elbow term is subtracted
+    LossWeights paper;
+    paper.elbowSign = ElbowSign::paper;
+    EXPECT_NEAR (value (diffusionLosses (x, x, {}, paper).total), 0.1 * 1e-4 + 0.1 * 1e-4, 1e-10);
+}
+
+TEST (Losses, ReconstructionIsMaskedMeanOverFrames)
+{
+    auto x0 = torch::zeros ({ 1, 3, 26 });
+    auto pred = x0.clone();
+    pred[0][0].fill_ (1.0f);
+    pred[0][1].fill_ (2.0f);
+    auto mask = torch::tensor ({ { 1.0f, 1.0f, 0.0f } });
+    EXPECT_FLOAT_EQ (value (diffusionLosses (pred, x0, mask, {}).reconstruction), (1.0f + 4.0f) / 2.0f);
+    EXPECT_FLOAT_EQ (value (diffusionLosses (pred, x0, {}, {}).reconstruction), (1.0f + 4.0f) / 3.0f);
+    EXPECT_FLOAT_EQ (value (diffusionLosses (pred, x0, mask, {}).mse), (26.0f + 4.0f * 26.0f) / 78.0f);
+}
+
+TEST (Losses, VelocityAndHeadTermsOfOneDisplacedValue)
+{
+    auto x0 = torch::zeros ({ 1, 3, 26 });
+    auto pred = x0.clone();
+    pred[0][1][0] = 1.0f; // head dimension 0, frame 1: +1 then -1
+    auto l = diffusionLosses (pred, x0, {}, {});
+    EXPECT_FLOAT_EQ (value (l.velocity), 2.0f / (2 * 26));
+    EXPECT_FLOAT_EQ (value (l.head), 2.0f / (2 * 10));
+    EXPECT_FLOAT_EQ (value (l.elbow), 0.0f);
+    EXPECT_NEAR (value (l.total), value (l.reconstruction) + 0.1 * 2.0 / 52 + 0.1 * 0.1, 1e-6);
+}
+
+TEST (Losses, ElbowTermIsClampedAt2e4)
+{
+    auto x0 = torch::zeros ({ 1, 2, 26 });
+    auto pred = x0.clone();
+    pred[0][1].narrow (0, 14, 8).fill_ (1.0f); // elbows and wrists (joints 7-10) move by 1
+    auto l = diffusionLosses (pred, x0, {}, {});
+    EXPECT_FLOAT_EQ (value (l.elbow), 1.0f);
+    const double expected = value (l.reconstruction) + 0.1 * value (l.velocity) - 0.1 * 2e-4;
+    EXPECT_NEAR (value (l.total), expected, 1e-6);
+}
+
+TEST (Losses, FeatureTermIsL1OfEncodedMotion)
+{
+    auto x0 = torch::zeros ({ 1, 2, 26 });
+    auto pred = torch::full ({ 1, 2, 26 }, 0.5f);
+    auto l = diffusionLosses (pred, x0, {}, {}, [] (const torch::Tensor& m) { return m * 2.0; });
+    EXPECT_FLOAT_EQ (value (l.feature), 1.0f);
+}
+
+TEST (Losses, RefusesMismatchedShapes)
+{
+    EXPECT_THROW (diffusionLosses (torch::zeros ({ 1, 3, 26 }), torch::zeros ({ 1, 4, 26 }), {}, {}), Error);
+}
+
+TEST (Losses, WholeSampleDropoutZeroesEntireSamplesAtTheRate)
+{
+    auto gen = seededGenerator (5);
+    auto f = torch::ones ({ 2000, 10, 4 });
+    auto d = dropCondition (f, TrainingSwitches(), gen);
+    auto perSample = d.sum ({ 1, 2 });
+    EXPECT_TRUE (((perSample == 0) | (perSample == 40)).all().item<bool>()); // never a partial sample
+    EXPECT_NEAR ((perSample == 0).to (torch::kFloat32).mean().item<float>(), 0.1, 0.02);
+}
+
+TEST (Losses, FaithfulFrameDropoutZeroesSingleFrames)
+{
+    auto gen = seededGenerator (6);
+    TrainingSwitches s;
+    s.faithfulFrameDropout = true;
+    auto d = dropCondition (torch::ones ({ 200, 50, 4 }), s, gen);
+    auto perFrame = d.sum (2);
+    EXPECT_TRUE (((perFrame == 0) | (perFrame == 4)).all().item<bool>());
+    EXPECT_NEAR ((perFrame == 0).to (torch::kFloat32).mean().item<float>(), 0.1, 0.01);
+    auto perSample = d.sum ({ 1, 2 });
+    EXPECT_GT (((perSample > 0) & (perSample < 200)).sum().item<int64_t>(), 150); // partial samples
+}

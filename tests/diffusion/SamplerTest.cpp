@@ -1,0 +1,144 @@
+#include "core/Error.h"
+#include "diffusion/LongForm.h"
+#include "diffusion/Sampler.h"
+#include "TestModels.h"
+
+#include <gtest/gtest.h>
+
+using namespace ictus;
+
+namespace
+{
+struct Fixture
+{
+    Denoiser den { test::smallDenoiser (64) };
+    GaussianDiffusion diffusion;
+    MusicCondition cond, uncond;
+    torch::Tensor xT;
+
+    Fixture()
+    {
+        test::randomizeParameters (*den, 11);
+        torch::NoGradGuard noGrad;
+        cond = den->encode (torch::randn ({ 1, 40, 64 }));
+        uncond = den->unconditional (1);
+        xT = torch::randn ({ 1, 40, 26 });
+    }
+
+    torch::Tensor sample (double guidance, int steps = 10, uint64_t seed = 1, double eta = 0.0)
+    {
+        SampleOptions o;
+        o.steps = steps;
+        o.guidance = guidance;
+        o.eta = eta;
+        auto gen = seededGenerator (seed);
+        return ddimSample (den, diffusion, cond, &uncond, xT, o, gen);
+    }
+
+    /** The plain conditional DDIM loop, written out from the definition. */
+    torch::Tensor conditionalByHand (const MusicCondition& c, int steps)
+    {
+        torch::NoGradGuard noGrad;
+        auto ts = respacedTimesteps (1000, steps, Spacing::evenly);
+        auto x = xT;
+        for (size_t i = 0; i < ts.size(); ++i)
+        {
+            auto x0 = den->forward (x, torch::tensor ({ ts[i] }), c);
+            x = diffusion.ddimStep (x, x0, ts[i], i + 1 < ts.size() ? ts[i + 1] : -1, 0.0, {});
+        }
+        return x;
+    }
+};
+} // namespace
+
+TEST (Sampler, GuidanceScaleOneEqualsConditionalSampling)
+{
+    Fixture f;
+    auto guided = f.sample (1.0);
+    EXPECT_TRUE (torch::equal (guided, f.conditionalByHand (f.cond, 10)));
+    EXPECT_GT (guided.abs().max().item<float>(), 1e-3f);
+}
+
+TEST (Sampler, GuidanceScaleZeroIsUnconditionalAndTwoDiffers)
+{
+    Fixture f;
+    EXPECT_LT ((f.sample (0.0) - f.conditionalByHand (f.uncond, 10)).abs().max().item<float>(), 1e-5f);
+    EXPECT_GT ((f.sample (2.0) - f.sample (1.0)).abs().max().item<float>(), 1e-3f);
+}
+
+TEST (Sampler, GuidanceWithoutAnUnconditionalBranchIsRefused)
+{
+    Fixture f;
+    SampleOptions o;
+    o.guidance = 3.0;
+    auto gen = seededGenerator (0);
+    EXPECT_THROW (ddimSample (f.den, f.diffusion, f.cond, nullptr, f.xT, o, gen), Error);
+    o.guidance = 1.0;
+    o.steps = 0;
+    EXPECT_THROW (ddimSample (f.den, f.diffusion, f.cond, nullptr, f.xT, o, gen), Error);
+}
+
+TEST (Sampler, EtaZeroIgnoresTheSeedAndEtaOneUsesIt)
+{
+    Fixture f;
+    EXPECT_TRUE (torch::equal (f.sample (1.0, 10, 1), f.sample (1.0, 10, 2)));
+    EXPECT_TRUE (torch::equal (f.sample (1.0, 10, 3, 1.0), f.sample (1.0, 10, 3, 1.0)));
+    EXPECT_FALSE (torch::equal (f.sample (1.0, 10, 3, 1.0), f.sample (1.0, 10, 4, 1.0)));
+}
+
+TEST (Sampler, KnownPrefixIsKeptExactly)
+{
+    Fixture f;
+    auto known = torch::randn ({ 1, 12, 26 });
+    SampleOptions o;
+    o.steps = 5;
+    auto gen = seededGenerator (0);
+    auto x = ddimSample (f.den, f.diffusion, f.cond, nullptr, f.xT, o, gen, known);
+    EXPECT_TRUE (torch::equal (x.narrow (1, 0, 12), known));
+}
+
+TEST (Sampler, CallbackCancelsBeforeAStep)
+{
+    Fixture f;
+    SampleOptions o;
+    int calls = 0;
+    auto gen = seededGenerator (0);
+    auto x = ddimSample (f.den, f.diffusion, f.cond, nullptr, f.xT, o, gen, {}, [&] (int i, int) { ++calls; return i < 3; });
+    EXPECT_FALSE (x.defined());
+    EXPECT_EQ (calls, 4);
+}
+
+TEST (Sampler, LongFormIsDeterministicPerSeed)
+{
+    Denoiser den (test::smallDenoiser (64));
+    test::randomizeParameters (*den, 12);
+    GaussianDiffusion d;
+    LongFormOptions o;
+    o.window = 60;
+    o.sample.steps = 4;
+    auto mel = test::syntheticMel (600);
+    auto a = generateLongForm (den, d, test::cheapFeaturizer(), mel, {}, o);
+    auto b = generateLongForm (den, d, test::cheapFeaturizer(), mel, {}, o);
+    o.seed = 9;
+    auto c = generateLongForm (den, d, test::cheapFeaturizer(), mel, {}, o);
+    EXPECT_EQ (a.sizes(), (std::vector<int64_t> { 200, 26 }));
+    EXPECT_TRUE (torch::equal (a, b));
+    EXPECT_FALSE (torch::equal (a, c));
+}
+
+TEST (Sampler, WindowPlanCoversThePieceWithOverlapsAndFullLastWindow)
+{
+    auto plan = planWindows (0, 250, 100, 25);
+    ASSERT_EQ (plan.size(), 3u);
+    EXPECT_EQ (plan[0].start, 0);
+    EXPECT_EQ (plan[0].known, 0);
+    EXPECT_EQ (plan[1].start, 75);
+    EXPECT_EQ (plan[1].end, 175);
+    EXPECT_EQ (plan[1].known, 25);
+    EXPECT_EQ (plan[2].start, 150); // the last window stays full length: a longer overlap
+    EXPECT_EQ (plan[2].end, 250);
+    EXPECT_EQ (plan[2].known, 25);
+    for (const auto& w : planWindows (0, 18000, 120, 30))
+        EXPECT_LE (w.end - w.start, 120);
+    EXPECT_TRUE (planWindows (50, 50, 100, 25).empty());
+}
