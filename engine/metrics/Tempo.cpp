@@ -43,7 +43,7 @@ torch::Tensor normalizedAutocorrelation (const torch::Tensor& frames, int win)
     while (fftSize < 2 * win - 1)
         fftSize *= 2;
     const auto spectrum = torch::fft::rfft (frames * window, fftSize, 1);
-    const auto power = spectrum.abs().square(); // |X|^2, as librosa autocorrelate
+    const auto power = torch::view_as_real (spectrum).square().sum (-1); // |X|^2, as librosa autocorrelate
     const auto ac = torch::fft::irfft (power, fftSize, 1).narrow (1, 0, win);
     auto peak = std::get<0> (ac.abs().max (1, true));
     peak = torch::where (peak < std::numeric_limits<double>::min(), torch::ones_like (peak), peak);
