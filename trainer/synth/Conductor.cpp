@@ -14,15 +14,15 @@ ConductorStyle drawConductorStyle (uint64_t seed)
 {
     Random rng (seed);
     ConductorStyle s;
-    s.size = rng.uniform (0.10, 0.22);
+    s.size = rng.uniform (0.14, 0.28);
     s.dynamicRange = rng.uniform (0.3, 0.75);
     s.centreX = rng.uniform (-0.05, 0.03);
-    s.height = rng.uniform (-0.01, 0.09);
+    s.height = rng.uniform (-0.04, 0.05);
     s.rebound = rng.uniform (0.25, 0.7);
     s.smoothness = rng.uniform();
-    s.click = rng.uniform (0.0, 0.25);
-    s.lead = rng.uniform (0.0, 0.12);
-    s.timingJitter = rng.uniform (0.0, 0.025);
+    s.click = rng.uniform (0.0, 0.15);
+    s.lead = rng.uniform (0.0, 0.08);
+    s.timingJitter = rng.uniform (0.0, 0.02);
     s.leftActivity = rng.uniform (0.3, 1.0);
     s.leftSmoothing = rng.uniform (0.12, 0.4);
     s.restAtSide = rng.chance (0.4);
@@ -33,7 +33,7 @@ ConductorStyle drawConductorStyle (uint64_t seed)
     s.torso = 0.27 * rng.uniform (0.93, 1.07);
     s.hipWidth = 0.126 * rng.uniform (0.9, 1.1);
     s.neck = 0.072 * rng.uniform (0.85, 1.15);
-    s.jitter = rng.logUniform (0.0003, 0.002);
+    s.jitter = rng.logUniform (0.0002, 0.0012);
     s.outlierRate = rng.logUniform (0.0005, 0.006);
     return s;
 }
@@ -42,7 +42,7 @@ namespace
 {
 
 /** Elbow of a two-bone arm reaching for the wrist; the elbow bends outwards and down. Moves the wrist into reach. */
-V solveElbow (V shoulder, V& wrist, double upper, double lower, double outward)
+V solveElbow (V shoulder, V& wrist, double upper, double lower, double outward, const V* previous)
 {
     V d = wrist - shoulder;
     double len = std::max (d.length(), 1e-6);
@@ -52,8 +52,12 @@ V solveElbow (V shoulder, V& wrist, double upper, double lower, double outward)
     const double a = std::acos (std::clamp ((upper * upper + reach * reach - lower * lower) / (2 * upper * reach), -1.0, 1.0));
     auto rotate = [&] (double angle) { return shoulder + V { d.x * std::cos (angle) - d.y * std::sin (angle), d.x * std::sin (angle) + d.y * std::cos (angle) } * upper; };
     const V e1 = rotate (a), e2 = rotate (-a);
-    auto score = [&] (V e) { return outward * (e.x - shoulder.x) + 0.5 * (e.y - shoulder.y); };
-    return score (e1) > score (e2) ? e1 : e2;
+    auto score = [&] (V e) { return 0.6 * outward * (e.x - shoulder.x) + (e.y - shoulder.y); };
+    if (previous == nullptr)
+        return score (e1) > score (e2) ? e1 : e2;
+    // keep the elbow on its side between frames (no flips), preferring outwards and down
+    auto cost = [&] (V e) { return (e - *previous).length() - 0.02 * score (e); };
+    return cost (e1) < cost (e2) ? e1 : e2;
 }
 
 /** Sum of bumps at strong beats: exp(-((t - tb) / w)^2) weighted by beat strength and dynamics. */
@@ -143,24 +147,34 @@ private:
 
     void setArm (Motion& m, int f, V shoulder, V wrist, int elbowJoint, int wristJoint, double outward)
     {
-        const V elbow = solveElbow (shoulder, wrist, style.upperArm, style.forearm, outward);
+        V& previous = outward < 0 ? rightElbowBefore : leftElbowBefore;
+        const V elbow = solveElbow (shoulder, wrist, style.upperArm, style.forearm, outward, f > 0 ? &previous : nullptr);
+        previous = elbow;
         set (m, f, elbowJoint, elbow);
         set (m, f, wristJoint, wrist);
     }
 
     int currentFrame = 0;
+    V rightElbowBefore, leftElbowBefore;
     static constexpr int rightWrist_ = skeleton::rightWrist, leftWrist_ = skeleton::leftWrist;
 };
 
 /** Jitter on every coordinate and occasional outlier frames (a joint thrown off for 1-2 frames). */
 void addPoseNoise (Motion& m, const ConductorStyle& style, Random& rng)
 {
+    // AR(1) jitter per coordinate (a pose estimator's error is partly smooth), stationary std = style.jitter
+    constexpr double rho = 0.6;
+    std::vector<double> state (std::size_t (layout::joints) * 2, 0.0);
     for (int f = 0; f < m.frames; ++f)
         for (int j = 0; j < layout::joints; ++j)
         {
-            const double scale = (j >= 7 && j <= 10) ? 1.5 : 1.0;
+            const double scale = (j >= 7 && j <= 10) ? 1.5 : j <= 4 ? 0.4 : 1.0; // face keypoints are found more precisely
             for (int c = 0; c < 2; ++c)
-                m.xy[(std::size_t (f) * layout::joints + std::size_t (j)) * 2 + std::size_t (c)] += float (rng.normal (0, style.jitter * scale));
+            {
+                double& e = state[std::size_t (j * 2 + c)];
+                e = rho * e + std::sqrt (1 - rho * rho) * rng.normal (0, style.jitter * scale);
+                m.xy[(std::size_t (f) * layout::joints + std::size_t (j)) * 2 + std::size_t (c)] += float (e);
+            }
         }
     for (int f = 0; f < m.frames; ++f)
     {

@@ -27,6 +27,38 @@ void HandPath::add (Key key)
     path.push_back (key);
 }
 
+namespace
+{
+
+V bezier (const Key& a, const Key& b, double u)
+{
+    const V p1 = a.pos + a.out, p2 = b.pos + b.in;
+    const double v = 1 - u;
+    return a.pos * (v * v * v) + p1 * (3 * v * v * u) + p2 * (3 * v * u * u) + b.pos * (u * u * u);
+}
+
+/** The Bezier parameter at a fraction of the move's arc length (so the speed follows the warp exactly). */
+double parameterAtArc (const Key& a, const Key& b, double fraction)
+{
+    constexpr int steps = 48;
+    double cumulative[steps + 1] = { 0 };
+    V previous = a.pos;
+    for (int i = 1; i <= steps; ++i)
+    {
+        const V p = bezier (a, b, i / double (steps));
+        cumulative[i] = cumulative[i - 1] + (p - previous).length();
+        previous = p;
+    }
+    if (cumulative[steps] < 1e-9)
+        return fraction;
+    const double target = fraction * cumulative[steps];
+    const int i = int (std::lower_bound (cumulative + 1, cumulative + steps, target) - cumulative);
+    const double span = std::max (1e-12, cumulative[i] - cumulative[i - 1]);
+    return (i - 1 + std::clamp ((target - cumulative[i - 1]) / span, 0.0, 1.0)) / steps;
+}
+
+} // namespace
+
 V HandPath::at (double time) const
 {
     if (path.empty())
@@ -38,10 +70,8 @@ V HandPath::at (double time) const
     const auto next = std::upper_bound (path.begin(), path.end(), time, [] (double t, const Key& k) { return t < k.time; });
     const Key& a = *(next - 1);
     const Key& b = *next;
-    const double u = warp ((time - a.time) / (b.time - a.time), a.sharpness, a.click);
-    const V p1 = a.pos + a.out, p2 = b.pos + b.in;
-    const double v = 1 - u;
-    return a.pos * (v * v * v) + p1 * (3 * v * v * u) + p2 * (3 * v * u * u) + b.pos * (u * u * u);
+    const double fraction = warp ((time - a.time) / (b.time - a.time), a.sharpness, a.click);
+    return bezier (a, b, parameterAtArc (a, b, fraction));
 }
 
 Body restBody (const ConductorStyle& style)
@@ -72,7 +102,7 @@ class RightHandBuilder
 public:
     RightHandBuilder (const Score& s, const ConductorStyle& st, const Body& b, Random& r) : score (s), style (st), body (b), rng (r)
     {
-        centre = body.rightShoulder + V { style.centreX, style.height };
+        centre = body.rightShoulder + V { -0.07 + style.centreX, 0.13 + style.height };
     }
 
     HandPath build()

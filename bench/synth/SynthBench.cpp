@@ -1,0 +1,70 @@
+// Throughput of the synthetic data generator: one 60-s folder end to end, and each stage.
+#include "synth/SynthData.h"
+
+#include "audio/MelSpectrogram.h"
+#include "audio/Resampler.h"
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+using namespace ictus;
+using namespace ictus::synth;
+
+namespace
+{
+
+void folder (benchmark::State& state)
+{
+    const std::string dir = (std::filesystem::temp_directory_path() / "ictus_bench_synth").string();
+    uint64_t seed = 0;
+    for (auto _ : state)
+        writeClip (generateClip (clipSeed (1, "train", int (seed++))), dir, false);
+    state.counters["folders_per_hour_per_core"] = benchmark::Counter (double (state.iterations()) * 3600.0, benchmark::Counter::kIsRate);
+    std::filesystem::remove_all (dir);
+}
+
+void compose (benchmark::State& state)
+{
+    uint64_t seed = 0;
+    for (auto _ : state)
+        benchmark::DoNotOptimize (composeScore (seed++));
+}
+
+void render (benchmark::State& state)
+{
+    uint64_t seed = 0;
+    for (auto _ : state)
+    {
+        const Score score = composeScore (seed);
+        benchmark::DoNotOptimize (renderScore (score, drawRenderChain (seed++), int (state.range (0))));
+    }
+}
+
+void mel (benchmark::State& state)
+{
+    const StereoAudio audio = renderScore (composeScore (3), drawRenderChain (3), 44100);
+    for (auto _ : state)
+        benchmark::DoNotOptimize (melSpectrogram (resample (audio.mono(), 44100, 22050)));
+}
+
+void conduct (benchmark::State& state)
+{
+    uint64_t seed = 0;
+    for (auto _ : state)
+    {
+        const Score score = composeScore (seed);
+        benchmark::DoNotOptimize (conductScore (score, drawConductorStyle (seed), seed));
+        ++seed;
+    }
+}
+
+} // namespace
+
+BENCHMARK (folder)->Unit (benchmark::kSecond)->Iterations (4);
+BENCHMARK (compose)->Unit (benchmark::kMillisecond);
+BENCHMARK (render)->Arg (44100)->Arg (22050)->Unit (benchmark::kSecond)->Iterations (3);
+BENCHMARK (mel)->Unit (benchmark::kSecond)->Iterations (3);
+BENCHMARK (conduct)->Unit (benchmark::kMillisecond)->Iterations (10);
+
+BENCHMARK_MAIN();

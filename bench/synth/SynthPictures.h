@@ -1,0 +1,18 @@
+#pragma once
+
+#include "core/Types.h"
+
+#include <string>
+#include <vector>
+
+namespace ictus::synth
+{
+
+/** Draws a row of skeleton frames (limbs of §8, wrist traces of the previous 30 frames) into a PNG. */
+void drawFrames (const Motion& motion, const std::vector<int>& frames, const std::string& pngPath);
+
+/** Draws the wrists' 2D paths over [from, to) seconds and the summed-speed envelope with true and motion beats. */
+void drawTrajectory (const Motion& motion, const std::vector<double>& trueBeats, const std::vector<double>& motionBeats,
+                     double from, double to, const std::string& title, const std::string& pngPath);
+
+} // namespace ictus::synth
