@@ -123,6 +123,7 @@ struct Mp4Encoder::State
         audio->time_base = { 1, outRate };
         if (format->oformat->flags & AVFMT_GLOBALHEADER)
             audio->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+        av_opt_set (audio->priv_data, "aac_coder", "fast", 0); // the default two-loop search costs ~4x the CPU
         check (avcodec_open2 (audio, codec, nullptr), "cannot open the AAC encoder");
         audioStream = avformat_new_stream (format, nullptr);
         checkPointer (audioStream, "cannot add the audio stream");
