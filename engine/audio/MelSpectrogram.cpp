@@ -136,6 +136,11 @@ MelFrames melSpectrogram (const std::vector<float>& samples22k)
     return resizeFrames (normalizeMel (power, power.maxValue()), power.frames, t90);
 }
 
+MelFrames melFromSamples (const std::vector<float>& mono, int sampleRate)
+{
+    return melSpectrogram (resample (mono, sampleRate, layout::sampleRate));
+}
+
 std::vector<float> loadForMel (const std::string& path, double maxSeconds)
 {
     const MonoAudio mono = decodeMono (path);

@@ -57,6 +57,9 @@ MelFrames resizeFrames (const std::vector<float>& normalized, int srcFrames, int
     Throws ictus::Error when the audio is shorter than one 90 Hz frame (245 samples). */
 MelFrames melSpectrogram (const std::vector<float>& samples22k);
 
+/** Resample mono audio at any rate to 22050 Hz + melSpectrogram (for audio already in memory, e.g. synthesized). */
+MelFrames melFromSamples (const std::vector<float>& mono, int sampleRate);
+
 /** Decode + resample to 22050 Hz + melSpectrogram. maxSeconds > 0 keeps only the first maxSeconds of the
     resampled audio (the DC visualization's 60-s cap); 0 keeps everything. Decoder errors propagate. */
 MelFrames melFromFile (const std::string& path, double maxSeconds = 0.0);

@@ -167,3 +167,32 @@ TEST (Decoder, TruncatedMp3IsAnErrorNotACrash)
         EXPECT_NE (std::string (e.what()).find (cut), std::string::npos) << e.what();
     }
 }
+
+TEST (Decoder, EverySampleFormatScalesToTheSameSignal)
+{
+    // u8, s16, s24 (decoded as s32), s32, f32, f64, and planar float (vorbis) all give the 0.4-amplitude tone
+    const std::string dir = test::tempDir ("decoder-formats");
+    for (std::string codec : { "pcm_u8", "pcm_s16le", "pcm_s24le", "pcm_s32le", "pcm_f32le", "pcm_f64le" })
+    {
+        const std::string path = dir + "/" + codec + ".wav";
+        ASSERT_TRUE (test::ffmpegConvert (stereoWav(), path, "-c:a " + codec));
+        const MonoAudio mono = decodeMono (path);
+        ASSERT_EQ (mono.samples.size(), frames) << codec;
+        const double tolerance = codec == "pcm_u8" ? 5e-3 : 1e-4;
+        EXPECT_NEAR (test::toneAmplitude (mono.samples, 440.0, rate, 0, rate), 0.4, tolerance) << codec;
+    }
+}
+
+TEST (Decoder, SixChannelsMixToTheirMean)
+{
+    const std::string dir = test::tempDir ("decoder-51"), path = dir + "/six.wav";
+    std::vector<float> interleaved;
+    for (std::size_t i = 0; i < std::size_t (rate); ++i)
+        for (int c = 0; c < 6; ++c)
+            interleaved.push_back (0.1f * float (c)); // constant levels 0, 0.1 ... 0.5: mean 0.25
+    test::writeWav (path, interleaved, rate, 6, true);
+    const MonoAudio mono = decodeMono (path);
+    EXPECT_EQ (mono.sourceChannels, 6);
+    ASSERT_EQ (mono.samples.size(), std::size_t (rate));
+    EXPECT_NEAR (mono.samples[1000], 0.25f, 1e-6f);
+}

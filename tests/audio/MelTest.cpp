@@ -163,3 +163,13 @@ TEST (Mel, FromFileReportsAMissingFile)
         EXPECT_NE (std::string (e.what()).find ("/nonexistent/music.mp3"), std::string::npos) << e.what();
     }
 }
+
+TEST (Mel, FromFileAt44100EqualsResampledInMemory)
+{
+    const auto y = test::synthMusic (3.0, 44100);
+    const std::string path = test::tempDir ("mel-44k") + "/music.wav";
+    test::writeWav (path, y, 44100, 1, true);
+    const MelFrames fromFile = melFromFile (path), inMemory = melFromSamples (y, 44100);
+    ASSERT_EQ (fromFile.frames, 270);
+    EXPECT_EQ (fromFile.values, inMemory.values);
+}
