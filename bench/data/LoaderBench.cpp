@@ -9,9 +9,11 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <fcntl.h>
 #include <filesystem>
 #include <iostream>
+#include <sys/resource.h>
 #include <unistd.h>
 
 using namespace ictus;
@@ -101,6 +103,37 @@ void busyFor (double seconds)
             x = x * 1.0000001 + 1e-9;
 }
 
+/** CPU seconds used by the whole process (all threads) so far. */
+double processCpuSeconds()
+{
+    rusage r {};
+    ::getrusage (RUSAGE_SELF, &r);
+    return double (r.ru_utime.tv_sec + r.ru_stime.tv_sec) + 1e-6 * double (r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+}
+
+/** CPU seconds used by the calling thread. */
+double threadCpuSeconds()
+{
+    timespec t {};
+    ::clock_gettime (CLOCK_THREAD_CPUTIME_ID, &t);
+    return double (t.tv_sec) + 1e-9 * double (t.tv_nsec);
+}
+
+double cpuAtStart = 0.0, consumerCpuAtStart = 0.0;
+
+void startCpu()
+{
+    cpuAtStart = processCpuSeconds();
+    consumerCpuAtStart = threadCpuSeconds();
+}
+
+/** Loader CPU per batch (all threads but the consumer's), which does not depend on how loaded the machine is. */
+void reportCpu (benchmark::State& state)
+{
+    const double cpu = processCpuSeconds() - cpuAtStart - (threadCpuSeconds() - consumerCpuAtStart);
+    state.counters["loader_cpu_ms_per_batch"] = 1e3 * cpu / double (std::max<int64_t> (state.iterations(), 1));
+}
+
 void report (benchmark::State& state, BatchLoader& loader)
 {
     const auto stats = loader.waitStats();
@@ -117,8 +150,10 @@ void BM_LoaderThroughput (benchmark::State& state)
     BatchLoader loader (dataset, benchOptions (int (state.range (0))));
     loader.next(); // workers started and the queue filling
     loader.resetWaitStats();
+    cpuAtStart = processCpuSeconds();
     for (auto _ : state)
         benchmark::DoNotOptimize (loader.next().mel.data_ptr());
+    reportCpu (state, 0.0);
     report (state, loader);
 }
 
@@ -128,8 +163,10 @@ void BM_LoaderThroughputMemoryMap (benchmark::State& state)
     BatchLoader loader (mappedDataset, benchOptions (int (state.range (0))));
     loader.next();
     loader.resetWaitStats();
+    cpuAtStart = processCpuSeconds();
     for (auto _ : state)
         benchmark::DoNotOptimize (loader.next().mel.data_ptr());
+    reportCpu (state, 0.0);
     report (state, loader);
 }
 
@@ -150,6 +187,7 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
     BatchLoader loader (dataset, benchOptions (int (state.range (0))));
     const double step = double (state.range (1)) / 1000.0;
     loader.next();
+    busyFor (0.5); // let the workers fill the prefetch queue, as during a real run
     loader.resetWaitStats();
     for (auto _ : state)
     {
@@ -163,8 +201,9 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
 
 BENCHMARK (BM_LoaderThroughput)->Arg (2)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
 BENCHMARK (BM_LoaderThroughputMemoryMap)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
-BENCHMARK (BM_LoaderColdCache)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (20);
 BENCHMARK (BM_LoaderWithTrainingStep)->Args ({ 2, 100 })->Args ({ 2, 300 })->Args ({ 2, 1000 })->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (12);
+// Last: it leaves the files out of the page cache.
+BENCHMARK (BM_LoaderColdCache)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (20);
 
 int main (int argc, char** argv)
 {
