@@ -98,6 +98,7 @@ struct StreamingMel::Impl
     int emitted = 0;
     float runningMax = 0.0f;
     std::vector<float> scratch;     ///< resampled block
+    bool finished = false;
 };
 
 StreamingMel::StreamingMel (const StreamingMelOptions& options) : impl (std::make_unique<Impl> (options)) {}
@@ -107,6 +108,7 @@ StreamingMel& StreamingMel::operator= (StreamingMel&&) noexcept = default;
 
 void StreamingMel::push (const float* samples, std::size_t count, MelFrames& out)
 {
+    check (! impl->finished, "streaming mel: push() after finish(); call reset() to start a new stream");
     std::vector<float>& y = impl->scratch; // reused: no allocation per block once warmed up
     y.clear();
     impl->resampler.push (samples, count, y);
@@ -117,6 +119,9 @@ void StreamingMel::push (const float* samples, std::size_t count, MelFrames& out
 
 void StreamingMel::finish (MelFrames& out)
 {
+    if (impl->finished)
+        return;
+    impl->finished = true;
     std::vector<float> y;
     impl->resampler.finish (y);
     impl->frameLimit = stftFrameCount (impl->samples22k + y.size());

@@ -48,10 +48,12 @@ public:
     StreamingMel (StreamingMel&&) noexcept;
     StreamingMel& operator= (StreamingMel&&) noexcept;
 
-    /** Feeds count mono samples at the input rate and appends the newly final 90 Hz frames to out. */
+    /** Feeds count mono samples at the input rate and appends the newly final 90 Hz frames to out.
+        Throws ictus::Error after finish() (reset() first). */
     void push (const float* samples, std::size_t count, MelFrames& out);
 
-    /** Ends the stream (zero padding after the last sample, as §2's centred STFT) and appends the last frames. */
+    /** Ends the stream (zero padding after the last sample, as §2's centred STFT) and appends the last frames, so
+        that the total is melFrameCount(resampled length). A second call does nothing. */
     void finish (MelFrames& out);
 
     /** Starts a new stream with the same options (forgets audio, frames and the running max). */

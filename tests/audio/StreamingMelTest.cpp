@@ -171,3 +171,16 @@ TEST (StreamingMel, RejectsBadOptions)
     o.floorPower = -1.0f;
     EXPECT_THROW (StreamingMel { o }, Error);
 }
+
+TEST (StreamingMel, FinishTwiceAddsNothingAndPushAfterFinishThrows)
+{
+    StreamingMel mel;
+    MelFrames out;
+    const auto y = test::sine (440.0, 0.3, 22050, 22050);
+    mel.push (y.data(), y.size(), out);
+    mel.finish (out);
+    ASSERT_EQ (out.frames, 90);
+    mel.finish (out);
+    EXPECT_EQ (out.frames, 90);
+    EXPECT_THROW (mel.push (y.data(), y.size(), out), Error);
+}
