@@ -4,6 +4,8 @@
 
 #include <vector>
 
+// Pinned to librosa 0.10.0 / 0.10.1 semantics; engine/metrics/README.md lists every rule and edge case.
+
 namespace ictus
 {
 
