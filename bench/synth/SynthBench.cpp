@@ -20,8 +20,26 @@ void folder (benchmark::State& state)
     uint64_t seed = 0;
     for (auto _ : state)
         writeClip (generateClip (clipSeed (1, "train", int (seed++))), dir, false);
-    state.counters["folders_per_hour_per_core"] = benchmark::Counter (double (state.iterations()) * 3600.0, benchmark::Counter::kIsRate);
     std::filesystem::remove_all (dir);
+}
+
+/** generateDataset on every core: 10 folders (10 minutes of data); reports the projection for 10 hours. */
+void dataset (benchmark::State& state)
+{
+    const std::string dir = (std::filesystem::temp_directory_path() / "ictus_bench_synth_set").string();
+    double seconds = 0;
+    for (auto _ : state)
+    {
+        SynthOptions options;
+        options.outDir = dir;
+        options.hours = 10.0 / 60.0;
+        options.seed = 3;
+        seconds += generateDataset (options).seconds;
+        std::filesystem::remove_all (dir);
+    }
+    const double perFolder = seconds / double (state.iterations()) / 10.0;
+    state.counters["wall_s_per_folder"] = perFolder;
+    state.counters["projected_10h_minutes"] = perFolder * 600.0 / 60.0;
 }
 
 void compose (benchmark::State& state)
@@ -62,6 +80,7 @@ void conduct (benchmark::State& state)
 } // namespace
 
 BENCHMARK (folder)->Unit (benchmark::kSecond)->Iterations (4);
+BENCHMARK (dataset)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (compose)->Unit (benchmark::kMillisecond);
 BENCHMARK (render)->Arg (44100)->Arg (22050)->Unit (benchmark::kSecond)->Iterations (3);
 BENCHMARK (mel)->Unit (benchmark::kSecond)->Iterations (3);

@@ -151,4 +151,35 @@ void drawTrajectory (const Motion& m, const std::vector<double>& trueBeats, cons
     save (surface, pngPath);
 }
 
+void drawMel (const MelFrames& mel, const std::vector<double>& trueBeats, double from, double to, const std::string& pngPath)
+{
+    const int f0 = int (from * layout::melFps), f1 = std::min (mel.frames, int (to * layout::melFps)), w = f1 - f0, h = layout::melBins * 2;
+    cairo_surface_t* surface = cairo_image_surface_create (CAIRO_FORMAT_RGB24, w, h + 20);
+    unsigned char* data = cairo_image_surface_get_data (surface);
+    const int stride = cairo_image_surface_get_stride (surface);
+    cairo_surface_flush (surface);
+    for (int y = 0; y < h + 20; ++y)
+        for (int x = 0; x < w; ++x)
+        {
+            const float v = y < h ? mel.at (f0 + x, y / 2) : 1.0f;
+            auto* px = reinterpret_cast<uint32_t*> (data + y * stride) + x;
+            const auto c = uint32_t (std::clamp (v, 0.0f, 1.0f) * 255.0f);
+            *px = y < h ? (c << 16) | (uint32_t (std::pow (v, 2.0f) * 200) << 8) | (255 - c) : 0xFFFFFFu;
+        }
+    cairo_surface_mark_dirty (surface);
+    cairo_t* cr = cairo_create (surface);
+    cairo_set_source_rgb (cr, 1, 1, 1);
+    cairo_set_line_width (cr, 1);
+    for (double t : trueBeats)
+        if (t >= from && t < to)
+        {
+            cairo_move_to (cr, (t - from) * layout::melFps + 0.5, h);
+            cairo_line_to (cr, (t - from) * layout::melFps + 0.5, h + 20);
+            cairo_set_source_rgb (cr, 0.1, 0.1, 0.1);
+            cairo_stroke (cr);
+        }
+    cairo_destroy (cr);
+    save (surface, pngPath);
+}
+
 } // namespace ictus::synth

@@ -80,29 +80,46 @@ void measure (uint64_t seed, Stats& s)
     }
 }
 
+/** The first clip (dataset seed order) with a loud tutti where the left hand mirrors the right. */
+uint64_t findMirroringClip (double& at)
+{
+    for (uint64_t k = 0; k < 200; ++k)
+        for (const Beat& b : composeScore (mixSeed (clipSeed (k, "train", 0) + 1)).beats)
+            if (b.left == LeftHand::mirror && b.index == 0 && b.time > 3 && b.time < 50)
+            {
+                at = b.time + 2.0;
+                return k;
+            }
+    at = 10;
+    return 0;
+}
+
 void pictures (const std::string& dir)
 {
-    const uint64_t clip = clipSeed (2, "train", 0);
-    const Score score = composeScore (mixSeed (clip + 1));
-    const ConductorStyle style = drawConductorStyle (mixSeed (clip + 3));
-    const Motion m = conductScore (score, style, mixSeed (clip + 4));
-    const auto beats = trueBeats (score);
-    double from = beats.empty() ? 0.0 : std::floor (beats.front());
-    drawFrames (m, { int (from * 30) + 30, int (from * 30) + 45, int (from * 30) + 60, int (from * 30) + 75 }, dir + "/frames.png");
+    double at = 0;
+    const uint64_t k = findMirroringClip (at);
+    const SynthClip clip = generateClip (clipSeed (k, "train", 0));
+    const Motion& m = clip.motion;
+    const auto beats = trueBeats (clip.score);
+    std::vector<int> frames;
+    for (int i = 0; i < 5; ++i)
+        frames.push_back (int (at * 30) + 6 * i);
+    drawFrames (m, frames, dir + "/frames.png");
     char title[160];
     const auto bc = beatAlignment (beats, motionBeats (m).seconds, 0.1);
-    std::snprintf (title, sizeof title, "%s, first meter %d/%d, BC(true beats) = %.2f", score.key.c_str(),
-                   score.meters.empty() ? 4 : score.meters.front().numerator, score.meters.empty() ? 4 : score.meters.front().denominator, bc.score);
-    drawTrajectory (m, beats, motionBeats (m).seconds, from, from + 8, title, dir + "/trajectory.png");
-    for (uint64_t k = 3; k < 5; ++k)
+    std::snprintf (title, sizeof title, "dataset seed %llu train/0, %s, BC(true beats) = %.2f", (unsigned long long) k, clip.score.key.c_str(), bc.score);
+    drawTrajectory (m, beats, motionBeats (m).seconds, at - 4, at + 4, title, dir + "/trajectory.png");
+    drawMel (clip.mel, beats, at - 4, at + 4, dir + "/mel.png");
+    std::printf ("pictures: dataset seed %llu train/0 around %.1f s\n", (unsigned long long) k, at);
+    for (uint64_t s = 3; s < 5; ++s)
     {
-        const uint64_t c = clipSeed (k, "train", 0);
+        const uint64_t c = clipSeed (s, "train", 0);
         const Score sc = composeScore (mixSeed (c + 1));
         const Motion mo = conductScore (sc, drawConductorStyle (mixSeed (c + 3)), mixSeed (c + 4));
         const auto b = trueBeats (sc);
         const double start = b.empty() ? 0.0 : std::floor (b[b.size() / 2]);
-        std::snprintf (title, sizeof title, "clip seed %llu, %s", (unsigned long long) k, sc.key.c_str());
-        drawTrajectory (mo, b, motionBeats (mo).seconds, start, start + 8, title, dir + "/trajectory_" + std::to_string (k) + ".png");
+        std::snprintf (title, sizeof title, "dataset seed %llu train/0, %s", (unsigned long long) s, sc.key.c_str());
+        drawTrajectory (mo, b, motionBeats (mo).seconds, start, start + 8, title, dir + "/trajectory_" + std::to_string (s) + ".png");
     }
 }
 

@@ -35,7 +35,7 @@ double beatScore (uint64_t seed)
 
 TEST (SynthConductor, MotionBeatsFallOnTrueBeats)
 {
-    // The generator's ceiling: measured 0.8x over 40 clips (docs/synth/README.md); a random beat grid scores ~0.4.
+    // The generator's ceiling: about 0.81 over 200 clips (docs/synth/README.md); beats shifted by half a beat score far lower.
     std::vector<double> scores;
     for (uint64_t seed = 0; seed < 40; ++seed)
         scores.push_back (beatScore (seed));

@@ -29,7 +29,7 @@ std::vector<Run> leftRuns (const Score& score, const ConductorStyle& style, Rand
             runs.push_back ({ t0, t1, mode });
     }
     for (Run& r : runs)
-        if (r.mode != LeftHand::rest && ! rng.chance (style.leftActivity))
+        if (r.mode != LeftHand::rest && ! rng.chance (r.mode == LeftHand::mirror ? 0.9 : style.leftActivity))
             r.mode = LeftHand::rest;
     return runs;
 }
