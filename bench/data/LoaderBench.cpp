@@ -150,10 +150,10 @@ void BM_LoaderThroughput (benchmark::State& state)
     BatchLoader loader (dataset, benchOptions (int (state.range (0))));
     loader.next(); // workers started and the queue filling
     loader.resetWaitStats();
-    cpuAtStart = processCpuSeconds();
+    startCpu();
     for (auto _ : state)
         benchmark::DoNotOptimize (loader.next().mel.data_ptr());
-    reportCpu (state, 0.0);
+    reportCpu (state);
     report (state, loader);
 }
 
@@ -163,10 +163,10 @@ void BM_LoaderThroughputMemoryMap (benchmark::State& state)
     BatchLoader loader (mappedDataset, benchOptions (int (state.range (0))));
     loader.next();
     loader.resetWaitStats();
-    cpuAtStart = processCpuSeconds();
+    startCpu();
     for (auto _ : state)
         benchmark::DoNotOptimize (loader.next().mel.data_ptr());
-    reportCpu (state, 0.0);
+    reportCpu (state);
     report (state, loader);
 }
 
@@ -189,12 +189,14 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
     loader.next();
     busyFor (0.5); // let the workers fill the prefetch queue, as during a real run
     loader.resetWaitStats();
+    startCpu();
     for (auto _ : state)
     {
         auto b = loader.next();
         busyFor (step);
         benchmark::DoNotOptimize (b.mel.data_ptr());
     }
+    reportCpu (state);
     report (state, loader);
 }
 } // namespace
