@@ -9,6 +9,13 @@ int main (int argc, char** argv)
 {
     CLI::App app { "Ictus: music in, orchestral conductor motion out (Diffusion-Conductor)", "ictus" };
     app.require_subcommand (1);
+    ictus::cli::addGenerateCommand (app);
+    ictus::cli::addImportCommand (app);
+    ictus::cli::addInfoCommand (app);
+    ictus::cli::addSynthDataCommand (app);
+    ictus::cli::addTrainContrastiveCommand (app);
+    ictus::cli::addTrainDiffusionCommand (app);
+    ictus::cli::addEvaluateCommand (app);
     try
     {
         app.parse (argc, argv);

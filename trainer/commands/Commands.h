@@ -5,6 +5,28 @@
 namespace ictus::cli
 {
 
-// One add<Name>Command (CLI::App&) per subcommand, each in commands/<Name>Command.cpp.
+/** `ictus info CKPT`: prints a checkpoint's kind, config and metadata. */
+void addInfoCommand (CLI::App& app);
+
+/** `ictus import FILE --out CKPT`: converts the authors' PyTorch checkpoints to Ictus checkpoints. */
+void addImportCommand (CLI::App& app);
+
+/** `ictus generate --audio FILE --model CKPT --out DIR`: conducts a piece of music. */
+void addGenerateCommand (CLI::App& app);
+
+/** `ictus train-diffusion --data DIR --music-encoder CKPT --out CKPT`: the diffusion stage. */
+void addTrainDiffusionCommand (CLI::App& app);
+
+/** `ictus train-contrastive --data DIR --out CKPT`: the M2S-Net stage. */
+void addTrainContrastiveCommand (CLI::App& app);
+
+/** `ictus evaluate --data DIR --model CKPT`: the paper's metrics under the paper or corrected protocol. */
+void addEvaluateCommand (CLI::App& app);
+
+/** `ictus synth-data --out DIR --hours H --seed S`: a synthetic dataset in ConductorMotion100's layout. */
+void addSynthDataCommand (CLI::App& app);
+
+/** The bundled default model (resources/models/default.ictus) found beside the executable or the source tree. */
+std::string defaultModelPath();
 
 } // namespace ictus::cli

@@ -1,0 +1,132 @@
+#include "CliTestSupport.h"
+#include "TestSupport.h"
+#include "models/Checkpoint.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using namespace ictus;
+using test::runIctus;
+
+namespace
+{
+const char* const tinyDenoiser = " --layers 1 --positions 120 --window 2 --batch 2 --workers 1 --threads 1 --log-every 1 --val-every 2 --val-batches 1";
+
+std::string trainContrastive (const std::string& data, const std::string& out)
+{
+    return "train-contrastive --data " + data + " --out " + out + " --steps 4 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1";
+}
+
+void expectCleanError (const test::CommandResult& r, const std::string& mention)
+{
+    EXPECT_NE (r.exitCode, 0);
+    EXPECT_EQ (r.err.rfind ("error: ", 0), 0u) << r.err;
+    EXPECT_NE (r.err.find (mention), std::string::npos) << r.err;
+    EXPECT_LE (std::count (r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+void expectSameTensors (const std::string& a, const std::string& b)
+{
+    const auto first = loadCheckpoint (a), second = loadCheckpoint (b);
+    ASSERT_EQ (first.tensors.size(), second.tensors.size());
+    for (std::size_t i = 0; i < first.tensors.size(); ++i)
+    {
+        EXPECT_EQ (first.tensors[i].first, second.tensors[i].first);
+        EXPECT_TRUE (torch::equal (first.tensors[i].second, second.tensors[i].second)) << first.tensors[i].first;
+    }
+}
+} // namespace
+
+TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
+{
+    const auto top = runIctus ("--help");
+    EXPECT_EQ (top.exitCode, 0);
+    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "synth-data" })
+    {
+        EXPECT_NE (top.out.find (command), std::string::npos) << command;
+        const auto help = runIctus (std::string (command) + " --help");
+        EXPECT_EQ (help.exitCode, 0) << command;
+        EXPECT_NE (help.out.find ("--"), std::string::npos) << command;
+    }
+}
+
+TEST (Cli, BadInputGivesOneErrorLineAndNonZeroExit)
+{
+    const auto dir = test::tempDir ("cli-bad");
+    expectCleanError (runIctus ("generate --audio " + dir + "/missing.wav --out " + dir + "/o"), "missing.wav");
+    std::ofstream (dir + "/noise.wav") << "this is not audio";
+    std::ofstream (dir + "/fake.ictus") << "not a checkpoint";
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --model " + dir + "/fake.ictus --out " + dir + "/o"), "fake.ictus");
+    expectCleanError (runIctus ("info " + dir + "/fake.ictus"), "fake.ictus");
+    fs::create_directories (dir + "/empty");
+    expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --music-encoder " + dir + "/fake.ictus"), "");
+    expectCleanError (runIctus ("frobnicate"), "frobnicate");
+    EXPECT_FALSE (fs::exists (dir + "/o"));
+    EXPECT_FALSE (fs::exists (dir + "/m.ictus"));
+}
+
+TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
+{
+    const auto dir = test::tempDir ("cli-e2e");
+    test::writeTinyDataset (dir + "/data", 4, 1, 2, 8);
+    const auto contrastive = runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus"));
+    ASSERT_EQ (contrastive.exitCode, 0) << contrastive.err;
+    EXPECT_NE (contrastive.out.find ("hard"), std::string::npos) << contrastive.out;
+    const auto diffusion = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                                     + "/dc.ictus --steps 4" + tinyDenoiser);
+    ASSERT_EQ (diffusion.exitCode, 0) << diffusion.err;
+    EXPECT_TRUE (fs::exists (dir + "/dc.ictus.log.jsonl"));
+    const auto wrongKind = runIctus ("generate --audio x --model " + dir + "/m2snet.ictus --out " + dir + "/g");
+    EXPECT_NE (wrongKind.exitCode, 0);
+
+    const auto eval = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 2 --json "
+                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1");
+    ASSERT_EQ (eval.exitCode, 0) << eval.err;
+    for (auto row : { "ground truth", "mean pose", "random other clip", "dc" })
+        EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
+    std::ifstream report (dir + "/report.html");
+    const std::string html ((std::istreambuf_iterator<char> (report)), std::istreambuf_iterator<char>());
+    EXPECT_NE (html.find ("<svg"), std::string::npos);
+    const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
+    EXPECT_EQ (paper.exitCode, 0) << paper.err;
+
+    test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/g --steps 2 --gltf --mp4 --width 160 --height 120 --threads 1");
+    ASSERT_EQ (gen.exitCode, 0) << gen.err;
+    for (auto ext : { ".npy", ".json", ".glb", ".mp4" })
+        EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
+    const auto info = runIctus ("info " + dir + "/dc.ictus");
+    EXPECT_EQ (info.exitCode, 0);
+    EXPECT_NE (info.out.find ("diffusion-conductor"), std::string::npos);
+}
+
+TEST (Cli, ResumedRunEndsWithTheSameWeightsAsAnUninterruptedOne)
+{
+    const auto dir = test::tempDir ("cli-resume");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --ema 0.9" + tinyDenoiser;
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/whole.ictus --steps 6").exitCode, 0);
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 3").exitCode, 0);
+    const auto resumed = runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 6 --resume");
+    ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
+    EXPECT_NE (resumed.out.find ("resumed"), std::string::npos);
+    expectSameTensors (dir + "/whole.ictus", dir + "/parts.ictus");
+}
+
+TEST (Cli, ImportsTheAuthorsCheckpoints)
+{
+    ICTUS_REQUIRE_REFERENCE();
+    const auto dir = test::tempDir ("cli-import");
+    for (auto [file, kind] : { std::pair { "public-weights/M2SNet_test_official_pretrained.pt", "m2snet" },
+                               std::pair { "public-weights/M2SGAN_official_pretrained.pt", "m2sgan" },
+                               std::pair { "golden/dc_denoiser_2layer_T300.tar", "diffusion-conductor" } })
+    {
+        const auto out = dir + "/" + kind + ".ictus";
+        const auto r = runIctus ("import " + test::referencePath (file) + " --out " + out);
+        ASSERT_EQ (r.exitCode, 0) << r.err;
+        EXPECT_EQ (loadCheckpoint (out).kind, kind);
+    }
+}

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+
+namespace ictus::test
+{
+
+/** What a run of the `ictus` executable printed and returned. */
+struct CommandResult
+{
+    int exitCode = -1;
+    std::string out, err;
+};
+
+/** Runs `ictus <arguments>` (a shell-quoted argument string), capturing stdout and stderr. */
+CommandResult runIctus (const std::string& arguments);
+
+/** Writes a small dataset in ConductorMotion100 layout: clips of `seconds` whose motion follows a beat in the mel. */
+void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds);
+
+/** Writes a mono 16-bit WAV file of a click track. */
+void writeClickWav (const std::string& path, double seconds, double bpm, int sampleRate = 22050);
+
+} // namespace ictus::test

@@ -1,0 +1,32 @@
+#include "commands/Commands.h"
+#include "core/Threads.h"
+
+#include <filesystem>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+std::string defaultModelPath()
+{
+    const char* override = std::getenv ("ICTUS_DEFAULT_MODEL");
+    if (override != nullptr && *override != 0)
+        return override;
+    std::vector<fs::path> candidates;
+    std::error_code ec;
+    const auto exe = fs::read_symlink ("/proc/self/exe", ec);
+    if (! ec)
+    {
+        candidates.push_back (exe.parent_path() / "../../resources/models/default.ictus"); // build/trainer/ictus
+        candidates.push_back (exe.parent_path() / "../share/ictus/default.ictus");          // an installed tree
+    }
+    candidates.push_back (fs::path (ICTUS_SOURCE_DIR) / "resources/models/default.ictus");
+    for (const auto& c : candidates)
+        if (fs::exists (c, ec))
+            return fs::weakly_canonical (c).string();
+    return (fs::path (ICTUS_SOURCE_DIR) / "resources/models/default.ictus").string();
+}
+
+} // namespace ictus::cli

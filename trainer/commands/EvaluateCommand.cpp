@@ -1,0 +1,67 @@
+// `ictus evaluate`: MSE, FGD, Beat Consistency, Diversity and SE of a model, baselines and reference rows.
+#include "commands/Commands.h"
+#include "commands/Evaluation.h"
+#include "commands/HtmlReport.h"
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+
+#include <cstdio>
+#include <fstream>
+
+namespace ictus::cli
+{
+
+namespace
+{
+struct EvaluateArgs
+{
+    EvaluationSettings settings;
+    std::string json, report, log;
+};
+
+void runEvaluate (const EvaluateArgs& args)
+{
+    const auto evaluation = evaluate (args.settings);
+    std::fputs (metricTable (evaluation).c_str(), stdout);
+    if (! args.json.empty())
+    {
+        writeFileAtomically (args.json, [&] (const std::string& temp) {
+            std::ofstream out (temp);
+            out << evaluationJson (evaluation).dump (2) << '\n';
+            if (! out.flush())
+                throw Error (args.json, "cannot write the results");
+        });
+        std::printf ("wrote %s\n", args.json.c_str());
+    }
+    if (! args.report.empty())
+    {
+        writeHtmlReport (args.report, evaluation, args.log);
+        std::printf ("wrote %s\n", args.report.c_str());
+    }
+}
+} // namespace
+
+void addEvaluateCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand ("evaluate", "Evaluate a model with MSE, FGD, Beat Consistency, Diversity and SE");
+    auto args = std::make_shared<EvaluateArgs>();
+    auto& s = args->settings;
+    command->add_option ("--data", s.data, "Dataset root in ConductorMotion100 layout")->required()->check (CLI::ExistingDirectory);
+    command->add_option ("--split", s.split, "Split to evaluate")->capture_default_str();
+    command->add_option ("--model", s.model, "The diffusion checkpoint to evaluate")->check (CLI::ExistingFile);
+    command->add_option ("--baseline", s.baselines, "More systems (diffusion or M2S-GAN checkpoints); repeatable")->check (CLI::ExistingFile);
+    command->add_option ("--features", s.features, "The ST-GCN feature extractor (an m2snet checkpoint)")->required()->check (CLI::ExistingFile);
+    command->add_option ("--protocol", s.protocol, "paper (the reference's evaluation, quirks included) or corrected")->check (CLI::IsMember ({ "paper", "corrected" }))->capture_default_str();
+    command->add_option ("--steps", s.steps, "DDIM steps (the paper protocol's reference uses 1000)")->check (CLI::Range (1, 1000))->capture_default_str();
+    command->add_option ("--guidance", s.guidance, "Guidance scale")->capture_default_str();
+    command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
+    command->add_option ("--clips", s.clips, "Evaluate only the first N clips (0 = all)")->check (CLI::NonNegativeNumber);
+    command->add_flag ("!--estimated-beats", s.trueBeats, "Corrected protocol: always track the music's beats, even where truth.json has them");
+    command->add_option ("--json", args->json, "Write the results as JSON");
+    command->add_option ("--report", args->report, "Write a self-contained HTML report");
+    command->add_option ("--log", args->log, "A training log (.log.jsonl) whose loss curves go into the report")->check (CLI::ExistingFile);
+    command->add_option ("--threads", s.threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    command->callback ([args] { runEvaluate (*args); });
+}
+
+} // namespace ictus::cli

@@ -1,0 +1,249 @@
+#include "commands/Evaluation.h"
+#include "api/Conductor.h"
+#include "core/Error.h"
+#include "core/Threads.h"
+#include "data/Dataset.h"
+#include "metrics/BeatConsistency.h"
+#include "metrics/Beats.h"
+#include "metrics/Metrics.h"
+#include "models/Checkpoint.h"
+#include "models/M2SGan.h"
+#include "models/MotionEncoder.h"
+#include "support/Progress.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+namespace
+{
+torch::Tensor toTensor (const Motion& m) { return torch::from_blob (const_cast<float*> (m.xy.data()), { m.frames, 13, 2 }).clone(); }
+
+Motion fromTensor (const torch::Tensor& t)
+{
+    auto c = t.to (torch::kFloat32).contiguous().view ({ -1, 26 });
+    Motion m;
+    m.frames = int (c.size (0));
+    m.xy.assign (c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+    return m;
+}
+
+Motion fitLength (Motion m, int frames)
+{
+    const std::size_t width = 26;
+    if (m.frames >= frames)
+        m.xy.resize (std::size_t (frames) * width);
+    else
+        for (int f = m.frames; f < frames; ++f)
+            m.xy.insert (m.xy.end(), m.xy.end() - long (width), m.xy.end());
+    m.frames = frames;
+    return m;
+}
+
+std::vector<double> truthBeats (const std::string& folder)
+{
+    std::ifstream in (folder + "/truth.json");
+    if (! in)
+        return {};
+    const auto truth = nlohmann::json::parse (in, nullptr, false);
+    if (truth.is_discarded() || ! truth.contains ("beats"))
+        return {};
+    return truth["beats"].get<std::vector<double>>();
+}
+
+SystemResult meanPose (const std::vector<Motion>& truth)
+{
+    std::vector<double> sum (26, 0.0);
+    int64_t frames = 0;
+    for (const auto& m : truth)
+        for (int f = 0; f < m.frames; ++f, ++frames)
+            for (int i = 0; i < 26; ++i)
+                sum[std::size_t (i)] += m.xy[std::size_t (f) * 26 + std::size_t (i)];
+    SystemResult r { "mean pose" };
+    for (const auto& m : truth)
+    {
+        Motion p { m.frames, {} };
+        for (int f = 0; f < m.frames; ++f)
+            for (int i = 0; i < 26; ++i)
+                p.xy.push_back (float (sum[std::size_t (i)] / double (frames)));
+        r.motions.push_back (std::move (p));
+    }
+    return r;
+}
+
+SystemResult randomOtherClip (const std::vector<Motion>& truth, uint64_t seed)
+{
+    SystemResult r { "random other clip" };
+    std::mt19937_64 rng (seed);
+    const int n = int (truth.size());
+    for (int i = 0; i < n; ++i)
+    {
+        const int other = n < 2 ? i : (i + 1 + int (rng() % uint64_t (n - 1))) % n;
+        r.motions.push_back (fitLength (truth[std::size_t (other)], truth[std::size_t (i)].frames));
+    }
+    return r;
+}
+
+SystemResult generated (const std::string& path, const Evaluation& e, const std::vector<Motion>& truth)
+{
+    const auto& s = e.settings;
+    const auto checkpoint = loadCheckpoint (path);
+    SystemResult r { fs::path (path).stem().string() + " (" + checkpoint.kind + ")" };
+    Progress progress ("generate " + fs::path (path).filename().string(), int64_t (e.mels.size()), "clips");
+    if (checkpoint.kind == "m2sgan")
+    {
+        M2SGanGenerator generator;
+        loadModule (*generator, checkpoint);
+        PieceGeneration options;
+        options.faithful = s.protocol == "paper";
+        for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
+        {
+            options.seed = s.seed + i;
+            const auto mel = torch::from_blob (const_cast<float*> (e.mels[i].values.data()), { e.mels[i].frames, 128 });
+            r.motions.push_back (fitLength (fromTensor (generatePiece (generator, mel, options)), truth[i].frames));
+        }
+    }
+    else
+    {
+        auto conductor = Conductor::load (path);
+        GenerateOptions options;
+        options.steps = s.steps;
+        options.guidance = s.guidance;
+        for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
+        {
+            options.seed = s.seed + i;
+            r.motions.push_back (fitLength (conductor->generate (e.mels[i], options), truth[i].frames));
+        }
+    }
+    progress.finish();
+    return r;
+}
+
+MotionEncoder featureExtractor (const std::string& path)
+{
+    const auto checkpoint = loadCheckpoint (path);
+    if (checkpoint.kind != "m2snet")
+        throw Error (path, "not a feature extractor", "kind m2snet (an ST-GCN from train-contrastive or import)", "kind " + checkpoint.kind);
+    MotionEncoder encoder;
+    loadModule (*encoder, checkpoint, "motion_encoder.");
+    encoder->eval();
+    return encoder;
+}
+
+ClipTensors featuresOf (MotionEncoder& encoder, const std::vector<Motion>& motions)
+{
+    c10::InferenceMode guard;
+    ClipTensors features;
+    for (const auto& m : motions)
+        features.push_back (encoder->features (toTensor (m).unsqueeze (0)).back()[0].clone());
+    return features;
+}
+
+void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truthMotion, const ClipTensors& truthFeatures,
+                  const ClipTensors& features)
+{
+    const bool paper = e.settings.protocol == "paper";
+    ClipTensors motion;
+    for (const auto& m : r.motions)
+        motion.push_back (toTensor (m));
+    auto& out = r.metrics;
+    out["mse"] = motionMse (motion, truthMotion);
+    out["se_l1"] = featureL1 (features, truthFeatures);
+    out["latent_mse"] = featureMse (features, truthFeatures);
+    out["fgd"] = (paper ? fgdPaper (truthFeatures, features) : fgdCorrected (truthFeatures, features)).distance;
+    if (features.size() >= 2)
+        out["diversity"] = paper ? diversityPaper (features, e.settings.seed) : diversityCorrected (features, e.settings.seed);
+    std::vector<BeatScore> forward, backward;
+    for (std::size_t i = 0; i < r.motions.size(); ++i)
+    {
+        const auto beats = motionBeats (r.motions[i]);
+        if (paper)
+            forward.push_back (beatConsistencyPaper (musicBeats (e.mels[i]).frames, beats.frames));
+        else
+        {
+            const auto both = beatConsistencyCorrected (e.musicBeatSeconds[i], beats.seconds);
+            forward.push_back (both.musicToMotion);
+            backward.push_back (both.motionToMusic);
+        }
+    }
+    out["bc"] = meanBeatScore (forward).mean;
+    if (! paper)
+        out["bc_motion_to_music"] = meanBeatScore (backward).mean;
+}
+} // namespace
+
+Evaluation evaluate (const EvaluationSettings& settings)
+{
+    check (settings.protocol == "paper" || settings.protocol == "corrected", "--protocol must be paper or corrected");
+    if (settings.features.empty())
+        throw Error ("--features CKPT is required: the ST-GCN feature extractor for FGD, Diversity and SE (a train-contrastive checkpoint)");
+    setThreadCount (settings.threads);
+    Evaluation e { settings };
+    const ConductorDataset data (settings.data, settings.split, BadFolderPolicy::skip);
+    const int n = settings.clips > 0 ? std::min (settings.clips, data.size()) : data.size();
+    std::vector<Motion> truth;
+    for (int i = 0; i < n; ++i)
+    {
+        e.clipNames.push_back (data.clip (i).name);
+        e.mels.push_back (data.readMel (i));
+        truth.push_back (data.readMotion (i));
+        auto beats = settings.trueBeats ? truthBeats (data.clip (i).folder) : std::vector<double> {};
+        e.musicBeatSeconds.push_back (beats.empty() ? musicBeats (e.mels.back()).seconds : beats);
+    }
+    e.systems.push_back ({ "ground truth", truth });
+    e.systems.push_back (meanPose (truth));
+    e.systems.push_back (randomOtherClip (truth, settings.seed));
+    if (! settings.model.empty())
+        e.systems.push_back (generated (settings.model, e, truth));
+    for (const auto& baseline : settings.baselines)
+        e.systems.push_back (generated (baseline, e, truth));
+    auto encoder = featureExtractor (settings.features);
+    const auto truthFeatures = featuresOf (encoder, truth);
+    ClipTensors truthMotion;
+    for (const auto& m : truth)
+        truthMotion.push_back (toTensor (m));
+    for (auto& system : e.systems)
+        scoreSystem (system, e, truthMotion, truthFeatures, featuresOf (encoder, system.motions));
+    return e;
+}
+
+std::string metricTable (const Evaluation& e)
+{
+    const bool paper = e.settings.protocol == "paper";
+    std::ostringstream out;
+    char line[256];
+    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s\n", "system", "MSE", "FGD", "BC", paper ? "" : "BC m->M",
+                   "Diversity", "SE");
+    out << line;
+    for (const auto& s : e.systems)
+    {
+        const auto& m = s.metrics;
+        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f\n", s.name.c_str(), m.value ("mse", NAN),
+                       m.value ("fgd", NAN), m.value ("bc", NAN),
+                       paper ? "" : std::to_string (m.value ("bc_motion_to_music", NAN)).substr (0, 6).c_str(),
+                       m.value ("diversity", NAN), m.value ("se_l1", NAN));
+        out << line;
+    }
+    return out.str();
+}
+
+nlohmann::json evaluationJson (const Evaluation& e)
+{
+    const auto& s = e.settings;
+    nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed } };
+    for (const auto& system : e.systems)
+        out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
+    return out;
+}
+
+} // namespace ictus::cli

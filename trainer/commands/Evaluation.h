@@ -1,0 +1,54 @@
+#pragma once
+
+// `ictus evaluate`: motion for every clip of a split from each system (the model, baselines, reference rows), then
+// the §7 metrics under the paper or the corrected protocol.
+
+#include "core/Types.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace ictus::cli
+{
+
+/** What to evaluate and how. */
+struct EvaluationSettings
+{
+    std::string data, split = "test", model, features, protocol = "corrected";
+    std::vector<std::string> baselines;
+    int steps = 50, clips = 0, threads = 0;
+    float guidance = 1.0f;
+    uint64_t seed = 0;
+    bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
+};
+
+/** One system's motion for every clip, and its metric values. */
+struct SystemResult
+{
+    std::string name;
+    std::vector<Motion> motions;
+    nlohmann::json metrics = nlohmann::json::object();
+};
+
+/** Everything an evaluation produced (for the table, the JSON and the HTML report). */
+struct Evaluation
+{
+    EvaluationSettings settings;
+    std::vector<std::string> clipNames;
+    std::vector<MelFrames> mels;
+    std::vector<std::vector<double>> musicBeatSeconds; ///< per clip, the beats the corrected BC used
+    std::vector<SystemResult> systems;                 ///< ground truth first
+};
+
+/** Runs the evaluation. Throws ictus::Error on bad input (data, checkpoints of the wrong kind). */
+Evaluation evaluate (const EvaluationSettings& settings);
+
+/** The metric table as text, one row per system. */
+std::string metricTable (const Evaluation& evaluation);
+
+/** The evaluation as JSON (settings, per-system metrics). */
+nlohmann::json evaluationJson (const Evaluation& evaluation);
+
+} // namespace ictus::cli

@@ -1,0 +1,132 @@
+#include "commands/Commands.h"
+#include "api/Conductor.h"
+#include "audio/AudioDecoder.h"
+#include "audio/MelSpectrogram.h"
+#include "audio/Resampler.h"
+#include "core/Error.h"
+#include "core/Threads.h"
+#include "data/Smoothing.h"
+#include "metrics/Beats.h"
+#include "GltfExporter.h"
+#include "RawExporter.h"
+#include "VideoExporter.h"
+#include "support/Progress.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+namespace
+{
+struct GenerateArgs
+{
+    std::string audio, model, out;
+    GenerateOptions options;
+    double start = 0.0, duration = 0.0;
+    bool smooth = false, gltf = false, mp4 = false, beatFlash = true;
+    int width = 1280, height = 720, threads = 0;
+};
+
+/** The piece's audio: interleaved at its own rate (for the video) cut to [start, start + duration). */
+AudioBuffer cutAudio (const GenerateArgs& args)
+{
+    auto audio = decodeAudio (args.audio);
+    const auto total = audio.samples.size() / std::size_t (audio.channels);
+    const auto first = std::min (total, std::size_t (std::llround (args.start * audio.sampleRate)));
+    auto last = args.duration > 0 ? std::min (total, first + std::size_t (std::llround (args.duration * audio.sampleRate))) : total;
+    if (last <= first)
+        throw Error (args.audio, "nothing to conduct after --start", "--start below the length", std::to_string (total / double (audio.sampleRate)) + " s of audio");
+    audio.samples = std::vector<float> (audio.samples.begin() + long (first * audio.channels), audio.samples.begin() + long (last * audio.channels));
+    return audio;
+}
+
+MelFrames melOf (const AudioBuffer& audio)
+{
+    const auto mono = mixToMono (audio);
+    return melSpectrogram (resample (mono.samples, mono.sampleRate));
+}
+
+Motion generateMotion (Conductor& conductor, const MelFrames& mel, const GenerateArgs& args)
+{
+    Progress progress ("generating", 1000, "permille");
+    auto motion = conductor.generate (mel, args.options, [&] (double f) { progress.update (int64_t (f * 1000)); });
+    progress.finish();
+    return args.smooth ? smoothMotion (motion) : motion;
+}
+
+void writeOutputs (const Motion& motion, const AudioBuffer& audio, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)
+{
+    fs::create_directories (args.out);
+    const auto stem = (fs::path (args.out) / fs::path (args.audio).stem()).string();
+    exportNpy (stem + ".npy", motion);
+    exportJson (stem + ".json", motion);
+    std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames, motion.seconds());
+    if (args.gltf)
+    {
+        GltfOptions options;
+        options.modelId = conductor.modelId();
+        options.sourceAudio = fs::path (args.audio).filename().string();
+        exportGltf (stem + ".glb", motion, options);
+        std::printf ("wrote %s.glb\n", stem.c_str());
+    }
+    if (args.mp4)
+    {
+        VideoOptions options;
+        options.width = args.width;
+        options.height = args.height;
+        options.title = fs::path (args.audio).filename().string();
+        if (args.beatFlash)
+            options.beatTimes = musicBeats (mel).seconds;
+        Progress progress ("video", 1000, "permille");
+        ExportControl control;
+        control.progress = [&] (double f) { progress.update (int64_t (f * 1000)); };
+        const VideoAudio music { audio.samples.data(), audio.samples.size() / std::size_t (audio.channels), audio.channels, audio.sampleRate };
+        exportVideo (stem + ".mp4", motion, music, options, control);
+        progress.finish();
+        std::printf ("wrote %s.mp4\n", stem.c_str());
+    }
+}
+
+void runGenerate (const GenerateArgs& args)
+{
+    setThreadCount (args.threads);
+    const auto modelPath = args.model.empty() ? defaultModelPath() : args.model;
+    if (! fs::exists (modelPath))
+        throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
+    auto conductor = Conductor::load (modelPath);
+    const auto audio = cutAudio (args);
+    const auto mel = melOf (audio);
+    std::printf ("model %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(), mel.frames, mel.frames / 90.0);
+    writeOutputs (generateMotion (*conductor, mel, args), audio, mel, *conductor, args);
+}
+} // namespace
+
+void addGenerateCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand ("generate", "Conduct a piece of music: motion as .npy and .json, and optionally .glb and .mp4");
+    auto args = std::make_shared<GenerateArgs>();
+    command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
+    command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
+    command->add_option ("--out", args->out, "Folder to write the results to")->required();
+    command->add_option ("--steps", args->options.steps, "DDIM steps (1..1000)")->check (CLI::Range (1, 1000))->capture_default_str();
+    command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none)")->capture_default_str();
+    command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
+    command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
+    command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
+    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
+    command->add_flag ("--smooth", args->smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion");
+    command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
+    command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
+    command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the music's beats in the video");
+    command->add_option ("--width", args->width, "Video width")->check (CLI::Range (16, 7680));
+    command->add_option ("--height", args->height, "Video height")->check (CLI::Range (16, 4320));
+    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    command->callback ([args] { runGenerate (*args); });
+}
+
+} // namespace ictus::cli

@@ -1,0 +1,153 @@
+// `ictus train-diffusion`: the diffusion stage (spec §6) on a folder in ConductorMotion100 layout.
+#include "commands/Commands.h"
+#include "commands/TrainingLoop.h"
+#include "core/Error.h"
+#include "diffusion/DiffusionCheckpoint.h"
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+namespace
+{
+struct DiffusionArgs
+{
+    TrainingArgs run;
+    std::string musicEncoder, preset = "default";
+    DenoiserConfig denoiser;
+    TrainingStepOptions step;
+    bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false;
+};
+
+void applyPreset (DiffusionArgs& a, CLI::App& command)
+{
+    if (a.preset == "paper")
+    {
+        // The reference recipe: batch 64 (2 GPUs x 32), lr 2e-4, 30 s windows, one random chunk per folder, every bug.
+        if (command.count ("--batch") == 0) a.run.batch = 64;
+        if (command.count ("--window") == 0) a.run.windowSeconds = 30;
+        a.run.scheme = SamplingScheme::randomChunk;
+        if (command.count ("--fixed") == 0)
+            a.faithful = true;
+    }
+    if (a.faithful)
+        a.b1 = a.b4 = a.b10 = true;
+    a.step.switches.faithfulMask60 = a.b1;
+    a.step.switches.faithfulFrameDropout = a.b4;
+    a.step.switches.faithfulEncoderBatchNorm = a.b10;
+    a.step.weights.elbowSign = a.paperElbow ? ElbowSign::paper : ElbowSign::code;
+}
+
+DiffusionModelConfig modelConfig (const DiffusionArgs& a)
+{
+    DiffusionModelConfig config;
+    config.denoiser = a.denoiser;
+    config.prediction = a.epsilon ? Prediction::epsilon : Prediction::x0;
+    config.trainedFrames = windowFramesFor (a.run.windowSeconds);
+    config.guidanceTrained = ! a.b4 && a.step.switches.conditionDropout > 0;
+    check (config.trainedFrames <= config.denoiser.numFrames,
+           "--window " + std::to_string (a.run.windowSeconds) + " s is longer than the position table (" + std::to_string (config.denoiser.numFrames) + " frames)");
+    return config;
+}
+
+/** Loads the contrastive stage's encoders: the music encoder into the model, the motion encoder for the feature loss. */
+MotionEncoder loadEncoders (DiffusionModel& model, const std::string& path)
+{
+    const auto checkpoint = loadCheckpoint (path);
+    if (checkpoint.kind != "m2snet")
+        throw Error (path, "not a contrastive-stage checkpoint", "kind m2snet (from train-contrastive or import)", "kind " + checkpoint.kind);
+    loadModule (*model->music_encoder, checkpoint, "music_encoder.");
+    MotionEncoder motionEncoder;
+    loadModule (*motionEncoder, checkpoint, "motion_encoder.");
+    motionEncoder->eval();
+    for (auto& p : motionEncoder->parameters())
+        p.set_requires_grad (false);
+    return motionEncoder;
+}
+
+class DiffusionTask : public TrainingTask
+{
+public:
+    DiffusionTask (DiffusionArgs& argsIn) : args (argsIn), model (modelConfig (argsIn))
+    {
+        if (! args.musicEncoder.empty())
+        {
+            motionEncoder = loadEncoders (model, args.musicEncoder);
+            args.step.motionFeatures = [this] (const torch::Tensor& x) {
+                return motionEncoder->features (x.view ({ x.size (0), x.size (1), 13, 2 })).back();
+            };
+        }
+    }
+
+    std::vector<torch::Tensor> trainableParameters() override { return model->trainableParameters(); }
+    torch::nn::Module& module() override { return *model; }
+
+    std::map<std::string, double> step (const Batch& batch, torch::Generator& gen, bool training) override
+    {
+        model->train (training);
+        const auto x0 = batch.motion.view ({ batch.motion.size (0), batch.motion.size (1), 26 });
+        auto terms = trainingStep (model, batch.mel, x0, args.step, gen);
+        if (training)
+            terms.total.backward();
+        return { { "loss", terms.total.item<double>() }, { "rec", terms.reconstruction.item<double>() },
+                 { "vel", terms.velocity.item<double>() }, { "elbow", terms.elbow.item<double>() },
+                 { "head", terms.head.item<double>() }, { "feat", terms.feature.item<double>() } };
+    }
+
+    Checkpoint checkpoint (const nlohmann::json& metadata) override { return makeDiffusionCheckpoint (model, metadata); }
+    void load (const Checkpoint& c) override { loadModule (*model, c); }
+    std::string kind() const override { return diffusionKind; }
+
+private:
+    DiffusionArgs& args;
+    DiffusionModel model;
+    MotionEncoder motionEncoder { nullptr };
+};
+
+void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
+{
+    applyPreset (args, command);
+    if (args.musicEncoder.empty())
+        throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
+    DiffusionTask task (args);
+    args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
+                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "condition_dropout", args.step.switches.conditionDropout },
+                        { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
+                                       { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
+                                       { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
+    runTraining (task, args.run);
+}
+} // namespace
+
+void addTrainDiffusionCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand ("train-diffusion", "Train the diffusion stage (denoiser conditioned on the frozen music encoder)");
+    auto args = std::make_shared<DiffusionArgs>();
+    addTrainingOptions (*command, args->run);
+    command->add_option ("--music-encoder", args->musicEncoder, "The contrastive stage's checkpoint (music encoder + ST-GCN for the feature loss)")->check (CLI::ExistingFile);
+    command->add_option ("--preset", args->preset, "default (our fixed recipe) or paper (the reference's recipe and bugs)")->check (CLI::IsMember ({ "default", "paper" }))->capture_default_str();
+    command->add_option ("--layers", args->denoiser.layers, "Denoiser layers")->capture_default_str();
+    command->add_option ("--latent", args->denoiser.latent, "Denoiser width")->capture_default_str();
+    command->add_option ("--ffn", args->denoiser.ffn, "FFN width")->capture_default_str();
+    command->add_option ("--heads", args->denoiser.heads, "Attention heads")->capture_default_str();
+    command->add_option ("--positions", args->denoiser.numFrames, "Rows of the position table (longest window)")->capture_default_str();
+    command->add_option ("--guidance-dropout", args->step.switches.conditionDropout, "Rate of condition dropout (whole samples; per frame under B4)")->capture_default_str();
+    command->add_option ("--w-rec", args->step.weights.reconstruction, "Weight of the x0 MSE")->capture_default_str();
+    command->add_option ("--w-feat", args->step.weights.feature, "Weight of the ST-GCN feature L1")->capture_default_str();
+    command->add_option ("--w-vel", args->step.weights.velocity, "Weight of the velocity loss")->capture_default_str();
+    command->add_option ("--w-elbow", args->step.weights.elbow, "Weight of the elbow/wrist term")->capture_default_str();
+    command->add_option ("--w-head", args->step.weights.head, "Weight of the head-velocity term")->capture_default_str();
+    command->add_flag ("--paper-elbow-sign", args->paperElbow, "The elbow term as a penalty (the paper's sign) instead of the code's reward");
+    command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");
+    command->add_flag ("--faithful", args->faithful, "All faithful switches (B1, B4, B10) on");
+    command->add_flag ("--fixed", "With --preset paper: keep the paper's recipe but the fixed behaviour");
+    command->add_flag ("--faithful-b1", args->b1, "B1: the 60-frame mask");
+    command->add_flag ("--faithful-b4", args->b4, "B4: per-frame condition masking (no guidance)");
+    command->add_flag ("--faithful-b10", args->b10, "B10: BatchNorm drift in the frozen music encoder");
+    command->callback ([args, command] { runTrainDiffusion (*args, *command); });
+}
+
+} // namespace ictus::cli

@@ -1,0 +1,63 @@
+#pragma once
+
+// The training loop both stages share: data, Adam with gradient clipping, optional EMA, validation, JSON-lines
+// log, progress, periodic atomic checkpoints, clean saves on Ctrl-C and bit-for-bit --resume.
+
+#include "data/BatchLoader.h"
+#include "models/Checkpoint.h"
+
+#include <CLI/CLI.hpp>
+#include <torch/torch.h>
+
+#include <map>
+#include <string>
+
+namespace ictus::cli
+{
+
+/** The options of a training run that do not depend on the stage. */
+struct TrainingArgs
+{
+    std::string data, out, device = "cpu";
+    bool resume = false;
+    int batch = 32, workers = 2, threads = 0, valBatches = 4;
+    double lr = 2e-4, clip = 0.5, ema = 0.0, windowSeconds = 10.0;
+    int64_t steps = 0, epochs = 0, checkpointEvery = 200, valEvery = 200, logEvery = 10;
+    uint64_t seed = 0;
+    SamplingScheme scheme = SamplingScheme::randomStart;
+    bool shuffle = true;
+    nlohmann::json recipe; ///< the stage's own options, stored in the checkpoint
+};
+
+/** What a stage supplies to the loop. */
+class TrainingTask
+{
+public:
+    virtual ~TrainingTask() = default;
+
+    /** The parameters Adam optimizes. */
+    virtual std::vector<torch::Tensor> trainableParameters() = 0;
+
+    /** The whole model (saved and restored). */
+    virtual torch::nn::Module& module() = 0;
+
+    /** One forward pass (and backward when training); returns the logged terms, "loss" first. */
+    virtual std::map<std::string, double> step (const Batch& batch, torch::Generator& gen, bool training) = 0;
+
+    /** A checkpoint of the model with the given metadata. */
+    virtual Checkpoint checkpoint (const nlohmann::json& metadata) = 0;
+
+    /** Restores the model from a checkpoint written by checkpoint(). */
+    virtual void load (const Checkpoint& checkpoint) = 0;
+
+    /** The checkpoint kind this task writes. */
+    virtual std::string kind() const = 0;
+};
+
+/** Registers the shared options (--data, --out, --batch, --lr, --steps, --epochs, --window, --resume, ...). */
+void addTrainingOptions (CLI::App& command, TrainingArgs& args);
+
+/** Runs the training loop to the end, or until Ctrl-C, saving atomically. Throws ictus::Error on bad input. */
+void runTraining (TrainingTask& task, TrainingArgs& args);
+
+} // namespace ictus::cli
