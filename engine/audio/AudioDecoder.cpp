@@ -83,10 +83,20 @@ void convertFrame (const AVFrame& frame, int channels, float* out)
     }
 }
 
+/** The mean of c interleaved channel values (librosa.to_mono: np.mean over the channels). */
+float channelMean (const float* values, std::size_t c)
+{
+    float sum = 0.0f;
+    for (std::size_t k = 0; k < c; ++k)
+        sum += values[k];
+    return c == 1 ? sum : sum / float (c);
+}
+
 class Decoder
 {
 public:
-    explicit Decoder (const std::string& p) : path (p) { open(); }
+    /** Opens the file; mixDown = keep only the channel mean (halves the memory for stereo). */
+    Decoder (const std::string& p, bool mixDown) : path (p), mono (mixDown) { open(); }
 
     AudioBuffer run()
     {
@@ -140,7 +150,7 @@ private:
         const AVCodecParameters* p = format->streams[stream]->codecpar;
         const double seconds = format->duration > 0 ? double (format->duration) / AV_TIME_BASE : 0.0;
         if (seconds > 0.0 && seconds < 7200.0 && p->sample_rate > 0)
-            audio.samples.reserve (std::size_t ((seconds + 1.0) * p->sample_rate * std::max (1, p->ch_layout.nb_channels)));
+            audio.samples.reserve (std::size_t ((seconds + 1.0) * p->sample_rate * (mono ? 1 : std::max (1, p->ch_layout.nb_channels))));
     }
 
     void send (const AVPacket* packet, AVFrame* frame)
@@ -165,22 +175,33 @@ private:
         }
         if (channels != audio.channels || frame.sample_rate != audio.sampleRate)
             throw Error (path, "the audio stream changes its channel count or rate mid-stream");
-        const std::size_t at = audio.samples.size();
-        audio.samples.resize (at + std::size_t (frame.nb_samples) * std::size_t (channels));
-        convertFrame (frame, channels, audio.samples.data() + at);
+        const auto n = std::size_t (frame.nb_samples), c = std::size_t (channels);
+        if (! mono || c == 1)
+        {
+            const std::size_t at = audio.samples.size();
+            audio.samples.resize (at + n * c);
+            convertFrame (frame, channels, audio.samples.data() + at);
+            return;
+        }
+        scratch.resize (n * c);
+        convertFrame (frame, channels, scratch.data());
+        for (std::size_t i = 0; i < n; ++i)
+            audio.samples.push_back (channelMean (scratch.data() + i * c, c));
     }
 
     std::string path;
     std::unique_ptr<AVFormatContext, FormatCloser> format;
     std::unique_ptr<AVCodecContext, CodecCloser> codecContext;
     int stream = -1;
-    AudioBuffer audio;
+    bool mono = false;
+    AudioBuffer audio; ///< interleaved, or the channel mean when mono (channels still says the source's count)
+    std::vector<float> scratch;
 };
 } // namespace
 
 AudioBuffer decodeAudio (const std::string& path)
 {
-    return Decoder (path).run();
+    return Decoder (path, false).run();
 }
 
 MonoAudio mixToMono (const AudioBuffer& audio)
@@ -192,18 +213,18 @@ MonoAudio mixToMono (const AudioBuffer& audio)
     const auto channels = std::size_t (audio.channels);
     mono.samples.resize (frames);
     for (std::size_t i = 0; i < frames; ++i)
-    {
-        float sum = 0.0f;
-        for (std::size_t c = 0; c < channels; ++c)
-            sum += audio.samples[i * channels + c];
-        mono.samples[i] = channels == 1 ? sum : sum / float (channels);
-    }
+        mono.samples[i] = channelMean (audio.samples.data() + i * channels, channels);
     return mono;
 }
 
 MonoAudio decodeMono (const std::string& path)
 {
-    return mixToMono (decodeAudio (path));
+    AudioBuffer mixed = Decoder (path, true).run();
+    MonoAudio mono;
+    mono.samples = std::move (mixed.samples);
+    mono.sampleRate = mixed.sampleRate;
+    mono.sourceChannels = mixed.channels;
+    return mono;
 }
 
 } // namespace ictus
