@@ -15,7 +15,7 @@ struct EncoderSettings
     int width = 1280, height = 720, fps = 30;
     long long totalFrames = 0; ///< video frames that will be written (the audio is cut or padded to their duration)
     int crf = 20;
-    std::string preset = "veryfast";
+    std::string preset = "superfast";
     int audioChannels = 0;  ///< 0: no audio stream
     int audioInputRate = 0; ///< the rate of the samples given to addAudio
     int audioBitrate = 192000;

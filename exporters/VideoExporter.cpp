@@ -7,7 +7,11 @@
 #include "data/Smoothing.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 
 namespace ictus
 {
@@ -51,6 +55,79 @@ PainterOverlay overlayAt (const VideoOptions& options, const std::vector<double>
     return overlay;
 }
 
+/** Paints frames ahead of the encoder on its own thread, into a small ring of images (memory stays constant). */
+class FramePainter
+{
+public:
+    FramePainter (const Motion& m, const VideoOptions& o) : motion (m), options (o), painter (o.style)
+    {
+        beats = options.beatTimes;
+        std::sort (beats.begin(), beats.end());
+        for (auto& image : ring)
+            image = PixelImage (options.width, options.height);
+        worker = std::thread ([this] { run(); });
+    }
+
+    ~FramePainter()
+    {
+        {
+            std::lock_guard<std::mutex> lock (mutex);
+            stopping = true;
+        }
+        changed.notify_all();
+        worker.join();
+    }
+
+    /** Waits for frame f (frames are taken in order) and returns its image, valid until release(). */
+    const PixelImage& take (int f)
+    {
+        std::unique_lock<std::mutex> lock (mutex);
+        changed.wait (lock, [&] { return painted > f; });
+        return ring[std::size_t (f) % ring.size()];
+    }
+
+    /** Gives frame f's image back for painting a later frame. */
+    void release (int f)
+    {
+        {
+            std::lock_guard<std::mutex> lock (mutex);
+            consumed = f + 1;
+        }
+        changed.notify_all();
+    }
+
+private:
+    void run()
+    {
+        for (int f = 0; f < motion.frames; ++f)
+        {
+            {
+                std::unique_lock<std::mutex> lock (mutex);
+                changed.wait (lock, [&] { return stopping || f - consumed < int (ring.size()); });
+                if (stopping)
+                    return;
+            }
+            painter.paint (ring[std::size_t (f) % ring.size()], motion, f, overlayAt (options, beats, f));
+            {
+                std::lock_guard<std::mutex> lock (mutex);
+                painted = f + 1;
+            }
+            changed.notify_all();
+        }
+    }
+
+    const Motion& motion;
+    const VideoOptions& options;
+    const ConductorPainter painter;
+    std::vector<double> beats;
+    std::array<PixelImage, 3> ring;
+    std::mutex mutex;
+    std::condition_variable changed;
+    int painted = 0, consumed = 0;
+    bool stopping = false;
+    std::thread worker;
+};
+
 /** Draws and encodes every frame, feeding the audio that belongs to each frame's time span. */
 void encodeAll (const std::string& temp, const std::string& path, const Motion& motion, const VideoAudio& audio,
                 const VideoOptions& options, const ExportControl& control)
@@ -67,17 +144,15 @@ void encodeAll (const std::string& temp, const std::string& path, const Motion& 
     settings.audioInputRate = audio.sampleRate;
     settings.audioBitrate = options.audioBitrate;
     video::Mp4Encoder encoder (temp, path, settings);
-    std::vector<double> beats = options.beatTimes;
-    std::sort (beats.begin(), beats.end());
-    const ConductorPainter painter (options.style);
-    PixelImage image (options.width, options.height);
+    FramePainter frames (motion, options);
     std::size_t audioDone = 0;
     for (int f = 0; f < motion.frames; ++f)
     {
         if (f % 8 == 0)
             control.update (double (f) / motion.frames, path);
-        painter.paint (image, motion, f, overlayAt (options, beats, f));
+        const PixelImage& image = frames.take (f);
         encoder.addVideoFrame (image.data.data(), image.stride);
+        frames.release (f);
         if (withAudio)
         {
             const auto end = std::min (audio.frames, std::size_t (std::llround ((f + 1.0) * audio.sampleRate / layout::motionFps)));

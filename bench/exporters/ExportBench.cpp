@@ -32,7 +32,7 @@ double processCpuSeconds()
     return double (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
-const char* presets[] = { "veryfast", "superfast", "ultrafast" };
+const char* presets[] = { "superfast", "veryfast", "ultrafast" }; // the default first
 
 double megabytes (const std::string& path)
 {
@@ -100,7 +100,7 @@ void PaintFrame (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (Mp4SixtySeconds720pWithAudio)->Args ({ 0, 1 })->Args ({ 1, 1 })->Args ({ 2, 1 })->Args ({ 2, 0 })->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
+BENCHMARK (Mp4SixtySeconds720pWithAudio)->Args ({ 0, 1 })->Args ({ 1, 1 })->Args ({ 2, 1 })->Args ({ 0, 0 })->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (GltfOneHour)->Arg (1)->Arg (0)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (CsvOneHour)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (PaintFrame)->Args ({ 1280, 720 })->Args ({ 600, 600 })->Unit (benchmark::kMillisecond);
