@@ -1,5 +1,5 @@
 // The generator's own checks over many clips (beat ceiling, bone lengths, frame bounds) and the docs pictures.
-// Usage: synth_report [clips=200] [pictureDir=docs/synth]
+// Usage: synth_report [clips=200] [pictureDir=docs/synth, - for none] [renderedClips=0]
 #include "SynthPictures.h"
 
 #include "synth/Conductor.h"
@@ -125,10 +125,31 @@ void pictures (const std::string& dir)
 
 } // namespace
 
+/** How well the reference's music beat tracker (librosa beat_track on the mel) finds the true beats of rendered clips. */
+void audioBeats (int clips)
+{
+    std::vector<double> found, precise, motionVsTracked;
+    for (int i = 0; i < clips; ++i)
+    {
+        const SynthClip clip = generateClip (clipSeed (uint64_t (i), "train", 0));
+        const auto truth = trueBeats (clip.score);
+        const auto tracked = musicBeats (clip.mel).seconds;
+        const auto bc = beatConsistencyCorrected (truth, tracked);
+        if (bc.musicToMotion.defined) found.push_back (bc.musicToMotion.score);
+        if (bc.motionToMusic.defined) precise.push_back (bc.motionToMusic.score);
+        const auto m = beatAlignment (tracked, motionBeats (clip.motion).seconds, 0.1);
+        if (m.defined) motionVsTracked.push_back (m.score);
+    }
+    std::printf ("rendered clips: %d; librosa-style beat_track on the mel vs true beats (sigma 0.1 s): true->tracked %.3f, tracked->true %.3f\n",
+                 clips, mean (found), mean (precise));
+    std::printf ("ground-truth motion vs tracked music beats (the BC protocol of spec 7, in seconds): %.3f\n", mean (motionVsTracked));
+}
+
 int main (int argc, char** argv)
 {
     const int clips = argc > 1 ? std::stoi (argv[1]) : 200;
     const std::string dir = argc > 2 ? argv[2] : "docs/synth";
+    const int rendered = argc > 3 ? std::stoi (argv[3]) : 0;
     Stats s;
     for (int i = 0; i < clips; ++i)
         measure (uint64_t (i), s);
@@ -141,7 +162,12 @@ int main (int argc, char** argv)
                  percentile (s.boneP50, 0.5), percentile (s.boneP95, 0.5), percentile (s.boneP95, 1.0));
     std::printf ("bone length, clean motion: worst frame over all clips %.4f\n", percentile (s.cleanBoneMax, 1.0));
     std::printf ("value range: [%.4f, %.4f]\n", s.lo, s.hi);
-    pictures (dir);
-    std::printf ("pictures written to %s\n", dir.c_str());
+    if (rendered > 0)
+        audioBeats (rendered);
+    if (dir != "-")
+    {
+        pictures (dir);
+        std::printf ("pictures written to %s\n", dir.c_str());
+    }
     return 0;
 }
