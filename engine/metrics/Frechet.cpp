@@ -7,10 +7,27 @@
 #include <limits>
 #include <string>
 
+// The BLAS symmetric rank-k update (libblas.so.3: OpenBLAS through Debian's alternatives; libtorch links it too).
+extern "C" void dsyrk_ (const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+                        const double* a, const int* lda, const double* beta, double* c, const int* ldc, std::size_t,
+                        std::size_t);
+
 namespace ictus
 {
 namespace
 {
+
+/** X^T X of a contiguous row-major (N, D) float64 matrix with one dsyrk (half the flops of a gemm). */
+torch::Tensor gram (const torch::Tensor& x)
+{
+    const int n = int (x.size (1)), k = int (x.size (0));
+    auto c = torch::zeros ({ n, n }, torch::kFloat64);
+    const double alpha = 1.0, beta = 0.0;
+    // Row-major (k, n) is column-major (n, k): C = A A^T, upper triangle in column-major = lower in row-major.
+    dsyrk_ ("U", "N", &n, &k, &alpha, x.data_ptr<double>(), &n, &beta, c.data_ptr<double>(), &n, 1, 1);
+    const auto lower = torch::tril (c);
+    return lower + torch::tril (c, -1).t();
+}
 
 constexpr double imaginaryTolerance = 1e-3; // np.allclose(diag(covmean).imag, 0, atol=1e-3)
 constexpr double fallbackDistance = 1e10;
@@ -75,8 +92,10 @@ Gaussian fitGaussian (const torch::Tensor& rows)
     torch::NoGradGuard noGrad;
     const auto x = rows.to (torch::kFloat64);
     const auto mean = x.mean (0);
-    const auto centred = x - mean.unsqueeze (0);
-    return { mean, torch::mm (centred.t(), centred) / double (rows.size (0) - 1) };
+    const auto centred = (x - mean.unsqueeze (0)).contiguous();
+    const bool fitsInt = centred.size (0) < (int64_t (1) << 31) && centred.size (1) < (int64_t (1) << 31);
+    const auto products = fitsInt ? gram (centred) : torch::mm (centred.t(), centred);
+    return { mean, products / double (rows.size (0) - 1) };
 }
 
 FrechetResult frechetDistance (const Gaussian& first, const Gaussian& second, double eps)

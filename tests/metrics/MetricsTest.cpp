@@ -66,6 +66,21 @@ TEST (Frechet, GaussianUsesDdofOne)
     EXPECT_TRUE (torch::allclose (g.covariance, torch::eye (2, torch::kFloat64) * (2.0 / 3.0), 0.0, 1e-15));
 }
 
+TEST (Frechet, GaussianMatchesTheDefinitionOnARandomTallMatrix)
+{
+    // The covariance goes through BLAS dsyrk: check it against sum_i (x_i - mu)(x_i - mu)^T / (N - 1) written out.
+    torch::manual_seed (3);
+    const auto x = torch::randn ({ 50, 7 }, torch::kFloat64) * torch::arange (1, 8, torch::kFloat64) + 2.0;
+    const auto g = ictus::fitGaussian (x);
+    auto expected = torch::zeros ({ 7, 7 }, torch::kFloat64);
+    const auto mu = x.mean (0);
+    for (int64_t i = 0; i < 50; ++i)
+        expected += torch::outer (x[i] - mu, x[i] - mu);
+    expected /= 49.0;
+    EXPECT_TRUE (torch::allclose (g.covariance, expected, 1e-12, 1e-12));
+    EXPECT_TRUE (torch::equal (g.covariance, g.covariance.t()));
+}
+
 TEST (FgdPaper, TwoClipsOfChannelRowsByHand)
 {
     // |mu|^2 = 2; tr S_r = 4/3; tr S_g = 16/3; tr sqrt(S_r S_g) = tr sqrt(16/9 I) = 8/3 -> 2 + 20/3 - 16/3 = 10/3.
