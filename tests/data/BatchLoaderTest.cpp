@@ -215,3 +215,21 @@ TEST (BatchLoader, LoadWindowsReadsAnEvaluationList)
     EXPECT_EQ (b.motion[1][0][0][0].item<float>(), test::motionValue (7, 240, 0, 0));
     EXPECT_EQ (b.mel[1][89][0].item<float>(), test::melValue (7, 720 + 89, 0));
 }
+
+TEST (BatchLoader, BatchesOutliveTheLoaderAndPooledBuffersAreReused)
+{
+    auto data = makeDataset ("bl-outlive");
+    std::vector<Batch> kept;
+    {
+        BatchLoader loader (data, options (2));
+        for (int n = 0; n < 3; ++n)
+            kept.push_back (loader.next());
+        for (int n = 0; n < 20; ++n) // buffers of dropped batches come back for new ones
+        {
+            const auto b = loader.next();
+            ASSERT_EQ (b.motion[0][0][0][0].item<float>(), test::motionValue (b.windows[0].clip, b.windows[0].start, 0, 0));
+        }
+    }
+    const auto& w = kept[2].windows[3];
+    EXPECT_EQ (kept[2].mel[3][5][7].item<float>(), test::melValue (w.clip, 3 * w.start + 5, 7));
+}
