@@ -32,7 +32,7 @@ struct VideoOptions
     std::string title;               ///< a title at the top left (empty: none)
     bool smooth = false;             ///< Savitzky-Golay smoothing (window 19, order 5, as §8) before drawing
     int crf = 20;                    ///< libx264 constant rate factor (0 = lossless .. 51)
-    std::string preset = "superfast"; ///< libx264 preset (superfast: ~1.4x the bytes of veryfast, ~0.7x the CPU)
+    std::string preset = "superfast"; ///< libx264 preset (superfast: ~2x the bytes of veryfast, ~0.7x the CPU)
     int audioBitrate = 192000;       ///< AAC bits per second
 };
 
