@@ -80,6 +80,41 @@ std::vector<float> stereoTone (double seconds, int rate, double clickAt)
     return samples;
 }
 
+/** Decodes the MP4's audio stream and returns the time of the first sample louder than the threshold (-1: none). */
+double firstLoudAudioSecond (const std::string& path, float threshold)
+{
+    AVFormatContext* format = nullptr;
+    if (avformat_open_input (&format, path.c_str(), nullptr, nullptr) < 0)
+        return -1;
+    avformat_find_stream_info (format, nullptr);
+    const int index = av_find_best_stream (format, AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0);
+    const AVCodec* codec = avcodec_find_decoder (format->streams[index]->codecpar->codec_id);
+    AVCodecContext* decoder = avcodec_alloc_context3 (codec);
+    avcodec_parameters_to_context (decoder, format->streams[index]->codecpar);
+    avcodec_open2 (decoder, codec, nullptr);
+    AVPacket* packet = av_packet_alloc();
+    AVFrame* frame = av_frame_alloc();
+    double found = -1;
+    const double tb = av_q2d (format->streams[index]->time_base);
+    while (found < 0 && av_read_frame (format, packet) >= 0)
+    {
+        if (packet->stream_index == index && avcodec_send_packet (decoder, packet) >= 0)
+            while (found < 0 && avcodec_receive_frame (decoder, frame) >= 0)
+            {
+                const auto* left = reinterpret_cast<const float*> (frame->data[0]); // AAC decodes to planar float
+                for (int i = 0; i < frame->nb_samples && found < 0; ++i)
+                    if (std::fabs (left[i]) > threshold)
+                        found = frame->pts * tb + double (i) / decoder->sample_rate;
+            }
+        av_packet_unref (packet);
+    }
+    av_frame_free (&frame);
+    av_packet_free (&packet);
+    avcodec_free_context (&decoder);
+    avformat_close_input (&format);
+    return found;
+}
+
 std::string readAll (const std::string& path)
 {
     std::ifstream in (path, std::ios::binary);
@@ -127,6 +162,18 @@ TEST (Video, Mp4HoldsH264AndAacAlignedAtZeroWithEqualDurations)
     EXPECT_NEAR (audio.end, 3.0, 1024.0 / 44100) << "audio cut to the video's 3 s (to one AAC frame)";
     const std::string bytes = readAll (path);
     EXPECT_LT (bytes.find ("moov"), bytes.find ("mdat")) << "+faststart puts the index first";
+}
+
+TEST (Video, AClickInTheMusicIsHeardAtItsTimeInTheVideo)
+{
+    const std::string path = test::tempDir ("video-click") + "/conductor.mp4";
+    std::vector<float> music (std::size_t (3 * 48000) * 2, 0.0f);
+    for (int i = 0; i < 480; ++i) // a 10 ms burst at 1 kHz starting at exactly 1 s
+        music[std::size_t (48000 + i) * 2] = music[std::size_t (48000 + i) * 2 + 1] = 0.8f * float (std::sin (2 * M_PI * i / 48.0));
+    exportVideo (path, test::conductingMotion (90), { music.data(), music.size() / 2, 2, 48000 }, smallVideo());
+    const double heard = firstLoudAudioSecond (path, 0.3f);
+    std::printf ("click at 1.000 s is heard at %.4f s\n", heard);
+    EXPECT_NEAR (heard, 1.0, 0.005) << "audio aligned with t = 0 to 5 ms (AAC pre-echo stays under the threshold)";
 }
 
 TEST (Video, ShortAudioIsPaddedToTheVideosDurationAndOddRatesAreResampled)
