@@ -58,6 +58,8 @@ void CaptureTimeline::startSegment (double originSeconds, double hostRate, bool 
     seg.pending.clear();
     seg.pendingStart = 0;
     const double cutoff = std::min (10000.0, 0.45 * hostRate);
+    // Two Butterworth biquads delay low frequencies by 2 * sqrt(2) / (2 pi cutoff) s: read that much later.
+    seg.filterDelay = hostRate > rate * 1.05 ? 2.0 * std::sqrt (2.0) / (2.0 * juce::MathConstants<double>::pi * cutoff) * hostRate : 0.0;
     for (auto& f : seg.lowpass)
     {
         f.setCoefficients (juce::IIRCoefficients::makeLowPass (hostRate, cutoff, 0.7071));
@@ -84,6 +86,7 @@ static float cubic (float a, float b, float c, float d, float t) noexcept
 void CaptureTimeline::produceOutputs()
 {
     const auto available = seg.pendingStart + std::int64_t (seg.pending.size());
+    const double delay = seg.filterDelay;
     auto at = [this] (std::int64_t i)
     {
         i = std::clamp<std::int64_t> (i - seg.pendingStart, 0, std::int64_t (seg.pending.size()) - 1);
@@ -91,7 +94,7 @@ void CaptureTimeline::produceOutputs()
     };
     for (;; ++seg.nextOutput)
     {
-        const double p = (double (seg.nextOutput) / rate - seg.originSeconds) * seg.hostRate;
+        const double p = (double (seg.nextOutput) / rate - seg.originSeconds) * seg.hostRate + delay;
         const auto i = (std::int64_t) std::floor (p);
         if (i + 2 >= available)
             break;
@@ -133,7 +136,17 @@ void CaptureTimeline::writeSample (std::int64_t k, float value)
 std::int64_t CaptureTimeline::end() const
 {
     std::lock_guard<std::mutex> guard (lock);
-    return furthest;
+    return endLocked();
+}
+
+std::int64_t CaptureTimeline::endLocked() const
+{
+    // Includes the last two input samples the interpolator holds back until the next block (or forever, when
+    // the music stops): they have arrived, their output samples read as silence until written.
+    if (! seg.active || seg.hostCount == 0)
+        return furthest;
+    const auto received = std::min<std::int64_t> (maxSamples, (std::int64_t) std::floor (segmentEndSeconds() * rate + 1.0e-6));
+    return std::max (furthest, received);
 }
 
 std::int64_t CaptureTimeline::takeChangedFrom()
@@ -188,9 +201,15 @@ bool CaptureTimeline::save (const juce::File& file) const
             return false;
         out.writeInt (cacheMagic);
         out.writeInt (rate);
-        out.writeInt64 (furthest);
+        const auto length = endLocked();
+        const auto hops = std::size_t (length / hop + (length > 0 ? 1 : 0));
+        std::vector<float> tail (std::size_t (length - furthest), 0.0f);
+        std::vector<std::uint8_t> flags (covered.begin(), covered.begin() + std::ptrdiff_t (std::min (hops, covered.size())));
+        flags.resize (hops, 1);
+        out.writeInt64 (length);
         out.write (audio.data(), std::size_t (furthest) * sizeof (float));
-        out.write (covered.data(), std::size_t (furthest / hop + (furthest > 0 ? 1 : 0)));
+        out.write (tail.data(), tail.size() * sizeof (float));
+        out.write (flags.data(), flags.size());
         out.flush();
         if (out.getStatus().failed())
             return false;

@@ -55,6 +55,7 @@ private:
         bool positioned = false;
         double originSeconds = 0.0;
         double hostRate = 0.0;
+        double filterDelay = 0.0;        // host samples the low-pass delays low frequencies
         std::int64_t hostCount = 0;      // host samples filed in this segment
         std::int64_t nextOutput = 0;     // next timeline sample to produce
         std::int64_t warmupEnd = 0;      // changes before this are ignored (filter start-up)
@@ -68,6 +69,7 @@ private:
     void produceOutputs();
     void writeSample (std::int64_t k, float value);
     double segmentEndSeconds() const;
+    std::int64_t endLocked() const;
 
     mutable std::mutex lock;
     std::vector<float> audio;

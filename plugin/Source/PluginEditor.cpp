@@ -7,6 +7,7 @@ namespace ictus
 
 IctusEditor::IctusEditor (IctusProcessor& p) : juce::AudioProcessorEditor (p), ictus (p)
 {
+    const auto remembered = p.editorSize(); // read first: the resize limits below resize (and remember) already
     standalone = p.wrapperType == juce::AudioProcessor::wrapperType_Standalone;
     addAndMakeVisible (view);
     addSlider (steps, stepsLabel, "steps", "Steps");
@@ -26,7 +27,6 @@ IctusEditor::IctusEditor (IctusProcessor& p) : juce::AudioProcessorEditor (p), i
     status.setFont (juce::Font (14.0f));
     setResizable (true, true);
     setResizeLimits (360, 300, 3840, 2160);
-    const auto remembered = p.editorSize();
     setSize (remembered.getWidth() >= 360 ? remembered.getWidth() : 720, remembered.getHeight() >= 300 ? remembered.getHeight() : 560);
     refresh();
     startTimerHz (60);

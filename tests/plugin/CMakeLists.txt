@@ -11,7 +11,7 @@ if(ICTUS_XVFB_RUN)
 endif()
 
 add_executable(test_plugin
-  ProcessorTests.cpp StateTests.cpp EditorTests.cpp MatrixTests.cpp AllocationCounter.cpp)
+  ProcessorTests.cpp StateTests.cpp EditorTests.cpp MatrixTests.cpp ExportTests.cpp AllocationCounter.cpp)
 target_link_libraries(test_plugin PRIVATE ictus_plugin ictus_testsupport GTest::gtest_main)
 target_include_directories(test_plugin PRIVATE $<TARGET_PROPERTY:ictus_plugin,INCLUDE_DIRECTORIES>)
 ictus_warnings(test_plugin)
@@ -22,7 +22,7 @@ juce_add_console_app(test_plugin_vst3 PRODUCT_NAME "IctusVst3HostTest")
 target_sources(test_plugin_vst3 PRIVATE Vst3HostTests.cpp ${PROJECT_SOURCE_DIR}/plugin/Source/PluginState.cpp)
 target_include_directories(test_plugin_vst3 PRIVATE ${PROJECT_SOURCE_DIR}/plugin/Source ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(test_plugin_vst3 PRIVATE
-  JUCE_PLUGINHOST_VST3=1 JUCE_WEB_BROWSER=0 JUCE_USE_CURL=0 JUCE_DISPLAY_SPLASH_SCREEN=0 JUCE_MODAL_LOOPS_PERMITTED=0
+  JUCE_PLUGINHOST_VST3=1 JUCE_WEB_BROWSER=0 JUCE_USE_CURL=0 JUCE_DISPLAY_SPLASH_SCREEN=0 JUCE_MODAL_LOOPS_PERMITTED=1
   ICTUS_VST3_BUNDLE="${ICTUS_VST3_BUNDLE}")
 find_package(X11 REQUIRED)
 target_link_libraries(test_plugin_vst3 PRIVATE

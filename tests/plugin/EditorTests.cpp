@@ -87,7 +87,7 @@ TEST (Editor, OpeningAndClosingWhileAudioRunsIsSafe)
     {
         auto editor = std::unique_ptr<juce::AudioProcessorEditor> (p->createEditor());
         static_cast<IctusEditor*> (editor.get())->refresh();
-        juce::MessageManager::getInstance()->runDispatchLoopUntil (5);
+        juce::Thread::sleep (5);
     }
     audio.join();
     p->setPlayHead (nullptr);

@@ -2,6 +2,7 @@
 
 #include "PluginProcessor.h"
 #include "ProceduralGenerator.h"
+#include "TestSupport.h"
 
 #include <juce_audio_processors/juce_audio_processors.h>
 

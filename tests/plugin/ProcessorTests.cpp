@@ -116,8 +116,9 @@ TEST (Processor, ReplayingASectionReplacesItAndMarksItChanged)
     p->timeline().takeChangedFrom();
     play (*p, &head, 44100, 256, 44100, 1.0, 660.0); // 1 s to 2 s again, other music
     p->writer().drain();
-    EXPECT_LT (toneError (p->timeline(), 1.05, 1.95, 660.0), 0.01);
-    EXPECT_LT (toneError (p->timeline(), 2.05, 2.95, 440.0), 0.01) << "after the replayed section";
+    // 0.02: the anti-aliasing low-pass's phase at 660 Hz, after compensating its low-frequency delay.
+    EXPECT_LT (toneError (p->timeline(), 1.05, 1.95, 660.0), 0.02);
+    EXPECT_LT (toneError (p->timeline(), 2.05, 2.95, 440.0), 0.02) << "after the replayed section";
     const auto changed = p->timeline().takeChangedFrom();
     EXPECT_NEAR (double (changed) / CaptureTimeline::rate, 1.0, 0.05);
 }
@@ -273,6 +274,8 @@ TEST (Processor, ReCapturedSectionsAreRegenerated)
     ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 120; }));
     const auto produced = p->worker().generatedFrames();
     play (*p, &head, 44100, 512, 44100 * 2, 1.0, 1000.0); // 2 s .. 3 s again, other music
-    ASSERT_TRUE (waitFor ([&] { return p->worker().generatedFrames() >= produced + 60 && p->worker().motion()->frames == 120; }));
+    ASSERT_TRUE (waitFor ([&] { return p->worker().generatedFrames() >= produced + 60 && p->worker().motion()->frames == 120; }))
+        << "produced " << produced << " now " << p->worker().generatedFrames() << " frames " << p->worker().motion()->frames
+        << " changed " << p->timeline().takeChangedFrom();
     EXPECT_GE (p->worker().generatedFrames() - produced, 60) << "at least frames 60..119 again";
 }
