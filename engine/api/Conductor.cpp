@@ -77,15 +77,16 @@ LongFormOptions longFormOptions (const GenerateOptions& g, const DiffusionModelC
     check (g.guidance == 1.0f || config.guidanceTrained,
            "generate: this model was not trained with condition dropout, so guidance must be 1 (got "
                + std::to_string (g.guidance) + ")");
-    check (g.windowFrames <= config.maxWindow(), "generate: window of " + std::to_string (g.windowFrames)
-                                                     + " frames is longer than the model's trained window of "
-                                                     + std::to_string (config.maxWindow()));
+    const int longest = g.faithfulPositions ? config.denoiser.numFrames : config.maxWindow();
+    check (g.windowFrames <= longest, "generate: window of " + std::to_string (g.windowFrames)
+                                          + " frames is longer than the model's " + (g.faithfulPositions ? "position table" : "trained window")
+                                          + " of " + std::to_string (longest));
     LongFormOptions o;
     o.sample.steps = g.steps;
     o.sample.spacing = g.trailing ? Spacing::trailing : Spacing::evenly;
     o.sample.eta = g.eta;
     o.sample.guidance = g.guidance;
-    o.window = g.windowFrames > 0 ? g.windowFrames : config.maxWindow();
+    o.window = g.windowFrames > 0 ? g.windowFrames : longest;
     o.overlap = g.overlapFrames;
     o.seed = g.seed;
     return o;

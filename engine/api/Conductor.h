@@ -24,6 +24,8 @@ struct GenerateOptions
     bool trailing = false;   ///< respacing: false = evenly spaced steps including t = 0, true = trailing (from 999)
     int windowFrames = 0;    ///< long-form window in motion frames; 0 = the model's trained window
     int overlapFrames = 0;   ///< frames each window shares with the previous one; 0 = a quarter of the window
+    bool faithfulPositions = false; ///< B2 faithful: windows up to the whole position table (the reference samples
+                                    ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
 };
 
 /** Called from the generating thread with the fraction done, 0..1 (monotonic, at least once per window). */

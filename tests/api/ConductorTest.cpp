@@ -138,14 +138,14 @@ TEST (Conductor, CancelFromAnotherThreadReturnsFinishedWindows)
     std::vector<double> progress;
     Motion m;
     std::thread worker ([&] {
-        m = c->generate (mel (90 * 60), fast(), [&] (double p) { progress.push_back (p); if (p > 0.3) cancel = true; }, &cancel);
+        m = c->generate (mel (90 * 20), fast(), [&] (double p) { progress.push_back (p); if (p > 0.3) cancel = true; }, &cancel);
     });
     worker.join();
     EXPECT_GT (m.frames, 0);
-    EXPECT_LT (m.frames, 1800);
+    EXPECT_LT (m.frames, 600);
     EXPECT_TRUE (std::is_sorted (progress.begin(), progress.end()));
-    auto rest = c->extend (m, mel (90 * 60), fast());
-    EXPECT_EQ (rest.frames, 1800);
+    auto rest = c->extend (m, mel (90 * 20), fast());
+    EXPECT_EQ (rest.frames, 600);
 }
 
 TEST (Conductor, LoadsTheAuthorsCheckpointWithItsHash)
@@ -197,4 +197,15 @@ TEST (Conductor, ConvertedAuthorsCheckpointEqualsTheImportedOne)
     auto b = Conductor::load (path)->generate (mel (300), fast());
     EXPECT_EQ (a.xy, b.xy);
     EXPECT_THROW (diffusionModelFrom (loadCheckpoint (path, "m2snet")), Error);
+}
+
+TEST (Conductor, FaithfulPositionsAllowWindowsUpToThePositionTable)
+{
+    auto c = tinyConductor();
+    auto o = fast();
+    o.faithfulPositions = true;
+    o.windowFrames = 90; // the table; trained window 60
+    EXPECT_EQ (c->generate (mel (270), o).frames, 90);
+    o.windowFrames = 91;
+    expectErrorMentioning ([&] { c->generate (mel (300), o); }, "position table");
 }

@@ -69,8 +69,9 @@ TEST (Denoiser, FusedInferencePathEqualsTrainingPath)
     auto train = d->forward (x, t, d->encode (f));
     torch::NoGradGuard noGrad;
     auto infer = d->forward (x, t, d->encode (f));
-    EXPECT_GT (train.abs().max().item<float>(), 1e-2f);
-    EXPECT_LT ((train - infer).abs().max().item<float>(), 1e-5f);
+    const float scale = train.abs().max().item<float>();
+    EXPECT_GT (scale, 1e-2f);
+    EXPECT_LT ((train - infer).abs().max().item<float>(), 1e-5f * scale); // float32 rounding of a different GEMM
 }
 
 TEST (Denoiser, MaskedFramesDoNotInfluenceValidFrames)
