@@ -149,7 +149,8 @@ torch::Tensor generatePiece (M2SGanGenerator& generator, const torch::Tensor& me
     if (mel.dim() != 2 || mel.size (1) != layout::melBins || mel.size (0) < 1)
         throw Error ("generatePiece", "bad mel shape", "(Tm, 128)", std::string (c10::str (mel.sizes())));
     c10::InferenceMode inference;
-    generator->eval();
+    if (generator->is_training())
+        generator->eval();
     auto rng = at::detail::createCPUGenerator (options.seed);
     const auto input = mel.to (torch::kFloat).contiguous();
     return options.faithful ? faithfulPiece (generator, input, rng) : fixedPiece (generator, input, rng);

@@ -57,10 +57,35 @@ MusicEncoderImpl::MusicEncoderImpl()
                                                             torch::nn::BatchNorm1d (64)));
 }
 
+namespace
+{
+void checkMel (const torch::Tensor& mel)
+{
+    if (mel.dim() != 3 || mel.size (2) != 128 || mel.size (1) < MusicEncoderImpl::minFrames)
+        throw Error ("MusicEncoder", "bad mel shape", "(B, Tm >= 4, 128)", std::string (c10::str (mel.sizes())));
+}
+} // namespace
+
 torch::Tensor MusicEncoderImpl::forward (const torch::Tensor& mel)
 {
-    if (mel.dim() != 3 || mel.size (2) != 128 || mel.size (1) < minFrames)
-        throw Error ("MusicEncoder", "bad mel shape", "(B, Tm >= 4, 128)", std::string (c10::str (mel.sizes())));
+    checkMel (mel);
+    const auto total = mel.size (1);
+    if (is_training() || total <= chunkFrames + 2 * chunkHalo)
+        return forwardWhole (mel);
+    std::vector<torch::Tensor> pieces;
+    for (int64_t start = 0; start < total; start += chunkFrames)
+    {
+        const auto lo = std::max<int64_t> (0, start - chunkHalo), hi = std::min (total, start + chunkFrames + chunkHalo);
+        const auto features = forwardWhole (mel.slice (1, lo, hi));
+        const auto first = (start - lo) / 3, count = outputFrames (std::min (chunkFrames, total - start));
+        pieces.push_back (features.slice (1, first, first + count));
+    }
+    return torch::cat (pieces, 1);
+}
+
+torch::Tensor MusicEncoderImpl::forwardWhole (const torch::Tensor& mel)
+{
+    checkMel (mel);
     auto x = conv3->forward (conv2->forward (conv1->forward (mel.unsqueeze (1))));
     const auto frames = x.size (2);
     x = x.permute ({ 0, 2, 1, 3 }).reshape ({ x.size (0), frames, 512 }).transpose (1, 2);

@@ -38,8 +38,17 @@ public:
     /** Builds the encoder with PyTorch's default initialisation. */
     MusicEncoderImpl();
 
-    /** (B, Tm, 128) mel in [0, 1] -> (B, ceil(Tm/3), 64) features. Throws ictus::Error on a bad shape. */
+    /** Mel frames per piece when a long input is encoded in eval mode (a multiple of 3), and the context each
+        piece gets on both sides (the receptive field is +-18 mel frames, so results equal a whole-input pass). */
+    static constexpr int64_t chunkFrames = 1800, chunkHalo = 48;
+
+    /** (B, Tm, 128) mel in [0, 1] -> (B, ceil(Tm/3), 64) features. Throws ictus::Error on a bad shape. In eval mode
+        inputs longer than chunkFrames are encoded piecewise with chunkHalo context (same result, bounded memory);
+        in train mode always whole (BatchNorm batch statistics). */
     torch::Tensor forward (const torch::Tensor& mel);
+
+    /** The same as forward, always in one pass over the whole input. */
+    torch::Tensor forwardWhole (const torch::Tensor& mel);
 
     /** The number of feature frames for Tm mel frames: ceil(Tm / 3). */
     static int64_t outputFrames (int64_t melFrames) { return (melFrames + 2) / 3; }
