@@ -39,9 +39,7 @@ std::vector<double> padLinearRamp (const std::vector<double>& envelope, int half
 torch::Tensor normalizedAutocorrelation (const torch::Tensor& frames, int win)
 {
     const auto window = torch::hann_window (win, torch::TensorOptions().dtype (torch::kFloat64)); // periodic
-    int64_t fftSize = 1;
-    while (fftSize < 2 * win - 1)
-        fftSize *= 2;
+    const int64_t fftSize = 2 * int64_t (win); // >= 2 win - 1: no circular wrap; 1440 = 2^5 3^2 5 for 8 s at 90 Hz
     const auto spectrum = torch::fft::rfft (frames * window, fftSize, 1);
     const auto power = torch::view_as_real (spectrum).square().sum (-1); // |X|^2, as librosa autocorrelate
     const auto ac = torch::fft::irfft (power, fftSize, 1).narrow (1, 0, win);

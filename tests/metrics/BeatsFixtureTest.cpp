@@ -38,7 +38,7 @@ TEST_P (BeatsFixture, MatchesTheNumpyPort)
     for (std::size_t t = 0; t < env.size(); ++t)
         ASSERT_NEAR (env[t], expectedEnv[t], 1e-12) << "frame " << t;
 
-    // Mean tempogram: FFT sizes differ (2048 here, 1439 in numpy): 1e-9.
+    // Mean tempogram: FFT sizes differ (1440 here, 1439 in numpy): 1e-9.
     const auto tg = ictus::meanTempogram (expectedEnv, 720);
     const auto expectedTg = fixture (name, "tempogram").toDoubles();
     ASSERT_EQ (tg.size(), expectedTg.size());
