@@ -1,5 +1,5 @@
 // The generator's own checks over many clips (beat ceiling, bone lengths, frame bounds) and the docs pictures.
-// Usage: synth_report [clips=200] [pictureDir=docs/synth, - for none] [renderedClips=0]
+// Usage: synth_report [clips=200] [pictureDir=docs/synth, - for none] [renderedClips=0] [exampleFolder]
 #include "SynthPictures.h"
 
 #include "synth/Conductor.h"
@@ -150,6 +150,8 @@ int main (int argc, char** argv)
     const int clips = argc > 1 ? std::stoi (argv[1]) : 200;
     const std::string dir = argc > 2 ? argv[2] : "docs/synth";
     const int rendered = argc > 3 ? std::stoi (argv[3]) : 0;
+    if (argc > 4) // one example folder (with audio.wav) for a look at the files
+        writeClip (generateClip (clipSeed (0, "train", 0)), argv[4], true);
     Stats s;
     for (int i = 0; i < clips; ++i)
         measure (uint64_t (i), s);

@@ -102,7 +102,7 @@ class RightHandBuilder
 public:
     RightHandBuilder (const Score& s, const ConductorStyle& st, const Body& b, Random& r) : score (s), style (st), body (b), rng (r)
     {
-        centre = body.rightShoulder + V { -0.07 + style.centreX, 0.13 + style.height };
+        centre = body.rightShoulder + V { -0.03 + style.centreX, 0.14 + style.height };
     }
 
     HandPath build()
