@@ -44,6 +44,7 @@ void CaptureTimeline::file (const CaptureBlock& block, const float* samples)
     }
     appendFiltered (samples, block.numSamples);
     produceOutputs();
+    received = std::max (received, std::min<std::int64_t> (maxSamples, (std::int64_t) std::floor (segmentEndSeconds() * rate + 1.0e-6)));
 }
 
 void CaptureTimeline::startSegment (double originSeconds, double hostRate, bool positioned)
@@ -141,11 +142,8 @@ std::int64_t CaptureTimeline::end() const
 
 std::int64_t CaptureTimeline::endLocked() const
 {
-    // Includes the last two input samples the interpolator holds back until the next block (or forever, when
-    // the music stops): they have arrived, their output samples read as silence until written.
-    if (! seg.active || seg.hostCount == 0)
-        return furthest;
-    const auto received = std::min<std::int64_t> (maxSamples, (std::int64_t) std::floor (segmentEndSeconds() * rate + 1.0e-6));
+    // Includes the last input samples the interpolator holds back until the next block (or forever, when the
+    // music stops): they have arrived; their output samples read as silence until written.
     return std::max (furthest, received);
 }
 
@@ -183,7 +181,7 @@ void CaptureTimeline::clear()
     covered.clear();
     seg.active = false;
     seg.pending.clear();
-    furthest = 0;
+    furthest = received = 0;
     changedFrom = -1;
     ++revisions;
 }
@@ -233,7 +231,7 @@ bool CaptureTimeline::load (const juce::File& file)
     std::lock_guard<std::mutex> guard (lock);
     audio = std::move (a);
     covered = std::move (c);
-    furthest = length;
+    furthest = received = length;
     seg.active = false;
     seg.pending.clear();
     ++revisions;

@@ -75,7 +75,7 @@ private:
     std::vector<float> audio;
     std::vector<std::uint8_t> covered;   // one flag per hop
     Segment seg;
-    std::int64_t furthest = 0, changedFrom = -1, dropped = 0;
+    std::int64_t furthest = 0, received = 0, changedFrom = -1, dropped = 0;
     std::uint64_t revisions = 0;
 };
 

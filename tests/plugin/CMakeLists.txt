@@ -16,7 +16,7 @@ target_link_libraries(test_plugin PRIVATE ictus_plugin ictus_testsupport GTest::
 target_include_directories(test_plugin PRIVATE $<TARGET_PROPERTY:ictus_plugin,INCLUDE_DIRECTORIES>)
 ictus_warnings(test_plugin)
 add_test(NAME plugin.processor COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin>)
-set_tests_properties(plugin.processor PROPERTIES TIMEOUT 600)
+set_tests_properties(plugin.processor PROPERTIES TIMEOUT 600 RESOURCE_LOCK ictus_xvfb)
 
 juce_add_console_app(test_plugin_vst3 PRODUCT_NAME "IctusVst3HostTest")
 target_sources(test_plugin_vst3 PRIVATE Vst3HostTests.cpp ${PROJECT_SOURCE_DIR}/plugin/Source/PluginState.cpp)
@@ -29,4 +29,4 @@ target_link_libraries(test_plugin_vst3 PRIVATE
   juce::juce_audio_processors juce::juce_recommended_config_flags X11::X11 GTest::gtest_main)
 add_dependencies(test_plugin_vst3 ictus_plugin_VST3)
 add_test(NAME plugin.vst3 COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin_vst3> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900)
+set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900 RESOURCE_LOCK ictus_xvfb)

@@ -108,6 +108,7 @@ TEST (Processor, FilesAudioAtItsTimelinePosition)
 TEST (Processor, ReplayingASectionReplacesItAndMarksItChanged)
 {
     auto p = makeProcessor();
+    p->worker().stop(); // the test reads the timeline's changes itself
     FakePlayHead head;
     p->setPlayHead (&head);
     prepare (*p, 44100, 256);
@@ -126,6 +127,7 @@ TEST (Processor, ReplayingASectionReplacesItAndMarksItChanged)
 TEST (Processor, LoopingTheSameMusicIsNotAChange)
 {
     auto p = makeProcessor();
+    p->worker().stop(); // the test reads the timeline's changes itself
     FakePlayHead head;
     p->setPlayHead (&head);
     prepare (*p, 44100, 512);
