@@ -1,3 +1,4 @@
 ictus_add_test(test_models TORCH
-  SOURCES MusicEncoderTest.cpp M2SNetTest.cpp TorchArchiveTest.cpp GoldenTest.cpp
+  SOURCES ContrastiveTest.cpp MusicEncoderTest.cpp M2SNetTest.cpp M2SGanTest.cpp CheckpointTest.cpp ImporterTest.cpp
+          TorchArchiveTest.cpp GoldenTest.cpp
   LIBS ictus_models)

@@ -49,6 +49,23 @@ TEST (MusicEncoder, SixHundredSecondsGiveEighteenThousandFrames)
     EXPECT_TRUE (torch::isfinite (out).all().item<bool>());
 }
 
+TEST (MusicEncoder, PiecewiseEvalEncodingEqualsOneWholePass)
+{
+    torch::manual_seed (11);
+    MusicEncoder encoder;
+    encoder->eval();
+    c10::InferenceMode inference;
+    for (int64_t frames : { 1800 + 97, 2 * 1800 + 1 })
+    {
+        const auto mel = torch::rand ({ 1, frames, 128 });
+        const auto piecewise = encoder->forward (mel), whole = encoder->forwardWhole (mel);
+        ASSERT_EQ (piecewise.sizes(), whole.sizes());
+        const auto error = (piecewise - whole).abs().max().item<float>();
+        std::printf ("%lld frames: piecewise vs whole max abs difference %.3g\n", (long long) frames, error);
+        EXPECT_LT (error, 1e-5f);
+    }
+}
+
 TEST (MusicEncoder, TooShortMelIsAClearError)
 {
     MusicEncoder encoder;
