@@ -21,6 +21,7 @@ std::shared_ptr<torch::nn::Module> hold (const std::string& name, std::shared_pt
     return std::make_shared<HolderImpl> (name, std::move (child));
 }
 
+/** A module whose children are registered by the caller (two named children, as PoseDecoderTCN and TCN have). */
 struct HolderPairImpl : torch::nn::Module
 {
 };

@@ -419,7 +419,7 @@ TorchArchive readTorchArchive (const std::string& path)
     {
         reader = std::make_unique<caffe2::serialize::PyTorchStreamReader> (path);
     }
-    catch (const c10::Error& e)
+    catch (const c10::Error&)
     {
         throw Error (path, "not a PyTorch zip checkpoint (torch.save with the zip format, PyTorch >= 1.6)");
     }
