@@ -51,7 +51,7 @@ void denoiserCall (benchmark::State& state)
         benchmark::DoNotOptimize (m->denoiser->forward (x, t, cond));
     const double flops = denoiserFlops (m->config.denoiser, T);
     state.counters["GFLOP"] = flops / 1e9;
-    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000); // per wall second (UseRealTime)
     state.counters["threads"] = torch::get_num_threads();
 }
 
@@ -96,8 +96,8 @@ void musicEncoder60s (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (denoiserCall)->Arg (1800)->Arg (900)->Unit (benchmark::kMillisecond)->MinTime (3.0);
-BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0);
-BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3);
-BENCHMARK (generate60s)->Arg (900)->Arg (1800)->Unit (benchmark::kSecond)->Iterations (1);
+BENCHMARK (denoiserCall)->Arg (1800)->Arg (900)->Unit (benchmark::kMillisecond)->MinTime (3.0)->UseRealTime();
+BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
+BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3)->UseRealTime();
+BENCHMARK (generate60s)->Arg (900)->Arg (1800)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK_MAIN();

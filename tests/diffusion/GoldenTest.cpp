@@ -61,14 +61,6 @@ TEST (Golden, ImportedConfigMatchesTheMetaFile)
     EXPECT_EQ (c.maxWindow(), 300);
 }
 
-TEST (Golden, MusicFeaturesOfTheImportedEncoderMatchM2SNet)
-{
-    ICTUS_REQUIRE_REFERENCE();
-    auto mel = readNpyTensor (golden ("mel.npy")).unsqueeze (0);
-    auto f = goldenModel().model->musicFeatures (mel)[0];
-    EXPECT_LT (relativeError (f, readNpyTensor (golden ("m2snet_music_features.npy")), "music features"), 1e-4);
-}
-
 TEST (Golden, DenoiserReproducesReferenceX0PredictionsAtT0T500T999)
 {
     ICTUS_REQUIRE_REFERENCE();

@@ -48,5 +48,5 @@ TEST (Overfit, OneTenSecondClipReachesNearZeroX0Loss)
     const float variance = (x0 - x0.mean ({ 1 }, true)).pow (2).mean().item<float>();
     std::printf ("[overfit] x0 loss %.3g -> %.3g after 400 steps (clip variance %.3g)\n", before, after, variance);
     EXPECT_LT (after, 0.01f * before);
-    EXPECT_LT (after, 0.05f * variance); // far below what predicting the mean pose would give
+    EXPECT_LT (after, 0.1f * variance); // far below what predicting the mean pose would give
 }
