@@ -80,7 +80,7 @@ bool PluginState::read (const void* data, size_t size, PluginState& out, juce::S
         return fail (error, "state version " + juce::String (version) + ", this plugin reads version " + juce::String (currentVersion));
     const auto payloadSize = (juce::uint64) in.readInt64();
     const auto checksum = (juce::uint64) in.readInt64();
-    if (payloadSize != size - headerBytes)
+    if (payloadSize > size - headerBytes) // hosts and wrappers may append their own data after ours
         return fail (error, "truncated: " + juce::String ((juce::int64) (size - headerBytes)) + " of " + juce::String ((juce::int64) payloadSize) + " bytes");
     const auto* payload = static_cast<const char*> (data) + headerBytes;
     if (fnv1a (payload, payloadSize) != checksum)

@@ -101,11 +101,14 @@ bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, in
 /** The plugin's saved state, parsed. */
 ictus::PluginState stateOf (juce::AudioPluginInstance& plugin)
 {
-    juce::MemoryBlock data;
-    plugin.getStateInformation (data);
+    juce::MemoryBlock data, component;
+    plugin.getStateInformation (data); // JUCE's VST3 host wraps the component state in XML, base64
+    if (auto xml = juce::AudioProcessor::getXmlFromBinary (data.getData(), int (data.getSize())))
+        if (auto* c = xml->getChildByName ("IComponent"))
+            component.fromBase64Encoding (c->getAllSubText());
     ictus::PluginState s;
     juce::String error;
-    EXPECT_TRUE (ictus::PluginState::read (data.getData(), data.getSize(), s, error)) << error;
+    EXPECT_TRUE (ictus::PluginState::read (component.getData(), component.getSize(), s, error)) << error;
     return s;
 }
 
