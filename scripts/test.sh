@@ -3,5 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
+# OpenMP threads that spin while idle starve the other test running beside them on 2 cores.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 cd build
 ctest --output-on-failure --parallel "$(nproc)" --timeout 1800

@@ -7,6 +7,7 @@
 
 int main (int argc, char** argv)
 {
+    std::setvbuf (stdout, nullptr, _IOLBF, 0); // progress lines appear at once in logs, too
     CLI::App app { "Ictus: music in, orchestral conductor motion out (Diffusion-Conductor)", "ictus" };
     app.require_subcommand (1);
     ictus::cli::addGenerateCommand (app);
@@ -22,6 +23,11 @@ int main (int argc, char** argv)
     }
     catch (const CLI::ParseError& e)
     {
+        if (e.get_exit_code() != 0 && app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-')
+        {
+            std::fprintf (stderr, "error: unknown command '%s' (ictus --help lists the commands)\n", argv[1]);
+            return 2;
+        }
         if (e.get_exit_code() != 0)
         {
             std::fprintf (stderr, "error: %s\n", e.what());

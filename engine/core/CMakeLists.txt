@@ -1,4 +1,7 @@
-ictus_engine_module(core TORCH
-  SOURCES Error.cpp Threads.cpp Npy.cpp NpyTensor.cpp AtomicFile.cpp
+# core: torch-free basics every part uses. core_torch: the few helpers that need libtorch.
+ictus_engine_module(core
+  SOURCES Error.cpp Npy.cpp AtomicFile.cpp Threads.cpp
   DEPS Threads::Threads)
-ictus_skip_pch(Error.cpp Npy.cpp AtomicFile.cpp)
+ictus_engine_module(core_torch TORCH
+  SOURCES NpyTensor.cpp TorchThreads.cpp
+  DEPS ictus_core)

@@ -2,6 +2,7 @@
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fcntl.h>
 #include <fstream>
@@ -186,9 +187,23 @@ NpyHeader readNpyHeader (const std::string& path)
     std::ifstream in (path, std::ios::binary);
     if (! in)
         throw Error (path, "cannot open file");
-    std::vector<unsigned char> head (65536 + 12);
-    in.read (reinterpret_cast<char*> (head.data()), std::streamsize (head.size()));
-    const auto got = static_cast<std::size_t> (in.gcount());
+    // Read the fixed prefix first, then exactly the header it announces (no large reads per file).
+    std::vector<unsigned char> head (12, 0);
+    in.read (reinterpret_cast<char*> (head.data()), 12);
+    std::size_t got = static_cast<std::size_t> (in.gcount());
+    if (got >= 10 && std::memcmp (head.data(), magic, 6) == 0)
+    {
+        const bool v1 = head[6] == 1;
+        const std::size_t len = v1 ? std::size_t (head[8] | (head[9] << 8))
+                                   : std::size_t (head[8] | (head[9] << 8) | (head[10] << 16) | (std::size_t (head[11]) << 24));
+        const std::size_t total = (v1 ? 10 : 12) + std::min<std::size_t> (len, std::size_t (1) << 20);
+        head.resize (total);
+        if (total > 12)
+        {
+            in.read (reinterpret_cast<char*> (head.data()) + 12, std::streamsize (total - 12));
+            got = 12 + static_cast<std::size_t> (in.gcount());
+        }
+    }
     auto h = parseHeader (path, head.data(), got);
     in.clear();
     in.seekg (0, std::ios::end);

@@ -1,5 +1,7 @@
-# ConductorMotion100 data: skeleton and motion utilities (torch-free), dataset, window sampler, batch loader (torch).
-ictus_engine_module(data TORCH
-  SOURCES Skeleton.cpp Smoothing.cpp Dataset.cpp WindowSampler.cpp BatchLoader.cpp
+# data: skeleton, motion utilities, dataset and window sampler (torch-free); loader: the batch loader (torch).
+ictus_engine_module(data
+  SOURCES Skeleton.cpp Smoothing.cpp Dataset.cpp WindowSampler.cpp
   DEPS ictus_core Threads::Threads)
-ictus_skip_pch(Skeleton.cpp Smoothing.cpp Dataset.cpp WindowSampler.cpp)
+ictus_engine_module(loader TORCH
+  SOURCES BatchLoader.cpp
+  DEPS ictus_data Threads::Threads)

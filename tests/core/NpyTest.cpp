@@ -103,3 +103,14 @@ TEST (Npy, RejectsBigEndianFortranTruncatedAndNonNpyWithPath)
         EXPECT_THROW (readNpyHeader (path), Error) << name;
     }
 }
+
+TEST (Npy, RejectsUnsupportedLittleEndianTypeAndReadsVersion3)
+{
+    const auto dir = test::tempDir ("npyi4");
+    writeBytes (dir + "/i4.npy", header ("{'descr': '<i4', 'fortran_order': False, 'shape': (1,), }") + "abcd");
+    EXPECT_THROW (readNpy (dir + "/i4.npy"), Error);
+    float v = 3.5f;
+    writeBytes (dir + "/v3.npy", header ("{'descr': '<f4', 'fortran_order': False, 'shape': (1,), }", 3) + std::string (reinterpret_cast<char*> (&v), 4));
+    EXPECT_EQ (readNpy (dir + "/v3.npy").toFloats(), (std::vector<float> { 3.5f }));
+    EXPECT_EQ (readNpyHeader (dir + "/v3.npy").shape, (std::vector<int64_t> { 1 }));
+}

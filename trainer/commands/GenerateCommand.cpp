@@ -56,7 +56,7 @@ Motion generateMotion (Conductor& conductor, const MelFrames& mel, const Generat
     Progress progress ("generating", 1000, "permille");
     auto motion = conductor.generate (mel, args.options, [&] (double f) { progress.update (int64_t (f * 1000)); });
     progress.finish();
-    return args.smooth ? smoothMotion (motion) : motion;
+    return args.smooth ? smoothing::smoothMotion (motion) : motion;
 }
 
 void writeOutputs (const Motion& motion, const AudioBuffer& audio, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)

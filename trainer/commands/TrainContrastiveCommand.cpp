@@ -84,6 +84,7 @@ void runTrainContrastive (ContrastiveArgs& args, CLI::App& command)
     run.shuffle = args.recipe.shuffle;
     run.recipe = args.recipe.toJson();
     run.recipe["pairs"] = args.pairs;
+    torch::manual_seed (run.seed); // the initial weights, too, follow --seed
     ContrastiveTask task (args);
     runTraining (task, run);
 }

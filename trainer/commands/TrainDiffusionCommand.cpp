@@ -3,6 +3,7 @@
 #include "commands/TrainingLoop.h"
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
+#include "models/MotionEncoder.h"
 
 #include <filesystem>
 
@@ -112,6 +113,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     applyPreset (args, command);
     if (args.musicEncoder.empty())
         throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
+    torch::manual_seed (args.run.seed); // the initial weights, too, follow --seed
     DiffusionTask task (args);
     args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
                         { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "condition_dropout", args.step.switches.conditionDropout },
