@@ -13,6 +13,7 @@ int main (int argc, char** argv)
     ictus::cli::addGenerateCommand (app);
     ictus::cli::addImportCommand (app);
     ictus::cli::addInfoCommand (app);
+    ictus::cli::addStripCommand (app);
     ictus::cli::addSynthDataCommand (app);
     ictus::cli::addTrainContrastiveCommand (app);
     ictus::cli::addTrainDiffusionCommand (app);

@@ -43,7 +43,7 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
 {
     const auto top = runIctus ("--help");
     EXPECT_EQ (top.exitCode, 0);
-    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "synth-data" })
+    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip", "synth-data" })
     {
         EXPECT_NE (top.out.find (command), std::string::npos) << command;
         const auto help = runIctus (std::string (command) + " --help");
@@ -97,6 +97,10 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     for (auto ext : { ".npy", ".json", ".glb", ".mp4" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
+    ASSERT_EQ (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-lite.ictus").exitCode, 0);
+    EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());
+    EXPECT_FALSE (loadCheckpoint (dir + "/dc.ictus").blobs.empty());
+    expectSameTensors (dir + "/dc.ictus", dir + "/dc-lite.ictus");
     const auto info = runIctus ("info " + dir + "/dc.ictus");
     EXPECT_EQ (info.exitCode, 0);
     EXPECT_NE (info.out.find ("diffusion-conductor"), std::string::npos);

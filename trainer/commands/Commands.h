@@ -8,6 +8,9 @@ namespace ictus::cli
 /** `ictus info CKPT`: prints a checkpoint's kind, config and metadata. */
 void addInfoCommand (CLI::App& app);
 
+/** `ictus strip CKPT --out CKPT`: an inference-only copy of a checkpoint (no optimizer or training state). */
+void addStripCommand (CLI::App& app);
+
 /** `ictus import FILE --out CKPT`: converts the authors' PyTorch checkpoints to Ictus checkpoints. */
 void addImportCommand (CLI::App& app);
 

@@ -25,7 +25,26 @@ void printInfo (const std::string& path, bool json)
     out["blobs"] = blobs;
     std::cout << (json ? out.dump() : out.dump (2)) << std::endl;
 }
+
+void stripCheckpoint (const std::string& path, const std::string& out)
+{
+    auto checkpoint = loadCheckpoint (path);
+    const auto before = checkpoint.blobs.size();
+    checkpoint.blobs.clear();
+    saveCheckpoint (out, checkpoint);
+    std::printf ("wrote %s: %s without its %zu training blob(s) (sha256 %s)\n", out.c_str(), path.c_str(), before, checkpoint.contentHash.c_str());
+}
 } // namespace
+
+void addStripCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand ("strip", "Write an inference-only copy of a checkpoint (without optimizer and training state)");
+    auto path = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    command->add_option ("checkpoint", *path, "An Ictus checkpoint")->required()->check (CLI::ExistingFile);
+    command->add_option ("--out", *out, "The copy to write")->required();
+    command->callback ([=] { stripCheckpoint (*path, *out); });
+}
 
 void addInfoCommand (CLI::App& app)
 {
