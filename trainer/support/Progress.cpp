@@ -27,6 +27,7 @@ void Progress::update (int64_t done, const std::string& status)
 {
     if (finished)
         return;
+    lastDone = done;
     if (startDone < 0)
         startDone = done, start = Clock::now();
     const auto now = Clock::now();
@@ -41,7 +42,7 @@ void Progress::finish (const std::string& status)
 {
     if (finished)
         return;
-    draw (total, status, true);
+    draw (lastDone > 0 ? lastDone : total, status, true);
     finished = true;
 }
 

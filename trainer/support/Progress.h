@@ -18,7 +18,7 @@ public:
     /** Reports that `done` units are finished, with an optional short status ("loss 0.0123"). */
     void update (int64_t done, const std::string& status = {});
 
-    /** Ends the bar (a final line); further updates are ignored. */
+    /** Ends the bar at the last reported count (a final line); further updates are ignored. */
     void finish (const std::string& status = {});
 
     /** Whether the output is a terminal (bar) or not (plain lines). */
@@ -34,7 +34,7 @@ private:
     bool terminal;
     bool finished = false;
     Clock::time_point start = Clock::now(), lastDraw {};
-    int64_t startDone = -1;
+    int64_t startDone = -1, lastDone = 0;
 };
 
 /** Formats seconds as "1h02m", "3m05s" or "12.3s". */
