@@ -14,7 +14,7 @@ packages=(
   libavformat-dev libavcodec-dev libavutil-dev libswresample-dev libswscale-dev libsoxr-dev ffmpeg
   libcairo2-dev                                # the painter (video frames and the editor)
   libfluidsynth-dev fluid-soundfont-gm         # synthetic training data
-  libgtest-dev libgmock-dev libbenchmark-dev xvfb python3-numpy nodejs npm
+  libgtest-dev libgmock-dev libbenchmark-dev xvfb python3-numpy
   libssl-dev                                   # SHA-256 of model files (engine/api model hash)
 )
 
@@ -22,6 +22,8 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js and npm (the glTF validator in the tests): Debian's, unless a node with npm is already installed.
+command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${#missing[@]} apt package(s): ${missing[*]}"
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
