@@ -2,6 +2,8 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 
 namespace ictus
@@ -38,6 +40,16 @@ void checkExportableMotion (const Motion& motion, const std::string& path)
                                    + std::to_string (joint));
         }
     }
+}
+
+std::string lowerExtension (const std::string& path)
+{
+    const auto dot = path.find_last_of ('.'), slash = path.find_last_of ('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+        return {};
+    std::string ext = path.substr (dot);
+    std::transform (ext.begin(), ext.end(), ext.begin(), [] (unsigned char c) { return char (std::tolower (c)); });
+    return ext;
 }
 
 } // namespace ictus

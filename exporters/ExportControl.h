@@ -30,6 +30,9 @@ struct ExportControl
 
 /** Checks that motion can be exported: at least one frame, a buffer of frames x 13 x 2, every coordinate finite.
     Throws ictus::Error naming the output path and the first bad frame and joint. */
+/** The extension of a path in lower case with its dot (".glb"), or empty when it has none. */
+std::string lowerExtension (const std::string& path);
+
 void checkExportableMotion (const Motion& motion, const std::string& path);
 
 } // namespace ictus

@@ -286,16 +286,6 @@ std::string documentJson (const Document& doc, const std::string& binUri)
     json["buffers"] = nlohmann::json::array ({ buffer });
     return json.dump (binUri.empty() ? -1 : 1);
 }
-
-std::string extensionOf (const std::string& path)
-{
-    const auto dot = path.find_last_of ('.'), slash = path.find_last_of ('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-        return {};
-    std::string ext = path.substr (dot);
-    std::transform (ext.begin(), ext.end(), ext.begin(), [] (unsigned char c) { return char (std::tolower (c)); });
-    return ext;
-}
 } // namespace
 
 void gltfPosition (const GltfOptions& options, double x, double y, double& outX, double& outY)
@@ -307,7 +297,7 @@ void gltfPosition (const GltfOptions& options, double x, double y, double& outX,
 
 void exportGltf (const std::string& path, const Motion& motion, const GltfOptions& options, const ExportControl& control)
 {
-    const std::string ext = extensionOf (path);
+    const std::string ext = lowerExtension (path);
     if (ext != ".glb" && ext != ".gltf")
         throw Error (path, "unknown glTF file type", ".glb or .gltf", ext.empty() ? "no extension" : ext);
     checkExportableMotion (motion, path);

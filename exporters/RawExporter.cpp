@@ -50,16 +50,6 @@ private:
     gltfrig::FileSink sink;
     std::string buffer;
 };
-
-std::string lowerExtension (const std::string& path)
-{
-    const auto dot = path.find_last_of ('.'), slash = path.find_last_of ('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-        return {};
-    std::string ext = path.substr (dot);
-    std::transform (ext.begin(), ext.end(), ext.begin(), [] (unsigned char c) { return char (std::tolower (c)); });
-    return ext;
-}
 } // namespace
 
 void exportNpy (const std::string& path, const Motion& motion)
