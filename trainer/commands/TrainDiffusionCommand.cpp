@@ -3,8 +3,11 @@
 #include "commands/TrainingLoop.h"
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
+#include "diffusion/FeatureCache.h"
 #include "models/MotionEncoder.h"
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -20,7 +23,7 @@ struct DiffusionArgs
     std::string musicEncoder, preset = "default";
     DenoiserConfig denoiser;
     TrainingStepOptions step;
-    bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false;
+    bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
 };
 
 void applyPreset (DiffusionArgs& a, CLI::App& command)
@@ -77,10 +80,21 @@ public:
         if (! args.musicEncoder.empty())
         {
             motionEncoder = loadEncoders (model, args.musicEncoder);
+            if (args.step.weights.feature == 0.0)
+                return; // the feature term would be computed (an ST-GCN pass per step) and multiplied by 0
             args.step.motionFeatures = [this] (const torch::Tensor& x) {
                 return motionEncoder->features (x.view ({ x.size (0), x.size (1), 13, 2 })).back();
             };
         }
+    }
+
+    void attachData (const ConductorDataset& train, const ConductorDataset* val) override
+    {
+        if (args.b10 || args.noFeatureCache)
+            return; // B10 runs the encoder with train-mode BatchNorm, so its features depend on the batch
+        trainFeatures = cache (train);
+        if (val != nullptr)
+            valFeatures = cache (*val);
     }
 
     std::vector<torch::Tensor> trainableParameters() override { return model->trainableParameters(); }
@@ -90,7 +104,10 @@ public:
     {
         model->train (training);
         const auto x0 = batch.motion.view ({ batch.motion.size (0), batch.motion.size (1), 26 });
-        auto terms = trainingStep (model, batch.mel, x0, args.step, gen);
+        const auto& features = training ? trainFeatures : valFeatures;
+        auto terms = features.empty() ? trainingStep (model, batch.mel, x0, args.step, gen)
+                                      : trainingStep (model->denoiser, model->diffusion, x0,
+                                                      features.batch (batch.windows, int (x0.size (1))), args.step, gen);
         if (training)
             terms.total.backward();
         return { { "loss", terms.total.item<double>() }, { "rec", terms.reconstruction.item<double>() },
@@ -103,9 +120,19 @@ public:
     std::string kind() const override { return diffusionKind; }
 
 private:
+    MusicFeatureCache cache (const ConductorDataset& data)
+    {
+        const auto start = std::chrono::steady_clock::now();
+        MusicFeatureCache c (model, data);
+        std::printf ("music features of %s cached: %d clips, %.1f MB in %.1f s\n", data.folder().c_str(), data.size(),
+                     double (c.bytes()) / 1e6, std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count());
+        return c;
+    }
+
     DiffusionArgs& args;
     DiffusionModel model;
     MotionEncoder motionEncoder { nullptr };
+    MusicFeatureCache trainFeatures, valFeatures;
 };
 
 void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
@@ -143,6 +170,7 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_option ("--w-elbow", args->step.weights.elbow, "Weight of the elbow/wrist term")->capture_default_str();
     command->add_option ("--w-head", args->step.weights.head, "Weight of the head-velocity term")->capture_default_str();
     command->add_flag ("--paper-elbow-sign", args->paperElbow, "The elbow term as a penalty (the paper's sign) instead of the code's reward");
+    command->add_flag ("--no-feature-cache", args->noFeatureCache, "Run the music encoder on every window instead of caching each clip's features once (memory: 0.46 MB per minute of data)");
     command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");
     command->add_flag ("--faithful", args->faithful, "All faithful switches (B1, B4, B10) on");
     command->add_flag ("--fixed", "With --preset paper: keep the paper's recipe but the fixed behaviour");

@@ -164,6 +164,7 @@ void setUp (Run& run)
     run.train = openSplit (args.data, "train");
     if (fs::is_directory (fs::path (args.data) / "val"))
         run.val = openSplit (args.data, "val");
+    run.task.attachData (*run.train, run.val.get());
     run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, false));
     run.total = args.steps > 0 ? args.steps : std::max<int64_t> (1, args.epochs) * run.loader->batchesPerEpoch();
     run.optimizer = std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));

@@ -52,6 +52,9 @@ public:
 
     /** The checkpoint kind this task writes. */
     virtual std::string kind() const = 0;
+
+    /** Called once the splits are open, before the first step (val may be null): a task may precompute from them. */
+    virtual void attachData (const ConductorDataset& /*train*/, const ConductorDataset* /*val*/) {}
 };
 
 /** Registers the shared options (--data, --out, --batch, --lr, --steps, --epochs, --window, --resume, ...). */

@@ -1,0 +1,72 @@
+// The music-feature cache of the diffusion trainer: each window's cached features are the whole clip's eval-mode
+// encoder output at the window's frames, and windows leaving a clip are refused.
+#include "diffusion/FeatureCache.h"
+
+#include "TestSupport.h"
+#include "core/Error.h"
+#include "core/NpyTensor.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using namespace ictus;
+
+namespace
+{
+/** A split of two random clips, of 4 s and 6 s, in ConductorMotion100 layout. */
+std::string writeSplit()
+{
+    const auto root = test::tempDir ("feature-cache");
+    torch::manual_seed (7);
+    for (int k = 0; k < 2; ++k)
+    {
+        const auto folder = fs::path (root) / "train" / std::to_string (k);
+        fs::create_directories (folder);
+        const int frames = 120 + 60 * k;
+        writeNpyTensor ((folder / "mel.npy").string(), torch::rand ({ 3 * frames, 128 }) * 2 - 1);
+        writeNpyTensor ((folder / "motion.npy").string(), torch::rand ({ frames, 13, 2 }));
+    }
+    return root;
+}
+} // namespace
+
+TEST (MusicFeatureCache, WindowsAreTheWholeClipFeaturesAtTheirFrames)
+{
+    const ConductorDataset data (writeSplit(), "train");
+    DiffusionModel model;
+    model->eval();
+    MusicFeatureCache cache (model, data);
+    EXPECT_EQ (cache.bytes(), std::size_t ((120 + 180) * 64 * 4));
+    const auto batch = cache.batch ({ { 0, 10 }, { 1, 100 } }, 40);
+    ASSERT_EQ (batch.sizes(), (torch::IntArrayRef { 2, 40, 64 }));
+    for (int row = 0; row < 2; ++row)
+    {
+        const auto mel = readNpyTensor (data.clip (row).melPath).unsqueeze (0);
+        const auto whole = model->musicFeatures (mel)[0];
+        const int start = row == 0 ? 10 : 100;
+        EXPECT_TRUE (torch::equal (batch[row], whole.narrow (0, start, 40))) << "row " << row;
+    }
+}
+
+TEST (MusicFeatureCache, RefusesAWindowThatLeavesItsClip)
+{
+    const ConductorDataset data (writeSplit(), "train");
+    DiffusionModel model;
+    MusicFeatureCache cache (model, data);
+    EXPECT_THROW (cache.batch ({ { 0, 100 } }, 40), Error);
+    EXPECT_THROW (cache.batch ({ { 2, 0 } }, 40), Error);
+    EXPECT_NO_THROW (cache.batch ({ { 0, 80 } }, 40));
+}
+
+TEST (MusicFeatureCache, UsesEvalModeBatchNormEvenWhileTheModelTrains)
+{
+    const ConductorDataset data (writeSplit(), "train");
+    DiffusionModel model;
+    model->train();
+    MusicFeatureCache cache (model, data);
+    const auto mel = readNpyTensor (data.clip (0).melPath).unsqueeze (0);
+    EXPECT_TRUE (torch::equal (cache.batch ({ { 0, 0 } }, 120)[0], model->musicFeatures (mel, false)[0]));
+    EXPECT_TRUE (model->is_training());
+}
