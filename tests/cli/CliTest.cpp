@@ -93,10 +93,15 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_EQ (paper.exitCode, 0) << paper.err;
 
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
-    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/g --steps 2 --gltf --mp4 --width 160 --height 120 --threads 1");
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/g --steps 2 --gltf --mp4 --report --width 160 --height 120 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
-    for (auto ext : { ".npy", ".json", ".glb", ".mp4" })
+    for (auto ext : { ".npy", ".json", ".glb", ".mp4", ".report.html", ".beats.svg" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
+    EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
+    std::ifstream svg (dir + "/g/clicks.beats.svg");
+    const std::string timeline ((std::istreambuf_iterator<char> (svg)), std::istreambuf_iterator<char>());
+    EXPECT_EQ (timeline.rfind ("<svg xmlns", 0), 0u) << "a standalone SVG file";
+    EXPECT_NE (timeline.find ("music beats"), std::string::npos);
     ASSERT_EQ (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-lite.ictus").exitCode, 0);
     EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());
     EXPECT_FALSE (loadCheckpoint (dir + "/dc.ictus").blobs.empty());

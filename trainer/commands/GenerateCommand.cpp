@@ -1,4 +1,5 @@
 #include "commands/Commands.h"
+#include "commands/HtmlReport.h"
 #include "api/Conductor.h"
 #include "audio/AudioDecoder.h"
 #include "audio/MelSpectrogram.h"
@@ -28,7 +29,7 @@ struct GenerateArgs
     std::string audio, model, out;
     GenerateOptions options;
     double start = 0.0, duration = 0.0;
-    bool smooth = false, gltf = false, mp4 = false, beatFlash = true;
+    bool smooth = false, gltf = false, mp4 = false, beatFlash = true, report = false;
     int width = 1280, height = 720, threads = 0;
 };
 
@@ -66,6 +67,13 @@ void writeOutputs (const Motion& motion, const AudioBuffer& audio, const MelFram
     exportNpy (stem + ".npy", motion);
     exportJson (stem + ".json", motion);
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames, motion.seconds());
+    if (args.report)
+    {
+        const auto [toMotion, toMusic] = writeBeatReport (stem + ".report.html", stem + ".beats.svg",
+                                                          fs::path (args.audio).filename().string(), mel, motion);
+        std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f)\n",
+                     stem.c_str(), stem.c_str(), toMotion, toMusic);
+    }
     if (args.gltf)
     {
         GltfOptions options;
@@ -122,6 +130,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_flag ("--smooth", args->smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion");
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
+    command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML report with both beat consistencies");
     command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the music's beats in the video");
     command->add_option ("--width", args->width, "Video width")->check (CLI::Range (16, 7680));
     command->add_option ("--height", args->height, "Video height")->check (CLI::Range (16, 4320));

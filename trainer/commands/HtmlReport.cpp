@@ -1,6 +1,7 @@
 #include "commands/HtmlReport.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "support/JsonLog.h"
 
@@ -59,15 +60,27 @@ std::string tickRow (const std::vector<double>& seconds, double duration, int ro
     return s.str();
 }
 
+/** Music beats on the first row, then each motion's beats, over a time axis of the given duration. */
+std::string beatTimeline (const std::vector<double>& music, const std::vector<std::pair<std::string, const Motion*>>& motions,
+                          double duration)
+{
+    std::ostringstream s;
+    s << "<svg xmlns='http://www.w3.org/2000/svg' width='1010' height='" << 30 + 26 * (motions.size() + 1) << "'>";
+    s << tickRow (music, duration, 0, "#000", "music beats");
+    for (std::size_t k = 0; k < motions.size(); ++k)
+        s << tickRow (motionBeats (*motions[k].second).seconds, duration, int (k + 1), palette[k % 8], motions[k].first);
+    const double y = 30 + 26 * (motions.size() + 1) - 4;
+    for (int t = 0; t <= int (duration); t += 5)
+        s << "<text x='" << 140 + t / duration * 860 << "' y='" << y << "' font-size='9'>" << t << " s</text>";
+    return s.str() + "</svg>";
+}
+
 std::string beatTimeline (const Evaluation& e, std::size_t clip)
 {
-    const double duration = e.mels[clip].frames / 90.0;
-    std::ostringstream s;
-    s << "<svg width='1010' height='" << 30 + 26 * (e.systems.size() + 1) << "'>";
-    s << tickRow (e.musicBeatSeconds[clip], duration, 0, "#000", "music beats");
-    for (std::size_t k = 0; k < e.systems.size(); ++k)
-        s << tickRow (motionBeats (e.systems[k].motions[clip]).seconds, duration, int (k + 1), palette[k % 8], e.systems[k].name);
-    return s.str() + "</svg>";
+    std::vector<std::pair<std::string, const Motion*>> motions;
+    for (const auto& system : e.systems)
+        motions.emplace_back (system.name, &system.motions[clip]);
+    return beatTimeline (e.musicBeatSeconds[clip], motions, e.mels[clip].frames / 90.0);
 }
 
 std::string polyline (const std::vector<double>& values, double lo, double hi, double width, double height, const char* colour)
@@ -80,22 +93,29 @@ std::string polyline (const std::vector<double>& values, double lo, double hi, d
     return s.str() + "'/>";
 }
 
-std::string trajectories (const Evaluation& e, std::size_t clip)
+/** The right wrist's x and y over time, one panel each, for the given motions. */
+std::string wristPanels (const std::vector<const Motion*>& motions)
 {
     std::ostringstream s;
-    s << "<svg width='1010' height='240'>";
+    s << "<svg xmlns='http://www.w3.org/2000/svg' width='1010' height='240'>";
     for (int axis = 0; axis < 2; ++axis)
-        for (std::size_t k = 0; k < e.systems.size(); ++k)
+        for (std::size_t k = 0; k < motions.size(); ++k)
         {
-            if (k == 1 || k == 2)
-                continue; // the reference rows without motion of their own are left out of the picture
             std::vector<double> v;
-            const auto& m = e.systems[k].motions[clip];
-            for (int f = 0; f < m.frames; ++f)
-                v.push_back (axis == 0 ? m.x (f, 10) : m.y (f, 10));
+            for (int f = 0; f < motions[k]->frames; ++f)
+                v.push_back (axis == 0 ? motions[k]->x (f, 10) : motions[k]->y (f, 10));
             s << "<g transform='translate(0," << axis * 115 << ")'>" << polyline (v, 0, 1, 950, 100, palette[k % 8]) << "</g>";
         }
     return s.str() + "<text x='0' y='60' font-size='11'>x</text><text x='0' y='175' font-size='11'>y</text></svg>";
+}
+
+std::string trajectories (const Evaluation& e, std::size_t clip)
+{
+    std::vector<const Motion*> motions;
+    for (std::size_t k = 0; k < e.systems.size(); ++k)
+        if (k != 1 && k != 2) // the reference rows without motion of their own are left out of the picture
+            motions.push_back (&e.systems[k].motions[clip]);
+    return wristPanels (motions);
 }
 
 std::string lossCurves (const std::string& log)
@@ -115,7 +135,33 @@ std::string lossCurves (const std::string& log)
     return "<svg width='1010' height='240'>" + polyline (loss, lo, hi, 950, 200, "#1f77b4") + polyline (val, lo, hi, 950, 200, "#d0342c")
          + "<text x='0' y='20' font-size='11'>log10 loss: train (blue), val (red); from " + escape (log) + "</text></svg>";
 }
+void writeText (const std::string& path, const std::string& text)
+{
+    writeFileAtomically (path, [&] (const std::string& temp) {
+        std::ofstream out (temp);
+        out << text;
+        if (! out.flush())
+            throw Error (path, "cannot write the report");
+    });
+}
 } // namespace
+
+std::pair<double, double> writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
+                                           const MelFrames& mel, const Motion& motion)
+{
+    const auto music = musicBeats (mel).seconds;
+    const auto bc = beatConsistencyCorrected (music, motionBeats (motion).seconds);
+    const auto svg = beatTimeline (music, { { "motion", &motion } }, mel.frames / 90.0);
+    writeText (svgPath, svg);
+    std::ostringstream h;
+    h << "<!doctype html><html><head><meta charset='utf-8'><title>Ictus: " << escape (title) << "</title></head>"
+      << "<body style='font-family:sans-serif;margin:2em'><h1>" << escape (title) << "</h1><p>" << music.size()
+      << " music beats (beat tracker), " << motionBeats (motion).seconds.size() << " motion beats (speed minima); beat consistency "
+      << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score)
+      << " (sigma 0.1 s).</p>" << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
+    writeText (htmlPath, h.str());
+    return { bc.musicToMotion.score, bc.motionToMusic.score };
+}
 
 void writeHtmlReport (const std::string& path, const Evaluation& e, const std::string& trainingLog, int clips)
 {
@@ -131,12 +177,7 @@ void writeHtmlReport (const std::string& path, const Evaluation& e, const std::s
     if (! trainingLog.empty())
         h << "<h2>Training</h2>" << lossCurves (trainingLog);
     h << "</body></html>\n";
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        std::ofstream out (temp);
-        out << h.str();
-        if (! out.flush())
-            throw Error (path, "cannot write the report");
-    });
+    writeText (path, h.str());
 }
 
 } // namespace ictus::cli
