@@ -84,3 +84,16 @@ target_compile_options(ictus_plugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # Where the built bundle is, for the hosting tests.
 get_target_property(ictus_vst3_artefact ictus_plugin_VST3 JUCE_PLUGIN_ARTEFACT_FILE)
 set(ICTUS_VST3_BUNDLE "${ictus_vst3_artefact}" CACHE INTERNAL "The built Ictus.vst3 bundle")
+
+# The bundled default model travels inside the .vst3 (Contents/Resources) and next to the Standalone, so that
+# neither needs any set-up; checked on every build and copied when resources/models/default.ictus changed.
+set(ictus_default_model ${PROJECT_SOURCE_DIR}/resources/models/default.ictus)
+if(EXISTS ${ictus_default_model})
+  get_target_property(ictus_standalone_artefact ictus_plugin_Standalone JUCE_PLUGIN_ARTEFACT_FILE)
+  add_custom_target(ictus_plugin_default_model ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${ictus_vst3_artefact}/Contents/Resources"
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ictus_default_model} "${ictus_vst3_artefact}/Contents/Resources/default.ictus"
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ictus_default_model} "$<PATH:GET_PARENT_PATH,${ictus_standalone_artefact}>/default.ictus"
+    COMMENT "Bundling the default model with the VST3 and the Standalone" VERBATIM)
+  add_dependencies(ictus_plugin_default_model ictus_plugin_VST3 ictus_plugin_Standalone)
+endif()

@@ -1,5 +1,6 @@
 #include "EngineGenerator.h"
 
+#include <chrono>
 #include <stdexcept>
 
 #if ICTUS_HAVE_ENGINE
@@ -25,6 +26,8 @@ public:
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
         updateMel (std::int64_t (sofar.frames) * samplesPerMotionFrame, audio);
+        if (mel.frames < targetFrames * layout::melPerMotion)
+            finishWhenIdle();
         MelFrames prefix;
         prefix.frames = std::min (mel.frames, targetFrames * layout::melPerMotion);
         prefix.values.assign (mel.values.begin(), mel.values.begin() + std::ptrdiff_t (prefix.frames) * layout::melBins);
@@ -38,20 +41,34 @@ public:
     }
 
 private:
+    using Clock = std::chrono::steady_clock;
+
     void updateMel (std::int64_t unchangedSamples, const AudioSpan& audio)
     {
-        if (fed > unchangedSamples + std::int64_t (streaming.latencySamples()) + 3 * samplesPerMotionFrame) // audio the mel already used may have changed: start again
-            streaming.reset(), mel = {}, fed = 0;
+        const bool changed = fed > unchangedSamples + std::int64_t (streaming.latencySamples()) + 3 * samplesPerMotionFrame;
+        if (changed || (finished && audio.end > fed)) // audio the mel used changed, or more came after the end: start again
+            streaming.reset(), mel = {}, fed = 0, finished = false;
         const auto count = audio.end - fed;
         if (count <= 0)
             return;
+        lastAudio = Clock::now();
         const auto samples = audio.read (fed, count);
         streaming.push (samples.data(), samples.size(), mel);
         fed += count;
     }
 
+    /** When no audio came for a while (the host stopped), ends the stream so that the last frames, which wait for
+        the STFT's look-ahead, are made too; more audio later restarts the mel (cheap: 48 ms per minute of audio). */
+    void finishWhenIdle()
+    {
+        if (! finished && fed > 0 && Clock::now() - lastAudio > std::chrono::milliseconds (300))
+            streaming.finish (mel), finished = true;
+    }
+
     std::unique_ptr<Conductor> conductor;
     std::string modelPath;
+    Clock::time_point lastAudio = Clock::now();
+    bool finished = false;
     StreamingMel streaming;
     MelFrames mel;
     std::int64_t fed = 0;

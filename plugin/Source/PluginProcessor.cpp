@@ -194,9 +194,11 @@ juce::File IctusProcessor::defaultModelFile()
     const auto env = juce::SystemStats::getEnvironmentVariable ("ICTUS_DEFAULT_MODEL", {});
     if (env.isNotEmpty())
         return juce::File (env);
-    // Inside a .vst3 bundle the library is Ictus.vst3/Contents/x86_64-linux/Ictus.so.
-    const auto library = juce::File::getSpecialLocation (juce::File::currentExecutableFile);
-    return library.getParentDirectory().getParentDirectory().getChildFile ("Resources/default.ictus");
+    // In a .vst3 the library is Ictus.vst3/Contents/x86_64-linux/Ictus.so; the Standalone has the model beside it.
+    const auto folder = juce::File::getSpecialLocation (juce::File::currentExecutableFile).getParentDirectory();
+    const auto inBundle = folder.getParentDirectory().getChildFile ("Resources/default.ictus");
+    const auto beside = folder.getChildFile ("default.ictus");
+    return inBundle.existsAsFile() || ! beside.existsAsFile() ? inBundle : beside;
 }
 
 juce::String IctusProcessor::stateMessage() const

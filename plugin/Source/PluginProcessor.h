@@ -109,7 +109,7 @@ public:
     /** The folder of capture caches: $ICTUS_CACHE_DIR, else $XDG_CACHE_HOME/ictus or ~/.cache/ictus. */
     static juce::File cacheFolder();
 
-    /** The bundled default model: $ICTUS_DEFAULT_MODEL or the .vst3 bundle's Resources; empty if none. */
+    /** The bundled default model: $ICTUS_DEFAULT_MODEL, the .vst3 bundle's Resources or beside the Standalone. */
     static juce::File defaultModelFile();
 
 private:

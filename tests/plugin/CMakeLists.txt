@@ -28,5 +28,8 @@ find_package(X11 REQUIRED)
 target_link_libraries(test_plugin_vst3 PRIVATE
   juce::juce_audio_processors juce::juce_recommended_config_flags X11::X11 GTest::gtest_main)
 add_dependencies(test_plugin_vst3 ictus_plugin_VST3)
+if(TARGET ictus_plugin_default_model)
+  add_dependencies(test_plugin_vst3 ictus_plugin_default_model)
+endif()
 add_test(NAME plugin.vst3 COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin_vst3> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900 RESOURCE_LOCK ictus_xvfb)

@@ -133,6 +133,29 @@ TEST (Vst3, TheBundleIsFoundAndDescribed)
     EXPECT_FALSE (types[0]->isInstrument);
 }
 
+TEST (Vst3, TheBundledDefaultModelIsLoadedWithoutSetUp)
+{
+    const auto model = bundle().getChildFile ("Contents/Resources/default.ictus");
+    ASSERT_TRUE (model.existsAsFile()) << "the build copies resources/models/default.ictus into the bundle";
+    auto plugin = load (48000, 512);
+    ASSERT_TRUE (plugin != nullptr);
+    PlayHead head;
+    plugin->setPlayHead (&head);
+    plugin->prepareToPlay (48000, 512);
+    process (*plugin, head, 48000, 512, 1.0);
+    ASSERT_EQ (waitForMotion (*plugin, 30), 30);
+    const auto end = juce::Time::getMillisecondCounter() + 60000; // the model loads on the worker thread
+    auto state = stateOf (*plugin);
+    while (state.modelPath.isEmpty() && juce::Time::getMillisecondCounter() < end)
+    {
+        juce::MessageManager::getInstance()->runDispatchLoopUntil (50);
+        state = stateOf (*plugin);
+    }
+    EXPECT_EQ (juce::File (state.modelPath), model) << "model " << state.modelId << " from " << state.modelPath;
+    EXPECT_EQ (state.modelHash.length(), 64) << "the checkpoint's SHA-256";
+    plugin->setPlayHead (nullptr);
+}
+
 class Vst3RateBlock : public ::testing::TestWithParam<std::tuple<double, int>>
 {
 };
