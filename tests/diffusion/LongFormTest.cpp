@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <malloc.h>
 
 using namespace ictus;
 
@@ -69,7 +70,33 @@ std::pair<float, float> boundaryAndInnerSteps (const torch::Tensor& x, const std
             isBoundary[w.start + w.known - 1] = true;
     return { steps.masked_select (isBoundary).max().item<float>(), steps.masked_select (~isBoundary).max().item<float>() };
 }
+
+/** Bytes of heap in use now (small blocks and mmapped ones: libtorch's CPU tensors are malloc'd). */
+double heapInUse()
+{
+    const auto m = mallinfo2();
+    return double (m.uordblks + m.hblkhd);
+}
+
+/** The most heap in use during a generation (sampled at every denoising step) beyond what was in use before it, less its output. */
+double generationPeakBytes (int seconds)
+{
+    auto& t = trained();
+    auto mel = test::syntheticMel (seconds * 90);
+    const double before = heapInUse();
+    double peak = before;
+    LongFormControl control { [&] (double) { peak = std::max (peak, heapInUse()); } };
+    auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, {}, options(), control);
+    return peak - before - double (x.numel() * x.element_size());
+}
 } // namespace
+
+TEST (LongForm, MemoryDoesNotGrowWithTheLengthOfThePiece)
+{
+    const double twoMinutes = generationPeakBytes (120), tenMinutes = generationPeakBytes (600);
+    std::printf ("[long-form] peak heap beyond the output: 2 min %.2f MB, 10 min %.2f MB\n", twoMinutes / 1e6, tenMinutes / 1e6);
+    EXPECT_LT (tenMinutes, twoMinutes + 1.0e6) << "more than 1 MB more for 5 times the length";
+}
 
 TEST (LongForm, TenMinutesGive18000FramesWithoutSeams)
 {

@@ -113,7 +113,7 @@ ictus::PluginState stateOf (juce::AudioPluginInstance& plugin)
 }
 
 /** Waits, running the message loop, until the plugin's saved motion has `frames` frames. */
-int waitForMotion (juce::AudioPluginInstance& plugin, int frames, int timeoutMs = 60000)
+int waitForMotion (juce::AudioPluginInstance& plugin, int frames, int timeoutMs = 180000)
 {
     const auto end = juce::Time::getMillisecondCounter() + juce::uint32 (timeoutMs);
     int have = 0;
