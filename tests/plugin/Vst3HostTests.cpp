@@ -121,6 +121,18 @@ int waitForMotion (juce::AudioPluginInstance& plugin, int frames, int timeoutMs 
         juce::MessageManager::getInstance()->runDispatchLoopUntil (50);
     return have;
 }
+/** Loads the plugin at 48 kHz / 512, plays whole seconds of music through it and waits for their motion. */
+std::unique_ptr<juce::AudioPluginInstance> playedFor (PlayHead& head, int seconds)
+{
+    auto plugin = load (48000, 512);
+    if (plugin == nullptr)
+        return nullptr;
+    plugin->setPlayHead (&head);
+    plugin->prepareToPlay (48000, 512);
+    process (*plugin, head, 48000, 512, seconds);
+    EXPECT_EQ (waitForMotion (*plugin, 30 * seconds), 30 * seconds);
+    return plugin;
+}
 } // namespace
 
 TEST (Vst3, TheBundleIsFoundAndDescribed)
@@ -137,13 +149,9 @@ TEST (Vst3, TheBundledDefaultModelIsLoadedWithoutSetUp)
 {
     const auto model = bundle().getChildFile ("Contents/Resources/default.ictus");
     ASSERT_TRUE (model.existsAsFile()) << "the build copies resources/models/default.ictus into the bundle";
-    auto plugin = load (48000, 512);
-    ASSERT_TRUE (plugin != nullptr);
     PlayHead head;
-    plugin->setPlayHead (&head);
-    plugin->prepareToPlay (48000, 512);
-    process (*plugin, head, 48000, 512, 1.0);
-    ASSERT_EQ (waitForMotion (*plugin, 30), 30);
+    auto plugin = playedFor (head, 1);
+    ASSERT_TRUE (plugin != nullptr);
     const auto end = juce::Time::getMillisecondCounter() + 60000; // the model loads on the worker thread
     auto state = stateOf (*plugin);
     while (state.modelPath.isEmpty() && juce::Time::getMillisecondCounter() < end)
@@ -187,13 +195,9 @@ INSTANTIATE_TEST_SUITE_P (Vst3, Vst3RateBlock,
 
 TEST (Vst3, SavedStateRestoresInANewInstance)
 {
-    auto a = load (48000, 512);
-    ASSERT_TRUE (a != nullptr);
     PlayHead head;
-    a->setPlayHead (&head);
-    a->prepareToPlay (48000, 512);
-    process (*a, head, 48000, 512, 3.0);
-    ASSERT_EQ (waitForMotion (*a, 90), 90);
+    auto a = playedFor (head, 3);
+    ASSERT_TRUE (a != nullptr);
     a->getParameters()[0]->setValueNotifyingHost (0.25f);
     juce::MemoryBlock saved;
     a->getStateInformation (saved);
