@@ -15,11 +15,26 @@
 
 namespace
 {
+/** JUCE looks the window-manager atoms up only if they exist (WM_STATE, _NET_WM_STATE, ...); a bare Xvfb has no
+    window manager to create them, so JUCE sent atom 0 and the X server answered BadAtom (a crash on opening the
+    hosted editor). Creating them first, on a connection held open so the server does not reset, avoids that. */
+void createWindowManagerAtoms()
+{
+    static Display* display = XOpenDisplay (nullptr);
+    if (display == nullptr)
+        return;
+    for (const char* name : { "WM_PROTOCOLS", "WM_TAKE_FOCUS", "WM_DELETE_WINDOW", "_NET_WM_PING", "WM_CHANGE_STATE",
+                              "WM_STATE", "_NET_WM_WINDOW_TYPE", "_NET_WM_STATE", "_NET_WM_STATE_HIDDEN" })
+        XInternAtom (display, name, False);
+    XSync (display, False);
+}
+
 class JuceEnvironment : public ::testing::Environment
 {
 public:
     void SetUp() override
     {
+        createWindowManagerAtoms();
         cache = juce::File::createTempFile ("ictus-vst3-cache");
         cache.createDirectory();
         setenv ("ICTUS_CACHE_DIR", cache.getFullPathName().toRawUTF8(), 1);
@@ -244,10 +259,6 @@ TEST (Vst3, TheEditorOpensUnderXvfbAndIsSnapshot)
 {
     if (juce::SystemStats::getEnvironmentVariable ("DISPLAY", {}).isEmpty())
         GTEST_SKIP() << "no X display (run under xvfb-run, as ctest does)";
-    // Known problem: opening the hosted editor under Xvfb ends in an X BadAtom error (X_ChangeProperty, atom 0)
-    // and a crash, not yet understood; the plugin's own editor is opened and snapshot in test_plugin instead.
-    if (juce::SystemStats::getEnvironmentVariable ("ICTUS_VST3_EDITOR_TEST", {}).isEmpty())
-        GTEST_SKIP() << "set ICTUS_VST3_EDITOR_TEST=1 to try (known crash under Xvfb, see the comment)";
     auto plugin = load (44100, 512);
     ASSERT_TRUE (plugin != nullptr);
     PlayHead head;
