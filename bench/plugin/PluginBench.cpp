@@ -2,9 +2,9 @@
 //   BM_ProcessBlock       : one processBlock of 512 stereo samples with a play head (target < 5 us).
 //   BM_PaintFigure        : the conductor drawn into the editor's image (painter), per frame.
 //   BM_EditorFrame        : the whole editor rendered (figure, beat strip, controls), per frame.
-//   BM_CaptureToMotion    : real-time play; seconds from capture until the motion covers it (ICTUS_BENCH_MODEL=
-//                           a checkpoint uses the engine; otherwise the procedural stand-in, which measures only
-//                           the plumbing).
+//   BM_CaptureToMotion    : real-time play; seconds from capture until the motion covers it, with the bundled
+//                           default model (or ICTUS_BENCH_MODEL=a checkpoint; =procedural for the stand-in, which
+//                           measures only the plumbing).
 
 #include "EngineGenerator.h"
 #include "PluginEditor.h"
@@ -115,12 +115,16 @@ BENCHMARK (BM_EditorFrame)->Unit (benchmark::kMillisecond);
 
 static void BM_CaptureToMotion (benchmark::State& state)
 {
-    const auto model = juce::SystemStats::getEnvironmentVariable ("ICTUS_BENCH_MODEL", {});
+    auto model = juce::SystemStats::getEnvironmentVariable ("ICTUS_BENCH_MODEL", ICTUS_BUNDLED_MODEL);
+    if (model == "procedural" || ! juce::File (model).existsAsFile())
+        model = {};
     std::unique_ptr<IctusProcessor> p;
     if (model.isNotEmpty())
     {
         p = std::make_unique<IctusProcessor> (defaultGeneratorFactory(), std::make_unique<ProceduralGenerator>());
         p->loadModel (model);
+        for (int waited = 0; p->worker().model().path.empty() && waited < 30000; waited += 10)
+            juce::Thread::sleep (10); // measured from a loaded model, as when the host plays
     }
     else
         p = makeProcessor();
@@ -165,7 +169,7 @@ static void BM_CaptureToMotion (benchmark::State& state)
     state.counters["mean_s"] = measured > 0 ? sum / measured : -1.0;
     state.counters["worst_s"] = worst;
     state.counters["seconds_measured"] = measured;
-    state.SetLabel (model.isNotEmpty() ? p->worker().model().id : "procedural stand-in (set ICTUS_BENCH_MODEL)");
+    state.SetLabel (model.isNotEmpty() ? p->worker().model().id : "procedural stand-in");
     p->setPlayHead (nullptr);
 }
 BENCHMARK (BM_CaptureToMotion)->Iterations (1)->Unit (benchmark::kSecond);
