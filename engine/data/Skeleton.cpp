@@ -1,6 +1,7 @@
 #include "data/Skeleton.h"
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -131,6 +132,33 @@ std::vector<float> boneLengths (const Motion& motion, const std::vector<JointPai
 std::vector<float> boneLengths (const Motion& motion)
 {
     return boneLengths (motion, std::vector<JointPair> (drawnLimbs.begin(), drawnLimbs.end()));
+}
+
+Plausibility plausibility (const Motion& motion, double tolerance)
+{
+    checkMotion (motion, "plausibility");
+    Plausibility p;
+    p.frames = motion.frames;
+    const auto lengths = boneLengths (motion);
+    const std::size_t limbs = drawnLimbs.size();
+    std::vector<double> mean (limbs, 0.0);
+    for (std::size_t i = 0; i < lengths.size(); ++i)
+        mean[i % limbs] += lengths[i] / double (std::max (1, motion.frames));
+    for (int f = 0; f < motion.frames; ++f)
+    {
+        bool outside = false, stretched = false;
+        for (int j = 0; j < numJoints; ++j)
+            outside = outside || ! (motion.x (f, j) >= 0.0f && motion.x (f, j) <= 1.0f && motion.y (f, j) >= 0.0f && motion.y (f, j) <= 1.0f);
+        for (std::size_t b = 0; b < limbs; ++b)
+        {
+            const double stretch = mean[b] > 0.0 ? std::abs (lengths[std::size_t (f) * limbs + b] / mean[b] - 1.0) : 0.0;
+            p.maxStretch = std::max (p.maxStretch, stretch);
+            stretched = stretched || stretch > tolerance;
+        }
+        p.framesOutside += outside ? 1 : 0;
+        p.framesStretched += stretched ? 1 : 0;
+    }
+    return p;
 }
 
 std::vector<float> meanPose (const Motion& motion)

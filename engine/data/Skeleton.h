@@ -100,6 +100,18 @@ std::vector<float> boneLengths (const Motion& motion, const std::vector<JointPai
 /** Per-frame lengths of the 12 drawn limbs, row-major frames x 12. */
 std::vector<float> boneLengths (const Motion& motion);
 
+/** How plausible a motion is as a picture of a person (issue 6's bar: no frame outside the image, no bone stretched). */
+struct Plausibility
+{
+    int frames = 0;
+    int framesOutside = 0;     ///< frames with a keypoint outside the unit square [0, 1] x [0, 1]
+    int framesStretched = 0;   ///< frames with a drawn limb longer or shorter than its mean length by more than the tolerance
+    double maxStretch = 0.0;   ///< the largest |length / mean length - 1| of any drawn limb in any frame
+};
+
+/** The plausibility checks of one motion; tolerance is the allowed relative departure from each limb's mean length. */
+Plausibility plausibility (const Motion& motion, double tolerance = 0.1);
+
 /** The per-joint mean over frames, as one frame of 13 x (x, y) (the mean pose). */
 std::vector<float> meanPose (const Motion& motion);
 

@@ -152,3 +152,23 @@ TEST (Skeleton, MeanPoseAveragesFrames)
     std::fill (m.xy.begin() + 26, m.xy.end(), 3.0f);
     EXPECT_EQ (meanPose (m), std::vector<float> (26, 2.0f));
 }
+
+TEST (Skeleton, PlausibilityCountsFramesOutsideTheImageAndStretchedLimbs)
+{
+    auto m = normalizeMotion (pixelConductor (10), 1920.0);
+    for (int f = 1; f < m.frames; ++f) // a still pose: every limb keeps its length
+        std::copy (m.xy.begin(), m.xy.begin() + 26, m.xy.begin() + f * 26);
+    const auto still = plausibility (m);
+    EXPECT_EQ (still.frames, 10);
+    EXPECT_EQ (still.framesOutside, 0);
+    EXPECT_EQ (still.framesStretched, 0);
+    EXPECT_NEAR (still.maxStretch, 0.0, 1e-6);
+
+    m.xy[(3 * 13 + 10) * 2] = 1.5f; // frame 3: the right wrist leaves the image (and stretches its forearm)
+    m.xy[(7 * 13 + 0) * 2 + 1] = std::nanf (""); // frame 7: a NaN keypoint counts as outside
+    const auto moved = plausibility (m);
+    EXPECT_EQ (moved.framesOutside, 2);
+    EXPECT_GE (moved.framesStretched, 1);
+    EXPECT_GT (moved.maxStretch, 0.1);
+    EXPECT_EQ (plausibility (m, moved.maxStretch + 0.01).framesStretched, 0) << "the tolerance decides";
+}

@@ -3,6 +3,7 @@
 #include "core/Error.h"
 #include "core/Threads.h"
 #include "data/Dataset.h"
+#include "data/Skeleton.h"
 #include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "metrics/Metrics.h"
@@ -13,6 +14,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -175,6 +177,17 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
             backward.push_back (both.motionToMusic);
         }
     }
+    skeleton::Plausibility all;
+    for (const auto& m : r.motions)
+    {
+        const auto p = skeleton::plausibility (m);
+        all.frames += p.frames, all.framesOutside += p.framesOutside, all.framesStretched += p.framesStretched;
+        all.maxStretch = std::max (all.maxStretch, p.maxStretch);
+    }
+    out["frames"] = all.frames;
+    out["frames_outside"] = all.framesOutside;
+    out["frames_stretched_10pc"] = all.framesStretched;
+    out["max_bone_stretch"] = all.maxStretch;
     out["bc"] = meanBeatScore (forward).mean;
     if (! paper)
         out["bc_motion_to_music"] = meanBeatScore (backward).mean;
@@ -221,16 +234,17 @@ std::string metricTable (const Evaluation& e)
     const bool paper = e.settings.protocol == "paper";
     std::ostringstream out;
     char line[256];
-    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s\n", "system", "MSE", "FGD", "BC", paper ? "" : "BC m->M",
-                   "Diversity", "SE");
+    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s %8s %8s\n", "system", "MSE", "FGD", "BC", paper ? "" : "BC m->M",
+                   "Diversity", "SE", "outside", ">10%");
     out << line;
     for (const auto& s : e.systems)
     {
         const auto& m = s.metrics;
-        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f\n", s.name.c_str(), m.value ("mse", NAN),
+        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8d %7.1f%%\n", s.name.c_str(), m.value ("mse", NAN),
                        m.value ("fgd", NAN), m.value ("bc", NAN),
                        paper ? "" : std::to_string (m.value ("bc_motion_to_music", NAN)).substr (0, 6).c_str(),
-                       m.value ("diversity", NAN), m.value ("se_l1", NAN));
+                       m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("frames_outside", 0),
+                       100.0 * m.value ("frames_stretched_10pc", 0.0) / std::max (1.0, m.value ("frames", 1.0)));
         out << line;
     }
     return out.str();

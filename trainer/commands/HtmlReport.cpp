@@ -37,13 +37,15 @@ std::string number (double v, int digits = 4)
 std::string table (const Evaluation& e)
 {
     std::ostringstream h;
-    h << "<table><tr><th>system</th><th>MSE</th><th>FGD</th><th>BC</th><th>BC motion&rarr;music</th><th>Diversity</th><th>SE (L1)</th></tr>";
+    h << "<table><tr><th>system</th><th>MSE</th><th>FGD</th><th>BC</th><th>BC motion&rarr;music</th><th>Diversity</th><th>SE (L1)</th><th>frames outside</th><th>frames with a limb &gt;10% off</th><th>max limb stretch</th></tr>";
     for (const auto& s : e.systems)
     {
         const auto& m = s.metrics;
         h << "<tr><td>" << escape (s.name) << "</td><td>" << number (m.value ("mse", NAN)) << "</td><td>" << number (m.value ("fgd", NAN), 6)
           << "</td><td>" << number (m.value ("bc", NAN)) << "</td><td>" << number (m.value ("bc_motion_to_music", NAN)) << "</td><td>"
-          << number (m.value ("diversity", NAN), 6) << "</td><td>" << number (m.value ("se_l1", NAN)) << "</td></tr>";
+          << number (m.value ("diversity", NAN), 6) << "</td><td>" << number (m.value ("se_l1", NAN)) << "</td><td>"
+          << m.value ("frames_outside", 0) << "</td><td>" << m.value ("frames_stretched_10pc", 0) << "</td><td>"
+          << number (100.0 * m.value ("max_bone_stretch", 0.0), 3) << " %</td></tr>";
     }
     return h.str() + "</table>";
 }
