@@ -106,6 +106,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());
     EXPECT_FALSE (loadCheckpoint (dir + "/dc.ictus").blobs.empty());
     expectSameTensors (dir + "/dc.ictus", dir + "/dc-lite.ictus");
+    expectCleanError (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-raw.ictus --raw-weights"), "no raw weights");
     const auto info = runIctus ("info " + dir + "/dc.ictus");
     EXPECT_EQ (info.exitCode, 0);
     EXPECT_NE (info.out.find ("diffusion-conductor"), std::string::npos);
@@ -123,6 +124,13 @@ TEST (Cli, ResumedRunEndsWithTheSameWeightsAsAnUninterruptedOne)
     ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
     EXPECT_NE (resumed.out.find ("resumed"), std::string::npos);
     expectSameTensors (dir + "/whole.ictus", dir + "/parts.ictus");
+
+    // The raw weights kept for --resume can replace the averaged ones in an inference copy.
+    ASSERT_EQ (runIctus ("strip " + dir + "/whole.ictus --out " + dir + "/raw.ictus --raw-weights").exitCode, 0);
+    const auto averaged = loadCheckpoint (dir + "/whole.ictus"), raw = loadCheckpoint (dir + "/raw.ictus");
+    EXPECT_FALSE (torch::equal (raw.tensor ("denoiser.joint_embed.weight"), averaged.tensor ("denoiser.joint_embed.weight")));
+    EXPECT_TRUE (torch::equal (raw.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight"), averaged.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight")))
+        << "the frozen encoder is not averaged";
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

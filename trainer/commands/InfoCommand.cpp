@@ -1,6 +1,9 @@
 #include "commands/Commands.h"
+#include "commands/TrainingState.h"
+#include "core/Error.h"
 #include "models/Checkpoint.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -26,9 +29,27 @@ void printInfo (const std::string& path, bool json)
     std::cout << (json ? out.dump() : out.dump (2)) << std::endl;
 }
 
-void stripCheckpoint (const std::string& path, const std::string& out)
+/** Puts a run's raw (not averaged) weights, kept for --resume, in place of the averaged ones. */
+void useRawWeights (Checkpoint& checkpoint)
+{
+    const auto raw = readTrainingState (checkpoint).rawWeights;
+    if (raw.empty())
+        throw Error (checkpoint.path, "no raw weights to take", "a checkpoint of a run with --ema", "no raw-weights blob");
+    for (const auto& [name, value] : raw)
+    {
+        auto it = std::find_if (checkpoint.tensors.begin(), checkpoint.tensors.end(), [&] (const auto& t) { return t.first == name; });
+        if (it == checkpoint.tensors.end())
+            throw Error (checkpoint.path, "raw weight '" + name + "' has no tensor of that name");
+        it->second = value;
+    }
+    checkpoint.metadata["weights"] = "raw (not averaged)";
+}
+
+void stripCheckpoint (const std::string& path, const std::string& out, bool raw)
 {
     auto checkpoint = loadCheckpoint (path);
+    if (raw)
+        useRawWeights (checkpoint);
     const auto before = checkpoint.blobs.size();
     checkpoint.blobs.clear();
     saveCheckpoint (out, checkpoint);
@@ -41,9 +62,11 @@ void addStripCommand (CLI::App& app)
     auto* command = app.add_subcommand ("strip", "Write an inference-only copy of a checkpoint (without optimizer and training state)");
     auto path = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
+    auto raw = std::make_shared<bool> (false);
     command->add_option ("checkpoint", *path, "An Ictus checkpoint")->required()->check (CLI::ExistingFile);
     command->add_option ("--out", *out, "The copy to write")->required();
-    command->callback ([=] { stripCheckpoint (*path, *out); });
+    command->add_flag ("--raw-weights", *raw, "Keep the run's raw weights instead of their moving average (runs with --ema)");
+    command->callback ([=] { stripCheckpoint (*path, *out, *raw); });
 }
 
 void addInfoCommand (CLI::App& app)
