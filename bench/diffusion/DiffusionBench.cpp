@@ -1,6 +1,8 @@
 // The paper preset on this machine, batch 1: one denoiser call on 1800 frames (conditional, as in the sampler's
 // inner loop) with GFLOP/s, and a whole 50-step guided generation of 60 s of music (music encoder included), in
 // fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
+// stylizationGemm is the call's largest matrix product alone; unconditionalCall is a call whose stylization is one
+// row (the unconditional condition has no frames), so together they split a conditional call's time.
 #include "core/Threads.h"
 #include "diffusion/DiffusionModel.h"
 #include "diffusion/LongForm.h"
@@ -86,6 +88,21 @@ void generate60s (benchmark::State& state)
     state.counters["windows"] = windows;
 }
 
+/** The stylization GEMM alone: silu(emb) (T, 512) x the fused emb weights (512, 3 L 2 D), the largest matrix
+    product of a conditional call, as the BLAS runs it (what the rest of the call is measured against). */
+void stylizationGemm (benchmark::State& state)
+{
+    setThreadCount();
+    const auto& c = paperModel()->config.denoiser;
+    const int64_t T = state.range (0), width = 3 * c.layers * 2 * c.latent;
+    auto act = torch::randn ({ T, c.timeEmbed() }), weight = torch::randn ({ c.timeEmbed(), width }), bias = torch::randn ({ width });
+    for (auto _ : state)
+        benchmark::DoNotOptimize (torch::addmm (bias, act, weight));
+    const double flops = 2.0 * double (T) * c.timeEmbed() * double (width);
+    state.counters["GFLOP"] = flops / 1e9;
+    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+}
+
 void musicEncoder60s (benchmark::State& state)
 {
     setThreadCount();
@@ -97,6 +114,7 @@ void musicEncoder60s (benchmark::State& state)
 } // namespace
 
 BENCHMARK (denoiserCall)->Arg (1800)->Arg (900)->Unit (benchmark::kMillisecond)->MinTime (3.0)->UseRealTime();
+BENCHMARK (stylizationGemm)->Arg (1800)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3)->UseRealTime();
 BENCHMARK (generate60s)->Arg (900)->Arg (1800)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
