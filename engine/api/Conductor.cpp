@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -151,11 +152,13 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
 {
     std::lock_guard<std::mutex> lock (impl->mutex);
     auto mel = fromMel (melSoFar);
-    auto past = fromMotion (sofar);
+    auto past = impl->model->normalizeMotion (fromMotion (sofar));
     auto o = longFormOptions (options, impl->model->config);
     auto xy = generateLongForm (impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
                                 { progress, cancel });
-    return toMotion (xy);
+    auto out = toMotion (impl->model->denormalizeMotion (xy));
+    std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
+    return out;
 }
 
 } // namespace ictus

@@ -3,6 +3,7 @@
 #include "core/Error.h"
 #include "models/TorchArchive.h"
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -15,7 +16,9 @@ nlohmann::json DiffusionModelConfig::toJson() const
              { "diffusion_steps", diffusionSteps },
              { "prediction", prediction == Prediction::x0 ? "x0" : "epsilon" },
              { "trained_frames", trainedFrames },
-             { "guidance_trained", guidanceTrained } };
+             { "guidance_trained", guidanceTrained },
+             { "motion_mean", motionMean },
+             { "motion_scale", motionScale } };
 }
 
 DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
@@ -28,6 +31,11 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
     c.prediction = p == "x0" ? Prediction::x0 : Prediction::epsilon;
     c.trainedFrames = j.value ("trained_frames", c.trainedFrames);
     c.guidanceTrained = j.value ("guidance_trained", c.guidanceTrained);
+    c.motionMean = j.value ("motion_mean", c.motionMean);
+    c.motionScale = j.value ("motion_scale", c.motionScale);
+    check (c.motionMean.empty() || c.motionMean.size() == std::size_t (c.denoiser.inputFeats),
+           "diffusion config: motion_mean must have " + std::to_string (c.denoiser.inputFeats) + " values");
+    check (c.motionScale > 0.0 && std::isfinite (c.motionScale), "diffusion config: motion_scale must be positive");
     check (c.trainedFrames >= 2, "diffusion config: trained_frames must be at least 2");
     return c;
 }
@@ -56,6 +64,46 @@ MusicFeaturizer DiffusionModelImpl::featurizer()
     return [this] (const torch::Tensor& mel) { return musicFeatures (mel, false); };
 }
 
+torch::Tensor DiffusionModelImpl::normalizeMotion (const torch::Tensor& x) const
+{
+    if (config.motionMean.empty() || ! x.defined())
+        return x;
+    const auto mean = torch::tensor (config.motionMean, x.options());
+    return (x - mean) / config.motionScale;
+}
+
+torch::Tensor DiffusionModelImpl::denormalizeMotion (const torch::Tensor& x) const
+{
+    if (config.motionMean.empty() || ! x.defined())
+        return x;
+    const auto mean = torch::tensor (config.motionMean, x.options());
+    return x * config.motionScale + mean;
+}
+
+std::pair<std::vector<float>, double> motionStatistics (const ConductorDataset& data)
+{
+    constexpr std::size_t width = layout::joints * 2;
+    std::vector<double> sum (width, 0.0), squares (width, 0.0);
+    double count = 0.0;
+    for (int i = 0; i < data.size(); ++i)
+    {
+        const auto m = data.readMotion (i);
+        for (std::size_t k = 0; k < m.xy.size(); ++k)
+            sum[k % width] += m.xy[k], squares[k % width] += double (m.xy[k]) * m.xy[k];
+        count += m.frames;
+    }
+    check (count > 1, data.folder() + ": no motion to take statistics of");
+    std::vector<float> mean (width);
+    double variance = 0.0;
+    for (std::size_t j = 0; j < width; ++j)
+    {
+        mean[j] = float (sum[j] / count);
+        variance += std::max (0.0, squares[j] / count - (sum[j] / count) * (sum[j] / count)) / double (width);
+    }
+    check (variance > 0.0, data.folder() + ": the motion does not move");
+    return { mean, std::sqrt (variance) };
+}
+
 std::vector<torch::Tensor> DiffusionModelImpl::trainableParameters()
 {
     return denoiser->parameters();
@@ -66,8 +114,18 @@ LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const t
 {
     check (mel.dim() == 3 && x0.dim() == 3 && (mel.size (1) + 2) / 3 == x0.size (1),
            "training step: mel " + c10::str (mel.sizes()) + " must be (B, 3T, 128) for motion " + c10::str (x0.sizes()));
-    auto features = model->musicFeatures (mel, options.switches.faithfulEncoderBatchNorm);
-    return trainingStep (model->denoiser, model->diffusion, x0, features, options, gen);
+    return trainingStepFromFeatures (model, model->musicFeatures (mel, options.switches.faithfulEncoderBatchNorm), x0, options, gen);
+}
+
+LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& features, const torch::Tensor& x0,
+                                    const TrainingStepOptions& options, torch::Generator& gen)
+{
+    if (model->config.motionMean.empty())
+        return trainingStep (model->denoiser, model->diffusion, x0, features, options, gen);
+    auto o = options;
+    if (options.motionFeatures)
+        o.motionFeatures = [&] (const torch::Tensor& x) { return options.motionFeatures (model->denormalizeMotion (x)); };
+    return trainingStep (model->denoiser, model->diffusion, model->normalizeMotion (x0), features, o, gen);
 }
 
 namespace

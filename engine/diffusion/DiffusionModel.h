@@ -3,6 +3,7 @@
 // The whole diffusion-stage model: the (frozen) contrastive music encoder, the denoiser, the Gaussian diffusion
 // and what the model was trained with. Import of the authors' Diffusion-Conductor checkpoints.
 
+#include "data/Dataset.h"
 #include "diffusion/Denoiser.h"
 #include "diffusion/GaussianDiffusion.h"
 #include "diffusion/LongForm.h"
@@ -27,6 +28,11 @@ struct DiffusionModelConfig
     int trainedFrames = 900;      ///< the window length it was trained on (B2 fixed: never generate longer windows)
     bool guidanceTrained = false; ///< trained with whole-sample condition dropout, so guidance != 1 is meaningful
 
+    /** Motion normalization: the diffusion runs on (x - motionMean) / motionScale. Empty mean = none (the
+        reference's raw coordinates, whose deviations from the mean pose are ~0.05, far below the unit noise). */
+    std::vector<float> motionMean;
+    double motionScale = 1.0;
+
     nlohmann::json toJson() const;
     static DiffusionModelConfig fromJson (const nlohmann::json& json);
 
@@ -45,6 +51,12 @@ struct DiffusionModelImpl : torch::nn::Module
     /** The featurizer for long-form generation (eval-mode music encoder). */
     MusicFeaturizer featurizer();
 
+    /** Motion (..., 26) in the space the diffusion runs in (identity without normalization). */
+    torch::Tensor normalizeMotion (const torch::Tensor& x) const;
+
+    /** The inverse of normalizeMotion. */
+    torch::Tensor denormalizeMotion (const torch::Tensor& x) const;
+
     /** The trainable parameters (the denoiser's; the music encoder is frozen). */
     std::vector<torch::Tensor> trainableParameters();
 
@@ -62,6 +74,15 @@ TORCH_MODULE (DiffusionModel);
 */
 LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const torch::Tensor& x0,
                         const TrainingStepOptions& options, torch::Generator& gen);
+
+/** The same from music features (B, T, 64) already computed (the trainer's feature cache); x0 (B, T, 26) in data
+    coordinates, normalized here (the feature loss sees de-normalized motion). */
+LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& features, const torch::Tensor& x0,
+                                    const TrainingStepOptions& options, torch::Generator& gen);
+
+/** The per-coordinate mean (26) over every frame of a split, and one overall scale: the root mean square of the
+    deviations from that mean (one scale keeps the x : y proportions and the losses' relative weights). */
+std::pair<std::vector<float>, double> motionStatistics (const ConductorDataset& data);
 
 /** Loads named tensors (reference keys, optional `module.` prefix) into the model; throws on missing/extra/shape. */
 void loadReferenceStateDict (DiffusionModel& model, const std::vector<std::pair<std::string, torch::Tensor>>& tensors,

@@ -13,9 +13,12 @@ using namespace ictus;
 
 namespace
 {
-DiffusionModel tinyModel (bool guidanceTrained)
+DiffusionModel tinyModel (bool guidanceTrained, bool normalized = false)
 {
     DiffusionModelConfig c;
+    if (normalized)
+        for (int k = 0; k < 26; ++k)
+            c.motionMean.push_back (0.3f + 0.01f * float (k)), c.motionScale = 0.05;
     c.denoiser.layers = 1;
     c.denoiser.latent = 32;
     c.denoiser.ffn = 32;
@@ -23,8 +26,8 @@ DiffusionModel tinyModel (bool guidanceTrained)
     c.denoiser.numFrames = 90;
     c.trainedFrames = 60;
     c.guidanceTrained = guidanceTrained;
+    torch::manual_seed (4); // the music encoder's initial weights too
     DiffusionModel m (c);
-    torch::manual_seed (4);
     torch::NoGradGuard noGrad;
     for (auto& p : m->denoiser->parameters())
         p.copy_ (torch::randn_like (p) * 0.2);
@@ -100,6 +103,18 @@ TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)
     auto more = c->extend (a, mel (600), o);
     ASSERT_EQ (more.frames, 200);
     EXPECT_TRUE (std::equal (a.xy.begin(), a.xy.end(), more.xy.begin()));
+}
+
+TEST (Conductor, NormalizedModelsGenerateInDataCoordinatesAndKeepThePastExactly)
+{
+    auto plain = makeConductor (tinyModel (false), "test:plain", "0");
+    auto normalized = makeConductor (tinyModel (false, true), "test:normalized", "0");
+    const auto a = plain->generate (mel (300), fast()), b = normalized->generate (mel (300), fast());
+    ASSERT_EQ (a.frames, b.frames);
+    for (std::size_t i = 0; i < a.xy.size(); i += 97) // the same network output, mapped by x * 0.05 + mean
+        EXPECT_NEAR (b.xy[i], a.xy[i] * 0.05f + (0.3f + 0.01f * float (i % 26)), 1e-5f) << i;
+    const auto more = normalized->extend (b, mel (600), fast());
+    EXPECT_TRUE (std::equal (b.xy.begin(), b.xy.end(), more.xy.begin()));
 }
 
 TEST (Conductor, BadInputsGiveClearErrors)

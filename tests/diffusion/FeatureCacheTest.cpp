@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <tuple>
 
 namespace fs = std::filesystem;
 using namespace ictus;
@@ -48,6 +49,37 @@ TEST (MusicFeatureCache, WindowsAreTheWholeClipFeaturesAtTheirFrames)
         const int start = row == 0 ? 10 : 100;
         EXPECT_TRUE (torch::equal (batch[row], whole.narrow (0, start, 40))) << "row " << row;
     }
+}
+
+TEST (MotionStatistics, AreTheMeanPoseAndTheRmsDeviationOverEveryFrame)
+{
+    const ConductorDataset data (writeSplit(), "train");
+    const auto all = torch::cat ({ readNpyTensor (data.clip (0).motionPath), readNpyTensor (data.clip (1).motionPath) }).reshape ({ -1, 26 }).to (torch::kFloat64);
+    const auto [mean, scale] = motionStatistics (data);
+    ASSERT_EQ (mean.size(), 26u);
+    const auto expectedMean = all.mean (0);
+    for (int j = 0; j < 26; ++j)
+        EXPECT_NEAR (mean[std::size_t (j)], expectedMean[j].item<double>(), 1e-6);
+    EXPECT_NEAR (scale, (all - expectedMean).pow (2).mean().sqrt().item<double>(), 1e-6);
+}
+
+TEST (MotionStatistics, NormalizationRoundTripsAndIsStoredInTheConfig)
+{
+    const ConductorDataset data (writeSplit(), "train");
+    DiffusionModelConfig config;
+    std::tie (config.motionMean, config.motionScale) = motionStatistics (data);
+    DiffusionModel model (config);
+    const auto x = readNpyTensor (data.clip (0).motionPath).reshape ({ 1, -1, 26 });
+    const auto n = model->normalizeMotion (x);
+    EXPECT_NEAR (n.pow (2).mean().item<double>(), 1.0, 0.2) << "about unit scale";
+    EXPECT_TRUE (torch::allclose (model->denormalizeMotion (n), x, 1e-5, 1e-6));
+    const auto back = DiffusionModelConfig::fromJson (config.toJson());
+    EXPECT_EQ (back.motionMean, config.motionMean);
+    EXPECT_DOUBLE_EQ (back.motionScale, config.motionScale);
+    auto bad = config.toJson();
+    bad["motion_mean"] = std::vector<float> (3, 0.0f);
+    EXPECT_THROW (DiffusionModelConfig::fromJson (bad), Error);
+    EXPECT_TRUE (torch::equal (DiffusionModel (DiffusionModelConfig())->normalizeMotion (x), x)) << "no statistics: raw";
 }
 
 TEST (MusicFeatureCache, RefusesAWindowThatLeavesItsClip)

@@ -24,6 +24,8 @@ struct DiffusionArgs
     DenoiserConfig denoiser;
     TrainingStepOptions step;
     bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
+    bool rawMotion = false;                        ///< diffuse the raw coordinates, as the reference does
+    std::pair<std::vector<float>, double> motionStats; ///< the train split's mean and scale (empty mean: raw)
 };
 
 void applyPreset (DiffusionArgs& a, CLI::App& command)
@@ -36,6 +38,7 @@ void applyPreset (DiffusionArgs& a, CLI::App& command)
         a.run.scheme = SamplingScheme::randomChunk;
         if (command.count ("--fixed") == 0)
             a.faithful = true;
+        a.rawMotion = true;
     }
     if (a.faithful)
         a.b1 = a.b4 = a.b10 = true;
@@ -52,6 +55,8 @@ DiffusionModelConfig modelConfig (const DiffusionArgs& a)
     config.prediction = a.epsilon ? Prediction::epsilon : Prediction::x0;
     config.trainedFrames = windowFramesFor (a.run.windowSeconds);
     config.guidanceTrained = ! a.b4 && a.step.switches.conditionDropout > 0;
+    config.motionMean = a.motionStats.first;
+    config.motionScale = a.motionStats.second;
     check (config.trainedFrames <= config.denoiser.numFrames,
            "--window " + std::to_string (a.run.windowSeconds) + " s is longer than the position table (" + std::to_string (config.denoiser.numFrames) + " frames)");
     return config;
@@ -106,8 +111,7 @@ public:
         const auto x0 = batch.motion.view ({ batch.motion.size (0), batch.motion.size (1), 26 });
         const auto& features = training ? trainFeatures : valFeatures;
         auto terms = features.empty() ? trainingStep (model, batch.mel, x0, args.step, gen)
-                                      : trainingStep (model->denoiser, model->diffusion, x0,
-                                                      features.batch (batch.windows, int (x0.size (1))), args.step, gen);
+                                      : trainingStepFromFeatures (model, features.batch (batch.windows, int (x0.size (1))), x0, args.step, gen);
         if (training)
             terms.total.backward();
         return { { "loss", terms.total.item<double>() }, { "rec", terms.reconstruction.item<double>() },
@@ -140,10 +144,17 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     applyPreset (args, command);
     if (args.musicEncoder.empty())
         throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
+    if (! args.rawMotion)
+    {
+        args.motionStats = motionStatistics (ConductorDataset (args.run.data, "train", BadFolderPolicy::skip));
+        std::printf ("motion normalization: mean pose of the train split, scale %.5f\n", args.motionStats.second);
+    }
+    else
+        args.motionStats = { {}, 1.0 };
     torch::manual_seed (args.run.seed); // the initial weights, too, follow --seed
     DiffusionTask task (args);
     args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
-                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "condition_dropout", args.step.switches.conditionDropout },
+                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "condition_dropout", args.step.switches.conditionDropout },
                         { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
                                        { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
                                        { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
@@ -170,6 +181,7 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_option ("--w-elbow", args->step.weights.elbow, "Weight of the elbow/wrist term")->capture_default_str();
     command->add_option ("--w-head", args->step.weights.head, "Weight of the head-velocity term")->capture_default_str();
     command->add_flag ("--paper-elbow-sign", args->paperElbow, "The elbow term as a penalty (the paper's sign) instead of the code's reward");
+    command->add_flag ("--raw-motion", args->rawMotion, "Diffuse the raw coordinates (the reference; --preset paper) instead of the train split's motion normalized to unit scale");
     command->add_flag ("--no-feature-cache", args->noFeatureCache, "Run the music encoder on every window instead of caching each clip's features once (memory: 0.46 MB per minute of data)");
     command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");
     command->add_flag ("--faithful", args->faithful, "All faithful switches (B1, B4, B10) on");
