@@ -1,7 +1,7 @@
 #pragma once
 
 // The frozen music encoder's features of a whole split, computed once before training, so that a training step
-// slices them instead of running the encoder on every window (the encoder cost most of a step: 0.4 of 0.78 s).
+// slices them instead of running the encoder on every window of every batch.
 
 #include "data/Dataset.h"
 #include "data/WindowSampler.h"
