@@ -152,13 +152,14 @@ std::pair<double, double> writeBeatReport (const std::string& htmlPath, const st
                                            const MelFrames& mel, const Motion& motion)
 {
     const auto music = musicBeats (mel).seconds;
-    const auto bc = beatConsistencyCorrected (music, motionBeats (motion).seconds);
+    const auto moves = motionBeats (motion).seconds;
+    const auto bc = beatConsistencyCorrected (music, moves);
     const auto svg = beatTimeline (music, { { "motion", &motion } }, mel.frames / 90.0);
     writeText (svgPath, svg);
     std::ostringstream h;
     h << "<!doctype html><html><head><meta charset='utf-8'><title>Ictus: " << escape (title) << "</title></head>"
       << "<body style='font-family:sans-serif;margin:2em'><h1>" << escape (title) << "</h1><p>" << music.size()
-      << " music beats (beat tracker), " << motionBeats (motion).seconds.size() << " motion beats (speed minima); beat consistency "
+      << " music beats (beat tracker), " << moves.size() << " motion beats (speed minima); beat consistency "
       << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score)
       << " (sigma 0.1 s).</p>" << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
     writeText (htmlPath, h.str());
