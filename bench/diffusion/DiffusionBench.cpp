@@ -1,7 +1,9 @@
 // The paper preset on this machine, batch 1: one denoiser call on 1800 frames (conditional, as in the sampler's
 // inner loop) with GFLOP/s, and a whole 50-step guided generation of 60 s of music (music encoder included), in
 // fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
-// stylizationGemm is the call's largest matrix product alone; unconditionalCall is a call whose stylization is one
+// Calls run as the sampler runs them (ScopedBlasThreading: libtorch's pool at one thread, OpenBLAS at all cores).
+// stylizationGemm is the call's largest matrix products alone (one per layer, each small enough for malloc to
+// reuse its output); unconditionalCall is a call whose stylization is one
 // row (the unconditional condition has no frames), so together they split a conditional call's time.
 #include "core/Threads.h"
 #include "diffusion/DiffusionModel.h"
@@ -48,13 +50,14 @@ void denoiserCall (benchmark::State& state)
     auto cond = m->denoiser->encode (torch::randn ({ 1, T, 64 }));
     auto x = torch::randn ({ 1, T, 26 });
     auto t = torch::tensor ({ int64_t (500) });
+    ScopedBlasThreading blasFirst; // as the sampler runs it
     m->denoiser->forward (x, t, cond); // warm-up: fused weights, allocator
     for (auto _ : state)
         benchmark::DoNotOptimize (m->denoiser->forward (x, t, cond));
     const double flops = denoiserFlops (m->config.denoiser, T);
     state.counters["GFLOP"] = flops / 1e9;
     state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000); // per wall second (UseRealTime)
-    state.counters["threads"] = torch::get_num_threads();
+    state.counters["intra_op"] = torch::get_num_threads(); // libtorch's pool; OpenBLAS keeps its own threads
 }
 
 void unconditionalCall (benchmark::State& state)
@@ -65,6 +68,7 @@ void unconditionalCall (benchmark::State& state)
     auto cond = m->denoiser->unconditional (1);
     auto x = torch::randn ({ 1, 1800, 26 });
     auto t = torch::tensor ({ int64_t (500) });
+    ScopedBlasThreading blasFirst;
     for (auto _ : state)
         benchmark::DoNotOptimize (m->denoiser->forward (x, t, cond));
 }
@@ -88,17 +92,19 @@ void generate60s (benchmark::State& state)
     state.counters["windows"] = windows;
 }
 
-/** The stylization GEMM alone: silu(emb) (T, 512) x the fused emb weights (512, 3 L 2 D), the largest matrix
-    product of a conditional call, as the BLAS runs it (what the rest of the call is measured against). */
+/** The stylization GEMMs alone: per layer, silu(emb) (T, 512) x that layer's fused emb weights (512, 3 x 2 D), the
+    largest matrix products of a conditional call, as the BLAS runs them (what the rest of the call is measured against). */
 void stylizationGemm (benchmark::State& state)
 {
     setThreadCount();
     const auto& c = paperModel()->config.denoiser;
-    const int64_t T = state.range (0), width = 3 * c.layers * 2 * c.latent;
+    const int64_t T = state.range (0), width = 3 * 2 * c.latent;
     auto act = torch::randn ({ T, c.timeEmbed() }), weight = torch::randn ({ c.timeEmbed(), width }), bias = torch::randn ({ width });
+    ScopedBlasThreading blasFirst;
     for (auto _ : state)
-        benchmark::DoNotOptimize (torch::addmm (bias, act, weight));
-    const double flops = 2.0 * double (T) * c.timeEmbed() * double (width);
+        for (int layer = 0; layer < c.layers; ++layer)
+            benchmark::DoNotOptimize (torch::addmm (bias, act, weight));
+    const double flops = 2.0 * double (T) * c.timeEmbed() * double (width) * c.layers;
     state.counters["GFLOP"] = flops / 1e9;
     state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }

@@ -212,50 +212,53 @@ MusicCondition DenoiserImpl::unconditional (int64_t batch)
     return c;
 }
 
-std::vector<nn::Linear> DenoiserImpl::embLinears() const
+std::vector<nn::Linear> DenoiserImpl::embLinears (size_t layer) const
 {
-    std::vector<nn::Linear> out;
-    for (const auto& l : layers)
-        for (const auto* s : { &l->sa_block->proj_out, &l->ca_block->proj_out, &l->ffn->proj_out })
-            out.push_back ((*s)->embLinear);
-    return out;
+    const auto& l = layers[layer];
+    return { l->sa_block->proj_out->embLinear, l->ca_block->proj_out->embLinear, l->ffn->proj_out->embLinear };
 }
 
 int64_t DenoiserImpl::embWeightsVersion() const
 {
     int64_t v = 0;
-    for (const auto& l : embLinears())
-        v += static_cast<int64_t> (l->weight._version() + l->bias._version());
+    for (size_t i = 0; i < layers.size(); ++i)
+        for (const auto& l : embLinears (i))
+            v += static_cast<int64_t> (l->weight._version() + l->bias._version());
     return v;
 }
 
 void DenoiserImpl::fuseEmbWeights()
 {
-    std::vector<torch::Tensor> w, b;
-    for (const auto& l : embLinears())
+    fusedEmbWeights.clear();
+    fusedEmbBiases.clear();
+    for (size_t i = 0; i < layers.size(); ++i)
     {
-        w.push_back (l->weight);
-        b.push_back (l->bias);
+        std::vector<torch::Tensor> w, b;
+        for (const auto& l : embLinears (i))
+        {
+            w.push_back (l->weight);
+            b.push_back (l->bias);
+        }
+        fusedEmbWeights.push_back (torch::cat (w, 0).t().contiguous());
+        fusedEmbBiases.push_back (torch::cat (b, 0));
     }
-    fusedEmbWeight = torch::cat (w, 0).t().contiguous();
-    fusedEmbBias = torch::cat (b, 0);
     fusedVersion = embWeightsVersion();
 }
 
-std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& emb)
+std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& act, size_t layer)
 {
-    auto act = torch::silu (emb);
-    const bool fuse = ! torch::GradMode::is_enabled();
-    if (fuse && (! fusedEmbWeight.defined() || fusedVersion != embWeightsVersion()))
+    if (torch::GradMode::is_enabled())
+    {
+        std::vector<torch::Tensor> params;
+        for (auto& l : embLinears (layer))
+            params.push_back (l (act));
+        return params;
+    }
+    if (fusedEmbWeights.size() != layers.size() || fusedVersion != embWeightsVersion())
         fuseEmbWeights();
-    if (fuse)
-        return torch::addmm (fusedEmbBias, act.reshape ({ -1, act.size (-1) }), fusedEmbWeight)
-            .view ({ act.size (0), act.size (1), -1 })
-            .chunk (3 * config.layers, -1);
-    std::vector<torch::Tensor> params;
-    for (auto& l : embLinears())
-        params.push_back (l (act));
-    return params;
+    return torch::addmm (fusedEmbBiases[layer], act.reshape ({ -1, act.size (-1) }), fusedEmbWeights[layer])
+        .view ({ act.size (0), act.size (1), -1 })
+        .chunk (3, -1);
 }
 
 torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor& t, const MusicCondition& cond,
@@ -268,15 +271,15 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
     check (cond.emb.size (1) == 1 || cond.emb.size (1) == frames,
            "denoiser: condition has " + std::to_string (cond.emb.size (1)) + " frames, motion has " + std::to_string (frames));
     check (t.dim() == 1 && t.size (0) == x.size (0), "denoiser: t must be (B)");
-    auto emb = time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb;
-    auto styl = stylizationParams (emb);
+    auto act = torch::silu (time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb);
     auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
     auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
     for (size_t i = 0; i < layers.size(); ++i)
     {
-        h = layers[i]->sa_block (h, styl[3 * i], m);
-        h = layers[i]->ca_block (h, styl[3 * i + 1], cond.crossContext[i]);
-        h = layers[i]->ffn (h, styl[3 * i + 2]);
+        auto styl = stylizationParams (act, i); // per layer: its (T, 6 D) product stays small and reused by malloc
+        h = layers[i]->sa_block (h, styl[0], m);
+        h = layers[i]->ca_block (h, styl[1], cond.crossContext[i]);
+        h = layers[i]->ffn (h, styl[2]);
     }
     return out (h);
 }

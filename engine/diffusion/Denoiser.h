@@ -143,12 +143,12 @@ struct DenoiserImpl : torch::nn::Module
     std::vector<DecoderLayer> layers;
 
 private:
-    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& emb);
+    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, size_t layer);
     MusicCondition conditionFrom (const torch::Tensor& m);
-    std::vector<torch::nn::Linear> embLinears() const;
+    std::vector<torch::nn::Linear> embLinears (size_t layer) const;
     int64_t embWeightsVersion() const;
     void fuseEmbWeights();
-    torch::Tensor fusedEmbWeight, fusedEmbBias; ///< all 3L stylization emb Linears as one GEMM (inference only)
+    std::vector<torch::Tensor> fusedEmbWeights, fusedEmbBiases; ///< per layer, its 3 stylization emb Linears as one GEMM (inference only)
     int64_t fusedVersion = -1;                 ///< the weights' version counters when fused (refused when stale)
 };
 TORCH_MODULE (Denoiser);

@@ -1,6 +1,7 @@
 #include "diffusion/Sampler.h"
 
 #include "core/Error.h"
+#include "core/Threads.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 
@@ -62,6 +63,7 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
            "sampler: the known prefix " + (known.defined() ? c10::str (known.sizes()) : std::string())
                + " does not fit x_T " + c10::str (xT.sizes()));
     torch::NoGradGuard noGrad;
+    ScopedBlasThreading blasFirst;
     const auto ts = respacedTimesteps (d.steps(), o.steps, o.spacing);
     auto x = xT;
     for (size_t i = 0; i < ts.size(); ++i)

@@ -207,6 +207,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
     Progress progress ("train", run.total, "steps");
     auto params = task.trainableParameters();
     auto last = Clock::now();
+    ScopedBlasThreading blasFirst; // measured: diffusion steps 0.77 -> 2.0 per s, contrastive 0.52 -> 0.61
     while (run.step < run.total && ! interruptRequested())
     {
         const auto batch = run.loader->next();
