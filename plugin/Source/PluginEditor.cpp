@@ -57,20 +57,42 @@ void IctusEditor::paint (juce::Graphics& g)
     g.fillAll (juce::Colour (0xff2b3038));
 }
 
+int IctusEditor::widthToFit (juce::Button& button, int height)
+{
+    if (auto* text = dynamic_cast<juce::TextButton*> (&button))
+        return text->getBestWidthForHeight (height);
+    const juce::Font font (juce::jmin (15.0f, float (height) * 0.75f)); // LookAndFeel_V4's toggle: tick, gap, text
+    return juce::roundToInt (font.getHeight() * 1.1f) + 12 + font.getStringWidth (button.getButtonText());
+}
+
+void IctusEditor::layOutButtons (juce::Rectangle<int>& area, const std::vector<juce::Button*>& buttons)
+{
+    int widest = 0;
+    for (auto* b : buttons)
+        widest = juce::jmax (widest, widthToFit (*b, buttonRowHeight - 4) + 4);
+    const int perRow = juce::jlimit (1, int (buttons.size()), area.getWidth() / widest);
+    const int width = juce::jmax (widest, juce::jmin (110, area.getWidth() / perRow));
+    juce::Rectangle<int> row;
+    for (size_t i = 0; i < buttons.size(); ++i)
+    {
+        if (i % size_t (perRow) == 0)
+            row = area.removeFromTop (buttonRowHeight).withTrimmedTop (4);
+        buttons[i]->setBounds (row.removeFromLeft (width).reduced (2, 0));
+    }
+}
+
 void IctusEditor::resized()
 {
     auto area = getLocalBounds().reduced (6);
     auto row1 = area.removeFromTop (26);
-    auto row2 = area.removeFromTop (30).withTrimmedTop (4);
     const int third = row1.getWidth() / 3;
     steps.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
     guidance.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
     seed.setBounds (row1.withTrimmedLeft (50));
-    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &modelButton, &gltfButton, &mp4Button, &cancelButton })
-        c->setBounds (row2.removeFromLeft (juce::jmin (100, row2.getWidth() / 7)).reduced (2, 0));
+    std::vector<juce::Button*> buttons { &smoothing, &modelButton, &gltfButton, &mp4Button, &cancelButton };
     if (standalone)
-        for (auto* c : std::initializer_list<juce::Component*> { &openButton, &playButton })
-            c->setBounds (row2.removeFromLeft (juce::jmin (100, row2.getWidth() / 2)).reduced (2, 0));
+        buttons.insert (buttons.end(), { &openButton, &playButton });
+    layOutButtons (area, buttons);
     auto bottom = area.removeFromBottom (24);
     progressBar.setBounds (bottom.removeFromRight (juce::jmin (160, bottom.getWidth() / 3)));
     status.setBounds (bottom);

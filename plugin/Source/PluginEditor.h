@@ -29,8 +29,13 @@ public:
     /** Updates the view and the status (the timer's work; public for tests). */
     void refresh();
 
+    /** The width at which the button's label fits on one line at this height (JUCE's own measure for text buttons). */
+    static int widthToFit (juce::Button& button, int height);
+
 private:
     void timerCallback() override { refresh(); }
+    /** Places the buttons in as few rows of the area's top as keep every label on one line. */
+    static void layOutButtons (juce::Rectangle<int>& area, const std::vector<juce::Button*>& buttons);
     void addSlider (juce::Slider& slider, juce::Label& label, const juce::String& id, const juce::String& name);
     void chooseModel();
     void exportMotion (bool video);
@@ -39,6 +44,8 @@ private:
 
     using SliderAttachment = juce::AudioProcessorValueTreeState::SliderAttachment;
     using ButtonAttachment = juce::AudioProcessorValueTreeState::ButtonAttachment;
+
+    static constexpr int buttonRowHeight = 30;
 
     IctusProcessor& ictus;
     ConductorView view;

@@ -45,6 +45,25 @@ TEST (Editor, RemembersItsSize)
     EXPECT_EQ (again.getHeight(), 640);
 }
 
+TEST (Editor, EveryButtonLabelFitsOnOneLineFromTheSmallestToALargeSize)
+{
+    auto p = makeProcessor();
+    IctusEditor editor (*p);
+    for (const auto size : { juce::Point<int> (360, 300), juce::Point<int> (600, 400), juce::Point<int> (720, 560), juce::Point<int> (1600, 900) })
+    {
+        editor.setSize (size.x, size.y);
+        int buttons = 0;
+        for (auto* child : editor.getChildren())
+            if (auto* b = dynamic_cast<juce::Button*> (child); b != nullptr && b->isVisible())
+            {
+                ++buttons;
+                EXPECT_GE (b->getWidth(), IctusEditor::widthToFit (*b, b->getHeight())) << b->getButtonText() << " at " << size.x << " x " << size.y;
+                EXPECT_TRUE (editor.getLocalBounds().contains (b->getBounds())) << b->getButtonText() << " outside the editor";
+            }
+        EXPECT_GE (buttons, 5);
+    }
+}
+
 TEST (Editor, RendersASnapshotWithTheConductor)
 {
     auto p = makeProcessor();
