@@ -102,6 +102,10 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const std::string timeline ((std::istreambuf_iterator<char> (svg)), std::istreambuf_iterator<char>());
     EXPECT_EQ (timeline.rfind ("<svg xmlns", 0), 0u) << "a standalone SVG file";
     EXPECT_NE (timeline.find ("music beats"), std::string::npos);
+    const auto part = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/part --steps 2 --start 1 --duration 1.5 --threads 1");
+    ASSERT_EQ (part.exitCode, 0) << part.err;
+    EXPECT_NE (part.out.find ("(45 frames, 1.5 s)"), std::string::npos) << part.out;
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/late --start 5"), "nothing to conduct");
     ASSERT_EQ (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-lite.ictus").exitCode, 0);
     EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());
     EXPECT_FALSE (loadCheckpoint (dir + "/dc.ictus").blobs.empty());

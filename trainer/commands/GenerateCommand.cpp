@@ -42,7 +42,8 @@ AudioBuffer cutAudio (const GenerateArgs& args)
     auto last = args.duration > 0 ? std::min (total, first + std::size_t (std::llround (args.duration * audio.sampleRate))) : total;
     if (last <= first)
         throw Error (args.audio, "nothing to conduct after --start", "--start below the length", std::to_string (total / double (audio.sampleRate)) + " s of audio");
-    audio.samples = std::vector<float> (audio.samples.begin() + long (first * audio.channels), audio.samples.begin() + long (last * audio.channels));
+    audio.samples.resize (last * std::size_t (audio.channels)); // cut in place: no second copy of a long piece
+    audio.samples.erase (audio.samples.begin(), audio.samples.begin() + long (first * std::size_t (audio.channels)));
     return audio;
 }
 
