@@ -50,6 +50,9 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
         EXPECT_EQ (help.exitCode, 0) << command;
         EXPECT_NE (help.out.find ("--"), std::string::npos) << command;
     }
+    const auto contrastive = runIctus ("train-contrastive --help").out; // the defaults it shows are the ones it uses
+    for (auto shown : { "--lr FLOAT:POSITIVE=0.001 ", "--batch INT:POSITIVE=10 ", "--window FLOAT:POSITIVE=30 ", "--clip FLOAT=0 " })
+        EXPECT_NE (contrastive.find (shown), std::string::npos) << shown << "\n" << contrastive;
 }
 
 TEST (Cli, BadInputGivesOneErrorLineAndNonZeroExit)

@@ -70,12 +70,7 @@ private:
 void runTrainContrastive (ContrastiveArgs& args, CLI::App& command)
 {
     auto& run = args.run;
-    if (command.count ("--batch") == 0) run.batch = args.recipe.batchSize;
-    if (command.count ("--lr") == 0) run.lr = args.recipe.learningRate;
-    if (command.count ("--window") == 0) run.windowSeconds = args.recipe.sampleSeconds;
     if (command.count ("--steps") == 0 && command.count ("--epochs") == 0) run.epochs = args.recipe.epochs;
-    if (command.count ("--seed") == 0) run.seed = args.recipe.seed;
-    if (command.count ("--clip") == 0) run.clip = 0.0; // the reference does not clip gradients in this stage
     args.recipe.batchSize = run.batch;
     args.recipe.learningRate = run.lr;
     args.recipe.sampleSeconds = run.windowSeconds;
@@ -94,7 +89,11 @@ void addTrainContrastiveCommand (CLI::App& app)
 {
     auto* command = app.add_subcommand ("train-contrastive", "Train M2S-Net: the music encoder and ST-GCN motion encoder, contrastively (stage 1)");
     auto args = std::make_shared<ContrastiveArgs>();
-    args->run.windowSeconds = args->recipe.sampleSeconds;
+    args->run.windowSeconds = args->recipe.sampleSeconds; // the paper recipe's values, so that --help shows them
+    args->run.batch = args->recipe.batchSize;
+    args->run.lr = args->recipe.learningRate;
+    args->run.seed = args->recipe.seed;
+    args->run.clip = 0.0; // the reference does not clip gradients in this stage
     addTrainingOptions (*command, args->run);
     command->add_option ("--clip-seconds", args->recipe.clipSeconds, "Length of each clip of a pair (<= window / 3)")->capture_default_str();
     command->add_option ("--pairs", args->pairs, "schedule (easy in epoch 0, then hard), easy, hard or super-hard")
