@@ -3,8 +3,8 @@
 // fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
 // Calls run as the sampler runs them (ScopedBlasThreading: libtorch's pool at one thread, OpenBLAS at all cores).
 // stylizationGemm is the call's largest matrix products alone (one per layer, each small enough for malloc to
-// reuse its output); unconditionalCall is a call whose stylization is one
-// row (the unconditional condition has no frames), so together they split a conditional call's time.
+// reuse its output); unconditionalCall is a call whose stylization is one row (the unconditional condition has no
+// frames), so together they split a conditional call's time.
 #include "core/Threads.h"
 #include "diffusion/DiffusionModel.h"
 #include "diffusion/LongForm.h"

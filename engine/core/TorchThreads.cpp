@@ -13,8 +13,12 @@ namespace
 int openBlasParallelism()
 {
     using Query = int (*)();
-    auto query = reinterpret_cast<Query> (dlsym (RTLD_DEFAULT, "openblas_get_parallel"));
-    return query != nullptr ? query() : -1;
+    static const int parallelism = []
+    {
+        auto query = reinterpret_cast<Query> (dlsym (RTLD_DEFAULT, "openblas_get_parallel"));
+        return query != nullptr ? query() : -1;
+    }();
+    return parallelism;
 }
 
 void setOpenBlasThreads (int threads)

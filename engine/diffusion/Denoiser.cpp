@@ -245,20 +245,25 @@ void DenoiserImpl::fuseEmbWeights()
     fusedVersion = embWeightsVersion();
 }
 
-std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& act, size_t layer)
+bool DenoiserImpl::prepareFusedEmb()
 {
     if (torch::GradMode::is_enabled())
-    {
-        std::vector<torch::Tensor> params;
-        for (auto& l : embLinears (layer))
-            params.push_back (l (act));
-        return params;
-    }
+        return false;
     if (fusedEmbWeights.size() != layers.size() || fusedVersion != embWeightsVersion())
         fuseEmbWeights();
-    return torch::addmm (fusedEmbBiases[layer], act.reshape ({ -1, act.size (-1) }), fusedEmbWeights[layer])
-        .view ({ act.size (0), act.size (1), -1 })
-        .chunk (3, -1);
+    return true;
+}
+
+std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& act, size_t layer, bool fused)
+{
+    if (fused)
+        return torch::addmm (fusedEmbBiases[layer], act.reshape ({ -1, act.size (-1) }), fusedEmbWeights[layer])
+            .view ({ act.size (0), act.size (1), -1 })
+            .chunk (3, -1);
+    std::vector<torch::Tensor> params;
+    for (auto& l : embLinears (layer))
+        params.push_back (l (act));
+    return params;
 }
 
 torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor& t, const MusicCondition& cond,
@@ -274,9 +279,10 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
     auto act = torch::silu (time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb);
     auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
     auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
+    const bool fused = prepareFusedEmb();
     for (size_t i = 0; i < layers.size(); ++i)
     {
-        auto styl = stylizationParams (act, i); // per layer: its (T, 6 D) product stays small and reused by malloc
+        auto styl = stylizationParams (act, i, fused); // per layer: its (T, 6 D) product stays small and reused by malloc
         h = layers[i]->sa_block (h, styl[0], m);
         h = layers[i]->ca_block (h, styl[1], cond.crossContext[i]);
         h = layers[i]->ffn (h, styl[2]);

@@ -143,7 +143,8 @@ struct DenoiserImpl : torch::nn::Module
     std::vector<DecoderLayer> layers;
 
 private:
-    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, size_t layer);
+    bool prepareFusedEmb(); ///< outside grad mode: (re)fuses the emb weights if stale and returns true
+    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, size_t layer, bool fused);
     MusicCondition conditionFrom (const torch::Tensor& m);
     std::vector<torch::nn::Linear> embLinears (size_t layer) const;
     int64_t embWeightsVersion() const;

@@ -61,8 +61,12 @@ int IctusEditor::widthToFit (juce::Button& button, int height)
 {
     if (auto* text = dynamic_cast<juce::TextButton*> (&button))
         return text->getBestWidthForHeight (height);
-    const juce::Font font (juce::jmin (15.0f, float (height) * 0.75f)); // LookAndFeel_V4's toggle: tick, gap, text
-    return juce::roundToInt (font.getHeight() * 1.1f) + 12 + font.getStringWidth (button.getButtonText());
+    juce::ToggleButton probe (button.getButtonText()); // measured by the look-and-feel, leaving the button alone
+    probe.setLookAndFeel (&button.getLookAndFeel());
+    probe.setSize (1, height);
+    probe.changeWidthToFitText();
+    probe.setLookAndFeel (nullptr);
+    return probe.getWidth();
 }
 
 void IctusEditor::layOutButtons (juce::Rectangle<int>& area, const std::vector<juce::Button*>& buttons)
