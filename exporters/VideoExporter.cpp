@@ -1,7 +1,7 @@
 #include "VideoExporter.h"
 
+#include "MusicFeed.h"
 #include "VideoEncoder.h"
-#include "audio/AudioDecoder.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "data/Smoothing.h"
@@ -27,20 +27,6 @@ void checkOptions (const std::string& path, const VideoOptions& options)
                      std::to_string (options.width) + "x" + std::to_string (options.height));
     if (options.crf < 0 || options.crf > 51)
         throw Error (path, "bad H.264 quality (crf)", "0 to 51", std::to_string (options.crf));
-}
-
-void checkAudio (const std::string& path, const VideoAudio& audio)
-{
-    if (audio.samples == nullptr || audio.frames == 0)
-        return;
-    if (audio.channels < 1 || audio.channels > 64)
-        throw Error (path, "bad audio channel count", "1 to 64", std::to_string (audio.channels));
-    if (audio.sampleRate < 8000 || audio.sampleRate > 384000)
-        throw Error (path, "bad audio sample rate", "8000 to 384000 Hz", std::to_string (audio.sampleRate));
-    const std::size_t count = audio.frames * std::size_t (audio.channels);
-    for (std::size_t i = 0; i < count; ++i)
-        if (! std::isfinite (audio.samples[i]))
-            throw Error (path, "audio has a non-finite sample at frame " + std::to_string (i / std::size_t (audio.channels)));
 }
 
 /** The overlay of one frame: beat flash, elapsed time, title. */
@@ -129,10 +115,9 @@ private:
 };
 
 /** Draws and encodes every frame, feeding the audio that belongs to each frame's time span. */
-void encodeAll (const std::string& temp, const std::string& path, const Motion& motion, const VideoAudio& audio,
+void encodeAll (const std::string& temp, const std::string& path, const Motion& motion, MusicFeed& music,
                 const VideoOptions& options, const ExportControl& control)
 {
-    const bool withAudio = audio.samples != nullptr && audio.frames > 0;
     video::EncoderSettings settings;
     settings.width = options.width;
     settings.height = options.height;
@@ -140,12 +125,11 @@ void encodeAll (const std::string& temp, const std::string& path, const Motion& 
     settings.totalFrames = motion.frames;
     settings.crf = options.crf;
     settings.preset = options.preset;
-    settings.audioChannels = withAudio ? audio.channels : 0;
-    settings.audioInputRate = audio.sampleRate;
+    settings.audioChannels = music.channels();
+    settings.audioInputRate = music.sampleRate();
     settings.audioBitrate = options.audioBitrate;
     video::Mp4Encoder encoder (temp, path, settings);
     FramePainter frames (motion, options);
-    std::size_t audioDone = 0;
     for (int f = 0; f < motion.frames; ++f)
     {
         if (f % 8 == 0)
@@ -153,13 +137,8 @@ void encodeAll (const std::string& temp, const std::string& path, const Motion& 
         const PixelImage& image = frames.take (f);
         encoder.addVideoFrame (image.data.data(), image.stride);
         frames.release (f);
-        if (withAudio)
-        {
-            const auto end = std::min (audio.frames, std::size_t (std::llround ((f + 1.0) * audio.sampleRate / layout::motionFps)));
-            if (end > audioDone)
-                encoder.addAudio (audio.samples + audioDone * std::size_t (audio.channels), end - audioDone);
-            audioDone = std::max (audioDone, end);
-        }
+        if (music.present())
+            music.feedUpTo (std::size_t (std::llround ((f + 1.0) * music.sampleRate() / layout::motionFps)), encoder);
     }
     control.throwIfCancelled (path);
     encoder.finish();
@@ -178,24 +157,33 @@ double beatFlashAt (const std::vector<double>& sortedBeats, double seconds, doub
     return since < fade ? 1.0 - std::max (since, 0.0) / fade : 0.0;
 }
 
+namespace
+{
+void exportWithFeed (const std::string& path, const Motion& motion, MusicFeed& music, const VideoOptions& options,
+                     const ExportControl& control)
+{
+    const Motion smoothed = options.smooth ? smoothing::smoothMotion (motion) : Motion {};
+    const Motion& drawn = options.smooth ? smoothed : motion;
+    writeFileAtomically (path, [&] (const std::string& temp) { encodeAll (temp, path, drawn, music, options, control); });
+}
+} // namespace
+
 void exportVideo (const std::string& path, const Motion& motion, const VideoAudio& audio, const VideoOptions& options,
                   const ExportControl& control)
 {
     checkExportableMotion (motion, path);
     checkOptions (path, options);
-    checkAudio (path, audio);
-    const Motion smoothed = options.smooth ? smoothing::smoothMotion (motion) : Motion {};
-    const Motion& drawn = options.smooth ? smoothed : motion;
-    writeFileAtomically (path, [&] (const std::string& temp) { encodeAll (temp, path, drawn, audio, options, control); });
+    MusicFeed music (audio, path);
+    exportWithFeed (path, motion, music, options, control);
 }
 
 void exportVideoWithAudioFile (const std::string& path, const Motion& motion, const std::string& audioPath,
-                               const VideoOptions& options, const ExportControl& control)
+                               const VideoOptions& options, const ExportControl& control, double audioStartSeconds)
 {
     checkExportableMotion (motion, path);
-    const AudioBuffer music = decodeAudio (audioPath);
-    VideoAudio audio { music.samples.data(), music.frames(), music.channels, music.sampleRate };
-    exportVideo (path, motion, audio, options, control);
+    checkOptions (path, options);
+    MusicFeed music (audioPath, audioStartSeconds, path);
+    exportWithFeed (path, motion, music, options, control);
 }
 
 } // namespace ictus

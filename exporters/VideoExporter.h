@@ -46,10 +46,12 @@ struct VideoOptions
 void exportVideo (const std::string& path, const Motion& motion, const VideoAudio& audio = {},
                   const VideoOptions& options = {}, const ExportControl& control = {});
 
-/** Like exportVideo, with the music decoded from an audio file (engine/audio's decodeAudio); a file that does not
-    decode throws ictus::Error naming it, before anything is written. */
+/** Like exportVideo, with the music of an audio file from `audioStartSeconds` on, read block by block while the
+    video is encoded (memory stays constant whatever the length); a file that does not open, or has no audio after
+    the start, throws ictus::Error naming it before anything is written. */
 void exportVideoWithAudioFile (const std::string& path, const Motion& motion, const std::string& audioPath,
-                               const VideoOptions& options = {}, const ExportControl& control = {});
+                               const VideoOptions& options = {}, const ExportControl& control = {},
+                               double audioStartSeconds = 0.0);
 
 /** The beat-flash strength at a time: 1 at a beat, fading linearly to 0 over `fade` seconds (beats sorted). */
 double beatFlashAt (const std::vector<double>& sortedBeats, double seconds, double fade);

@@ -92,29 +92,30 @@ float channelMean (const float* values, std::size_t c)
     return c == 1 ? sum : sum / float (c);
 }
 
-class Decoder
-{
-public:
-    /** Opens the file; mixDown = keep only the channel mean (halves the memory for stereo). */
-    Decoder (const std::string& p, bool mixDown) : path (p), mono (mixDown) { open(); }
+} // namespace
 
-    AudioBuffer run()
+struct AudioReader::Impl
+{
+    Impl (const std::string& p) : path (p)
     {
-        std::unique_ptr<AVPacket, PacketFree> packet (av_packet_alloc());
-        std::unique_ptr<AVFrame, FrameFree> frame (av_frame_alloc());
-        while (av_read_frame (format.get(), packet.get()) >= 0)
-        {
-            if (packet->stream_index == stream)
-                send (packet.get(), frame.get());
-            av_packet_unref (packet.get());
-        }
-        send (nullptr, frame.get());
-        if (audio.samples.empty())
-            throw Error (path, "contains no audio samples (zero-length audio)");
-        return std::move (audio);
+        open();
+        openCodec();
     }
 
-private:
+    /** Decodes until at least one frame is out or the file ends; false at the end. */
+    bool read (std::vector<float>& out)
+    {
+        out.clear();
+        while (out.empty() && ! ended)
+        {
+            if (receive (out))
+                break;
+            pump();
+        }
+        framesRead += out.size() / std::size_t (channels);
+        return ! out.empty();
+    }
+
     void open()
     {
         std::error_code ec;
@@ -128,7 +129,6 @@ private:
         format.reset (raw);
         if (const int rc = avformat_find_stream_info (raw, nullptr); rc < 0)
             throw Error (path, "cannot read stream information (FFmpeg: " + avError (rc) + ")");
-        openCodec();
     }
 
     void openCodec()
@@ -141,67 +141,99 @@ private:
         avcodec_parameters_to_context (codecContext.get(), format->streams[stream]->codecpar);
         if (const int rc = avcodec_open2 (codecContext.get(), codec, nullptr); rc < 0)
             throw Error (path, "cannot open the audio decoder (FFmpeg: " + avError (rc) + ")");
-        reserveForDuration();
+        channels = codecContext->ch_layout.nb_channels;
+        sampleRate = codecContext->sample_rate;
+        if (channels < 1 || sampleRate < 1)
+            throw Error (path, "the audio stream has no channel count or sample rate");
     }
 
-    /** Reserves the expected output size (from the container's duration, capped at 2 hours) to avoid regrowth. */
-    void reserveForDuration()
+    /** Sends the next packet of the stream to the decoder (the end-of-stream flush after the last one). */
+    void pump()
     {
-        const AVCodecParameters* p = format->streams[stream]->codecpar;
-        const double seconds = format->duration > 0 ? double (format->duration) / AV_TIME_BASE : 0.0;
-        if (seconds > 0.0 && seconds < 7200.0 && p->sample_rate > 0)
-            audio.samples.reserve (std::size_t ((seconds + 1.0) * p->sample_rate * (mono ? 1 : std::max (1, p->ch_layout.nb_channels))));
-    }
-
-    void send (const AVPacket* packet, AVFrame* frame)
-    {
-        const int rc = avcodec_send_packet (codecContext.get(), packet);
-        if (rc < 0 && rc != AVERROR_EOF)
-            return; // a corrupt packet is skipped, as ffmpeg does
-        while (avcodec_receive_frame (codecContext.get(), frame) >= 0)
+        while (! flushed)
         {
-            append (*frame);
-            av_frame_unref (frame);
-        }
-    }
-
-    void append (const AVFrame& frame)
-    {
-        const int channels = frame.ch_layout.nb_channels;
-        if (audio.channels == 0)
-        {
-            audio.channels = channels;
-            audio.sampleRate = frame.sample_rate;
-        }
-        if (channels != audio.channels || frame.sample_rate != audio.sampleRate)
-            throw Error (path, "the audio stream changes its channel count or rate mid-stream");
-        const auto n = std::size_t (frame.nb_samples), c = std::size_t (channels);
-        if (! mono || c == 1)
-        {
-            const std::size_t at = audio.samples.size();
-            audio.samples.resize (at + n * c);
-            convertFrame (frame, channels, audio.samples.data() + at);
+            const bool got = av_read_frame (format.get(), packet.get()) >= 0;
+            if (got && packet->stream_index != stream)
+            {
+                av_packet_unref (packet.get());
+                continue;
+            }
+            const int rc = avcodec_send_packet (codecContext.get(), got ? packet.get() : nullptr);
+            (void) rc; // a corrupt packet is skipped, as ffmpeg does
+            if (got)
+                av_packet_unref (packet.get());
+            flushed = ! got;
             return;
         }
-        scratch.resize (n * c);
-        convertFrame (frame, channels, scratch.data());
-        for (std::size_t i = 0; i < n; ++i)
-            audio.samples.push_back (channelMean (scratch.data() + i * c, c));
+        ended = true;
+    }
+
+    /** Converts the decoder's next frame into out; false when it has none ready. */
+    bool receive (std::vector<float>& out)
+    {
+        if (avcodec_receive_frame (codecContext.get(), frame.get()) < 0)
+            return false;
+        if (frame->ch_layout.nb_channels != channels || frame->sample_rate != sampleRate)
+            throw Error (path, "the audio stream changes its channel count or rate mid-stream");
+        out.resize (std::size_t (frame->nb_samples) * std::size_t (channels));
+        convertFrame (*frame, channels, out.data());
+        av_frame_unref (frame.get());
+        return true;
     }
 
     std::string path;
     std::unique_ptr<AVFormatContext, FormatCloser> format;
     std::unique_ptr<AVCodecContext, CodecCloser> codecContext;
-    int stream = -1;
-    bool mono = false;
-    AudioBuffer audio; ///< interleaved, or the channel mean when mono (channels still says the source's count)
-    std::vector<float> scratch;
+    std::unique_ptr<AVPacket, PacketFree> packet { av_packet_alloc() };
+    std::unique_ptr<AVFrame, FrameFree> frame { av_frame_alloc() };
+    int stream = -1, channels = 0, sampleRate = 0;
+    bool flushed = false, ended = false;
+    std::size_t framesRead = 0;
 };
+
+AudioReader::AudioReader (const std::string& path) : impl (std::make_unique<Impl> (path)) {}
+AudioReader::~AudioReader() = default;
+AudioReader::AudioReader (AudioReader&&) noexcept = default;
+AudioReader& AudioReader::operator= (AudioReader&&) noexcept = default;
+int AudioReader::sampleRate() const { return impl->sampleRate; }
+int AudioReader::channels() const { return impl->channels; }
+const std::string& AudioReader::path() const { return impl->path; }
+std::size_t AudioReader::framesRead() const { return impl->framesRead; }
+bool AudioReader::read (std::vector<float>& interleaved) { return impl->read (interleaved); }
+
+double AudioReader::durationSeconds() const
+{
+    const auto duration = impl->format->duration;
+    return duration > 0 ? double (duration) / AV_TIME_BASE : 0.0;
+}
+
+namespace
+{
+/** Every block of the reader through `take` (interleaved block, frames, channels), with room reserved for the
+    container's duration (capped at 2 hours) at `perFrame` values a frame; throws for zero-length audio. */
+template <typename Take>
+void readAll (AudioReader& reader, std::vector<float>& samples, int perFrame, Take&& take)
+{
+    const double seconds = reader.durationSeconds();
+    if (seconds > 0.0 && seconds < 7200.0)
+        samples.reserve (std::size_t ((seconds + 1.0) * reader.sampleRate() * perFrame));
+    std::vector<float> block;
+    while (reader.read (block))
+        take (block, block.size() / std::size_t (reader.channels()), std::size_t (reader.channels()));
+    if (reader.framesRead() == 0)
+        throw Error (reader.path(), "contains no audio samples (zero-length audio)");
+}
 } // namespace
 
 AudioBuffer decodeAudio (const std::string& path)
 {
-    return Decoder (path, false).run();
+    AudioReader reader (path);
+    AudioBuffer audio;
+    audio.sampleRate = reader.sampleRate();
+    audio.channels = reader.channels();
+    readAll (reader, audio.samples, audio.channels, [&] (const std::vector<float>& block, std::size_t, std::size_t)
+             { audio.samples.insert (audio.samples.end(), block.begin(), block.end()); });
+    return audio;
 }
 
 MonoAudio mixToMono (const AudioBuffer& audio)
@@ -219,12 +251,24 @@ MonoAudio mixToMono (const AudioBuffer& audio)
 
 MonoAudio decodeMono (const std::string& path)
 {
-    AudioBuffer mixed = Decoder (path, true).run();
+    AudioReader reader (path);
     MonoAudio mono;
-    mono.samples = std::move (mixed.samples);
-    mono.sampleRate = mixed.sampleRate;
-    mono.sourceChannels = mixed.channels;
+    mono.sampleRate = reader.sampleRate();
+    mono.sourceChannels = reader.channels();
+    readAll (reader, mono.samples, 1, [&] (const std::vector<float>& block, std::size_t frames, std::size_t channels)
+             {
+                 for (std::size_t i = 0; i < frames; ++i)
+                     mono.samples.push_back (channelMean (block.data() + i * channels, channels));
+             });
     return mono;
+}
+
+void mixBlockToMono (const std::vector<float>& interleaved, int channels, std::vector<float>& mono)
+{
+    const auto c = std::size_t (channels), frames = interleaved.size() / c;
+    mono.resize (frames);
+    for (std::size_t i = 0; i < frames; ++i)
+        mono[i] = channelMean (interleaved.data() + i * c, c);
 }
 
 } // namespace ictus

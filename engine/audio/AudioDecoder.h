@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,44 @@ MonoAudio decodeMono (const std::string& path);
 
 /** The channel mean of interleaved audio. */
 MonoAudio mixToMono (const AudioBuffer& audio);
+
+/** The channel mean of one interleaved block, into mono (resized to the block's frames). */
+void mixBlockToMono (const std::vector<float>& interleaved, int channels, std::vector<float>& mono);
+
+/** Reads the first audio stream of a file block by block (interleaved float at the file's own rate), so that a long
+    file never has to be in memory whole. The constructor throws like decodeAudio for a missing, unreadable or
+    audio-less file; read() throws when the stream changes its rate or channel count. */
+class AudioReader
+{
+public:
+    /** Opens the file and its audio decoder. */
+    explicit AudioReader (const std::string& path);
+    ~AudioReader();
+    AudioReader (AudioReader&&) noexcept;
+    AudioReader& operator= (AudioReader&&) noexcept;
+
+    /** Replaces `interleaved` with the next decoded block (one codec frame, typically 1024 to 4608 sample frames);
+        false, with `interleaved` empty, at the end of the stream. */
+    bool read (std::vector<float>& interleaved);
+
+    /** The stream's sample rate. */
+    int sampleRate() const;
+
+    /** The stream's channel count. */
+    int channels() const;
+
+    /** The container's duration estimate in seconds (0 when it has none). */
+    double durationSeconds() const;
+
+    /** Sample frames returned by read() so far. */
+    std::size_t framesRead() const;
+
+    /** The file being read. */
+    const std::string& path() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl;
+};
 
 } // namespace ictus

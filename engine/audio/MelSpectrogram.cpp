@@ -6,6 +6,7 @@
 #include "core/Error.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 
 namespace ictus
@@ -141,12 +142,39 @@ MelFrames melFromSamples (const std::vector<float>& mono, int sampleRate)
     return melSpectrogram (resample (mono, sampleRate, layout::sampleRate));
 }
 
+std::vector<float> loadExcerptForMel (const std::string& path, double startSeconds, double durationSeconds)
+{
+    AudioReader reader (path);
+    const auto rate = double (reader.sampleRate());
+    const auto first = std::size_t (std::llround (std::max (0.0, startSeconds) * rate));
+    const auto last = durationSeconds > 0.0 ? first + std::size_t (std::llround (durationSeconds * rate)) : SIZE_MAX;
+    StreamingResampler resampler (reader.sampleRate(), layout::sampleRate);
+    std::vector<float> block, mono, y;
+    while (reader.read (block))
+    {
+        const std::size_t blockStart = reader.framesRead() - block.size() / std::size_t (reader.channels());
+        if (blockStart >= last)
+            break;
+        mixBlockToMono (block, reader.channels(), mono);
+        const std::size_t from = first > blockStart ? first - blockStart : 0;
+        const std::size_t to = std::min (mono.size(), last - blockStart);
+        if (to > from)
+            resampler.push (mono.data() + from, to - from, y);
+    }
+    if (reader.framesRead() == 0)
+        throw Error (path, "contains no audio samples (zero-length audio)");
+    resampler.finish (y);
+    return y;
+}
+
 std::vector<float> loadForMel (const std::string& path, double maxSeconds)
 {
-    const MonoAudio mono = decodeMono (path);
-    std::vector<float> y = resample (mono.samples, mono.sampleRate, layout::sampleRate);
-    if (maxSeconds > 0.0)
-        y.resize (std::min (y.size(), std::size_t (maxSeconds * layout::sampleRate)));
+    if (maxSeconds <= 0.0)
+        return loadExcerptForMel (path, 0.0, 0.0);
+    // A little more than asked, so that the resampler's filter sees the audio after the cut, as when it resamples
+    // the whole file and the result is cut.
+    auto y = loadExcerptForMel (path, 0.0, maxSeconds + 0.1);
+    y.resize (std::min (y.size(), std::size_t (maxSeconds * layout::sampleRate)));
     return y;
 }
 

@@ -67,4 +67,9 @@ MelFrames melFromFile (const std::string& path, double maxSeconds = 0.0);
 /** Mono audio at any rate to 22050 Hz (the decode + resample half of melFromFile), optionally capped. */
 std::vector<float> loadForMel (const std::string& path, double maxSeconds = 0.0);
 
+/** Seconds [start, start + duration) of a file (duration 0: to the end), cut at the file's own rate, mixed to mono
+    and resampled to 22050 Hz, read block by block so that only the result is ever held (an hour: 318 MB, where
+    the whole decoded stereo file at 44.1 kHz is 1.27 GB). Empty when start is past the end; decoder errors propagate. */
+std::vector<float> loadExcerptForMel (const std::string& path, double startSeconds, double durationSeconds);
+
 } // namespace ictus

@@ -111,6 +111,29 @@ TEST (Decoder, SixteenBitSamplesScaleByTwoToThe15)
     EXPECT_EQ (decodeMono (path).samples, (std::vector<float> { -1.0f, -0.5f, 0.0f, 0.25f }));
 }
 
+TEST (Decoder, ReaderBlocksConcatenateToTheWholeDecode)
+{
+    const auto whole = decodeAudio (stereoWav());
+    AudioReader reader (stereoWav());
+    EXPECT_EQ (reader.sampleRate(), rate);
+    EXPECT_EQ (reader.channels(), 2);
+    EXPECT_NEAR (reader.durationSeconds(), 2.0, 0.01);
+    std::vector<float> all, block;
+    std::size_t blocks = 0, largest = 0;
+    while (reader.read (block))
+    {
+        all.insert (all.end(), block.begin(), block.end());
+        largest = std::max (largest, block.size());
+        ++blocks;
+    }
+    EXPECT_TRUE (block.empty());
+    EXPECT_FALSE (reader.read (block)) << "the end stays the end";
+    EXPECT_EQ (all, whole.samples);
+    EXPECT_EQ (reader.framesRead(), frames);
+    EXPECT_GT (blocks, 10u) << "read in pieces, not whole";
+    EXPECT_LE (largest, std::size_t (2 * 16384));
+}
+
 TEST (Decoder, MissingFileNamesTheFile)
 {
     const std::string message = decodeError ("/nonexistent/folder/song.wav");

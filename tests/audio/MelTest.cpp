@@ -4,6 +4,7 @@
 #include "AudioTestUtil.h"
 
 #include "audio/MelSpectrogram.h"
+#include "audio/Resampler.h"
 #include "core/Error.h"
 #include "core/Npy.h"
 
@@ -171,5 +172,22 @@ TEST (Mel, FromFileAt44100EqualsResampledInMemory)
     test::writeWav (path, y, 44100, 1, true);
     const MelFrames fromFile = melFromFile (path), inMemory = melFromSamples (y, 44100);
     ASSERT_EQ (fromFile.frames, 270);
-    EXPECT_EQ (fromFile.values, inMemory.values);
+    // The file is resampled block by block, the buffer in one go: the same filter, last-bit rounding apart.
+    const double diff = test::maxAbsDiff (fromFile.values, inMemory.values);
+    std::printf ("mel of a 44.1 kHz file (streamed) vs in memory: max |diff| %.3g\n", diff);
+    EXPECT_LT (diff, 1e-5);
+}
+
+TEST (Mel, ExcerptOfAFileIsTheCutAudioResampled)
+{
+    const auto y = test::synthMusic (4.0, 44100);
+    const std::string path = test::tempDir ("mel-excerpt") + "/music.wav";
+    test::writeWav (path, y, 44100, 1, true);
+    const auto excerpt = loadExcerptForMel (path, 1.0, 1.5);
+    const std::vector<float> cut (y.begin() + 44100, y.begin() + 44100 + 66150);
+    const auto expected = resample (cut, 44100);
+    ASSERT_EQ (excerpt.size(), expected.size());
+    EXPECT_LT (test::maxAbsDiff (excerpt, expected), 1e-6);
+    EXPECT_EQ (loadExcerptForMel (path, 3.0, 0.0).size(), resample (std::vector<float> (y.begin() + 3 * 44100, y.end()), 44100).size());
+    EXPECT_TRUE (loadExcerptForMel (path, 5.0, 1.0).empty()) << "a start past the end leaves nothing";
 }

@@ -1,3 +1,4 @@
+#include "../audio/AudioTestUtil.h"
 #include "ExporterTestSupport.h"
 #include "TestMotion.h"
 #include "VideoExporter.h"
@@ -174,6 +175,24 @@ TEST (Video, AClickInTheMusicIsHeardAtItsTimeInTheVideo)
     const double heard = firstLoudAudioSecond (path, 0.3f);
     std::printf ("click at 1.000 s is heard at %.4f s\n", heard);
     EXPECT_NEAR (heard, 1.0, 0.005) << "audio aligned with t = 0 to 5 ms (AAC pre-echo stays under the threshold)";
+}
+
+TEST (Video, MusicReadFromAFileFromAStartTimeIsHeardAtItsTimeInTheExcerpt)
+{
+    const std::string dir = test::tempDir ("video-file-start");
+    std::vector<float> music (std::size_t (4 * 44100) * 2, 0.0f);
+    for (int i = 0; i < 441; ++i) // a 10 ms burst at 1 kHz at 2.5 s into the file
+        music[std::size_t (110250 + i) * 2] = music[std::size_t (110250 + i) * 2 + 1] = 0.8f * float (std::sin (2 * M_PI * i / 44.1));
+    test::writeWav (dir + "/../music.wav", music, 44100, 2, true);
+    exportVideoWithAudioFile (dir + "/excerpt.mp4", test::conductingMotion (45), dir + "/../music.wav", smallVideo(), {}, 1.5);
+    const double heard = firstLoudAudioSecond (dir + "/excerpt.mp4", 0.3f);
+    std::printf ("click at 2.5 s in the file, 1.0 s into the excerpt: heard at %.4f s\n", heard);
+    EXPECT_NEAR (heard, 1.0, 0.005);
+    const auto streams = probe (dir + "/excerpt.mp4");
+    ASSERT_EQ (streams.size(), 2u);
+    EXPECT_NEAR (streams[1].end, 1.5, 1024.0 / 44100) << "the music cut to the video's 45 frames";
+    EXPECT_THROW (exportVideoWithAudioFile (dir + "/late.mp4", test::conductingMotion (45), dir + "/../music.wav", smallVideo(), {}, 5.0), Error);
+    EXPECT_FALSE (test::exists (dir + "/late.mp4")) << "a start past the music's end writes nothing";
 }
 
 TEST (Video, ShortAudioIsPaddedToTheVideosDurationAndOddRatesAreResampled)

@@ -1,9 +1,7 @@
 #include "commands/Commands.h"
 #include "commands/HtmlReport.h"
 #include "api/Conductor.h"
-#include "audio/AudioDecoder.h"
 #include "audio/MelSpectrogram.h"
-#include "audio/Resampler.h"
 #include "core/Error.h"
 #include "core/Threads.h"
 #include "data/Smoothing.h"
@@ -33,24 +31,15 @@ struct GenerateArgs
     int width = 1280, height = 720, threads = 0;
 };
 
-/** The piece's audio: interleaved at its own rate (for the video) cut to [start, start + duration). */
-AudioBuffer cutAudio (const GenerateArgs& args)
+/** The mel of [start, start + duration) of the piece, read block by block: only the excerpt's 22.05 kHz mono is
+    ever held (an hour: 318 MB; the whole decoded stereo file would be 1.27 GB more). */
+MelFrames melOfExcerpt (const GenerateArgs& args)
 {
-    auto audio = decodeAudio (args.audio);
-    const auto total = audio.samples.size() / std::size_t (audio.channels);
-    const auto first = std::min (total, std::size_t (std::llround (args.start * audio.sampleRate)));
-    auto last = args.duration > 0 ? std::min (total, first + std::size_t (std::llround (args.duration * audio.sampleRate))) : total;
-    if (last <= first)
-        throw Error (args.audio, "nothing to conduct after --start", "--start below the length", std::to_string (total / double (audio.sampleRate)) + " s of audio");
-    audio.samples.resize (last * std::size_t (audio.channels)); // cut in place: no second copy of a long piece
-    audio.samples.erase (audio.samples.begin(), audio.samples.begin() + long (first * std::size_t (audio.channels)));
-    return audio;
-}
-
-MelFrames melOf (const AudioBuffer& audio)
-{
-    const auto mono = mixToMono (audio);
-    return melSpectrogram (resample (mono.samples, mono.sampleRate));
+    const auto y = loadExcerptForMel (args.audio, args.start, args.duration);
+    if (melFrameCount (y.size()) < 1)
+        throw Error (args.audio, "nothing to conduct after --start", "--start below the length of the audio",
+                     "--start " + std::to_string (args.start) + " s leaves " + std::to_string (y.size() / double (layout::sampleRate)) + " s");
+    return melSpectrogram (y);
 }
 
 Motion generateMotion (Conductor& conductor, const MelFrames& mel, const GenerateArgs& args)
@@ -61,7 +50,7 @@ Motion generateMotion (Conductor& conductor, const MelFrames& mel, const Generat
     return args.smooth ? smoothing::smoothMotion (motion) : motion;
 }
 
-void writeOutputs (const Motion& motion, const AudioBuffer& audio, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)
+void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)
 {
     fs::create_directories (args.out);
     const auto stem = (fs::path (args.out) / fs::path (args.audio).stem()).string();
@@ -94,8 +83,7 @@ void writeOutputs (const Motion& motion, const AudioBuffer& audio, const MelFram
         Progress progress ("video", 1000, "permille");
         ExportControl control;
         control.progress = [&] (double f) { progress.update (int64_t (f * 1000)); };
-        const VideoAudio music { audio.samples.data(), audio.samples.size() / std::size_t (audio.channels), audio.channels, audio.sampleRate };
-        exportVideo (stem + ".mp4", motion, music, options, control);
+        exportVideoWithAudioFile (stem + ".mp4", motion, args.audio, options, control, args.start); // the music re-read as encoded
         progress.finish();
         std::printf ("wrote %s.mp4\n", stem.c_str());
     }
@@ -108,10 +96,9 @@ void runGenerate (const GenerateArgs& args)
     if (! fs::exists (modelPath))
         throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
     auto conductor = Conductor::load (modelPath);
-    const auto audio = cutAudio (args);
-    const auto mel = melOf (audio);
+    const auto mel = melOfExcerpt (args);
     std::printf ("model %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(), mel.frames, mel.frames / 90.0);
-    writeOutputs (generateMotion (*conductor, mel, args), audio, mel, *conductor, args);
+    writeOutputs (generateMotion (*conductor, mel, args), mel, *conductor, args);
 }
 } // namespace
 
