@@ -82,14 +82,14 @@ void generate60s (benchmark::State& state)
     o.sample.steps = 50;
     o.sample.guidance = 2.5;
     o.window = static_cast<int> (state.range (0));
-    int windows = 0;
     for (auto _ : state)
-    {
-        auto x = generateLongForm (m->denoiser, m->diffusion, m->featurizer(), mel, {}, o);
-        benchmark::DoNotOptimize (x);
-        windows = static_cast<int> (planWindows (0, 1800, o.window, o.overlapFrames()).size());
-    }
-    state.counters["windows"] = windows;
+        benchmark::DoNotOptimize (generateLongForm (m->denoiser, m->diffusion, m->featurizer(), mel, {}, o));
+    const auto plan = planWindows (0, 1800, o.window, o.overlapFrames());
+    int frames = 0;
+    for (const auto& w : plan)
+        frames += w.end - w.start;
+    state.counters["windows"] = static_cast<double> (plan.size());
+    state.counters["frames_denoised"] = frames; // 1800 in one window; overlaps are denoised twice
 }
 
 /** The stylization GEMMs alone: per layer, silu(emb) (T, 512) x that layer's fused emb weights (512, 3 x 2 D), the
