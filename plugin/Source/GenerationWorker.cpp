@@ -47,6 +47,20 @@ void GenerationWorker::requestModel (const std::string& path)
 void GenerationWorker::setSettings (const GenerationSettings& s)
 {
     std::lock_guard<std::mutex> guard (lock);
+    applySettings (s);
+}
+
+void GenerationWorker::pollSettings()
+{
+    // Read and applied under one lock: a state restored between a read and its use (setSettings, then setMotion
+    // on the message thread) would otherwise be overwritten by the stale read and the restored motion dropped.
+    std::lock_guard<std::mutex> guard (lock);
+    if (settingsSource)
+        applySettings (settingsSource());
+}
+
+void GenerationWorker::applySettings (const GenerationSettings& s)
+{
     if (s == settings)
         return;
     settings = s;
@@ -60,6 +74,8 @@ void GenerationWorker::setMotion (Motion m)
     std::lock_guard<std::mutex> guard (lock);
     current = std::make_shared<const Motion> (std::move (m));
     stat.motionFrames = current->frames;
+    if (settingsSource)
+        settings = settingsSource(); // the motion belongs to the parameters as they are now, not as last polled
     usedSettings = settings;
     restartRequested = false;
     ++epoch;
@@ -105,8 +121,7 @@ void GenerationWorker::run()
     while (! threadShouldExit())
     {
         loadRequestedModel();
-        if (settingsSource)
-            setSettings (settingsSource());
+        pollSettings();
         bool worked = false;
         try
         {

@@ -50,7 +50,7 @@ public:
     /** Where the worker reads the settings before each step (the plugin's parameters); set before start(). */
     void setSettingsSource (std::function<GenerationSettings()> source) { settingsSource = std::move (source); }
 
-    /** Replaces the motion (restored state); generation continues after it. */
+    /** Replaces the motion (restored state), made with the settings the source gives now; generation continues after it. */
     void setMotion (Motion motion);
 
     /** Drops the motion so that everything is generated again. */
@@ -71,6 +71,8 @@ public:
 private:
     void run() override;
     void loadRequestedModel();
+    void pollSettings();
+    void applySettings (const GenerationSettings& s); // lock held
     bool generateStep();
     int framesToKeep (int current, std::uint64_t& startedEpoch);
     void publish (Motion m, int targetFrames, std::uint64_t startedEpoch);
