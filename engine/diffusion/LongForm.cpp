@@ -19,12 +19,9 @@ void LongFormOptions::validate (int positionTable) const
 std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap)
 {
     std::vector<WindowPlan> plan;
-    // A window reaches back `overlap` frames, further only to stay at least half the window long: the frames
-    // cost linearly, while a very short window would see attention statistics unlike the trained ones.
-    const int shortest = std::max (window / 2, overlap + 1);
     while (done < total)
     {
-        const int start = done == 0 ? 0 : std::max (0, std::min (done - overlap, total - shortest));
+        const int start = done == 0 ? 0 : std::max (0, std::min (done - overlap, total - window));
         const int end = std::min (start + window, total);
         plan.push_back ({ start, end, done - start });
         done = end;

@@ -37,8 +37,7 @@ struct WindowPlan
     int start = 0, end = 0, known = 0;
 };
 
-/** The windows that take a piece from `done` existing frames to `total` frames: each overlaps the frames before it
-    by `overlap`, or by more where that keeps it at least half a window long. */
+/** The windows that take a piece from `done` existing frames to `total` frames. */
 std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap);
 
 /** Progress (0..1) and cancellation for a long generation. */
