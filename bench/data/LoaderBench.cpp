@@ -84,9 +84,10 @@ void evictFromPageCache()
         }
 }
 
-LoaderOptions benchOptions (int workers)
+LoaderOptions benchOptions (int workers, bool readMel = true)
 {
     LoaderOptions o;
+    o.readMel = readMel;
     o.sampling = { 30.0, SamplingScheme::randomStart, true, 1 };
     o.batchSize = 32;
     o.workers = workers;
@@ -181,10 +182,11 @@ void BM_LoaderColdCache (benchmark::State& state)
     report (state, loader);
 }
 
-/** A consumer that computes for range(1) ms per step on one core: the loader's measured data-wait fraction. */
+/** A consumer that computes for range(1) ms per step on one core: the loader's measured data-wait fraction;
+    range(2) = 0: motion only (the diffusion trainer with its music features cached). */
 void BM_LoaderWithTrainingStep (benchmark::State& state)
 {
-    BatchLoader loader (dataset, benchOptions (int (state.range (0))));
+    BatchLoader loader (dataset, benchOptions (int (state.range (0)), state.range (2) != 0));
     const double step = double (state.range (1)) / 1000.0;
     loader.next();
     busyFor (0.5); // let the workers fill the prefetch queue, as during a real run
@@ -194,7 +196,7 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
     {
         auto b = loader.next();
         busyFor (step);
-        benchmark::DoNotOptimize (b.mel.data_ptr());
+        benchmark::DoNotOptimize (b.motion.data_ptr());
     }
     reportCpu (state);
     report (state, loader);
@@ -203,7 +205,7 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
 
 BENCHMARK (BM_LoaderThroughput)->Arg (2)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
 BENCHMARK (BM_LoaderThroughputMemoryMap)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
-BENCHMARK (BM_LoaderWithTrainingStep)->Args ({ 2, 100 })->Args ({ 2, 300 })->Args ({ 2, 1000 })->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (12);
+BENCHMARK (BM_LoaderWithTrainingStep)->Args ({ 2, 100, 1 })->Args ({ 2, 300, 1 })->Args ({ 2, 1000, 1 })->Args ({ 2, 100, 0 })->Args ({ 2, 300, 0 })->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (12);
 // Last: it leaves the files out of the page cache.
 BENCHMARK (BM_LoaderColdCache)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (20);
 

@@ -123,7 +123,7 @@ void fillWindows (const ConductorDataset& dataset, const std::vector<WindowRef>&
     for (int64_t i = 0; i < b; ++i)
     {
         const auto& w = windows[std::size_t (i)];
-        dataset.readWindow (w.clip, w.start, frames, batch.mel.data_ptr<float>() + i * melStride,
+        dataset.readWindow (w.clip, w.start, frames, batch.mel.defined() ? batch.mel.data_ptr<float>() + i * melStride : nullptr,
                             batch.motion.data_ptr<float>() + i * motionStride);
     }
     batch.windows = windows;
@@ -183,7 +183,8 @@ Batch BatchLoader::build (int64_t globalBatch) const
     const auto count = std::min<int64_t> (opts.batchSize, windows.itemsPerEpoch() - first);
     const int frames = windows.windowFrames();
     Batch batch;
-    batch.mel = pool->take ({ count, int64_t (frames) * layout::melPerMotion, layout::melBins });
+    if (opts.readMel)
+        batch.mel = pool->take ({ count, int64_t (frames) * layout::melPerMotion, layout::melBins });
     batch.motion = pool->take ({ count, frames, layout::joints, layout::coords });
     fillWindows (*data, windows.items (epoch, first, count), frames, batch);
     batch.epoch = epoch;

@@ -28,12 +28,13 @@ struct LoaderOptions
     bool dropLast = true;    ///< leave out an epoch's incomplete last batch (as both references do)
     int workers = 2;         ///< prefetching threads (at least 1)
     int prefetch = 4;        ///< batches built ahead of the consumer (at least 1)
+    bool readMel = true;     ///< false: batches carry motion only (the consumer has the music features cached), 1/15 of the bytes
 };
 
 /** One batch of aligned windows, float32 on the CPU. */
 struct Batch
 {
-    torch::Tensor mel;              ///< (B, 3 T, 128)
+    torch::Tensor mel;              ///< (B, 3 T, 128); undefined when the loader reads no mel
     torch::Tensor motion;           ///< (B, T, 13, 2)
     std::vector<WindowRef> windows; ///< where each row came from
     int64_t epoch = 0;

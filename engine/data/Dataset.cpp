@@ -255,13 +255,14 @@ void ConductorDataset::readWindow (int clipIndex, int startFrame, int frames, fl
     const int64_t m = layout::melPerMotion;
     if (reads == WindowReads::positioned)
     {
-        preadValues (c.melPath, c.melFile, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
+        if (mel != nullptr)
+            preadValues (c.melPath, c.melFile, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
         preadValues (c.motionPath, c.motionFile, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
         return;
     }
-    const auto melArray = openChecked (c.melPath, { c.melFrames(), layout::melBins });
+    if (mel != nullptr)
+        copyRows (openChecked (c.melPath, { c.melFrames(), layout::melBins }), m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
     const auto motionArray = openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords });
-    copyRows (melArray, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
     copyRows (motionArray, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
 }
 

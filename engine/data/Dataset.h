@@ -87,7 +87,7 @@ public:
     /**
      * Copies an aligned window of a clip: motion frames [start, start + frames) into motion (frames x 13 x 2 floats)
      * and mel frames [3 start, 3 (start + frames)) into mel (3 frames x 128 floats). Throws ictus::Error naming the
-     * file when the window leaves the clip or the file changed since opening.
+     * file when the window leaves the clip or the file changed since opening. mel may be null: motion only.
      */
     void readWindow (int clipIndex, int startFrame, int frames, float* mel, float* motion) const;
 

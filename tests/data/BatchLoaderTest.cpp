@@ -64,6 +64,25 @@ TEST (BatchLoader, BatchesHoldAlignedMelAndMotionFromTheSameSeconds)
     }
 }
 
+TEST (BatchLoader, MotionOnlyBatchesCarryNoMelAndTheSameMotionAndOrder)
+{
+    auto data = makeDataset ("bl-motion-only");
+    auto withMel = options (2), motionOnly = options (2);
+    motionOnly.readMel = false;
+    BatchLoader a (data, withMel), b (data, motionOnly);
+    for (int n = 0; n < 7; ++n)
+    {
+        const auto full = a.next(), bare = b.next();
+        EXPECT_FALSE (bare.mel.defined());
+        EXPECT_EQ (bare.windows, full.windows);
+        EXPECT_TRUE (torch::equal (bare.motion, full.motion));
+    }
+    EXPECT_EQ (b.position().fingerprint, a.position().fingerprint) << "a run may resume with or without cached features";
+    std::vector<float> motion (60 * 26, -1.0f);
+    data->readWindow (3, 7, 60, nullptr, motion.data());
+    EXPECT_EQ (motion[26 * 5 + 9 * 2], test::motionValue (3, 12, 9, 0));
+}
+
 TEST (BatchLoader, OrderDependsOnlyOnSeedAndEpochNotOnThreads)
 {
     auto data = makeDataset ("bl-determinism");

@@ -102,6 +102,8 @@ public:
             valFeatures = cache (*val);
     }
 
+    bool needsMel (bool validation) const override { return (validation ? valFeatures : trainFeatures).empty(); }
+
     std::vector<torch::Tensor> trainableParameters() override { return model->trainableParameters(); }
     torch::nn::Module& module() override { return *model; }
 

@@ -41,9 +41,10 @@ std::shared_ptr<const ConductorDataset> openSplit (const std::string& root, cons
     return data;
 }
 
-LoaderOptions loaderOptions (const TrainingArgs& args, bool validation)
+LoaderOptions loaderOptions (const TrainingArgs& args, const TrainingTask& task, bool validation)
 {
     LoaderOptions o;
+    o.readMel = task.needsMel (validation);
     o.sampling.windowSeconds = args.windowSeconds;
     o.sampling.scheme = validation ? SamplingScheme::allChunks : args.scheme;
     o.sampling.shuffle = validation ? false : args.shuffle;
@@ -117,7 +118,7 @@ void resume (Run& run)
 std::map<std::string, double> validate (Run& run)
 {
     torch::NoGradGuard noGrad;
-    LoaderOptions options = loaderOptions (run.args, true);
+    LoaderOptions options = loaderOptions (run.args, run.task, true);
     BatchLoader loader (run.val, options);
     auto gen = at::detail::createCPUGenerator (12345);
     std::map<std::string, double> sums;
@@ -165,7 +166,7 @@ void setUp (Run& run)
     if (fs::is_directory (fs::path (args.data) / "val"))
         run.val = openSplit (args.data, "val");
     run.task.attachData (*run.train, run.val.get());
-    run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, false));
+    run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, run.task, false));
     run.total = args.steps > 0 ? args.steps : std::max<int64_t> (1, args.epochs) * run.loader->batchesPerEpoch();
     run.optimizer = std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));
     run.ema = std::make_unique<WeightAverage> (valuesOf (trainableNamed (run.task.module())), args.ema);

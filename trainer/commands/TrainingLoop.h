@@ -55,6 +55,9 @@ public:
 
     /** Called once the splits are open, before the first step (val may be null): a task may precompute from them. */
     virtual void attachData (const ConductorDataset& /*train*/, const ConductorDataset* /*val*/) {}
+
+    /** Whether the step needs the batches' mel (false where the task has the music features of that split cached). */
+    virtual bool needsMel (bool /*validation*/) const { return true; }
 };
 
 /** Registers the shared options (--data, --out, --batch, --lr, --steps, --epochs, --window, --resume, ...). */
