@@ -5,9 +5,15 @@
 #include <cstdio>
 #include <exception>
 
+extern "C"
+{
+#include <libavutil/log.h>
+}
+
 int main (int argc, char** argv)
 {
     std::setvbuf (stdout, nullptr, _IOLBF, 0); // progress lines appear at once in logs, too
+    av_log_set_level (AV_LOG_ERROR);            // FFmpeg's warnings ("could not update timestamps ...") are not ours to print
     CLI::App app { "Ictus: music in, orchestral conductor motion out (Diffusion-Conductor)", "ictus" };
     app.require_subcommand (1);
     ictus::cli::addGenerateCommand (app);
