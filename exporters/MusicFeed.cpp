@@ -23,17 +23,13 @@ MusicFeed::MusicFeed (const std::string& audioPath, double startSeconds, const s
     : videoPath (video), reader (std::make_unique<AudioReader> (audioPath))
 {
     check (reader->channels(), reader->sampleRate());
-    const auto first = std::size_t (std::llround (std::max (0.0, startSeconds) * reader->sampleRate()));
-    while (reader->read (block) && reader->framesRead() <= first)
-        block.clear();
-    if (block.empty())
+    reader->skip (std::size_t (std::llround (std::max (0.0, startSeconds) * reader->sampleRate())));
+    if (! reader->read (block))
         throw Error (audioPath, reader->framesRead() == 0 ? "contains no audio samples (zero-length audio)" : "no audio after the start",
                      "audio after " + std::to_string (startSeconds) + " s", std::to_string (reader->framesRead() / double (reader->sampleRate())) + " s of audio");
     channelCount = reader->channels();
     rate = reader->sampleRate();
-    const auto c = std::size_t (channelCount), blockFrames = block.size() / c;
-    offset = first - (reader->framesRead() - blockFrames);
-    checkFinite (block.data() + offset * c, (blockFrames - offset) * c, 0);
+    checkFinite (block.data(), block.size(), 0);
 }
 
 void MusicFeed::check (int channels, int sampleRate) const

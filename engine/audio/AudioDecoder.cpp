@@ -106,6 +106,7 @@ struct AudioReader::Impl
     bool read (std::vector<float>& out)
     {
         out.clear();
+        out.swap (pending);
         while (out.empty() && ! ended)
         {
             if (receive (out))
@@ -114,6 +115,19 @@ struct AudioReader::Impl
         }
         framesRead += out.size() / std::size_t (channels);
         return ! out.empty();
+    }
+
+    /** Decodes and drops n frames; the tail of the last block decoded is kept for the next read. */
+    void skip (std::size_t n)
+    {
+        const std::size_t target = framesRead + n, c = std::size_t (channels);
+        std::vector<float> block;
+        while (framesRead < target && read (block))
+            if (framesRead > target)
+            {
+                pending.assign (block.end() - std::ptrdiff_t ((framesRead - target) * c), block.end());
+                framesRead = target;
+            }
     }
 
     void open()
@@ -189,6 +203,7 @@ struct AudioReader::Impl
     int stream = -1, channels = 0, sampleRate = 0;
     bool flushed = false, ended = false;
     std::size_t framesRead = 0;
+    std::vector<float> pending; ///< frames decoded by skip() past its target, returned by the next read()
 };
 
 AudioReader::AudioReader (const std::string& path) : impl (std::make_unique<Impl> (path)) {}
@@ -200,6 +215,7 @@ int AudioReader::channels() const { return impl->channels; }
 const std::string& AudioReader::path() const { return impl->path; }
 std::size_t AudioReader::framesRead() const { return impl->framesRead; }
 bool AudioReader::read (std::vector<float>& interleaved) { return impl->read (interleaved); }
+void AudioReader::skip (std::size_t frames) { impl->skip (frames); }
 
 double AudioReader::durationSeconds() const
 {
@@ -207,19 +223,31 @@ double AudioReader::durationSeconds() const
     return duration > 0 ? double (duration) / AV_TIME_BASE : 0.0;
 }
 
+void mixBlockToMono (const std::vector<float>& interleaved, int channels, std::vector<float>& mono)
+{
+    const auto c = std::size_t (channels), frames = interleaved.size() / c;
+    mono.resize (frames);
+    for (std::size_t i = 0; i < frames; ++i)
+        mono[i] = channelMean (interleaved.data() + i * c, c);
+}
+
 namespace
 {
-/** Every block of the reader through `take` (interleaved block, frames, channels), with room reserved for the
-    container's duration (capped at 2 hours) at `perFrame` values a frame; throws for zero-length audio. */
-template <typename Take>
-void readAll (AudioReader& reader, std::vector<float>& samples, int perFrame, Take&& take)
+/** Every block of the reader appended to samples, interleaved or (mono) as the channel mean, with room reserved for
+    the container's duration (capped at 2 hours); throws for zero-length audio. */
+void readAll (AudioReader& reader, std::vector<float>& samples, bool mono)
 {
     const double seconds = reader.durationSeconds();
     if (seconds > 0.0 && seconds < 7200.0)
-        samples.reserve (std::size_t ((seconds + 1.0) * reader.sampleRate() * perFrame));
-    std::vector<float> block;
+        samples.reserve (std::size_t ((seconds + 1.0) * reader.sampleRate() * (mono ? 1 : reader.channels())));
+    std::vector<float> block, mixed;
     while (reader.read (block))
-        take (block, block.size() / std::size_t (reader.channels()), std::size_t (reader.channels()));
+    {
+        if (mono)
+            mixBlockToMono (block, reader.channels(), mixed);
+        const auto& add = mono ? mixed : block;
+        samples.insert (samples.end(), add.begin(), add.end());
+    }
     if (reader.framesRead() == 0)
         throw Error (reader.path(), "contains no audio samples (zero-length audio)");
 }
@@ -231,8 +259,7 @@ AudioBuffer decodeAudio (const std::string& path)
     AudioBuffer audio;
     audio.sampleRate = reader.sampleRate();
     audio.channels = reader.channels();
-    readAll (reader, audio.samples, audio.channels, [&] (const std::vector<float>& block, std::size_t, std::size_t)
-             { audio.samples.insert (audio.samples.end(), block.begin(), block.end()); });
+    readAll (reader, audio.samples, false);
     return audio;
 }
 
@@ -241,11 +268,7 @@ MonoAudio mixToMono (const AudioBuffer& audio)
     MonoAudio mono;
     mono.sampleRate = audio.sampleRate;
     mono.sourceChannels = audio.channels;
-    const std::size_t frames = audio.frames();
-    const auto channels = std::size_t (audio.channels);
-    mono.samples.resize (frames);
-    for (std::size_t i = 0; i < frames; ++i)
-        mono.samples[i] = channelMean (audio.samples.data() + i * channels, channels);
+    mixBlockToMono (audio.samples, audio.channels, mono.samples);
     return mono;
 }
 
@@ -255,20 +278,8 @@ MonoAudio decodeMono (const std::string& path)
     MonoAudio mono;
     mono.sampleRate = reader.sampleRate();
     mono.sourceChannels = reader.channels();
-    readAll (reader, mono.samples, 1, [&] (const std::vector<float>& block, std::size_t frames, std::size_t channels)
-             {
-                 for (std::size_t i = 0; i < frames; ++i)
-                     mono.samples.push_back (channelMean (block.data() + i * channels, channels));
-             });
+    readAll (reader, mono.samples, true);
     return mono;
-}
-
-void mixBlockToMono (const std::vector<float>& interleaved, int channels, std::vector<float>& mono)
-{
-    const auto c = std::size_t (channels), frames = interleaved.size() / c;
-    mono.resize (frames);
-    for (std::size_t i = 0; i < frames; ++i)
-        mono[i] = channelMean (interleaved.data() + i * c, c);
 }
 
 } // namespace ictus

@@ -62,6 +62,10 @@ public:
         false, with `interleaved` empty, at the end of the stream. */
     bool read (std::vector<float>& interleaved);
 
+    /** Decodes and drops the next `frames` sample frames (fewer at the end of the stream): the next read() starts
+        exactly after them. */
+    void skip (std::size_t frames);
+
     /** The stream's sample rate. */
     int sampleRate() const;
 

@@ -146,20 +146,16 @@ std::vector<float> loadExcerptForMel (const std::string& path, double startSecon
 {
     AudioReader reader (path);
     const auto rate = double (reader.sampleRate());
-    const auto first = std::size_t (std::llround (std::max (0.0, startSeconds) * rate));
-    const auto last = durationSeconds > 0.0 ? first + std::size_t (std::llround (durationSeconds * rate)) : SIZE_MAX;
+    reader.skip (std::size_t (std::llround (std::max (0.0, startSeconds) * rate)));
+    const auto wanted = durationSeconds > 0.0 ? std::size_t (std::llround (durationSeconds * rate)) : SIZE_MAX;
     StreamingResampler resampler (reader.sampleRate(), layout::sampleRate);
     std::vector<float> block, mono, y;
-    while (reader.read (block))
+    for (std::size_t taken = 0; taken < wanted && reader.read (block);)
     {
-        const std::size_t blockStart = reader.framesRead() - block.size() / std::size_t (reader.channels());
-        if (blockStart >= last)
-            break;
         mixBlockToMono (block, reader.channels(), mono);
-        const std::size_t from = first > blockStart ? first - blockStart : 0;
-        const std::size_t to = std::min (mono.size(), last - blockStart);
-        if (to > from)
-            resampler.push (mono.data() + from, to - from, y);
+        const std::size_t n = std::min (mono.size(), wanted - taken);
+        resampler.push (mono.data(), n, y);
+        taken += n;
     }
     if (reader.framesRead() == 0)
         throw Error (path, "contains no audio samples (zero-length audio)");

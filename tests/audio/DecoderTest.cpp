@@ -134,6 +134,22 @@ TEST (Decoder, ReaderBlocksConcatenateToTheWholeDecode)
     EXPECT_LE (largest, std::size_t (2 * 16384));
 }
 
+TEST (Decoder, ReaderSkipContinuesExactlyAfterTheSkippedFrames)
+{
+    const auto whole = decodeAudio (stereoWav());
+    AudioReader reader (stereoWav());
+    reader.skip (12345);
+    EXPECT_EQ (reader.framesRead(), 12345u);
+    std::vector<float> rest, block;
+    while (reader.read (block))
+        rest.insert (rest.end(), block.begin(), block.end());
+    EXPECT_EQ (rest, std::vector<float> (whole.samples.begin() + 2 * 12345, whole.samples.end()));
+    AudioReader past (stereoWav());
+    past.skip (10 * frames);
+    EXPECT_EQ (past.framesRead(), frames) << "a skip past the end stops at the end";
+    EXPECT_FALSE (past.read (block));
+}
+
 TEST (Decoder, MissingFileNamesTheFile)
 {
     const std::string message = decodeError ("/nonexistent/folder/song.wav");
