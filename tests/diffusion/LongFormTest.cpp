@@ -17,10 +17,10 @@ namespace
 {
 constexpr int window = 120, overlap = 30;
 
-/** How much larger than the largest in-window step a join may be. The tiny model is retrained in every test process
-    and its samples differ from process to process (cause not found; the loss agrees to 3 digits): measured over four
-    processes, the incremental test's largest join was 0.0114-0.0152 against in-window maxima of 0.0135-0.0173. */
-constexpr float joinTolerance = 1.25f;
+/** How much larger than the largest in-window step a join may be: not at all (the issue's criterion). The tiny model is
+    seeded before it is built, so every test process trains the same one (measured: joins 0.0102 against in-window
+    maxima of 0.031-0.033 in both seam tests). */
+constexpr float joinTolerance = 1.0f;
 
 struct Trained
 {
@@ -32,8 +32,8 @@ Trained& trained()
 {
     static Trained* t = []
     {
+        torch::manual_seed (21); // before the model exists: libtorch's default generator starts from a random seed
         auto* r = new Trained();
-        torch::manual_seed (21);
         auto gen = seededGenerator (21);
         torch::optim::Adam adam (r->den->parameters(), torch::optim::AdamOptions (2e-3));
         auto features = test::cheapFeaturizer() (test::syntheticMel (3 * window).unsqueeze (0)).expand ({ 16, window, 64 });
