@@ -54,6 +54,8 @@ void DenoiserConfig::validate() const
 {
     check (inputFeats > 0 && numFrames > 0 && layers > 0 && ffn > 0 && musicFeats > 0,
            "denoiser config: every size must be positive");
+    check (localKernel == 0 || (localKernel > 0 && localKernel % 2 == 1),
+           "denoiser config: local_kernel must be 0 or odd, got " + std::to_string (localKernel));
     check (heads > 0 && latent % heads == 0, "denoiser config: latent " + std::to_string (latent)
                                                  + " is not a multiple of heads " + std::to_string (heads));
 }
@@ -62,7 +64,7 @@ nlohmann::json DenoiserConfig::toJson() const
 {
     return { { "input_feats", inputFeats }, { "num_frames", numFrames }, { "num_layers", layers },
              { "latent_dim", latent },      { "ff_size", ffn },          { "num_heads", heads },
-             { "music_feats", musicFeats } };
+             { "music_feats", musicFeats }, { "local_kernel", localKernel } };
 }
 
 DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
@@ -75,6 +77,7 @@ DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
     c.ffn = j.value ("ff_size", c.ffn);
     c.heads = j.value ("num_heads", c.heads);
     c.musicFeats = j.value ("music_feats", c.musicFeats);
+    c.localKernel = j.value ("local_kernel", 0);
     c.validate();
     return c;
 }
@@ -161,11 +164,28 @@ torch::Tensor FeedForwardImpl::forward (const torch::Tensor& h, const torch::Ten
     return h + proj_out (linear2 (torch::gelu (linear1 (h))), scaleShift);
 }
 
+LocalMixImpl::LocalMixImpl (int latent, int kernel)
+{
+    norm = register_module ("norm", layerNorm (latent));
+    conv = register_module ("conv", nn::Conv1d (nn::Conv1dOptions (latent, latent, kernel).padding (kernel / 2).groups (latent)));
+    torch::NoGradGuard noGrad;
+    conv->weight.zero_();
+    conv->bias.zero_();
+}
+
+torch::Tensor LocalMixImpl::forward (const torch::Tensor& h, const torch::Tensor& mask)
+{
+    auto xn = mask.defined() ? norm (h) * mask : norm (h);
+    return h + conv (xn.transpose (1, 2)).transpose (1, 2);
+}
+
 DecoderLayerImpl::DecoderLayerImpl (const DenoiserConfig& c)
 {
     sa_block = register_module ("sa_block", SelfAttention (c.latent, c.heads, c.timeEmbed()));
     ca_block = register_module ("ca_block", CrossAttention (c.latent, c.heads, c.timeEmbed()));
     ffn = register_module ("ffn", FeedForward (c.latent, c.ffn, c.timeEmbed()));
+    if (c.localKernel > 0)
+        local_mix = register_module ("local_mix", LocalMix (c.latent, c.localKernel));
 }
 
 DenoiserImpl::DenoiserImpl (const DenoiserConfig& c) : config (c)
@@ -286,6 +306,8 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
         h = layers[i]->sa_block (h, styl[0], m);
         h = layers[i]->ca_block (h, styl[1], cond.crossContext[i]);
         h = layers[i]->ffn (h, styl[2]);
+        if (layers[i]->local_mix)
+            h = layers[i]->local_mix (h, m);
     }
     return out (h);
 }

@@ -22,6 +22,7 @@ struct DenoiserConfig
     int ffn = 64;            ///< FFN hidden width
     int heads = 8;           ///< D / heads is the head width (16)
     int musicFeats = 64;     ///< the music encoder's feature width
+    int localKernel = 0;     ///< odd width of a per-channel temporal convolution after each layer (0 = none, as the reference)
 
     /** The time-embedding (and music) width, 4 x latent = 512 in the paper preset. */
     int timeEmbed() const { return 4 * latent; }
@@ -106,7 +107,20 @@ struct FeedForwardImpl : torch::nn::Module
 };
 TORCH_MODULE (FeedForward);
 
-/** One decoder layer: self-attention, cross-attention, FFN. */
+/** Local temporal mixing (not in the reference): h + depthwise Conv1d over time of LN(h), zero-initialised. */
+struct LocalMixImpl : torch::nn::Module
+{
+    LocalMixImpl (int latent, int kernel);
+
+    /** h (B, T, D) -> (B, T, D); frames outside the mask (B, T, 1) are not seen. */
+    torch::Tensor forward (const torch::Tensor& h, const torch::Tensor& mask);
+
+    torch::nn::LayerNorm norm { nullptr };
+    torch::nn::Conv1d conv { nullptr };
+};
+TORCH_MODULE (LocalMix);
+
+/** One decoder layer: self-attention, cross-attention, FFN, and the optional local mixing. */
 struct DecoderLayerImpl : torch::nn::Module
 {
     DecoderLayerImpl (const DenoiserConfig& config);
@@ -114,6 +128,7 @@ struct DecoderLayerImpl : torch::nn::Module
     SelfAttention sa_block { nullptr };
     CrossAttention ca_block { nullptr };
     FeedForward ffn { nullptr };
+    LocalMix local_mix { nullptr }; ///< only when config.localKernel > 0
 };
 TORCH_MODULE (DecoderLayer);
 

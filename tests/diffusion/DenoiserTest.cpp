@@ -74,9 +74,12 @@ TEST (Denoiser, FusedInferencePathEqualsTrainingPath)
     EXPECT_LT ((train - infer).abs().max().item<float>(), 1e-5f * scale); // float32 rounding of a different GEMM
 }
 
-TEST (Denoiser, MaskedFramesDoNotInfluenceValidFrames)
+namespace
 {
-    Denoiser d (smallConfig());
+/** Frames 20..29 of 30 masked out: changing them changes nothing in frames 0..19. */
+void expectMaskedFramesIgnored (const DenoiserConfig& config)
+{
+    Denoiser d (config);
     randomize (*d, 2);
     torch::NoGradGuard noGrad;
     auto x = torch::randn ({ 1, 30, 26 });
@@ -89,6 +92,42 @@ TEST (Denoiser, MaskedFramesDoNotInfluenceValidFrames)
     auto b = d->forward (x2, t, cond, mask);
     EXPECT_LT ((a.narrow (1, 0, 20) - b.narrow (1, 0, 20)).abs().max().item<float>(), 1e-5f);
     EXPECT_GT ((a.narrow (1, 20, 10) - b.narrow (1, 20, 10)).abs().max().item<float>(), 1e-3f);
+}
+} // namespace
+
+TEST (Denoiser, MaskedFramesDoNotInfluenceValidFrames)
+{
+    expectMaskedFramesIgnored (smallConfig());
+}
+
+TEST (Denoiser, MaskedFramesDoNotInfluenceValidFramesThroughLocalMixing)
+{
+    auto c = smallConfig();
+    c.localKernel = 5;
+    expectMaskedFramesIgnored (c);
+}
+
+TEST (Denoiser, LocalMixingStartsAsIdentityAndSeesOnlyNeighbouringFrames)
+{
+    LocalMix mix (32, 5);
+    torch::NoGradGuard noGrad;
+    auto h = torch::randn ({ 1, 30, 32 });
+    EXPECT_TRUE (torch::equal (mix (h, torch::Tensor()), h)) << "zero-initialised: a new layer changes nothing";
+    randomize (*mix, 4);
+    auto h2 = h.clone();
+    h2[0][10] += torch::randn ({ 32 }); // not a constant: the layer norm would remove it
+    auto changed = (mix (h2, torch::Tensor()) - mix (h, torch::Tensor())).abs().amax (2)[0] > 1e-6;
+    for (int frame = 0; frame < 30; ++frame)
+        EXPECT_EQ (changed[frame].item<bool>(), frame >= 8 && frame <= 12) << "frame " << frame;
+}
+
+TEST (Denoiser, LocalMixingAddsOnlyItsOwnParameters)
+{
+    auto c = smallConfig();
+    const auto plain = Denoiser (c)->parameterCount();
+    c.localKernel = 5;
+    EXPECT_EQ (Denoiser (c)->parameterCount() - plain, c.layers * (2 * c.latent + 5 * c.latent + c.latent));
+    EXPECT_EQ (Denoiser (c)->named_parameters().size() - Denoiser (smallConfig())->named_parameters().size(), size_t (4 * c.layers));
 }
 
 TEST (Denoiser, UnconditionalEqualsZeroMusicFeatures)
@@ -128,7 +167,13 @@ TEST (Denoiser, ConfigRoundTripsThroughJson)
     EXPECT_EQ (back.layers, 2);
     EXPECT_EQ (back.latent, 32);
     EXPECT_EQ (back.numFrames, 64);
+    EXPECT_EQ (back.localKernel, 0);
+    c.localKernel = 7;
+    EXPECT_EQ (DenoiserConfig::fromJson (c.toJson()).localKernel, 7);
     DenoiserConfig bad = c;
     bad.heads = 5;
     EXPECT_THROW (bad.validate(), Error);
+    bad = c;
+    bad.localKernel = 4;
+    EXPECT_THROW (bad.validate(), Error) << "an even kernel has no centre frame";
 }

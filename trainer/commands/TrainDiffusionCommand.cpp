@@ -176,6 +176,7 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_option ("--ffn", args->denoiser.ffn, "FFN width")->capture_default_str();
     command->add_option ("--heads", args->denoiser.heads, "Attention heads")->capture_default_str();
     command->add_option ("--positions", args->denoiser.numFrames, "Rows of the position table (longest window)")->capture_default_str();
+    command->add_option ("--local-kernel", args->denoiser.localKernel, "Frames of a temporal convolution after each layer (odd; 0 = none, as the reference)")->capture_default_str();
     command->add_option ("--guidance-dropout", args->step.switches.conditionDropout, "Rate of condition dropout (whole samples; per frame under B4)")->capture_default_str();
     command->add_option ("--w-rec", args->step.weights.reconstruction, "Weight of the x0 MSE")->capture_default_str();
     command->add_option ("--w-feat", args->step.weights.feature, "Weight of the ST-GCN feature L1")->capture_default_str();
