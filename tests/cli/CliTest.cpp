@@ -65,6 +65,7 @@ TEST (Cli, BadInputGivesOneErrorLineAndNonZeroExit)
     expectCleanError (runIctus ("info " + dir + "/fake.ictus"), "fake.ictus");
     fs::create_directories (dir + "/empty");
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --music-encoder " + dir + "/fake.ictus"), "");
+    expectCleanError (runIctus ("train-contrastive --data " + dir + "/empty --out " + dir + "/m.ictus --device cuda"), "--device cuda");
     expectCleanError (runIctus ("frobnicate"), "frobnicate");
     EXPECT_FALSE (fs::exists (dir + "/o"));
     EXPECT_FALSE (fs::exists (dir + "/m.ictus"));

@@ -159,8 +159,10 @@ void setUp (Run& run)
 {
     auto& args = run.args;
     check (! args.data.empty() && ! args.out.empty(), "--data and --out are required");
-    if (args.device != "cpu" && ! torch::cuda::is_available())
-        throw Error ("--device " + args.device + ": this libtorch build has no CUDA device (Debian's libtorch is CPU-only)");
+    if (args.device != "cpu") // refused rather than silently trained on the CPU
+        throw Error ("--device " + args.device + (torch::cuda::is_available()
+                                                      ? ": the trainer runs on the CPU only so far (use --device cpu)"
+                                                      : ": this libtorch build has no CUDA device (Debian's libtorch is CPU-only)"));
     std::printf ("threads: %d\n", setThreadCount (args.threads));
     run.train = openSplit (args.data, "train");
     if (fs::is_directory (fs::path (args.data) / "val"))
