@@ -16,15 +16,41 @@ void LongFormOptions::validate (int positionTable) const
     check (melMargin >= 0, "long-form: negative mel margin");
 }
 
-std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap)
+namespace
+{
+/** An extension (done > 0): whole windows, each after the first starting `overlap` before the motion so far ends and
+    the last moved back to end the piece (more known frames). Measured with the long-form tests' model, extensions in
+    equal shorter windows joined 3 times worse (largest join 1.05 x the largest step inside windows, against 0.33). */
+std::vector<WindowPlan> planExtension (int done, int total, int window, int overlap)
 {
     std::vector<WindowPlan> plan;
     while (done < total)
     {
-        const int start = done == 0 ? 0 : std::max (0, std::min (done - overlap, total - window));
+        const int start = std::max (0, std::min (done - overlap, total - window));
         const int end = std::min (start + window, total);
         plan.push_back ({ start, end, done - start });
         done = end;
+    }
+    return plan;
+}
+} // namespace
+
+std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap)
+{
+    if (done > 0)
+        return planExtension (done, total, window, overlap);
+    // A whole piece: the fewest windows of at most `window` frames that cover it with `overlap` frames between
+    // neighbours, all of one length. Every join has `overlap` known frames, as all but the last of whole windows
+    // would, with less to denoise (60 s in 900-frame windows: 3 x 750 frames, not 3 x 900).
+    std::vector<WindowPlan> plan;
+    const int count = total <= window ? 1 : (total - overlap + window - overlap - 1) / (window - overlap);
+    const int length = (total + (count - 1) * overlap + count - 1) / count;
+    for (int i = 0, start = 0, covered = 0; i < count; ++i)
+    {
+        const int end = i + 1 == count ? total : start + length;
+        plan.push_back ({ start, end, covered - start });
+        covered = end;
+        start = end - overlap;
     }
     return plan;
 }

@@ -37,7 +37,8 @@ struct WindowPlan
     int start = 0, end = 0, known = 0;
 };
 
-/** The windows that take a piece from `done` existing frames to `total` frames. */
+/** The windows that take a piece from `done` existing frames to `total` frames, each sharing at least `overlap` frames
+    with the motion before it: a whole piece in the fewest windows of equal length, an extension in whole windows. */
 std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap);
 
 /** Progress (0..1) and cancellation for a long generation. */

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <malloc.h>
 
@@ -123,6 +124,19 @@ TEST (LongForm, TenMinutesGive18000FramesWithoutSeams)
     EXPECT_DOUBLE_EQ (lastProgress, 1.0);
 }
 
+TEST (LongForm, APieceInEqualShorterWindowsJoinsWithoutSeams)
+{
+    auto& t = trained();
+    auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (30 * 90), {}, options());
+    auto plan = planWindows (0, 900, window, overlap);
+    ASSERT_EQ (plan.size(), 10u);
+    ASSERT_LT (plan[0].end - plan[0].start, window) << "30 s would need 10 windows of 117 frames, not whole ones";
+    auto [boundary, inner] = boundaryAndInnerSteps (x, plan);
+    std::printf ("[long-form] 30 s in %zu windows of %d: largest step at joins %.4g, inside windows %.4g\n", plan.size(),
+                 plan[0].end - plan[0].start, boundary, inner);
+    EXPECT_LE (boundary, joinTolerance * inner);
+}
+
 TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
 {
     auto& t = trained();
@@ -156,7 +170,9 @@ TEST (LongForm, CancelReturnsOnlyFinishedWindows)
     auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (90 * 30), {}, o, control);
     EXPECT_LT (x.size (0), 900);
     EXPECT_GE (x.size (0), window);
-    EXPECT_EQ ((x.size (0) - window) % (window - overlap), 0) << "a partial window was returned";
+    const auto plan = planWindows (0, 900, window, overlap);
+    EXPECT_TRUE (std::any_of (plan.begin(), plan.end(), [&] (const WindowPlan& w) { return w.end == x.size (0); }))
+        << "a partial window was returned: " << x.size (0) << " frames";
 }
 
 TEST (LongForm, RefusesWindowsLongerThanThePositionTable)

@@ -126,19 +126,39 @@ TEST (Sampler, LongFormIsDeterministicPerSeed)
     EXPECT_FALSE (torch::equal (a, c));
 }
 
-TEST (Sampler, WindowPlanCoversThePieceWithOverlapsAndFullLastWindow)
+TEST (Sampler, WindowPlanCoversThePieceWithTheFewestEqualOverlappingWindows)
 {
-    auto plan = planWindows (0, 250, 100, 25);
+    auto plan = planWindows (0, 1800, 900, 225); // 60 s in 30-s windows: 3 of 750 frames, not 3 of 900
     ASSERT_EQ (plan.size(), 3u);
-    EXPECT_EQ (plan[0].start, 0);
-    EXPECT_EQ (plan[0].known, 0);
-    EXPECT_EQ (plan[1].start, 75);
-    EXPECT_EQ (plan[1].end, 175);
-    EXPECT_EQ (plan[1].known, 25);
-    EXPECT_EQ (plan[2].start, 150); // the last window stays full length: a longer overlap
-    EXPECT_EQ (plan[2].end, 250);
-    EXPECT_EQ (plan[2].known, 25);
+    for (size_t i = 0; i < plan.size(); ++i)
+    {
+        EXPECT_EQ (plan[i].end - plan[i].start, 750) << i;
+        EXPECT_EQ (plan[i].known, i == 0 ? 0 : 225) << i;
+        if (i > 0)
+            EXPECT_EQ (plan[i].start, plan[i - 1].end - 225) << i;
+    }
+    EXPECT_EQ (plan.back().end, 1800);
+    int covered = 0;
     for (const auto& w : planWindows (0, 18000, 120, 30))
+    {
         EXPECT_LE (w.end - w.start, 120);
+        EXPECT_EQ (w.start + w.known, covered) << "each window starts where the motion so far ends, less its known frames";
+        covered = w.end;
+    }
+    EXPECT_EQ (covered, 18000);
     EXPECT_TRUE (planWindows (50, 50, 100, 25).empty());
+    EXPECT_EQ (planWindows (0, 60, 100, 25).size(), 1u);
+}
+
+TEST (Sampler, WindowPlanExtendsWithAWholeWindowOfWhichTheExistingPartIsKnown)
+{
+    auto plan = planWindows (1170, 1200, 180, 45); // one more second of a piece in 6-s windows
+    ASSERT_EQ (plan.size(), 1u);
+    EXPECT_EQ (plan[0].start, 1020);
+    EXPECT_EQ (plan[0].end, 1200);
+    EXPECT_EQ (plan[0].known, 150);
+    plan = planWindows (20, 50, 180, 45); // the whole piece is shorter than the overlap plus the new part
+    ASSERT_EQ (plan.size(), 1u);
+    EXPECT_EQ (plan[0].start, 0);
+    EXPECT_EQ (plan[0].known, 20);
 }
