@@ -77,7 +77,7 @@ DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
     c.ffn = j.value ("ff_size", c.ffn);
     c.heads = j.value ("num_heads", c.heads);
     c.musicFeats = j.value ("music_feats", c.musicFeats);
-    c.localKernel = j.value ("local_kernel", 0);
+    c.localKernel = j.value ("local_kernel", c.localKernel);
     c.validate();
     return c;
 }

@@ -124,10 +124,11 @@ TEST (Denoiser, LocalMixingStartsAsIdentityAndSeesOnlyNeighbouringFrames)
 TEST (Denoiser, LocalMixingAddsOnlyItsOwnParameters)
 {
     auto c = smallConfig();
-    const auto plain = Denoiser (c)->parameterCount();
+    Denoiser plain (c);
     c.localKernel = 5;
-    EXPECT_EQ (Denoiser (c)->parameterCount() - plain, c.layers * (2 * c.latent + 5 * c.latent + c.latent));
-    EXPECT_EQ (Denoiser (c)->named_parameters().size() - Denoiser (smallConfig())->named_parameters().size(), size_t (4 * c.layers));
+    Denoiser mixed (c);
+    EXPECT_EQ (mixed->parameterCount() - plain->parameterCount(), c.layers * (2 * c.latent + 5 * c.latent + c.latent));
+    EXPECT_EQ (mixed->named_parameters().size() - plain->named_parameters().size(), size_t (4 * c.layers));
 }
 
 TEST (Denoiser, UnconditionalEqualsZeroMusicFeatures)
