@@ -6,13 +6,14 @@
 # Usage: scripts/train-default-model.sh [work-dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-work=${1:-/tmp/ictus-v2}
+work=${1:-/tmp/ictus-v3}
 ictus=${ICTUS:-./build/trainer/ictus}
 HOURS=${HOURS:-5}
 SEED=${SEED:-2026}
 CONTRASTIVE_STEPS=${CONTRASTIVE_STEPS:-218}
 FEATURE_STEPS=${FEATURE_STEPS:-100}
 DIFFUSION_STEPS=${DIFFUSION_STEPS:-1633}
+LOCAL_KERNEL=${LOCAL_KERNEL:-9}  # frames of the denoiser's temporal convolution after each layer (0: the reference layout)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
 
@@ -27,7 +28,7 @@ $ictus train-diffusion --data "$work/data" --music-encoder "$work/m2snet.ictus" 
   --seed "$SEED" --checkpoint-every 100 --val-every 250 --log-every 20
 $ictus strip "$work/default.ictus" --out "$work/default-inference.ictus" $WEIGHTS
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
-  --steps 20 --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
+  --steps 20 --smooth --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
 # A real orchestral recording not made by the generator (Debian's wesnoth-1.16-music, GPL): beat timeline and report.
 real=/usr/share/games/wesnoth/1.16/data/core/music/the_dangerous_symphony.ogg
 [ -f "$real" ] && $ictus generate --audio "$real" --model "$work/default-inference.ictus" --out "$work/real" --duration 60 --report

@@ -50,6 +50,20 @@ double motionMse (const ClipTensors& predicted, const ClipTensors& truth)
     return meanOverClips (predicted, truth, "MSE", [] (const torch::Tensor& d) { return d.square().mean(); });
 }
 
+double motionJitter (const ClipTensors& motions)
+{
+    check (! motions.empty(), "jitter: no clips");
+    torch::NoGradGuard noGrad;
+    double sum = 0.0;
+    for (const auto& clip : motions)
+        if (clip.size (0) >= 3)
+        {
+            const auto x = clip.to (torch::kFloat64);
+            sum += (x.slice (0, 2) - 2.0 * x.slice (0, 1, -1) + x.slice (0, 0, -2)).abs().mean().item<double>();
+        }
+    return sum / double (motions.size());
+}
+
 double featureL1 (const ClipTensors& predictedFeatures, const ClipTensors& truthFeatures)
 {
     return meanOverClips (predictedFeatures, truthFeatures, "SE", [] (const torch::Tensor& d) { return d.abs().mean(); });

@@ -27,6 +27,10 @@ double featureL1 (const ClipTensors& predictedFeatures, const ClipTensors& truth
 /** "Latent MSE" of DC eval_old_metrics: per clip the mean (E(pred) - E(truth))^2, then the mean over clips. */
 double featureMse (const ClipTensors& predictedFeatures, const ClipTensors& truthFeatures);
 
+/** Jitter: per clip (T, ...) the mean |x[t+1] - 2 x[t] + x[t-1]| over frames and coordinates, then the mean over
+    clips (clips shorter than 3 frames count 0). Pose noise shows here long before it shows in the other metrics. */
+double motionJitter (const ClipTensors& motions);
+
 // ---- Frechet distance -----------------------------------------------------------------------------------------
 
 /** A Gaussian fitted to rows: mean (D) and covariance (D, D), float64, np.cov(rowvar=False) with ddof 1. */

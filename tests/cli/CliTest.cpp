@@ -1,6 +1,10 @@
 #include "CliTestSupport.h"
 #include "TestSupport.h"
+#include "core/NpyTensor.h"
+#include "metrics/Metrics.h"
 #include "models/Checkpoint.h"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -86,10 +90,14 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (wrongKind.exitCode, 0);
 
     const auto eval = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 2 --json "
-                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1");
+                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1 --smooth");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
-    for (auto row : { "ground truth", "mean pose", "random other clip", "dc" })
+    for (auto row : { "ground truth", "mean pose", "random other clip", "dc", "dc (diffusion-conductor) smoothed" })
         EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
+    const auto systems = nlohmann::json::parse (std::ifstream (dir + "/eval.json"))["systems"];
+    ASSERT_EQ (systems.size(), 5u);
+    EXPECT_LT (systems[4]["metrics"]["jitter"].get<double>(), 0.5 * systems[3]["metrics"]["jitter"].get<double>())
+        << "the smoothed copy of a barely trained model's noisy motion";
     std::ifstream report (dir + "/report.html");
     const std::string html ((std::istreambuf_iterator<char> (report)), std::istreambuf_iterator<char>());
     EXPECT_NE (html.find ("<svg"), std::string::npos);
@@ -109,6 +117,10 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto part = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/part --steps 2 --start 1 --duration 1.5 --threads 1");
     ASSERT_EQ (part.exitCode, 0) << part.err;
     EXPECT_NE (part.out.find ("(45 frames, 1.5 s)"), std::string::npos) << part.out;
+    const auto raw = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/raw --steps 2 --start 1 --duration 1.5 --threads 1 --no-smooth");
+    ASSERT_EQ (raw.exitCode, 0) << raw.err;
+    EXPECT_LT (motionJitter ({ readNpyTensor (dir + "/part/clicks.npy") }), 0.5 * motionJitter ({ readNpyTensor (dir + "/raw/clicks.npy") }))
+        << "generate smooths by default, --no-smooth keeps the raw samples";
     expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/late --start 5"), "nothing to conduct");
     ASSERT_EQ (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-lite.ictus").exitCode, 0);
     EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());

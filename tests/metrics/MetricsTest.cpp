@@ -51,6 +51,15 @@ TEST (Reconstruction, SeIsL1AndLatentMseIsSquared)
     EXPECT_DOUBLE_EQ (ictus::featureMse (predicted, truth), (1.0 + 2.0) / 2.0);
 }
 
+TEST (Reconstruction, JitterIsTheMeanAbsoluteSecondDifferencePerClip)
+{
+    // clip 1: x = 0, 1, 4, 9 (second differences 2, 2), y constant: mean 1; clip 2: a straight line: 0; clip 3: too short: 0
+    const ictus::ClipTensors clips { tensor ({ 0, 5, 1, 5, 4, 5, 9, 5 }, { 4, 1, 2 }), tensor ({ 0, 1, 2, 3, 4, 5 }, { 3, 1, 2 }),
+                                     torch::zeros ({ 2, 1, 2 }, torch::kFloat64) };
+    EXPECT_DOUBLE_EQ (ictus::motionJitter (clips), (1.0 + 0.0 + 0.0) / 3.0);
+    EXPECT_THROW (ictus::motionJitter ({}), ictus::Error);
+}
+
 TEST (Reconstruction, MismatchedClipsAreClearErrors)
 {
     const ictus::ClipTensors one { torch::zeros ({ 3 }) }, two { torch::zeros ({ 3 }), torch::zeros ({ 3 }) };

@@ -4,6 +4,7 @@
 #include "core/Threads.h"
 #include "data/Dataset.h"
 #include "data/Skeleton.h"
+#include "data/Smoothing.h"
 #include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "metrics/Metrics.h"
@@ -130,6 +131,14 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
     return r;
 }
 
+SystemResult smoothedCopy (const SystemResult& system)
+{
+    SystemResult r { system.name + " smoothed" };
+    for (const auto& m : system.motions)
+        r.motions.push_back (smoothing::smoothMotion (m));
+    return r;
+}
+
 MotionEncoder featureExtractor (const std::string& path)
 {
     const auto checkpoint = loadCheckpoint (path);
@@ -159,6 +168,7 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
         motion.push_back (toTensor (m));
     auto& out = r.metrics;
     out["mse"] = motionMse (motion, truthMotion);
+    out["jitter"] = motionJitter (motion);
     out["se_l1"] = featureL1 (features, truthFeatures);
     out["latent_mse"] = featureMse (features, truthFeatures);
     out["fgd"] = (paper ? fgdPaper (truthFeatures, features) : fgdCorrected (truthFeatures, features)).distance;
@@ -215,10 +225,13 @@ Evaluation evaluate (const EvaluationSettings& settings)
     e.systems.push_back ({ "ground truth", truth });
     e.systems.push_back (meanPose (truth));
     e.systems.push_back (randomOtherClip (truth, settings.seed));
+    const auto firstGenerated = e.systems.size();
     if (! settings.model.empty())
         e.systems.push_back (generated (settings.model, e, truth));
     for (const auto& baseline : settings.baselines)
         e.systems.push_back (generated (baseline, e, truth));
+    for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.smoothed && i < generatedCount; ++i)
+        e.systems.push_back (smoothedCopy (e.systems[i]));
     auto encoder = featureExtractor (settings.features);
     const auto truthFeatures = featuresOf (encoder, truth);
     ClipTensors truthMotion;
@@ -234,16 +247,16 @@ std::string metricTable (const Evaluation& e)
     const bool paper = e.settings.protocol == "paper";
     std::ostringstream out;
     char line[256];
-    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s %8s %8s\n", "system", "MSE", "FGD", "BC", paper ? "" : "BC m->M",
-                   "Diversity", "SE", "outside", ">10%");
+    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s %8s %8s %8s\n", "system", "MSE", "FGD", "BC", paper ? "" : "BC m->M",
+                   "Diversity", "SE", "jitter", "outside", ">10%");
     out << line;
     for (const auto& s : e.systems)
     {
         const auto& m = s.metrics;
-        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8d %7.1f%%\n", s.name.c_str(), m.value ("mse", NAN),
+        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8.5f %8d %7.1f%%\n", s.name.c_str(), m.value ("mse", NAN),
                        m.value ("fgd", NAN), m.value ("bc", NAN),
                        paper ? "" : std::to_string (m.value ("bc_motion_to_music", NAN)).substr (0, 6).c_str(),
-                       m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("frames_outside", 0),
+                       m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("jitter", NAN), m.value ("frames_outside", 0),
                        100.0 * m.value ("frames_stretched_10pc", 0.0) / std::max (1.0, m.value ("frames", 1.0)));
         out << line;
     }
@@ -254,7 +267,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed }, { "smoothed", s.smoothed } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     return out;

@@ -27,7 +27,7 @@ struct GenerateArgs
     std::string audio, model, out;
     GenerateOptions options;
     double start = 0.0, duration = 0.0;
-    bool smooth = false, gltf = false, mp4 = false, beatFlash = true, report = false;
+    bool smooth = true, gltf = false, mp4 = false, beatFlash = true, report = false;
     int width = 1280, height = 720, threads = 0;
 };
 
@@ -115,7 +115,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
     command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
-    command->add_flag ("--smooth", args->smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion");
+    command->add_flag ("--smooth,!--no-smooth", args->smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
     command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML report with both beat consistencies");
