@@ -161,6 +161,26 @@ Plausibility plausibility (const Motion& motion, double tolerance)
     return p;
 }
 
+Motion keepLimbLengths (const Motion& motion)
+{
+    const std::vector<JointPair> limbs (heldLimbs.begin(), heldLimbs.end());
+    const auto lengths = boneLengths (motion, limbs);
+    std::vector<double> mean (limbs.size(), 0.0);
+    for (std::size_t i = 0; i < lengths.size(); ++i)
+        mean[i % limbs.size()] += lengths[i] / double (motion.frames);
+    Motion out = motion;
+    for (int f = 0; f < motion.frames; ++f)
+        for (std::size_t b = 0; b < limbs.size(); ++b)
+        {
+            const auto [parent, child] = limbs[b];
+            const double dx = motion.x (f, child) - motion.x (f, parent), dy = motion.y (f, child) - motion.y (f, parent);
+            const double length = lengths[std::size_t (f) * limbs.size() + b], scale = length > 0.0 ? mean[b] / length : 1.0;
+            out.xy[std::size_t (f * numJoints + child) * 2] = float (out.x (f, parent) + scale * dx);
+            out.xy[std::size_t (f * numJoints + child) * 2 + 1] = float (out.y (f, parent) + scale * dy);
+        }
+    return out;
+}
+
 std::vector<float> meanPose (const Motion& motion)
 {
     checkMotion (motion, "meanPose");

@@ -67,6 +67,12 @@ constexpr std::array<int, numJoints> mirroredJoint { 0, 2, 1, 4, 3, 6, 5, 8, 7, 
 /** The wrists, whose traces the renderer draws (§8). */
 constexpr std::array<int, 2> wrists { leftWrist, rightWrist };
 
+/** The limbs keepLimbLengths holds, parent joint first, parents before children: the arms and the face. */
+constexpr std::array<JointPair, 8> heldLimbs { {
+    { leftShoulder, leftElbow }, { leftElbow, leftWrist }, { rightShoulder, rightElbow }, { rightElbow, rightWrist },
+    { nose, leftEye }, { leftEye, leftEar }, { nose, rightEye }, { rightEye, rightEar }
+} };
+
 /** ConductorMotion100's coordinate normalization (§1, VC norm_motion): image convention, y down. */
 namespace normalization
 {
@@ -111,6 +117,14 @@ struct Plausibility
 
 /** The plausibility checks of one motion; tolerance is the allowed relative departure from each limb's mean length. */
 Plausibility plausibility (const Motion& motion, double tolerance = 0.1);
+
+/**
+ * The picture a rigid rig gives (the glTF export animates one): every limb of heldLimbs gets its mean length over
+ * the clip in every frame, each child joint placed along the limb's own direction from its (already placed) parent,
+ * so a wrist follows its elbow. The torso's keypoints (shoulders, hips) and the nose are kept as they are; a limb of
+ * zero length keeps its offset.
+ */
+Motion keepLimbLengths (const Motion& motion);
 
 /** The per-joint mean over frames, as one frame of 13 x (x, y) (the mean pose). */
 std::vector<float> meanPose (const Motion& motion);

@@ -1,6 +1,7 @@
 #include "CliTestSupport.h"
 #include "TestSupport.h"
 #include "core/NpyTensor.h"
+#include "data/Skeleton.h"
 #include "metrics/Metrics.h"
 #include "models/Checkpoint.h"
 
@@ -117,10 +118,13 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto part = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/part --steps 2 --start 1 --duration 1.5 --threads 1");
     ASSERT_EQ (part.exitCode, 0) << part.err;
     EXPECT_NE (part.out.find ("(45 frames, 1.5 s)"), std::string::npos) << part.out;
-    const auto raw = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/raw --steps 2 --start 1 --duration 1.5 --threads 1 --no-smooth");
+    const auto raw = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/raw --steps 2 --start 1 --duration 1.5 --threads 1 --no-smooth --no-hold-limbs");
     ASSERT_EQ (raw.exitCode, 0) << raw.err;
-    EXPECT_LT (motionJitter ({ readNpyTensor (dir + "/part/clicks.npy") }), 0.5 * motionJitter ({ readNpyTensor (dir + "/raw/clicks.npy") }))
-        << "generate smooths by default, --no-smooth keeps the raw samples";
+    const auto shown = readNpyTensor (dir + "/part/clicks.npy"), sampled = readNpyTensor (dir + "/raw/clicks.npy");
+    EXPECT_LT (motionJitter ({ shown }), 0.5 * motionJitter ({ sampled })) << "generate smooths by default, --no-smooth keeps the raw samples";
+    auto upperArm = [] (const torch::Tensor& m) { return (m.select (1, skeleton::leftElbow) - m.select (1, skeleton::leftShoulder)).norm (2, 1); };
+    const double heldSpread = upperArm (shown).std().item<double>(), sampledSpread = upperArm (sampled).std().item<double>();
+    EXPECT_LT (heldSpread, 0.01 * sampledSpread) << "limbs held at their mean length by default; the raw samples' arm lengths vary";
     expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/late --start 5"), "nothing to conduct");
     ASSERT_EQ (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-lite.ictus").exitCode, 0);
     EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());

@@ -172,3 +172,39 @@ TEST (Skeleton, PlausibilityCountsFramesOutsideTheImageAndStretchedLimbs)
     EXPECT_GT (moved.maxStretch, 0.1);
     EXPECT_EQ (plausibility (m, moved.maxStretch + 0.01).framesStretched, 0) << "the tolerance decides";
 }
+
+TEST (Skeleton, KeepLimbLengthsGivesArmsAndFaceTheirMeanLengthAlongTheirOwnDirection)
+{
+    auto m = normalizeMotion (pixelConductor (20), 1920.0);
+    for (int f = 0; f < m.frames; f += 3) // every third frame the right forearm is 40 % longer
+        for (int axis = 0; axis < 2; ++axis)
+        {
+            auto& wrist = m.xy[std::size_t (f * 13 + rightWrist) * 2 + std::size_t (axis)];
+            const float elbow = m.xy[std::size_t (f * 13 + rightElbow) * 2 + std::size_t (axis)];
+            wrist = elbow + 1.4f * (wrist - elbow);
+        }
+    ASSERT_GT (plausibility (m).framesStretched, 0);
+    const auto held = keepLimbLengths (m);
+    const std::vector<JointPair> limbs (heldLimbs.begin(), heldLimbs.end());
+    const auto before = boneLengths (m, limbs), after = boneLengths (held, limbs);
+    for (std::size_t b = 0; b < limbs.size(); ++b)
+    {
+        double mean = 0.0;
+        for (int f = 0; f < m.frames; ++f)
+            mean += before[std::size_t (f) * limbs.size() + b] / m.frames;
+        for (int f = 0; f < m.frames; ++f)
+        {
+            EXPECT_NEAR (after[std::size_t (f) * limbs.size() + b], mean, 1e-6) << "limb " << b << " frame " << f;
+            const auto [p, c] = limbs[b];
+            const double cross = (m.x (f, c) - m.x (f, p)) * (held.y (f, c) - held.y (f, p)) - (m.y (f, c) - m.y (f, p)) * (held.x (f, c) - held.x (f, p));
+            EXPECT_NEAR (cross, 0.0, 1e-6) << "the limb keeps its direction";
+        }
+    }
+    for (int f = 0; f < m.frames; ++f)
+        for (int j : { nose, leftShoulder, rightShoulder, leftHip, rightHip })
+        {
+            EXPECT_EQ (held.x (f, j), m.x (f, j));
+            EXPECT_EQ (held.y (f, j), m.y (f, j));
+        }
+    EXPECT_EQ (keepLimbLengths (Motion {}).frames, 0);
+}

@@ -1,5 +1,7 @@
 #include "core/Error.h"
 #include "core/Npy.h"
+#include "data/Presentation.h"
+#include "data/Skeleton.h"
 #include "data/Smoothing.h"
 #include "TestSupport.h"
 
@@ -96,6 +98,17 @@ TEST (Smoothing, MotionIsSmoothedPerJointAndAxis)
         for (int f = 0; f < 50; ++f)
             ASSERT_NEAR (s.xy[std::size_t (f * 26 + channel)], expected[std::size_t (f)], 1e-6);
     }
+}
+
+TEST (Smoothing, PresentationSmoothsThenHoldsLimbsEachWhenAsked)
+{
+    Motion m { 50, std::vector<float> (50 * 26) };
+    for (std::size_t i = 0; i < m.xy.size(); ++i)
+        m.xy[i] = float (0.5 + 0.1 * std::sin (0.37 * double (i)) + 0.01 * double (i % 26));
+    EXPECT_EQ (presentMotion (m, { false, false }).xy, m.xy);
+    EXPECT_EQ (presentMotion (m, { true, false }).xy, smoothMotion (m).xy);
+    EXPECT_EQ (presentMotion (m, { false, true }).xy, skeleton::keepLimbLengths (m).xy);
+    EXPECT_EQ (presentMotion (m, Presentation {}).xy, skeleton::keepLimbLengths (smoothMotion (m)).xy) << "both by default";
 }
 
 TEST (Smoothing, RejectsBadWindowAndOrder)

@@ -4,7 +4,7 @@
 #include "core/Threads.h"
 #include "data/Dataset.h"
 #include "data/Skeleton.h"
-#include "data/Smoothing.h"
+#include "data/Presentation.h"
 #include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "metrics/Metrics.h"
@@ -131,11 +131,11 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
     return r;
 }
 
-SystemResult smoothedCopy (const SystemResult& system)
+SystemResult presentedCopy (const SystemResult& system, const Presentation& how)
 {
-    SystemResult r { system.name + " smoothed" };
+    SystemResult r { system.name + (how.holdLimbs ? " smoothed, limbs held" : " smoothed") };
     for (const auto& m : system.motions)
-        r.motions.push_back (smoothing::smoothMotion (m));
+        r.motions.push_back (presentMotion (m, how));
     return r;
 }
 
@@ -231,7 +231,7 @@ Evaluation evaluate (const EvaluationSettings& settings)
     for (const auto& baseline : settings.baselines)
         e.systems.push_back (generated (baseline, e, truth));
     for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.smoothed && i < generatedCount; ++i)
-        e.systems.push_back (smoothedCopy (e.systems[i]));
+        e.systems.push_back (presentedCopy (e.systems[i], { true, settings.holdLimbs }));
     auto encoder = featureExtractor (settings.features);
     const auto truthFeatures = featuresOf (encoder, truth);
     ClipTensors truthMotion;
@@ -267,7 +267,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed }, { "smoothed", s.smoothed } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed }, { "smoothed", s.smoothed }, { "limbs_held", s.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     return out;

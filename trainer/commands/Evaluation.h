@@ -22,7 +22,8 @@ struct EvaluationSettings
     float guidance = 1.0f;
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
-    bool smoothed = false; ///< also score each generated system after the renderer's smoothing (as generate and the plugin show it)
+    bool smoothed = false;  ///< also score each generated system smoothed, as generate and the plugin show it
+    bool holdLimbs = true;  ///< with smoothed: limbs held too, as generate does by default
 };
 
 /** One system's motion for every clip, and its metric values. */

@@ -4,7 +4,7 @@
 #include "audio/MelSpectrogram.h"
 #include "core/Error.h"
 #include "core/Threads.h"
-#include "data/Smoothing.h"
+#include "data/Presentation.h"
 #include "metrics/Beats.h"
 #include "GltfExporter.h"
 #include "RawExporter.h"
@@ -27,7 +27,8 @@ struct GenerateArgs
     std::string audio, model, out;
     GenerateOptions options;
     double start = 0.0, duration = 0.0;
-    bool smooth = true, gltf = false, mp4 = false, beatFlash = true, report = false;
+    Presentation presentation;
+    bool gltf = false, mp4 = false, beatFlash = true, report = false;
     int width = 1280, height = 720, threads = 0;
 };
 
@@ -47,7 +48,7 @@ Motion generateMotion (Conductor& conductor, const MelFrames& mel, const Generat
     Progress progress ("generating", 1000, "permille");
     auto motion = conductor.generate (mel, args.options, [&] (double f) { progress.update (int64_t (f * 1000)); });
     progress.finish();
-    return args.smooth ? smoothing::smoothMotion (motion) : motion;
+    return presentMotion (motion, args.presentation);
 }
 
 void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)
@@ -115,7 +116,8 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
     command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
-    command->add_flag ("--smooth,!--no-smooth", args->smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
+    command->add_flag ("--smooth,!--no-smooth", args->presentation.smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
+    command->add_flag ("--hold-limbs,!--no-hold-limbs", args->presentation.holdLimbs, "Arms and face at their mean lengths in every frame (after smoothing), as the glTF's rigid rig shows them (on by default)");
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
     command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML report with both beat consistencies");
