@@ -36,6 +36,7 @@ target_sources(ictus_plugin PRIVATE
   Source/PluginState.cpp
   Source/StandalonePlayer.cpp
   Source/ExportJob.cpp
+  Source/ShownMotion.cpp
   Source/ConductorView.cpp
   Source/PluginEditor.cpp
   Source/PluginProcessor.cpp)
@@ -55,6 +56,7 @@ target_compile_definitions(ictus_plugin PUBLIC
 # The engine (model loading, streaming mel) and the exporters (painter, glTF, MP4), when they are built.
 # ICTUS_PLUGIN_LINK_ENGINE=OFF builds the plugin alone (procedural motion, JUCE drawing, no export): quick to iterate.
 option(ICTUS_PLUGIN_LINK_ENGINE "Link the plugin with the engine and the exporters" ON)
+target_link_libraries(ictus_plugin PUBLIC ictus_data) # torch-free: the presentation of motion (smoothing, held limbs)
 set(ictus_plugin_engine OFF)
 if(ICTUS_PLUGIN_LINK_ENGINE AND TARGET ictus_api AND TARGET ictus_audio)
   set(ictus_plugin_engine ON)

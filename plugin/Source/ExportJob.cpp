@@ -62,7 +62,6 @@ void ExportJob::run()
         else
         {
             VideoOptions options;
-            options.smooth = job.smooth;
             options.beatTimes = job.beatTimes;
             options.showElapsed = true;
             VideoAudio audio { job.audio.data(), job.audio.size(), 1, 22050 };

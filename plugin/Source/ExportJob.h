@@ -16,7 +16,7 @@ class ExportJob : private juce::Thread
 public:
     enum class Kind { gltf, mp4 };
 
-    /** What an export needs: the motion, the captured audio (mono 22.05 kHz) and names for the metadata. */
+    /** What an export needs: the motion (as shown, written unchanged), the captured audio (mono 22.05 kHz) and names for the metadata. */
     struct Request
     {
         Kind kind = Kind::gltf;
@@ -24,7 +24,6 @@ public:
         Motion motion;
         std::vector<float> audio;
         std::string modelId;
-        bool smooth = true;
         std::vector<double> beatTimes;
     };
 

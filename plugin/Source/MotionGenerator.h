@@ -18,7 +18,7 @@ struct GenerationSettings
     int steps = 50;          ///< DDIM steps
     float guidance = 2.0f;   ///< classifier-free guidance scale
     int seed = 0;            ///< sampling seed
-    bool smoothing = true;   ///< Savitzky-Golay smoothing before display/export
+    bool smoothing = true;   ///< the motion shown and exported smoothed, limbs held (ShownMotion)
 
     /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, not here). */
     bool operator== (const GenerationSettings& o) const

@@ -107,7 +107,7 @@ void IctusEditor::resized()
 ViewFrame IctusEditor::currentFrame() const
 {
     ViewFrame f;
-    f.motion = ictus.worker().motion();
+    f.motion = ictus.shownMotion();
     const auto t = ictus.transport();
     const double now = juce::Time::getMillisecondCounterHiRes();
     const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (now - t.stampMs) / 1000.0) : 0.0;

@@ -150,9 +150,8 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
     ExportJob::Request r;
     r.kind = video ? ExportJob::Kind::mp4 : ExportJob::Kind::gltf;
     r.target = target;
-    r.motion = *generation.motion();
+    r.motion = *shownMotion();
     r.modelId = generation.model().id;
-    r.smooth = settings().smoothing;
     if (video)
         r.audio = captured.copy (0, std::int64_t (r.motion.frames) * samplesPerMotionFrame);
     return exportJob.start (std::move (r));

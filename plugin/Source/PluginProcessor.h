@@ -5,6 +5,7 @@
 #include "CaptureWriter.h"
 #include "ExportJob.h"
 #include "GenerationWorker.h"
+#include "ShownMotion.h"
 #include "StandalonePlayer.h"
 
 #include <juce_audio_processors/juce_audio_processors.h>
@@ -67,6 +68,10 @@ public:
     /** The background generation. */
     GenerationWorker& worker() { return generation; }
 
+    /** The motion as the editor shows it and the exports write it: smoothed and limbs held while the smoothing
+        parameter is on, else the worker's motion as generated. */
+    std::shared_ptr<const Motion> shownMotion() const { return shown.of (generation.motion(), settings().smoothing); }
+
     /** The captured audio. */
     CaptureTimeline& timeline() { return captured; }
 
@@ -126,6 +131,7 @@ private:
     GenerationWorker generation;
     StandalonePlayer filePlayer;
     ExportJob exportJob;
+    mutable ShownMotion shown;
     juce::ThreadPool background { 1 };
     std::atomic<std::int64_t> dropped { 0 };
     std::atomic<double> hostSeconds { -1.0 }, hostBpm { 0.0 }, hostPpq { 0.0 }, hostStampMs { 0.0 };

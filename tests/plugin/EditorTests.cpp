@@ -3,6 +3,7 @@
 
 #include "PluginEditor.h"
 #include "PluginTestSupport.h"
+#include "data/Presentation.h"
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,27 @@ TEST (Editor, FollowsTheHostPlayheadNotTheClock)
     EXPECT_FALSE (editor.currentFrame().beatOffsets.empty()) << "beat markers from the host tempo";
     editor.refresh();
     EXPECT_TRUE (editor.statusText().contains ("Ready")) << editor.statusText();
+    p->setPlayHead (nullptr);
+}
+
+TEST (Editor, ShowsTheMotionPresentedAsGenerateWritesItWhileSmoothingIsOn)
+{
+    auto p = makeProcessor();
+    FakePlayHead head;
+    p->setPlayHead (&head);
+    p->setRateAndBufferSizeDetails (44100, 512);
+    p->prepareToPlay (44100, 512);
+    play (*p, &head, 44100, 512, 0, 3.0, 440.0);
+    ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 90; }));
+    const auto raw = p->worker().motion();
+    IctusEditor editor (*p);
+    const auto shown = editor.currentFrame().motion;
+    EXPECT_EQ (shown->xy, presentMotion (*raw, Presentation {}).xy) << "smoothing is on by default";
+    EXPECT_NE (shown->xy, raw->xy);
+    EXPECT_EQ (editor.currentFrame().motion, shown) << "presented once, not once per painted frame";
+    auto* smoothing = p->parameters().getParameter ("smoothing");
+    smoothing->setValueNotifyingHost (0.0f);
+    EXPECT_EQ (editor.currentFrame().motion, raw) << "smoothing off: the motion as generated";
     p->setPlayHead (nullptr);
 }
 
