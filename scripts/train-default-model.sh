@@ -6,14 +6,14 @@
 # Usage: scripts/train-default-model.sh [work-dir]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-work=${1:-/tmp/ictus-v3}
+work=${1:-/tmp/ictus-v2}
 ictus=${ICTUS:-./build/trainer/ictus}
 HOURS=${HOURS:-5}
 SEED=${SEED:-2026}
 CONTRASTIVE_STEPS=${CONTRASTIVE_STEPS:-218}
 FEATURE_STEPS=${FEATURE_STEPS:-100}
 DIFFUSION_STEPS=${DIFFUSION_STEPS:-1633}
-LOCAL_KERNEL=${LOCAL_KERNEL:-9}  # frames of the denoiser's temporal convolution after each layer (0: the reference layout)
+LOCAL_KERNEL=${LOCAL_KERNEL:-0}  # frames of the denoiser's temporal convolution after each layer (0: the reference layout, as bundled)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
 
