@@ -12,12 +12,8 @@ using namespace ictus::test;
 
 TEST (Editor, FollowsTheHostPlayheadNotTheClock)
 {
-    auto p = makeProcessor();
     FakePlayHead head;
-    p->setPlayHead (&head);
-    p->setRateAndBufferSizeDetails (44100, 512);
-    p->prepareToPlay (44100, 512);
-    play (*p, &head, 44100, 512, 0, 3.0, 440.0);
+    auto p = playedProcessor (head, 3.0);
     ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 90; }));
     head.playAt (44100, 44100); // the host moved back to 1 s and stopped
     head.info.setIsPlaying (false);
@@ -35,12 +31,8 @@ TEST (Editor, FollowsTheHostPlayheadNotTheClock)
 
 TEST (Editor, ShowsTheMotionPresentedAsGenerateWritesItWhileSmoothingIsOn)
 {
-    auto p = makeProcessor();
     FakePlayHead head;
-    p->setPlayHead (&head);
-    p->setRateAndBufferSizeDetails (44100, 512);
-    p->prepareToPlay (44100, 512);
-    play (*p, &head, 44100, 512, 0, 3.0, 440.0);
+    auto p = playedProcessor (head, 3.0);
     ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 90; }));
     const auto raw = p->worker().motion();
     IctusEditor editor (*p);

@@ -11,12 +11,8 @@ TEST (Export, WritesGlbAndMp4InTheBackground)
 {
     if (! ExportJob::available())
         GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
-    auto p = makeProcessor();
     FakePlayHead head;
-    p->setPlayHead (&head);
-    p->setRateAndBufferSizeDetails (44100, 512);
-    p->prepareToPlay (44100, 512);
-    play (*p, &head, 44100, 512, 0, 2.0, 440.0);
+    auto p = playedProcessor (head, 2.0);
     ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 60; }));
     const auto dir = juce::File (tempDir ("plugin-export"));
     for (bool video : { false, true })

@@ -85,4 +85,15 @@ inline std::unique_ptr<IctusProcessor> makeProcessor (GeneratorFactory factory =
     return std::make_unique<IctusProcessor> (std::move (factory), std::make_unique<ProceduralGenerator>());
 }
 
+/** A test processor at 44.1 kHz / 512 driven by the play head, with `seconds` of a 440 Hz tone played through it. */
+inline std::unique_ptr<IctusProcessor> playedProcessor (FakePlayHead& head, double seconds)
+{
+    auto p = makeProcessor();
+    p->setPlayHead (&head);
+    p->setRateAndBufferSizeDetails (44100, 512);
+    p->prepareToPlay (44100, 512);
+    play (*p, &head, 44100, 512, 0, seconds, 440.0);
+    return p;
+}
+
 } // namespace ictus::test

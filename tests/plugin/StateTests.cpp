@@ -66,12 +66,8 @@ TEST (State, CapturedAudioIsKeptInACacheFileAndComesBack)
     juce::MemoryBlock saved;
     juce::File cache;
     {
-        auto a = makeProcessor();
         FakePlayHead head;
-        a->setPlayHead (&head);
-        a->setRateAndBufferSizeDetails (44100, 512);
-        a->prepareToPlay (44100, 512);
-        play (*a, &head, 44100, 512, 0, 2.0, 440.0);
+        auto a = playedProcessor (head, 2.0);
         a->writer().drain();
         a->getStateInformation (saved);
         cache = a->cacheFile();
