@@ -134,6 +134,18 @@ std::vector<float> boneLengths (const Motion& motion)
     return boneLengths (motion, std::vector<JointPair> (drawnLimbs.begin(), drawnLimbs.end()));
 }
 
+namespace
+{
+/** Each limb's mean over frames of per-frame lengths laid out frames x limbs (as boneLengths returns them). */
+std::vector<double> meanLengths (const std::vector<float>& lengths, std::size_t limbs, int frames)
+{
+    std::vector<double> mean (limbs, 0.0);
+    for (std::size_t i = 0; i < lengths.size(); ++i)
+        mean[i % limbs] += lengths[i] / double (std::max (1, frames));
+    return mean;
+}
+} // namespace
+
 Plausibility plausibility (const Motion& motion, double tolerance)
 {
     checkMotion (motion, "plausibility");
@@ -141,9 +153,7 @@ Plausibility plausibility (const Motion& motion, double tolerance)
     p.frames = motion.frames;
     const auto lengths = boneLengths (motion);
     const std::size_t limbs = drawnLimbs.size();
-    std::vector<double> mean (limbs, 0.0);
-    for (std::size_t i = 0; i < lengths.size(); ++i)
-        mean[i % limbs] += lengths[i] / double (std::max (1, motion.frames));
+    const auto mean = meanLengths (lengths, limbs, motion.frames);
     for (int f = 0; f < motion.frames; ++f)
     {
         bool outside = false, stretched = false;
@@ -165,9 +175,7 @@ Motion keepLimbLengths (const Motion& motion)
 {
     const std::vector<JointPair> limbs (heldLimbs.begin(), heldLimbs.end());
     const auto lengths = boneLengths (motion, limbs);
-    std::vector<double> mean (limbs.size(), 0.0);
-    for (std::size_t i = 0; i < lengths.size(); ++i)
-        mean[i % limbs.size()] += lengths[i] / double (motion.frames);
+    const auto mean = meanLengths (lengths, limbs.size(), motion.frames);
     Motion out = motion;
     for (int f = 0; f < motion.frames; ++f)
         for (std::size_t b = 0; b < limbs.size(); ++b)

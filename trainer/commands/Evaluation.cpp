@@ -4,7 +4,6 @@
 #include "core/Threads.h"
 #include "data/Dataset.h"
 #include "data/Skeleton.h"
-#include "data/Presentation.h"
 #include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "metrics/Metrics.h"
@@ -230,8 +229,8 @@ Evaluation evaluate (const EvaluationSettings& settings)
         e.systems.push_back (generated (settings.model, e, truth));
     for (const auto& baseline : settings.baselines)
         e.systems.push_back (generated (baseline, e, truth));
-    for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.smoothed && i < generatedCount; ++i)
-        e.systems.push_back (presentedCopy (e.systems[i], { true, settings.holdLimbs }));
+    for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.presented && i < generatedCount; ++i)
+        e.systems.push_back (presentedCopy (e.systems[i], settings.presentation));
     auto encoder = featureExtractor (settings.features);
     const auto truthFeatures = featuresOf (encoder, truth);
     ClipTensors truthMotion;
@@ -267,7 +266,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed }, { "smoothed", s.smoothed }, { "limbs_held", s.holdLimbs } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     return out;

@@ -4,6 +4,7 @@
 // the §7 metrics under the paper or the corrected protocol.
 
 #include "core/Types.h"
+#include "data/Presentation.h"
 
 #include <nlohmann/json.hpp>
 
@@ -22,8 +23,8 @@ struct EvaluationSettings
     float guidance = 1.0f;
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
-    bool smoothed = false;  ///< also score each generated system smoothed, as generate and the plugin show it
-    bool holdLimbs = true;  ///< with smoothed: limbs held too, as generate does by default
+    bool presented = false;    ///< also score each generated system as `presentation` shows it
+    Presentation presentation; ///< generate's default: smoothed, limbs held
 };
 
 /** One system's motion for every clip, and its metric values. */
