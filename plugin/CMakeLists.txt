@@ -36,7 +36,6 @@ target_sources(ictus_plugin PRIVATE
   Source/PluginState.cpp
   Source/StandalonePlayer.cpp
   Source/ExportJob.cpp
-  Source/ShownMotion.cpp
   Source/ConductorView.cpp
   Source/PluginEditor.cpp
   Source/PluginProcessor.cpp)

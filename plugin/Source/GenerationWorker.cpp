@@ -1,5 +1,7 @@
 #include "GenerationWorker.h"
 
+#include "data/Presentation.h"
+
 #include <algorithm>
 
 namespace ictus
@@ -7,7 +9,7 @@ namespace ictus
 
 GenerationWorker::GenerationWorker (CaptureTimeline& t, GeneratorFactory f, std::unique_ptr<MotionGenerator> initial)
     : juce::Thread ("Ictus generation"), timeline (t), factory (std::move (f)), generator (std::move (initial)),
-      current (std::make_shared<const Motion>())
+      current (std::make_shared<const Motion>()), presented (current)
 {
     modelInfo = generator != nullptr ? generator->info() : ModelInfo { "none", {}, {} };
     stat.text = "Listening";
@@ -71,9 +73,9 @@ void GenerationWorker::applySettings (const GenerationSettings& s)
 
 void GenerationWorker::setMotion (Motion m)
 {
+    auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // outside the lock
     std::lock_guard<std::mutex> guard (lock);
-    current = std::make_shared<const Motion> (std::move (m));
-    stat.motionFrames = current->frames;
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown));
     if (settingsSource)
         settings = settingsSource(); // the motion belongs to the parameters as they are now, not as last polled
     usedSettings = settings;
@@ -93,6 +95,12 @@ std::shared_ptr<const Motion> GenerationWorker::motion() const
 {
     std::lock_guard<std::mutex> guard (lock);
     return current;
+}
+
+std::shared_ptr<const Motion> GenerationWorker::presentedMotion() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return presented;
 }
 
 WorkerStatus GenerationWorker::status() const
@@ -233,12 +241,19 @@ bool GenerationWorker::generateStep()
 
 void GenerationWorker::publish (Motion m, int targetFrames, std::uint64_t startedEpoch)
 {
+    auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // before the lock: readers never wait for it
     std::lock_guard<std::mutex> guard (lock);
     if (startedEpoch != epoch)
         return; // the motion was replaced (restored state) while this step ran
-    current = std::make_shared<const Motion> (std::move (m));
-    stat.motionFrames = current->frames;
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown));
     stat.behindSeconds = double (std::max (0, targetFrames - current->frames)) / layout::motionFps;
+}
+
+void GenerationWorker::store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown)
+{
+    current = std::move (motion);
+    presented = std::move (shown);
+    stat.motionFrames = current->frames;
 }
 
 } // namespace ictus

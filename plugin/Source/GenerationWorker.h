@@ -59,6 +59,10 @@ public:
     /** The motion ready now (never null). */
     std::shared_ptr<const Motion> motion() const;
 
+    /** That motion as presented (smoothed, limbs held, as `ictus generate` writes it; never null), computed with it
+        on this worker, not on the thread that draws it: 0.6 us a frame, 67 ms for an hour. */
+    std::shared_ptr<const Motion> presentedMotion() const;
+
     /** The status now. */
     WorkerStatus status() const;
 
@@ -76,6 +80,7 @@ private:
     bool generateStep();
     int framesToKeep (int current, std::uint64_t& startedEpoch);
     void publish (Motion m, int targetFrames, std::uint64_t startedEpoch);
+    void store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown); // lock held
     void setState (WorkerStatus::State state, const std::string& text);
 
     CaptureTimeline& timeline;
@@ -87,7 +92,7 @@ private:
     std::atomic<float> progress { 0.0f };
 
     mutable std::mutex lock; // guards everything below
-    std::shared_ptr<const Motion> current;
+    std::shared_ptr<const Motion> current, presented; // presented: current smoothed and limbs held
     std::optional<std::string> pendingModel;
     GenerationSettings settings, usedSettings;
     bool restartRequested = false;

@@ -18,7 +18,7 @@ struct GenerationSettings
     int steps = 50;          ///< DDIM steps
     float guidance = 2.0f;   ///< classifier-free guidance scale
     int seed = 0;            ///< sampling seed
-    bool smoothing = true;   ///< the motion shown and exported smoothed, limbs held (ShownMotion)
+    bool smoothing = true;   ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
 
     /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, not here). */
     bool operator== (const GenerationSettings& o) const

@@ -5,7 +5,6 @@
 #include "CaptureWriter.h"
 #include "ExportJob.h"
 #include "GenerationWorker.h"
-#include "ShownMotion.h"
 #include "StandalonePlayer.h"
 
 #include <juce_audio_processors/juce_audio_processors.h>
@@ -70,7 +69,10 @@ public:
 
     /** The motion as the editor shows it and the exports write it: smoothed and limbs held while the smoothing
         parameter is on, else the worker's motion as generated. */
-    std::shared_ptr<const Motion> shownMotion() const { return shown.of (generation.motion(), settings().smoothing); }
+    std::shared_ptr<const Motion> shownMotion() const
+    {
+        return settings().smoothing ? generation.presentedMotion() : generation.motion();
+    }
 
     /** The captured audio. */
     CaptureTimeline& timeline() { return captured; }
@@ -131,7 +133,6 @@ private:
     GenerationWorker generation;
     StandalonePlayer filePlayer;
     ExportJob exportJob;
-    mutable ShownMotion shown;
     juce::ThreadPool background { 1 };
     std::atomic<std::int64_t> dropped { 0 };
     std::atomic<double> hostSeconds { -1.0 }, hostBpm { 0.0 }, hostPpq { 0.0 }, hostStampMs { 0.0 };

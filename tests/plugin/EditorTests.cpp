@@ -40,6 +40,7 @@ TEST (Editor, ShowsTheMotionPresentedAsGenerateWritesItWhileSmoothingIsOn)
     EXPECT_EQ (shown->xy, presentMotion (*raw, Presentation {}).xy) << "smoothing is on by default";
     EXPECT_NE (shown->xy, raw->xy);
     EXPECT_EQ (editor.currentFrame().motion, shown) << "presented once, not once per painted frame";
+    EXPECT_EQ (p->worker().presentedMotion(), shown) << "presented by the worker with the motion, not by the editor";
     auto* smoothing = p->parameters().getParameter ("smoothing");
     smoothing->setValueNotifyingHost (0.0f);
     EXPECT_EQ (editor.currentFrame().motion, raw) << "smoothing off: the motion as generated";
