@@ -1,6 +1,7 @@
 #include "diffusion/DiffusionModel.h"
 
 #include "core/Error.h"
+#include "metrics/BeatPhase.h"
 #include "models/TorchArchive.h"
 
 #include <cmath>
@@ -9,6 +10,18 @@
 
 namespace ictus
 {
+namespace
+{
+/** A (Tm, 128) mel tensor as MelFrames (for the torch-free beat tracker). */
+MelFrames melFramesOf (const torch::Tensor& mel)
+{
+    const auto m = mel.to (torch::kFloat32).contiguous();
+    MelFrames out;
+    out.frames = int (m.size (0));
+    out.values.assign (m.data_ptr<float>(), m.data_ptr<float>() + m.numel());
+    return out;
+}
+} // namespace
 
 nlohmann::json DiffusionModelConfig::toJson() const
 {
@@ -17,6 +30,7 @@ nlohmann::json DiffusionModelConfig::toJson() const
              { "prediction", prediction == Prediction::x0 ? "x0" : "epsilon" },
              { "trained_frames", trainedFrames },
              { "guidance_trained", guidanceTrained },
+             { "beat_phase", beatPhase },
              { "motion_mean", motionMean },
              { "motion_scale", motionScale } };
 }
@@ -31,6 +45,11 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
     c.prediction = p == "x0" ? Prediction::x0 : Prediction::epsilon;
     c.trainedFrames = j.value ("trained_frames", c.trainedFrames);
     c.guidanceTrained = j.value ("guidance_trained", c.guidanceTrained);
+    c.beatPhase = j.value ("beat_phase", c.beatPhase);
+    const int features = musicFeatureWidth + (c.beatPhase ? beatPhaseWidth : 0);
+    check (c.denoiser.musicFeats == features, "diffusion config: music_feats must be " + std::to_string (features)
+                                                  + (c.beatPhase ? " with" : " without") + " beat_phase, got "
+                                                  + std::to_string (c.denoiser.musicFeats));
     c.motionMean = j.value ("motion_mean", c.motionMean);
     c.motionScale = j.value ("motion_scale", c.motionScale);
     check (c.motionMean.empty() || c.motionMean.size() == std::size_t (c.denoiser.inputFeats),
@@ -56,12 +75,31 @@ torch::Tensor DiffusionModelImpl::musicFeatures (const torch::Tensor& mel, bool 
     music_encoder->train (batchNormTrainMode);
     auto f = music_encoder->forward (mel);
     music_encoder->train (was);
-    return f;
+    if (! config.beatPhase)
+        return f;
+    std::vector<torch::Tensor> phases;
+    for (int64_t b = 0; b < mel.size (0); ++b)
+        phases.push_back (pieceFeatures (melFramesOf (mel[b])));
+    return torch::cat ({ f, torch::stack (phases).to (f.dtype()) }, 2);
 }
 
 MusicFeaturizer DiffusionModelImpl::featurizer()
 {
-    return [this] (const torch::Tensor& mel) { return musicFeatures (mel, false); };
+    return [this] (const torch::Tensor& mel)
+    {
+        torch::NoGradGuard noGrad;
+        music_encoder->eval();
+        return music_encoder->forward (mel);
+    };
+}
+
+torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel) const
+{
+    if (! config.beatPhase)
+        return {};
+    auto values = beatPhaseFeatures (mel);
+    const auto frames = int64_t (values.size()) / beatPhaseWidth;
+    return torch::from_blob (values.data(), { frames, beatPhaseWidth }, torch::kFloat32).clone();
 }
 
 torch::Tensor DiffusionModelImpl::normalizeMotion (const torch::Tensor& x) const

@@ -19,6 +19,9 @@
 namespace ictus
 {
 
+/** The music encoder's feature width (spec §3.1). */
+constexpr int musicFeatureWidth = 64;
+
 /** Everything that defines a diffusion model besides its weights. */
 struct DiffusionModelConfig
 {
@@ -27,6 +30,7 @@ struct DiffusionModelConfig
     Prediction prediction = Prediction::x0;
     int trainedFrames = 900;      ///< the window length it was trained on (B2 fixed: never generate longer windows)
     bool guidanceTrained = false; ///< trained with whole-sample condition dropout, so guidance != 1 is meaningful
+    bool beatPhase = false;       ///< the condition also holds the tracked beat phase (beatPhaseFeatures): 64 + 3 features
 
     /** Motion normalization: the diffusion runs on (x - motionMean) / motionScale. Empty mean = none (the
         reference's raw coordinates, whose deviations from the mean pose are ~0.05, far below the unit noise). */
@@ -45,11 +49,17 @@ struct DiffusionModelImpl : torch::nn::Module
 {
     explicit DiffusionModelImpl (const DiffusionModelConfig& config = {});
 
-    /** Music features (B, ceil(Tm/3), 64) of a mel (B, Tm, 128), without gradient; BN in train mode for B10. */
+    /** The condition (B, ceil(Tm/3), 64 or 67) of a mel (B, Tm, 128), without gradient: the music encoder's
+        features (BN in train mode for B10), then, for a beat-phase model, each row's tracked beat phase. */
     torch::Tensor musicFeatures (const torch::Tensor& mel, bool batchNormTrainMode = false);
 
-    /** The featurizer for long-form generation (eval-mode music encoder). */
+    /** The featurizer for long-form generation: the eval-mode music encoder alone (generateLongForm appends
+        pieceFeatures, tracked over the whole piece rather than one window). */
     MusicFeaturizer featurizer();
+
+    /** The per-frame condition that depends on the whole piece: (ceil(frames / 3), 3) beat phase for a beat-phase
+        model, undefined otherwise. */
+    torch::Tensor pieceFeatures (const MelFrames& mel) const;
 
     /** Motion (..., 26) in the space the diffusion runs in (identity without normalization). */
     torch::Tensor normalizeMotion (const torch::Tensor& x) const;

@@ -65,8 +65,10 @@ uint64_t windowSeed (uint64_t seed, int start)
     return z ^ (z >> 31);
 }
 
-/** The music features of motion frames [start, end), computed from the mel with a margin of context. */
-torch::Tensor windowFeatures (const MusicFeaturizer& music, const torch::Tensor& mel, const WindowPlan& w, int margin)
+/** The music features of motion frames [start, end), computed from the mel with a margin of context, then the
+    piece's own features of those frames when there are any. */
+torch::Tensor windowFeatures (const MusicFeaturizer& music, const torch::Tensor& mel, const WindowPlan& w, int margin,
+                              const torch::Tensor& piece)
 {
     const int64_t from = std::max (0, w.start - margin);
     const int64_t melFrom = 3 * from, melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (w.end + margin));
@@ -74,13 +76,16 @@ torch::Tensor windowFeatures (const MusicFeaturizer& music, const torch::Tensor&
     check (f.dim() == 3 && f.size (1) >= w.end - from, "long-form: the music featurizer returned "
                                                            + c10::str (f.sizes()) + " for " + std::to_string (melTo - melFrom)
                                                            + " mel frames");
-    return f.narrow (1, w.start - from, w.end - w.start);
+    f = f.narrow (1, w.start - from, w.end - w.start);
+    if (! piece.defined())
+        return f;
+    return torch::cat ({ f, piece.narrow (0, w.start, w.end - w.start).unsqueeze (0).to (f.dtype()) }, 2);
 }
 } // namespace
 
 torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusion, const MusicFeaturizer& music,
                                 const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& o,
-                                const LongFormControl& control)
+                                const LongFormControl& control, const torch::Tensor& pieceFeatures)
 {
     o.validate (den->config.numFrames);
     o.sample.validate (diffusion.steps());
@@ -89,6 +94,9 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
     const int done = sofar.defined() ? static_cast<int> (sofar.size (0)) : 0;
     check (done <= total, "long-form: " + std::to_string (done) + " frames of motion so far, but the mel covers only "
                               + std::to_string (total));
+    check (! pieceFeatures.defined() || (pieceFeatures.dim() == 2 && pieceFeatures.size (0) == total),
+           "long-form: piece features " + (pieceFeatures.defined() ? c10::str (pieceFeatures.sizes()) : std::string())
+               + " must have one row per motion frame (" + std::to_string (total) + ")");
     torch::NoGradGuard noGrad;
     auto out = torch::zeros ({ total, den->config.inputFeats });
     if (done > 0)
@@ -99,7 +107,7 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
     for (size_t w = 0; w < plan.size(); ++w)
     {
         const auto& p = plan[w];
-        auto cond = den->encode (windowFeatures (music, mel, p, o.melMargin));
+        auto cond = den->encode (windowFeatures (music, mel, p, o.melMargin, pieceFeatures));
         auto gen = seededGenerator (windowSeed (o.seed, p.start));
         auto xT = torch::randn ({ 1, p.end - p.start, den->config.inputFeats }, gen);
         auto known = p.known > 0 ? out.narrow (0, p.start, p.known).unsqueeze (0) : torch::Tensor();

@@ -51,9 +51,10 @@ struct LongFormControl
 /**
     Extends `sofar` (K, 26), possibly empty or undefined, to ceil(Tm / 3) frames for the whole mel (Tm, 128) of
     the piece. Returns (N, 26) whose first K rows equal `sofar`; when cancelled, the frames of finished windows.
+    `pieceFeatures` (N, F), when defined, is appended to every window's music features (DiffusionModel::pieceFeatures).
 */
 torch::Tensor generateLongForm (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicFeaturizer& music,
                                 const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& options,
-                                const LongFormControl& control = {});
+                                const LongFormControl& control = {}, const torch::Tensor& pieceFeatures = {});
 
 } // namespace ictus

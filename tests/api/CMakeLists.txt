@@ -1,3 +1,3 @@
 ictus_add_test(test_api TORCH
-  SOURCES ConductorTest.cpp
+  SOURCES ConductorTest.cpp BeatPhaseModelTest.cpp
   LIBS ictus_api)

@@ -157,6 +157,23 @@ TEST (Cli, ResumedRunEndsWithTheSameWeightsAsAnUninterruptedOne)
         << "the frozen encoder is not averaged";
 }
 
+TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
+{
+    const auto dir = test::tempDir ("cli-beat-phase");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto trained = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out "
+                                   + dir + "/bp.ictus --steps 2 --beat-phase" + tinyDenoiser);
+    ASSERT_EQ (trained.exitCode, 0) << trained.err;
+    const auto info = runIctus ("info " + dir + "/bp.ictus");
+    EXPECT_NE (info.out.find ("\"beat_phase\": true"), std::string::npos) << info.out;
+    EXPECT_NE (info.out.find ("\"music_feats\": 67"), std::string::npos) << info.out;
+    test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/bp.ictus --out " + dir + "/g --steps 2 --threads 1");
+    ASSERT_EQ (gen.exitCode, 0) << gen.err;
+    EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
+}
+
 TEST (Cli, ImportsTheAuthorsCheckpoints)
 {
     ICTUS_REQUIRE_REFERENCE();

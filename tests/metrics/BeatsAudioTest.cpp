@@ -1,5 +1,6 @@
 // End to end: a 120 BPM click track as audio -> the §2 mel (engine/audio) -> music beats 0.5 s apart.
 #include "audio/MelSpectrogram.h"
+#include "metrics/BeatPhase.h"
 #include "metrics/Beats.h"
 
 #include <gtest/gtest.h>
@@ -47,4 +48,21 @@ TEST (MusicBeatsEndToEnd, ClickTrackAt120BpmGivesBeatsHalfASecondApart)
     EXPECT_LE (worstOffset, 1.0 / 30.0 + 1e-9) << "beats lie within one motion frame of the clicks";
     std::printf ("[ measured ] %zu beats, tempo %.3f BPM, worst |interval - 0.5 s| = %.4f s, worst offset from the "
                  "click = %.4f s\n", beats.seconds.size(), beats.tempo, worstInterval, worstOffset);
+}
+
+TEST (MusicBeatsEndToEnd, BeatPhaseOfAClickTrackIsZeroAtTheClicksAndHalfBetweenThem)
+{
+    const auto mel = ictus::melSpectrogram (clickAudio (120.0, 30.0));
+    const auto f = ictus::beatPhaseFeatures (mel);
+    ASSERT_EQ (f.size(), std::size_t (900) * ictus::beatPhaseWidth);
+    double worstOnClick = 1.0, worstBetween = -1.0;
+    for (int frame = 60; frame < 840; frame += 15) // clicks every 15 motion frames from frame 15; skip the ends
+    {
+        const auto cosine = [&] (int k) { return double (f[std::size_t (k) * ictus::beatPhaseWidth + 1]); };
+        worstOnClick = std::min (worstOnClick, std::max ({ cosine (frame - 1), cosine (frame), cosine (frame + 1) }));
+        worstBetween = std::max (worstBetween, std::min ({ cosine (frame + 7), cosine (frame + 8) }));
+    }
+    EXPECT_GT (worstOnClick, 0.9) << "within a motion frame of every click the phase is near 0 (cos near 1)";
+    EXPECT_LT (worstBetween, -0.9) << "halfway between clicks it is near 0.5 (cos near -1)";
+    EXPECT_NEAR (f[100 * ictus::beatPhaseWidth + 2], 0.0, 0.01) << "log2 (120 / 120)";
 }

@@ -4,6 +4,7 @@
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "diffusion/FeatureCache.h"
+#include "metrics/BeatPhase.h"
 #include "models/MotionEncoder.h"
 
 #include <chrono>
@@ -25,6 +26,7 @@ struct DiffusionArgs
     TrainingStepOptions step;
     bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
     bool rawMotion = false;                        ///< diffuse the raw coordinates, as the reference does
+    bool beatPhase = false;                        ///< condition on the tracked beat phase too
     std::pair<std::vector<float>, double> motionStats; ///< the train split's mean and scale (empty mean: raw)
 };
 
@@ -55,6 +57,8 @@ DiffusionModelConfig modelConfig (const DiffusionArgs& a)
     config.prediction = a.epsilon ? Prediction::epsilon : Prediction::x0;
     config.trainedFrames = windowFramesFor (a.run.windowSeconds);
     config.guidanceTrained = ! a.b4 && a.step.switches.conditionDropout > 0;
+    config.beatPhase = a.beatPhase;
+    config.denoiser.musicFeats = musicFeatureWidth + (a.beatPhase ? beatPhaseWidth : 0);
     config.motionMean = a.motionStats.first;
     config.motionScale = a.motionStats.second;
     check (config.trainedFrames <= config.denoiser.numFrames,
@@ -156,7 +160,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     torch::manual_seed (args.run.seed); // the initial weights, too, follow --seed
     DiffusionTask task (args);
     args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
-                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "condition_dropout", args.step.switches.conditionDropout },
+                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase }, { "condition_dropout", args.step.switches.conditionDropout },
                         { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
                                        { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
                                        { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
@@ -186,6 +190,7 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_flag ("--paper-elbow-sign", args->paperElbow, "The elbow term as a penalty (the paper's sign) instead of the code's reward");
     command->add_flag ("--raw-motion", args->rawMotion, "Diffuse the raw coordinates (the reference; --preset paper) instead of the train split's motion normalized to unit scale");
     command->add_flag ("--no-feature-cache", args->noFeatureCache, "Run the music encoder on every window instead of caching each clip's features once (memory: 0.46 MB per minute of data)");
+    command->add_flag ("--beat-phase", args->beatPhase, "Condition on the music's tracked beat phase as well as the music encoder's features (not in the paper: its encoder sees +-0.2 s, too little to know where the beat is)");
     command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");
     command->add_flag ("--faithful", args->faithful, "All faithful switches (B1, B4, B10) on");
     command->add_flag ("--fixed", "With --preset paper: keep the paper's recipe but the fixed behaviour");

@@ -1,0 +1,43 @@
+#include "metrics/BeatPhase.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ictus
+{
+namespace
+{
+/** The phase in the beat at time t and the beat period there, from beats (>= 2, ascending). */
+std::pair<double, double> phaseAt (const std::vector<double>& beats, double t)
+{
+    const auto next = std::upper_bound (beats.begin(), beats.end(), t);
+    const auto i = std::clamp<std::ptrdiff_t> (next - beats.begin() - 1, 0, std::ptrdiff_t (beats.size()) - 2);
+    const double from = beats[std::size_t (i)], period = beats[std::size_t (i) + 1] - from;
+    const double beatsSince = (t - from) / period; // negative before the first beat, > 1 after the last
+    return { beatsSince - std::floor (beatsSince), period };
+}
+} // namespace
+
+std::vector<float> beatPhaseFeatures (const std::vector<double>& beatSeconds, int frames, double fps)
+{
+    std::vector<float> out (std::size_t (std::max (0, frames)) * beatPhaseWidth, 0.0f);
+    if (beatSeconds.size() < 2)
+        return out;
+    constexpr double twoPi = 6.283185307179586;
+    for (int f = 0; f < frames; ++f)
+    {
+        const auto [phase, period] = phaseAt (beatSeconds, f / fps);
+        auto* row = out.data() + std::size_t (f) * beatPhaseWidth;
+        row[0] = float (std::sin (twoPi * phase));
+        row[1] = float (std::cos (twoPi * phase));
+        row[2] = float (std::log2 (60.0 / std::max (period, 1e-3) / 120.0));
+    }
+    return out;
+}
+
+std::vector<float> beatPhaseFeatures (const MelFrames& mel)
+{
+    return beatPhaseFeatures (musicBeats (mel).seconds, (mel.frames + 2) / 3, layout::motionFps);
+}
+
+} // namespace ictus

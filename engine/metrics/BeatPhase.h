@@ -1,0 +1,25 @@
+#pragma once
+
+#include "metrics/Beats.h"
+
+#include <vector>
+
+// Where each motion frame sits in the beat, from the music's tracked beats: a condition that tells the denoiser
+// which way the baton should be moving. The reference music encoder sees +-0.2 s of mel and the reference
+// denoiser mixes frames only through global linear attention, so neither can know how far the last beat is.
+
+namespace ictus
+{
+
+/** Features per motion frame of beatPhaseFeatures. */
+constexpr int beatPhaseWidth = 3;
+
+/** (frames x beatPhaseWidth) row-major: sin and cos of 2 pi x the phase in the beat (0 on a beat, 0.5 halfway to
+    the next), and log2(tempo / 120). Between tracked beats the phase runs linearly; before the first and after
+    the last it continues at the local beat period. Without at least two beats (silence) every value is 0. */
+std::vector<float> beatPhaseFeatures (const std::vector<double>& beatSeconds, int frames, double fps);
+
+/** beatPhaseFeatures of a 90 Hz mel's tracked beats (musicBeats), at the motion rate (30 Hz, ceil(mel / 3) frames). */
+std::vector<float> beatPhaseFeatures (const MelFrames& mel);
+
+} // namespace ictus
