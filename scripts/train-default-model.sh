@@ -14,6 +14,7 @@ CONTRASTIVE_STEPS=${CONTRASTIVE_STEPS:-218}
 FEATURE_STEPS=${FEATURE_STEPS:-100}
 DIFFUSION_STEPS=${DIFFUSION_STEPS:-1633}
 LOCAL_KERNEL=${LOCAL_KERNEL:-0}  # frames of the denoiser's temporal convolution after each layer (0: the reference layout, as bundled)
+BEAT_PHASE=${BEAT_PHASE:-0}      # 1: condition on the tracked beat phase too (train-diffusion --beat-phase)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
 
@@ -25,7 +26,8 @@ $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --resu
   --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25 --threads 1
 $ictus train-diffusion --data "$work/data" --music-encoder "$work/m2snet.ictus" --out "$work/default.ictus" --resume \
   --steps "$DIFFUSION_STEPS" --layers 4 --positions 180 --window 6 --batch 16 --lr 5e-4 --ema 0.995 --w-feat 0 \
-  --seed "$SEED" --checkpoint-every 100 --val-every 250 --log-every 20
+  --seed "$SEED" --checkpoint-every 100 --val-every 250 --log-every 20 --local-kernel "$LOCAL_KERNEL" \
+  $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase)
 $ictus strip "$work/default.ictus" --out "$work/default-inference.ictus" $WEIGHTS
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
   --steps 20 --smooth --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"

@@ -2,7 +2,10 @@
 #include "core/Error.h"
 #include "core/Npy.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <fstream>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -280,6 +283,21 @@ Motion ConductorDataset::readMotion (int clipIndex) const
     Motion m { c.motionFrames, std::vector<float> (std::size_t (c.motionFrames) * motionValues) };
     copyRows (openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords }), 0, int64_t (m.xy.size()), m.xy.data());
     return m;
+}
+
+std::vector<double> readTruthBeats (const std::string& folder)
+{
+    std::ifstream in (folder + "/truth.json");
+    if (! in)
+        return {};
+    const auto truth = nlohmann::json::parse (in, nullptr, false);
+    if (truth.is_discarded() || ! truth.contains ("beats") || ! truth["beats"].is_array())
+        return {};
+    std::vector<double> beats;
+    for (const auto& b : truth["beats"])
+        if (b.is_number())
+            beats.push_back (b.get<double>());
+    return beats;
 }
 
 } // namespace ictus

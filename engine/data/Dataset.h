@@ -113,4 +113,8 @@ private:
     WindowReads reads = WindowReads::positioned;
 };
 
+/** The true beats in seconds of a synthetic clip folder (its truth.json, from `ictus synth-data`); empty when the
+    folder has none or it cannot be read. */
+std::vector<double> readTruthBeats (const std::string& folder);
+
 } // namespace ictus

@@ -2,11 +2,27 @@
 
 #include "core/Error.h"
 #include "core/NpyTensor.h"
+#include "metrics/BeatPhase.h"
 
 namespace ictus
 {
 
-MusicFeatureCache::MusicFeatureCache (DiffusionModel& model, const ConductorDataset& data,
+namespace
+{
+/** A beat-phase condition's last columns replaced by the phase of a clip's true beats, when it has them. */
+torch::Tensor withTrueBeatPhase (torch::Tensor condition, const std::string& folder)
+{
+    const auto beats = readTruthBeats (folder);
+    if (beats.size() < 2)
+        return condition;
+    const auto frames = condition.size (0);
+    auto phase = beatPhaseFeatures (beats, int (frames), layout::motionFps);
+    condition.narrow (1, musicFeatureWidth, beatPhaseWidth).copy_ (torch::from_blob (phase.data(), { frames, beatPhaseWidth }));
+    return condition;
+}
+} // namespace
+
+MusicFeatureCache::MusicFeatureCache (DiffusionModel& model, const ConductorDataset& data, BeatSource beats,
                                       const std::function<void (int, int)>& progress)
 {
     clips.reserve (std::size_t (data.size()));
@@ -14,7 +30,10 @@ MusicFeatureCache::MusicFeatureCache (DiffusionModel& model, const ConductorData
     {
         const auto mel = readNpyTensor (data.clip (i).melPath).to (torch::kFloat32);
         check (mel.dim() == 2 && mel.size (1) == layout::melBins, data.clip (i).melPath + ": mel must be (frames, 128)");
-        clips.push_back (model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous());
+        auto condition = model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous();
+        if (model->config.beatPhase && beats == BeatSource::truthWhereKnown)
+            condition = withTrueBeatPhase (condition, data.clip (i).folder);
+        clips.push_back (condition);
         if (progress)
             progress (i + 1, data.size());
     }

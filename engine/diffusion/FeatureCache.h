@@ -13,15 +13,23 @@
 namespace ictus
 {
 
-/** Music features (frames, 64) of every clip of a split, from the whole clip's mel in one eval-mode pass. */
+/** Where a beat-phase model's cached condition takes its beats from. */
+enum class BeatSource
+{
+    tracked,        ///< the music's tracked beats, as generation uses them
+    truthWhereKnown ///< a clip's truth.json beats (synthetic data) where it has them, else tracked
+};
+
+/** The condition (frames, 64 or 67) of every clip of a split, from the whole clip's mel in one eval-mode pass. */
 class MusicFeatureCache
 {
 public:
     /** An empty cache (training then runs the encoder per window). */
     MusicFeatureCache() = default;
 
-    /** Encodes every clip of data with the model's music encoder (eval-mode BatchNorm); progress(done, total) if given. */
-    MusicFeatureCache (DiffusionModel& model, const ConductorDataset& data,
+    /** Encodes every clip of data with the model's music encoder (eval-mode BatchNorm), plus the beat phase for a
+        beat-phase model from `beats`; progress(done, total) if given. */
+    MusicFeatureCache (DiffusionModel& model, const ConductorDataset& data, BeatSource beats = BeatSource::tracked,
                        const std::function<void (int, int)>& progress = {});
 
     /** True when nothing is cached. */

@@ -35,9 +35,17 @@ std::vector<float> beatPhaseFeatures (const std::vector<double>& beatSeconds, in
     return out;
 }
 
+BeatTrackerOptions conditionTracker()
+{
+    BeatTrackerOptions o; // chosen on the synthetic val split: true beats found with F 0.64 (0.56 with the metric's 100 / 120 BPM)
+    o.tightness = 30.0;
+    o.startBpm = 80.0;
+    return o;
+}
+
 std::vector<float> beatPhaseFeatures (const MelFrames& mel)
 {
-    return beatPhaseFeatures (musicBeats (mel).seconds, (mel.frames + 2) / 3, layout::motionFps);
+    return beatPhaseFeatures (musicBeats (mel, conditionTracker()).seconds, (mel.frames + 2) / 3, layout::motionFps);
 }
 
 } // namespace ictus

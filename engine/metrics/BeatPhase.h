@@ -19,7 +19,11 @@ constexpr int beatPhaseWidth = 3;
     the last it continues at the local beat period. Without at least two beats (silence) every value is 0. */
 std::vector<float> beatPhaseFeatures (const std::vector<double>& beatSeconds, int frames, double fps);
 
-/** beatPhaseFeatures of a 90 Hz mel's tracked beats (musicBeats), at the motion rate (30 Hz, ceil(mel / 3) frames). */
+/** The beat tracker of the condition: looser than the metric's (tightness 30, prior centred on 80 BPM), since
+    orchestral tempo bends and conductors beat slow music in slow beats. */
+BeatTrackerOptions conditionTracker();
+
+/** beatPhaseFeatures of a 90 Hz mel's beats tracked with conditionTracker, at the motion rate (30 Hz, ceil(mel / 3) frames). */
 std::vector<float> beatPhaseFeatures (const MelFrames& mel);
 
 } // namespace ictus

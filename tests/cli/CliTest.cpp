@@ -172,6 +172,8 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/bp.ictus --out " + dir + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
+    expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                                + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

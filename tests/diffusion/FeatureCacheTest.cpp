@@ -5,10 +5,12 @@
 #include "TestSupport.h"
 #include "core/Error.h"
 #include "core/NpyTensor.h"
+#include "metrics/BeatPhase.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <tuple>
 
 namespace fs = std::filesystem;
@@ -101,4 +103,34 @@ TEST (MusicFeatureCache, UsesEvalModeBatchNormEvenWhileTheModelTrains)
     const auto mel = readNpyTensor (data.clip (0).melPath).unsqueeze (0);
     EXPECT_TRUE (torch::equal (cache.batch ({ { 0, 0 } }, 120)[0], model->musicFeatures (mel, false)[0]));
     EXPECT_TRUE (model->is_training());
+}
+
+TEST (MusicFeatureCache, ABeatPhaseModelTakesThePhaseOfTheTrueBeatsWhereAClipHasThemWhenAsked)
+{
+    const auto root = writeSplit();
+    std::ofstream (root + "/train/0/truth.json") << R"({"beats": [0.5, 1.0, 1.5, 2.0, 2.5]})"; // clip 1 has none
+    const ConductorDataset data (root, "train");
+    DiffusionModelConfig c;
+    c.beatPhase = true;
+    c.denoiser.musicFeats = musicFeatureWidth + beatPhaseWidth;
+    DiffusionModel model (c);
+    model->eval();
+    MusicFeatureCache tracked (model, data), truth (model, data, BeatSource::truthWhereKnown);
+    const auto phaseOf = [] (const MusicFeatureCache& cache, int clip, int frames)
+    { return cache.batch ({ { clip, 0 } }, frames)[0].narrow (1, musicFeatureWidth, beatPhaseWidth); };
+    const auto expected = beatPhaseFeatures ({ 0.5, 1.0, 1.5, 2.0, 2.5 }, 120, layout::motionFps);
+    EXPECT_TRUE (torch::equal (phaseOf (truth, 0, 120), torch::from_blob (const_cast<float*> (expected.data()), { 120, 3 })));
+    EXPECT_FALSE (torch::equal (phaseOf (truth, 0, 120), phaseOf (tracked, 0, 120)));
+    EXPECT_TRUE (torch::equal (phaseOf (truth, 1, 180), phaseOf (tracked, 1, 180))) << "no truth.json: the tracked beats";
+    EXPECT_TRUE (torch::equal (truth.batch ({ { 0, 0 } }, 120).narrow (2, 0, 64), tracked.batch ({ { 0, 0 } }, 120).narrow (2, 0, 64)));
+}
+
+TEST (TruthBeats, AreReadFromASyntheticClipsTruthJsonAndEmptyWithoutOne)
+{
+    const auto root = test::tempDir ("truth-beats");
+    std::ofstream (root + "/truth.json") << R"({"beats": [0.25, 0.75], "meter": []})";
+    EXPECT_EQ (readTruthBeats (root), (std::vector<double> { 0.25, 0.75 }));
+    EXPECT_TRUE (readTruthBeats (root + "/missing").empty());
+    std::ofstream (root + "/truth.json") << "not json";
+    EXPECT_TRUE (readTruthBeats (root).empty());
 }

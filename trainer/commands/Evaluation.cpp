@@ -51,17 +51,6 @@ Motion fitLength (Motion m, int frames)
     return m;
 }
 
-std::vector<double> truthBeats (const std::string& folder)
-{
-    std::ifstream in (folder + "/truth.json");
-    if (! in)
-        return {};
-    const auto truth = nlohmann::json::parse (in, nullptr, false);
-    if (truth.is_discarded() || ! truth.contains ("beats"))
-        return {};
-    return truth["beats"].get<std::vector<double>>();
-}
-
 SystemResult meanPose (const std::vector<Motion>& truth)
 {
     std::vector<double> sum (26, 0.0);
@@ -218,7 +207,7 @@ Evaluation evaluate (const EvaluationSettings& settings)
         e.clipNames.push_back (data.clip (i).name);
         e.mels.push_back (data.readMel (i));
         truth.push_back (data.readMotion (i));
-        auto beats = settings.trueBeats ? truthBeats (data.clip (i).folder) : std::vector<double> {};
+        auto beats = settings.trueBeats ? readTruthBeats (data.clip (i).folder) : std::vector<double> {};
         e.musicBeatSeconds.push_back (beats.empty() ? musicBeats (e.mels.back()).seconds : beats);
     }
     e.systems.push_back ({ "ground truth", truth });

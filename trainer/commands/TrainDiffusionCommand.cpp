@@ -27,6 +27,7 @@ struct DiffusionArgs
     bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
     bool rawMotion = false;                        ///< diffuse the raw coordinates, as the reference does
     bool beatPhase = false;                        ///< condition on the tracked beat phase too
+    std::string beatsFrom = "tracker";             ///< --beat-phase-from: tracker, or truth where truth.json has beats
     std::pair<std::vector<float>, double> motionStats; ///< the train split's mean and scale (empty mean: raw)
 };
 
@@ -133,7 +134,7 @@ private:
     MusicFeatureCache cache (const ConductorDataset& data)
     {
         const auto start = std::chrono::steady_clock::now();
-        MusicFeatureCache c (model, data);
+        MusicFeatureCache c (model, data, args.beatsFrom == "truth" ? BeatSource::truthWhereKnown : BeatSource::tracked);
         std::printf ("music features of %s cached: %d clips, %.1f MB in %.1f s\n", data.folder().c_str(), data.size(),
                      double (c.bytes()) / 1e6, std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count());
         return c;
@@ -148,6 +149,8 @@ private:
 void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
 {
     applyPreset (args, command);
+    if (args.beatsFrom == "truth" && (! args.beatPhase || args.b10 || args.noFeatureCache))
+        throw Error ("--beat-phase-from truth needs --beat-phase and the feature cache (not --faithful-b10 or --no-feature-cache)");
     if (args.musicEncoder.empty())
         throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
     if (! args.rawMotion)
@@ -160,7 +163,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     torch::manual_seed (args.run.seed); // the initial weights, too, follow --seed
     DiffusionTask task (args);
     args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
-                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase }, { "condition_dropout", args.step.switches.conditionDropout },
+                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase }, { "beat_phase_from", args.beatsFrom }, { "condition_dropout", args.step.switches.conditionDropout },
                         { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
                                        { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
                                        { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
@@ -191,6 +194,8 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_flag ("--raw-motion", args->rawMotion, "Diffuse the raw coordinates (the reference; --preset paper) instead of the train split's motion normalized to unit scale");
     command->add_flag ("--no-feature-cache", args->noFeatureCache, "Run the music encoder on every window instead of caching each clip's features once (memory: 0.46 MB per minute of data)");
     command->add_flag ("--beat-phase", args->beatPhase, "Condition on the music's tracked beat phase as well as the music encoder's features (not in the paper: its encoder sees +-0.2 s, too little to know where the beat is)");
+    command->add_option ("--beat-phase-from", args->beatsFrom, "With --beat-phase: the beats training takes the phase from, tracker (as generation) or truth (a synthetic clip's truth.json beats, tracked elsewhere)")
+        ->check (CLI::IsMember ({ "tracker", "truth" }))->capture_default_str();
     command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");
     command->add_flag ("--faithful", args->faithful, "All faithful switches (B1, B4, B10) on");
     command->add_flag ("--fixed", "With --preset paper: keep the paper's recipe but the fixed behaviour");
