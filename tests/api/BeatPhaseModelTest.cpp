@@ -5,6 +5,7 @@
 #include "diffusion/DiffusionCheckpoint.h"
 #include "metrics/BeatPhase.h"
 #include "TestSupport.h"
+#include "TinyModel.h"
 
 #include <gtest/gtest.h>
 
@@ -17,18 +18,8 @@ DiffusionModel beatPhaseModel()
     DiffusionModelConfig c;
     c.beatPhase = true;
     c.denoiser.musicFeats = musicFeatureWidth + beatPhaseWidth;
-    c.denoiser.layers = 1;
-    c.denoiser.latent = 32;
-    c.denoiser.ffn = 32;
-    c.denoiser.heads = 4;
-    c.denoiser.numFrames = 90;
-    c.trainedFrames = 60;
     c.guidanceTrained = true;
-    torch::manual_seed (5);
-    DiffusionModel m (c);
-    torch::NoGradGuard noGrad;
-    for (auto& p : m->denoiser->parameters())
-        p.copy_ (torch::randn_like (p) * 0.2);
+    auto m = test::tinyDiffusionModel (c, 5);
     m->eval();
     return m;
 }

@@ -2,6 +2,7 @@
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "TestSupport.h"
+#include "TinyModel.h"
 
 #include <gtest/gtest.h>
 
@@ -19,19 +20,8 @@ DiffusionModel tinyModel (bool guidanceTrained, bool normalized = false)
     if (normalized)
         for (int k = 0; k < 26; ++k)
             c.motionMean.push_back (0.3f + 0.01f * float (k)), c.motionScale = 0.05;
-    c.denoiser.layers = 1;
-    c.denoiser.latent = 32;
-    c.denoiser.ffn = 32;
-    c.denoiser.heads = 4;
-    c.denoiser.numFrames = 90;
-    c.trainedFrames = 60;
     c.guidanceTrained = guidanceTrained;
-    torch::manual_seed (4); // the music encoder's initial weights too
-    DiffusionModel m (c);
-    torch::NoGradGuard noGrad;
-    for (auto& p : m->denoiser->parameters())
-        p.copy_ (torch::randn_like (p) * 0.2);
-    return m;
+    return test::tinyDiffusionModel (c, 4);
 }
 
 std::unique_ptr<Conductor> tinyConductor (bool guidanceTrained = true)
