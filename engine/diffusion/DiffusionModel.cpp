@@ -4,6 +4,7 @@
 #include "metrics/BeatPhase.h"
 #include "models/TorchArchive.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -93,13 +94,18 @@ MusicFeaturizer DiffusionModelImpl::featurizer()
     };
 }
 
-torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel) const
+torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame) const
 {
     if (! config.beatPhase)
         return {};
-    auto values = beatPhaseFeatures (mel);
-    const auto frames = int64_t (values.size()) / beatPhaseWidth;
-    return torch::from_blob (values.data(), { frames, beatPhaseWidth }, torch::kFloat32).clone();
+    const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, total);
+    MelFrames tail;
+    tail.frames = mel.frames - 3 * first;
+    tail.values.assign (mel.values.begin() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.values.end());
+    auto values = beatPhaseFeatures (tail);
+    auto out = torch::zeros ({ total, beatPhaseWidth });
+    out.narrow (0, first, total - first).copy_ (torch::from_blob (values.data(), { total - first, beatPhaseWidth }));
+    return out;
 }
 
 torch::Tensor DiffusionModelImpl::normalizeMotion (const torch::Tensor& x) const

@@ -58,8 +58,12 @@ struct DiffusionModelImpl : torch::nn::Module
     MusicFeaturizer featurizer();
 
     /** The per-frame condition that depends on the whole piece: (ceil(frames / 3), 3) beat phase for a beat-phase
-        model, undefined otherwise. */
-    torch::Tensor pieceFeatures (const MelFrames& mel) const;
+        model, undefined otherwise. With `fromFrame` > 0 only the music from trackingContext frames before it is
+        tracked (an extension: tracking a whole hour again took 9 s) and the rows before that stay 0. */
+    torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0) const;
+
+    /** Motion frames of music tracked before the first frame an extension generates (30 s). */
+    static constexpr int trackingContext = 900;
 
     /** Motion (..., 26) in the space the diffusion runs in (identity without normalization). */
     torch::Tensor normalizeMotion (const torch::Tensor& x) const;

@@ -24,11 +24,11 @@ DiffusionModel beatPhaseModel()
     return m;
 }
 
-/** 20 s of a 120 BPM click-like mel: a loud frame every 45 mel frames (0.5 s) over a quiet background. */
-MelFrames clickMel()
+/** `seconds` (20 by default) of a 120 BPM click-like mel: a loud frame every 45 mel frames (0.5 s) over a quiet background. */
+MelFrames clickMel (int seconds = 20)
 {
     MelFrames m;
-    m.frames = 1800;
+    m.frames = seconds * 90;
     for (int f = 0; f < m.frames; ++f)
         for (int b = 0; b < 128; ++b)
             m.values.push_back (f % 45 == 10 ? 0.9f : 0.2f);
@@ -77,6 +77,22 @@ TEST (BeatPhaseModel, GenerationConditionsEveryWindowOnThePiecesBeatPhase)
     EXPECT_FALSE (torch::allclose (withPhase, direct (torch::zeros ({ 600, 3 })))) << "and the phase changes the motion";
     EXPECT_THROW (direct (torch::zeros ({ 599, 3 })), Error) << "one row of piece features per motion frame";
     EXPECT_THROW (direct ({}), Error) << "a beat-phase model without its phase is refused, not run on 64 features";
+}
+
+TEST (BeatPhaseModel, AnExtensionTracksOnlyTheLastThirtySecondsBeforeWhatItGenerates)
+{
+    auto model = beatPhaseModel();
+    const auto mel = clickMel (90);
+    const auto whole = model->pieceFeatures (mel), extension = model->pieceFeatures (mel, 2000);
+    ASSERT_EQ (extension.sizes(), whole.sizes());
+    const int first = 2000 - DiffusionModelImpl::trackingContext;
+    EXPECT_EQ (extension.narrow (0, 0, first).abs().max().item<float>(), 0.0f) << "the music before is not tracked";
+    MelFrames tail = mel;
+    tail.frames -= 3 * first;
+    tail.values.erase (tail.values.begin(), tail.values.begin() + 3 * first * 128);
+    EXPECT_TRUE (torch::equal (extension.narrow (0, first, 2700 - first), model->pieceFeatures (tail)));
+    EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, DiffusionModelImpl::trackingContext), whole))
+        << "an extension within 30 s of the start tracks everything";
 }
 
 TEST (BeatPhaseModel, CheckpointKeepsTheSwitchAndAMismatchedConfigIsRefused)
