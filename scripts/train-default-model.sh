@@ -12,9 +12,10 @@ HOURS=${HOURS:-5}
 SEED=${SEED:-2026}
 CONTRASTIVE_STEPS=${CONTRASTIVE_STEPS:-218}
 FEATURE_STEPS=${FEATURE_STEPS:-100}
-DIFFUSION_STEPS=${DIFFUSION_STEPS:-1633}
+DIFFUSION_STEPS=${DIFFUSION_STEPS:-1500}
 LOCAL_KERNEL=${LOCAL_KERNEL:-0}  # frames of the denoiser's temporal convolution after each layer (0: the reference layout, as bundled)
-BEAT_PHASE=${BEAT_PHASE:-0}      # 1: condition on the tracked beat phase too (train-diffusion --beat-phase)
+BEAT_PHASE=${BEAT_PHASE:-1}      # 1: condition on the beat phase too (train-diffusion --beat-phase), as bundled; 0: the reference's condition
+BEAT_FROM=${BEAT_FROM:-truth}    # where training takes the beats from: truth (truth.json, as bundled) or tracker (as generation does)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
 
@@ -26,8 +27,8 @@ $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --resu
   --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25 --threads 1
 $ictus train-diffusion --data "$work/data" --music-encoder "$work/m2snet.ictus" --out "$work/default.ictus" --resume \
   --steps "$DIFFUSION_STEPS" --layers 4 --positions 180 --window 6 --batch 16 --lr 5e-4 --ema 0.995 --w-feat 0 \
-  --seed "$SEED" --checkpoint-every 100 --val-every 250 --log-every 20 --local-kernel "$LOCAL_KERNEL" \
-  $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase)
+  --seed "$SEED" --checkpoint-every 250 --val-every 250 --log-every 50 --local-kernel "$LOCAL_KERNEL" \
+  $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase --beat-phase-from "$BEAT_FROM")
 $ictus strip "$work/default.ictus" --out "$work/default-inference.ictus" $WEIGHTS
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
   --steps 20 --smooth --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
