@@ -111,6 +111,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     for (auto ext : { ".npy", ".json", ".glb", ".mp4", ".report.html", ".beats.svg" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
     EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
+    EXPECT_NE (gen.out.find ("guidance 2.5;"), std::string::npos) << "a model trained for guidance is guided by default\n" << gen.out;
     std::ifstream svg (dir + "/g/clicks.beats.svg");
     const std::string timeline ((std::istreambuf_iterator<char> (svg)), std::istreambuf_iterator<char>());
     EXPECT_EQ (timeline.rfind ("<svg xmlns", 0), 0u) << "a standalone SVG file";
@@ -163,7 +164,7 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
     ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
     const auto trained = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out "
-                                   + dir + "/bp.ictus --steps 2 --beat-phase" + tinyDenoiser);
+                                   + dir + "/bp.ictus --steps 2 --beat-phase --guidance-dropout 0" + tinyDenoiser);
     ASSERT_EQ (trained.exitCode, 0) << trained.err;
     const auto info = runIctus ("info " + dir + "/bp.ictus");
     EXPECT_NE (info.out.find ("\"beat_phase\": true"), std::string::npos) << info.out;
@@ -172,6 +173,7 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/bp.ictus --out " + dir + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
+    EXPECT_NE (gen.out.find ("guidance 1;"), std::string::npos) << "trained without condition dropout: unguided\n" << gen.out;
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                                 + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
 }

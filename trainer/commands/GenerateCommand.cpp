@@ -29,6 +29,7 @@ struct GenerateArgs
     double start = 0.0, duration = 0.0;
     Presentation presentation;
     bool gltf = false, mp4 = false, beatFlash = true, report = false;
+    bool guidanceGiven = false; ///< --guidance on the command line (else suggestedGuidance where the model allows it)
     int width = 1280, height = 720, threads = 0;
 };
 
@@ -90,15 +91,18 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
     }
 }
 
-void runGenerate (const GenerateArgs& args)
+void runGenerate (GenerateArgs& args)
 {
     setThreadCount (args.threads);
     const auto modelPath = args.model.empty() ? defaultModelPath() : args.model;
     if (! fs::exists (modelPath))
         throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
     auto conductor = Conductor::load (modelPath);
+    if (! args.guidanceGiven)
+        args.options.guidance = conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
     const auto mel = melOfExcerpt (args);
-    std::printf ("model %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(), mel.frames, mel.frames / 90.0);
+    std::printf ("model %s, guidance %g; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
+                 double (args.options.guidance), mel.frames, mel.frames / 90.0);
     writeOutputs (generateMotion (*conductor, mel, args), mel, *conductor, args);
 }
 } // namespace
@@ -111,7 +115,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
     command->add_option ("--out", args->out, "Folder to write the results to")->required();
     command->add_option ("--steps", args->options.steps, "DDIM steps (1..1000)")->check (CLI::Range (1, 1000))->capture_default_str();
-    command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none)")->capture_default_str();
+    command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none; default 2.5 for a model trained for guidance, as the bundled one, else 1)");
     command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
@@ -125,7 +129,11 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--width", args->width, "Video width")->check (CLI::Range (16, 7680));
     command->add_option ("--height", args->height, "Video height")->check (CLI::Range (16, 4320));
     command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
-    command->callback ([args] { runGenerate (*args); });
+    command->callback ([args, command]
+    {
+        args->guidanceGiven = command->count ("--guidance") > 0;
+        runGenerate (*args);
+    });
 }
 
 } // namespace ictus::cli
