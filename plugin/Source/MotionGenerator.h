@@ -1,5 +1,6 @@
 #pragma once
 
+#include "api/Conductor.h"
 #include "core/Types.h"
 
 #include <atomic>
@@ -16,7 +17,7 @@ namespace ictus
 struct GenerationSettings
 {
     int steps = 50;          ///< DDIM steps
-    float guidance = 2.0f;   ///< classifier-free guidance scale
+    float guidance = suggestedGuidance; ///< classifier-free guidance scale (ignored by models not trained for it)
     int seed = 0;            ///< sampling seed
     bool smoothing = true;   ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
 

@@ -14,7 +14,7 @@ static juce::AudioProcessorValueTreeState::ParameterLayout createLayout()
     AudioProcessorValueTreeState::ParameterLayout layout;
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "steps", 1 }, "Steps", 1, 1000, 50));
     layout.add (std::make_unique<AudioParameterFloat> (ParameterID { "guidance", 1 }, "Guidance",
-                                                       NormalisableRange<float> (0.0f, 10.0f, 0.1f), 1.0f));
+                                                       NormalisableRange<float> (0.0f, 10.0f, 0.1f), suggestedGuidance));
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "seed", 1 }, "Seed", 0, 9999, 0));
     layout.add (std::make_unique<AudioParameterBool> (ParameterID { "smoothing", 1 }, "Smoothing", true));
     return layout;
