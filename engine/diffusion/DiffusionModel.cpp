@@ -76,7 +76,7 @@ torch::Tensor DiffusionModelImpl::musicFeatures (const torch::Tensor& mel, bool 
     music_encoder->train (batchNormTrainMode);
     auto f = music_encoder->forward (mel);
     music_encoder->train (was);
-    if (! config.beatPhase)
+    if (! config.beatPhase || mel.size (1) == 0)
         return f;
     std::vector<torch::Tensor> phases;
     for (int64_t b = 0; b < mel.size (0); ++b)
@@ -89,8 +89,11 @@ MusicFeaturizer DiffusionModelImpl::featurizer()
     return [this] (const torch::Tensor& mel)
     {
         torch::NoGradGuard noGrad;
+        const bool was = music_encoder->is_training();
         music_encoder->eval();
-        return music_encoder->forward (mel);
+        auto f = music_encoder->forward (mel);
+        music_encoder->train (was);
+        return f;
     };
 }
 

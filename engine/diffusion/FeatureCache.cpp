@@ -9,16 +9,17 @@ namespace ictus
 
 namespace
 {
-/** A beat-phase condition's last columns replaced by the phase of a clip's true beats, when it has them. */
-torch::Tensor withTrueBeatPhase (torch::Tensor condition, const std::string& folder)
+/** A clip's condition (frames, 64 or 67): for a beat-phase model asked for the truth, the phase of the clip's
+    true beats where it has them (and then no tracking at all), else the model's own. */
+torch::Tensor conditionOf (DiffusionModel& model, const torch::Tensor& mel, const std::string& folder, BeatSource source)
 {
-    const auto beats = readTruthBeats (folder);
+    const auto beats = model->config.beatPhase && source == BeatSource::truthWhereKnown ? readTruthBeats (folder) : std::vector<double> {};
     if (beats.size() < 2)
-        return condition;
-    const auto frames = condition.size (0);
-    auto phase = beatPhaseFeatures (beats, int (frames), layout::motionFps);
-    condition.narrow (1, musicFeatureWidth, beatPhaseWidth).copy_ (torch::from_blob (phase.data(), { frames, beatPhaseWidth }));
-    return condition;
+        return model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous();
+    auto encoded = model->featurizer() (mel.unsqueeze (0))[0];
+    auto phase = beatPhaseFeatures (beats, int (encoded.size (0)), layout::motionFps);
+    auto truth = torch::from_blob (phase.data(), { encoded.size (0), beatPhaseWidth }).to (encoded.dtype());
+    return torch::cat ({ encoded, truth }, 1).contiguous();
 }
 } // namespace
 
@@ -30,10 +31,7 @@ MusicFeatureCache::MusicFeatureCache (DiffusionModel& model, const ConductorData
     {
         const auto mel = readNpyTensor (data.clip (i).melPath).to (torch::kFloat32);
         check (mel.dim() == 2 && mel.size (1) == layout::melBins, data.clip (i).melPath + ": mel must be (frames, 128)");
-        auto condition = model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous();
-        if (model->config.beatPhase && beats == BeatSource::truthWhereKnown)
-            condition = withTrueBeatPhase (condition, data.clip (i).folder);
-        clips.push_back (condition);
+        clips.push_back (conditionOf (model, mel, data.clip (i).folder, beats));
         if (progress)
             progress (i + 1, data.size());
     }
