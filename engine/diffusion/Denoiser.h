@@ -137,7 +137,7 @@ struct DenoiserImpl : torch::nn::Module
 {
     explicit DenoiserImpl (const DenoiserConfig& config = DenoiserConfig::paper());
 
-    /** The condition from music features (B, T, 64) (zeroed samples or frames act as dropped conditions). */
+    /** The condition from music features (B, T, musicFeats: 64, or 67 with the beat phase) (zeroed samples or frames act as dropped conditions). */
     MusicCondition encode (const torch::Tensor& musicFeatures);
 
     /** The condition of "no music" (all features zero), batch B: constant over time, so cheap. */

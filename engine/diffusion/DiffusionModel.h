@@ -89,7 +89,7 @@ TORCH_MODULE (DiffusionModel);
 LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const torch::Tensor& x0,
                         const TrainingStepOptions& options, torch::Generator& gen);
 
-/** The same from music features (B, T, 64) already computed (the trainer's feature cache); x0 (B, T, 26) in data
+/** The same from the condition (B, T, 64 or 67) already computed (the trainer's feature cache); x0 (B, T, 26) in data
     coordinates, normalized here (the feature loss sees de-normalized motion). */
 LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& features, const torch::Tensor& x0,
                                     const TrainingStepOptions& options, torch::Generator& gen);

@@ -35,7 +35,7 @@ public:
     /** True when nothing is cached. */
     bool empty() const { return clips.empty(); }
 
-    /** The features (B, frames, 64) of windows of the given length; throws when a window leaves its clip. */
+    /** The condition (B, frames, 64 or 67) of windows of the given length; throws when a window leaves its clip. */
     torch::Tensor batch (const std::vector<WindowRef>& windows, int frames) const;
 
     /** The memory held, in bytes. */
