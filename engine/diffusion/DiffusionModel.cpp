@@ -13,13 +13,14 @@ namespace ictus
 {
 namespace
 {
-/** A (Tm, 128) mel tensor as MelFrames (for the torch-free beat tracker). */
-MelFrames melFramesOf (const torch::Tensor& mel)
+/** (ceil(frames / 3), 3): the beat phase of a row-major mel of `frames` x 128, tracked from motion frame `first`
+    on (rows before it 0). */
+torch::Tensor beatPhaseRows (const float* mel, int frames, int first)
 {
-    const auto m = mel.to (torch::kFloat32).contiguous();
-    MelFrames out;
-    out.frames = int (m.size (0));
-    out.values.assign (m.data_ptr<float>(), m.data_ptr<float>() + m.numel());
+    const int total = (frames + 2) / 3;
+    auto values = beatPhaseFeatures (mel + std::ptrdiff_t (first) * 3 * layout::melBins, frames - 3 * first);
+    auto out = torch::zeros ({ total, beatPhaseWidth });
+    out.narrow (0, first, total - first).copy_ (torch::from_blob (values.data(), { total - first, beatPhaseWidth }));
     return out;
 }
 } // namespace
@@ -69,46 +70,41 @@ DiffusionModelImpl::DiffusionModelImpl (const DiffusionModelConfig& c)
         p.set_requires_grad (false);
 }
 
-torch::Tensor DiffusionModelImpl::musicFeatures (const torch::Tensor& mel, bool batchNormTrainMode)
+torch::Tensor DiffusionModelImpl::encoderFeatures (const torch::Tensor& mel, bool batchNormTrainMode)
 {
     torch::NoGradGuard noGrad;
     const bool was = music_encoder->is_training();
     music_encoder->train (batchNormTrainMode);
     auto f = music_encoder->forward (mel);
     music_encoder->train (was);
+    return f;
+}
+
+torch::Tensor DiffusionModelImpl::musicFeatures (const torch::Tensor& mel, bool batchNormTrainMode)
+{
+    auto f = encoderFeatures (mel, batchNormTrainMode);
     if (! config.beatPhase || mel.size (1) == 0)
         return f;
     std::vector<torch::Tensor> phases;
     for (int64_t b = 0; b < mel.size (0); ++b)
-        phases.push_back (pieceFeatures (melFramesOf (mel[b])));
+    {
+        const auto row = mel[b].to (torch::kFloat32).contiguous();
+        phases.push_back (beatPhaseRows (row.data_ptr<float>(), int (row.size (0)), 0));
+    }
     return torch::cat ({ f, torch::stack (phases).to (f.dtype()) }, 2);
 }
 
 MusicFeaturizer DiffusionModelImpl::featurizer()
 {
-    return [this] (const torch::Tensor& mel)
-    {
-        torch::NoGradGuard noGrad;
-        const bool was = music_encoder->is_training();
-        music_encoder->eval();
-        auto f = music_encoder->forward (mel);
-        music_encoder->train (was);
-        return f;
-    };
+    return [this] (const torch::Tensor& mel) { return encoderFeatures (mel, false); };
 }
 
 torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame) const
 {
     if (! config.beatPhase)
         return {};
-    const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, total);
-    MelFrames tail;
-    tail.frames = mel.frames - 3 * first;
-    tail.values.assign (mel.values.begin() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.values.end());
-    auto values = beatPhaseFeatures (tail);
-    auto out = torch::zeros ({ total, beatPhaseWidth });
-    out.narrow (0, first, total - first).copy_ (torch::from_blob (values.data(), { total - first, beatPhaseWidth }));
-    return out;
+    const int first = std::clamp (fromFrame - trackingContext, 0, mel.frames / 3);
+    return beatPhaseRows (mel.values.data(), mel.frames, first);
 }
 
 torch::Tensor DiffusionModelImpl::normalizeMotion (const torch::Tensor& x) const

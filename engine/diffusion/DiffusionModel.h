@@ -65,6 +65,9 @@ struct DiffusionModelImpl : torch::nn::Module
     /** Motion frames of music tracked before the first frame an extension generates (30 s). */
     static constexpr int trackingContext = 900;
 
+    /** The music encoder's features (B, ceil(Tm/3), 64) alone, without gradient, its mode restored after. */
+    torch::Tensor encoderFeatures (const torch::Tensor& mel, bool batchNormTrainMode);
+
     /** Motion (..., 26) in the space the diffusion runs in (identity without normalization). */
     torch::Tensor normalizeMotion (const torch::Tensor& x) const;
 

@@ -16,7 +16,7 @@ torch::Tensor conditionOf (DiffusionModel& model, const torch::Tensor& mel, cons
     const auto beats = model->config.beatPhase && source == BeatSource::truthWhereKnown ? readTruthBeats (folder) : std::vector<double> {};
     if (beats.size() < 2)
         return model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous();
-    auto encoded = model->featurizer() (mel.unsqueeze (0))[0];
+    auto encoded = model->encoderFeatures (mel.unsqueeze (0), false)[0];
     auto phase = beatPhaseFeatures (beats, int (encoded.size (0)), layout::motionFps);
     auto truth = torch::from_blob (phase.data(), { encoded.size (0), beatPhaseWidth }).to (encoded.dtype());
     return torch::cat ({ encoded, truth }, 1).contiguous();

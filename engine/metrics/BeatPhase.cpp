@@ -1,5 +1,7 @@
 #include "metrics/BeatPhase.h"
 
+#include "core/Error.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -43,9 +45,17 @@ BeatTrackerOptions conditionTracker()
     return o;
 }
 
+std::vector<float> beatPhaseFeatures (const float* mel, int frames)
+{
+    const auto beats = beatTrack (onsetStrength (mel, frames, layout::melBins), conditionTracker());
+    return beatPhaseFeatures (beats.seconds, (frames + 2) / 3, layout::motionFps);
+}
+
 std::vector<float> beatPhaseFeatures (const MelFrames& mel)
 {
-    return beatPhaseFeatures (musicBeats (mel, conditionTracker()).seconds, (mel.frames + 2) / 3, layout::motionFps);
+    check (mel.values.size() == std::size_t (mel.frames) * layout::melBins, "beat phase: the mel holds "
+               + std::to_string (mel.values.size()) + " values, expected frames x 128");
+    return beatPhaseFeatures (mel.values.data(), mel.frames);
 }
 
 } // namespace ictus
