@@ -23,6 +23,8 @@ int main (int argc, char** argv)
     ictus::cli::addSynthDataCommand (app);
     ictus::cli::addTrainContrastiveCommand (app);
     ictus::cli::addTrainDiffusionCommand (app);
+    ictus::cli::addTrainBeatsCommand (app);
+    ictus::cli::addAttachBeatsCommand (app);
     ictus::cli::addEvaluateCommand (app);
     try
     {

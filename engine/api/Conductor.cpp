@@ -155,7 +155,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     auto o = longFormOptions (options, impl->model->config);
     auto xy = generateLongForm (impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
-                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window));
+                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, options.beats));
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
     return out;

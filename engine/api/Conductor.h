@@ -26,6 +26,8 @@ struct GenerateOptions
     int overlapFrames = 0;   ///< frames each window shares with the previous one; 0 = a quarter of the window
     bool faithfulPositions = false; ///< B2 faithful: windows up to the whole position table (the reference samples
                                     ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
+    BeatGrid beats; ///< the music's beats (and bars) from the mel's start (a DAW's tempo map, a beat file): a
+                    ///< beat-phase model follows them; none = the model finds the beats
 };
 
 /** The guidance scale to use with a model trained for guidance when the user names none. On the bundled model's

@@ -44,4 +44,15 @@ struct Motion
     double seconds() const { return frames / double (layout::motionFps); }
 };
 
+/** Where the beats and bars of a piece are: beat times and, when known, each beat's place in its bar. */
+struct BeatGrid
+{
+    std::vector<double> seconds;  ///< ascending beat times from the piece's start
+    std::vector<int> indexInBar;  ///< per beat, 0 on a downbeat; empty when the bars are unknown
+    std::vector<int> beatsPerBar; ///< per beat, the conducted beats of its bar; empty when unknown
+
+    /** Whether every beat has its place in the bar. */
+    bool hasBars() const { return ! seconds.empty() && indexInBar.size() == seconds.size() && beatsPerBar.size() == seconds.size(); }
+};
+
 } // namespace ictus

@@ -285,19 +285,69 @@ Motion ConductorDataset::readMotion (int clipIndex) const
     return m;
 }
 
-std::vector<double> readTruthBeats (const std::string& folder)
+namespace
+{
+/** The numbers of truth[key] (an array); empty when absent. */
+std::vector<double> numbersOf (const nlohmann::json& truth, const char* key)
+{
+    std::vector<double> out;
+    if (truth.contains (key) && truth[key].is_array())
+        for (const auto& v : truth[key])
+            if (v.is_number())
+                out.push_back (v.get<double>());
+    return out;
+}
+
+/** truth.json of a folder, or a discarded value. */
+nlohmann::json readTruth (const std::string& folder)
 {
     std::ifstream in (folder + "/truth.json");
-    if (! in)
-        return {};
-    const auto truth = nlohmann::json::parse (in, nullptr, false);
-    if (truth.is_discarded() || ! truth.contains ("beats") || ! truth["beats"].is_array())
-        return {};
-    std::vector<double> beats;
-    for (const auto& b : truth["beats"])
-        if (b.is_number())
-            beats.push_back (b.get<double>());
+    return in ? nlohmann::json::parse (in, nullptr, false) : nlohmann::json (nlohmann::json::value_t::discarded);
+}
+
+/** The conducted beats per bar at time t from truth.json's meter list (4 when it says nothing). */
+int beatsPerBarAt (const nlohmann::json& truth, double t)
+{
+    int beats = 4;
+    if (truth.contains ("meter") && truth["meter"].is_array())
+        for (const auto& m : truth["meter"])
+            if (m.value ("start", 0.0) <= t + 1e-6)
+                beats = std::max (1, m.value ("conductedBeatsPerBar", beats));
     return beats;
+}
+} // namespace
+
+std::vector<double> readTruthBeats (const std::string& folder)
+{
+    const auto truth = readTruth (folder);
+    return truth.is_discarded() ? std::vector<double> {} : numbersOf (truth, "beats");
+}
+
+BeatGrid readTruthGrid (const std::string& folder)
+{
+    const auto truth = readTruth (folder);
+    BeatGrid grid;
+    if (truth.is_discarded())
+        return grid;
+    grid.seconds = numbersOf (truth, "beats");
+    const auto downbeats = numbersOf (truth, "downbeats");
+    std::size_t next = 0;
+    int sinceDownbeat = -1; // before the first downbeat: counted back from it
+    for (double b : grid.seconds)
+    {
+        while (next < downbeats.size() && downbeats[next] < b - 1e-6)
+            ++next;
+        const bool down = next < downbeats.size() && std::abs (downbeats[next] - b) < 1e-6;
+        sinceDownbeat = down ? 0 : sinceDownbeat < 0 ? -1 : sinceDownbeat + 1;
+        grid.beatsPerBar.push_back (beatsPerBarAt (truth, b));
+        grid.indexInBar.push_back (sinceDownbeat);
+    }
+    for (std::size_t i = grid.seconds.size(); i-- > 0;) // the pick-up beats count back from the first downbeat
+        if (grid.indexInBar[i] < 0)
+            grid.indexInBar[i] = i + 1 < grid.seconds.size() ? (grid.indexInBar[i + 1] + grid.beatsPerBar[i] - 1) % grid.beatsPerBar[i] : 0;
+    for (std::size_t i = 0; i < grid.seconds.size(); ++i)
+        grid.indexInBar[i] %= grid.beatsPerBar[i];
+    return grid;
 }
 
 } // namespace ictus

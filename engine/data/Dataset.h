@@ -117,4 +117,8 @@ private:
     folder has none or it cannot be read. */
 std::vector<double> readTruthBeats (const std::string& folder);
 
+/** The true beats and bars of a synthetic clip folder (truth.json's beats, downbeats and conducted beats per bar
+    of its meters); no beats when the folder has none. */
+BeatGrid readTruthGrid (const std::string& folder);
+
 } // namespace ictus

@@ -1,6 +1,7 @@
 #include "diffusion/DiffusionModel.h"
 
 #include "core/Error.h"
+#include "metrics/BeatDecoder.h"
 #include "metrics/BeatPhase.h"
 #include "models/TorchArchive.h"
 
@@ -13,15 +14,12 @@ namespace ictus
 {
 namespace
 {
-/** (ceil(frames / 3), 3): the beat phase of a row-major mel of `frames` x 128, tracked from motion frame `first`
-    on (rows before it 0). */
-torch::Tensor beatPhaseRows (const float* mel, int frames, int first)
+/** A grid's beats moved by `by` seconds (bars kept). */
+BeatGrid shifted (BeatGrid grid, double by)
 {
-    const int total = (frames + 2) / 3;
-    auto values = beatPhaseFeatures (mel + std::ptrdiff_t (first) * 3 * layout::melBins, frames - 3 * first);
-    auto out = torch::zeros ({ total, beatPhaseWidth });
-    out.narrow (0, first, total - first).copy_ (torch::from_blob (values.data(), { total - first, beatPhaseWidth }));
-    return out;
+    for (double& t : grid.seconds)
+        t += by;
+    return grid;
 }
 } // namespace
 
@@ -33,6 +31,8 @@ nlohmann::json DiffusionModelConfig::toJson() const
              { "trained_frames", trainedFrames },
              { "guidance_trained", guidanceTrained },
              { "beat_phase", beatPhase },
+             { "bar_phase", barPhase },
+             { "beat_net", beatNet ? beatNet->toJson() : nlohmann::json() },
              { "motion_mean", motionMean },
              { "motion_scale", motionScale } };
 }
@@ -48,10 +48,13 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
     c.trainedFrames = j.value ("trained_frames", c.trainedFrames);
     c.guidanceTrained = j.value ("guidance_trained", c.guidanceTrained);
     c.beatPhase = j.value ("beat_phase", c.beatPhase);
-    const int features = musicFeatureWidth + (c.beatPhase ? beatPhaseWidth : 0);
-    check (c.denoiser.musicFeats == features, "diffusion config: music_feats must be " + std::to_string (features)
-                                                  + (c.beatPhase ? " with" : " without") + " beat_phase, got "
-                                                  + std::to_string (c.denoiser.musicFeats));
+    c.barPhase = j.value ("bar_phase", c.barPhase);
+    if (j.contains ("beat_net") && j["beat_net"].is_object())
+        c.beatNet = BeatNetConfig::fromJson (j["beat_net"]);
+    check (c.beatPhase || ! c.barPhase, "diffusion config: bar_phase needs beat_phase");
+    check (c.denoiser.musicFeats == c.conditionWidth(), "diffusion config: music_feats must be " + std::to_string (c.conditionWidth())
+                                                           + " (beat_phase " + (c.beatPhase ? "on" : "off") + ", bar_phase "
+                                                           + (c.barPhase ? "on" : "off") + "), got " + std::to_string (c.denoiser.musicFeats));
     c.motionMean = j.value ("motion_mean", c.motionMean);
     c.motionScale = j.value ("motion_scale", c.motionScale);
     check (c.motionMean.empty() || c.motionMean.size() == std::size_t (c.denoiser.inputFeats),
@@ -66,6 +69,8 @@ DiffusionModelImpl::DiffusionModelImpl (const DiffusionModelConfig& c)
 {
     music_encoder = register_module ("music_encoder", MusicEncoder());
     denoiser = register_module ("denoiser", Denoiser (c.denoiser));
+    if (c.beatNet)
+        beat_net = register_module ("beat_net", BeatNet (*c.beatNet));
     for (auto& p : music_encoder->parameters())
         p.set_requires_grad (false);
 }
@@ -85,13 +90,13 @@ torch::Tensor DiffusionModelImpl::musicFeatures (const torch::Tensor& mel, bool 
     auto f = encoderFeatures (mel, batchNormTrainMode);
     if (! config.beatPhase || mel.size (1) == 0)
         return f;
-    std::vector<torch::Tensor> phases;
+    std::vector<torch::Tensor> rows;
     for (int64_t b = 0; b < mel.size (0); ++b)
     {
-        const auto row = mel[b].to (torch::kFloat32).contiguous();
-        phases.push_back (beatPhaseRows (row.data_ptr<float>(), int (row.size (0)), 0));
+        const auto one = mel[b].to (torch::kFloat32).contiguous();
+        rows.push_back (beatRows (findBeats (one.data_ptr<float>(), int (one.size (0))), int (f.size (1))));
     }
-    return torch::cat ({ f, torch::stack (phases).to (f.dtype()) }, 2);
+    return torch::cat ({ f, torch::stack (rows).to (f.dtype()) }, 2);
 }
 
 MusicFeaturizer DiffusionModelImpl::featurizer()
@@ -99,12 +104,37 @@ MusicFeaturizer DiffusionModelImpl::featurizer()
     return [this] (const torch::Tensor& mel) { return encoderFeatures (mel, false); };
 }
 
-torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame) const
+BeatGrid DiffusionModelImpl::findBeats (const float* mel, int frames, BeatGrid given)
+{
+    if (! beat_net)
+        return given.seconds.empty() ? BeatGrid { beatTrack (onsetStrength (mel, frames, layout::melBins), conditionTracker()).seconds } : given;
+    const auto a = beat_net->activations (mel, frames);
+    if (given.hasBars() || ! config.barPhase)
+        return given.seconds.empty() ? BeatGrid { decodeBeats (a.beat) } : given;
+    return decodeBars (given.seconds.empty() ? decodeBeats (a.beat) : given.seconds, a.downbeat);
+}
+
+torch::Tensor DiffusionModelImpl::beatRows (const BeatGrid& grid, int frames) const
+{
+    auto phase = beatPhaseFeatures (grid.seconds, frames, layout::motionFps);
+    auto rows = torch::from_blob (phase.data(), { frames, beatPhaseWidth }).clone();
+    if (! config.barPhase)
+        return rows;
+    auto bars = barPhaseFeatures (grid, frames, layout::motionFps);
+    return torch::cat ({ rows, torch::from_blob (bars.data(), { frames, barPhaseWidth }) }, 1);
+}
+
+torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame, const BeatGrid& given)
 {
     if (! config.beatPhase)
         return {};
-    const int first = std::clamp (fromFrame - trackingContext, 0, mel.frames / 3);
-    return beatPhaseRows (mel.values.data(), mel.frames, first);
+    const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, total);
+    check (std::is_sorted (given.seconds.begin(), given.seconds.end()), "beat phase: the given beats are not in ascending order");
+    const double offset = first / double (layout::motionFps);
+    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shifted (given, -offset));
+    auto out = torch::zeros ({ total, beatPhaseWidth + (config.barPhase ? barPhaseWidth : 0) });
+    out.narrow (0, first, total - first).copy_ (beatRows (grid, total - first));
+    return out;
 }
 
 torch::Tensor DiffusionModelImpl::normalizeMotion (const torch::Tensor& x) const

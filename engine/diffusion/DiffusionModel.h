@@ -8,10 +8,13 @@
 #include "diffusion/GaussianDiffusion.h"
 #include "diffusion/LongForm.h"
 #include "diffusion/Losses.h"
+#include "metrics/BeatPhase.h"
+#include "models/BeatNet.h"
 #include "models/MusicEncoder.h"
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,7 +33,9 @@ struct DiffusionModelConfig
     Prediction prediction = Prediction::x0;
     int trainedFrames = 900;      ///< the window length it was trained on (B2 fixed: never generate longer windows)
     bool guidanceTrained = false; ///< trained with whole-sample condition dropout, so guidance != 1 is meaningful
-    bool beatPhase = false;       ///< the condition also holds the tracked beat phase (beatPhaseFeatures): 64 + 3 features
+    bool beatPhase = false;       ///< the condition also holds the beat phase (beatPhaseFeatures): 64 + 3 features
+    bool barPhase = false;        ///< and the bar phase and meter (barPhaseFeatures): 6 more
+    std::optional<BeatNetConfig> beatNet; ///< finds the beats (and bars) of the condition; without it librosa's tracker
 
     /** Motion normalization: the diffusion runs on (x - motionMean) / motionScale. Empty mean = none (the
         reference's raw coordinates, whose deviations from the mean pose are ~0.05, far below the unit noise). */
@@ -39,6 +44,9 @@ struct DiffusionModelConfig
 
     nlohmann::json toJson() const;
     static DiffusionModelConfig fromJson (const nlohmann::json& json);
+
+    /** The width of the condition: the music encoder's 64 features plus the beat and bar rows the model uses. */
+    int conditionWidth() const { return musicFeatureWidth + (beatPhase ? beatPhaseWidth : 0) + (barPhase ? barPhaseWidth : 0); }
 
     /** The longest window that may be generated: min(trainedFrames, position table). */
     int maxWindow() const { return std::min (trainedFrames, denoiser.numFrames); }
@@ -57,10 +65,19 @@ struct DiffusionModelImpl : torch::nn::Module
         pieceFeatures, tracked over the whole piece rather than one window). */
     MusicFeaturizer featurizer();
 
-    /** The per-frame condition that depends on the whole piece: (ceil(frames / 3), 3) beat phase for a beat-phase
-        model, undefined otherwise. With `fromFrame` > 0 only the music from trackingContext frames before it is
-        tracked (an extension: tracking a whole hour again took 9 s) and the rows before that stay 0. */
-    torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0) const;
+    /** The per-frame condition that depends on the whole piece: (ceil(frames / 3), 3 or 9) beat (and bar) phase for
+        a beat-phase model, undefined otherwise. With `fromFrame` > 0 only the music from trackingContext frames
+        before it is tracked (an extension: tracking a whole hour again took 9 s) and the rows before that stay 0.
+        Given beats (from the piece's start: a DAW's tempo map, a beat file) are followed instead of found; their
+        bars, when not given, come from the beat network. */
+    torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0, const BeatGrid& given = {});
+
+    /** The beats (and, with a beat network and bar phase, bars) of `frames` mel rows: the beat network decoded when
+        the model has one, else librosa's tracker (conditionTracker); `given` beats are kept. */
+    BeatGrid findBeats (const float* mel, int frames, BeatGrid given = {});
+
+    /** (frames, 3 or 9): the condition rows of a grid at the motion rate. */
+    torch::Tensor beatRows (const BeatGrid& grid, int frames) const;
 
     /** Motion frames of music tracked before the first frame an extension generates (30 s). */
     static constexpr int trackingContext = 900;
@@ -81,6 +98,7 @@ struct DiffusionModelImpl : torch::nn::Module
     GaussianDiffusion diffusion;
     MusicEncoder music_encoder { nullptr };
     Denoiser denoiser { nullptr };
+    BeatNet beat_net { nullptr };
 };
 TORCH_MODULE (DiffusionModel);
 

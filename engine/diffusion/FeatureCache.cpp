@@ -9,17 +9,15 @@ namespace ictus
 
 namespace
 {
-/** A clip's condition (frames, 64 or 67): for a beat-phase model asked for the truth, the phase of the clip's
-    true beats where it has them (and then no tracking at all), else the model's own. */
+/** A clip's condition (frames, 64, 67 or 73): for a beat-phase model asked for the truth, the phase of the clip's
+    true beats (and bars) where it has them (and then no tracking at all), else the model's own. */
 torch::Tensor conditionOf (DiffusionModel& model, const torch::Tensor& mel, const std::string& folder, BeatSource source)
 {
-    const auto beats = model->config.beatPhase && source == BeatSource::truthWhereKnown ? readTruthBeats (folder) : std::vector<double> {};
-    if (beats.size() < 2)
+    const auto grid = model->config.beatPhase && source == BeatSource::truthWhereKnown ? readTruthGrid (folder) : BeatGrid {};
+    if (grid.seconds.size() < 2)
         return model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous();
     auto encoded = model->encoderFeatures (mel.unsqueeze (0), false)[0];
-    auto phase = beatPhaseFeatures (beats, int (encoded.size (0)), layout::motionFps);
-    auto truth = torch::from_blob (phase.data(), { encoded.size (0), beatPhaseWidth }).to (encoded.dtype());
-    return torch::cat ({ encoded, truth }, 1).contiguous();
+    return torch::cat ({ encoded, model->beatRows (grid, int (encoded.size (0))).to (encoded.dtype()) }, 1).contiguous();
 }
 } // namespace
 

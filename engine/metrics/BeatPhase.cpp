@@ -9,14 +9,28 @@ namespace ictus
 {
 namespace
 {
-/** The phase in the beat at time t and the beat period there, from beats (>= 2, ascending). */
-std::pair<double, double> phaseAt (const std::vector<double>& beats, double t)
+constexpr double twoPi = 6.283185307179586;
+
+/** Where time t is among beats (>= 2, ascending): the beat before it (clamped to the first and the one before
+    the last), the beats since that beat (negative before the first beat, > 1 after the last), the period there. */
+struct BeatPosition
+{
+    std::size_t beat;
+    double beatsSince, period;
+};
+
+BeatPosition positionAt (const std::vector<double>& beats, double t)
 {
     const auto next = std::upper_bound (beats.begin(), beats.end(), t);
-    const auto i = std::clamp<std::ptrdiff_t> (next - beats.begin() - 1, 0, std::ptrdiff_t (beats.size()) - 2);
-    const double from = beats[std::size_t (i)], period = beats[std::size_t (i) + 1] - from;
-    const double beatsSince = (t - from) / period; // negative before the first beat, > 1 after the last
-    return { beatsSince - std::floor (beatsSince), period };
+    const auto i = std::size_t (std::clamp<std::ptrdiff_t> (next - beats.begin() - 1, 0, std::ptrdiff_t (beats.size()) - 2));
+    const double period = beats[i + 1] - beats[i];
+    return { i, (t - beats[i]) / period, period };
+}
+
+/** The one-hot slot of a bar of this many conducted beats: 2, 3, 4, 6 (1 as 2, 5 as 4, 7 or more as 6). */
+int meterSlot (int beatsPerBar)
+{
+    return beatsPerBar <= 2 ? 0 : beatsPerBar == 3 ? 1 : beatsPerBar <= 5 ? 2 : 3;
 }
 } // namespace
 
@@ -25,14 +39,32 @@ std::vector<float> beatPhaseFeatures (const std::vector<double>& beatSeconds, in
     std::vector<float> out (std::size_t (std::max (0, frames)) * beatPhaseWidth, 0.0f);
     if (beatSeconds.size() < 2)
         return out;
-    constexpr double twoPi = 6.283185307179586;
     for (int f = 0; f < frames; ++f)
     {
-        const auto [phase, period] = phaseAt (beatSeconds, f / fps);
+        const auto p = positionAt (beatSeconds, f / fps);
+        const double phase = p.beatsSince - std::floor (p.beatsSince), period = p.period;
         auto* row = out.data() + std::size_t (f) * beatPhaseWidth;
         row[0] = float (std::sin (twoPi * phase));
         row[1] = float (std::cos (twoPi * phase));
         row[2] = float (std::log2 (60.0 / std::max (period, 1e-3) / 120.0));
+    }
+    return out;
+}
+
+std::vector<float> barPhaseFeatures (const BeatGrid& grid, int frames, double fps)
+{
+    std::vector<float> out (std::size_t (std::max (0, frames)) * barPhaseWidth, 0.0f);
+    if (grid.seconds.size() < 2 || ! grid.hasBars())
+        return out;
+    for (int f = 0; f < frames; ++f)
+    {
+        const auto p = positionAt (grid.seconds, f / fps);
+        const int beats = std::max (1, grid.beatsPerBar[p.beat]);
+        const double inBar = (grid.indexInBar[p.beat] + p.beatsSince) / beats;
+        auto* row = out.data() + std::size_t (f) * barPhaseWidth;
+        row[0] = float (std::sin (twoPi * inBar));
+        row[1] = float (std::cos (twoPi * inBar));
+        row[2 + meterSlot (beats)] = 1.0f;
     }
     return out;
 }

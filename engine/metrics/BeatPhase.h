@@ -19,6 +19,15 @@ constexpr int beatPhaseWidth = 3;
     the last it continues at the local beat period. Without at least two beats (silence) every value is 0. */
 std::vector<float> beatPhaseFeatures (const std::vector<double>& beatSeconds, int frames, double fps);
 
+/** Features per motion frame of barPhaseFeatures. */
+constexpr int barPhaseWidth = 6;
+
+/** (frames x barPhaseWidth) row-major: sin and cos of 2 pi x the phase in the bar ((index in bar + phase in the
+    beat) / beats per bar), and the bar's conducted beats one-hot as 2, 3, 4 or 6 (1 and 5 or more count as the
+    nearest). Before the first and after the last beat the count continues at the local period. All 0 without
+    two beats or without bars. */
+std::vector<float> barPhaseFeatures (const BeatGrid& grid, int frames, double fps);
+
 /** The beat tracker of the condition: looser than the metric's (tightness 30, prior centred on 80 BPM), since
     orchestral tempo bends and conductors beat slow music in slow beats. */
 BeatTrackerOptions conditionTracker();

@@ -2,6 +2,6 @@
 # Frechet.cpp calls the BLAS dsyrk_ of libblas.so.3 (OpenBLAS via Debian alternatives), which libtorch links too.
 find_library(ICTUS_BLAS_LIBRARY NAMES blas libblas.so.3 REQUIRED)
 ictus_engine_module(metrics TORCH
-  SOURCES Beats.cpp BeatPhase.cpp Tempo.cpp BeatConsistency.cpp Metrics.cpp Frechet.cpp
+  SOURCES Beats.cpp BeatPhase.cpp BeatDecoder.cpp Tempo.cpp BeatConsistency.cpp Metrics.cpp Frechet.cpp
   DEPS ictus_core ${ICTUS_BLAS_LIBRARY})
 ictus_skip_pch(Beats.cpp BeatConsistency.cpp)

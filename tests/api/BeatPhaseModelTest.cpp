@@ -3,6 +3,7 @@
 #include "api/ConductorImpl.h"
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
+#include "metrics/BeatDecoder.h"
 #include "metrics/BeatPhase.h"
 #include "TestSupport.h"
 #include "TinyModel.h"
@@ -32,6 +33,19 @@ MelFrames clickMel (int seconds = 20)
     for (int f = 0; f < m.frames; ++f)
         for (int b = 0; b < 128; ++b)
             m.values.push_back (f % 45 == 10 ? 0.9f : 0.2f);
+    return m;
+}
+
+/** A bar-phase model (64 + 3 + 6 features) that finds its beats with a small beat network. */
+DiffusionModel barPhaseModel()
+{
+    DiffusionModelConfig c;
+    c.beatPhase = c.barPhase = true;
+    c.beatNet = BeatNetConfig { 8, 3, 5, 0.0 };
+    c.denoiser.musicFeats = c.conditionWidth();
+    c.guidanceTrained = true;
+    auto m = test::tinyDiffusionModel (c, 6);
+    m->eval();
     return m;
 }
 
@@ -109,4 +123,53 @@ TEST (BeatPhaseModel, CheckpointKeepsTheSwitchAndAMismatchedConfigIsRefused)
     EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error);
     json["beat_phase"] = false;
     EXPECT_NO_THROW (DiffusionModelConfig::fromJson (json));
+}
+
+TEST (BeatPhaseModel, ABeatNetworkFindsTheBeatsAndBarsOfTheConditionAndTravelsInTheCheckpoint)
+{
+    auto model = barPhaseModel();
+    const auto mel = clickMel();
+    const auto rows = model->pieceFeatures (mel);
+    ASSERT_EQ (rows.sizes(), (std::vector<int64_t> { 600, 9 }));
+    const auto a = model->beat_net->activations (mel.values.data(), mel.frames);
+    const auto expected = model->beatRows (decodeBars (decodeBeats (a.beat), a.downbeat), 600);
+    EXPECT_TRUE (torch::equal (rows, expected)) << "the network's activations, decoded";
+    EXPECT_EQ (model->musicFeatures (tensorOf (mel).unsqueeze (0)).size (2), 73);
+    const auto path = test::tempDir ("bar-phase-ckpt") + "/bar.ictus";
+    auto checkpoint = makeDiffusionCheckpoint (model, {});
+    saveCheckpoint (path, checkpoint);
+    auto loaded = diffusionModelFrom (loadCheckpoint (path, diffusionKind));
+    ASSERT_TRUE (loaded->config.beatNet.has_value());
+    EXPECT_EQ (loaded->config.beatNet->channels, 8);
+    EXPECT_TRUE (torch::equal (loaded->pieceFeatures (mel), rows)) << "the beat network's weights are in the file";
+}
+
+TEST (BeatPhaseModel, GivenBeatsAreFollowedAndTheirBarsFoundWhenNotGiven)
+{
+    auto model = barPhaseModel();
+    const auto mel = clickMel();
+    BeatGrid given { { 1.0, 1.6, 2.2, 2.8, 3.4, 4.0 }, { 0, 1, 2, 0, 1, 2 }, { 3, 3, 3, 3, 3, 3 } };
+    EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, given), model->beatRows (given, 600)));
+    BeatGrid beatsOnly { given.seconds, {}, {} };
+    const auto a = model->beat_net->activations (mel.values.data(), mel.frames);
+    EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, beatsOnly), model->beatRows (decodeBars (given.seconds, a.downbeat), 600)));
+    GenerateOptions o;
+    o.steps = 2;
+    auto conductor = makeConductor (model, "test:bar-phase", "0");
+    const auto found = conductor->generate (mel, o);
+    o.beats = given;
+    EXPECT_NE (conductor->generate (mel, o).xy, found.xy) << "the given beats change the motion";
+    o.beats.seconds = { 2.0, 1.0 };
+    EXPECT_THROW (conductor->generate (mel, o), Error) << "beats out of order";
+}
+
+TEST (BeatPhaseModel, BarPhaseWithoutBeatPhaseOrWithTheWrongWidthIsRefused)
+{
+    auto json = barPhaseModel()->config.toJson();
+    EXPECT_NO_THROW (DiffusionModelConfig::fromJson (json));
+    json["denoiser"]["music_feats"] = 67;
+    EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error);
+    json["beat_phase"] = false;
+    json["bar_phase"] = true;
+    EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error);
 }

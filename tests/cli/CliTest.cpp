@@ -48,7 +48,7 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
 {
     const auto top = runIctus ("--help");
     EXPECT_EQ (top.exitCode, 0);
-    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip", "synth-data" })
+    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip", "synth-data", "train-beats", "attach-beats" })
     {
         EXPECT_NE (top.out.find (command), std::string::npos) << command;
         const auto help = runIctus (std::string (command) + " --help");
@@ -176,6 +176,39 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     EXPECT_NE (gen.out.find ("guidance 1;"), std::string::npos) << "trained without condition dropout: unguided\n" << gen.out;
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                                 + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
+}
+
+TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
+{
+    const auto dir = test::tempDir ("cli-beat-net");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6, true);
+    const std::string tinyBeats = " --window 3 --batch 2 --channels 8 --layers 2 --workers 1 --threads 1 --val-every 2 --val-batches 1";
+    const auto beats = runIctus ("train-beats --data " + dir + "/data --out " + dir + "/beats.ictus --steps 3" + tinyBeats);
+    ASSERT_EQ (beats.exitCode, 0) << beats.err;
+    EXPECT_NE (beats.out.find ("val_beat_on_beats"), std::string::npos) << beats.out;
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto trained = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                                   + "/bar.ictus --steps 2 --bar-phase --beat-phase-from truth" + tinyDenoiser);
+    ASSERT_EQ (trained.exitCode, 0) << trained.err;
+    const auto attached = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out " + dir + "/with.ictus");
+    ASSERT_EQ (attached.exitCode, 0) << attached.err;
+    const auto info = runIctus ("info " + dir + "/with.ictus");
+    EXPECT_NE (info.out.find ("\"bar_phase\": true"), std::string::npos) << info.out;
+    EXPECT_NE (info.out.find ("\"music_feats\": 73"), std::string::npos) << info.out;
+    EXPECT_NE (info.out.find ("\"channels\": 8"), std::string::npos) << "the beat network's config\n" << info.out;
+    test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/with.ictus --out " + dir + "/g --steps 2 --threads 1");
+    ASSERT_EQ (gen.exitCode, 0) << gen.err;
+    EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
+    ASSERT_EQ (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                         + "/plain.ictus --steps 1" + tinyDenoiser).exitCode, 0);
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/plain.ictus --beats " + dir + "/beats.ictus --out " + dir + "/x.ictus"),
+                      "beat phase");
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/m2snet.ictus --out " + dir + "/x.ictus"),
+                      "beatnet");
+    test::writeTinyDataset (dir + "/untrue", 2, 1, 1, 6);
+    expectCleanError (runIctus ("train-beats --data " + dir + "/untrue --out " + dir + "/x.ictus --steps 1" + tinyBeats), "no true beats");
+    EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus")) << "refusals leave nothing behind";
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

@@ -22,8 +22,23 @@ std::string slurp (const std::string& path)
     return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
 }
 
+/** truth.json as synth-data writes it, its beats and bars only: a beat at every phase 0, four to the bar. */
+void writeTruth (const std::string& folder, int seconds, double bpm)
+{
+    std::string beats, downbeats;
+    for (int k = 0; k * 60.0 / bpm < seconds; ++k)
+    {
+        const auto t = std::to_string (k * 60.0 / bpm);
+        beats += (k ? ", " : "") + t;
+        if (k % 4 == 0)
+            downbeats += (k ? ", " : "") + t;
+    }
+    std::ofstream (folder + "/truth.json") << "{\"beats\": [" << beats << "], \"downbeats\": [" << downbeats
+                                           << "], \"meter\": [{\"start\": 0, \"conductedBeatsPerBar\": 4}]}\n";
+}
+
 /** A conductor-like clip: the right wrist swings down on each beat, the mel has an onset on each beat. */
-void writeClip (const std::string& folder, int seconds, double bpm, std::mt19937& rng)
+void writeClip (const std::string& folder, int seconds, double bpm, std::mt19937& rng, bool truth)
 {
     fs::create_directories (folder);
     const int frames = seconds * 30;
@@ -47,6 +62,8 @@ void writeClip (const std::string& folder, int seconds, double bpm, std::mt19937
     }
     writeNpy (folder + "/mel.npy", mel.data(), { frames * 3, 128 });
     writeNpy (folder + "/motion.npy", motion.data(), { frames, 13, 2 });
+    if (truth)
+        writeTruth (folder, seconds, bpm);
 }
 } // namespace
 
@@ -62,13 +79,13 @@ CommandResult runIctus (const std::string& arguments)
     return r;
 }
 
-void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds)
+void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds, bool truth)
 {
     std::mt19937 rng (7);
     const std::array<std::pair<const char*, int>, 3> splits { { { "train", train }, { "val", val }, { "test", test } } };
     for (const auto& [split, count] : splits)
         for (int k = 0; k < count; ++k)
-            writeClip (root + "/" + split + "/" + std::to_string (k), seconds, 80.0 + 10.0 * k, rng);
+            writeClip (root + "/" + split + "/" + std::to_string (k), seconds, 80.0 + 10.0 * k, rng, truth);
 }
 
 void writeClickWav (const std::string& path, double seconds, double bpm, int rate)

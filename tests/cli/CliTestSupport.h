@@ -15,8 +15,9 @@ struct CommandResult
 /** Runs `ictus <arguments>` (a shell-quoted argument string), capturing stdout and stderr. */
 CommandResult runIctus (const std::string& arguments);
 
-/** Writes a small dataset in ConductorMotion100 layout: clips of `seconds` whose motion follows a beat in the mel. */
-void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds);
+/** Writes a small dataset in ConductorMotion100 layout: clips of `seconds` whose motion follows a beat in the mel;
+    with `truth`, each folder has a truth.json with those beats, four to the bar. */
+void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds, bool truth = false);
 
 /** Writes a mono 16-bit WAV file of a click track. */
 void writeClickWav (const std::string& path, double seconds, double bpm, int sampleRate = 22050);

@@ -50,3 +50,39 @@ TEST (BeatPhase, IsZeroWithFewerThanTwoBeats)
             EXPECT_EQ (v, 0.0f);
     EXPECT_TRUE (beatPhaseFeatures ({ 0.5, 1.0 }, 0, 30.0).empty());
 }
+
+namespace
+{
+/** Feature k of frame f of barPhaseFeatures. */
+float barFeature (const std::vector<float>& features, int frame, int k)
+{
+    return features[std::size_t (frame) * barPhaseWidth + std::size_t (k)];
+}
+} // namespace
+
+TEST (BarPhase, RunsThroughTheBarAndMarksItsMeter)
+{
+    // Beats every second, 3 to a bar, the first an upbeat (index 2): at 2.0 s the second beat of the bar, a third of it.
+    BeatGrid grid { { 0.0, 1.0, 2.0, 3.0, 4.0 }, { 2, 0, 1, 2, 0 }, { 3, 3, 3, 3, 3 } };
+    const auto f = barPhaseFeatures (grid, 60, 10.0);
+    ASSERT_EQ (f.size(), 60u * barPhaseWidth);
+    const double third = 6.283185307179586 / 3.0;
+    EXPECT_NEAR (barFeature (f, 10, 0), 0.0, 1e-6) << "downbeat at 1 s";
+    EXPECT_NEAR (barFeature (f, 10, 1), 1.0, 1e-6);
+    EXPECT_NEAR (barFeature (f, 20, 0), std::sin (third), 1e-6) << "a third of the bar at 2 s";
+    EXPECT_NEAR (barFeature (f, 15, 0), std::sin (third / 2), 1e-6) << "a sixth at 1.5 s";
+    EXPECT_NEAR (barFeature (f, 50, 1), std::cos (third), 1e-6) << "a beat after the last beat, the count goes on";
+    for (int frame = 0; frame < 60; ++frame)
+    {
+        EXPECT_EQ (barFeature (f, frame, 2), 0.0f);
+        EXPECT_EQ (barFeature (f, frame, 3), 1.0f) << "3 beats to the bar at frame " << frame;
+        EXPECT_EQ (barFeature (f, frame, 4) + barFeature (f, frame, 5), 0.0f);
+    }
+}
+
+TEST (BarPhase, IsZeroWithoutBarsOrWithFewerThanTwoBeats)
+{
+    for (const BeatGrid& grid : { BeatGrid { { 0.0, 1.0, 2.0 }, {}, {} }, BeatGrid { { 1.0 }, { 0 }, { 4 } } })
+        for (float v : barPhaseFeatures (grid, 30, 10.0))
+            EXPECT_EQ (v, 0.0f);
+}

@@ -1,5 +1,5 @@
 ictus_add_test(test_metrics TORCH
-  SOURCES BeatsTest.cpp BeatsFixtureTest.cpp BeatConsistencyTest.cpp BeatPhaseTest.cpp MetricsTest.cpp
+  SOURCES BeatsTest.cpp BeatsFixtureTest.cpp BeatConsistencyTest.cpp BeatPhaseTest.cpp BeatDecoderTest.cpp MetricsTest.cpp
   LIBS ictus_metrics ictus_core)
 ictus_skip_pch(BeatsTest.cpp BeatsFixtureTest.cpp BeatConsistencyTest.cpp)
 

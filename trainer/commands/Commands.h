@@ -23,6 +23,12 @@ void addTrainDiffusionCommand (CLI::App& app);
 /** `ictus train-contrastive --data DIR --out CKPT`: the M2S-Net stage. */
 void addTrainContrastiveCommand (CLI::App& app);
 
+/** `ictus train-beats --data DIR --out CKPT`: the beat network of beat-phase models. */
+void addTrainBeatsCommand (CLI::App& app);
+
+/** `ictus attach-beats --model CKPT --beats CKPT --out CKPT`: a diffusion model finding its beats with a beat network. */
+void addAttachBeatsCommand (CLI::App& app);
+
 /** `ictus evaluate --data DIR --model CKPT`: the paper's metrics under the paper or corrected protocol. */
 void addEvaluateCommand (CLI::App& app);
 

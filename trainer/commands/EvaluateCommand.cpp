@@ -57,6 +57,7 @@ void addEvaluateCommand (CLI::App& app)
     command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
     command->add_option ("--clips", s.clips, "Evaluate only the first N clips (0 = all)")->check (CLI::NonNegativeNumber);
     command->add_flag ("!--estimated-beats", s.trueBeats, "Corrected protocol: always track the music's beats, even where truth.json has them");
+    command->add_flag ("--condition-on-true-beats", s.conditionOnTruth, "Beat-phase models follow each clip's truth.json beats instead of finding them: what a perfect beat source would reach");
     command->add_flag ("--smooth", s.presented, "Also score each generated system as generate presents it: smoothed (Savitzky-Golay 19/5) and limbs held");
     command->add_flag ("!--no-hold-limbs", s.presentation.holdLimbs, "With --smooth: smoothing only, limbs not held");
     command->add_option ("--json", args->json, "Write the results as JSON");

@@ -111,6 +111,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
         {
             options.seed = s.seed + i;
+            options.beats = s.conditionOnTruth ? e.truthBeats[i] : BeatGrid {};
             r.motions.push_back (fitLength (conductor->generate (e.mels[i], options), truth[i].frames));
         }
     }
@@ -206,7 +207,8 @@ Evaluation evaluate (const EvaluationSettings& settings)
         e.clipNames.push_back (data.clip (i).name);
         e.mels.push_back (data.readMel (i));
         truth.push_back (data.readMotion (i));
-        auto beats = settings.trueBeats ? readTruthBeats (data.clip (i).folder) : std::vector<double> {};
+        e.truthBeats.push_back (readTruthGrid (data.clip (i).folder));
+        const auto& beats = settings.trueBeats ? e.truthBeats.back().seconds : std::vector<double> {};
         e.musicBeatSeconds.push_back (beats.empty() ? musicBeats (e.mels.back()).seconds : beats);
     }
     e.systems.push_back ({ "ground truth", truth });

@@ -23,6 +23,7 @@ struct EvaluationSettings
     float guidance = 1.0f;
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
+    bool conditionOnTruth = false; ///< beat-phase models follow truth.json's beats (a perfect beat source's bound)
     bool presented = false;    ///< also score each generated system as `presentation` shows it
     Presentation presentation; ///< generate's default: smoothed, limbs held
 };
@@ -41,6 +42,7 @@ struct Evaluation
     EvaluationSettings settings;
     std::vector<std::string> clipNames;
     std::vector<MelFrames> mels;
+    std::vector<BeatGrid> truthBeats; ///< per clip, truth.json's beats and bars (none where it has none)
     std::vector<std::vector<double>> musicBeatSeconds; ///< per clip, the beats the corrected BC used
     std::vector<SystemResult> systems;                 ///< ground truth first
 };

@@ -27,6 +27,7 @@ struct DiffusionArgs
     bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
     bool rawMotion = false;                        ///< diffuse the raw coordinates, as the reference does
     bool beatPhase = false;                        ///< condition on the tracked beat phase too
+    bool barPhase = false;                         ///< and on the bar phase and meter (implies beatPhase)
     std::string beatsFrom = "tracker";             ///< --beat-phase-from: tracker, or truth where truth.json has beats
     std::pair<std::vector<float>, double> motionStats; ///< the train split's mean and scale (empty mean: raw)
 };
@@ -58,8 +59,9 @@ DiffusionModelConfig modelConfig (const DiffusionArgs& a)
     config.prediction = a.epsilon ? Prediction::epsilon : Prediction::x0;
     config.trainedFrames = windowFramesFor (a.run.windowSeconds);
     config.guidanceTrained = ! a.b4 && a.step.switches.conditionDropout > 0;
-    config.beatPhase = a.beatPhase;
-    config.denoiser.musicFeats = musicFeatureWidth + (a.beatPhase ? beatPhaseWidth : 0);
+    config.beatPhase = a.beatPhase || a.barPhase;
+    config.barPhase = a.barPhase;
+    config.denoiser.musicFeats = config.conditionWidth();
     config.motionMean = a.motionStats.first;
     config.motionScale = a.motionStats.second;
     check (config.trainedFrames <= config.denoiser.numFrames,
@@ -149,7 +151,7 @@ private:
 void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
 {
     applyPreset (args, command);
-    if (args.beatsFrom == "truth" && (! args.beatPhase || args.b10 || args.noFeatureCache))
+    if (args.beatsFrom == "truth" && (! (args.beatPhase || args.barPhase) || args.b10 || args.noFeatureCache))
         throw Error ("--beat-phase-from truth needs --beat-phase and the feature cache (not --faithful-b10 or --no-feature-cache)");
     if (args.musicEncoder.empty())
         throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
@@ -163,7 +165,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     torch::manual_seed (args.run.seed); // the initial weights, too, follow --seed
     DiffusionTask task (args);
     args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
-                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase }, { "beat_phase_from", args.beatsFrom }, { "condition_dropout", args.step.switches.conditionDropout },
+                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase || args.barPhase }, { "bar_phase", args.barPhase }, { "beat_phase_from", args.beatsFrom }, { "condition_dropout", args.step.switches.conditionDropout },
                         { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
                                        { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
                                        { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
@@ -194,6 +196,7 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_flag ("--raw-motion", args->rawMotion, "Diffuse the raw coordinates (the reference; --preset paper) instead of the train split's motion normalized to unit scale");
     command->add_flag ("--no-feature-cache", args->noFeatureCache, "Run the music encoder on every window instead of caching each clip's features once (memory: 0.46 MB per minute of data)");
     command->add_flag ("--beat-phase", args->beatPhase, "Condition on the music's tracked beat phase as well as the music encoder's features (not in the paper: its encoder sees +-0.2 s, too little to know where the beat is)");
+    command->add_flag ("--bar-phase", args->barPhase, "Condition on the bar phase and meter too (implies --beat-phase): which way each beat goes; the bars come from truth.json (--beat-phase-from truth) or a beat network (attach-beats)");
     command->add_option ("--beat-phase-from", args->beatsFrom, "With --beat-phase: the beats training takes the phase from, tracker (as generation) or truth (a synthetic clip's truth.json beats, tracked elsewhere)")
         ->check (CLI::IsMember ({ "tracker", "truth" }))->capture_default_str();
     command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");

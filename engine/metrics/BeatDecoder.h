@@ -1,0 +1,43 @@
+#pragma once
+
+#include "core/Types.h"
+
+#include <vector>
+
+// Beats and bars from a beat network's activations, by Viterbi decoding of a bar-pointer-like hidden Markov
+// model (after Krebs, Boeck and Widmer 2015, as madmom's DBNBeatTracker and BarTracker do): the state is the beat
+// period and the position in the beat, so the tempo may change from beat to beat, unlike librosa's tracker, which
+// keeps one tempo for the whole piece.
+
+namespace ictus
+{
+
+/** Settings of the beat decoder. */
+struct BeatDecoderOptions
+{
+    double fps = layout::motionFps; ///< activation frames per second
+    int substeps = 3;               ///< positions per activation frame (periods in 1/90 s at 30 fps)
+    double minBpm = 40.0, maxBpm = 210.0;
+    double tempoChange = 100.0;     ///< period change from one beat to the next costs exp(-tempoChange |ratio - 1|)
+    double beatShare = 16.0;        ///< a non-beat position observes (1 - activation) / (beatShare - 1)
+};
+
+/** The beat times (seconds, ascending) of beat activations in [0, 1] at options.fps: the most likely path
+    through the states (period, position in the beat); a beat wherever the path starts a beat. At least two
+    frames are needed for any beat. */
+std::vector<double> decodeBeats (const std::vector<float>& activation, const BeatDecoderOptions& options = {});
+
+/** Settings of the bar decoder. */
+struct BarDecoderOptions
+{
+    std::vector<int> meters { 2, 3, 4, 6 }; ///< the conducted beats per bar that may occur
+    double meterChange = 0.02;              ///< the probability that a bar starts in another meter
+};
+
+/** The beats' places in their bars from downbeat activations at fps: Viterbi over (beats per bar, index in bar),
+    each beat observing the downbeat activation at its time (the largest within +-1 frame). Returns the grid with
+    indexInBar and beatsPerBar filled (none without beats). */
+BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& downbeat, double fps = layout::motionFps,
+                     const BarDecoderOptions& options = {});
+
+} // namespace ictus

@@ -1,0 +1,96 @@
+// The beat and bar decoders on activations made from known beats: a steady tempo, a tempo that doubles, a meter
+// that changes, silence.
+#include "metrics/BeatDecoder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace ictus;
+
+namespace
+{
+/** Activations at 30 fps: `peak` on the frame nearest each time (half on its neighbours), `floor` elsewhere. */
+std::vector<float> activationFor (const std::vector<double>& times, int frames, float peak = 0.9f, float floor = 0.02f)
+{
+    std::vector<float> a (std::size_t (frames), floor);
+    for (double t : times)
+    {
+        const int f = int (std::lround (t * 30.0));
+        for (int g = f - 1; g <= f + 1; ++g)
+            if (g >= 0 && g < frames)
+                a[std::size_t (g)] = std::max (a[std::size_t (g)], g == f ? peak : peak / 2);
+    }
+    return a;
+}
+
+/** How many of `expected` have a decoded beat within `tolerance` seconds. */
+int matched (const std::vector<double>& expected, const std::vector<double>& decoded, double tolerance)
+{
+    int n = 0;
+    for (double e : expected)
+        for (double d : decoded)
+            if (std::abs (d - e) <= tolerance)
+            {
+                ++n;
+                break;
+            }
+    return n;
+}
+} // namespace
+
+TEST (BeatDecoder, FindsTheBeatsOfASteadyTempo)
+{
+    std::vector<double> beats;
+    for (double t = 0.5; t < 20.0; t += 0.52) // 115.4 BPM: 15.6 frames, not a whole number of them
+        beats.push_back (t);
+    const auto decoded = decodeBeats (activationFor (beats, 600));
+    EXPECT_GE (matched (beats, decoded, 0.04), int (beats.size()) - 1);
+    EXPECT_LE (decoded.size(), beats.size() + 1);
+}
+
+TEST (BeatDecoder, FollowsATempoThatDoublesOverThePiece)
+{
+    // 70 BPM to 140 BPM over 40 s (librosa's tracker keeps one tempo per piece).
+    std::vector<double> beats;
+    for (double t = 0.4; t < 40.0; t += 60.0 / (70.0 + 70.0 * t / 40.0))
+        beats.push_back (t);
+    const auto decoded = decodeBeats (activationFor (beats, 1200));
+    EXPECT_GE (matched (beats, decoded, 0.05), int (beats.size() * 95 / 100)) << decoded.size() << " decoded of " << beats.size();
+    EXPECT_LE (decoded.size(), beats.size() + 2);
+}
+
+TEST (BeatDecoder, GivesNoBeatsForTooShortAnInputAndRefusesBadSettings)
+{
+    EXPECT_TRUE (decodeBeats ({}).empty());
+    EXPECT_TRUE (decodeBeats ({ 0.9f }).empty());
+    BeatDecoderOptions bad;
+    bad.maxBpm = bad.minBpm;
+    EXPECT_THROW (decodeBeats (std::vector<float> (100, 0.1f), bad), std::exception);
+}
+
+TEST (BarDecoder, FindsTheDownbeatsThroughAMeterChange)
+{
+    // 24 beats a second apart: four bars of 3 (a downbeat every third beat), then three bars of 4.
+    std::vector<double> beats, downbeats;
+    std::vector<int> index, perBar;
+    for (int b = 0; b < 24; ++b)
+    {
+        beats.push_back (1.0 + b);
+        const int bar = b < 12 ? 3 : 4, i = b < 12 ? b % 3 : (b - 12) % 4;
+        index.push_back (i);
+        perBar.push_back (bar);
+        if (i == 0)
+            downbeats.push_back (beats.back());
+    }
+    const auto grid = decodeBars (beats, activationFor (downbeats, 800, 0.8f, 0.1f));
+    ASSERT_TRUE (grid.hasBars());
+    EXPECT_EQ (grid.indexInBar, index);
+    EXPECT_EQ (grid.beatsPerBar, perBar);
+}
+
+TEST (BarDecoder, LeavesTheBarsUnknownWithoutBeatsOrActivations)
+{
+    EXPECT_FALSE (decodeBars ({}, std::vector<float> (30, 0.5f)).hasBars());
+    EXPECT_FALSE (decodeBars ({ 0.5, 1.0 }, {}).hasBars());
+}
