@@ -14,7 +14,8 @@ CONTRASTIVE_STEPS=${CONTRASTIVE_STEPS:-218}
 FEATURE_STEPS=${FEATURE_STEPS:-100}
 DIFFUSION_STEPS=${DIFFUSION_STEPS:-1500}
 LOCAL_KERNEL=${LOCAL_KERNEL:-0}  # frames of the denoiser's temporal convolution after each layer (0: the reference layout, as bundled)
-BEAT_PHASE=${BEAT_PHASE:-1}      # 1: condition on the beat phase too (train-diffusion --beat-phase), as bundled; 0: the reference's condition
+BEAT_PHASE=${BEAT_PHASE:-2}      # 2: beat and bar phase (--bar-phase), as bundled; 1: beat phase only (--beat-phase); 0: the reference's condition
+BEAT_STEPS=${BEAT_STEPS:-6000}   # steps of the beat network that finds the condition's beats and bars (train-beats)
 BEAT_FROM=${BEAT_FROM:-truth}    # where training takes the beats from: truth (truth.json, as bundled) or tracker (as generation does)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
@@ -28,8 +29,14 @@ $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --resu
 $ictus train-diffusion --data "$work/data" --music-encoder "$work/m2snet.ictus" --out "$work/default.ictus" --resume \
   --steps "$DIFFUSION_STEPS" --layers 4 --positions 180 --window 6 --batch 16 --lr 5e-4 --ema 0.995 --w-feat 0 \
   --seed "$SEED" --checkpoint-every 250 --val-every 250 --log-every 50 --local-kernel "$LOCAL_KERNEL" \
-  $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase --beat-phase-from "$BEAT_FROM")
+  $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase --beat-phase-from "$BEAT_FROM") $([ "$BEAT_PHASE" = 2 ] && echo --bar-phase --beat-phase-from "$BEAT_FROM")
 $ictus strip "$work/default.ictus" --out "$work/default-inference.ictus" $WEIGHTS
+if [ "$BEAT_PHASE" != 0 ]; then
+  # The beat network on the same data's true beats and downbeats, then put into the model (it finds the condition's beats).
+  $ictus train-beats --data "$work/data" --out "$work/beats.ictus" --resume --steps "$BEAT_STEPS" --channels 48 --layers 8 \
+    --seed "$SEED" --threads 1 --val-every 500 --checkpoint-every 500 --log-every 100
+  $ictus attach-beats --model "$work/default-inference.ictus" --beats "$work/beats.ictus" --out "$work/default-inference.ictus"
+fi
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
   --steps 20 --smooth --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
 # The same with guidance 2.5, as generate and the plugin use this model by default (the model card's first row).

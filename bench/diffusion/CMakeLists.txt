@@ -2,3 +2,8 @@ add_executable(bench_diffusion DiffusionBench.cpp)
 target_link_libraries(bench_diffusion PRIVATE ictus_diffusion benchmark::benchmark)
 ictus_link_torch(bench_diffusion PRIVATE)
 ictus_warnings(bench_diffusion)
+
+add_executable(bench_beat_source BeatSourceBench.cpp)
+target_link_libraries(bench_beat_source PRIVATE ictus_diffusion benchmark::benchmark)
+ictus_link_torch(bench_beat_source PRIVATE)
+ictus_warnings(bench_beat_source)

@@ -18,7 +18,8 @@ struct BeatDecoderOptions
     double fps = layout::motionFps; ///< activation frames per second
     int substeps = 3;               ///< positions per activation frame (periods in 1/90 s at 30 fps)
     double minBpm = 40.0, maxBpm = 210.0;
-    double tempoChange = 100.0;     ///< period change from one beat to the next costs exp(-tempoChange |ratio - 1|)
+    double tempoChange = 30.0;      ///< period change from one beat to the next costs exp(-tempoChange |ratio - 1|);
+                                    ///< 30 found the synthetic val split's beats with F 0.83 (100, madmom's: 0.78; 300: 0.70)
     double beatShare = 16.0;        ///< a non-beat position observes (1 - activation) / (beatShare - 1)
 };
 
