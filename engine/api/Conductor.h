@@ -30,9 +30,10 @@ struct GenerateOptions
                     ///< beat-phase model follows them; none = the model finds the beats
 };
 
-/** The guidance scale to use with a model trained for guidance when the user names none. On the bundled model's
-    test split (as shown): BC 0.467 against 0.426 unguided, FGD 11.3 against 11.8; 4 and 6 gave BC 0.45 with worse FGD. */
-constexpr float suggestedGuidance = 2.5f;
+/** The guidance scale to use with a model trained for guidance when the user names none. Chosen on the bundled
+    model's val split (as shown): BC 0.663 against 0.635 at 1.5 and 0.667 at 2.5, FGD 10.2 against 10.8 and 11.4,
+    Diversity 98 % of the ground truth's (105 % at 2.5). */
+constexpr float suggestedGuidance = 2.0f;
 
 /** Called from the generating thread with the fraction done, 0..1 (monotonic, at least once per window). */
 using GenerateProgress = std::function<void (double)>;

@@ -1,4 +1,5 @@
 #include "CliTestSupport.h"
+#include "api/Conductor.h"
 #include "TestSupport.h"
 #include "core/NpyTensor.h"
 #include "data/Skeleton.h"
@@ -111,7 +112,9 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     for (auto ext : { ".npy", ".json", ".glb", ".mp4", ".report.html", ".beats.svg" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
     EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
-    EXPECT_NE (gen.out.find ("guidance 2.5;"), std::string::npos) << "a model trained for guidance is guided by default\n" << gen.out;
+    char guided[32];
+    std::snprintf (guided, sizeof (guided), "guidance %g;", double (suggestedGuidance));
+    EXPECT_NE (gen.out.find (guided), std::string::npos) << "a model trained for guidance is guided by default\n" << gen.out;
     std::ifstream svg (dir + "/g/clicks.beats.svg");
     const std::string timeline ((std::istreambuf_iterator<char> (svg)), std::istreambuf_iterator<char>());
     EXPECT_EQ (timeline.rfind ("<svg xmlns", 0), 0u) << "a standalone SVG file";
@@ -196,6 +199,7 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     EXPECT_NE (info.out.find ("\"bar_phase\": true"), std::string::npos) << info.out;
     EXPECT_NE (info.out.find ("\"music_feats\": 73"), std::string::npos) << info.out;
     EXPECT_NE (info.out.find ("\"channels\": 8"), std::string::npos) << "the beat network's config\n" << info.out;
+    EXPECT_NE (info.out.find ("\"total_steps\": 3"), std::string::npos) << "and how it was trained\n" << info.out;
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/with.ictus --out " + dir + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;

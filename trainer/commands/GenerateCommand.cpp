@@ -115,7 +115,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
     command->add_option ("--out", args->out, "Folder to write the results to")->required();
     command->add_option ("--steps", args->options.steps, "DDIM steps (1..1000)")->check (CLI::Range (1, 1000))->capture_default_str();
-    command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none; default 2.5 for a model trained for guidance, as the bundled one, else 1)");
+    command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the bundled one, else 1)");
     command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);

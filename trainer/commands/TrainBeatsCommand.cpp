@@ -108,7 +108,7 @@ void attachBeats (const std::string& modelPath, const std::string& beatsPath, co
     model.tensors = std::move (tensors);
     model.config = config.toJson();
     model.metadata["beat_net"] = { { "from", beatsPath.substr (beatsPath.find_last_of ('/') + 1) }, { "sha256", beats.contentHash },
-                                   { "recipe", beats.metadata.value ("recipe", nlohmann::json()) }, { "step", beats.metadata.value ("step", nlohmann::json()) } };
+                                   { "training", beats.metadata.value ("training", nlohmann::json()) } };
     diffusionModelFrom (model); // refuses a mismatch before anything is written
     saveCheckpoint (out, model);
     std::printf ("wrote %s: %s finding its beats with %s (sha256 %s)\n", out.c_str(), modelPath.c_str(), beatsPath.c_str(), model.contentHash.c_str());
