@@ -9,7 +9,7 @@ foreach(module audio data models diffusion metrics api)
 endforeach()
 
 add_library(ictus_engine INTERFACE)
-foreach(module core core_torch audio data loader models diffusion metrics api)
+foreach(module core core_torch audio data loader models diffusion beat_consistency metrics api)
   if(TARGET ictus_${module})
     target_link_libraries(ictus_engine INTERFACE ictus_${module})
   endif()

@@ -26,7 +26,8 @@ target_compile_definitions(test_plugin_vst3 PRIVATE
   ICTUS_VST3_BUNDLE="${ICTUS_VST3_BUNDLE}")
 find_package(X11 REQUIRED)
 target_link_libraries(test_plugin_vst3 PRIVATE
-  juce::juce_audio_processors juce::juce_recommended_config_flags X11::X11 GTest::gtest_main)
+  juce::juce_audio_processors juce::juce_recommended_config_flags X11::X11 GTest::gtest_main
+  ictus_beat_consistency) # torch-free: the host test checks the motion's beats without linking libtorch
 add_dependencies(test_plugin_vst3 ictus_plugin_VST3)
 if(TARGET ictus_plugin_default_model)
   add_dependencies(test_plugin_vst3 ictus_plugin_default_model)

@@ -3,6 +3,8 @@
 // wait for motion, save and restore state, open the editor under Xvfb and write a snapshot PNG.
 
 #include "PluginState.h"
+#include "metrics/BeatConsistency.h"
+#include "metrics/Beats.h"
 
 #include <juce_audio_processors/juce_audio_processors.h>
 
@@ -207,6 +209,34 @@ TEST_P (Vst3RateBlock, ProcessesRealtimeAndOfflineAndGeneratesMotion)
 
 INSTANTIATE_TEST_SUITE_P (Vst3, Vst3RateBlock,
                           ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0), ::testing::Values (1, 64, 512, 4096)));
+
+TEST (Vst3, TheMotionsBeatsFallOnTheMusicsBeats)
+{
+    // 20 s of the 120 bpm click music through the bundled default model: the motion's beats (its speed minima, as
+    // the metric takes them) must lie clearly closer to the clicks than to the off-beats between them (for motion
+    // that ignored the music both would score alike). The saved motion is the raw samples, whose per-frame noise
+    // adds speed minima; the editor shows it smoothed (on the synthetic test split: BC 0.53 raw, 0.71 smoothed).
+    PlayHead head;
+    auto plugin = playedFor (head, 20);
+    ASSERT_TRUE (plugin != nullptr);
+    const auto motion = stateOf (*plugin).motion;
+    ASSERT_EQ (motion.frames, 600);
+    const auto beats = ictus::motionBeats (motion);
+    std::vector<double> clicks, offBeats;
+    for (double t = 0.5; t < 19.5; t += 0.5)
+    {
+        clicks.push_back (t);
+        offBeats.push_back (t + 0.25);
+    }
+    const auto onClicks = ictus::beatConsistencyCorrected (clicks, beats.seconds);
+    const auto onOffBeats = ictus::beatConsistencyCorrected (offBeats, beats.seconds);
+    std::printf ("motion beats %zu for %zu clicks: BC music->motion %.3f, motion->music %.3f; against the off-beats %.3f, %.3f\n",
+                 beats.seconds.size(), clicks.size(), onClicks.musicToMotion.score, onClicks.motionToMusic.score,
+                 onOffBeats.musicToMotion.score, onOffBeats.motionToMusic.score);
+    EXPECT_GT (onClicks.motionToMusic.score, onOffBeats.motionToMusic.score + 0.15) << "motion beats fall on clicks, not between";
+    EXPECT_GT (onClicks.musicToMotion.score, onOffBeats.musicToMotion.score + 0.1) << "clicks have motion beats, off-beats fewer";
+    plugin->setPlayHead (nullptr);
+}
 
 TEST (Vst3, SavedStateRestoresInANewInstance)
 {
