@@ -14,12 +14,21 @@ namespace ictus
 {
 namespace
 {
-/** A grid's beats moved by `by` seconds (bars kept). */
-BeatGrid shifted (BeatGrid grid, double by)
+/** A grid's beats (and bars) moved by `by` seconds, without those that then fall before `from`. */
+BeatGrid shifted (const BeatGrid& grid, double by, double from)
 {
-    for (double& t : grid.seconds)
-        t += by;
-    return grid;
+    BeatGrid out;
+    for (std::size_t i = 0; i < grid.seconds.size(); ++i)
+        if (grid.seconds[i] + by >= from)
+        {
+            out.seconds.push_back (grid.seconds[i] + by);
+            if (grid.hasBars())
+            {
+                out.indexInBar.push_back (grid.indexInBar[i]);
+                out.beatsPerBar.push_back (grid.beatsPerBar[i]);
+            }
+        }
+    return out;
 }
 } // namespace
 
@@ -106,12 +115,14 @@ MusicFeaturizer DiffusionModelImpl::featurizer()
 
 BeatGrid DiffusionModelImpl::findBeats (const float* mel, int frames, BeatGrid given)
 {
+    const bool needBars = config.barPhase && ! given.hasBars();
+    if (! given.seconds.empty() && (! needBars || ! beat_net))
+        return given;
     if (! beat_net)
-        return given.seconds.empty() ? BeatGrid { beatTrack (onsetStrength (mel, frames, layout::melBins), conditionTracker()).seconds } : given;
+        return BeatGrid { beatTrack (onsetStrength (mel, frames, layout::melBins), conditionTracker()).seconds };
     const auto a = beat_net->activations (mel, frames);
-    if (given.hasBars() || ! config.barPhase)
-        return given.seconds.empty() ? BeatGrid { decodeBeats (a.beat) } : given;
-    return decodeBars (given.seconds.empty() ? decodeBeats (a.beat) : given.seconds, a.downbeat);
+    auto beats = given.seconds.empty() ? decodeBeats (a.beat) : given.seconds;
+    return needBars ? decodeBars (std::move (beats), a.downbeat) : BeatGrid { std::move (beats) };
 }
 
 torch::Tensor DiffusionModelImpl::beatRows (const BeatGrid& grid, int frames) const
@@ -128,10 +139,10 @@ torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromF
 {
     if (! config.beatPhase)
         return {};
-    const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, total);
+    const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, mel.frames / 3);
     check (std::is_sorted (given.seconds.begin(), given.seconds.end()), "beat phase: the given beats are not in ascending order");
     const double offset = first / double (layout::motionFps);
-    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shifted (given, -offset));
+    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shifted (given, -offset, -1.0));
     auto out = torch::zeros ({ total, beatPhaseWidth + (config.barPhase ? barPhaseWidth : 0) });
     out.narrow (0, first, total - first).copy_ (beatRows (grid, total - first));
     return out;

@@ -68,8 +68,8 @@ struct DiffusionModelImpl : torch::nn::Module
     /** The per-frame condition that depends on the whole piece: (ceil(frames / 3), 3 or 9) beat (and bar) phase for
         a beat-phase model, undefined otherwise. With `fromFrame` > 0 only the music from trackingContext frames
         before it is tracked (an extension: tracking a whole hour again took 9 s) and the rows before that stay 0.
-        Given beats (from the piece's start: a DAW's tempo map, a beat file) are followed instead of found; their
-        bars, when not given, come from the beat network. */
+        Given beats (from the piece's start: a DAW's tempo map, a beat file) are followed instead of found (those
+        more than 1 s before the tracked music are dropped); their bars, when not given, come from the beat network. */
     torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0, const BeatGrid& given = {});
 
     /** The beats (and, with a beat network and bar phase, bars) of `frames` mel rows: the beat network decoded when

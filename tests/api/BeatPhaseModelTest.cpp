@@ -163,6 +163,24 @@ TEST (BeatPhaseModel, GivenBeatsAreFollowedAndTheirBarsFoundWhenNotGiven)
     EXPECT_THROW (conductor->generate (mel, o), Error) << "beats out of order";
 }
 
+TEST (BeatPhaseModel, AnExtensionFollowsGivenBeatsAsTheWholePieceDoes)
+{
+    auto model = barPhaseModel();
+    const auto mel = clickMel (90);
+    BeatGrid given;
+    for (int b = 0; b * 0.6 < 90.0; ++b)
+    {
+        given.seconds.push_back (0.3 + b * 0.6);
+        given.indexInBar.push_back (b % 4);
+        given.beatsPerBar.push_back (4);
+    }
+    const auto whole = model->pieceFeatures (mel, 0, given), extension = model->pieceFeatures (mel, 2000, given);
+    const int first = 2000 - DiffusionModelImpl::trackingContext;
+    EXPECT_TRUE (torch::allclose (extension.narrow (0, first, 2700 - first), whole.narrow (0, first, 2700 - first), 0.0, 1e-5))
+        << "the given beats, moved to the tracked music's start, give the same rows";
+    EXPECT_EQ (extension.narrow (0, 0, first).abs().max().item<float>(), 0.0f);
+}
+
 TEST (BeatPhaseModel, BarPhaseWithoutBeatPhaseOrWithTheWrongWidthIsRefused)
 {
     auto json = barPhaseModel()->config.toJson();
