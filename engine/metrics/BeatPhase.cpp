@@ -77,10 +77,14 @@ BeatTrackerOptions conditionTracker()
     return o;
 }
 
+std::vector<double> conditionBeats (const float* mel, int frames)
+{
+    return beatTrack (onsetStrength (mel, frames, layout::melBins), conditionTracker()).seconds;
+}
+
 std::vector<float> beatPhaseFeatures (const float* mel, int frames)
 {
-    const auto beats = beatTrack (onsetStrength (mel, frames, layout::melBins), conditionTracker());
-    return beatPhaseFeatures (beats.seconds, (frames + 2) / 3, layout::motionFps);
+    return beatPhaseFeatures (conditionBeats (mel, frames), (frames + 2) / 3, layout::motionFps);
 }
 
 std::vector<float> beatPhaseFeatures (const MelFrames& mel)

@@ -32,6 +32,10 @@ std::vector<float> barPhaseFeatures (const BeatGrid& grid, int frames, double fp
     orchestral tempo bends and conductors beat slow music in slow beats. */
 BeatTrackerOptions conditionTracker();
 
+/** The beats (seconds) of `frames` row-major 128-bin mel rows as the condition tracks them without a beat network:
+    onset strength, then librosa's tracker with conditionTracker. */
+std::vector<double> conditionBeats (const float* mel, int frames);
+
 /** beatPhaseFeatures of a 90 Hz mel's beats tracked with conditionTracker, at the motion rate (30 Hz, ceil(mel / 3) frames). */
 std::vector<float> beatPhaseFeatures (const MelFrames& mel);
 

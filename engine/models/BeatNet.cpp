@@ -1,6 +1,7 @@
 #include "models/BeatNet.h"
 
 #include "core/Error.h"
+#include "core/Types.h"
 
 #include <cmath>
 
@@ -8,7 +9,7 @@ namespace ictus
 {
 namespace
 {
-constexpr int melBins = 128, melPerFrame = 3;
+constexpr int melBins = layout::melBins, melPerFrame = layout::melPerMotion;
 
 /** (B, Tm, 128) -> (B, 768, ceil(Tm / 3)): each motion frame's three mel rows and their positive differences to
     the row before (spectral flux, the onset cue), the last row repeated to fill the final frame. */
@@ -101,7 +102,7 @@ torch::Tensor beatTargets (const std::vector<double>& beatSeconds, const std::ve
     for (int channel = 0; channel < 2; ++channel)
         for (double seconds : *events[channel])
         {
-            const int frame = int (std::lround (seconds * 30.0));
+            const int frame = int (std::lround (seconds * layout::motionFps));
             for (int f = frame - 1; f <= frame + 1; ++f)
                 if (f >= 0 && f < frames)
                     t[f][channel] = std::max (t[f][channel], f == frame ? 1.0f : 0.5f);
