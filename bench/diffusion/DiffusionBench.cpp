@@ -1,6 +1,8 @@
 // The paper preset on this machine, batch 1: one denoiser call on 1800 frames (conditional, as in the sampler's
 // inner loop) with GFLOP/s, and a whole 50-step guided generation of 60 s of music (music encoder included), in
 // fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
+// The second argument asks for the stylization products in bfloat16 (what ictus generate and the plugin use where
+// the CPU multiplies bfloat16 natively; counter bf16 says whether it was granted).
 // Calls run as the sampler runs them (ScopedBlasThreading: libtorch's pool at one thread, OpenBLAS at all cores).
 // stylizationGemm is the call's largest matrix products alone (one per layer, each small enough for malloc to
 // reuse its output); unconditionalCall is a call whose stylization is one row (the unconditional condition has no
@@ -50,6 +52,7 @@ void denoiserCall (benchmark::State& state)
     auto cond = m->denoiser->encode (torch::randn ({ 1, T, 64 }));
     auto x = torch::randn ({ 1, T, 26 });
     auto t = torch::tensor ({ int64_t (500) });
+    const bool bfloat16 = m->denoiser->useBfloat16Stylization (state.range (1) != 0);
     ScopedBlasThreading blasFirst; // as the sampler runs it
     m->denoiser->forward (x, t, cond); // warm-up: fused weights, allocator
     for (auto _ : state)
@@ -58,6 +61,8 @@ void denoiserCall (benchmark::State& state)
     state.counters["GFLOP"] = flops / 1e9;
     state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000); // per wall second (UseRealTime)
     state.counters["intra_op"] = torch::get_num_threads(); // libtorch's pool; OpenBLAS keeps its own threads
+    state.counters["bf16"] = bfloat16; // the stylization products in bfloat16 (granted on native-bfloat16 CPUs only)
+    m->denoiser->useBfloat16Stylization (false);
 }
 
 void unconditionalCall (benchmark::State& state)
@@ -82,6 +87,7 @@ void generate60s (benchmark::State& state)
     o.sample.steps = 50;
     o.sample.guidance = 2.5;
     o.window = static_cast<int> (state.range (0));
+    state.counters["bf16"] = m->denoiser->useBfloat16Stylization (state.range (1) != 0);
     for (auto _ : state)
         benchmark::DoNotOptimize (generateLongForm (m->denoiser, m->diffusion, m->featurizer(), mel, {}, o));
     const auto plan = planWindows (0, 1800, o.window, o.overlapFrames());
@@ -90,6 +96,7 @@ void generate60s (benchmark::State& state)
         frames += w.end - w.start;
     state.counters["windows"] = static_cast<double> (plan.size());
     state.counters["frames_denoised"] = frames; // 1800 in one window; overlaps are denoised twice
+    m->denoiser->useBfloat16Stylization (false);
 }
 
 /** The stylization GEMMs alone: per layer, silu(emb) (T, 512) x that layer's fused emb weights (512, 3 x 2 D), the
@@ -99,11 +106,16 @@ void stylizationGemm (benchmark::State& state)
     setThreadCount();
     const auto& c = paperModel()->config.denoiser;
     const int64_t T = state.range (0), width = 3 * 2 * c.latent;
-    auto act = torch::randn ({ T, c.timeEmbed() }), weight = torch::randn ({ c.timeEmbed(), width }), bias = torch::randn ({ width });
+    const auto type = state.range (1) != 0 && nativeBfloat16() ? torch::kBFloat16 : torch::kFloat32;
+    auto act = torch::randn ({ T, c.timeEmbed() }), weight = torch::randn ({ c.timeEmbed(), width }).to (type), bias = torch::randn ({ width }).to (type);
     ScopedBlasThreading blasFirst;
     for (auto _ : state)
+    {
+        const auto a = act.to (type); // once per call, as the denoiser converts silu(emb)
         for (int layer = 0; layer < c.layers; ++layer)
-            benchmark::DoNotOptimize (torch::addmm (bias, act, weight));
+            benchmark::DoNotOptimize (torch::addmm (bias, a, weight).to (torch::kFloat32));
+    }
+    state.counters["bf16"] = type == torch::kBFloat16;
     const double flops = 2.0 * double (T) * c.timeEmbed() * double (width) * c.layers;
     state.counters["GFLOP"] = flops / 1e9;
     state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
@@ -119,9 +131,9 @@ void musicEncoder60s (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (denoiserCall)->Arg (1800)->Arg (900)->Unit (benchmark::kMillisecond)->MinTime (3.0)->UseRealTime();
-BENCHMARK (stylizationGemm)->Arg (1800)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
+BENCHMARK (denoiserCall)->Args ({ 1800, 0 })->Args ({ 1800, 1 })->Args ({ 900, 0 })->Unit (benchmark::kMillisecond)->MinTime (3.0)->UseRealTime();
+BENCHMARK (stylizationGemm)->Args ({ 1800, 0 })->Args ({ 1800, 1 })->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3)->UseRealTime();
-BENCHMARK (generate60s)->Arg (900)->Arg (1800)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
+BENCHMARK (generate60s)->Args ({ 900, 0 })->Args ({ 1800, 0 })->Args ({ 1800, 1 })->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK_MAIN();

@@ -154,6 +154,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     auto mel = fromMel (melSoFar);
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     auto o = longFormOptions (options, impl->model->config);
+    impl->model->denoiser->useBfloat16Stylization (options.bfloat16);
     auto xy = generateLongForm (impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
                                 { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, options.beats));
     auto out = toMotion (impl->model->denormalizeMotion (xy));

@@ -28,6 +28,9 @@ struct GenerateOptions
                                     ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
     BeatGrid beats; ///< the music's beats (and bars) from the mel's start (a DAW's tempo map, a beat file): a
                     ///< beat-phase model follows them; none = the model finds the beats
+    bool bfloat16 = true; ///< the denoiser's stylization products in bfloat16 where the CPU multiplies it natively
+                          ///< (nativeBfloat16): a conditional call ~20 % faster, the motion within ~1e-3 of
+                          ///< float32's; false (or any other CPU): float32 throughout, as the reference
 };
 
 /** The guidance scale to use with a model trained for guidance when the user names none. Chosen on the bundled

@@ -26,4 +26,8 @@ private:
 /** The number of hardware threads of this machine (at least 1). */
 int hardwareThreads();
 
+/** Whether this CPU multiplies bfloat16 matrices natively (x86 AVX512-BF16), where they run about 3x faster than
+    float32 ones; elsewhere bfloat16 products are emulated and slower, so callers keep float32. */
+bool nativeBfloat16();
+
 } // namespace ictus

@@ -1,6 +1,7 @@
 #include "diffusion/Denoiser.h"
 
 #include "core/Error.h"
+#include "core/Threads.h"
 
 #include <cmath>
 
@@ -251,6 +252,8 @@ void DenoiserImpl::fuseEmbWeights()
 {
     fusedEmbWeights.clear();
     fusedEmbBiases.clear();
+    fusedEmbWeights16.clear();
+    fusedEmbBiases16.clear();
     for (size_t i = 0; i < layers.size(); ++i)
     {
         std::vector<torch::Tensor> w, b;
@@ -261,7 +264,10 @@ void DenoiserImpl::fuseEmbWeights()
         }
         fusedEmbWeights.push_back (torch::cat (w, 0).t().contiguous());
         fusedEmbBiases.push_back (torch::cat (b, 0));
+        fusedEmbWeights16.push_back (fusedEmbWeights.back().to (torch::kBFloat16));
+        fusedEmbBiases16.push_back (fusedEmbBiases.back().to (torch::kBFloat16));
     }
+
     fusedVersion = embWeightsVersion();
 }
 
@@ -274,10 +280,17 @@ bool DenoiserImpl::prepareFusedEmb()
     return true;
 }
 
-std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& act, size_t layer, bool fused)
+std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& act, const torch::Tensor& act16,
+                                                            size_t layer, bool fused)
 {
+    const auto rows = [&] (const torch::Tensor& a) { return a.reshape ({ -1, a.size (-1) }); };
+    if (fused && act16.defined())
+        return torch::addmm (fusedEmbBiases16[layer], rows (act16), fusedEmbWeights16[layer])
+            .to (torch::kFloat32)
+            .view ({ act.size (0), act.size (1), -1 })
+            .chunk (3, -1);
     if (fused)
-        return torch::addmm (fusedEmbBiases[layer], act.reshape ({ -1, act.size (-1) }), fusedEmbWeights[layer])
+        return torch::addmm (fusedEmbBiases[layer], rows (act), fusedEmbWeights[layer])
             .view ({ act.size (0), act.size (1), -1 })
             .chunk (3, -1);
     std::vector<torch::Tensor> params;
@@ -300,9 +313,10 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
     auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
     auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
     const bool fused = prepareFusedEmb();
+    const auto act16 = fused && bfloat16Stylization && act.size (1) > 1 ? act.to (torch::kBFloat16) : torch::Tensor();
     for (size_t i = 0; i < layers.size(); ++i)
     {
-        auto styl = stylizationParams (act, i, fused); // per layer: its (T, 6 D) product stays small and reused by malloc
+        auto styl = stylizationParams (act, act16, i, fused); // per layer: its (T, 6 D) product stays small and reused by malloc
         h = layers[i]->sa_block (h, styl[0], m);
         h = layers[i]->ca_block (h, styl[1], cond.crossContext[i]);
         h = layers[i]->ffn (h, styl[2]);
@@ -310,6 +324,12 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
             h = layers[i]->local_mix (h, m);
     }
     return out (h);
+}
+
+bool DenoiserImpl::useBfloat16Stylization (bool wanted)
+{
+    bfloat16Stylization = wanted && nativeBfloat16() && out->weight.device().is_cpu();
+    return bfloat16Stylization;
 }
 
 int64_t DenoiserImpl::parameterCount() const

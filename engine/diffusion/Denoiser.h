@@ -150,6 +150,11 @@ struct DenoiserImpl : torch::nn::Module
     /** The number of trainable parameters. */
     int64_t parameterCount() const;
 
+    /** Asks for the stylization products (most of a call's arithmetic) in bfloat16 outside grad mode: granted only
+        on a CPU that multiplies bfloat16 natively (nativeBfloat16) with the weights on the CPU. Returns whether it
+        is in use. Off by default: the reference's arithmetic is float32 throughout. */
+    bool useBfloat16Stylization (bool wanted);
+
     DenoiserConfig config;
     torch::Tensor sequence_embedding;
     torch::nn::Linear joint_embed { nullptr }, proj { nullptr }, linear { nullptr }, out { nullptr };
@@ -159,12 +164,14 @@ struct DenoiserImpl : torch::nn::Module
 
 private:
     bool prepareFusedEmb(); ///< outside grad mode: (re)fuses the emb weights if stale and returns true
-    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, size_t layer, bool fused);
+    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, const torch::Tensor& act16, size_t layer, bool fused);
     MusicCondition conditionFrom (const torch::Tensor& m);
     std::vector<torch::nn::Linear> embLinears (size_t layer) const;
     int64_t embWeightsVersion() const;
     void fuseEmbWeights();
     std::vector<torch::Tensor> fusedEmbWeights, fusedEmbBiases; ///< per layer, its 3 stylization emb Linears as one GEMM (inference only)
+    std::vector<torch::Tensor> fusedEmbWeights16, fusedEmbBiases16; ///< the same in bfloat16
+    bool bfloat16Stylization = false;
     int64_t fusedVersion = -1;                 ///< the weights' version counters when fused (refused when stale)
 };
 TORCH_MODULE (Denoiser);

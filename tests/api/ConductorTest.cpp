@@ -1,11 +1,13 @@
 #include "api/ConductorImpl.h"
 #include "core/Error.h"
+#include "core/Threads.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "TestSupport.h"
 #include "TinyModel.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -93,6 +95,30 @@ TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)
     auto more = c->extend (a, mel (600), o);
     ASSERT_EQ (more.frames, 200);
     EXPECT_TRUE (std::equal (a.xy.begin(), a.xy.end(), more.xy.begin()));
+}
+
+TEST (Conductor, Float32OptionTurnsTheBfloat16ProductsOffAndBfloat16StaysClose)
+{
+    auto c = tinyConductor();
+    auto o = fast();
+    o.guidance = 2.0f;
+    o.bfloat16 = false;
+    const auto exact = c->generate (mel (300), o);
+    o.bfloat16 = true;
+    const auto fast16 = c->generate (mel (300), o);
+    o.bfloat16 = false;
+    EXPECT_EQ (c->generate (mel (300), o).xy, exact.xy) << "float32 again after bfloat16";
+    float scale = 0.0f, diff = 0.0f;
+    for (std::size_t i = 0; i < exact.xy.size(); ++i)
+        scale = std::max (scale, std::abs (exact.xy[i])), diff = std::max (diff, std::abs (exact.xy[i] - fast16.xy[i]));
+    ASSERT_GT (scale, 0.1f);
+    if (nativeBfloat16())
+    {
+        EXPECT_GT (diff, 0.0f) << "the bfloat16 products were not used";
+        EXPECT_LT (diff, 2e-2f * scale);
+    }
+    else
+        EXPECT_EQ (diff, 0.0f) << "no native bfloat16 here: float32 throughout";
 }
 
 TEST (Conductor, NormalizedModelsGenerateInDataCoordinatesAndKeepThePastExactly)

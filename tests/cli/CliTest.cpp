@@ -113,7 +113,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
     EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
     char guided[32];
-    std::snprintf (guided, sizeof (guided), "guidance %g;", double (suggestedGuidance));
+    std::snprintf (guided, sizeof (guided), "guidance %g,", double (suggestedGuidance));
     EXPECT_NE (gen.out.find (guided), std::string::npos) << "a model trained for guidance is guided by default\n" << gen.out;
     std::ifstream svg (dir + "/g/clicks.beats.svg");
     const std::string timeline ((std::istreambuf_iterator<char> (svg)), std::istreambuf_iterator<char>());
@@ -176,7 +176,7 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/bp.ictus --out " + dir + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
-    EXPECT_NE (gen.out.find ("guidance 1;"), std::string::npos) << "trained without condition dropout: unguided\n" << gen.out;
+    EXPECT_NE (gen.out.find ("guidance 1,"), std::string::npos) << "trained without condition dropout: unguided\n" << gen.out;
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                                 + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
 }

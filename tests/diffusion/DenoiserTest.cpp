@@ -1,4 +1,5 @@
 #include "core/Error.h"
+#include "core/Threads.h"
 #include "diffusion/Denoiser.h"
 
 #include <gtest/gtest.h>
@@ -72,6 +73,31 @@ TEST (Denoiser, FusedInferencePathEqualsTrainingPath)
     const float scale = train.abs().max().item<float>();
     EXPECT_GT (scale, 1e-2f);
     EXPECT_LT ((train - infer).abs().max().item<float>(), 1e-5f * scale); // float32 rounding of a different GEMM
+}
+
+TEST (Denoiser, Bfloat16StylizationIsGrantedOnlyWhereNativeAndStaysCloseToFloat32)
+{
+    Denoiser d (smallConfig());
+    randomize (*d, 1);
+    auto x = torch::randn ({ 1, 40, 26 });
+    auto t = torch::tensor ({ 300 }, torch::kInt64);
+    auto f = torch::randn ({ 1, 40, 64 });
+    const auto trainFloat32 = d->forward (x, t, d->encode (f));
+    ASSERT_EQ (d->useBfloat16Stylization (true), nativeBfloat16());
+    EXPECT_TRUE (torch::equal (d->forward (x, t, d->encode (f)), trainFloat32)) << "grad mode (training) stays float32";
+    torch::NoGradGuard noGrad;
+    const auto fast = d->forward (x, t, d->encode (f));
+    d->useBfloat16Stylization (false);
+    const auto exact = d->forward (x, t, d->encode (f));
+    const float scale = exact.abs().max().item<float>(), diff = (fast - exact).abs().max().item<float>();
+    ASSERT_GT (scale, 1e-2f);
+    if (nativeBfloat16())
+    {
+        EXPECT_GT (diff, 0.0f) << "the bfloat16 products were not used";
+        EXPECT_LT (diff, 1e-2f * scale); // bfloat16 keeps 8 bits of mantissa in (scale, shift); the paper preset measured 1.4e-3
+    }
+    else
+        EXPECT_EQ (diff, 0.0f) << "no native bfloat16 here: float32 throughout";
 }
 
 namespace

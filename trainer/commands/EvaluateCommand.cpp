@@ -54,6 +54,7 @@ void addEvaluateCommand (CLI::App& app)
     command->add_option ("--protocol", s.protocol, "paper (the reference's evaluation, quirks included) or corrected")->check (CLI::IsMember ({ "paper", "corrected" }))->capture_default_str();
     command->add_option ("--steps", s.steps, "DDIM steps (the paper protocol's reference uses 1000)")->check (CLI::Range (1, 1000))->capture_default_str();
     command->add_option ("--guidance", s.guidance, "Guidance scale")->capture_default_str();
+    command->add_flag ("!--float32", s.bfloat16, "Generate in float32 throughout, as the reference (default: bfloat16 stylization products where the CPU has them)");
     command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
     command->add_option ("--clips", s.clips, "Evaluate only the first N clips (0 = all)")->check (CLI::NonNegativeNumber);
     command->add_flag ("!--estimated-beats", s.trueBeats, "Corrected protocol: always track the music's beats, even where truth.json has them");

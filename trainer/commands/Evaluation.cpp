@@ -108,6 +108,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         GenerateOptions options;
         options.steps = s.steps;
         options.guidance = s.guidance;
+        options.bfloat16 = s.bfloat16;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
         {
             options.seed = s.seed + i;
@@ -256,7 +257,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     return out;

@@ -23,6 +23,7 @@ struct EvaluationSettings
     float guidance = 1.0f;
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
+    bool bfloat16 = true;      ///< generation's bfloat16 stylization where the CPU has it (GenerateOptions::bfloat16)
     bool conditionOnTruth = false; ///< beat-phase models follow truth.json's beats (a perfect beat source's bound)
     bool presented = false;    ///< also score each generated system as `presentation` shows it
     Presentation presentation; ///< generate's default: smoothed, limbs held

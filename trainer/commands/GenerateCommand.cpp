@@ -101,8 +101,9 @@ void runGenerate (GenerateArgs& args)
     if (! args.guidanceGiven)
         args.options.guidance = conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
     const auto mel = melOfExcerpt (args);
-    std::printf ("model %s, guidance %g; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
-                 double (args.options.guidance), mel.frames, mel.frames / 90.0);
+    std::printf ("model %s, guidance %g, %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
+                 double (args.options.guidance), args.options.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32",
+                 mel.frames, mel.frames / 90.0);
     writeOutputs (generateMotion (*conductor, mel, args), mel, *conductor, args);
 }
 } // namespace
@@ -118,6 +119,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the bundled one, else 1)");
     command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
+    command->add_flag ("!--float32", args->options.bfloat16, "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 where the CPU does them natively, ~20 % faster)");
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
     command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
     command->add_flag ("--smooth,!--no-smooth", args->presentation.smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
