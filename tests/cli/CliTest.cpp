@@ -98,6 +98,12 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
         EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
     const auto systems = nlohmann::json::parse (std::ifstream (dir + "/eval.json"))["systems"];
     ASSERT_EQ (systems.size(), 5u);
+    EXPECT_EQ (systems[2]["name"], "random other clip") << "train and val hold enough clips for the 2 test clips";
+    EXPECT_GT (systems[2]["metrics"]["fgd"].get<double>(), 1e-6) << "other pieces' motions, not the test clips swapped (FGD 0)";
+    const auto sameSplit = runIctus ("evaluate --data " + dir + "/data --split train --features " + dir + "/m2snet.ictus --threads 1 --json " + dir + "/train.json");
+    ASSERT_EQ (sameSplit.exitCode, 0) << sameSplit.err;
+    EXPECT_EQ (nlohmann::json::parse (std::ifstream (dir + "/train.json"))["systems"][2]["name"], "random other clip (same split)")
+        << "val and test hold 3 clips, fewer than train's 4";
     EXPECT_LT (systems[4]["metrics"]["jitter"].get<double>(), 0.5 * systems[3]["metrics"]["jitter"].get<double>())
         << "the smoothed copy of a barely trained model's noisy motion";
     std::ifstream report (dir + "/report.html");

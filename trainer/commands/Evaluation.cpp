@@ -70,15 +70,44 @@ SystemResult meanPose (const std::vector<Motion>& truth)
     return r;
 }
 
-SystemResult randomOtherClip (const std::vector<Motion>& truth, uint64_t seed)
+/** n motions drawn without replacement from the dataset's other splits (train first), or none when they hold fewer:
+    motions of other pieces that are not the evaluated ones, as a model's are not. */
+std::vector<Motion> otherSplitMotions (const std::string& root, const std::string& split, int n, uint64_t seed)
 {
-    SystemResult r { "random other clip" };
+    std::vector<ConductorDataset> splits;
+    std::vector<std::pair<std::size_t, int>> pool; // (split, clip)
+    for (const auto* other : { "train", "val", "test" })
+        if (other != split && fs::is_directory (fs::path (root) / other))
+            try
+            {
+                splits.emplace_back (root, other, BadFolderPolicy::skip);
+                for (int i = 0; i < splits.back().size(); ++i)
+                    pool.emplace_back (splits.size() - 1, i);
+            }
+            catch (const Error&) {} // an empty or unreadable split adds nothing
+    if (int (pool.size()) < n)
+        return {};
+    std::mt19937_64 rng (seed);
+    std::shuffle (pool.begin(), pool.end(), rng);
+    std::vector<Motion> motions;
+    for (int i = 0; i < n; ++i)
+        motions.push_back (splits[pool[std::size_t (i)].first].readMotion (pool[std::size_t (i)].second));
+    return motions;
+}
+
+/** Each clip gets another piece's motion: from the other splits when they hold enough clips (independent of the
+    evaluated clips, so the FGD is that of two independent samples), else another clip of this split drawn with
+    replacement (its FGD then shares the evaluated clips and reads lower). */
+SystemResult randomOtherClip (const std::vector<Motion>& truth, const std::vector<Motion>& others, uint64_t seed)
+{
+    SystemResult r { others.empty() ? "random other clip (same split)" : "random other clip" };
     std::mt19937_64 rng (seed);
     const int n = int (truth.size());
     for (int i = 0; i < n; ++i)
     {
         const int other = n < 2 ? i : (i + 1 + int (rng() % uint64_t (n - 1))) % n;
-        r.motions.push_back (fitLength (truth[std::size_t (other)], truth[std::size_t (i)].frames));
+        const auto& motion = others.empty() ? truth[std::size_t (other)] : others[std::size_t (i)];
+        r.motions.push_back (fitLength (motion, truth[std::size_t (i)].frames));
     }
     return r;
 }
@@ -214,7 +243,7 @@ Evaluation evaluate (const EvaluationSettings& settings)
     }
     e.systems.push_back ({ "ground truth", truth });
     e.systems.push_back (meanPose (truth));
-    e.systems.push_back (randomOtherClip (truth, settings.seed));
+    e.systems.push_back (randomOtherClip (truth, otherSplitMotions (settings.data, settings.split, n, settings.seed), settings.seed));
     const auto firstGenerated = e.systems.size();
     if (! settings.model.empty())
         e.systems.push_back (generated (settings.model, e, truth));
