@@ -55,7 +55,7 @@ torch::Tensor fromMotion (const Motion& m)
     return torch::from_blob (const_cast<float*> (m.xy.data()), { m.frames, int64_t (width) }, torch::kFloat32).clone();
 }
 
-torch::Tensor fromMel (const MelFrames& mel)
+void checkMel (const MelFrames& mel)
 {
     check (mel.frames > 0, "mel: empty (0 frames): there is no music to conduct");
     check (mel.values.size() == size_t (mel.frames) * layout::melBins,
@@ -68,6 +68,11 @@ torch::Tensor fromMel (const MelFrames& mel)
     check (mel.frames >= MusicEncoderImpl::minFrames, "mel: " + std::to_string (mel.frames)
                                                           + " frames is too short (at least "
                                                           + std::to_string (MusicEncoderImpl::minFrames) + ")");
+}
+
+torch::Tensor fromMel (const MelFrames& mel)
+{
+    checkMel (mel);
     return torch::from_blob (const_cast<float*> (mel.values.data()), { mel.frames, layout::melBins }, torch::kFloat32).clone();
 }
 
@@ -160,6 +165,15 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
     return out;
+}
+
+BeatGrid Conductor::followedBeats (const MelFrames& mel, const GenerateOptions& options) const
+{
+    std::lock_guard<std::mutex> lock (impl->mutex);
+    if (! impl->model->config.beatPhase)
+        return {};
+    checkMel (mel);
+    return impl->model->findBeats (mel.values.data(), mel.frames, options.beats);
 }
 
 } // namespace ictus

@@ -94,6 +94,10 @@ public:
     Motion extend (const Motion& sofar, const MelFrames& melSoFar, const GenerateOptions& options,
                    const GenerateProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
+    /** The beats (and bars) a beat-phase model follows for this music: options.beats when given, else the ones it
+        finds (its beat network, or librosa's tracker); empty for a model without the beat phase. */
+    BeatGrid followedBeats (const MelFrames& mel, const GenerateOptions& options) const;
+
     struct Impl;
 
     /** Wraps an engine model (used by load and by tests); not for plugin or CLI code. */

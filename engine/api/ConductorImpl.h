@@ -30,7 +30,10 @@ std::string fileSha256 (const std::string& path);
 Motion toMotion (const torch::Tensor& xy);
 torch::Tensor fromMotion (const Motion& motion);
 
-/** Converts a torch-free mel to (frames, 128), refusing empty, mis-sized or non-finite input. */
+/** Throws ictus::Error for an empty, mis-sized, too short or non-finite mel. */
+void checkMel (const MelFrames& mel);
+
+/** Converts a torch-free mel to (frames, 128) after checkMel. */
 torch::Tensor fromMel (const MelFrames& mel);
 
 } // namespace ictus

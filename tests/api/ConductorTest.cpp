@@ -83,6 +83,7 @@ TEST (Conductor, GeneratesOneMotionFramePerThreeMelFrames)
     EXPECT_EQ (m.frames, 134);
     EXPECT_EQ (m.xy.size(), size_t (134 * 26));
     EXPECT_EQ (c->info().maxWindowFrames, 60);
+    EXPECT_TRUE (c->followedBeats (mel (400), fast()).seconds.empty()) << "a model without the beat phase follows no beats";
 }
 
 TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)

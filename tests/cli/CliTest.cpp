@@ -183,6 +183,12 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
     EXPECT_NE (gen.out.find ("guidance 1,"), std::string::npos) << "trained without condition dropout: unguided\n" << gen.out;
+    test::writeClickWav (dir + "/clicks8.wav", 8.0, 120.0);
+    const auto report = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/r --steps 2 --threads 1 --report");
+    ASSERT_EQ (report.exitCode, 0) << report.err;
+    EXPECT_NE (report.out.find ("beats the model followed"), std::string::npos) << report.out;
+    std::ifstream svg (dir + "/r/clicks8.beats.svg");
+    EXPECT_NE (std::string (std::istreambuf_iterator<char> (svg), {}).find ("beats followed"), std::string::npos) << "the timeline's row of followed beats";
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                                 + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
 }

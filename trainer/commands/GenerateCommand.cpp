@@ -5,6 +5,7 @@
 #include "core/Error.h"
 #include "core/Threads.h"
 #include "data/Presentation.h"
+#include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "GltfExporter.h"
 #include "RawExporter.h"
@@ -61,10 +62,17 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames, motion.seconds());
     if (args.report)
     {
+        const auto followed = conductor.followedBeats (mel, args.options).seconds;
         const auto [toMotion, toMusic] = writeBeatReport (stem + ".report.html", stem + ".beats.svg",
-                                                          fs::path (args.audio).filename().string(), mel, motion);
-        std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f)\n",
+                                                          fs::path (args.audio).filename().string(), mel, motion, followed);
+        std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
                      stem.c_str(), stem.c_str(), toMotion, toMusic);
+        if (! followed.empty())
+        {
+            const auto own = beatConsistencyCorrected (followed, motionBeats (motion).seconds);
+            std::printf ("; %.3f / %.3f to the %zu beats the model followed", own.musicToMotion.score, own.motionToMusic.score, followed.size());
+        }
+        std::printf (")\n");
     }
     if (args.gltf)
     {

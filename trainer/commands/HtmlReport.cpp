@@ -50,6 +50,18 @@ std::string table (const Evaluation& e)
     return h.str() + "</table>";
 }
 
+/** A sentence on the beats the model followed (its own beat finder's or given ones) and the motion's BC to them. */
+std::string followedText (const std::vector<double>& followed, const std::vector<double>& moves)
+{
+    if (followed.empty())
+        return {};
+    const auto bc = beatConsistencyCorrected (followed, moves);
+    std::ostringstream h;
+    h << "<p>The model followed " << followed.size() << " beats of its own beat finder (grey): beat consistency to them "
+      << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score) << ".</p>";
+    return h.str();
+}
+
 /** Vertical ticks at the given times on one row of a timeline. */
 std::string tickRow (const std::vector<double>& seconds, double duration, int row, const char* colour, const std::string& label)
 {
@@ -62,16 +74,20 @@ std::string tickRow (const std::vector<double>& seconds, double duration, int ro
     return s.str();
 }
 
-/** Music beats on the first row, then each motion's beats, over a time axis of the given duration. */
+/** Music beats on the first row, the beats the model followed on the next (when given), then each motion's
+    beats, over a time axis of the given duration. */
 std::string beatTimeline (const std::vector<double>& music, const std::vector<std::pair<std::string, const Motion*>>& motions,
-                          double duration)
+                          double duration, const std::vector<double>& followed = {})
 {
+    const std::size_t first = followed.empty() ? 1 : 2, rows = first + motions.size();
     std::ostringstream s;
-    s << "<svg xmlns='http://www.w3.org/2000/svg' width='1010' height='" << 30 + 26 * (motions.size() + 1) << "'>";
+    s << "<svg xmlns='http://www.w3.org/2000/svg' width='1010' height='" << 30 + 26 * rows << "'>";
     s << tickRow (music, duration, 0, "#000", "music beats");
+    if (! followed.empty())
+        s << tickRow (followed, duration, 1, "#777", "beats followed");
     for (std::size_t k = 0; k < motions.size(); ++k)
-        s << tickRow (motionBeats (*motions[k].second).seconds, duration, int (k + 1), palette[k % 8], motions[k].first);
-    const double y = 30 + 26 * (motions.size() + 1) - 4;
+        s << tickRow (motionBeats (*motions[k].second).seconds, duration, int (first + k), palette[k % 8], motions[k].first);
+    const double y = 30 + 26 * rows - 4;
     for (int t = 0; t <= int (duration); t += 5)
         s << "<text x='" << 140 + t / duration * 860 << "' y='" << y << "' font-size='9'>" << t << " s</text>";
     return s.str() + "</svg>";
@@ -149,19 +165,19 @@ void writeText (const std::string& path, const std::string& text)
 } // namespace
 
 std::pair<double, double> writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
-                                           const MelFrames& mel, const Motion& motion)
+                                           const MelFrames& mel, const Motion& motion, const std::vector<double>& followed)
 {
     const auto music = musicBeats (mel).seconds;
     const auto moves = motionBeats (motion).seconds;
     const auto bc = beatConsistencyCorrected (music, moves);
-    const auto svg = beatTimeline (music, { { "motion", &motion } }, mel.frames / 90.0);
+    const auto svg = beatTimeline (music, { { "motion", &motion } }, mel.frames / 90.0, followed);
     writeText (svgPath, svg);
     std::ostringstream h;
     h << "<!doctype html><html><head><meta charset='utf-8'><title>Ictus: " << escape (title) << "</title></head>"
       << "<body style='font-family:sans-serif;margin:2em'><h1>" << escape (title) << "</h1><p>" << music.size()
       << " music beats (beat tracker), " << moves.size() << " motion beats (speed minima); beat consistency "
       << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score)
-      << " (sigma 0.1 s).</p>" << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
+      << " (sigma 0.1 s).</p>" << followedText (followed, moves) << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
     writeText (htmlPath, h.str());
     return { bc.musicToMotion.score, bc.motionToMusic.score };
 }
