@@ -92,18 +92,25 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (wrongKind.exitCode, 0);
 
     const auto eval = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 2 --json "
-                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1 --smooth");
+                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
     for (auto row : { "ground truth", "mean pose", "random other clip", "dc", "dc (diffusion-conductor) smoothed" })
         EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
-    const auto systems = nlohmann::json::parse (std::ifstream (dir + "/eval.json"))["systems"];
+    const auto evalJson = nlohmann::json::parse (std::ifstream (dir + "/eval.json"));
+    const auto systems = evalJson["systems"];
+    ASSERT_TRUE (evalJson.contains ("fgd_floor")) << "5 train and val clips can be drawn as 2";
+    EXPECT_EQ (evalJson["fgd_floor"]["draws"], 3);
+    EXPECT_GT (evalJson["fgd_floor"]["min"].get<double>(), 0.0);
+    EXPECT_LE (evalJson["fgd_floor"]["min"].get<double>(), evalJson["fgd_floor"]["mean"].get<double>());
+    EXPECT_NE (eval.out.find ("FGD of other ground-truth clips (3 draws of 2 from 5)"), std::string::npos) << eval.out;
     ASSERT_EQ (systems.size(), 5u);
     EXPECT_EQ (systems[2]["name"], "random other clip") << "train and val hold enough clips for the 2 test clips";
     EXPECT_GT (systems[2]["metrics"]["fgd"].get<double>(), 1e-6) << "other pieces' motions, not the test clips swapped (FGD 0)";
-    const auto sameSplit = runIctus ("evaluate --data " + dir + "/data --split train --features " + dir + "/m2snet.ictus --threads 1 --json " + dir + "/train.json");
+    const auto sameSplit = runIctus ("evaluate --data " + dir + "/data --split train --features " + dir + "/m2snet.ictus --threads 1 --fgd-floor 3 --json " + dir + "/train.json");
     ASSERT_EQ (sameSplit.exitCode, 0) << sameSplit.err;
-    EXPECT_EQ (nlohmann::json::parse (std::ifstream (dir + "/train.json"))["systems"][2]["name"], "random other clip (same split)")
-        << "val and test hold 3 clips, fewer than train's 4";
+    const auto trainJson = nlohmann::json::parse (std::ifstream (dir + "/train.json"));
+    EXPECT_EQ (trainJson["systems"][2]["name"], "random other clip (same split)") << "val and test hold 3 clips, fewer than train's 4";
+    EXPECT_FALSE (trainJson.contains ("fgd_floor")) << "no floor from fewer clips than evaluated";
     EXPECT_LT (systems[4]["metrics"]["jitter"].get<double>(), 0.5 * systems[3]["metrics"]["jitter"].get<double>())
         << "the smoothed copy of a barely trained model's noisy motion";
     std::ifstream report (dir + "/report.html");
@@ -111,6 +118,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (html.find ("<svg"), std::string::npos);
     const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
     EXPECT_EQ (paper.exitCode, 0) << paper.err;
+    expectCleanError (runIctus ("evaluate --data " + dir + "/data --features " + dir + "/m2snet.ictus --protocol paper --fgd-floor 2"), "--fgd-floor");
 
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/g --steps 2 --gltf --mp4 --report --width 160 --height 120 --threads 1");

@@ -1,4 +1,5 @@
 #include "commands/Evaluation.h"
+#include "commands/OtherClips.h"
 #include "api/Conductor.h"
 #include "core/Error.h"
 #include "core/Threads.h"
@@ -70,28 +71,16 @@ SystemResult meanPose (const std::vector<Motion>& truth)
     return r;
 }
 
-/** n motions drawn without replacement from the dataset's other splits (train first), or none when they hold fewer:
-    motions of other pieces that are not the evaluated ones, as a model's are not. */
-std::vector<Motion> otherSplitMotions (const std::string& root, const std::string& split, int n, uint64_t seed)
+/** n motions drawn without replacement from the other splits, or none when they hold fewer: motions of other
+    pieces that are not the evaluated ones, as a model's are not. */
+std::vector<Motion> otherSplitMotions (const OtherClips& others, int n, uint64_t seed)
 {
-    std::vector<ConductorDataset> splits;
-    std::vector<std::pair<std::size_t, int>> pool; // (split, clip)
-    for (const auto* other : { "train", "val", "test" })
-        if (other != split && fs::is_directory (fs::path (root) / other))
-            try
-            {
-                splits.emplace_back (root, other, BadFolderPolicy::skip);
-                for (int i = 0; i < splits.back().size(); ++i)
-                    pool.emplace_back (splits.size() - 1, i);
-            }
-            catch (const Error&) {} // an empty or unreadable split adds nothing
-    if (int (pool.size()) < n)
+    if (others.size() < n)
         return {};
     std::mt19937_64 rng (seed);
-    std::shuffle (pool.begin(), pool.end(), rng);
     std::vector<Motion> motions;
-    for (int i = 0; i < n; ++i)
-        motions.push_back (splits[pool[std::size_t (i)].first].readMotion (pool[std::size_t (i)].second));
+    for (int i : others.draw (n, rng))
+        motions.push_back (others.motion (i));
     return motions;
 }
 
@@ -225,6 +214,7 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
 Evaluation evaluate (const EvaluationSettings& settings)
 {
     check (settings.protocol == "paper" || settings.protocol == "corrected", "--protocol must be paper or corrected");
+    check (settings.fgdFloorDraws == 0 || settings.protocol == "corrected", "--fgd-floor: only the corrected protocol's FGD has a floor here");
     if (settings.features.empty())
         throw Error ("--features CKPT is required: the ST-GCN feature extractor for FGD, Diversity and SE (a train-contrastive checkpoint)");
     setThreadCount (settings.threads);
@@ -243,7 +233,8 @@ Evaluation evaluate (const EvaluationSettings& settings)
     }
     e.systems.push_back ({ "ground truth", truth });
     e.systems.push_back (meanPose (truth));
-    e.systems.push_back (randomOtherClip (truth, otherSplitMotions (settings.data, settings.split, n, settings.seed), settings.seed));
+    const OtherClips others (settings.data, settings.split);
+    e.systems.push_back (randomOtherClip (truth, otherSplitMotions (others, n, settings.seed), settings.seed));
     const auto firstGenerated = e.systems.size();
     if (! settings.model.empty())
         e.systems.push_back (generated (settings.model, e, truth));
@@ -258,6 +249,8 @@ Evaluation evaluate (const EvaluationSettings& settings)
         truthMotion.push_back (toTensor (m));
     for (auto& system : e.systems)
         scoreSystem (system, e, truthMotion, truthFeatures, featuresOf (encoder, system.motions));
+    const auto clipMean = [&] (const Motion& m) { return featuresOf (encoder, { m }).front().mean (1, true); };
+    e.fgdFloor = fgdFloor (others, truthFeatures, clipMean, settings.fgdFloorDraws, settings.seed);
     return e;
 }
 
@@ -279,6 +272,10 @@ std::string metricTable (const Evaluation& e)
                        100.0 * m.value ("frames_stretched_10pc", 0.0) / std::max (1.0, m.value ("frames", 1.0)));
         out << line;
     }
+    if (! e.fgdFloor.is_null())
+        out << "FGD of other ground-truth clips (" << e.fgdFloor["draws"] << " draws of " << e.fgdFloor["clips"] << " from "
+            << e.fgdFloor["pool"] << "): mean " << e.fgdFloor["mean"].get<double>() << ", 5-95 % " << e.fgdFloor["p05"].get<double>()
+            << " - " << e.fgdFloor["p95"].get<double>() << ", min " << e.fgdFloor["min"].get<double>() << "\n";
     return out.str();
 }
 
@@ -289,6 +286,8 @@ nlohmann::json evaluationJson (const Evaluation& e)
                            { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
+    if (! e.fgdFloor.is_null())
+        out["fgd_floor"] = e.fgdFloor;
     return out;
 }
 

@@ -20,6 +20,7 @@ struct EvaluationSettings
     std::string data, split = "test", model, features, protocol = "corrected";
     std::vector<std::string> baselines;
     int steps = 50, clips = 0, threads = 0;
+    int fgdFloorDraws = 0; ///< corrected protocol: random draws of other ground-truth clips whose FGD is reported (0 = none)
     float guidance = 1.0f;
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
@@ -46,6 +47,7 @@ struct Evaluation
     std::vector<BeatGrid> truthBeats; ///< per clip, truth.json's beats and bars (none where it has none)
     std::vector<std::vector<double>> musicBeatSeconds; ///< per clip, the beats the corrected BC used
     std::vector<SystemResult> systems;                 ///< ground truth first
+    nlohmann::json fgdFloor;                           ///< fgdFloor's summary, null when not asked for or not possible
 };
 
 /** Runs the evaluation. Throws ictus::Error on bad input (data, checkpoints of the wrong kind). */
