@@ -92,6 +92,8 @@ LongFormOptions longFormOptions (const GenerateOptions& g, const DiffusionModelC
     o.sample.spacing = g.trailing ? Spacing::trailing : Spacing::evenly;
     o.sample.eta = g.eta;
     o.sample.guidance = g.guidance;
+    o.sample.guidanceLow = g.guidanceLow;
+    o.sample.guidanceHigh = g.guidanceHigh;
     o.window = g.windowFrames > 0 ? g.windowFrames : longest;
     o.overlap = g.overlapFrames;
     o.seed = g.seed;

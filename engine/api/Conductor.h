@@ -19,6 +19,8 @@ struct GenerateOptions
 {
     int steps = 50;          ///< DDIM steps on the respaced schedule, 1..1000 (the reference uses 1000)
     float guidance = 1.0f;   ///< classifier-free guidance scale; 1 = plain conditional sampling (one call per step)
+    float guidanceLow = 0.0f, guidanceHigh = 1.0f; ///< guidance only where t / 1000 lies in [low, high] (a limited
+                                                   ///< interval); conditional sampling at the other steps
     float eta = 0.0f;        ///< DDIM eta: 0 = deterministic given the seed, 1 = DDPM-like noise
     uint64_t seed = 0;       ///< the same seed, mel and options give the same motion on the same machine
     bool trailing = false;   ///< respacing: false = evenly spaced steps including t = 0, true = trailing (from 999)

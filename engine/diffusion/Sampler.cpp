@@ -16,6 +16,9 @@ void SampleOptions::validate (int T) const
     check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0, "sampler: eta must be in [0, 1], got " + std::to_string (eta));
     check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
            "sampler: guidance must be in [0, 20], got " + std::to_string (guidance));
+    check (guidanceLow >= 0.0 && guidanceLow <= guidanceHigh && guidanceHigh <= 1.0,
+           "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + std::to_string (guidanceLow) + ", "
+               + std::to_string (guidanceHigh) + "]");
 }
 
 torch::Generator seededGenerator (uint64_t seed)
@@ -71,7 +74,9 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
         if (onStep && ! onStep (static_cast<int> (i), static_cast<int> (ts.size())))
             return {};
         x = constrain (x, known, d, ts[i], gen);
-        auto x0 = predict (den, d, x, ts[i], cond, uncond, o.guidance);
+        const double where = double (ts[i]) / double (d.steps());
+        const bool guided = where >= o.guidanceLow && where <= o.guidanceHigh;
+        auto x0 = predict (den, d, x, ts[i], cond, uncond, guided ? o.guidance : 1.0);
         const int64_t tPrev = i + 1 < ts.size() ? ts[i + 1] : -1;
         auto noise = o.eta > 0.0 ? torch::randn (x.sizes(), gen, x.options()) : torch::Tensor();
         x = d.ddimStep (x, x0, ts[i], tPrev, o.eta, noise);

@@ -18,6 +18,8 @@ struct SampleOptions
     Spacing spacing = Spacing::evenly;
     double eta = 0.0;
     double guidance = 1.0;           ///< x0 = x0(uncond) + s (x0(cond) - x0(uncond)); 1 = conditional only
+    double guidanceLow = 0.0;        ///< guidance only at steps whose t / T lies in [guidanceLow, guidanceHigh]
+    double guidanceHigh = 1.0;       ///< (Kynkaanniemi et al. 2024's limited interval); elsewhere conditional only
 
     /** Throws ictus::Error when out of range for a T-step diffusion. */
     void validate (int T) const;

@@ -25,12 +25,14 @@ struct Fixture
         xT = torch::randn ({ 1, 40, 26 });
     }
 
-    torch::Tensor sample (double guidance, int steps = 10, uint64_t seed = 1, double eta = 0.0)
+    torch::Tensor sample (double guidance, int steps = 10, uint64_t seed = 1, double eta = 0.0, double low = 0.0, double high = 1.0)
     {
         SampleOptions o;
         o.steps = steps;
         o.guidance = guidance;
         o.eta = eta;
+        o.guidanceLow = low;
+        o.guidanceHigh = high;
         auto gen = seededGenerator (seed);
         return ddimSample (den, diffusion, cond, &uncond, xT, o, gen);
     }
@@ -64,6 +66,24 @@ TEST (Sampler, GuidanceScaleZeroIsUnconditionalAndTwoDiffers)
     Fixture f;
     EXPECT_LT ((f.sample (0.0) - f.conditionalByHand (f.uncond, 10)).abs().max().item<float>(), 1e-5f);
     EXPECT_GT ((f.sample (2.0) - f.sample (1.0)).abs().max().item<float>(), 1e-3f);
+}
+
+TEST (Sampler, GuidanceIntervalGuidesOnlyTheStepsInsideIt)
+{
+    Fixture f;
+    const auto guided = f.sample (2.0), plain = f.sample (1.0);
+    EXPECT_TRUE (torch::equal (f.sample (2.0, 10, 1, 0.0, 0.05, 0.06), plain)) << "an interval holding no step's t (0, 111, 222, ...) is plain sampling";
+    EXPECT_TRUE (torch::equal (f.sample (2.0, 10, 1, 0.0, 0.0, 1.0), guided)) << "the whole range is ordinary guidance";
+    const auto early = f.sample (2.0, 10, 1, 0.0, 0.5, 1.0), late = f.sample (2.0, 10, 1, 0.0, 0.0, 0.5);
+    for (const auto& partial : { early, late })
+    {
+        EXPECT_GT ((partial - plain).abs().max().item<float>(), 1e-4f);
+        EXPECT_GT ((partial - guided).abs().max().item<float>(), 1e-4f);
+    }
+    SampleOptions bad;
+    bad.guidanceLow = 0.6;
+    bad.guidanceHigh = 0.4;
+    EXPECT_THROW (bad.validate (1000), Error);
 }
 
 TEST (Sampler, GuidanceWithoutAnUnconditionalBranchIsRefused)
