@@ -17,6 +17,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -127,6 +129,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         options.steps = s.steps;
         options.guidance = s.guidance;
         options.bfloat16 = s.bfloat16;
+        std::tie (options.guidanceLow, options.guidanceHigh) = s.guidanceInterval;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
         {
             options.seed = s.seed + i;
@@ -283,7 +286,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     if (! e.fgdFloor.is_null())

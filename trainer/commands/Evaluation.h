@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace ictus::cli
@@ -22,6 +24,7 @@ struct EvaluationSettings
     int steps = 50, clips = 0, threads = 0;
     int fgdFloorDraws = 0; ///< corrected protocol: random draws of other ground-truth clips whose FGD is reported (0 = none)
     float guidance = 1.0f;
+    std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< t / 1000 range of the guided steps (GenerateOptions)
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
     bool bfloat16 = true;      ///< generation's bfloat16 stylization where the CPU has it (GenerateOptions::bfloat16)

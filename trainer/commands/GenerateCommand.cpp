@@ -13,6 +13,8 @@
 #include "support/Progress.h"
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 #include <cstdio>
 #include <filesystem>
 
@@ -30,6 +32,7 @@ struct GenerateArgs
     double start = 0.0, duration = 0.0;
     Presentation presentation;
     bool gltf = false, mp4 = false, beatFlash = true, report = false;
+    std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< --guidance-interval LOW HIGH
     bool guidanceGiven = false; ///< --guidance on the command line (else suggestedGuidance where the model allows it)
     int width = 1280, height = 720, threads = 0;
 };
@@ -106,6 +109,7 @@ void runGenerate (GenerateArgs& args)
     if (! fs::exists (modelPath))
         throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
     auto conductor = Conductor::load (modelPath);
+    std::tie (args.options.guidanceLow, args.options.guidanceHigh) = args.guidanceInterval;
     if (! args.guidanceGiven)
         args.options.guidance = conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
     const auto mel = melOfExcerpt (args);
@@ -124,6 +128,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
     command->add_option ("--out", args->out, "Folder to write the results to")->required();
     command->add_option ("--steps", args->options.steps, "DDIM steps (1..1000)")->check (CLI::Range (1, 1000))->capture_default_str();
+    command->add_option ("--guidance-interval", args->guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")->check (CLI::Range (0.0f, 1.0f));
     command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the bundled one, else 1)");
     command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
