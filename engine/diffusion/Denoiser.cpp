@@ -267,7 +267,6 @@ void DenoiserImpl::fuseEmbWeights()
         fusedEmbWeights16.push_back (fusedEmbWeights.back().to (torch::kBFloat16));
         fusedEmbBiases16.push_back (fusedEmbBiases.back().to (torch::kBFloat16));
     }
-
     fusedVersion = embWeightsVersion();
 }
 

@@ -17,11 +17,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
-#include <utility>
 #include <filesystem>
 #include <random>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -96,8 +96,8 @@ SystemResult randomOtherClip (const std::vector<Motion>& truth, const std::vecto
     const int n = int (truth.size());
     for (int i = 0; i < n; ++i)
     {
-        const int other = n < 2 ? i : (i + 1 + int (rng() % uint64_t (n - 1))) % n;
-        const auto& motion = others.empty() ? truth[std::size_t (other)] : others[std::size_t (i)];
+        const auto other = [&] { return std::size_t (n < 2 ? i : (i + 1 + int (rng() % uint64_t (n - 1))) % n); };
+        const auto& motion = others.empty() ? truth[other()] : others[std::size_t (i)];
         r.motions.push_back (fitLength (motion, truth[std::size_t (i)].frames));
     }
     return r;

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 

@@ -5,7 +5,6 @@
 #include "core/Error.h"
 #include "core/Threads.h"
 #include "data/Presentation.h"
-#include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 #include "GltfExporter.h"
 #include "RawExporter.h"
@@ -13,10 +12,10 @@
 #include "support/Progress.h"
 
 #include <cmath>
-#include <tuple>
-#include <utility>
 #include <cstdio>
 #include <filesystem>
+#include <tuple>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -66,15 +65,11 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
     if (args.report)
     {
         const auto followed = conductor.followedBeats (mel, args.options).seconds;
-        const auto [toMotion, toMusic] = writeBeatReport (stem + ".report.html", stem + ".beats.svg",
-                                                          fs::path (args.audio).filename().string(), mel, motion, followed);
+        const auto bc = writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(), mel, motion, followed);
         std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
-                     stem.c_str(), stem.c_str(), toMotion, toMusic);
+                     stem.c_str(), stem.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
         if (! followed.empty())
-        {
-            const auto own = beatConsistencyCorrected (followed, motionBeats (motion).seconds);
-            std::printf ("; %.3f / %.3f to the %zu beats the model followed", own.musicToMotion.score, own.motionToMusic.score, followed.size());
-        }
+            std::printf ("; %.3f / %.3f to the %zu beats the model followed", bc.followed.musicToMotion.score, bc.followed.motionToMusic.score, followed.size());
         std::printf (")\n");
     }
     if (args.gltf)

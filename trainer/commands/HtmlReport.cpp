@@ -51,11 +51,10 @@ std::string table (const Evaluation& e)
 }
 
 /** A sentence on the beats the model followed (its own beat finder's or given ones) and the motion's BC to them. */
-std::string followedText (const std::vector<double>& followed, const std::vector<double>& moves)
+std::string followedText (const std::vector<double>& followed, const BeatConsistencyBoth& bc)
 {
     if (followed.empty())
         return {};
-    const auto bc = beatConsistencyCorrected (followed, moves);
     std::ostringstream h;
     h << "<p>The model followed " << followed.size() << " beats of its own beat finder (grey): beat consistency to them "
       << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score) << ".</p>";
@@ -164,12 +163,14 @@ void writeText (const std::string& path, const std::string& text)
 }
 } // namespace
 
-std::pair<double, double> writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
-                                           const MelFrames& mel, const Motion& motion, const std::vector<double>& followed)
+BeatReportScores writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
+                                  const MelFrames& mel, const Motion& motion, const std::vector<double>& followed)
 {
     const auto music = musicBeats (mel).seconds;
     const auto moves = motionBeats (motion).seconds;
-    const auto bc = beatConsistencyCorrected (music, moves);
+    const BeatReportScores scores { beatConsistencyCorrected (music, moves),
+                                    followed.empty() ? BeatConsistencyBoth {} : beatConsistencyCorrected (followed, moves) };
+    const auto& bc = scores.tracker;
     const auto svg = beatTimeline (music, { { "motion", &motion } }, mel.frames / 90.0, followed);
     writeText (svgPath, svg);
     std::ostringstream h;
@@ -177,9 +178,9 @@ std::pair<double, double> writeBeatReport (const std::string& htmlPath, const st
       << "<body style='font-family:sans-serif;margin:2em'><h1>" << escape (title) << "</h1><p>" << music.size()
       << " music beats (beat tracker), " << moves.size() << " motion beats (speed minima); beat consistency "
       << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score)
-      << " (sigma 0.1 s).</p>" << followedText (followed, moves) << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
+      << " (sigma 0.1 s).</p>" << followedText (followed, scores.followed) << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
     writeText (htmlPath, h.str());
-    return { bc.musicToMotion.score, bc.motionToMusic.score };
+    return scores;
 }
 
 void writeHtmlReport (const std::string& path, const Evaluation& e, const std::string& trainingLog, int clips)

@@ -1,9 +1,10 @@
 #pragma once
 
 #include "commands/Evaluation.h"
+#include "metrics/BeatConsistency.h"
 
 #include <string>
-#include <utility>
+#include <vector>
 
 namespace ictus::cli
 {
@@ -13,11 +14,18 @@ namespace ictus::cli
     log (JSON lines) when one is given. Atomic. */
 void writeHtmlReport (const std::string& path, const Evaluation& evaluation, const std::string& trainingLog, int clips = 3);
 
+/** The beat consistencies a beat report shows: to the tracker's beats and to the beats the model followed. */
+struct BeatReportScores
+{
+    BeatConsistencyBoth tracker;  ///< against the beat tracker's beats
+    BeatConsistencyBoth followed; ///< against the beats the model followed (zero when it followed none)
+};
+
 /** The beat timeline of one generated piece (music beats of the tracker against the motion's beats, as in the paper's
     Figure 2; between them the beats the model followed, when it had any) as an SVG file, and the same with both
-    beat-consistency directions and the right wrist's trajectory as one HTML file. Atomic. Returns the two BC values
-    (music->motion, motion->music) against the tracker's beats. */
-std::pair<double, double> writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
-                                           const MelFrames& mel, const Motion& motion, const std::vector<double>& followed = {});
+    beat-consistency directions and the right wrist's trajectory as one HTML file. Atomic. Returns the
+    beat consistencies it shows. */
+BeatReportScores writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
+                                  const MelFrames& mel, const Motion& motion, const std::vector<double>& followed = {});
 
 } // namespace ictus::cli
