@@ -140,7 +140,8 @@ std::string Conductor::modelHash() const
 
 ConductorInfo Conductor::info() const
 {
-    return { impl->id, impl->hash, impl->model->config.maxWindow(), impl->model->config.guidanceTrained };
+    return { impl->id, impl->hash, impl->model->config.maxWindow(), impl->model->config.guidanceTrained,
+             impl->model->config.beatPhase };
 }
 
 int Conductor::motionFramesFor (int melFrames)

@@ -50,6 +50,7 @@ struct ConductorInfo
     std::string modelHash;      ///< hex SHA-256 of the checkpoint file's bytes
     int maxWindowFrames = 0;    ///< the longest window generated at once (trained window, <= position table)
     bool supportsGuidance = false; ///< trained with whole-sample condition dropout (otherwise guidance != 1 is refused)
+    bool followsBeats = false;  ///< conditioned on the beat phase, so GenerateOptions::beats steers it
 };
 
 /**

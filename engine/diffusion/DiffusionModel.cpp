@@ -1,6 +1,7 @@
 #include "diffusion/DiffusionModel.h"
 
 #include "core/Error.h"
+#include "data/BeatFile.h"
 #include "metrics/BeatDecoder.h"
 #include "metrics/BeatPhase.h"
 #include "models/TorchArchive.h"
@@ -12,25 +13,6 @@
 
 namespace ictus
 {
-namespace
-{
-/** A grid's beats (and bars) moved by `by` seconds, without those that then fall before `from`. */
-BeatGrid shifted (const BeatGrid& grid, double by, double from)
-{
-    BeatGrid out;
-    for (std::size_t i = 0; i < grid.seconds.size(); ++i)
-        if (grid.seconds[i] + by >= from)
-        {
-            out.seconds.push_back (grid.seconds[i] + by);
-            if (grid.hasBars())
-            {
-                out.indexInBar.push_back (grid.indexInBar[i]);
-                out.beatsPerBar.push_back (grid.beatsPerBar[i]);
-            }
-        }
-    return out;
-}
-} // namespace
 
 nlohmann::json DiffusionModelConfig::toJson() const
 {
@@ -142,7 +124,7 @@ torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromF
     const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, mel.frames / 3);
     check (std::is_sorted (given.seconds.begin(), given.seconds.end()), "beat phase: the given beats are not in ascending order");
     const double offset = first / double (layout::motionFps);
-    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shifted (given, -offset, -1.0));
+    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shiftedBeats (given, -offset, -1.0));
     auto out = torch::zeros ({ total, beatPhaseWidth + (config.barPhase ? barPhaseWidth : 0) });
     out.narrow (0, first, total - first).copy_ (beatRows (grid, total - first));
     return out;

@@ -2,6 +2,7 @@
 #include "api/Conductor.h"
 #include "TestSupport.h"
 #include "core/NpyTensor.h"
+#include "data/BeatFile.h"
 #include "data/Skeleton.h"
 #include "metrics/Metrics.h"
 #include "models/Checkpoint.h"
@@ -200,6 +201,23 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     EXPECT_NE (report.out.find ("beats the model followed"), std::string::npos) << report.out;
     std::ifstream svg (dir + "/r/clicks8.beats.svg");
     EXPECT_NE (std::string (std::istreambuf_iterator<char> (svg), {}).find ("beats followed"), std::string::npos) << "the timeline's row of followed beats";
+    const auto followed = readBeatFile (dir + "/r/clicks8.beats.txt");
+    EXPECT_GT (followed.seconds.size(), 8u) << "--report writes the followed beats as a list --beats reads";
+    {
+        std::ofstream slower (dir + "/slower.txt");
+        for (int b = 0; b < 12; ++b)
+            slower << 0.25 + b * (60.0 / 90.0) << "\n";
+    }
+    const auto given = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/s --steps 2 --threads 1 --report --beats " + dir + "/slower.txt");
+    ASSERT_EQ (given.exitCode, 0) << given.err;
+    EXPECT_NE (given.out.find ("following 12 beats"), std::string::npos) << given.out;
+    EXPECT_NE (given.out.find ("to the 12 beats the model followed"), std::string::npos) << given.out;
+    EXPECT_FALSE (readNpyTensor (dir + "/s/clicks8.npy").equal (readNpyTensor (dir + "/r/clicks8.npy"))) << "the given beats steer the motion";
+    EXPECT_EQ (readBeatFile (dir + "/s/clicks8.beats.txt").seconds.size(), 12u);
+    const auto late = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/l --steps 2 --threads 1 --start 2 --beats " + dir + "/slower.txt");
+    ASSERT_EQ (late.exitCode, 0) << late.err;
+    EXPECT_NE (late.out.find ("following 10 beats"), std::string::npos) << "beats moved to the excerpt, those a second before it kept\n" << late.out;
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/x --beats " + dir + "/data/train/0/mel.npy"), "mel.npy");
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                                 + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
 }
@@ -231,6 +249,12 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
                          + "/plain.ictus --steps 1" + tinyDenoiser).exitCode, 0);
     expectCleanError (runIctus ("attach-beats --model " + dir + "/plain.ictus --beats " + dir + "/beats.ictus --out " + dir + "/x.ictus"),
                       "beat phase");
+    {
+        std::ofstream beatList (dir + "/beats.txt");
+        beatList << "0.5 1\n1.0 2\n1.5 1\n";
+    }
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir + "/x --beats " + dir + "/beats.txt"),
+                      "does not follow beats");
     expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/m2snet.ictus --out " + dir + "/x.ictus"),
                       "beatnet");
     test::writeTinyDataset (dir + "/untrue", 2, 1, 1, 6);

@@ -2,8 +2,10 @@
 #include "commands/HtmlReport.h"
 #include "api/Conductor.h"
 #include "audio/MelSpectrogram.h"
+#include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Threads.h"
+#include "data/BeatFile.h"
 #include "data/Presentation.h"
 #include "metrics/Beats.h"
 #include "GltfExporter.h"
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <tuple>
 #include <utility>
 
@@ -26,7 +29,7 @@ namespace
 {
 struct GenerateArgs
 {
-    std::string audio, model, out;
+    std::string audio, model, out, beats;
     GenerateOptions options;
     double start = 0.0, duration = 0.0;
     Presentation presentation;
@@ -55,6 +58,18 @@ Motion generateMotion (Conductor& conductor, const MelFrames& mel, const Generat
     return presentMotion (motion, args.presentation);
 }
 
+/** Writes a beat list that --beats reads back (atomically). */
+void writeBeatList (const std::string& path, const BeatGrid& grid)
+{
+    writeFileAtomically (path, [&] (const std::string& temp)
+    {
+        std::ofstream out (temp);
+        out << "# beats the model followed: seconds from the audio's start, place in the bar (1 = downbeat)\n" << formatBeatList (grid);
+        if (! out.flush())
+            throw Error (temp, "cannot write the beat list");
+    });
+}
+
 void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)
 {
     fs::create_directories (args.out);
@@ -64,12 +79,15 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames, motion.seconds());
     if (args.report)
     {
-        const auto followed = conductor.followedBeats (mel, args.options).seconds;
+        const auto grid = conductor.followedBeats (mel, args.options);
+        const auto& followed = grid.seconds;
+        if (! followed.empty())
+            writeBeatList (stem + ".beats.txt", shiftedBeats (grid, args.start, 0.0));
         const auto bc = writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(), mel, motion, followed);
         std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
                      stem.c_str(), stem.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
         if (! followed.empty())
-            std::printf ("; %.3f / %.3f to the %zu beats the model followed", bc.followed.musicToMotion.score, bc.followed.motionToMusic.score, followed.size());
+            std::printf ("; %.3f / %.3f to the %zu beats the model followed, written to %s.beats.txt for --beats", bc.followed.musicToMotion.score, bc.followed.motionToMusic.score, followed.size(), stem.c_str());
         std::printf (")\n");
     }
     if (args.gltf)
@@ -97,6 +115,19 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
     }
 }
 
+/** With --beats: the file's beats, moved to the excerpt's start, become the beats the model follows. */
+void useBeatFile (GenerateArgs& args, const Conductor& conductor)
+{
+    if (args.beats.empty())
+        return;
+    if (! conductor.info().followsBeats)
+        throw Error (args.beats, "this model does not follow beats, so --beats would change nothing", "a model trained with --beat-phase or --bar-phase (as the bundled one)", conductor.modelId());
+    args.options.beats = shiftedBeats (readBeatFile (args.beats), -args.start, -1.0);
+    if (args.options.beats.seconds.size() < 2)
+        throw Error (args.beats, "fewer than two beats after --start", "beats after " + std::to_string (args.start) + " s", std::to_string (args.options.beats.seconds.size()));
+    std::printf ("following %zu beats of %s%s\n", args.options.beats.seconds.size(), args.beats.c_str(), args.options.beats.hasBars() ? " and their bars" : " (the bars found by the model)");
+}
+
 void runGenerate (GenerateArgs& args)
 {
     setThreadCount (args.threads);
@@ -108,6 +139,7 @@ void runGenerate (GenerateArgs& args)
     if (! args.guidanceGiven)
         args.options.guidance = conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
     const auto mel = melOfExcerpt (args);
+    useBeatFile (args, *conductor);
     std::printf ("model %s, guidance %g, %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
                  double (args.options.guidance), args.options.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32",
                  mel.frames, mel.frames / 90.0);
@@ -128,6 +160,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
     command->add_flag ("!--float32", args->options.bfloat16, "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 where the CPU does them natively, ~20 % faster)");
+    command->add_option ("--beats", args->beats, "Follow these beats instead of finding them: one per line, seconds from the audio's start and optionally the beat's place in its bar (\"12.48 1\": a downbeat); Audacity label exports too")->check (CLI::ExistingFile);
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
     command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
     command->add_flag ("--smooth,!--no-smooth", args->presentation.smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
