@@ -101,10 +101,10 @@ BeatGrid DiffusionModelImpl::findBeats (const float* mel, int frames, BeatGrid g
     if (! given.seconds.empty() && (! needBars || ! beat_net))
         return given;
     if (! beat_net)
-        return BeatGrid { conditionBeats (mel, frames) };
+        return BeatGrid { conditionBeats (mel, frames), {}, {} };
     const auto a = beat_net->activations (mel, frames);
     auto beats = given.seconds.empty() ? decodeBeats (a.beat) : given.seconds;
-    return needBars ? decodeBars (std::move (beats), a.downbeat) : BeatGrid { std::move (beats) };
+    return needBars ? decodeBars (std::move (beats), a.downbeat) : BeatGrid { std::move (beats), {}, {} };
 }
 
 torch::Tensor DiffusionModelImpl::beatRows (const BeatGrid& grid, int frames) const

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 
 namespace ictus
 {
@@ -121,10 +122,18 @@ BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& 
     std::vector<double> score (count, 0.0), next (count);
     std::vector<int> back (n * count, -1);
     const double stay = std::log (1.0 - o.meterChange), change = std::log (o.meterChange / std::max<std::size_t> (1, o.meters.size() - 1));
+    std::vector<double> at (n);
     for (std::size_t b = 0; b < n; ++b)
     {
         const double frame = grid.seconds[b] * fps;
-        const double d = std::max ({ activationAt (downbeat, frame - 1), activationAt (downbeat, frame), activationAt (downbeat, frame + 1) });
+        at[b] = std::clamp (std::max ({ activationAt (downbeat, frame - 1), activationAt (downbeat, frame), activationAt (downbeat, frame + 1) }), 1.0e-6, 1.0 - 1.0e-6);
+    }
+    double mean = 0.5;
+    if (o.relative)
+        mean = std::accumulate (at.begin(), at.end(), 0.0) / double (n);
+    for (std::size_t b = 0; b < n; ++b)
+    {
+        const double d = at[b], onDownbeat = std::log (d / mean), offDownbeat = std::log ((1.0 - d) / (1.0 - mean));
         for (std::size_t to = 0; to < count; ++to)
         {
             double best = b == 0 ? 0.0 : minusInf;
@@ -139,7 +148,7 @@ BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& 
                     back[b * count + to] = int (from);
                 }
             }
-            next[to] = best + std::log (states[to].second == 0 ? d : 1.0 - d);
+            next[to] = best + (states[to].second == 0 ? onDownbeat : offDownbeat) - (states[to].first == o.preferredMeter ? 0.0 : o.preference);
         }
         std::swap (score, next);
     }

@@ -33,6 +33,12 @@ struct BarDecoderOptions
 {
     std::vector<int> meters { 2, 3, 4, 6 }; ///< the conducted beats per bar that may occur
     double meterChange = 0.02;              ///< the probability that a bar starts in another meter
+    bool relative = true;                   ///< observe each beat's downbeat activation relative to the piece's mean,
+                                            ///< so that even activations (no accents) favour no meter; false: the
+                                            ///< activation as it is, under which they favour the longest meter when low
+    int preferredMeter = 4;                 ///< where the activations do not tell, the meter chosen
+    double preference = 0.02;               ///< log-probability per beat that another meter pays (weak: one real
+                                            ///< downbeat outweighs a bar's worth of it)
 };
 
 /** The beats' places in their bars from downbeat activations at fps: Viterbi over (beats per bar, index in bar),

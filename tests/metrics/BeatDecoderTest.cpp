@@ -89,6 +89,26 @@ TEST (BarDecoder, FindsTheDownbeatsThroughAMeterChange)
     EXPECT_EQ (grid.beatsPerBar, perBar);
 }
 
+TEST (BarDecoder, EvenActivationsWithoutAccentsGiveThePreferredMeterNotTheLongest)
+{
+    // Clicks without accents: the downbeat activation is the same low value on every beat.
+    std::vector<double> beats;
+    for (int b = 0; b < 40; ++b)
+        beats.push_back (0.5 + 0.5 * b);
+    const std::vector<float> even (700, 0.1f);
+    const auto grid = decodeBars (beats, even);
+    ASSERT_TRUE (grid.hasBars());
+    EXPECT_EQ (grid.beatsPerBar.front(), 4);
+    EXPECT_EQ (grid.beatsPerBar.back(), 4);
+    BarDecoderOptions absolute;
+    absolute.relative = false;
+    absolute.preference = 0.0;
+    EXPECT_EQ (decodeBars (beats, even, 30.0, absolute).beatsPerBar.front(), 6) << "the activation as it is favours the fewest downbeats";
+    BarDecoderOptions inThree;
+    inThree.preferredMeter = 3;
+    EXPECT_EQ (decodeBars (beats, even, 30.0, inThree).beatsPerBar.front(), 3);
+}
+
 TEST (BarDecoder, LeavesTheBarsUnknownWithoutBeatsOrActivations)
 {
     EXPECT_FALSE (decodeBars ({}, std::vector<float> (30, 0.5f)).hasBars());
