@@ -29,6 +29,7 @@ target_sources(ictus_plugin PRIVATE
   Source/HostPosition.cpp
   Source/CaptureFifo.cpp
   Source/CaptureTimeline.cpp
+  Source/HostTempoMap.cpp
   Source/CaptureWriter.cpp
   Source/ProceduralGenerator.cpp
   Source/EngineGenerator.cpp

@@ -78,7 +78,7 @@ static ViewFrame someFrame()
     auto m = std::make_shared<Motion>();
     ProceduralGenerator g;
     std::atomic<bool> cancel { false };
-    AudioSpan audio { 30 * 735, [] (std::int64_t, std::int64_t n) { return std::vector<float> (size_t (n), 0.1f); } };
+    AudioSpan audio { 30 * 735, [] (std::int64_t, std::int64_t n) { return std::vector<float> (size_t (n), 0.1f); }, {} };
     *m = g.extend ({}, audio, 60, {}, {}, cancel);
     f.motion = m;
     f.frame = 45.5;

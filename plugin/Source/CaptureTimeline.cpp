@@ -34,6 +34,7 @@ void CaptureTimeline::file (const CaptureBlock& block, const float* samples)
                                 && std::abs (start - segmentEndSeconds()) * pos.sampleRate < 1.5;
         if (! continuous)
             startSegment (std::max (0.0, start), pos.sampleRate, true);
+        tempo.add (start, block.numSamples / pos.sampleRate, pos);
     }
     else
     {
@@ -165,6 +166,12 @@ std::int64_t CaptureTimeline::overflowed() const
     return dropped;
 }
 
+BeatGrid CaptureTimeline::hostBeats (double fromSeconds, double toSeconds) const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return tempo.beats (fromSeconds, toSeconds);
+}
+
 std::vector<float> CaptureTimeline::copy (std::int64_t start, std::int64_t count) const
 {
     std::vector<float> out (std::size_t (std::max<std::int64_t> (count, 0)), 0.0f);
@@ -181,6 +188,7 @@ void CaptureTimeline::clear()
     covered.clear();
     seg.active = false;
     seg.pending.clear();
+    tempo.clear();
     furthest = received = 0;
     changedFrom = -1;
     ++revisions;
@@ -232,6 +240,7 @@ bool CaptureTimeline::load (const juce::File& file)
     audio = std::move (a);
     covered = std::move (c);
     furthest = received = length;
+    tempo.clear();
     seg.active = false;
     seg.pending.clear();
     ++revisions;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "CaptureFifo.h"
+#include "HostTempoMap.h"
 
 #include <juce_audio_basics/juce_audio_basics.h>
 
@@ -35,6 +36,10 @@ public:
 
     /** A copy of [start, start + count) (silence where nothing was captured). */
     std::vector<float> copy (std::int64_t start, std::int64_t count) const;
+
+    /** The host's beats and bars in [fromSeconds, toSeconds) of the timeline, from the tempo, time signature and
+        position of the playing blocks filed there; none where the host gave none (or after load()). */
+    BeatGrid hostBeats (double fromSeconds, double toSeconds) const;
 
     /** Blocks dropped because they lay beyond an hour. */
     std::int64_t overflowed() const;
@@ -75,6 +80,7 @@ private:
     std::vector<float> audio;
     std::vector<std::uint8_t> covered;   // one flag per hop
     Segment seg;
+    HostTempoMap tempo;
     std::int64_t furthest = 0, received = 0, changedFrom = -1, dropped = 0;
     std::uint64_t revisions = 0;
 };

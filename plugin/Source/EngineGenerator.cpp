@@ -37,11 +37,20 @@ public:
         options.steps = settings.steps;
         options.guidance = conductor->info().supportsGuidance ? settings.guidance : 1.0f;
         options.seed = std::uint64_t (settings.seed);
+        if (settings.hostTempo && audio.hostBeats && conductor->info().followsBeats)
+            options.beats = hostBeatsOf (audio, prefix.frames);
         return conductor->extend (sofar, prefix, options, [&] (double p) { if (progress) progress (float (p)); }, &cancel);
     }
 
 private:
     using Clock = std::chrono::steady_clock;
+
+    /** The host's beats over the mel's span, when there are enough to follow (else the model finds its own). */
+    static BeatGrid hostBeatsOf (const AudioSpan& audio, int melFrames)
+    {
+        auto grid = audio.hostBeats (0.0, double (melFrames) / layout::melFps);
+        return grid.seconds.size() >= 2 ? grid : BeatGrid {};
+    }
 
     void updateMel (std::int64_t unchangedSamples, const AudioSpan& audio)
     {

@@ -213,7 +213,8 @@ bool GenerationWorker::generateStep()
     const int chunkEnd = std::min (target, keep + 20 * layout::motionFps);
     Motion sofar { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } };
     AudioSpan span { std::int64_t (chunkEnd) * samplesPerMotionFrame,
-                     [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); } };
+                     [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
+                     [this] (double from, double to) { return timeline.hostBeats (from, to); } };
     {
         std::lock_guard<std::mutex> guard (lock);
         stat.state = WorkerStatus::State::generating;

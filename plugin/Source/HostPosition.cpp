@@ -36,6 +36,8 @@ static void readMusicalTime (HostPosition& p, const juce::AudioPlayHead::Positio
         p.bpm = *bpm, p.hasBpm = true;
     if (auto sig = info.getTimeSignature(); sig && sig->numerator > 0 && sig->denominator > 0)
         p.timeSigNumerator = sig->numerator, p.timeSigDenominator = sig->denominator, p.hasTimeSignature = true;
+    if (auto bar = info.getPpqPositionOfLastBarStart())
+        p.barStartPpq = *bar, p.hasBarStart = true;
     if (auto loop = info.getLoopPoints())
         p.loopStartPpq = loop->ppqStart, p.loopEndPpq = loop->ppqEnd, p.hasLoop = true;
 }

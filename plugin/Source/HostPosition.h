@@ -16,12 +16,14 @@ struct HostPosition
     double bpm = 0.0;               ///< valid when hasBpm
     int timeSigNumerator = 4;       ///< valid when hasTimeSignature
     int timeSigDenominator = 4;     ///< valid when hasTimeSignature
+    double barStartPpq = 0.0;       ///< the PPQ of the last bar start, valid when hasBarStart
     double loopStartPpq = 0.0;      ///< valid when hasLoop
     double loopEndPpq = 0.0;        ///< valid when hasLoop
     bool hasTime = false;           ///< a time in samples (or seconds) was given
     bool hasPpq = false;            ///< a PPQ position was given
     bool hasBpm = false;            ///< a tempo was given
     bool hasTimeSignature = false;  ///< a time signature was given
+    bool hasBarStart = false;       ///< the last bar start was given
     bool hasLoop = false;           ///< loop points were given
     bool playing = false;           ///< the transport is playing
     bool looping = false;           ///< the transport is looping

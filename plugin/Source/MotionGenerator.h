@@ -20,11 +20,12 @@ struct GenerationSettings
     float guidance = suggestedGuidance; ///< classifier-free guidance scale (ignored by models not trained for it)
     int seed = 0;            ///< sampling seed
     bool smoothing = true;   ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
+    bool hostTempo = false;  ///< a beat-phase model follows the host's tempo and bars instead of finding the beats
 
     /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, not here). */
     bool operator== (const GenerationSettings& o) const
     {
-        return steps == o.steps && guidance == o.guidance && seed == o.seed;
+        return steps == o.steps && guidance == o.guidance && seed == o.seed && hostTempo == o.hostTempo;
     }
 };
 
@@ -42,6 +43,8 @@ struct AudioSpan
     std::int64_t end = 0; ///< timeline samples available
     /** Reads [start, start + count) (silence where nothing was captured). */
     std::function<std::vector<float> (std::int64_t start, std::int64_t count)> read;
+    /** The host's beats in [from, to) seconds of the timeline (none where the host gave no tempo); may be empty. */
+    std::function<BeatGrid (double from, double to)> hostBeats;
 };
 
 /** Turns captured audio into conductor motion, incrementally. Implementations may throw ictus::Error or any

@@ -14,7 +14,9 @@ IctusEditor::IctusEditor (IctusProcessor& p) : juce::AudioProcessorEditor (p), i
     addSlider (guidance, guidanceLabel, "guidance", "Guidance");
     addSlider (seed, seedLabel, "seed", "Seed");
     smoothingAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "smoothing", smoothing);
-    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &modelButton, &gltfButton, &mp4Button, &cancelButton, &status, &progressBar })
+    hostTempoAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "hostTempo", hostTempo);
+    hostTempo.setTooltip ("Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
+    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &cancelButton, &status, &progressBar })
         addAndMakeVisible (c);
     if (standalone)
         addAndMakeVisible (openButton), addAndMakeVisible (playButton);
@@ -93,7 +95,7 @@ void IctusEditor::resized()
     steps.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
     guidance.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
     seed.setBounds (row1.withTrimmedLeft (50));
-    std::vector<juce::Button*> buttons { &smoothing, &modelButton, &gltfButton, &mp4Button, &cancelButton };
+    std::vector<juce::Button*> buttons { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &cancelButton };
     if (standalone)
         buttons.insert (buttons.end(), { &openButton, &playButton });
     layOutButtons (area, buttons);

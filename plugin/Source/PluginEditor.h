@@ -51,13 +51,13 @@ private:
     ConductorView view;
     juce::Label status, stepsLabel, guidanceLabel, seedLabel;
     juce::Slider steps, guidance, seed;
-    juce::ToggleButton smoothing { "Smoothing" };
+    juce::ToggleButton smoothing { "Smoothing" }, hostTempo { "Host tempo" };
     juce::TextButton modelButton { "Model..." }, gltfButton { "Export glTF" }, mp4Button { "Export MP4" },
         cancelButton { "Cancel" }, openButton { "Open audio..." }, playButton { "Play" };
     double progressValue = 0.0;
     juce::ProgressBar progressBar { progressValue };
     std::unique_ptr<SliderAttachment> stepsAttachment, guidanceAttachment, seedAttachment;
-    std::unique_ptr<ButtonAttachment> smoothingAttachment;
+    std::unique_ptr<ButtonAttachment> smoothingAttachment, hostTempoAttachment;
     std::unique_ptr<juce::FileChooser> chooser;
     bool standalone = false;
 

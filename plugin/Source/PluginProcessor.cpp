@@ -17,6 +17,7 @@ static juce::AudioProcessorValueTreeState::ParameterLayout createLayout()
                                                        NormalisableRange<float> (0.0f, 10.0f, 0.1f), suggestedGuidance));
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "seed", 1 }, "Seed", 0, 9999, 0));
     layout.add (std::make_unique<AudioParameterBool> (ParameterID { "smoothing", 1 }, "Smoothing", true));
+    layout.add (std::make_unique<AudioParameterBool> (ParameterID { "hostTempo", 1 }, "Host tempo", false));
     return layout;
 }
 
@@ -57,6 +58,7 @@ GenerationSettings IctusProcessor::settings() const
     s.guidance = params.getRawParameterValue ("guidance")->load();
     s.seed = juce::roundToInt (params.getRawParameterValue ("seed")->load());
     s.smoothing = params.getRawParameterValue ("smoothing")->load() > 0.5f;
+    s.hostTempo = params.getRawParameterValue ("hostTempo")->load() > 0.5f;
     return s;
 }
 

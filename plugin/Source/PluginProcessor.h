@@ -58,7 +58,7 @@ public:
     void getStateInformation (juce::MemoryBlock& destData) override;
     void setStateInformation (const void* data, int sizeInBytes) override;
 
-    /** The automatable parameters: steps, guidance, seed, smoothing. */
+    /** The automatable parameters: steps, guidance, seed, smoothing, host tempo. */
     juce::AudioProcessorValueTreeState& parameters() { return params; }
 
     /** The settings the parameters hold now. */

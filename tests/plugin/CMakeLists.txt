@@ -11,7 +11,7 @@ if(ICTUS_XVFB_RUN)
 endif()
 
 add_executable(test_plugin
-  ProcessorTests.cpp StateTests.cpp EditorTests.cpp MatrixTests.cpp ExportTests.cpp AllocationCounter.cpp)
+  ProcessorTests.cpp StateTests.cpp EditorTests.cpp MatrixTests.cpp ExportTests.cpp HostTempoTests.cpp AllocationCounter.cpp)
 target_link_libraries(test_plugin PRIVATE ictus_plugin ictus_testsupport GTest::gtest_main)
 target_include_directories(test_plugin PRIVATE $<TARGET_PROPERTY:ictus_plugin,INCLUDE_DIRECTORIES>)
 ictus_warnings(test_plugin)
@@ -27,7 +27,7 @@ target_compile_definitions(test_plugin_vst3 PRIVATE
 find_package(X11 REQUIRED)
 target_link_libraries(test_plugin_vst3 PRIVATE
   juce::juce_audio_processors juce::juce_recommended_config_flags X11::X11 GTest::gtest_main
-  ictus_beat_consistency) # torch-free: the host test checks the motion's beats without linking libtorch
+  ictus_beat_consistency ictus_data) # torch-free: the host test checks the shown motion's beats without linking libtorch
 add_dependencies(test_plugin_vst3 ictus_plugin_VST3)
 if(TARGET ictus_plugin_default_model)
   add_dependencies(test_plugin_vst3 ictus_plugin_default_model)

@@ -3,12 +3,15 @@
 // wait for motion, save and restore state, open the editor under Xvfb and write a snapshot PNG.
 
 #include "PluginState.h"
+#include "data/Presentation.h"
 #include "metrics/BeatConsistency.h"
 #include "metrics/Beats.h"
 
 #include <juce_audio_processors/juce_audio_processors.h>
 
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
@@ -82,13 +85,14 @@ std::unique_ptr<juce::AudioPluginInstance> load (double rate, int block)
 float music (juce::int64 sample, double rate)
 {
     const double t = double (sample) / rate;
-    const double click = std::fmod (t, 0.5) < 0.01 ? 0.8 : 0.0;
+    const double click = std::fmod (t, 0.5) < 0.01 ? (std::fmod (t, 2.0) < 0.01 ? 0.8 : 0.4) : 0.0; // 4/4: the downbeat louder
     return float (0.3 * std::sin (2.0 * juce::MathConstants<double>::pi * 440.0 * t) + click);
 }
 
 /** Plays seconds of music through the instance, the play head following, paced at real time unless offline;
     false if any output changed. */
-bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds, bool paced = false)
+bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds, bool paced = false,
+              double beatOffset = 0.0)
 {
     const double startMs = juce::Time::getMillisecondCounterHiRes();
     juce::AudioBuffer<float> buffer (2, block);
@@ -104,7 +108,7 @@ bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, in
         head.info.setTimeInSamples (done);
         head.info.setIsPlaying (true);
         head.info.setBpm (120.0);
-        head.info.setPpqPosition (double (done) / rate * 2.0);
+        head.info.setPpqPosition ((double (done) / rate - beatOffset) * 2.0);
         plugin.processBlock (buffer, midi);
         for (int i = 0; i < block && unchanged; ++i)
             unchanged = buffer.getSample (0, i) == music (done + i, rate) && buffer.getSample (1, i) == music (done + i, rate);
@@ -139,14 +143,17 @@ int waitForMotion (juce::AudioPluginInstance& plugin, int frames, int timeoutMs 
     return have;
 }
 /** Loads the plugin at 48 kHz / 512, plays whole seconds of music through it and waits for their motion. */
-std::unique_ptr<juce::AudioPluginInstance> playedFor (PlayHead& head, int seconds)
+std::unique_ptr<juce::AudioPluginInstance> playedFor (PlayHead& head, int seconds, const std::function<void (juce::AudioPluginInstance&)>& setUp = {},
+                                                     double beatOffset = 0.0, bool paced = false)
 {
     auto plugin = load (48000, 512);
     if (plugin == nullptr)
         return nullptr;
+    if (setUp)
+        setUp (*plugin);
     plugin->setPlayHead (&head);
     plugin->prepareToPlay (48000, 512);
-    process (*plugin, head, 48000, 512, seconds);
+    process (*plugin, head, 48000, 512, seconds, paced, beatOffset);
     EXPECT_EQ (waitForMotion (*plugin, 30 * seconds), 30 * seconds);
     return plugin;
 }
@@ -212,16 +219,18 @@ INSTANTIATE_TEST_SUITE_P (Vst3, Vst3RateBlock,
 
 TEST (Vst3, TheMotionsBeatsFallOnTheMusicsBeats)
 {
-    // 20 s of the 120 bpm click music through the bundled default model: the motion's beats (its speed minima, as
-    // the metric takes them) must lie clearly closer to the clicks than to the off-beats between them (for motion
-    // that ignored the music both would score alike). The saved motion is the raw samples, whose per-frame noise
-    // adds speed minima; the editor shows it smoothed (on the synthetic test split: BC 0.53 raw, 0.71 smoothed).
+    // 20 s of the 120 bpm click music (4/4, downbeats louder) through the bundled default model: the beats of the
+    // motion as the editor shows it (smoothed, limbs held; its speed minima, as the metric takes them) must lie
+    // clearly closer to the clicks than to the off-beats between them (for motion that ignored the music both would
+    // score alike). The saved motion is the raw samples, whose per-frame noise adds speed minima (on the synthetic
+    // test split: BC 0.56 raw, 0.72 shown). Without accents the bar decoder used to choose 6 and this model's motion
+    // fell between the clicks (raw: 0.37 / 0.47 on the clicks against 0.38 / 0.48 on the off-beats).
     PlayHead head;
     auto plugin = playedFor (head, 20);
     ASSERT_TRUE (plugin != nullptr);
-    const auto motion = stateOf (*plugin).motion;
-    ASSERT_EQ (motion.frames, 600);
-    const auto beats = ictus::motionBeats (motion);
+    const auto raw = stateOf (*plugin).motion;
+    ASSERT_EQ (raw.frames, 600);
+    const auto beats = ictus::motionBeats (ictus::presentMotion (raw, {}));
     std::vector<double> clicks, offBeats;
     for (double t = 0.5; t < 19.5; t += 0.5)
     {
@@ -235,6 +244,36 @@ TEST (Vst3, TheMotionsBeatsFallOnTheMusicsBeats)
                  onOffBeats.musicToMotion.score, onOffBeats.motionToMusic.score);
     EXPECT_GT (onClicks.motionToMusic.score, onOffBeats.motionToMusic.score + 0.15) << "motion beats fall on clicks, not between";
     EXPECT_GT (onClicks.musicToMotion.score, onOffBeats.musicToMotion.score + 0.1) << "clicks have motion beats, off-beats fewer";
+    plugin->setPlayHead (nullptr);
+}
+
+TEST (Vst3, WithHostTempoOnTheMotionFollowsTheHostsBeatsNotTheMusics)
+{
+    // The same 120 bpm clicks, but the host's beats a quarter of a second later, between the clicks (music not
+    // played to the grid): with "Host tempo" on, the motion's beats fall on the host's beats.
+    PlayHead head;
+    auto plugin = playedFor (head, 20, [] (juce::AudioPluginInstance& p)
+    {
+        for (auto* parameter : p.getParameters())
+            if (parameter->getName (32) == "Host tempo")
+                parameter->setValueNotifyingHost (1.0f);
+    }, 0.25);
+    ASSERT_TRUE (plugin != nullptr);
+    const auto raw = stateOf (*plugin).motion;
+    ASSERT_EQ (raw.frames, 600);
+    const auto beats = ictus::motionBeats (ictus::presentMotion (raw, {}));
+    std::vector<double> clicks, hostBeats;
+    for (double t = 0.5; t < 19.5; t += 0.5)
+    {
+        clicks.push_back (t);
+        hostBeats.push_back (t + 0.25);
+    }
+    const auto onHost = ictus::beatConsistencyCorrected (hostBeats, beats.seconds);
+    const auto onClicks = ictus::beatConsistencyCorrected (clicks, beats.seconds);
+    std::printf ("host tempo on: motion beats %zu: BC to the host's beats %.3f / %.3f, to the clicks %.3f / %.3f\n", beats.seconds.size(),
+                 onHost.musicToMotion.score, onHost.motionToMusic.score, onClicks.musicToMotion.score, onClicks.motionToMusic.score);
+    EXPECT_GT (onHost.motionToMusic.score, onClicks.motionToMusic.score + 0.15) << "motion beats fall on the host's beats";
+    EXPECT_GT (onHost.musicToMotion.score, onClicks.musicToMotion.score + 0.1) << "the host's beats have motion beats, the clicks fewer";
     plugin->setPlayHead (nullptr);
 }
 
