@@ -217,6 +217,28 @@ TEST_P (Vst3RateBlock, ProcessesRealtimeAndOfflineAndGeneratesMotion)
 INSTANTIATE_TEST_SUITE_P (Vst3, Vst3RateBlock,
                           ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0), ::testing::Values (1, 64, 512, 4096)));
 
+namespace
+{
+/** The beat consistency of the shown motion's beats (smoothed, limbs held, as the editor shows it) to the 120 bpm
+    grid that starts at `first` seconds, and to the same grid a quarter second later (between its beats). */
+std::pair<ictus::BeatConsistencyBoth, ictus::BeatConsistencyBoth> gridScores (juce::AudioPluginInstance& plugin, double first, const char* label)
+{
+    const auto raw = stateOf (plugin).motion;
+    EXPECT_EQ (raw.frames, 600);
+    const auto beats = ictus::motionBeats (ictus::presentMotion (raw, {}));
+    std::vector<double> grid, between;
+    for (double t = first; t < 19.5; t += 0.5)
+    {
+        grid.push_back (t);
+        between.push_back (t + 0.25);
+    }
+    const auto on = ictus::beatConsistencyCorrected (grid, beats.seconds), off = ictus::beatConsistencyCorrected (between, beats.seconds);
+    std::printf ("%s: %zu motion beats: BC music->motion %.3f, motion->music %.3f; a quarter second later %.3f, %.3f\n", label,
+                 beats.seconds.size(), on.musicToMotion.score, on.motionToMusic.score, off.musicToMotion.score, off.motionToMusic.score);
+    return { on, off };
+}
+} // namespace
+
 TEST (Vst3, TheMotionsBeatsFallOnTheMusicsBeats)
 {
     // 20 s of the 120 bpm click music (4/4, downbeats louder) through the bundled default model: the beats of the
@@ -228,20 +250,7 @@ TEST (Vst3, TheMotionsBeatsFallOnTheMusicsBeats)
     PlayHead head;
     auto plugin = playedFor (head, 20);
     ASSERT_TRUE (plugin != nullptr);
-    const auto raw = stateOf (*plugin).motion;
-    ASSERT_EQ (raw.frames, 600);
-    const auto beats = ictus::motionBeats (ictus::presentMotion (raw, {}));
-    std::vector<double> clicks, offBeats;
-    for (double t = 0.5; t < 19.5; t += 0.5)
-    {
-        clicks.push_back (t);
-        offBeats.push_back (t + 0.25);
-    }
-    const auto onClicks = ictus::beatConsistencyCorrected (clicks, beats.seconds);
-    const auto onOffBeats = ictus::beatConsistencyCorrected (offBeats, beats.seconds);
-    std::printf ("motion beats %zu for %zu clicks: BC music->motion %.3f, motion->music %.3f; against the off-beats %.3f, %.3f\n",
-                 beats.seconds.size(), clicks.size(), onClicks.musicToMotion.score, onClicks.motionToMusic.score,
-                 onOffBeats.musicToMotion.score, onOffBeats.motionToMusic.score);
+    const auto [onClicks, onOffBeats] = gridScores (*plugin, 0.5, "clicks");
     EXPECT_GT (onClicks.motionToMusic.score, onOffBeats.motionToMusic.score + 0.15) << "motion beats fall on clicks, not between";
     EXPECT_GT (onClicks.musicToMotion.score, onOffBeats.musicToMotion.score + 0.1) << "clicks have motion beats, off-beats fewer";
     plugin->setPlayHead (nullptr);
@@ -259,19 +268,7 @@ TEST (Vst3, WithHostTempoOnTheMotionFollowsTheHostsBeatsNotTheMusics)
                 parameter->setValueNotifyingHost (1.0f);
     }, 0.25);
     ASSERT_TRUE (plugin != nullptr);
-    const auto raw = stateOf (*plugin).motion;
-    ASSERT_EQ (raw.frames, 600);
-    const auto beats = ictus::motionBeats (ictus::presentMotion (raw, {}));
-    std::vector<double> clicks, hostBeats;
-    for (double t = 0.5; t < 19.5; t += 0.5)
-    {
-        clicks.push_back (t);
-        hostBeats.push_back (t + 0.25);
-    }
-    const auto onHost = ictus::beatConsistencyCorrected (hostBeats, beats.seconds);
-    const auto onClicks = ictus::beatConsistencyCorrected (clicks, beats.seconds);
-    std::printf ("host tempo on: motion beats %zu: BC to the host's beats %.3f / %.3f, to the clicks %.3f / %.3f\n", beats.seconds.size(),
-                 onHost.musicToMotion.score, onHost.motionToMusic.score, onClicks.musicToMotion.score, onClicks.motionToMusic.score);
+    const auto [onHost, onClicks] = gridScores (*plugin, 0.75, "host's beats");
     EXPECT_GT (onHost.motionToMusic.score, onClicks.motionToMusic.score + 0.15) << "motion beats fall on the host's beats";
     EXPECT_GT (onHost.musicToMotion.score, onClicks.musicToMotion.score + 0.1) << "the host's beats have motion beats, the clicks fewer";
     plugin->setPlayHead (nullptr);
