@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -42,6 +43,17 @@ void writeFileAtomically (const std::string& path, const std::function<void (con
         std::remove (temp.c_str());
         throw Error (path, "cannot replace file: " + why);
     }
+}
+
+void writeTextAtomically (const std::string& path, const std::string& text)
+{
+    writeFileAtomically (path, [&] (const std::string& temp)
+    {
+        std::ofstream out (temp, std::ios::binary);
+        out << text;
+        if (! out.flush())
+            throw Error (path, "cannot write the file");
+    });
 }
 
 } // namespace ictus

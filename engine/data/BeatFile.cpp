@@ -43,28 +43,31 @@ Error lineError (const std::string& source, int number, const std::string& probl
     return Error (source, "line " + std::to_string (number) + ": " + problem, expected, actual);
 }
 
+/** Whether a field is written as a place in the bar: one or two digits (Audacity writes its times with decimals). */
 bool isWholeNumber (const std::string& s)
 {
     return ! s.empty() && s.size() <= 2 && std::all_of (s.begin(), s.end(), [] (char c) { return c >= '0' && c <= '9'; });
 }
 
-/** The position a line gives: the second of two fields when written as a whole number (else it is Audacity's end
-    time), the third of three (Audacity's label) when it is one; 0 for none. */
+/** The position a line gives, 0 for none: "TIME POSITION", or Audacity's "START END [LABEL]" (the label a position
+    when it is a whole number). */
 int positionOf (const std::vector<std::string>& f, const std::string& source, int number)
 {
-    double value = 0.0;
     if (f.size() > 3)
         throw lineError (source, number, "too many fields", "TIME [POSITION] or START END [LABEL]", std::to_string (f.size()) + " fields");
-    if (f.size() >= 2 && ! isWholeNumber (f[1]) && ! parseNumber (f[1], value))
-        throw lineError (source, number, "the second field is neither a position in the bar nor a time", "TIME [POSITION] or START END [LABEL]", f[1]);
-    if (f.size() == 3 && isWholeNumber (f[1]))
-        throw lineError (source, number, "the second of three fields is not an end time", "START END [LABEL]", f[1]);
-    const std::string label = f.size() == 2 && isWholeNumber (f[1]) ? f[1] : f.size() == 3 ? f[2] : std::string();
-    if (label.empty() || (f.size() == 3 && ! isWholeNumber (label)))
+    if (f.size() == 1)
         return 0;
-    if (! isWholeNumber (label) || std::stoi (label) < 1)
+    double end = 0.0;
+    const bool audacity = f.size() == 3 || ! isWholeNumber (f[1]);
+    if (audacity && (isWholeNumber (f[1]) || ! parseNumber (f[1], end)))
+        throw lineError (source, number, "the second field is neither a position in the bar nor an end time", "TIME [POSITION] or START END [LABEL]", f[1]);
+    const std::string label = audacity ? (f.size() == 3 ? f[2] : std::string()) : f[1];
+    if (! isWholeNumber (label))
+        return 0; // no label, or a text label
+    const int position = std::stoi (label);
+    if (position < 1)
         throw lineError (source, number, "the beat's position in its bar is not a whole number from 1", "1, 2, ... (1 on downbeats)", label);
-    return std::stoi (label);
+    return position;
 }
 
 Line parseLine (const std::vector<std::string>& f, const std::string& source, int number)

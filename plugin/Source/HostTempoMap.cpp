@@ -6,7 +6,7 @@
 namespace ictus
 {
 
-bool HostTempoMap::follows (const Point& before, const Point& p) const
+bool HostTempoMap::follows (const Point& before, const Point& p)
 {
     const double expectedPpq = before.ppq + (p.seconds - before.seconds) * before.bpm / 60.0;
     return std::abs (expectedPpq - p.ppq) < 1.0e-3 && std::abs (before.bpm - p.bpm) < 1.0e-6

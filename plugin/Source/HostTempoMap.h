@@ -37,7 +37,7 @@ private:
         int numerator = 4, denominator = 4;
     };
 
-    bool follows (const Point& before, const Point& p) const;
+    static bool follows (const Point& before, const Point& p);
     void addBeatsOf (const Point& p, double from, double to, BeatGrid& grid) const;
 
     std::vector<Point> points; // ascending seconds

@@ -30,3 +30,12 @@ TEST (AtomicFile, SuccessfulWriteReplacesFile)
     std::ifstream (path) >> content;
     EXPECT_EQ (content, "new");
 }
+
+TEST (AtomicFile, TextIsWrittenWholeAndAnUnwritablePlaceIsAnError)
+{
+    const auto path = test::tempDir ("atomic3") + "/t.txt";
+    writeTextAtomically (path, "two\nlines\n");
+    std::ifstream in (path);
+    EXPECT_EQ (std::string (std::istreambuf_iterator<char> (in), {}), "two\nlines\n");
+    EXPECT_THROW (writeTextAtomically ("/nonexistent-dir/t.txt", "x"), Error);
+}

@@ -6,7 +6,6 @@
 #include "core/Error.h"
 
 #include <cstdio>
-#include <fstream>
 
 namespace ictus::cli
 {
@@ -25,12 +24,7 @@ void runEvaluate (const EvaluateArgs& args)
     std::fputs (metricTable (evaluation).c_str(), stdout);
     if (! args.json.empty())
     {
-        writeFileAtomically (args.json, [&] (const std::string& temp) {
-            std::ofstream out (temp);
-            out << evaluationJson (evaluation).dump (2) << '\n';
-            if (! out.flush())
-                throw Error (args.json, "cannot write the results");
-        });
+        writeTextAtomically (args.json, evaluationJson (evaluation).dump (2) + '\n');
         std::printf ("wrote %s\n", args.json.c_str());
     }
     if (! args.report.empty())

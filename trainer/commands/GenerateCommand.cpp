@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <tuple>
 #include <utility>
 
@@ -58,18 +57,6 @@ Motion generateMotion (Conductor& conductor, const MelFrames& mel, const Generat
     return presentMotion (motion, args.presentation);
 }
 
-/** Writes a beat list that --beats reads back (atomically). */
-void writeBeatList (const std::string& path, const BeatGrid& grid)
-{
-    writeFileAtomically (path, [&] (const std::string& temp)
-    {
-        std::ofstream out (temp);
-        out << "# beats the model followed: seconds from the audio's start, place in the bar (1 = downbeat)\n" << formatBeatList (grid);
-        if (! out.flush())
-            throw Error (temp, "cannot write the beat list");
-    });
-}
-
 void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& conductor, const GenerateArgs& args)
 {
     fs::create_directories (args.out);
@@ -82,7 +69,8 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
         const auto grid = conductor.followedBeats (mel, args.options);
         const auto& followed = grid.seconds;
         if (! followed.empty())
-            writeBeatList (stem + ".beats.txt", shiftedBeats (grid, args.start, 0.0));
+            writeTextAtomically (stem + ".beats.txt", "# beats the model followed: seconds from the audio's start, place in the bar (1 = downbeat)\n"
+                                                      + formatBeatList (shiftedBeats (grid, args.start, 0.0)));
         const auto bc = writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(), mel, motion, followed);
         std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
                      stem.c_str(), stem.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);

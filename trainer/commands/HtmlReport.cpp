@@ -6,7 +6,6 @@
 #include "support/JsonLog.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace ictus::cli
@@ -56,7 +55,7 @@ std::string followedText (const std::vector<double>& followed, const BeatConsist
     if (followed.empty())
         return {};
     std::ostringstream h;
-    h << "<p>The model followed " << followed.size() << " beats of its own beat finder (grey): beat consistency to them "
+    h << "<p>The model followed " << followed.size() << " beats (grey: its beat finder's, or those given with --beats): beat consistency to them "
       << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score) << ".</p>";
     return h.str();
 }
@@ -152,15 +151,6 @@ std::string lossCurves (const std::string& log)
     return "<svg width='1010' height='240'>" + polyline (loss, lo, hi, 950, 200, "#1f77b4") + polyline (val, lo, hi, 950, 200, "#d0342c")
          + "<text x='0' y='20' font-size='11'>log10 loss: train (blue), val (red); from " + escape (log) + "</text></svg>";
 }
-void writeText (const std::string& path, const std::string& text)
-{
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        std::ofstream out (temp);
-        out << text;
-        if (! out.flush())
-            throw Error (path, "cannot write the report");
-    });
-}
 } // namespace
 
 BeatReportScores writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
@@ -172,14 +162,14 @@ BeatReportScores writeBeatReport (const std::string& htmlPath, const std::string
                                     followed.empty() ? BeatConsistencyBoth {} : beatConsistencyCorrected (followed, moves) };
     const auto& bc = scores.tracker;
     const auto svg = beatTimeline (music, { { "motion", &motion } }, mel.frames / 90.0, followed);
-    writeText (svgPath, svg);
+    writeTextAtomically (svgPath, svg);
     std::ostringstream h;
     h << "<!doctype html><html><head><meta charset='utf-8'><title>Ictus: " << escape (title) << "</title></head>"
       << "<body style='font-family:sans-serif;margin:2em'><h1>" << escape (title) << "</h1><p>" << music.size()
       << " music beats (beat tracker), " << moves.size() << " motion beats (speed minima); beat consistency "
       << "music&rarr;motion " << number (bc.musicToMotion.score) << ", motion&rarr;music " << number (bc.motionToMusic.score)
       << " (sigma 0.1 s).</p>" << followedText (followed, scores.followed) << svg << "<h2>Right wrist trajectory</h2>" << wristPanels ({ &motion }) << "</body></html>\n";
-    writeText (htmlPath, h.str());
+    writeTextAtomically (htmlPath, h.str());
     return scores;
 }
 
@@ -197,7 +187,7 @@ void writeHtmlReport (const std::string& path, const Evaluation& e, const std::s
     if (! trainingLog.empty())
         h << "<h2>Training</h2>" << lossCurves (trainingLog);
     h << "</body></html>\n";
-    writeText (path, h.str());
+    writeTextAtomically (path, h.str());
 }
 
 } // namespace ictus::cli

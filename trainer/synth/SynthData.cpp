@@ -16,7 +16,6 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -58,13 +57,7 @@ void writeClip (const SynthClip& clip, const std::string& folder, bool keepAudio
     writeNpy (folder + "/mel.npy", clip.mel.values.data(), { clip.mel.frames, layout::melBins });
     writeNpy (folder + "/motion.npy", clip.motion.xy.data(), { clip.motion.frames, layout::joints, layout::coords });
     const std::string text = truthJson (clip.score, clip.chain, clip.style).dump (1);
-    writeFileAtomically (folder + "/truth.json", [&] (const std::string& temp)
-    {
-        std::ofstream out (temp);
-        out << text << "\n";
-        if (! out)
-            throw Error (temp, "cannot write truth.json");
-    });
+    writeTextAtomically (folder + "/truth.json", text + "\n");
     if (keepAudio)
         writeWav (folder + "/audio.wav", clip.audio);
 }
@@ -103,7 +96,7 @@ void writeManifest (const SynthOptions& o, const std::array<int, 3>& counts)
     const nlohmann::json manifest { { "generator", "ictus synth" }, { "seed", o.seed }, { "hours", o.hours },
                                     { "train", counts[0] }, { "val", counts[1] }, { "test", counts[2] },
                                     { "renderRate", o.renderRate }, { "soundFont", o.soundFont } };
-    writeFileAtomically (o.outDir + "/synth.json", [&] (const std::string& temp) { std::ofstream (temp) << manifest.dump (1) << "\n"; });
+    writeTextAtomically (o.outDir + "/synth.json", manifest.dump (1) + "\n");
 }
 
 } // namespace
