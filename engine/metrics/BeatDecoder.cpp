@@ -47,7 +47,7 @@ struct PeriodModel
                 total += std::exp (-o.tempoChange * std::abs (double (to) / periods[from] - 1.0));
             for (std::size_t to = 0; to < periods.size(); ++to)
             {
-                const double logP = -o.tempoChange * std::abs (double (periods[to]) / periods[from] - 1.0) - std::log (total);
+                const double logP = -o.tempoChange * std::abs (double (periods[to]) / periods[from] - 1.0) - (o.normalizedTempoChange ? std::log (total) : 0.0);
                 if (logP > -20.0) // beyond: negligible, and skipping it keeps the decoder linear in practice
                     into[to].push_back ({ int (from), logP });
             }

@@ -21,6 +21,9 @@ struct BeatDecoderOptions
     double tempoChange = 30.0;      ///< period change from one beat to the next costs exp(-tempoChange |ratio - 1|);
                                     ///< 30 found the synthetic val split's beats with F 0.83 (100, madmom's: 0.78; 300: 0.70)
     double beatShare = 16.0;        ///< a non-beat position observes (1 - activation) / (beatShare - 1)
+    bool normalizedTempoChange = false; ///< true: each beat also pays log sum_p exp(-tempoChange |p / period - 1|)
+                                        ///< (madmom's normalized transitions), a cost per beat that halved the tempo
+                                        ///< of real music whose off-beats the network marks only weakly
 };
 
 /** The beat times (seconds, ascending) of beat activations in [0, 1] at options.fps: the most likely path

@@ -60,6 +60,26 @@ TEST (BeatDecoder, FollowsATempoThatDoublesOverThePiece)
     EXPECT_LE (decoded.size(), beats.size() + 2);
 }
 
+TEST (BeatDecoder, WeakBeatsBetweenStrongOnesAreBeatsNotAHalvedTempo)
+{
+    // 120 BPM whose every other beat the network marks only weakly (0.08, as on real music it did not train on).
+    // A beat observes a where other positions observe (1 - a) / 15, so any a above about 1/16 favours a beat; the
+    // normalized transitions' cost per beat raised that bar to about 0.1 and halved the tempo.
+    std::vector<double> strong, weak, all;
+    for (double t = 0.5; t < 30.0; t += 1.0)
+        strong.push_back (t), weak.push_back (t + 0.5), all.push_back (t), all.push_back (t + 0.5);
+    auto activation = activationFor (strong, 900);
+    for (double t : weak)
+        activation[std::size_t (std::lround (t * 30.0))] = 0.08f;
+    const auto decoded = decodeBeats (activation);
+    EXPECT_GE (matched (all, decoded, 0.04), int (all.size()) - 2) << decoded.size() << " decoded of " << all.size();
+    BeatDecoderOptions madmom;
+    madmom.normalizedTempoChange = true;
+    const auto halved = decodeBeats (activation, madmom);
+    EXPECT_LE (matched (weak, halved, 0.04), int (weak.size()) / 4) << "the normalized transitions skip the weak beats";
+    EXPECT_GE (matched (strong, halved, 0.04), int (strong.size()) - 1);
+}
+
 TEST (BeatDecoder, GivesNoBeatsForTooShortAnInputAndRefusesBadSettings)
 {
     EXPECT_TRUE (decodeBeats ({}).empty());
