@@ -96,6 +96,7 @@ LongFormOptions longFormOptions (const GenerateOptions& g, const DiffusionModelC
     o.sample.guidanceHigh = g.guidanceHigh;
     o.window = g.windowFrames > 0 ? g.windowFrames : longest;
     o.overlap = g.overlapFrames;
+    o.frames = g.untilFrame;
     o.seed = g.seed;
     return o;
 }

@@ -26,6 +26,8 @@ struct GenerateOptions
     bool trailing = false;   ///< respacing: false = evenly spaced steps including t = 0, true = trailing (from 999)
     int windowFrames = 0;    ///< long-form window in motion frames; 0 = the model's trained window
     int overlapFrames = 0;   ///< frames each window shares with the previous one; 0 = a quarter of the window
+    int untilFrame = 0;      ///< generate motion only up to this frame (0 = as far as the mel goes); the mel beyond it
+                             ///< is look-ahead: the beats there are found and the music features see it
     bool faithfulPositions = false; ///< B2 faithful: windows up to the whole position table (the reference samples
                                     ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
     BeatGrid beats; ///< the music's beats (and bars) from the mel's start (a DAW's tempo map, a beat file): a
@@ -91,7 +93,8 @@ public:
     /**
         Continues a piece: `sofar` is motion already generated for the start of `melSoFar` (the whole mel so far,
         from the piece's start). Returns `sofar` unchanged followed by new frames up to motionFramesFor(mel
-        frames), the first new window's overlap constrained to the end of `sofar` so the join has no seam.
+        frames), or options.untilFrame when that is fewer, the first new window's overlap constrained to the end of
+        `sofar` so the join has no seam.
         With an empty `sofar` this equals generate().
     */
     Motion extend (const Motion& sofar, const MelFrames& melSoFar, const GenerateOptions& options,

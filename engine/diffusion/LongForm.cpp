@@ -14,6 +14,7 @@ void LongFormOptions::validate (int positionTable) const
     check (overlap >= 0 && overlapFrames() < window, "long-form: overlap " + std::to_string (overlapFrames())
                                                          + " must be smaller than the window " + std::to_string (window));
     check (melMargin >= 0, "long-form: negative mel margin");
+    check (frames >= 0, "long-form: negative frame count " + std::to_string (frames));
 }
 
 namespace
@@ -90,13 +91,14 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
     o.validate (den->config.numFrames);
     o.sample.validate (diffusion.steps());
     check (mel.dim() == 2 && mel.size (1) == 128, "long-form: mel must be (frames, 128), got " + c10::str (mel.sizes()));
-    const int total = static_cast<int> ((mel.size (0) + 2) / 3);
+    const int covered = static_cast<int> ((mel.size (0) + 2) / 3);
     const int done = sofar.defined() ? static_cast<int> (sofar.size (0)) : 0;
-    check (done <= total, "long-form: " + std::to_string (done) + " frames of motion so far, but the mel covers only "
-                              + std::to_string (total));
-    check (! pieceFeatures.defined() || (pieceFeatures.dim() == 2 && pieceFeatures.size (0) == total),
+    const int total = o.frames > 0 ? std::max (done, std::min (o.frames, covered)) : covered;
+    check (done <= covered, "long-form: " + std::to_string (done) + " frames of motion so far, but the mel covers only "
+                                + std::to_string (covered));
+    check (! pieceFeatures.defined() || (pieceFeatures.dim() == 2 && pieceFeatures.size (0) >= total),
            "long-form: piece features " + (pieceFeatures.defined() ? c10::str (pieceFeatures.sizes()) : std::string())
-               + " must have one row per motion frame (" + std::to_string (total) + ")");
+               + " must have a row per motion frame (" + std::to_string (total) + ")");
     torch::NoGradGuard noGrad;
     auto out = torch::zeros ({ total, den->config.inputFeats });
     if (done > 0)

@@ -22,6 +22,7 @@ struct LongFormOptions
     int window = 900;       ///< motion frames per window (<= the position table and the trained length)
     int overlap = 0;        ///< frames shared with the previous window; 0 = window / 4
     int melMargin = 16;     ///< extra motion frames of mel context on each side of a window for the encoder
+    int frames = 0;         ///< motion frames to reach (0 = all the mel covers); the mel beyond is context only
     uint64_t seed = 0;      ///< each window's noise comes from (seed, window start): reproducible per window
 
     /** Throws ictus::Error when the windowing is impossible. */
@@ -50,8 +51,9 @@ struct LongFormControl
 
 /**
     Extends `sofar` (K, 26), possibly empty or undefined, to ceil(Tm / 3) frames for the whole mel (Tm, 128) of
-    the piece. Returns (N, 26) whose first K rows equal `sofar`; when cancelled, the frames of finished windows.
-    `pieceFeatures` (N, F), when defined, is appended to every window's music features (DiffusionModel::pieceFeatures).
+    the piece, or to options.frames when that is fewer. Returns (N, 26) whose first K rows equal `sofar`; when
+    cancelled, the frames of finished windows. `pieceFeatures` (at least N rows of F), when defined, is appended to
+    every window's music features (DiffusionModel::pieceFeatures).
 */
 torch::Tensor generateLongForm (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicFeaturizer& music,
                                 const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& options,

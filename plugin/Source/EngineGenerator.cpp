@@ -26,17 +26,18 @@ public:
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
         updateMel (std::int64_t (sofar.frames) * samplesPerMotionFrame, audio);
-        if (mel.frames < targetFrames * layout::melPerMotion)
-            finishWhenIdle();
-        MelFrames prefix;
-        prefix.frames = std::min (mel.frames, targetFrames * layout::melPerMotion);
-        prefix.values.assign (mel.values.begin(), mel.values.begin() + std::ptrdiff_t (prefix.frames) * layout::melBins);
-        if (Conductor::motionFramesFor (prefix.frames) <= sofar.frames)
+        finishWhenIdle();
+        const int until = std::min (targetFrames, Conductor::motionFramesFor (mel.frames) - (finished ? 0 : lookaheadFrames));
+        if (until <= sofar.frames)
             return sofar;
+        MelFrames prefix;
+        prefix.frames = std::min (mel.frames, (until + lookaheadFrames) * layout::melPerMotion);
+        prefix.values.assign (mel.values.begin(), mel.values.begin() + std::ptrdiff_t (prefix.frames) * layout::melBins);
         GenerateOptions options;
         options.steps = settings.steps;
         options.guidance = conductor->info().supportsGuidance ? settings.guidance : 1.0f;
         options.seed = std::uint64_t (settings.seed);
+        options.untilFrame = until;
         if (settings.hostTempo && audio.hostBeats && conductor->info().followsBeats)
             options.beats = hostBeatsOf (audio, prefix.frames);
         return conductor->extend (sofar, prefix, options, [&] (double p) { if (progress) progress (float (p)); }, &cancel);
@@ -45,6 +46,12 @@ public:
 private:
     using Clock = std::chrono::steady_clock;
 
+    /** While audio keeps coming, the newest second of it is only context (its beats, the music features), not yet
+        conducted. Extensions every second over 27 synthetic clips (the engine's path, guidance 2, 20 steps, shown):
+        BC 0.716 / 0.653 with it, 0.697 / 0.642 without, one-shot generation 0.724 / 0.668; capture-to-motion
+        latency (bench_plugin) 1.82 s mean against 0.88 s. When the host stops, the rest is made. */
+    static constexpr int lookaheadFrames = layout::motionFps;
+
     /** The host's beats over the mel's span, when there are enough to follow (else the model finds its own). */
     static BeatGrid hostBeatsOf (const AudioSpan& audio, int melFrames)
     {
@@ -52,10 +59,13 @@ private:
         return grid.seconds.size() >= 2 ? grid : BeatGrid {};
     }
 
+    /** Feeds the streaming mel the audio it has not had; starts it again when audio it had changed (told by the
+        worker, or implied by motion cut back beyond the look-ahead) or when audio comes after it was finished. */
     void updateMel (std::int64_t unchangedSamples, const AudioSpan& audio)
     {
-        const bool changed = fed > unchangedSamples + std::int64_t (streaming.latencySamples()) + 3 * samplesPerMotionFrame;
-        if (changed || (finished && audio.end > fed)) // audio the mel used changed, or more came after the end: start again
+        const auto slack = std::int64_t (streaming.latencySamples()) + (3 + lookaheadFrames) * samplesPerMotionFrame;
+        const bool changed = (audio.changedFrom >= 0 && audio.changedFrom < fed) || fed > unchangedSamples + slack;
+        if (changed || (finished && audio.end > fed))
             streaming.reset(), mel = {}, fed = 0, finished = false;
         const auto count = audio.end - fed;
         if (count <= 0)
@@ -67,7 +77,8 @@ private:
     }
 
     /** When no audio came for a while (the host stopped), ends the stream so that the last frames, which wait for
-        the STFT's look-ahead, are made too; more audio later restarts the mel (cheap: 48 ms per minute of audio). */
+        the STFT's and the conducting's look-ahead, are made too; more audio later restarts the mel (cheap: 48 ms
+        per minute of audio). */
     void finishWhenIdle()
     {
         if (! finished && fed > 0 && Clock::now() - lastAudio > std::chrono::milliseconds (300))

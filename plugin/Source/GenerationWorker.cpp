@@ -184,6 +184,8 @@ void GenerationWorker::loadRequestedModel()
 int GenerationWorker::framesToKeep (int currentFrames, std::uint64_t& startedEpoch)
 {
     const auto changed = timeline.takeChangedFrom();
+    if (changed >= 0)
+        unreadChange = unreadChange < 0 ? changed : std::min (unreadChange, changed);
     std::lock_guard<std::mutex> guard (lock);
     startedEpoch = epoch;
     if (restartRequested)
@@ -214,7 +216,7 @@ bool GenerationWorker::generateStep()
     Motion sofar { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } };
     AudioSpan span { std::int64_t (chunkEnd) * samplesPerMotionFrame,
                      [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
-                     [this] (double from, double to) { return timeline.hostBeats (from, to); } };
+                     [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
     {
         std::lock_guard<std::mutex> guard (lock);
         stat.state = WorkerStatus::State::generating;
@@ -231,6 +233,7 @@ bool GenerationWorker::generateStep()
     }
     progress = 0.0f;
     auto result = generator->extend (sofar, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
+    unreadChange = -1;
     progress = 1.0f;
     if (result.frames < keep || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
         throw std::runtime_error ("the generator returned malformed motion");

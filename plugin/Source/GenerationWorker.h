@@ -87,6 +87,7 @@ private:
     GeneratorFactory factory;
     std::function<GenerationSettings()> settingsSource;
     std::unique_ptr<MotionGenerator> generator; // worker thread only (and construction)
+    std::int64_t unreadChange = -1; // worker thread only: the earliest changed sample no generator call was told of
     std::atomic<bool> cancel { false };
     std::atomic<std::int64_t> framesProduced { 0 };
     std::atomic<float> progress { 0.0f };

@@ -45,6 +45,9 @@ struct AudioSpan
     std::function<std::vector<float> (std::int64_t start, std::int64_t count)> read;
     /** The host's beats in [from, to) seconds of the timeline (none where the host gave no tempo); may be empty. */
     std::function<BeatGrid (double from, double to)> hostBeats;
+    /** The earliest sample captured again with other audio since the previous call (-1: none): anything a
+        generator derived from the audio there (a mel it keeps) is stale, even beyond the motion so far. */
+    std::int64_t changedFrom = -1;
 };
 
 /** Turns captured audio into conductor motion, incrementally. Implementations may throw ictus::Error or any

@@ -109,6 +109,34 @@ TEST (BeatPhaseModel, AnExtensionTracksOnlyTheLastThirtySecondsBeforeWhatItGener
         << "an extension within 30 s of the start tracks everything";
 }
 
+TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
+{
+    auto model = beatPhaseModel();
+    const auto mel = clickMel();
+    GenerateOptions o;
+    o.steps = 3;
+    o.untilFrame = 450; // 15 s of the 20
+    auto conductor = makeConductor (model, "test:beat-phase", "0");
+    const auto ahead = conductor->extend (Motion(), mel, o);
+    ASSERT_EQ (ahead.frames, 450);
+    LongFormOptions lf;
+    lf.sample.steps = 3;
+    lf.window = 60;
+    lf.frames = 450;
+    const auto direct = model->denormalizeMotion (generateLongForm (model->denoiser, model->diffusion, model->featurizer(),
+                                                                    tensorOf (mel), {}, lf, {}, model->pieceFeatures (mel)));
+    EXPECT_EQ (ahead.xy, std::vector<float> (direct.data_ptr<float>(), direct.data_ptr<float>() + direct.numel()))
+        << "the beats and music features of the whole mel, the motion only up to the frame";
+    MelFrames cut = mel;
+    cut.frames = 1350;
+    cut.values.resize (std::size_t (cut.frames) * 128);
+    o.untilFrame = 0;
+    EXPECT_NE (conductor->generate (cut, o).xy, ahead.xy) << "the mel after frame 450 changes the frames before it";
+    const auto all = conductor->extend (ahead, mel, o);
+    ASSERT_EQ (all.frames, 600);
+    EXPECT_TRUE (std::equal (ahead.xy.begin(), ahead.xy.end(), all.xy.begin())) << "and a later extension keeps them";
+}
+
 TEST (BeatPhaseModel, CheckpointKeepsTheSwitchAndAMismatchedConfigIsRefused)
 {
     auto model = beatPhaseModel();

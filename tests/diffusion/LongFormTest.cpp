@@ -160,6 +160,27 @@ TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
     EXPECT_LE (boundary, joinTolerance * inner);
 }
 
+TEST (LongForm, AFrameLimitLeavesTheMelBeyondItAsLookAheadAndExtendsLater)
+{
+    auto& t = trained();
+    auto mel = test::syntheticMel (90 * 12);
+    auto o = options();
+    o.frames = 300; // 10 s of the 12 the mel covers
+    const auto ahead = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, {}, o);
+    ASSERT_EQ (ahead.size (0), 300);
+    const auto cut = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 900), {}, options());
+    ASSERT_EQ (cut.size (0), 300);
+    EXPECT_TRUE (torch::equal (ahead, cut)) << "with a featurizer of no context, the limit is the same as cutting the mel";
+    o.frames = 100; // fewer than exist: nothing is taken back
+    EXPECT_TRUE (torch::equal (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, ahead, o), ahead));
+    o.frames = 0;
+    const auto all = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, ahead, o);
+    ASSERT_EQ (all.size (0), 360);
+    EXPECT_TRUE (torch::equal (all.narrow (0, 0, 300), ahead));
+    o.frames = -1;
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, {}, o), Error);
+}
+
 TEST (LongForm, CancelReturnsOnlyFinishedWindows)
 {
     auto& t = trained();

@@ -281,3 +281,44 @@ TEST (Processor, ReCapturedSectionsAreRegenerated)
         << " changed " << p->timeline().takeChangedFrom();
     EXPECT_GE (p->worker().generatedFrames() - produced, 60) << "at least frames 60..119 again";
 }
+
+namespace
+{
+/** A generator that notes the earliest changed sample the worker told it of. */
+class ChangeNotingGenerator : public ProceduralGenerator
+{
+public:
+    Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
+                   const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
+    {
+        if (audio.changedFrom >= 0)
+            changedFrom = audio.changedFrom, ++told;
+        return ProceduralGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
+    }
+    std::atomic<std::int64_t> changedFrom { -1 };
+    std::atomic<int> told { 0 };
+};
+} // namespace
+
+TEST (Processor, TheGeneratorIsToldOnceWhereTheAudioChanged)
+{
+    auto generator = std::make_unique<ChangeNotingGenerator>();
+    auto* noted = generator.get();
+    IctusProcessor p ({}, std::move (generator));
+    FakePlayHead head;
+    p.setPlayHead (&head);
+    prepare (p, 44100, 512);
+    play (p, &head, 44100, 512, 0, 4.0, 440.0);
+    ASSERT_TRUE (waitFor ([&] { return p.worker().motion()->frames == 120; }));
+    EXPECT_EQ (noted->told.load(), 0) << "audio heard once is no change";
+    play (p, &head, 44100, 512, 44100 * 2, 1.0, 1000.0); // 2 s .. 3 s again, other music
+    ASSERT_TRUE (waitFor ([&] { return noted->told.load() > 0 && p.worker().motion()->frames == 120; }));
+    p.writer().drain();
+    ASSERT_TRUE (waitFor ([&] { return p.timeline().end() > 0 && p.worker().motion()->frames == 120; }));
+    EXPECT_GE (noted->changedFrom.load(), std::int64_t (1.95 * CaptureTimeline::rate));
+    EXPECT_LE (noted->changedFrom.load(), std::int64_t (3.0 * CaptureTimeline::rate));
+    const int told = noted->told.load();
+    play (p, &head, 44100, 512, 44100 * 4, 1.0, 440.0); // new audio after the end: no change
+    ASSERT_TRUE (waitFor ([&] { return p.worker().motion()->frames == 150; }));
+    EXPECT_EQ (noted->told.load(), told) << "a change is told once, to the next call only";
+}
