@@ -64,10 +64,10 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
     exportNpy (stem + ".npy", motion);
     exportJson (stem + ".json", motion);
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames, motion.seconds());
+    const auto grid = args.report || (args.mp4 && args.beatFlash) ? conductor.followedBeats (mel, args.options) : BeatGrid {};
+    const auto& followed = grid.seconds;
     if (args.report)
     {
-        const auto grid = conductor.followedBeats (mel, args.options);
-        const auto& followed = grid.seconds;
         if (! followed.empty())
             writeTextAtomically (stem + ".beats.txt", "# beats the model followed: seconds from the audio's start, place in the bar (1 = downbeat)\n"
                                                       + formatBeatList (shiftedBeats (grid, args.start, 0.0)));
@@ -92,14 +92,17 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
         options.width = args.width;
         options.height = args.height;
         options.title = fs::path (args.audio).filename().string();
-        if (args.beatFlash)
-            options.beatTimes = musicBeats (mel).seconds;
+        if (args.beatFlash) // the beats conducted (given or found by the model), else the reference tracker's
+            options.beatTimes = followed.empty() ? musicBeats (mel).seconds : followed;
         Progress progress ("video", 1000, "permille");
         ExportControl control;
         control.progress = [&] (double f) { progress.update (int64_t (f * 1000)); };
         exportVideoWithAudioFile (stem + ".mp4", motion, args.audio, options, control, args.start); // the music re-read as encoded
         progress.finish();
-        std::printf ("wrote %s.mp4\n", stem.c_str());
+        std::printf ("wrote %s.mp4", stem.c_str());
+        if (args.beatFlash)
+            std::printf (" (flashing on the %zu beats %s)", options.beatTimes.size(), followed.empty() ? "of the beat tracker" : "the model followed");
+        std::printf ("\n");
     }
 }
 
@@ -156,7 +159,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
     command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML report with both beat consistencies");
-    command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the music's beats in the video");
+    command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video (the beats the model follows, given or found; the beat tracker's for a model without beat phase)");
     command->add_option ("--width", args->width, "Video width")->check (CLI::Range (16, 7680));
     command->add_option ("--height", args->height, "Video height")->check (CLI::Range (16, 4320));
     command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
