@@ -38,8 +38,9 @@ if [ "$BEAT_PHASE" != 0 ]; then
   $ictus attach-beats --model "$work/default-inference.ictus" --beats "$work/beats.ictus" --out "$work/default-inference.ictus"
 fi
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
-  --steps 20 --smooth --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
-# The same with guidance 2, as generate and the plugin use this model by default (the model card's first row).
+  --steps 20 --smooth --guidance 1 --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
+# The same with guidance 2, as generate and the plugin use this model by default (the model card's first row;
+# evaluate's default for a model trained for guidance, written out here).
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
   --steps 20 --smooth --guidance 2 --json "$work/eval-guided.json"
 # A real orchestral recording not made by the generator (Debian's wesnoth-1.16-music, GPL): beat timeline and report.

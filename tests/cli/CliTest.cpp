@@ -106,6 +106,8 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (eval.out.find ("FGD of other ground-truth clips (3 draws of 2 from 5)"), std::string::npos) << eval.out;
     ASSERT_EQ (systems.size(), 5u);
     EXPECT_EQ (systems[2]["name"], "random other clip") << "train and val hold enough clips for the 2 test clips";
+    EXPECT_EQ (systems[3]["metrics"]["guidance"].get<double>(), double (suggestedGuidance)) << "guided by default, as generate guides it";
+    EXPECT_EQ (systems[4]["metrics"]["guidance"].get<double>(), double (suggestedGuidance));
     EXPECT_GT (systems[2]["metrics"]["fgd"].get<double>(), 1e-6) << "other pieces' motions, not the test clips swapped (FGD 0)";
     const auto sameSplit = runIctus ("evaluate --data " + dir + "/data --split train --features " + dir + "/m2snet.ictus --threads 1 --fgd-floor 3 --json " + dir + "/train.json");
     ASSERT_EQ (sameSplit.exitCode, 0) << sameSplit.err;
@@ -208,9 +210,11 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
         for (int b = 0; b < 12; ++b)
             slower << 0.25 + b * (60.0 / 90.0) << "\n";
     }
-    const auto given = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/s --steps 2 --threads 1 --report --beats " + dir + "/slower.txt");
+    const auto given = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/s --steps 2 --threads 1 --report --beats " + dir + "/slower.txt"
+                                 + " --mp4 --width 160 --height 120");
     ASSERT_EQ (given.exitCode, 0) << given.err;
     EXPECT_NE (given.out.find ("following 12 beats"), std::string::npos) << given.out;
+    EXPECT_NE (given.out.find ("flashing on the 12 beats the model followed"), std::string::npos) << "the video flashes on the beats conducted\n" << given.out;
     EXPECT_NE (given.out.find ("to the 12 beats the model followed"), std::string::npos) << given.out;
     EXPECT_FALSE (readNpyTensor (dir + "/s/clicks8.npy").equal (readNpyTensor (dir + "/r/clicks8.npy"))) << "the given beats steer the motion";
     EXPECT_EQ (readBeatFile (dir + "/s/clicks8.beats.txt").seconds.size(), 12u);

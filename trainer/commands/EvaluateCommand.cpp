@@ -47,7 +47,7 @@ void addEvaluateCommand (CLI::App& app)
     command->add_option ("--features", s.features, "The ST-GCN feature extractor (an m2snet checkpoint)")->required()->check (CLI::ExistingFile);
     command->add_option ("--protocol", s.protocol, "paper (the reference's evaluation, quirks included) or corrected")->check (CLI::IsMember ({ "paper", "corrected" }))->capture_default_str();
     command->add_option ("--steps", s.steps, "DDIM steps (the paper protocol's reference uses 1000)")->check (CLI::Range (1, 1000))->capture_default_str();
-    command->add_option ("--guidance", s.guidance, "Guidance scale")->capture_default_str();
+    command->add_option ("--guidance", s.guidance, "Guidance scale (default: as generate, 2 for a model trained for guidance such as the bundled one, else 1; 1 under --protocol paper)")->check (CLI::Range (0.0f, 20.0f));
     command->add_option ("--guidance-interval", s.guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all)")->check (CLI::Range (0.0f, 1.0f));
     command->add_flag ("!--float32", s.bfloat16, "Generate in float32 throughout, as the reference (default: bfloat16 stylization products where the CPU has them)");
     command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();

@@ -127,8 +127,9 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         auto conductor = Conductor::load (path);
         GenerateOptions options;
         options.steps = s.steps;
-        options.guidance = s.guidance;
+        options.guidance = s.guidance >= 0.0f ? s.guidance : s.protocol != "paper" && conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
         options.bfloat16 = s.bfloat16;
+        r.metrics["guidance"] = options.guidance;
         std::tie (options.guidanceLow, options.guidanceHigh) = s.guidanceInterval;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
         {
@@ -144,6 +145,8 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
 SystemResult presentedCopy (const SystemResult& system, const Presentation& how)
 {
     SystemResult r { system.name + (how.holdLimbs ? " smoothed, limbs held" : " smoothed") };
+    if (system.metrics.contains ("guidance"))
+        r.metrics["guidance"] = system.metrics["guidance"];
     for (const auto& m : system.motions)
         r.motions.push_back (presentMotion (m, how));
     return r;
@@ -286,7 +289,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance }, { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance) : nlohmann::json ("each model's default") }, { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     if (! e.fgdFloor.is_null())

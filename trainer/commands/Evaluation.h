@@ -22,7 +22,8 @@ struct EvaluationSettings
     std::vector<std::string> baselines;
     int steps = 50, clips = 0, threads = 0;
     int fgdFloorDraws = 0; ///< corrected protocol: random draws of other ground-truth clips whose FGD is reported (0 = none)
-    float guidance = 1.0f;
+    float guidance = -1.0f; ///< < 0: each model's default, as generate gives it (suggestedGuidance for a model trained
+                            ///< for guidance, else 1; 1 under the paper protocol)
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< t / 1000 range of the guided steps (GenerateOptions)
     uint64_t seed = 0;
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
