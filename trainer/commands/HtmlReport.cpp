@@ -181,7 +181,12 @@ void writeHtmlReport (const std::string& path, const Evaluation& e, const std::s
       << "td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}td:first-child{text-align:left}</style></head><body>";
     h << "<h1>Ictus evaluation</h1><p>" << escape (e.settings.data) << " / " << escape (e.settings.split) << ", " << e.clipNames.size()
       << " clips, protocol <b>" << escape (e.settings.protocol) << "</b>, features " << escape (e.settings.features) << ", "
-      << e.settings.steps << " DDIM steps, guidance " << (e.settings.guidance >= 0.0f ? std::to_string (e.settings.guidance) : std::string ("as each model's default")) << ".</p>" << table (e);
+      << e.settings.steps << " DDIM steps, guidance ";
+    if (e.settings.guidance >= 0.0f)
+        h << e.settings.guidance;
+    else
+        h << "as each model's default";
+    h << ".</p>" << table (e);
     for (std::size_t c = 0; c < std::min<std::size_t> (std::size_t (std::max (clips, 0)), e.clipNames.size()); ++c)
         h << "<h2>Clip " << escape (e.clipNames[c]) << ": beats</h2>" << beatTimeline (e, c) << "<h3>Right wrist trajectory</h3>" << trajectories (e, c);
     if (! trainingLog.empty())
