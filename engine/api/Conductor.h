@@ -55,6 +55,12 @@ struct ConductorInfo
     bool followsBeats = false;  ///< conditioned on the beat phase, so GenerateOptions::beats steers it
 };
 
+/** The guidance to use when the user names none: suggestedGuidance for a model trained for guidance, else 1. */
+inline float defaultGuidance (const ConductorInfo& info)
+{
+    return info.supportsGuidance ? suggestedGuidance : 1.0f;
+}
+
 /**
     A loaded Diffusion-Conductor model that generates 30 fps conductor motion from a 90 Hz 128-bin mel.
 

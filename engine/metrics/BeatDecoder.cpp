@@ -41,13 +41,13 @@ struct PeriodModel
         into.resize (periods.size());
         for (std::size_t from = 0; from < periods.size(); ++from)
         {
-            std::vector<double> logs;
-            double total = 0.0;
-            for (int to : periods)
-                total += std::exp (-o.tempoChange * std::abs (double (to) / periods[from] - 1.0));
+            const auto cost = [&] (int to) { return o.tempoChange * std::abs (double (to) / periods[from] - 1.0); };
+            double norm = 0.0; // log sum_p exp(-cost), paid per beat only when normalized
+            if (o.normalizedTempoChange)
+                norm = std::log (std::accumulate (periods.begin(), periods.end(), 0.0, [&] (double sum, int to) { return sum + std::exp (-cost (to)); }));
             for (std::size_t to = 0; to < periods.size(); ++to)
             {
-                const double logP = -o.tempoChange * std::abs (double (periods[to]) / periods[from] - 1.0) - (o.normalizedTempoChange ? std::log (total) : 0.0);
+                const double logP = -cost (periods[to]) - norm;
                 if (logP > -20.0) // beyond: negligible, and skipping it keeps the decoder linear in practice
                     into[to].push_back ({ int (from), logP });
             }

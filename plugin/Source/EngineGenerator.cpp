@@ -30,17 +30,19 @@ public:
         const int until = std::min (targetFrames, Conductor::motionFramesFor (mel.frames) - (finished ? 0 : lookaheadFrames));
         if (until <= sofar.frames)
             return sofar;
-        MelFrames prefix;
-        prefix.frames = std::min (mel.frames, (until + lookaheadFrames) * layout::melPerMotion);
-        prefix.values.assign (mel.values.begin(), mel.values.begin() + std::ptrdiff_t (prefix.frames) * layout::melBins);
+        const int melFrames = std::min (mel.frames, (until + lookaheadFrames) * layout::melPerMotion);
+        MelFrames prefix; // a copy only when catching up in chunks; while playing the whole mel is the input
+        if (melFrames < mel.frames)
+            prefix = { melFrames, { mel.values.begin(), mel.values.begin() + std::ptrdiff_t (melFrames) * layout::melBins } };
+        const auto& input = melFrames < mel.frames ? prefix : mel;
         GenerateOptions options;
         options.steps = settings.steps;
         options.guidance = conductor->info().supportsGuidance ? settings.guidance : 1.0f;
         options.seed = std::uint64_t (settings.seed);
         options.untilFrame = until;
         if (settings.hostTempo && audio.hostBeats && conductor->info().followsBeats)
-            options.beats = hostBeatsOf (audio, prefix.frames);
-        return conductor->extend (sofar, prefix, options, [&] (double p) { if (progress) progress (float (p)); }, &cancel);
+            options.beats = hostBeatsOf (audio, input.frames);
+        return conductor->extend (sofar, input, options, [&] (double p) { if (progress) progress (float (p)); }, &cancel);
     }
 
 private:

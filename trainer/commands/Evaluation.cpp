@@ -127,7 +127,10 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         auto conductor = Conductor::load (path);
         GenerateOptions options;
         options.steps = s.steps;
-        options.guidance = s.guidance >= 0.0f ? s.guidance : s.protocol != "paper" && conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
+        if (s.guidance >= 0.0f)
+            options.guidance = s.guidance;
+        else
+            options.guidance = s.protocol == "paper" ? 1.0f : defaultGuidance (conductor->info()); // as generate, unless faithful
         options.bfloat16 = s.bfloat16;
         r.metrics["guidance"] = options.guidance;
         std::tie (options.guidanceLow, options.guidanceHigh) = s.guidanceInterval;

@@ -128,7 +128,7 @@ void runGenerate (GenerateArgs& args)
     auto conductor = Conductor::load (modelPath);
     std::tie (args.options.guidanceLow, args.options.guidanceHigh) = args.guidanceInterval;
     if (! args.guidanceGiven)
-        args.options.guidance = conductor->info().supportsGuidance ? suggestedGuidance : 1.0f;
+        args.options.guidance = defaultGuidance (conductor->info());
     const auto mel = melOfExcerpt (args);
     useBeatFile (args, *conductor);
     std::printf ("model %s, guidance %g, %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
