@@ -61,7 +61,8 @@ SystemResult meanPose (const std::vector<Motion>& truth)
         for (int f = 0; f < m.frames; ++f, ++frames)
             for (int i = 0; i < 26; ++i)
                 sum[std::size_t (i)] += m.xy[std::size_t (f) * 26 + std::size_t (i)];
-    SystemResult r { "mean pose" };
+    SystemResult r;
+    r.name = "mean pose";
     for (const auto& m : truth)
     {
         Motion p { m.frames, {} };
@@ -91,7 +92,8 @@ std::vector<Motion> otherSplitMotions (const OtherClips& others, int n, uint64_t
     replacement (its FGD then shares the evaluated clips and reads lower). */
 SystemResult randomOtherClip (const std::vector<Motion>& truth, const std::vector<Motion>& others, uint64_t seed)
 {
-    SystemResult r { others.empty() ? "random other clip (same split)" : "random other clip" };
+    SystemResult r;
+    r.name = others.empty() ? "random other clip (same split)" : "random other clip";
     std::mt19937_64 rng (seed);
     const int n = int (truth.size());
     for (int i = 0; i < n; ++i)
@@ -107,7 +109,8 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
 {
     const auto& s = e.settings;
     const auto checkpoint = loadCheckpoint (path);
-    SystemResult r { fs::path (path).stem().string() + " (" + checkpoint.kind + ")" };
+    SystemResult r;
+    r.name = fs::path (path).stem().string() + " (" + checkpoint.kind + ")";
     Progress progress ("generate " + fs::path (path).filename().string(), int64_t (e.mels.size()), "clips");
     if (checkpoint.kind == "m2sgan")
     {
@@ -147,7 +150,8 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
 
 SystemResult presentedCopy (const SystemResult& system, const Presentation& how)
 {
-    SystemResult r { system.name + (how.holdLimbs ? " smoothed, limbs held" : " smoothed") };
+    SystemResult r;
+    r.name = system.name + (how.holdLimbs ? " smoothed, limbs held" : " smoothed");
     if (system.metrics.contains ("guidance"))
         r.metrics["guidance"] = system.metrics["guidance"];
     for (const auto& m : system.motions)
@@ -227,7 +231,8 @@ Evaluation evaluate (const EvaluationSettings& settings)
     if (settings.features.empty())
         throw Error ("--features CKPT is required: the ST-GCN feature extractor for FGD, Diversity and SE (a train-contrastive checkpoint)");
     setThreadCount (settings.threads);
-    Evaluation e { settings };
+    Evaluation e;
+    e.settings = settings;
     const ConductorDataset data (settings.data, settings.split, BadFolderPolicy::skip);
     const int n = settings.clips > 0 ? std::min (settings.clips, data.size()) : data.size();
     std::vector<Motion> truth;
