@@ -216,6 +216,10 @@ bool CaptureTimeline::save (const juce::File& file) const
         out.write (audio.data(), std::size_t (furthest) * sizeof (float));
         out.write (tail.data(), tail.size() * sizeof (float));
         out.write (flags.data(), flags.size());
+        const auto tempoNumbers = tempo.serialized(); // a trailer, so that files without one still load
+        out.writeInt64 (std::int64_t (tempoNumbers.size()));
+        for (const auto x : tempoNumbers)
+            out.writeDouble (x);
         out.flush();
         if (out.getStatus().failed())
             return false;
@@ -230,20 +234,39 @@ bool CaptureTimeline::load (const juce::File& file)
         return false;
     const auto length = in.readInt64();
     const auto hops = std::size_t (length / hop + (length > 0 ? 1 : 0));
-    if (length < 0 || length > maxSamples || in.getTotalLength() != 16 + length * 4 + std::int64_t (hops))
+    const auto audioEnd = 16 + length * 4 + std::int64_t (hops);
+    if (length < 0 || length > maxSamples || in.getTotalLength() < audioEnd)
         return false;
     std::vector<float> a (static_cast<std::size_t> (length));
     std::vector<std::uint8_t> c (hops);
     in.read (a.data(), int (a.size() * sizeof (float)));
     in.read (c.data(), int (c.size()));
+    std::vector<double> tempoNumbers;
+    if (! readTempoTrailer (in, audioEnd, tempoNumbers))
+        return false;
     std::lock_guard<std::mutex> guard (lock);
     audio = std::move (a);
     covered = std::move (c);
     furthest = received = length;
     tempo.clear();
+    tempo.restore (tempoNumbers); // a map that does not make sense is dropped, the audio kept
     seg.active = false;
     seg.pending.clear();
     ++revisions;
+    return true;
+}
+
+bool CaptureTimeline::readTempoTrailer (juce::InputStream& in, std::int64_t audioEnd, std::vector<double>& numbers)
+{
+    const auto left = in.getTotalLength() - audioEnd;
+    if (left == 0)
+        return true; // written before the tempo map was kept
+    const auto count = left >= 8 ? in.readInt64() : -1;
+    if (count < 0 || count > left / 8 || left != 8 + count * 8)
+        return false;
+    numbers.resize (std::size_t (count));
+    for (auto& x : numbers)
+        x = in.readDouble();
     return true;
 }
 

@@ -38,7 +38,7 @@ public:
     std::vector<float> copy (std::int64_t start, std::int64_t count) const;
 
     /** The host's beats and bars in [fromSeconds, toSeconds) of the timeline, from the tempo, time signature and
-        position of the playing blocks filed there; none where the host gave none (or after load()). */
+        position of the playing blocks filed there (kept in the cache file too); none where the host gave none. */
     BeatGrid hostBeats (double fromSeconds, double toSeconds) const;
 
     /** Blocks dropped because they lay beyond an hour. */
@@ -47,7 +47,7 @@ public:
     /** Forgets everything. */
     void clear();
 
-    /** Writes the audio to a cache file (atomically); false on failure. */
+    /** Writes the audio and the host's tempo map to a cache file (atomically); false on failure. */
     bool save (const juce::File& file) const;
 
     /** Reads a cache file written by save(); false (timeline unchanged) when missing or invalid. */
@@ -73,6 +73,7 @@ private:
     void appendFiltered (const float* samples, int n);
     void produceOutputs();
     void writeSample (std::int64_t k, float value);
+    static bool readTempoTrailer (juce::InputStream& in, std::int64_t audioEnd, std::vector<double>& numbers);
     double segmentEndSeconds() const;
     std::int64_t endLocked() const;
 

@@ -68,4 +68,35 @@ BeatGrid HostTempoMap::beats (double fromSeconds, double toSeconds) const
     return grid;
 }
 
+std::vector<double> HostTempoMap::serialized() const
+{
+    std::vector<double> out;
+    for (const auto& p : points)
+        out.insert (out.end(), { p.seconds, p.ppq, p.bpm, p.barStartPpq, double (p.numerator), double (p.denominator) });
+    return out;
+}
+
+bool HostTempoMap::plausible (const double* v)
+{
+    const auto count = [] (double x) { return x >= 1.0 && x <= 64.0 && x == std::floor (x); }; // false for NaN
+    return std::isfinite (v[0]) && v[0] >= 0.0 && std::isfinite (v[1]) && std::isfinite (v[2]) && v[2] > 0.0
+           && std::isfinite (v[3]) && count (v[4]) && count (v[5]);
+}
+
+bool HostTempoMap::restore (const std::vector<double>& values)
+{
+    if (values.size() % numbersPerPoint != 0)
+        return false;
+    std::vector<Point> restored;
+    for (std::size_t i = 0; i < values.size(); i += numbersPerPoint)
+    {
+        const auto* v = values.data() + i;
+        if (! plausible (v) || (! restored.empty() && v[0] < restored.back().seconds))
+            return false;
+        restored.push_back ({ v[0], v[1], v[2], v[3], int (v[4]), int (v[5]) });
+    }
+    points = std::move (restored);
+    return true;
+}
+
 } // namespace ictus

@@ -23,6 +23,12 @@ public:
         bar, beats of 1 / denominator notes); none where the host gave no tempo. */
     BeatGrid beats (double fromSeconds, double toSeconds) const;
 
+    /** The kept points as numbers, six a point, for the audio cache. */
+    std::vector<double> serialized() const;
+
+    /** Restores what serialized() gave; false (the map unchanged) when the numbers are not such a map. */
+    bool restore (const std::vector<double>& values);
+
     /** How many tempo points are kept (for tests). */
     int size() const { return int (points.size()); }
 
@@ -37,7 +43,10 @@ private:
         int numerator = 4, denominator = 4;
     };
 
+    static constexpr std::size_t numbersPerPoint = 6;
+
     static bool follows (const Point& before, const Point& p);
+    static bool plausible (const double* numbers);
     void addBeatsOf (const Point& p, double from, double to, BeatGrid& grid) const;
 
     std::vector<Point> points; // ascending seconds

@@ -144,3 +144,69 @@ TEST (HostTempoMap, TheWorkerHandsTheHostBeatsAndTheSettingToTheGenerator)
     EXPECT_TRUE (noted->hostTempo.load());
     EXPECT_GE (noted->beats.load(), 3) << "beats every half second of the captured two";
 }
+
+TEST (HostTempoMap, ARestoredProjectFollowsTheHostsBeatsWithoutPlayingAgain)
+{
+    const auto dir = juce::File (tempDir ("plugin-tempo-cache"));
+    setenv ("ICTUS_CACHE_DIR", dir.getFullPathName().toRawUTF8(), 1);
+    juce::MemoryBlock saved;
+    BeatGrid played;
+    {
+        FakePlayHead head; // 120 bpm 4/4
+        auto a = playedProcessor (head, 3.0);
+        a->writer().drain();
+        played = a->timeline().hostBeats (0.0, 3.0);
+        a->getStateInformation (saved);
+        a->setPlayHead (nullptr);
+    } // the destructor writes the cache
+    auto b = makeProcessor();
+    b->setStateInformation (saved.getData(), int (saved.getSize()));
+    unsetenv ("ICTUS_CACHE_DIR");
+    const auto restored = b->timeline().hostBeats (0.0, 3.0);
+    ASSERT_EQ (played.seconds.size(), 6u);
+    EXPECT_EQ (restored.seconds, played.seconds);
+    EXPECT_EQ (restored.indexInBar, played.indexInBar);
+    EXPECT_EQ (restored.beatsPerBar, played.beatsPerBar);
+}
+
+TEST (HostTempoMap, ACacheWithoutATempoMapKeepsItsAudioAndABrokenOneIsRefused)
+{
+    FakePlayHead head;
+    auto p = playedProcessor (head, 1.0);
+    p->writer().drain();
+    const juce::File file (tempDir ("plugin-tempo-trailer") + "/capture.bin");
+    ASSERT_TRUE (p->timeline().save (file));
+    juce::MemoryBlock bytes;
+    ASSERT_TRUE (file.loadFileAsData (bytes));
+    const std::size_t audioBytes = 16 + 4 * CaptureTimeline::rate + (CaptureTimeline::rate / CaptureTimeline::hop + 1);
+    ASSERT_GT (bytes.getSize(), audioBytes + 8) << "a tempo map follows the audio";
+    const juce::File old (file.getSiblingFile ("old.bin")), cut (file.getSiblingFile ("cut.bin"));
+    ASSERT_TRUE (old.replaceWithData (bytes.getData(), audioBytes));
+    ASSERT_TRUE (cut.replaceWithData (bytes.getData(), bytes.getSize() - 8));
+    CaptureTimeline a, b;
+    EXPECT_TRUE (a.load (old)) << "a cache written before the tempo map was kept";
+    EXPECT_EQ (a.end(), CaptureTimeline::rate);
+    EXPECT_TRUE (a.hostBeats (0.0, 1.0).seconds.empty());
+    EXPECT_FALSE (b.load (cut)) << "a truncated tempo map";
+    EXPECT_EQ (b.end(), 0);
+}
+
+TEST (HostTempoMap, RestoreRefusesNumbersThatAreNoTempoMap)
+{
+    HostTempoMap map;
+    fileSteady (map, 0.0, 2.0, 0.0, 120.0);
+    fileSteady (map, 2.0, 4.0, 4.0, 90.0, 3, 4);
+    const auto numbers = map.serialized();
+    ASSERT_EQ (numbers.size(), 12u);
+    HostTempoMap copy;
+    EXPECT_TRUE (copy.restore (numbers));
+    EXPECT_EQ (copy.beats (0.0, 4.0).seconds, map.beats (0.0, 4.0).seconds);
+    for (const auto& [index, bad] : std::vector<std::pair<int, double>> { { 2, 0.0 }, { 4, 2.5 }, { 5, NAN }, { 6, -1.0 } })
+    {
+        auto broken = numbers;
+        broken[std::size_t (index)] = bad; // no tempo, a fractional metre, NaN, a point before the one before
+        EXPECT_FALSE (copy.restore (broken)) << "number " << index;
+        EXPECT_EQ (copy.size(), 2);
+    }
+    EXPECT_FALSE (copy.restore ({ 1.0, 2.0, 3.0 }));
+}
