@@ -39,10 +39,10 @@ if [ "$BEAT_PHASE" != 0 ]; then
 fi
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
   --steps 20 --smooth --guidance 1 --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"
-# The same with guidance 2, as generate and the plugin use this model by default (the model card's first row;
-# evaluate's default for a model trained for guidance, written out here).
+# As generate and the plugin use this model by default (the model card's first row): guidance 2 (evaluate's default
+# for a model trained for guidance, written out here) and 50 DDIM steps.
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
-  --steps 20 --smooth --guidance 2 --json "$work/eval-guided.json"
+  --steps 50 --smooth --guidance 2 --json "$work/eval-guided.json"
 # A real orchestral recording not made by the generator (Debian's wesnoth-1.16-music, GPL): beat timeline and report.
 real=/usr/share/games/wesnoth/1.16/data/core/music/the_dangerous_symphony.ogg
 [ -f "$real" ] && $ictus generate --audio "$real" --model "$work/default-inference.ictus" --out "$work/real" --duration 60 --report
