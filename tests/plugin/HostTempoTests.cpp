@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 using namespace ictus;
 using namespace ictus::test;
 
@@ -169,7 +171,7 @@ TEST (HostTempoMap, ARestoredProjectFollowsTheHostsBeatsWithoutPlayingAgain)
     EXPECT_EQ (restored.beatsPerBar, played.beatsPerBar);
 }
 
-TEST (HostTempoMap, ACacheWithoutATempoMapKeepsItsAudioAndABrokenOneIsRefused)
+TEST (HostTempoMap, ACacheWithoutATempoMapOrWithANonsenseOneKeepsItsAudioAndATruncatedOneIsRefused)
 {
     FakePlayHead head;
     auto p = playedProcessor (head, 1.0);
@@ -189,6 +191,13 @@ TEST (HostTempoMap, ACacheWithoutATempoMapKeepsItsAudioAndABrokenOneIsRefused)
     EXPECT_TRUE (a.hostBeats (0.0, 1.0).seconds.empty());
     EXPECT_FALSE (b.load (cut)) << "a truncated tempo map";
     EXPECT_EQ (b.end(), 0);
+    const double noTempo = 0.0; // the first point's bpm: after the count, its seconds and its ppq
+    std::memcpy (static_cast<char*> (bytes.getData()) + audioBytes + 8 + 2 * 8, &noTempo, sizeof (noTempo));
+    const juce::File nonsense (file.getSiblingFile ("nonsense.bin"));
+    ASSERT_TRUE (nonsense.replaceWithData (bytes.getData(), bytes.getSize()));
+    EXPECT_TRUE (b.load (nonsense)) << "a tempo map that makes no sense costs the beats, not the audio";
+    EXPECT_EQ (b.end(), CaptureTimeline::rate);
+    EXPECT_TRUE (b.hostBeats (0.0, 1.0).seconds.empty());
 }
 
 TEST (HostTempoMap, RestoreRefusesNumbersThatAreNoTempoMap)
