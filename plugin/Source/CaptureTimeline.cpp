@@ -196,6 +196,21 @@ void CaptureTimeline::clear()
 
 static constexpr juce::int32 cacheMagic = 0x49435443; // "ICTC"
 
+/** Reads the tempo map that follows the audio in a cache file; true with none when the file ends with the audio. */
+static bool readTempoTrailer (juce::InputStream& in, std::int64_t audioEnd, std::vector<double>& numbers)
+{
+    const auto left = in.getTotalLength() - audioEnd;
+    if (left == 0)
+        return true; // written before the tempo map was kept
+    const auto count = left >= 8 ? in.readInt64() : -1;
+    if (count < 0 || count > left / 8 || left != 8 + count * 8)
+        return false;
+    numbers.resize (std::size_t (count));
+    for (auto& x : numbers)
+        x = in.readDouble();
+    return true;
+}
+
 bool CaptureTimeline::save (const juce::File& file) const
 {
     std::lock_guard<std::mutex> guard (lock);
@@ -253,20 +268,6 @@ bool CaptureTimeline::load (const juce::File& file)
     seg.active = false;
     seg.pending.clear();
     ++revisions;
-    return true;
-}
-
-bool CaptureTimeline::readTempoTrailer (juce::InputStream& in, std::int64_t audioEnd, std::vector<double>& numbers)
-{
-    const auto left = in.getTotalLength() - audioEnd;
-    if (left == 0)
-        return true; // written before the tempo map was kept
-    const auto count = left >= 8 ? in.readInt64() : -1;
-    if (count < 0 || count > left / 8 || left != 8 + count * 8)
-        return false;
-    numbers.resize (std::size_t (count));
-    for (auto& x : numbers)
-        x = in.readDouble();
     return true;
 }
 

@@ -73,7 +73,6 @@ private:
     void appendFiltered (const float* samples, int n);
     void produceOutputs();
     void writeSample (std::int64_t k, float value);
-    static bool readTempoTrailer (juce::InputStream& in, std::int64_t audioEnd, std::vector<double>& numbers);
     double segmentEndSeconds() const;
     std::int64_t endLocked() const;
 

@@ -6,6 +6,14 @@
 namespace ictus
 {
 
+/** Whether six numbers of HostTempoMap::serialized() can be a tempo point. */
+static bool plausible (const double* v)
+{
+    const auto count = [] (double x) { return x >= 1.0 && x <= 64.0 && x == std::floor (x); }; // false for NaN
+    return std::isfinite (v[0]) && v[0] >= 0.0 && std::isfinite (v[1]) && std::isfinite (v[2]) && v[2] > 0.0
+           && std::isfinite (v[3]) && count (v[4]) && count (v[5]);
+}
+
 bool HostTempoMap::follows (const Point& before, const Point& p)
 {
     const double expectedPpq = before.ppq + (p.seconds - before.seconds) * before.bpm / 60.0;
@@ -74,13 +82,6 @@ std::vector<double> HostTempoMap::serialized() const
     for (const auto& p : points)
         out.insert (out.end(), { p.seconds, p.ppq, p.bpm, p.barStartPpq, double (p.numerator), double (p.denominator) });
     return out;
-}
-
-bool HostTempoMap::plausible (const double* v)
-{
-    const auto count = [] (double x) { return x >= 1.0 && x <= 64.0 && x == std::floor (x); }; // false for NaN
-    return std::isfinite (v[0]) && v[0] >= 0.0 && std::isfinite (v[1]) && std::isfinite (v[2]) && v[2] > 0.0
-           && std::isfinite (v[3]) && count (v[4]) && count (v[5]);
 }
 
 bool HostTempoMap::restore (const std::vector<double>& values)

@@ -46,7 +46,6 @@ private:
     static constexpr std::size_t numbersPerPoint = 6;
 
     static bool follows (const Point& before, const Point& p);
-    static bool plausible (const double* numbers);
     void addBeatsOf (const Point& p, double from, double to, BeatGrid& grid) const;
 
     std::vector<Point> points; // ascending seconds
