@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace fs = std::filesystem;
 using namespace ictus;
@@ -179,6 +180,26 @@ TEST (Cli, ResumedRunEndsWithTheSameWeightsAsAnUninterruptedOne)
     EXPECT_FALSE (torch::equal (raw.tensor ("denoiser.joint_embed.weight"), averaged.tensor ("denoiser.joint_embed.weight")));
     EXPECT_TRUE (torch::equal (raw.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight"), averaged.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight")))
         << "the frozen encoder is not averaged";
+}
+
+TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)
+{
+    const auto dir = test::tempDir ("cli-lr");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/dc.ictus --steps 6 --lr 1e-3"
+                        + tinyDenoiser;
+    const auto late = runIctus ("train-diffusion" + common + " --lr-decay-from 6");
+    expectCleanError (late, "--lr-decay-from 6");
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --lr-decay-from 2 --lr-final 2e-4").exitCode, 0);
+    std::ifstream log (dir + "/dc.ictus.log.jsonl");
+    std::map<int, double> rates;
+    for (std::string line; std::getline (log, line);)
+        if (const auto record = nlohmann::json::parse (line); record.contains ("lr"))
+            rates[record["step"].get<int>()] = record["lr"].get<double>();
+    ASSERT_EQ (rates.size(), 6u);
+    for (const auto& [step, rate] : rates)
+        EXPECT_NEAR (rate, step <= 2 ? 1e-3 : 1e-3 - 8e-4 * (step - 2) / 4.0, 1e-12) << "step " << step;
 }
 
 TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)

@@ -81,7 +81,8 @@ void save (Run& run, bool final)
     state.optimizer = optimizerBlob (*run.optimizer);
     state.recipe = run.args.recipe;
     nlohmann::json metadata = { { "training", { { "step", run.step }, { "total_steps", run.total }, { "recipe", run.args.recipe },
-                                                { "batch", run.args.batch }, { "lr", run.args.lr }, { "window_seconds", run.args.windowSeconds },
+                                                { "batch", run.args.batch }, { "lr", run.args.lr }, { "lr_decay_from", run.args.lrDecayFrom },
+                                                { "lr_final", run.args.lrFinal }, { "window_seconds", run.args.windowSeconds },
                                                 { "ema", run.args.ema }, { "seed", run.args.seed }, { "final", final } } } };
     if (run.ema->enabled())
         for (const auto& [name, value] : trainableNamed (run.task.module()))
@@ -141,10 +142,30 @@ void logValidation (Run& run)
     run.log->write (val);
 }
 
+// The rate of optimizer step number `step` (1 = the first) of a run of `total` steps.
+double learningRateAt (const TrainingArgs& args, int64_t step, int64_t total)
+{
+    if (args.lrDecayFrom < 0 || step <= args.lrDecayFrom || total <= args.lrDecayFrom)
+        return args.lr;
+    const double done = double (std::min (step, total) - args.lrDecayFrom) / double (total - args.lrDecayFrom);
+    return args.lr + (args.lrFinal - args.lr) * done;
+}
+
+double currentLearningRate (torch::optim::Optimizer& optimizer)
+{
+    return static_cast<torch::optim::AdamOptions&> (optimizer.param_groups().front().options()).lr();
+}
+
+void setLearningRate (torch::optim::Optimizer& optimizer, double lr)
+{
+    for (auto& group : optimizer.param_groups())
+        static_cast<torch::optim::AdamOptions&> (group.options()).lr (lr);
+}
+
 void logStep (Run& run, const std::map<std::string, double>& terms, double seconds, Progress& progress)
 {
     const auto wait = run.loader->waitStats();
-    nlohmann::json record = { { "step", run.step }, { "lr", run.args.lr }, { "data_wait", wait.waitFraction() },
+    nlohmann::json record = { { "step", run.step }, { "lr", currentLearningRate (*run.optimizer) }, { "data_wait", wait.waitFraction() },
                               { "samples_per_s", seconds > 0 ? run.args.batch * run.args.logEvery / seconds : 0.0 } };
     for (const auto& [name, value] : terms)
         record[name] = value;
@@ -170,6 +191,9 @@ void setUp (Run& run)
     run.task.attachData (*run.train, run.val.get());
     run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, run.task, false));
     run.total = args.steps > 0 ? args.steps : std::max<int64_t> (1, args.epochs) * run.loader->batchesPerEpoch();
+    if (args.lrDecayFrom >= run.total)
+        throw Error ("--lr-decay-from " + std::to_string (args.lrDecayFrom) + ": the decay must start before the run's last step, "
+                     + std::to_string (run.total));
     run.optimizer = std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));
     run.ema = std::make_unique<WeightAverage> (valuesOf (trainableNamed (run.task.module())), args.ema);
     run.gen.set_current_seed (args.seed);
@@ -187,6 +211,9 @@ void addTrainingOptions (CLI::App& c, TrainingArgs& a)
     c.add_flag ("--resume", a.resume, "Continue the run saved in --out exactly where it stopped");
     c.add_option ("--batch", a.batch, "Batch size")->check (CLI::PositiveNumber)->capture_default_str();
     c.add_option ("--lr", a.lr, "Adam learning rate")->check (CLI::PositiveNumber)->capture_default_str();
+    c.add_option ("--lr-decay-from", a.lrDecayFrom, "Step after which the learning rate falls linearly to --lr-final at the last step (default: constant)")
+        ->check (CLI::NonNegativeNumber);
+    c.add_option ("--lr-final", a.lrFinal, "The learning rate of the last step with --lr-decay-from")->check (CLI::NonNegativeNumber)->capture_default_str();
     c.add_option ("--steps", a.steps, "Optimizer steps (0: use --epochs)")->check (CLI::NonNegativeNumber);
     c.add_option ("--epochs", a.epochs, "Epochs (when --steps is 0)")->check (CLI::NonNegativeNumber);
     c.add_option ("--window", a.windowSeconds, "Training window in seconds")->check (CLI::PositiveNumber)->capture_default_str();
@@ -215,6 +242,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
     {
         const auto batch = run.loader->next();
         run.optimizer->zero_grad();
+        setLearningRate (*run.optimizer, learningRateAt (args, run.step + 1, run.total));
         const auto terms = task.step (batch, run.gen, true);
         if (args.clip > 0)
             torch::nn::utils::clip_grad_norm_ (params, args.clip);

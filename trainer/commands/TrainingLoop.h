@@ -21,8 +21,9 @@ struct TrainingArgs
     std::string data, out, device = "cpu";
     bool resume = false;
     int batch = 32, workers = 2, threads = 0, valBatches = 4;
-    double lr = 2e-4, clip = 0.5, ema = 0.0, windowSeconds = 10.0;
+    double lr = 2e-4, lrFinal = 0.0, clip = 0.5, ema = 0.0, windowSeconds = 10.0;
     int64_t steps = 0, epochs = 0, checkpointEvery = 200, valEvery = 200, logEvery = 10;
+    int64_t lrDecayFrom = -1; ///< the step after which the rate falls linearly to lrFinal at the last step (-1: constant)
     uint64_t seed = 0;
     SamplingScheme scheme = SamplingScheme::randomStart;
     bool shuffle = true;
