@@ -142,12 +142,12 @@ void logValidation (Run& run)
     run.log->write (val);
 }
 
-// The rate of optimizer step number `step` (1 = the first) of a run of `total` steps.
+// The rate of optimizer step number `step` (1 = the first) of a run of `total` steps (setUp checked lrDecayFrom < total).
 double learningRateAt (const TrainingArgs& args, int64_t step, int64_t total)
 {
-    if (args.lrDecayFrom < 0 || step <= args.lrDecayFrom || total <= args.lrDecayFrom)
+    if (args.lrDecayFrom < 0 || step <= args.lrDecayFrom)
         return args.lr;
-    const double done = double (std::min (step, total) - args.lrDecayFrom) / double (total - args.lrDecayFrom);
+    const double done = double (step - args.lrDecayFrom) / double (total - args.lrDecayFrom);
     return args.lr + (args.lrFinal - args.lr) * done;
 }
 
