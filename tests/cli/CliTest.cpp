@@ -45,6 +45,24 @@ void expectSameTensors (const std::string& a, const std::string& b)
         EXPECT_TRUE (torch::equal (first.tensors[i].second, second.tensors[i].second)) << first.tensors[i].first;
     }
 }
+
+/** A checkpoint's tensors whose names start with prefix, by name. */
+std::map<std::string, torch::Tensor> tensorsOf (const std::string& path, const std::string& prefix = {})
+{
+    std::map<std::string, torch::Tensor> tensors;
+    for (const auto& [name, value] : loadCheckpoint (path).tensors)
+        if (name.rfind (prefix, 0) == 0)
+            tensors[name] = value;
+    return tensors;
+}
+
+/** Whether two sets of named tensors are the same names with equal values. */
+bool sameTensors (const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b)
+{
+    return a.size() == b.size() && std::all_of (a.begin(), a.end(), [&] (const auto& named) {
+        return b.count (named.first) > 0 && b.at (named.first).equal (named.second);
+    });
+}
 } // namespace
 
 TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
@@ -202,6 +220,41 @@ TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)
         EXPECT_NEAR (rate, step <= 2 ? 1e-3 : 1e-3 - 8e-4 * (step - 2) / 4.0, 1e-12) << "step " << step;
 }
 
+TEST (Cli, KeepEveryKeepsEachMultipleStepsCheckpointAndAKeptOneResumesToTheSameModel)
+{
+    const auto dir = test::tempDir ("cli-keep");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --steps 4" + tinyDenoiser;
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/dc.ictus --keep-every 2").exitCode, 0);
+    for (int step = 1; step <= 4; ++step)
+        EXPECT_EQ (std::filesystem::exists (dir + "/dc.step" + std::to_string (step) + ".ictus"), step % 2 == 0) << "step " << step;
+    EXPECT_NE (runIctus ("info " + dir + "/dc.step2.ictus").out.find ("\"step\": 2,"), std::string::npos);
+    std::filesystem::copy_file (dir + "/dc.step2.ictus", dir + "/again.ictus");
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/again.ictus --resume").exitCode, 0);
+    EXPECT_TRUE (sameTensors (tensorsOf (dir + "/again.ictus"), tensorsOf (dir + "/dc.ictus"))) << "a kept checkpoint is a complete one";
+    EXPECT_FALSE (sameTensors (tensorsOf (dir + "/dc.step2.ictus"), tensorsOf (dir + "/dc.ictus")));
+    const auto hashOf = [&] (const std::string& file) { return nlohmann::json::parse (runIctus ("info " + dir + file).out)["sha256"]; };
+    EXPECT_EQ (hashOf ("/dc.step4.ictus"), hashOf ("/dc.ictus")) << "the last step's copy is the final checkpoint";
+}
+
+TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
+{
+    const auto dir = test::tempDir ("cli-reuse-encoder");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto common = " --data " + dir + "/data --steps 1" + tinyDenoiser;
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/first.ictus").exitCode, 0);
+    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir + "/x.ictus --w-feat 0.5"),
+                      "no motion encoder");
+    EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
+    const auto second = runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir + "/second.ictus --w-feat 0");
+    ASSERT_EQ (second.exitCode, 0) << second.err;
+    const auto source = tensorsOf (dir + "/first.ictus", "music_encoder.");
+    ASSERT_FALSE (source.empty());
+    EXPECT_TRUE (sameTensors (tensorsOf (dir + "/second.ictus", "music_encoder."), source));
+}
+
 TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
 {
     const auto dir = test::tempDir ("cli-beat-phase");
@@ -270,6 +323,11 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/with.ictus --out " + dir + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
+    const auto moved = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/with.ictus --out " + dir + "/moved.ictus");
+    ASSERT_EQ (moved.exitCode, 0) << "a model's beat network can be taken from it\n" << moved.err;
+    ASSERT_EQ (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/moved.ictus --out " + dir + "/m --steps 2 --threads 1").exitCode, 0);
+    EXPECT_TRUE (readNpyTensor (dir + "/m/clicks.npy").equal (readNpyTensor (dir + "/g/clicks.npy"))) << "the same network finds the same beats";
+    EXPECT_NE (runIctus ("info " + dir + "/moved.ictus").out.find ("\"total_steps\": 3"), std::string::npos) << "its training record goes with it";
     ASSERT_EQ (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                          + "/plain.ictus --steps 1" + tinyDenoiser).exitCode, 0);
     expectCleanError (runIctus ("attach-beats --model " + dir + "/plain.ictus --beats " + dir + "/beats.ictus --out " + dir + "/x.ictus"),
@@ -282,6 +340,8 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
                       "does not follow beats");
     expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/m2snet.ictus --out " + dir + "/x.ictus"),
                       "beatnet");
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/bar.ictus --out " + dir + "/x.ictus"),
+                      "holds no beat network");
     test::writeTinyDataset (dir + "/untrue", 2, 1, 1, 6);
     expectCleanError (runIctus ("train-beats --data " + dir + "/untrue --out " + dir + "/x.ictus --steps 1" + tinyBeats), "no true beats");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus")) << "refusals leave nothing behind";

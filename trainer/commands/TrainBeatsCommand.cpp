@@ -7,6 +7,7 @@
 #include "models/BeatNet.h"
 
 #include <cstdio>
+#include <optional>
 
 namespace ictus::cli
 {
@@ -90,15 +91,44 @@ void runTrainBeats (BeatArgs& args)
     runTraining (task, args.run);
 }
 
+/** A trained beat network: from a train-beats checkpoint, or the one inside a diffusion model (attach-beats' output). */
+struct BeatSource
+{
+    BeatNetConfig config;
+    NamedTensors tensors;
+    nlohmann::json metadata;
+};
+
+BeatSource beatSourceOf (const std::string& path)
+{
+    const auto checkpoint = loadCheckpoint (path);
+    auto from = nlohmann::json { { "from", path.substr (path.find_last_of ('/') + 1) }, { "sha256", checkpoint.contentHash } };
+    if (checkpoint.kind == beatNetKind)
+    {
+        from["training"] = checkpoint.metadata.value ("training", nlohmann::json());
+        return { BeatNetConfig::fromJson (checkpoint.config), checkpoint.tensors, from };
+    }
+    const auto config = checkpoint.kind == diffusionKind ? DiffusionModelConfig::fromJson (checkpoint.config).beatNet : std::nullopt;
+    if (! config)
+        throw Error (path, "holds no beat network", "kind beatnet (from train-beats) or a diffusion model with one (from attach-beats)",
+                     "kind " + checkpoint.kind);
+    BeatSource source { *config, {}, checkpoint.metadata.value ("beat_net", nlohmann::json::object()) };
+    for (const auto& [name, value] : checkpoint.tensors)
+        if (name.rfind ("beat_net.", 0) == 0)
+            source.tensors.push_back ({ name.substr (9), value });
+    source.metadata["via"] = from;
+    return source;
+}
+
 void attachBeats (const std::string& modelPath, const std::string& beatsPath, const std::string& out)
 {
     auto model = loadCheckpoint (modelPath, diffusionKind);
-    const auto beats = loadCheckpoint (beatsPath, beatNetKind);
+    const auto beats = beatSourceOf (beatsPath);
     auto config = DiffusionModelConfig::fromJson (model.config);
     if (! config.beatPhase)
         throw Error (modelPath, "does not condition on the beat phase, so a beat network would change nothing",
                      "a model trained with --beat-phase or --bar-phase", "beat_phase off");
-    config.beatNet = BeatNetConfig::fromJson (beats.config);
+    config.beatNet = beats.config;
     NamedTensors tensors;
     for (auto& named : model.tensors)
         if (named.first.rfind ("beat_net.", 0) != 0)
@@ -107,11 +137,11 @@ void attachBeats (const std::string& modelPath, const std::string& beatsPath, co
         tensors.push_back ({ "beat_net." + name, value });
     model.tensors = std::move (tensors);
     model.config = config.toJson();
-    model.metadata["beat_net"] = { { "from", beatsPath.substr (beatsPath.find_last_of ('/') + 1) }, { "sha256", beats.contentHash },
-                                   { "training", beats.metadata.value ("training", nlohmann::json()) } };
+    model.metadata["beat_net"] = beats.metadata;
     diffusionModelFrom (model); // refuses a mismatch before anything is written
     saveCheckpoint (out, model);
-    std::printf ("wrote %s: %s finding its beats with %s (sha256 %s)\n", out.c_str(), modelPath.c_str(), beatsPath.c_str(), model.contentHash.c_str());
+    std::printf ("wrote %s: %s finding its beats with %s's beat network (sha256 %s)\n", out.c_str(), modelPath.c_str(), beatsPath.c_str(),
+                 model.contentHash.c_str());
 }
 } // namespace
 
@@ -136,7 +166,7 @@ void addAttachBeatsCommand (CLI::App& app)
     auto* command = app.add_subcommand ("attach-beats", "Write a copy of a beat-phase diffusion model that finds its beats with a trained beat network");
     auto model = std::make_shared<std::string>(), beats = std::make_shared<std::string>(), out = std::make_shared<std::string>();
     command->add_option ("--model", *model, "A diffusion checkpoint trained with --beat-phase")->required()->check (CLI::ExistingFile);
-    command->add_option ("--beats", *beats, "A train-beats checkpoint")->required()->check (CLI::ExistingFile);
+    command->add_option ("--beats", *beats, "A train-beats checkpoint, or a diffusion model whose beat network to take")->required()->check (CLI::ExistingFile);
     command->add_option ("--out", *out, "The copy to write")->required();
     command->callback ([=] { attachBeats (*model, *beats, *out); });
 }

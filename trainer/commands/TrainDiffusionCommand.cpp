@@ -69,13 +69,21 @@ DiffusionModelConfig modelConfig (const DiffusionArgs& a)
     return config;
 }
 
-/** Loads the contrastive stage's encoders: the music encoder into the model, the motion encoder for the feature loss. */
-MotionEncoder loadEncoders (DiffusionModel& model, const std::string& path)
+/** Loads the music encoder into the model from a contrastive-stage checkpoint (with the motion encoder, returned for the
+    feature loss) or from a diffusion model (no motion encoder: the feature loss must be off). */
+MotionEncoder loadEncoders (DiffusionModel& model, const std::string& path, bool featureLoss)
 {
     const auto checkpoint = loadCheckpoint (path);
-    if (checkpoint.kind != "m2snet")
-        throw Error (path, "not a contrastive-stage checkpoint", "kind m2snet (from train-contrastive or import)", "kind " + checkpoint.kind);
+    const bool diffusion = checkpoint.kind == diffusionKind;
+    if (diffusion && featureLoss)
+        throw Error (path, "is a diffusion model: it has no motion encoder for the feature loss", "--w-feat 0, or a contrastive-stage checkpoint",
+                     "a feature loss weight above 0");
+    if (checkpoint.kind != "m2snet" && ! diffusion)
+        throw Error (path, "not a contrastive-stage checkpoint", "kind m2snet (from train-contrastive or import), or a diffusion model with --w-feat 0",
+                     "kind " + checkpoint.kind);
     loadModule (*model->music_encoder, checkpoint, "music_encoder.");
+    if (diffusion)
+        return MotionEncoder (nullptr);
     MotionEncoder motionEncoder;
     loadModule (*motionEncoder, checkpoint, "motion_encoder.");
     motionEncoder->eval();
@@ -91,7 +99,7 @@ public:
     {
         if (! args.musicEncoder.empty())
         {
-            motionEncoder = loadEncoders (model, args.musicEncoder);
+            motionEncoder = loadEncoders (model, args.musicEncoder, args.step.weights.feature != 0.0);
             if (args.step.weights.feature == 0.0)
                 return; // the feature term would be computed (an ST-GCN pass per step) and multiplied by 0
             args.step.motionFeatures = [this] (const torch::Tensor& x) {
@@ -178,7 +186,7 @@ void addTrainDiffusionCommand (CLI::App& app)
     auto* command = app.add_subcommand ("train-diffusion", "Train the diffusion stage (denoiser conditioned on the frozen music encoder)");
     auto args = std::make_shared<DiffusionArgs>();
     addTrainingOptions (*command, args->run);
-    command->add_option ("--music-encoder", args->musicEncoder, "The contrastive stage's checkpoint (music encoder + ST-GCN for the feature loss)")->check (CLI::ExistingFile);
+    command->add_option ("--music-encoder", args->musicEncoder, "The contrastive stage's checkpoint (music encoder + ST-GCN for the feature loss), or a diffusion model whose music encoder to reuse (with --w-feat 0)")->check (CLI::ExistingFile);
     command->add_option ("--preset", args->preset, "default (our fixed recipe) or paper (the reference's recipe and bugs)")->check (CLI::IsMember ({ "default", "paper" }))->capture_default_str();
     command->add_option ("--layers", args->denoiser.layers, "Denoiser layers")->capture_default_str();
     command->add_option ("--latent", args->denoiser.latent, "Denoiser width")->capture_default_str();

@@ -72,6 +72,18 @@ std::vector<torch::Tensor> valuesOf (const std::vector<std::pair<std::string, to
     return values;
 }
 
+bool isKeptStep (const TrainingArgs& args, int64_t step)
+{
+    return args.keepEvery > 0 && step % args.keepEvery == 0;
+}
+
+/** run.ictus -> run.step4000.ictus: where --keep-every keeps the checkpoint of a step. */
+std::string keptPath (const std::string& out, int64_t step)
+{
+    auto path = std::filesystem::path (out);
+    return path.replace_filename (path.stem().string() + ".step" + std::to_string (step) + path.extension().string()).string();
+}
+
 void save (Run& run, bool final)
 {
     TrainingState state;
@@ -91,6 +103,8 @@ void save (Run& run, bool final)
     auto checkpoint = run.task.checkpoint (metadata);
     storeTrainingState (checkpoint, state);
     saveCheckpoint (run.args.out, checkpoint);
+    if (isKeptStep (run.args, run.step))
+        saveCheckpoint (keptPath (run.args.out, run.step), checkpoint);
     run.ema->swap();
 }
 
@@ -220,6 +234,8 @@ void addTrainingOptions (CLI::App& c, TrainingArgs& a)
     c.add_option ("--clip", a.clip, "Gradient-norm clipping")->capture_default_str();
     c.add_option ("--ema", a.ema, "EMA decay of the weights (0 = off, e.g. 0.999)")->check (CLI::Range (0.0, 0.99999));
     c.add_option ("--checkpoint-every", a.checkpointEvery, "Steps between checkpoints")->check (CLI::PositiveNumber)->capture_default_str();
+    c.add_option ("--keep-every", a.keepEvery, "Also keep the checkpoint of every multiple of this step, as OUT.stepN.ictus, to choose a step by its results")
+        ->check (CLI::NonNegativeNumber);
     c.add_option ("--val-every", a.valEvery, "Steps between validation passes")->check (CLI::PositiveNumber)->capture_default_str();
     c.add_option ("--val-batches", a.valBatches, "Batches per validation pass")->check (CLI::PositiveNumber)->capture_default_str();
     c.add_option ("--log-every", a.logEvery, "Steps between log lines")->check (CLI::PositiveNumber)->capture_default_str();
@@ -256,7 +272,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
         }
         if (run.val && (run.step % args.valEvery == 0 || run.step == run.total))
             logValidation (run);
-        if (run.step % args.checkpointEvery == 0 && run.step < run.total)
+        if ((run.step % args.checkpointEvery == 0 || isKeptStep (args, run.step)) && run.step < run.total)
             save (run, false);
     }
     save (run, run.step >= run.total);
