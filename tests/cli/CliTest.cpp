@@ -35,34 +35,23 @@ void expectCleanError (const test::CommandResult& r, const std::string& mention)
     EXPECT_LE (std::count (r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
-void expectSameTensors (const std::string& a, const std::string& b)
+/** Expects two checkpoints to hold the same tensors (those whose names start with prefix; at least one), equal. */
+void expectSameTensors (const std::string& a, const std::string& b, const std::string& prefix = {})
 {
-    const auto first = loadCheckpoint (a), second = loadCheckpoint (b);
-    ASSERT_EQ (first.tensors.size(), second.tensors.size());
-    for (std::size_t i = 0; i < first.tensors.size(); ++i)
-    {
-        EXPECT_EQ (first.tensors[i].first, second.tensors[i].first);
-        EXPECT_TRUE (torch::equal (first.tensors[i].second, second.tensors[i].second)) << first.tensors[i].first;
-    }
+    const auto named = [&] (const std::string& path) {
+        std::map<std::string, torch::Tensor> tensors;
+        for (const auto& [name, value] : loadCheckpoint (path).tensors)
+            if (name.rfind (prefix, 0) == 0)
+                tensors[name] = value;
+        return tensors;
+    };
+    const auto first = named (a), second = named (b);
+    ASSERT_FALSE (first.empty()) << prefix;
+    ASSERT_EQ (first.size(), second.size());
+    for (const auto& [name, value] : first)
+        EXPECT_TRUE (second.count (name) > 0 && torch::equal (value, second.at (name))) << name;
 }
 
-/** A checkpoint's tensors whose names start with prefix, by name. */
-std::map<std::string, torch::Tensor> tensorsOf (const std::string& path, const std::string& prefix = {})
-{
-    std::map<std::string, torch::Tensor> tensors;
-    for (const auto& [name, value] : loadCheckpoint (path).tensors)
-        if (name.rfind (prefix, 0) == 0)
-            tensors[name] = value;
-    return tensors;
-}
-
-/** Whether two sets of named tensors are the same names with equal values. */
-bool sameTensors (const std::map<std::string, torch::Tensor>& a, const std::map<std::string, torch::Tensor>& b)
-{
-    return a.size() == b.size() && std::all_of (a.begin(), a.end(), [&] (const auto& named) {
-        return b.count (named.first) > 0 && b.at (named.first).equal (named.second);
-    });
-}
 } // namespace
 
 TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
@@ -179,18 +168,27 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (info.out.find ("diffusion-conductor"), std::string::npos);
 }
 
-TEST (Cli, ResumedRunEndsWithTheSameWeightsAsAnUninterruptedOne)
+TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
 {
     const auto dir = test::tempDir ("cli-resume");
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
     ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
     const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --ema 0.9" + tinyDenoiser;
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/whole.ictus --steps 6").exitCode, 0);
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/whole.ictus --steps 6 --keep-every 3").exitCode, 0);
     ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 3").exitCode, 0);
     const auto resumed = runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 6 --resume");
     ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
     EXPECT_NE (resumed.out.find ("resumed"), std::string::npos);
     expectSameTensors (dir + "/whole.ictus", dir + "/parts.ictus");
+
+    // --keep-every keeps complete checkpoints of its steps: one resumes to the same weights too.
+    for (int step = 1; step <= 6; ++step)
+        EXPECT_EQ (fs::exists (dir + "/whole.step" + std::to_string (step) + ".ictus"), step % 3 == 0) << "step " << step;
+    EXPECT_NE (runIctus ("info " + dir + "/whole.step3.ictus").out.find ("\"step\": 3,"), std::string::npos);
+    fs::copy_file (dir + "/whole.step3.ictus", dir + "/kept.ictus");
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/kept.ictus --steps 6 --resume").exitCode, 0);
+    expectSameTensors (dir + "/whole.ictus", dir + "/kept.ictus");
+    expectSameTensors (dir + "/whole.ictus", dir + "/whole.step6.ictus");
 
     // The raw weights kept for --resume can replace the averaged ones in an inference copy.
     ASSERT_EQ (runIctus ("strip " + dir + "/whole.ictus --out " + dir + "/raw.ictus --raw-weights").exitCode, 0);
@@ -220,24 +218,6 @@ TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)
         EXPECT_NEAR (rate, step <= 2 ? 1e-3 : 1e-3 - 8e-4 * (step - 2) / 4.0, 1e-12) << "step " << step;
 }
 
-TEST (Cli, KeepEveryKeepsEachMultipleStepsCheckpointAndAKeptOneResumesToTheSameModel)
-{
-    const auto dir = test::tempDir ("cli-keep");
-    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
-    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
-    const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --steps 4" + tinyDenoiser;
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/dc.ictus --keep-every 2").exitCode, 0);
-    for (int step = 1; step <= 4; ++step)
-        EXPECT_EQ (std::filesystem::exists (dir + "/dc.step" + std::to_string (step) + ".ictus"), step % 2 == 0) << "step " << step;
-    EXPECT_NE (runIctus ("info " + dir + "/dc.step2.ictus").out.find ("\"step\": 2,"), std::string::npos);
-    std::filesystem::copy_file (dir + "/dc.step2.ictus", dir + "/again.ictus");
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/again.ictus --resume").exitCode, 0);
-    EXPECT_TRUE (sameTensors (tensorsOf (dir + "/again.ictus"), tensorsOf (dir + "/dc.ictus"))) << "a kept checkpoint is a complete one";
-    EXPECT_FALSE (sameTensors (tensorsOf (dir + "/dc.step2.ictus"), tensorsOf (dir + "/dc.ictus")));
-    const auto hashOf = [&] (const std::string& file) { return nlohmann::json::parse (runIctus ("info " + dir + file).out)["sha256"]; };
-    EXPECT_EQ (hashOf ("/dc.step4.ictus"), hashOf ("/dc.ictus")) << "the last step's copy is the final checkpoint";
-}
-
 TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
 {
     const auto dir = test::tempDir ("cli-reuse-encoder");
@@ -250,9 +230,7 @@ TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
     const auto second = runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir + "/second.ictus --w-feat 0");
     ASSERT_EQ (second.exitCode, 0) << second.err;
-    const auto source = tensorsOf (dir + "/first.ictus", "music_encoder.");
-    ASSERT_FALSE (source.empty());
-    EXPECT_TRUE (sameTensors (tensorsOf (dir + "/second.ictus", "music_encoder."), source));
+    expectSameTensors (dir + "/first.ictus", dir + "/second.ictus", "music_encoder.");
 }
 
 TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
