@@ -140,6 +140,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto interval = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/gi --steps 4 --guidance-interval 0 0.5 --threads 1");
     EXPECT_EQ (interval.exitCode, 0) << interval.err;
     expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/gb --guidance-interval 0.6 0.4"), "guidance interval");
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/go --overlap 100000"), "overlap");
     char guided[32];
     std::snprintf (guided, sizeof (guided), "guidance %g,", double (suggestedGuidance));
     EXPECT_NE (gen.out.find (guided), std::string::npos) << "a model trained for guidance is guided by default\n" << gen.out;

@@ -51,6 +51,7 @@ void addEvaluateCommand (CLI::App& app)
     command->add_option ("--guidance-interval", s.guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all)")->check (CLI::Range (0.0f, 1.0f));
     command->add_flag ("!--float32", s.bfloat16, "Generate in float32 throughout, as the reference (default: bfloat16 stylization products where the CPU has them)");
     command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
+    command->add_option ("--overlap", s.overlap, "Motion frames each window shares with the one before (0 = a quarter of the window)")->check (CLI::NonNegativeNumber);
     command->add_option ("--fgd-floor", s.fgdFloorDraws, "Also score this many random draws of as many ground-truth clips from the other splits: the FGD of the data's own motion at this number of clips (its noise floor)")->check (CLI::NonNegativeNumber);
     command->add_option ("--clips", s.clips, "Evaluate only the first N clips (0 = all)")->check (CLI::NonNegativeNumber);
     command->add_flag ("!--estimated-beats", s.trueBeats, "Corrected protocol: always track the music's beats, even where truth.json has them");

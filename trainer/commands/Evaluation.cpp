@@ -135,6 +135,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         else
             options.guidance = s.protocol == "paper" ? 1.0f : defaultGuidance (conductor->info()); // as generate, unless faithful
         options.bfloat16 = s.bfloat16;
+        options.overlapFrames = s.overlap;
         r.metrics["guidance"] = options.guidance;
         std::tie (options.guidanceLow, options.guidanceHigh) = s.guidanceInterval;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
@@ -297,7 +298,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
     nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance) : nlohmann::json ("each model's default") }, { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
+                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance) : nlohmann::json ("each model's default") }, { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "overlap", s.overlap }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     if (! e.fgdFloor.is_null())

@@ -26,6 +26,7 @@ struct EvaluationSettings
                             ///< for guidance, else 1; 1 under the paper protocol)
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< t / 1000 range of the guided steps (GenerateOptions)
     uint64_t seed = 0;
+    int overlap = 0;           ///< motion frames each long-form window shares with the one before (GenerateOptions)
     bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
     bool bfloat16 = true;      ///< generation's bfloat16 stylization where the CPU has it (GenerateOptions::bfloat16)
     bool conditionOnTruth = false; ///< beat-phase models follow truth.json's beats (a perfect beat source's bound)
