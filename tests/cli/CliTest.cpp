@@ -101,8 +101,13 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (wrongKind.exitCode, 0);
 
     const auto eval = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 2 --json "
-                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3");
+                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3 --motions " + dir + "/motions");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
+    for (auto folder : { "0-ground-truth", "3-dc-diffusion-conductor", "4-dc-diffusion-conductor-smoothed-limbs-held" })
+        for (auto clip : { "0", "1" })
+            EXPECT_TRUE (fs::exists (dir + "/motions/" + folder + "/" + clip + ".npy")) << folder << " " << clip;
+    EXPECT_EQ (readNpy (dir + "/motions/0-ground-truth/1.npy", false).toFloats(), readNpy (dir + "/data/test/1/motion.npy", false).toFloats())
+        << "the ground truth row is the clip's own motion";
     for (auto row : { "ground truth", "mean pose", "random other clip", "dc", "dc (diffusion-conductor) smoothed" })
         EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
     const auto evalJson = nlohmann::json::parse (std::ifstream (dir + "/eval.json"));

@@ -4,8 +4,11 @@
 #include "commands/HtmlReport.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "RawExporter.h"
 
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 
 namespace ictus::cli
 {
@@ -15,8 +18,33 @@ namespace
 struct EvaluateArgs
 {
     EvaluationSettings settings;
-    std::string json, report, log;
+    std::string json, report, log, motions;
 };
+
+/** A system's folder under --motions: its row number and name, letters and digits with dashes between. */
+std::string systemFolder (std::size_t row, const std::string& name)
+{
+    std::string folder = std::to_string (row) + "-";
+    for (const char c : name)
+        if (std::isalnum (static_cast<unsigned char> (c)))
+            folder += c;
+        else if (folder.back() != '-')
+            folder += '-';
+    return folder.back() == '-' ? folder.substr (0, folder.size() - 1) : folder;
+}
+
+/** Every system's motion of every clip as <dir>/<row>-<system>/<clip>.npy, as evaluated (before scoring). */
+void writeMotions (const Evaluation& e, const std::string& dir)
+{
+    for (std::size_t row = 0; row < e.systems.size(); ++row)
+    {
+        const auto folder = std::filesystem::path (dir) / systemFolder (row, e.systems[row].name);
+        std::filesystem::create_directories (folder);
+        for (std::size_t clip = 0; clip < e.clipNames.size(); ++clip)
+            exportNpy ((folder / (e.clipNames[clip] + ".npy")).string(), e.systems[row].motions[clip]);
+    }
+    std::printf ("wrote the motions of %zu systems x %zu clips to %s\n", e.systems.size(), e.clipNames.size(), dir.c_str());
+}
 
 void runEvaluate (const EvaluateArgs& args)
 {
@@ -27,6 +55,8 @@ void runEvaluate (const EvaluateArgs& args)
         writeTextAtomically (args.json, evaluationJson (evaluation).dump (2) + '\n');
         std::printf ("wrote %s\n", args.json.c_str());
     }
+    if (! args.motions.empty())
+        writeMotions (evaluation, args.motions);
     if (! args.report.empty())
     {
         writeHtmlReport (args.report, evaluation, args.log);
@@ -59,6 +89,7 @@ void addEvaluateCommand (CLI::App& app)
     command->add_flag ("--smooth", s.presented, "Also score each generated system as generate presents it: smoothed (Savitzky-Golay 19/5) and limbs held");
     command->add_flag ("!--no-hold-limbs", s.presentation.holdLimbs, "With --smooth: smoothing only, limbs not held");
     command->add_option ("--json", args->json, "Write the results as JSON");
+    command->add_option ("--motions", args->motions, "Also write every system's motion of every clip as DIR/<row>-<system>/<clip>.npy");
     command->add_option ("--report", args->report, "Write a self-contained HTML report");
     command->add_option ("--log", args->log, "A training log (.log.jsonl) whose loss curves go into the report")->check (CLI::ExistingFile);
     command->add_option ("--threads", s.threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
