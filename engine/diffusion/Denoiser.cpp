@@ -55,6 +55,7 @@ void DenoiserConfig::validate() const
 {
     check (inputFeats > 0 && numFrames > 0 && layers > 0 && ffn > 0 && musicFeats > 0,
            "denoiser config: every size must be positive");
+    check (contextFrames >= 0, "denoiser config: context_frames must not be negative, got " + std::to_string (contextFrames));
     check (localKernel == 0 || (localKernel > 0 && localKernel % 2 == 1),
            "denoiser config: local_kernel must be 0 or odd, got " + std::to_string (localKernel));
     check (heads > 0 && latent % heads == 0, "denoiser config: latent " + std::to_string (latent)
@@ -65,7 +66,7 @@ nlohmann::json DenoiserConfig::toJson() const
 {
     return { { "input_feats", inputFeats }, { "num_frames", numFrames }, { "num_layers", layers },
              { "latent_dim", latent },      { "ff_size", ffn },          { "num_heads", heads },
-             { "music_feats", musicFeats }, { "local_kernel", localKernel } };
+             { "music_feats", musicFeats }, { "local_kernel", localKernel }, { "context_frames", contextFrames } };
 }
 
 DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
@@ -79,8 +80,25 @@ DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
     c.heads = j.value ("num_heads", c.heads);
     c.musicFeats = j.value ("music_feats", c.musicFeats);
     c.localKernel = j.value ("local_kernel", c.localKernel);
+    c.contextFrames = j.value ("context_frames", c.contextFrames);
     c.validate();
     return c;
+}
+
+torch::Tensor givenPrefix (const torch::Tensor& known, const torch::Tensor& x)
+{
+    const auto batch = x.size (0), frames = x.size (1), features = x.size (2);
+    auto given = torch::zeros ({ batch, frames, features + 1 }, x.options());
+    const int64_t K = known.defined() ? known.size (1) : 0;
+    check (K == 0 || (known.dim() == 3 && known.size (0) == batch && known.size (2) == features && K <= frames),
+           "denoiser: the given frames " + (known.defined() ? c10::str (known.sizes()) : std::string()) + " do not fit "
+               + c10::str (x.sizes()));
+    if (K > 0)
+    {
+        given.narrow (1, 0, K).narrow (2, 0, features).copy_ (known);
+        given.narrow (1, 0, K).narrow (2, features, 1).fill_ (1.0);
+    }
+    return given;
 }
 
 torch::Tensor timestepEmbedding (const torch::Tensor& t, int dim)
@@ -205,6 +223,8 @@ DenoiserImpl::DenoiserImpl (const DenoiserConfig& c) : config (c)
         temporal_decoder_blocks->push_back (layers.back());
     }
     out = register_module ("out", zeroLinear (c.latent, c.inputFeats));
+    if (c.contextFrames > 0)
+        context_embed = register_module ("context_embed", zeroLinear (c.inputFeats + 1, c.latent));
 }
 
 MusicCondition DenoiserImpl::conditionFrom (const torch::Tensor& m)
@@ -299,7 +319,7 @@ std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor&
 }
 
 torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor& t, const MusicCondition& cond,
-                                     const torch::Tensor& mask)
+                                     const torch::Tensor& mask, const torch::Tensor& given)
 {
     const auto frames = x.size (1);
     check (x.dim() == 3 && x.size (2) == config.inputFeats, "denoiser: x must be (B, T, 26), got " + c10::str (x.sizes()));
@@ -310,6 +330,13 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
     check (t.dim() == 1 && t.size (0) == x.size (0), "denoiser: t must be (B)");
     auto act = torch::silu (time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb);
     auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
+    if (context_embed)
+    {
+        check (! given.defined() || given.sizes() == at::IntArrayRef ({ x.size (0), frames, config.inputFeats + 1 }),
+               "denoiser: given frames must be (B, T, " + std::to_string (config.inputFeats + 1) + "), got "
+                   + (given.defined() ? c10::str (given.sizes()) : std::string()));
+        h = h + context_embed (given.defined() ? given : givenPrefix ({}, x));
+    }
     auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
     const bool fused = prepareFusedEmb();
     const auto act16 = fused && bfloat16Stylization && act.size (1) > 1 ? act.to (torch::kBFloat16) : torch::Tensor();

@@ -23,6 +23,7 @@ struct DenoiserConfig
     int heads = 8;           ///< D / heads is the head width (16)
     int musicFeats = 64;     ///< the music encoder's feature width
     int localKernel = 0;     ///< odd width of a per-channel temporal convolution after each layer (0 = none, as the reference)
+    int contextFrames = 0;   ///< the most leading frames trained as given clean motion (givenPrefix); 0 = none, as the reference
 
     /** The time-embedding (and music) width, 4 x latent = 512 in the paper preset. */
     int timeEmbed() const { return 4 * latent; }
@@ -143,9 +144,10 @@ struct DenoiserImpl : torch::nn::Module
     /** The condition of "no music" (all features zero), batch B: constant over time, so cheap. */
     MusicCondition unconditional (int64_t batch);
 
-    /** x (B, T, 26), t (B) int64 in 0..999, mask (B, T) of 0/1 or undefined = all valid. Returns (B, T, 26). */
+    /** x (B, T, 26), t (B) int64 in 0..999, mask (B, T) of 0/1 or undefined = all valid, `given` (B, T, 27) of
+        frames known clean (givenPrefix; only a model with contextFrames > 0 reads it). Returns (B, T, 26). */
     torch::Tensor forward (const torch::Tensor& x, const torch::Tensor& t, const MusicCondition& condition,
-                           const torch::Tensor& mask = {});
+                           const torch::Tensor& mask = {}, const torch::Tensor& given = {});
 
     /** The number of trainable parameters. */
     int64_t parameterCount() const;
@@ -158,6 +160,7 @@ struct DenoiserImpl : torch::nn::Module
     DenoiserConfig config;
     torch::Tensor sequence_embedding;
     torch::nn::Linear joint_embed { nullptr }, proj { nullptr }, linear { nullptr }, out { nullptr };
+    torch::nn::Linear context_embed { nullptr }; ///< only when config.contextFrames > 0: given frames, zero-initialised
     torch::nn::Sequential time_embed { nullptr };
     torch::nn::ModuleList temporal_decoder_blocks { nullptr };
     std::vector<DecoderLayer> layers;
@@ -175,6 +178,10 @@ private:
     int64_t fusedVersion = -1;                 ///< the weights' version counters when fused (refused when stale)
 };
 TORCH_MODULE (Denoiser);
+
+/** The `given` input for x (B, T, F) whose first K frames are the clean motion `known` (B, K, F): (B, T, F + 1), the
+    motion then a 1 on known frames, zeros elsewhere; K = 0 or undefined `known`: all zeros (nothing given). */
+torch::Tensor givenPrefix (const torch::Tensor& known, const torch::Tensor& x);
 
 /** The sinusoidal timestep embedding, cosine half first (spec §4.3): (B) -> (B, dim). */
 torch::Tensor timestepEmbedding (const torch::Tensor& t, int dim);

@@ -2,6 +2,8 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
+
 namespace ictus
 {
 
@@ -64,6 +66,26 @@ torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitch
     return features * (1.0 - drop.to (features.dtype()));
 }
 
+torch::Tensor drawGivenFrames (int64_t batch, int64_t frames, int contextFrames, double dropout, torch::Generator& gen)
+{
+    const auto most = std::min<int64_t> (contextFrames, frames - 1);
+    if (most < 1)
+        return torch::zeros ({ batch, frames });
+    auto counts = torch::randint (1, most + 1, { batch, 1 }, gen, torch::kInt64);
+    counts = counts * (torch::rand ({ batch, 1 }, gen) >= dropout).to (torch::kInt64);
+    return (torch::arange (frames, torch::kInt64).unsqueeze (0) < counts).to (torch::kFloat32);
+}
+
+namespace
+{
+/** The given input (B, T, 27) of x0 on the frames of `given` (B, T). */
+torch::Tensor givenInput (const torch::Tensor& x0, const torch::Tensor& given)
+{
+    auto g = given.to (x0.options()).unsqueeze (-1);
+    return torch::cat ({ x0 * g, g }, -1);
+}
+} // namespace
+
 LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
                         const torch::Tensor& musicFeatures, const TrainingStepOptions& o, torch::Generator& gen)
 {
@@ -79,13 +101,21 @@ LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, 
     if (o.switches.faithfulMask60)
         mask = (torch::arange (T, torch::kInt64) < std::min<int64_t> (T, 60)).to (x0.dtype()).unsqueeze (0).expand ({ B, T });
     auto cond = denoiser->encode (dropCondition (musicFeatures, o.switches, gen));
-    auto out = denoiser->forward (xt, t, cond, mask);
+    torch::Tensor given, lossMask = mask;
+    if (denoiser->config.contextFrames > 0)
+    {
+        check (! o.switches.faithfulMask60, "training step: a context model cannot train under B1's 60-frame mask");
+        auto frames = drawGivenFrames (B, T, denoiser->config.contextFrames, o.contextDropout, gen).to (x0.device());
+        given = givenInput (x0, frames);
+        lossMask = 1.0 - frames.to (x0.dtype());
+    }
+    auto out = denoiser->forward (xt, t, cond, mask, given);
     auto pred = diffusion.predictX0 (out, xt, t);
-    auto terms = diffusionLosses (pred, x0, mask, o.weights, o.motionFeatures);
+    auto terms = diffusionLosses (pred, x0, lossMask, o.weights, o.motionFeatures);
     if (diffusion.prediction() == Prediction::epsilon)
     {
         // the epsilon ablation regresses the noise; the other terms act on the implied x0
-        auto eps = maskedMse (out, noise, mask);
+        auto eps = maskedMse (out, noise, lossMask);
         terms.total = terms.total + o.weights.reconstruction * (eps - terms.reconstruction);
         terms.reconstruction = eps;
     }

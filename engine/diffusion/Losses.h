@@ -62,7 +62,12 @@ struct TrainingStepOptions
     LossWeights weights;
     TrainingSwitches switches;
     MotionFeatureFn motionFeatures; ///< empty: the feature term is 0
+    double contextDropout = 1.0 / 3.0; ///< a context model (contextFrames > 0): the share of samples given no frames
 };
+
+/** For a context model, the frames each sample is given clean: (B, T) of 0/1, the first K_b frames of sample b, where
+    K_b is 0 with probability `dropout` and otherwise uniform in 1..min(contextFrames, T - 1). */
+torch::Tensor drawGivenFrames (int64_t batch, int64_t frames, int contextFrames, double dropout, torch::Generator& gen);
 
 /** Applies the dropout of the switches to music features (B, T, F) with the generator. */
 torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& switches, torch::Generator& gen);
@@ -70,6 +75,7 @@ torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitch
 /**
     One training forward pass: t ~ U{0..T-1}, noise, x_t, the prediction from music features (B, T, 64) (already
     computed by the music encoder, see DiffusionModel::musicFeatures), and the loss terms. Call total.backward().
+    A context model is given each sample's leading frames clean (drawGivenFrames); their x0 error is not a loss.
 */
 LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
                         const torch::Tensor& musicFeatures, const TrainingStepOptions& options, torch::Generator& gen);

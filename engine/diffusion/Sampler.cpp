@@ -45,13 +45,13 @@ torch::Tensor constrain (const torch::Tensor& x, const torch::Tensor& known, con
 }
 
 torch::Tensor predict (Denoiser& den, const GaussianDiffusion& d, const torch::Tensor& x, int64_t t,
-                       const MusicCondition& cond, const MusicCondition* uncond, double guidance)
+                       const MusicCondition& cond, const MusicCondition* uncond, double guidance, const torch::Tensor& given)
 {
     auto tt = torch::full ({ x.size (0) }, t, torch::kInt64);
-    auto x0 = d.predictX0 (den->forward (x, tt, cond), x, tt);
+    auto x0 = d.predictX0 (den->forward (x, tt, cond, {}, given), x, tt);
     if (guidance == 1.0)
         return x0;
-    auto x0u = d.predictX0 (den->forward (x, tt, *uncond), x, tt);
+    auto x0u = d.predictX0 (den->forward (x, tt, *uncond, {}, given), x, tt);
     return x0u + (x0 - x0u) * guidance;
 }
 } // namespace
@@ -69,6 +69,8 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
     ScopedBlasThreading blasFirst;
     const auto ts = respacedTimesteps (d.steps(), o.steps, o.spacing);
     auto x = xT;
+    // a context model also sees the known frames clean (as trained), the music-free guidance branch too
+    const auto given = den->context_embed ? givenPrefix (known, xT) : torch::Tensor();
     for (size_t i = 0; i < ts.size(); ++i)
     {
         if (onStep && ! onStep (static_cast<int> (i), static_cast<int> (ts.size())))
@@ -76,7 +78,7 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
         x = constrain (x, known, d, ts[i], gen);
         const double where = double (ts[i]) / double (d.steps());
         const bool guided = where >= o.guidanceLow && where <= o.guidanceHigh;
-        auto x0 = predict (den, d, x, ts[i], cond, uncond, guided ? o.guidance : 1.0);
+        auto x0 = predict (den, d, x, ts[i], cond, uncond, guided ? o.guidance : 1.0, given);
         const int64_t tPrev = i + 1 < ts.size() ? ts[i + 1] : -1;
         auto noise = o.eta > 0.0 ? torch::randn (x.sizes(), gen, x.options()) : torch::Tensor();
         x = d.ddimStep (x, x0, ts[i], tPrev, o.eta, noise);

@@ -239,6 +239,33 @@ TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
     expectSameTensors (dir + "/first.ictus", dir + "/second.ictus", "music_encoder.");
 }
 
+TEST (Cli, StartsAContextModelFromAnotherModelsWeightsAndGeneratesWithIt)
+{
+    const auto dir = test::tempDir ("cli-context");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto common = " --data " + dir + "/data --steps 1" + tinyDenoiser;
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/first.ictus").exitCode, 0);
+    const auto fromFirst = common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir + "/first.ictus";
+    // a learning rate too small to move a float32 weight: what the run saves is what it started from
+    const auto trained = runIctus ("train-diffusion" + fromFirst + " --context-frames 8 --lr 1e-30 --out " + dir + "/ctx.ictus");
+    ASSERT_EQ (trained.exitCode, 0) << trained.err;
+    const auto first = loadCheckpoint (dir + "/first.ictus"), context = loadCheckpoint (dir + "/ctx.ictus");
+    EXPECT_EQ (context.config["denoiser"]["context_frames"], 8);
+    for (const auto& [name, value] : first.tensors)
+        if (name.rfind ("denoiser.", 0) == 0)
+            EXPECT_TRUE (torch::allclose (value, context.tensor (name), 0.0, 1e-12)) << name;
+    EXPECT_LT (context.tensor ("denoiser.context_embed.weight").abs().max().item<float>(), 1e-20f) << "starts at zero";
+    test::writeClickWav (dir + "/clicks.wav", 8.0, 120.0);
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/ctx.ictus --out " + dir + "/g --steps 2 --threads 1");
+    ASSERT_EQ (gen.exitCode, 0) << gen.err;
+    EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 240);
+    expectCleanError (runIctus ("train-diffusion" + fromFirst + " --bar-phase --out " + dir + "/x.ictus"), "condition differs");
+    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir
+                                + "/m2snet.ictus --out " + dir + "/x.ictus"), "m2snet");
+    EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
+}
+
 TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
 {
     const auto dir = test::tempDir ("cli-beat-phase");

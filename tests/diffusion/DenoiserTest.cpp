@@ -203,4 +203,47 @@ TEST (Denoiser, ConfigRoundTripsThroughJson)
     bad = c;
     bad.localKernel = 4;
     EXPECT_THROW (bad.validate(), Error) << "an even kernel has no centre frame";
+    c.contextFrames = 45;
+    EXPECT_EQ (DenoiserConfig::fromJson (c.toJson()).contextFrames, 45);
+    EXPECT_EQ (DenoiserConfig::fromJson (smallConfig().toJson()).contextFrames, 0);
+    bad = c;
+    bad.contextFrames = -1;
+    EXPECT_THROW (bad.validate(), Error);
+}
+
+TEST (Denoiser, AContextModelStartsAsTheModelWithoutContextAndThenReadsTheGivenFrames)
+{
+    auto c = smallConfig();
+    Denoiser plain (c);
+    randomize (*plain, 5);
+    c.contextFrames = 8;
+    Denoiser context (c);
+    EXPECT_EQ (context->parameterCount() - plain->parameterCount(), 27 * c.latent + c.latent);
+    torch::NoGradGuard noGrad;
+    auto target = context->named_parameters();
+    for (const auto& p : plain->named_parameters())
+        target[p.key()].copy_ (p.value());
+    auto x = torch::randn ({ 2, 20, 26 });
+    auto t = torch::tensor ({ 10, 900 }, torch::kInt64);
+    auto cond = plain->encode (torch::randn ({ 2, 20, 64 }));
+    auto given = givenPrefix (torch::randn ({ 2, 8, 26 }), x);
+    auto before = plain->forward (x, t, cond);
+    EXPECT_TRUE (torch::allclose (context->forward (x, t, cond, {}, given), before, 1e-5, 1e-6)) << "zero-initialised";
+    context->context_embed->weight.normal_ (0.0, 0.2);
+    EXPECT_GT ((context->forward (x, t, cond, {}, given) - before).abs().max().item<float>(), 1e-3f);
+    EXPECT_THROW (context->forward (x, t, cond, {}, torch::zeros ({ 2, 20, 26 })), Error) << "the flag column is missing";
+}
+
+TEST (Denoiser, GivenPrefixHoldsTheKnownFramesAndAFlagAndRefusesAMisfit)
+{
+    auto x = torch::zeros ({ 2, 10, 26 });
+    auto known = torch::randn ({ 2, 3, 26 });
+    auto given = givenPrefix (known, x);
+    ASSERT_EQ (given.sizes(), at::IntArrayRef ({ 2, 10, 27 }));
+    EXPECT_TRUE (torch::equal (given.narrow (1, 0, 3).narrow (2, 0, 26), known));
+    EXPECT_TRUE (torch::equal (given.narrow (1, 0, 3).select (2, 26), torch::ones ({ 2, 3 })));
+    EXPECT_TRUE (torch::equal (given.narrow (1, 3, 7), torch::zeros ({ 2, 7, 27 })));
+    EXPECT_TRUE (torch::equal (givenPrefix ({}, x), torch::zeros ({ 2, 10, 27 })));
+    EXPECT_THROW (givenPrefix (torch::zeros ({ 2, 11, 26 }), x), Error);
+    EXPECT_THROW (givenPrefix (torch::zeros ({ 1, 3, 26 }), x), Error);
 }

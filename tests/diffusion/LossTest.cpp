@@ -104,3 +104,45 @@ TEST (Losses, FaithfulFrameDropoutZeroesSingleFrames)
     auto perSample = d.sum ({ 1, 2 });
     EXPECT_GT (((perSample > 0) & (perSample < 200)).sum().item<int64_t>(), 150); // partial samples
 }
+
+TEST (Losses, GivenFramesAreLeadingRunsDrawnAtTheDropoutRate)
+{
+    auto gen = seededGenerator (3);
+    const int batch = 4000;
+    auto given = drawGivenFrames (batch, 10, 4, 0.25, gen);
+    ASSERT_EQ (given.sizes(), at::IntArrayRef ({ batch, 10 }));
+    EXPECT_TRUE (torch::equal (given.narrow (1, 1, 9) - given.narrow (1, 0, 9) <= 0, torch::ones ({ batch, 9 }, torch::kBool)))
+        << "each sample is given a leading run of frames, nothing after a gap";
+    auto counts = given.sum (1);
+    for (int k = 0; k <= 4; ++k)
+    {
+        const double share = (counts == k).sum().item<double>() / batch;
+        EXPECT_NEAR (share, k == 0 ? 0.25 : 0.75 / 4, 0.03) << k << " frames given";
+    }
+    EXPECT_EQ (counts.max().item<float>(), 4.0f);
+    EXPECT_EQ (drawGivenFrames (100, 5, 90, 0.0, gen).sum (1).max().item<float>(), 4.0f) << "at least one frame is left to learn";
+}
+
+TEST (Losses, AContextModelIsNotScoredOnTheFramesItIsGiven)
+{
+    auto c = DenoiserConfig();
+    c.layers = 1;
+    c.latent = 32;
+    c.ffn = 16;
+    c.heads = 4;
+    c.numFrames = 8;
+    c.contextFrames = 1;
+    Denoiser den (c); // zero-initialised output: predicts x0 = 0 whatever it is given
+    GaussianDiffusion d;
+    auto x0 = torch::ones ({ 1, 2, 26 });
+    x0[0][0] = 100.0;
+    TrainingStepOptions o;
+    o.switches.conditionDropout = 0.0;
+    o.contextDropout = 0.0; // frame 0 is always given
+    auto gen = seededGenerator (1);
+    EXPECT_FLOAT_EQ (value (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen).reconstruction), 1.0f);
+    o.contextDropout = 1.0; // never given: both frames are scored
+    EXPECT_FLOAT_EQ (value (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen).reconstruction), (10000.0f + 1.0f) / 2.0f);
+    o.switches.faithfulMask60 = true;
+    EXPECT_THROW (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen), Error);
+}

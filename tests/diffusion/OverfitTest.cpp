@@ -50,3 +50,39 @@ TEST (Overfit, OneTenSecondClipReachesNearZeroX0Loss)
     EXPECT_LT (after, 0.01f * before);
     EXPECT_LT (after, 0.1f * variance); // far below what predicting the mean pose would give
 }
+
+// A context model must learn to use what it is given: each sample holds one random pose still, which only the given
+// frames reveal, so at pure noise only a model that reads them can predict the rest.
+TEST (Overfit, AContextModelLearnsToContinueTheFramesItIsGiven)
+{
+    torch::manual_seed (8);
+    auto config = test::smallDenoiser (24, 1, 32);
+    config.contextFrames = 6;
+    Denoiser den (config);
+    GaussianDiffusion d;
+    auto gen = seededGenerator (8);
+    TrainingStepOptions o;
+    o.switches.conditionDropout = 0.0;
+    torch::optim::Adam adam (den->parameters(), torch::optim::AdamOptions (3e-3));
+    const auto music = torch::zeros ({ 16, 24, 64 });
+    for (int step = 0; step < 300; ++step)
+    {
+        auto x0 = torch::randn ({ 16, 1, 26 }, gen).expand ({ 16, 24, 26 });
+        auto terms = trainingStep (den, d, x0, music, o, gen);
+        adam.zero_grad();
+        terms.total.backward();
+        adam.step();
+    }
+    torch::NoGradGuard noGrad;
+    auto x0 = torch::randn ({ 16, 1, 26 }, gen).expand ({ 16, 24, 26 });
+    auto t = torch::full ({ 16 }, 999, torch::kInt64);
+    auto xt = d.qSample (x0, t, torch::randn (x0.sizes(), gen));
+    const auto error = [&] (const torch::Tensor& given) {
+        auto pred = den->forward (xt, t, den->encode (music), {}, givenPrefix (given, xt));
+        return (pred - x0).narrow (1, 6, 18).pow (2).mean().item<float>();
+    };
+    const float blind = error ({}), told = error (x0.narrow (1, 0, 6));
+    std::printf ("[context] x0 error of the frames after the 6 given: %.3g given, %.3g not (pose variance 1)\n", told, blind);
+    EXPECT_LT (told, 0.5f * blind) << "300 steps of a one-layer model: about a third of the blind error";
+    EXPECT_GT (blind, 0.5f) << "without the given frames the pose cannot be known";
+}

@@ -117,6 +117,32 @@ TEST (Sampler, KnownPrefixIsKeptExactly)
     EXPECT_TRUE (torch::equal (x.narrow (1, 0, 12), known));
 }
 
+TEST (Sampler, AContextModelIsGivenTheKnownFramesClean)
+{
+    Fixture f;
+    auto config = f.den->config;
+    config.contextFrames = 12;
+    Denoiser context (config);
+    torch::NoGradGuard noGrad;
+    auto target = context->named_parameters();
+    for (const auto& p : f.den->named_parameters())
+        target[p.key()].copy_ (p.value());
+    auto known = torch::randn ({ 1, 12, 26 });
+    SampleOptions o;
+    o.steps = 5;
+    o.guidance = 2.0;
+    const auto sample = [&] (Denoiser& den) {
+        auto gen = seededGenerator (0);
+        return ddimSample (den, f.diffusion, f.cond, &f.uncond, f.xT, o, gen, known);
+    };
+    const auto plain = sample (f.den);
+    EXPECT_TRUE (torch::allclose (sample (context), plain, 1e-4, 1e-5)) << "a zero context embedding changes nothing";
+    context->context_embed->weight.normal_ (0.0, 0.2);
+    const auto read = sample (context);
+    EXPECT_TRUE (torch::equal (read.narrow (1, 0, 12), known));
+    EXPECT_GT ((read - plain).narrow (1, 12, 28).abs().max().item<float>(), 1e-3f) << "the known frames reach the network";
+}
+
 TEST (Sampler, CallbackCancelsBeforeAStep)
 {
     Fixture f;

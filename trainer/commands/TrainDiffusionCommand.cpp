@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -22,6 +23,7 @@ struct DiffusionArgs
 {
     TrainingArgs run;
     std::string musicEncoder, preset = "default";
+    std::string init;                              ///< --init: a diffusion model whose denoiser the run starts from
     DenoiserConfig denoiser;
     TrainingStepOptions step;
     bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
@@ -92,11 +94,50 @@ MotionEncoder loadEncoders (DiffusionModel& model, const std::string& path, bool
     return motionEncoder;
 }
 
+/** --init: the run takes the model's sizes, condition and motion normalization (so its weights mean what they meant);
+    only the context frames may differ. Refuses a model whose condition differs from the one asked for. */
+void adoptInitConfig (DiffusionArgs& a, const Checkpoint& init)
+{
+    const auto c = DiffusionModelConfig::fromJson (init.config);
+    const bool beat = a.beatPhase || a.barPhase;
+    if (c.beatPhase != beat || c.barPhase != a.barPhase)
+        throw Error (init.path, "--init: the model's condition differs from this run's",
+                     std::string ("beat phase ") + (c.beatPhase ? "on" : "off") + ", bar phase " + (c.barPhase ? "on" : "off"),
+                     std::string ("beat phase ") + (beat ? "on" : "off") + ", bar phase " + (a.barPhase ? "on" : "off"));
+    if (c.prediction != (a.epsilon ? Prediction::epsilon : Prediction::x0))
+        throw Error (init.path, "--init: the model predicts the other target", a.epsilon ? "epsilon" : "x0", a.epsilon ? "x0" : "epsilon");
+    const int context = a.denoiser.contextFrames;
+    a.denoiser = c.denoiser;
+    a.denoiser.contextFrames = context;
+    a.motionStats = { c.motionMean, c.motionScale };
+}
+
+/** Copies every denoiser tensor of the --init model into `denoiser`, which may have more (the context embedding, which
+    starts at zero, so the run starts as the model was). */
+void initDenoiser (Denoiser& denoiser, const Checkpoint& init)
+{
+    auto config = DiffusionModelConfig::fromJson (init.config).denoiser;
+    config.contextFrames = 0;
+    Denoiser from (config);
+    loadModule (*from, init, "denoiser.");
+    auto target = denoiser->named_parameters();
+    torch::NoGradGuard noGrad;
+    for (const auto& p : from->named_parameters())
+    {
+        const auto* t = target.find (p.key());
+        if (t == nullptr || t->sizes() != p.value().sizes())
+            throw Error (init.path, "--init: denoiser tensor " + p.key() + " does not fit this run's denoiser");
+        t->copy_ (p.value());
+    }
+}
+
 class DiffusionTask : public TrainingTask
 {
 public:
-    DiffusionTask (DiffusionArgs& argsIn) : args (argsIn), model (modelConfig (argsIn))
+    DiffusionTask (DiffusionArgs& argsIn, const Checkpoint* init) : args (argsIn), model (modelConfig (argsIn))
     {
+        if (init != nullptr)
+            initDenoiser (model->denoiser, *init);
         if (! args.musicEncoder.empty())
         {
             motionEncoder = loadEncoders (model, args.musicEncoder, args.step.weights.feature != 0.0);
@@ -163,7 +204,13 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
         throw Error ("--beat-phase-from truth needs --beat-phase and the feature cache (not --faithful-b10 or --no-feature-cache)");
     if (args.musicEncoder.empty())
         throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
-    if (! args.rawMotion)
+    std::optional<Checkpoint> init;
+    if (! args.init.empty())
+    {
+        init = loadCheckpoint (args.init, diffusionKind);
+        adoptInitConfig (args, *init);
+    }
+    else if (! args.rawMotion)
     {
         args.motionStats = motionStatistics (ConductorDataset (args.run.data, "train", BadFolderPolicy::skip));
         std::printf ("motion normalization: mean pose of the train split, scale %.5f\n", args.motionStats.second);
@@ -171,9 +218,12 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     else
         args.motionStats = { {}, 1.0 };
     torch::manual_seed (args.run.seed); // the initial weights, too, follow --seed
-    DiffusionTask task (args);
+    if (args.denoiser.contextFrames > 0 && args.b1)
+        throw Error ("--context-frames cannot train under --faithful-b1 (the 60-frame mask)");
+    DiffusionTask task (args, init ? &*init : nullptr);
     args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
                         { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase || args.barPhase }, { "bar_phase", args.barPhase }, { "beat_phase_from", args.beatsFrom }, { "condition_dropout", args.step.switches.conditionDropout },
+                        { "init", args.init.empty() ? "" : fs::path (args.init).filename().string() }, { "context_dropout", args.step.contextDropout },
                         { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
                                        { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
                                        { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
@@ -194,6 +244,9 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_option ("--heads", args->denoiser.heads, "Attention heads")->capture_default_str();
     command->add_option ("--positions", args->denoiser.numFrames, "Rows of the position table (longest window)")->capture_default_str();
     command->add_option ("--local-kernel", args->denoiser.localKernel, "Frames of a temporal convolution after each layer (odd; 0 = none, as the reference)")->capture_default_str();
+    command->add_option ("--context-frames", args->denoiser.contextFrames, "Train with up to this many leading frames of each window given clean (not in the reference): long pieces then continue each window from the last (0 = none)")->check (CLI::NonNegativeNumber)->capture_default_str();
+    command->add_option ("--context-dropout", args->step.contextDropout, "With --context-frames: the share of windows trained with none given (a piece's first)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
+    command->add_option ("--init", args->init, "Start the denoiser from this diffusion model's weights, sizes, condition and motion normalization (new context weights start at zero)")->check (CLI::ExistingFile);
     command->add_option ("--guidance-dropout", args->step.switches.conditionDropout, "Rate of condition dropout (whole samples; per frame under B4)")->capture_default_str();
     command->add_option ("--w-rec", args->step.weights.reconstruction, "Weight of the x0 MSE")->capture_default_str();
     command->add_option ("--w-feat", args->step.weights.feature, "Weight of the ST-GCN feature L1")->capture_default_str();
