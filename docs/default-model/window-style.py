@@ -3,7 +3,8 @@
 
 Usage: window-style.py DATA_SPLIT GENERATED N
   DATA_SPLIT  a split folder of `ictus synth-data --audio` (<k>/motion.npy, <k>/audio.wav)
-  GENERATED   a folder with <k>/audio.npy from `ictus generate --audio DATA_SPLIT/<k>/audio.wav --out GENERATED/<k>`
+  GENERATED   a folder with <k>/audio.npy from `ictus generate --audio DATA_SPLIT/<k>/audio.wav --out GENERATED/<k>`,
+              or with <k>.npy: one system's folder of `ictus evaluate --motions DIR` (DATA_SPLIT is then its test split)
   N           the first N clips (those with a generated motion)
 For each statistic: the mean over all windows, the spread of the clips' means (between pieces) and the root mean
 spread across one clip's windows (within a piece). numpy only; a reading aid, not part of Ictus.
@@ -39,9 +40,12 @@ def summary(paths):
 
 def main():
     data, generated, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
-    clips = [str(k) for k in range(n) if os.path.exists(os.path.join(generated, str(k), "audio.npy"))]
+    def motion(k):
+        path = os.path.join(generated, k, "audio.npy")
+        return path if os.path.exists(path) else os.path.join(generated, k + ".npy")
+    clips = [str(k) for k in range(n) if os.path.exists(motion(str(k)))]
     truth = summary([os.path.join(data, k, "motion.npy") for k in clips])
-    gen = summary([os.path.join(generated, k, "audio.npy") for k in clips])
+    gen = summary([motion(k) for k in clips])
     print(f"{len(clips)} clips; ground truth / generated")
     print(f"{'statistic':20s} {'mean':>17s} {'between pieces':>17s} {'within a piece':>17s}")
     for i, name in enumerate(NAMES):

@@ -52,6 +52,17 @@ void expectSameTensors (const std::string& a, const std::string& b, const std::s
         EXPECT_TRUE (second.count (name) > 0 && torch::equal (value, second.at (name))) << name;
 }
 
+/** A tiny dataset, its contrastive stage and a one-step diffusion model first.ictus in dir; returns the options
+    further train-diffusion runs there share (empty when a stage failed). */
+std::string trainFirstDiffusion (const std::string& dir)
+{
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    const auto common = " --data " + dir + "/data --steps 1" + tinyDenoiser;
+    if (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode != 0
+        || runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/first.ictus").exitCode != 0)
+        return {};
+    return common;
+}
 } // namespace
 
 TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
@@ -227,10 +238,8 @@ TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)
 TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
 {
     const auto dir = test::tempDir ("cli-reuse-encoder");
-    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
-    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
-    const auto common = " --data " + dir + "/data --steps 1" + tinyDenoiser;
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/first.ictus").exitCode, 0);
+    const auto common = trainFirstDiffusion (dir);
+    ASSERT_FALSE (common.empty());
     expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir + "/x.ictus --w-feat 0.5"),
                       "no motion encoder");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
@@ -242,10 +251,8 @@ TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
 TEST (Cli, StartsAContextModelFromAnotherModelsWeightsAndGeneratesWithIt)
 {
     const auto dir = test::tempDir ("cli-context");
-    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
-    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
-    const auto common = " --data " + dir + "/data --steps 1" + tinyDenoiser;
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/first.ictus").exitCode, 0);
+    const auto common = trainFirstDiffusion (dir);
+    ASSERT_FALSE (common.empty());
     const auto fromFirst = common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir + "/first.ictus";
     // a learning rate too small to move a float32 weight: what the run saves is what it started from
     const auto trained = runIctus ("train-diffusion" + fromFirst + " --context-frames 8 --lr 1e-30 --out " + dir + "/ctx.ictus");
