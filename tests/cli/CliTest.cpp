@@ -269,6 +269,8 @@ TEST (Cli, StartsAContextModelFromAnotherModelsWeightsAndGeneratesWithIt)
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 240);
     expectCleanError (runIctus ("train-diffusion" + fromFirst + " --bar-phase --out " + dir + "/x.ictus"), "condition differs");
     expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir
+                                + "/ctx.ictus --out " + dir + "/x.ictus"), "context_embed");
+    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir
                                 + "/m2snet.ictus --out " + dir + "/x.ictus"), "m2snet");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
 }

@@ -112,13 +112,11 @@ void adoptInitConfig (DiffusionArgs& a, const Checkpoint& init)
     a.motionStats = { c.motionMean, c.motionScale };
 }
 
-/** Copies every denoiser tensor of the --init model into `denoiser`, which may have more (the context embedding, which
-    starts at zero, so the run starts as the model was). */
+/** Copies every denoiser tensor of the --init model into `denoiser`, which may have more (a context embedding the model
+    lacks starts at zero, so the run starts as the model was) but not fewer. */
 void initDenoiser (Denoiser& denoiser, const Checkpoint& init)
 {
-    auto config = DiffusionModelConfig::fromJson (init.config).denoiser;
-    config.contextFrames = 0;
-    Denoiser from (config);
+    Denoiser from (DiffusionModelConfig::fromJson (init.config).denoiser);
     loadModule (*from, init, "denoiser.");
     auto target = denoiser->named_parameters();
     torch::NoGradGuard noGrad;
