@@ -44,6 +44,12 @@ torch::Tensor constrain (const torch::Tensor& x, const torch::Tensor& known, con
     return torch::cat ({ fixed, x.narrow (1, K, x.size (1) - K) }, 1);
 }
 
+/** The first `most` frames of `known` (all of them when fewer, or undefined). */
+torch::Tensor leading (const torch::Tensor& known, int most)
+{
+    return known.defined() && known.size (1) > most ? known.narrow (1, 0, most) : known;
+}
+
 torch::Tensor predict (Denoiser& den, const GaussianDiffusion& d, const torch::Tensor& x, int64_t t,
                        const MusicCondition& cond, const MusicCondition* uncond, double guidance, const torch::Tensor& given)
 {
@@ -69,8 +75,9 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
     ScopedBlasThreading blasFirst;
     const auto ts = respacedTimesteps (d.steps(), o.steps, o.spacing);
     auto x = xT;
-    // a context model also sees the known frames clean (as trained), the music-free guidance branch too
-    const auto given = den->context_embed ? givenPrefix (known, xT) : torch::Tensor();
+    // a context model also sees the known frames clean, the music-free guidance branch too, but no more than it was trained
+    // to be given (the rest of a longer known part is only inpainted)
+    const auto given = den->context_embed ? givenPrefix (leading (known, den->config.contextFrames), xT) : torch::Tensor();
     for (size_t i = 0; i < ts.size(); ++i)
     {
         if (onStep && ! onStep (static_cast<int> (i), static_cast<int> (ts.size())))

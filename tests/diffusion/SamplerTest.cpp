@@ -141,6 +141,11 @@ TEST (Sampler, AContextModelIsGivenTheKnownFramesClean)
     const auto read = sample (context);
     EXPECT_TRUE (torch::equal (read.narrow (1, 0, 12), known));
     EXPECT_GT ((read - plain).narrow (1, 12, 28).abs().max().item<float>(), 1e-3f) << "the known frames reach the network";
+    // a model trained with 8 context frames is given only the first 8 of the 12 known ones (the rest is inpainted)
+    context->config.contextFrames = 8;
+    const auto eight = sample (context);
+    EXPECT_TRUE (torch::equal (eight.narrow (1, 0, 12), known));
+    EXPECT_GT ((eight - read).narrow (1, 12, 28).abs().max().item<float>(), 1e-4f) << "12 known frames, 8 given";
 }
 
 TEST (Sampler, CallbackCancelsBeforeAStep)
