@@ -85,20 +85,23 @@ DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
     return c;
 }
 
+torch::Tensor givenInput (const torch::Tensor& motion, const torch::Tensor& frames)
+{
+    auto g = frames.to (motion.options()).unsqueeze (-1);
+    return torch::cat ({ motion * g, g }, -1);
+}
+
 torch::Tensor givenPrefix (const torch::Tensor& known, const torch::Tensor& x)
 {
-    const auto batch = x.size (0), frames = x.size (1), features = x.size (2);
-    auto given = torch::zeros ({ batch, frames, features + 1 }, x.options());
+    const auto batch = x.size (0), frames = x.size (1);
     const int64_t K = known.defined() ? known.size (1) : 0;
-    check (K == 0 || (known.dim() == 3 && known.size (0) == batch && known.size (2) == features && K <= frames),
+    check (K == 0 || (known.dim() == 3 && known.size (0) == batch && known.size (2) == x.size (2) && K <= frames),
            "denoiser: the given frames " + (known.defined() ? c10::str (known.sizes()) : std::string()) + " do not fit "
                + c10::str (x.sizes()));
+    auto motion = torch::zeros_like (x);
     if (K > 0)
-    {
-        given.narrow (1, 0, K).narrow (2, 0, features).copy_ (known);
-        given.narrow (1, 0, K).narrow (2, features, 1).fill_ (1.0);
-    }
-    return given;
+        motion.narrow (1, 0, K).copy_ (known);
+    return givenInput (motion, (torch::arange (frames, torch::kInt64) < K).unsqueeze (0).expand ({ batch, frames }));
 }
 
 torch::Tensor timestepEmbedding (const torch::Tensor& t, int dim)
@@ -335,7 +338,7 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
         check (! given.defined() || given.sizes() == at::IntArrayRef ({ x.size (0), frames, config.inputFeats + 1 }),
                "denoiser: given frames must be (B, T, " + std::to_string (config.inputFeats + 1) + "), got "
                    + (given.defined() ? c10::str (given.sizes()) : std::string()));
-        h = h + context_embed (given.defined() ? given : givenPrefix ({}, x));
+        h = h + (given.defined() ? context_embed (given) : context_embed->bias); // a Linear of nothing given is its bias
     }
     auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
     const bool fused = prepareFusedEmb();

@@ -179,6 +179,10 @@ private:
 };
 TORCH_MODULE (Denoiser);
 
+/** The `given` input (B, T, F + 1) of motion (B, T, F) on the frames marked 1 in `frames` (B, T): the motion there
+    and a 1, zeros elsewhere. */
+torch::Tensor givenInput (const torch::Tensor& motion, const torch::Tensor& frames);
+
 /** The `given` input for x (B, T, F) whose first K frames are the clean motion `known` (B, K, F): (B, T, F + 1), the
     motion then a 1 on known frames, zeros elsewhere; K = 0 or undefined `known`: all zeros (nothing given). */
 torch::Tensor givenPrefix (const torch::Tensor& known, const torch::Tensor& x);

@@ -76,16 +76,6 @@ torch::Tensor drawGivenFrames (int64_t batch, int64_t frames, int contextFrames,
     return (torch::arange (frames, torch::kInt64).unsqueeze (0) < counts).to (torch::kFloat32);
 }
 
-namespace
-{
-/** The given input (B, T, 27) of x0 on the frames of `given` (B, T). */
-torch::Tensor givenInput (const torch::Tensor& x0, const torch::Tensor& given)
-{
-    auto g = given.to (x0.options()).unsqueeze (-1);
-    return torch::cat ({ x0 * g, g }, -1);
-}
-} // namespace
-
 LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
                         const torch::Tensor& musicFeatures, const TrainingStepOptions& o, torch::Generator& gen)
 {

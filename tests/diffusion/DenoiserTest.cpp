@@ -231,6 +231,10 @@ TEST (Denoiser, AContextModelStartsAsTheModelWithoutContextAndThenReadsTheGivenF
     EXPECT_TRUE (torch::allclose (context->forward (x, t, cond, {}, given), before, 1e-5, 1e-6)) << "zero-initialised";
     context->context_embed->weight.normal_ (0.0, 0.2);
     EXPECT_GT ((context->forward (x, t, cond, {}, given) - before).abs().max().item<float>(), 1e-3f);
+    context->context_embed->bias.normal_ (0.0, 0.2);
+    EXPECT_TRUE (torch::allclose (context->forward (x, t, cond), context->forward (x, t, cond, {}, givenPrefix ({}, x)),
+                                  1e-5, 1e-6))
+        << "nothing given reads as an all-zero given input";
     EXPECT_THROW (context->forward (x, t, cond, {}, torch::zeros ({ 2, 20, 26 })), Error) << "the flag column is missing";
 }
 
