@@ -32,7 +32,8 @@ using StepCallback = std::function<bool (int, int)>;
     DDIM from x_T (B, T, 26) under the condition. When `known` (B, K, 26) is given, the first K frames are
     inpainted: at every step they are replaced by q_sample(known, t) before the network sees them, and the
     result's first K frames equal `known` exactly; a context model is also given the first min(K, contextFrames)
-    of them clean. `uncond` is the condition for guidance (needed when guidance != 1). Returns the sample, or an undefined tensor when the callback cancelled.
+    of them clean. `uncond` is the condition for guidance (needed when guidance != 1). Returns the sample, or an
+    undefined tensor when the callback cancelled.
 */
 torch::Tensor ddimSample (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicCondition& cond,
                           const MusicCondition* uncond, const torch::Tensor& xT, const SampleOptions& options,
