@@ -17,6 +17,8 @@ LOCAL_KERNEL=${LOCAL_KERNEL:-0}  # frames of the denoiser's temporal convolution
 BEAT_PHASE=${BEAT_PHASE:-2}      # 2: beat and bar phase (--bar-phase), as bundled; 1: beat phase only (--beat-phase); 0: the reference's condition
 BEAT_STEPS=${BEAT_STEPS:-6000}   # steps of the beat network that finds the condition's beats and bars (train-beats)
 BEAT_FROM=${BEAT_FROM:-truth}    # where training takes the beats from: truth (truth.json, as bundled) or tracker (as generation does)
+BEATS=${BEATS:-}                 # empty: train the beat network; a model file: take its beat network instead (the bundled model's
+                                 # was trained on this very music: the generator's music does not depend on its conductor)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
 
@@ -33,9 +35,12 @@ $ictus train-diffusion --data "$work/data" --music-encoder "$work/m2snet.ictus" 
 $ictus strip "$work/default.ictus" --out "$work/default-inference.ictus" $WEIGHTS
 if [ "$BEAT_PHASE" != 0 ]; then
   # The beat network on the same data's true beats and downbeats, then put into the model (it finds the condition's beats).
-  $ictus train-beats --data "$work/data" --out "$work/beats.ictus" --resume --steps "$BEAT_STEPS" --channels 48 --layers 8 \
-    --seed "$SEED" --threads 1 --val-every 500 --checkpoint-every 500 --log-every 100
-  $ictus attach-beats --model "$work/default-inference.ictus" --beats "$work/beats.ictus" --out "$work/default-inference.ictus"
+  if [ -z "$BEATS" ]; then
+    $ictus train-beats --data "$work/data" --out "$work/beats.ictus" --resume --steps "$BEAT_STEPS" --channels 48 --layers 8 \
+      --seed "$SEED" --threads 1 --val-every 500 --checkpoint-every 500 --log-every 100
+    BEATS="$work/beats.ictus"
+  fi
+  $ictus attach-beats --model "$work/default-inference.ictus" --beats "$BEATS" --out "$work/default-inference.ictus"
 fi
 $ictus evaluate --data "$work/data" --split test --model "$work/default-inference.ictus" --features "$work/features.ictus" \
   --steps 20 --smooth --guidance 1 --json "$work/eval.json" --report "$work/report.html" --log "$work/default.ictus.log.jsonl"

@@ -3,7 +3,9 @@
 #include "synth/Conductor.h"
 #include "synth/Random.h"
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 /** Internals of the procedural conductor: 2D vectors, the right hand's beat path, the left hand's targets. */
@@ -62,6 +64,32 @@ HandPath rightHandPath (const Score& score, const ConductorStyle& style, const B
 /** The left hand's wrist over frames (frames at 30 fps), given the right wrist per frame. */
 std::vector<V> leftHandTrack (const Score& score, const ConductorStyle& style, const Body& body,
                               const std::vector<V>& rightWrist, Random& rng);
+
+/** A smooth random signal of unit standard deviation: a sum of sinusoids with frequencies drawn in [loHz, hiHz]. */
+class SlowNoise
+{
+public:
+    SlowNoise (Random& rng, double loHz, double hiHz)
+    {
+        for (auto& p : parts)
+            p = { 6.283185307179586 * rng.uniform (loHz, hiHz), rng.uniform (0.0, 6.283185307179586) };
+    }
+
+    /** The value at a time in seconds. */
+    double at (double t) const
+    {
+        double sum = 0;
+        for (const auto& p : parts)
+            sum += std::sin (p.first * t + p.second);
+        return sum * std::sqrt (2.0 / double (parts.size()));
+    }
+
+private:
+    std::array<std::pair<double, double>, 3> parts {};
+};
+
+/** The whole conductor posed around the two hands' paths, in picture units before normalization and framing. */
+Motion poseConductor (const Score& score, const ConductorStyle& style, Random& rng);
 
 /** The speed profile's progress u(tau) in [0, 1]: still for `click`, then sin^sharpness speed. */
 double warp (double tau, double sharpness, double click);

@@ -14,6 +14,7 @@ struct Run
 {
     double start = 0, end = 0;
     LeftHand mode = LeftHand::rest;
+    V aim;  ///< where this gesture points: the section cued, the side a dynamic is shaped on
 };
 
 std::vector<Run> leftRuns (const Score& score, const ConductorStyle& style, Random& rng)
@@ -26,11 +27,14 @@ std::vector<Run> leftRuns (const Score& score, const ConductorStyle& style, Rand
         if (! runs.empty() && runs.back().mode == mode && std::abs (runs.back().end - t0) < 0.5)
             runs.back().end = t1;
         else
-            runs.push_back ({ t0, t1, mode });
+            runs.push_back ({ t0, t1, mode, {} });
     }
     for (Run& r : runs)
+    {
         if (r.mode != LeftHand::rest && ! rng.chance (r.mode == LeftHand::mirror ? 0.9 : style.leftActivity))
             r.mode = LeftHand::rest;
+        r.aim = { rng.uniform (-0.12, 0.2), rng.uniform (-0.15, 0.0) };
+    }
     return runs;
 }
 
@@ -42,7 +46,7 @@ double smoothStep (double x)
 
 V restTarget (const ConductorStyle& style, const Body& body)
 {
-    return body.leftShoulder + (style.restAtSide ? V { 0.03, 0.26 } : V { -0.06, 0.2 });
+    return body.leftShoulder + (style.restAtSide ? V { 0.07, 0.28 } : V { 0.005, 0.14 });
 }
 
 /** Where the left hand is asked to be at a time within a run (mirror handled separately). */
@@ -52,10 +56,10 @@ V target (const Run& run, double t, const ConductorStyle& style, const Body& bod
     const V shoulder = body.leftShoulder;
     switch (run.mode)
     {
-        case LeftHand::crescendo: return shoulder + V { 0.03, 0.17 - 0.3 * f };    // palm up, rising
-        case LeftHand::diminuendo: return shoulder + V { 0.02, -0.06 + 0.22 * f }; // palm down, sinking
-        case LeftHand::cue: return shoulder + V { 0.1, 0.02 };                     // pointing at a section
-        default: return restTarget (style, body);
+        case LeftHand::crescendo: return shoulder + run.aim + V { 0.03, 0.17 - 0.3 * f };    // palm up, rising
+        case LeftHand::diminuendo: return shoulder + run.aim + V { 0.02, -0.06 + 0.22 * f }; // palm down, sinking
+        case LeftHand::cue: return shoulder + run.aim * 1.5 + V { 0.08, 0.0 };               // pointing at a section
+        default: return restTarget (style, body) + V { 0.5 * (run.aim.x - 0.04), 0.0 }; // where each rest falls varies a little
     }
 }
 
@@ -76,7 +80,7 @@ std::vector<V> leftHandTrack (const Score& score, const ConductorStyle& style, c
         while (r + 1 < runs.size() && runs[r + 1].start <= t)
             ++r;
         const bool inRun = ! runs.empty() && t >= runs[r].start && t < runs[r].end;
-        const Run idle { t, t + 1, LeftHand::rest };
+        const Run idle { t, t + 1, LeftHand::rest, {} };
         const Run& run = inRun ? runs[r] : idle;
         const V goal = target (run, t, style, body);
         for (int sub = 0; sub < 4; ++sub)

@@ -102,7 +102,7 @@ class RightHandBuilder
 public:
     RightHandBuilder (const Score& s, const ConductorStyle& st, const Body& b, Random& r) : score (s), style (st), body (b), rng (r)
     {
-        centre = body.rightShoulder + V { -0.03 + style.centreX, 0.14 + style.height };
+        centre = body.rightShoulder + V { -0.02 + style.centreX, 0.165 + style.height };
     }
 
     HandPath build()
@@ -134,7 +134,11 @@ private:
 
     double sizeFor (const Beat& b) const { return style.size * (1.0 - style.dynamicRange * (1.0 - b.dynamic)); }
 
-    V ictus (const Beat& b) const { return centre + patternPoint (b.index, b.beatsPerBar) * sizeFor (b); }
+    V ictus (const Beat& b) const
+    {
+        const V p = patternPoint (b.index, b.beatsPerBar);
+        return centre + V { p.x * style.width, p.y } * sizeFor (b);
+    }
 
     double motionTime (double t) { return t - style.lead + rng.normal (0, style.timingJitter); }
 
@@ -154,11 +158,11 @@ private:
         Key k;
         k.time = motionTime (b.time);
         k.pos = ictus (b);
-        k.in = { 0, -(b.index == 0 ? 0.55 : 0.35) * s };
+        k.in = { 0, -(b.index == 0 ? 2.2 : 1.55) * s }; // strokes fall onto the ictus from well above
         const Beat* next = nextConducted (i);
         const bool toDownbeat = next == nullptr || next->index == 0;
         const double lateral = next != nullptr ? (ictus (*next).x - k.pos.x) : 0.0;
-        k.out = { 0.3 * lateral, -style.rebound * s * (toDownbeat ? 1.7 : 1.0) * (prep ? 1.4 : 1.0) };
+        k.out = { 0.3 * lateral, -1.7 * style.rebound * s * (toDownbeat ? 1.5 : 1.0) * (prep ? 1.2 : 1.0) };
         const double smooth = std::clamp (0.5 * style.smoothness + 0.5 * b.legato, 0.0, 1.0);
         k.sharpness = 2.2 - 1.7 * smooth;
         k.click = style.click * (1.0 - b.legato);
