@@ -17,18 +17,22 @@ LOCAL_KERNEL=${LOCAL_KERNEL:-0}  # frames of the denoiser's temporal convolution
 BEAT_PHASE=${BEAT_PHASE:-2}      # 2: beat and bar phase (--bar-phase), as bundled; 1: beat phase only (--beat-phase); 0: the reference's condition
 BEAT_STEPS=${BEAT_STEPS:-6000}   # steps of the beat network that finds the condition's beats and bars (train-beats)
 BEAT_FROM=${BEAT_FROM:-truth}    # where training takes the beats from: truth (truth.json, as bundled) or tracker (as generation does)
+MUSIC_ENCODER=${MUSIC_ENCODER:-} # empty: train the music encoder (contrastive stage); a model file: take its frozen music encoder
 BEATS=${BEATS:-}                 # empty: train the beat network; a model file: take its beat network instead (the bundled model's
                                  # was trained on this very music: the generator's music does not depend on its conductor)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 mkdir -p "$work"
 
 [ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours "$HOURS" --seed "$SEED" --audio
-$ictus train-contrastive --data "$work/data" --out "$work/m2snet.ictus" --resume --steps "$CONTRASTIVE_STEPS" --batch 8 \
-  --window 6 --clip-seconds 2 --seed "$SEED" --shuffle --val-every 50 --log-every 10 --checkpoint-every 25
+if [ -z "$MUSIC_ENCODER" ]; then
+  $ictus train-contrastive --data "$work/data" --out "$work/m2snet.ictus" --resume --steps "$CONTRASTIVE_STEPS" --batch 8 \
+    --window 6 --clip-seconds 2 --seed "$SEED" --shuffle --val-every 50 --log-every 10 --checkpoint-every 25
+  MUSIC_ENCODER="$work/m2snet.ictus"
+fi
 # A second, independent ST-GCN for the evaluation's features (never used in the model's own loss).
 $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --resume --steps "$FEATURE_STEPS" --batch 8 \
   --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25 --threads 1
-$ictus train-diffusion --data "$work/data" --music-encoder "$work/m2snet.ictus" --out "$work/default.ictus" --resume \
+$ictus train-diffusion --data "$work/data" --music-encoder "$MUSIC_ENCODER" --out "$work/default.ictus" --resume \
   --steps "$DIFFUSION_STEPS" --layers 4 --positions 180 --window 6 --batch 16 --lr 5e-4 --ema 0.995 --w-feat 0 \
   --seed "$SEED" --checkpoint-every 250 --val-every 250 --log-every 50 --local-kernel "$LOCAL_KERNEL" \
   $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase --beat-phase-from "$BEAT_FROM") $([ "$BEAT_PHASE" = 2 ] && echo --bar-phase --beat-phase-from "$BEAT_FROM")

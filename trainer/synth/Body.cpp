@@ -108,18 +108,6 @@ private:
     int currentFrame = 0;
     std::array<std::vector<V>, 2> arms; ///< where each hand is asked to be per frame (right, left), in the picture
 
-    /** A path smoothed forwards and backwards by a first-order lag of the given seconds (no delay). */
-    static std::vector<V> smoothed (const std::vector<V>& path, double seconds)
-    {
-        std::vector<V> out = path;
-        const double a = 1.0 - std::exp (-1.0 / (layout::motionFps * std::max (1e-3, seconds)));
-        for (std::size_t i = 1; i < out.size(); ++i)
-            out[i] = out[i - 1] + (out[i] - out[i - 1]) * a;
-        for (std::size_t i = out.size(); i-- > 1;)
-            out[i - 1] = out[i] + (out[i - 1] - out[i]) * a;
-        return out;
-    }
-
     void set (Motion& m, int joint, V p)
     {
         m.xy[(std::size_t (currentFrame) * layout::joints + std::size_t (joint)) * 2] = float (p.x);

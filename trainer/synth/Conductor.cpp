@@ -59,7 +59,7 @@ ConductorStyle drawConductorStyle (uint64_t seed)
     s.weightShift = rng.uniform (0.015, 0.035);
     s.shrug = rng.uniform (0.06, 0.16);
     s.headTurn = rng.uniform (0.25, 0.6);
-    s.elbowLag = rng.uniform (0.2, 0.45);
+    rng.uniform(); // a draw no field uses any more, kept so that a seed's datasets stay the bundled model's
     s.facing = std::clamp (rng.normal (0.0, 0.4), -0.7, 0.7);
     s.framing = drawFraming (rng);
     return s;

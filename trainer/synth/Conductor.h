@@ -40,7 +40,6 @@ struct ConductorStyle
     double lean = 0.015;         ///< the head and shoulders leaning in with the dynamics and phrases (y at the head)
     double weightShift = 0.02;   ///< slow lateral shift of the hips from foot to foot
     double shrug = 0.06;         ///< how much a shoulder rises as its hand rises (fraction of the hand's rise)
-    double elbowLag = 0.3;       ///< seconds by which the elbows smooth the hands' paths (the forearms carry the strokes)
     double headTurn = 0.25;
     double facing = 0.0;         ///< radians the head is turned from the camera on average (where the orchestra sits)      ///< radians of the head turning to look at the orchestra and follow the cues
     double upperArm = 0.15, forearm = 0.11, torso = 0.26, hipWidth = 0.126, neck = 0.072;
