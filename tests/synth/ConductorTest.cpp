@@ -209,11 +209,15 @@ TEST (SynthConductor, BoneLengthsStayWithinAFewPercent)
 
 TEST (SynthConductor, EveryValueInsideTheFrame)
 {
-    for (uint64_t seed = 0; seed < 30; ++seed)
+    // the camera keeps every clip's clean motion 0.02 inside the picture (zooming out where a hand would leave it)
+    for (uint64_t seed = 0; seed < 60; ++seed)
     {
-        const Motion m = conduct (seed);
+        const Motion m = conduct (seed, false);
         ASSERT_EQ (m.frames, 1800);
-        for (float v : m.xy)
+        const auto [lo, hi] = std::minmax_element (m.xy.begin(), m.xy.end());
+        EXPECT_GE (*lo, 0.0199f) << "seed " << seed;
+        EXPECT_LE (*hi, 0.9801f) << "seed " << seed;
+        for (float v : conduct (seed).xy)
             ASSERT_TRUE (v >= 0.0f && v <= 1.0f) << "seed " << seed;
     }
 }

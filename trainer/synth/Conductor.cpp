@@ -6,6 +6,7 @@
 #include "data/Skeleton.h"
 
 #include <algorithm>
+#include <array>
 
 namespace ictus::synth
 {
@@ -113,6 +114,34 @@ void applyFraming (Motion& m, const Framing& f)
     }
 }
 
+/** The framing a camera operator would choose: the drawn one, zoomed out and moved just enough that the whole clip
+    stays at least `margin` inside the picture (a clip whose hands would leave it). */
+Framing fittedFraming (const Motion& normalized, Framing f, double margin = 0.02)
+{
+    auto extent = [&] (const Framing& g) {
+        Motion m = normalized;
+        applyFraming (m, g);
+        std::array<double, 4> e { 1e9, -1e9, 1e9, -1e9 };
+        for (std::size_t i = 0; i < m.xy.size(); i += 2)
+        {
+            e[0] = std::min (e[0], double (m.xy[i])), e[1] = std::max (e[1], double (m.xy[i]));
+            e[2] = std::min (e[2], double (m.xy[i + 1])), e[3] = std::max (e[3], double (m.xy[i + 1]));
+        }
+        return e;
+    };
+    auto e = extent (f);
+    const double room = 1.0 - 2 * margin;
+    const double shrink = std::min ({ 1.0, room / std::max (1e-6, e[1] - e[0]), room / std::max (1e-6, e[3] - e[2]) });
+    if (shrink < 1.0)
+    {
+        f.scale *= shrink;
+        e = extent (f);
+    }
+    f.offsetX += std::max (0.0, margin - e[0]) - std::max (0.0, e[1] - (1.0 - margin));
+    f.offsetY += std::max (0.0, margin - e[2]) - std::max (0.0, e[3] - (1.0 - margin));
+    return f;
+}
+
 } // namespace
 
 Motion conductScore (const Score& score, const ConductorStyle& style, uint64_t seed, bool noisy)
@@ -120,7 +149,7 @@ Motion conductScore (const Score& score, const ConductorStyle& style, uint64_t s
     Random rng (seed);
     Random noiseRng = rng.fork (7);
     Motion m = skeleton::normalizeMotion (poseConductor (score, style, rng), 1.0);
-    applyFraming (m, style.framing);
+    applyFraming (m, fittedFraming (m, style.framing));
     if (noisy)
         addPoseNoise (m, style, noiseRng);
     for (float& v : m.xy)
