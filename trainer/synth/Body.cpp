@@ -160,8 +160,9 @@ private:
 
     V at (const Motion& m, int f, int joint) const { return { m.x (f, joint), m.y (f, joint) }; }
 
-    /** An arm by two-bone IK: the hand exactly where it is asked to be (its strokes carry the beat), the elbow the
-        solution nearer its home (hanging down and a little out), kept on its side between frames. */
+    /** An arm by two-bone IK: the hand where it is asked to be (its strokes carry the beat; moved into reach where it
+        is too far), the elbow the solution nearer its home (out and down from the shoulder), kept on its side between
+        frames unless the other is clearly nearer. */
     void poseArm (Motion& m, const std::vector<V>& hands, int shoulderJoint, int elbowJoint, int wristJoint, double outward)
     {
         V previous;
