@@ -16,7 +16,7 @@ for pair in "$@"; do
   $ictus generate --audio "$audio" --model "$model" --out "$work/$label" --duration 60 --seed 1 --mp4 > /dev/null
   video=$(find "$work/$label" -name '*.mp4' | head -1)
   ffmpeg -loglevel error -y -ss "$start" -i "$video" -frames:v 1 \
-    -vf "fps=5,crop=720:720:280:0,scale=240:240,tile=6x1,drawtext=fontfile=$font:text='$label':x=8:y=8:fontsize=18:fontcolor=black" \
+    -vf "fps=5,crop=600:600:340:60,scale=240:240,tile=6x1,drawtext=fontfile=$font:text='$label':x=8:y=8:fontsize=18:fontcolor=black" \
     "$work/$label.png"
   rows+=(-i "$work/$label.png")
 done
