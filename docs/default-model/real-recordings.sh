@@ -25,4 +25,4 @@ for t in "${tracks[@]}"; do
 done
 awk -F'\t' 'NR > 1 { a += $2; b += $3; n++ } END { printf "mean of %d tracks\t%.3f\t%.3f\n", n, a / n, b / n }' "$out/bc.tsv" | tee -a "$out/bc.tsv"
 find "$out" -maxdepth 1 -name '*.npy' | sort > "$out/motions.txt"
-python3 docs/default-model/motion-stats.py --json "$out/stats.json" $(cat "$out/motions.txt")
+/usr/bin/python3 docs/default-model/motion-stats.py --json "$out/stats.json" $(cat "$out/motions.txt")
