@@ -6,13 +6,17 @@ Each panel shows one motion (frames x 13 x 2, 30 fps): the right wrist (red), th
 hip centre (grey), over [START_S, START_S + SECONDS), on the same unit square, with ConductorMotion100's mean pose
 (Chen et al. 2021) as a faint skeleton for scale. numpy only; a reading aid, not part of Ictus.
 """
+import importlib.util
+import os
 import sys
 
 import numpy as np
 
-CM100_MEAN = np.array([(0.506, 0.409), (0.527, 0.387), (0.487, 0.385), (0.554, 0.383), (0.452, 0.378),
-                       (0.601, 0.479), (0.399, 0.483), (0.652, 0.596), (0.344, 0.612), (0.625, 0.603),
-                       (0.344, 0.632), (0.563, 0.751), (0.437, 0.750)])
+# ConductorMotion100's mean pose, as motion-stats.py (beside this file) holds it.
+_spec = importlib.util.spec_from_file_location("motion_stats", os.path.join(os.path.dirname(os.path.abspath(__file__)), "motion-stats.py"))
+_stats = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_stats)
+CM100_MEAN = _stats.CM100_MEAN
 BONES = [(5, 6), (5, 7), (7, 9), (6, 8), (8, 10), (11, 12), (5, 11), (6, 12), (0, 1), (0, 2), (1, 3), (2, 4)]
 SIZE, PAD, TOP = 420, 10, 30
 
