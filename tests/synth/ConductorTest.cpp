@@ -195,12 +195,14 @@ TEST (SynthConductor, BoneLengthsStayWithinAFewPercent)
                 if (noisy)
                     all.insert (all.end(), dev.begin(), dev.end());
                 const auto [a, b] = skeleton::drawnLimbs[std::size_t (l)];
-                // a turning head foreshortens the face's bones and a rising shoulder the torso's, as in a real video
-                const bool face = a <= 4, torso = (a == 5 || a == 6) && b >= 11;
+                // a turning head foreshortens the face's bones, a bent arm seen at an angle its bones (Body.cpp's
+                // poseArm) and a rising shoulder the torso's, as in a real video; the shoulder line and the hips only
+                // the camera's shear
+                const bool face = a <= 4, torso = (a == 5 || a == 6) && b >= 11, arm = b >= 7 && b <= 10;
                 if (! noisy)
-                    EXPECT_LT (dev.back(), face ? 0.15 : torso ? 0.12 : 0.05) << "clean limb " << l << " seed " << seed; // the camera's shear
-                else // jitter moves short head bones by more; 90% of frames within 10% for every limb
-                    EXPECT_LT (dev[dev.size() * 9 / 10], 0.10) << "noisy limb " << l << " seed " << seed;
+                    EXPECT_LT (dev.back(), face ? 0.15 : arm ? 0.4 : torso ? 0.08 : 0.05) << "clean limb " << l << " seed " << seed;
+                else // jitter moves short head bones by more; 90% of frames within 10% for every limb but the arms (30%)
+                    EXPECT_LT (dev[dev.size() * 9 / 10], arm ? 0.3 : 0.10) << "noisy limb " << l << " seed " << seed;
             }
         }
     std::sort (all.begin(), all.end());

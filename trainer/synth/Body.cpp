@@ -86,8 +86,12 @@ public:
             rightTrack[std::size_t (f)] = right.at (f / double (layout::motionFps));
         const std::vector<V> leftTrack = leftHandTrack (score, style, body, rightTrack, rng);
         handCentreX = 0;
+        handElevation = 0;
         for (const V& p : rightTrack)
+        {
             handCentreX += p.x / double (std::max (1, frames));
+            handElevation += elevation (p, body.rightShoulder) / double (std::max (1, frames));
+        }
         Motion m;
         m.frames = frames;
         m.xy.resize (std::size_t (frames) * layout::joints * 2);
@@ -105,6 +109,7 @@ private:
     Body body;
     SlowNoise sway, weight, leanNoise, look, tilt;
     double headSize = 1.0, handCentreX = 0.345; ///< the beat hand's mean x: the body follows it from there
+    double handElevation = 0.5;                 ///< the beat hand's mean elevation: the body rolls about it
     int currentFrame = 0;
     std::array<std::vector<V>, 2> arms; ///< where each hand is asked to be per frame (right, left), in the picture
 
@@ -127,13 +132,16 @@ private:
         // the hips shift slowly from foot to foot and dip with the knees; the torso sways about them and follows the beat hand
         const V hip = body.hipCentre + V { style.weightShift * weight.at (t), dip };
         const double swayX = style.sway * sway.at (t) + 0.12 * (rightWrist.x - handCentreX) + 0.3 * style.weightShift * weight.at (t);
-        const double angle = std::asin (std::clamp (swayX / style.torso, -0.4, 0.4));
+        // the upper body rolls as one (its bones keep their lengths): with the sway, and towards the beat hand as it rises
+        const double reachRoll = style.roll * (elevation (rightWrist, body.rightShoulder) - handElevation);
+        const double angle = std::asin (std::clamp (swayX / style.torso, -0.4, 0.4)) + reachRoll;
         // leaning in: with the dynamics and the phrase; the head most, the shoulders a little (keeps the torso's length)
         const double lean = style.lean * (0.7 * leanNoise.at (t) + 1.4 * (dynamic - 0.5));
-        const V shoulderCentre = hip + rotate ({ 0, -style.torso }, angle) + V { 0, 0.1 * lean };
+        const V shoulderCentre = hip + rotate ({ 0, -style.torso }, angle) + V { 0, 0.05 * lean };
         const V rsRest = shoulderCentre + rotate ({ -0.1, 0 }, angle), lsRest = shoulderCentre + rotate ({ 0.1, 0 }, angle);
-        const double riseR = std::min (0.025, style.shrug * 0.26 * elevation (rightWrist, body.rightShoulder));
-        const double riseL = std::min (0.025, style.shrug * 0.26 * elevation (leftWrist, body.leftShoulder));
+        // a shoulder rises a little with its hand: a little, as the bone to the hip would otherwise stretch in the picture
+        const double riseR = std::min (0.01, style.shrug * 0.26 * elevation (rightWrist, body.rightShoulder));
+        const double riseL = std::min (0.01, style.shrug * 0.26 * elevation (leftWrist, body.leftShoulder));
         const V rs = rsRest + V { -0.15 * riseR, -riseR }, ls = lsRest + V { 0.15 * riseL, -riseL };
         set (m, rightHip, hip + rotate ({ -style.hipWidth / 2, 0 }, angle)); // the upper body rolls as one
         set (m, leftHip, hip + rotate ({ style.hipWidth / 2, 0 }, angle));
@@ -161,7 +169,7 @@ private:
     V at (const Motion& m, int f, int joint) const { return { m.x (f, joint), m.y (f, joint) }; }
 
     /** An arm by two-bone IK: the hand where it is asked to be (its strokes carry the beat; moved into reach where it
-        is too far), the elbow the solution nearer its home (out and down from the shoulder), kept on its side between
+        is too far), the elbow the solution nearer its home (down and a little out from the shoulder), kept on its side between
         frames unless the other is clearly nearer. */
     void poseArm (Motion& m, const std::vector<V>& hands, int shoulderJoint, int elbowJoint, int wristJoint, double outward)
     {
@@ -178,10 +186,13 @@ private:
             hand = shoulder + d * reach;
             const double a = std::acos (std::clamp ((upper * upper + reach * reach - lower * lower) / (2 * upper * reach), -1.0, 1.0));
             const V e1 = shoulder + rotate (d, a) * upper, e2 = shoulder + rotate (d, -a) * upper;
-            const V home = shoulder + V { outward * 0.7, 0.71 } * upper; // out and down: the side a conductor's elbow keeps
-            auto cost = [&] (V e) { return (e - home).length() + (f > 0 ? 0.7 * (e - previous).length() : 0.0); };
+            const V home = shoulder + V { outward * 0.45, 0.89 } * upper; // down and a little out: where a conductor's elbow hangs
+            auto cost = [&] (V e) { return (e - home).length() + (f > 0 ? 0.2 * (e - previous).length() : 0.0); };
             previous = cost (e1) < cost (e2) ? e1 : e2;
-            set (m, elbowJoint, previous);
+            // the bend seen at an angle (the elbow also points back or towards the camera): its offset from the line
+            // shoulder-hand foreshortened, so the elbow stays nearer the body than a flat arm's would
+            const V onLine = shoulder + d * ((previous - shoulder).x * d.x + (previous - shoulder).y * d.y);
+            set (m, elbowJoint, onLine + (previous - onLine) * 0.7);
             set (m, wristJoint, hand);
         }
     }

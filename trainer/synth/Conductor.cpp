@@ -23,7 +23,7 @@ Framing drawFraming (Random& rng)
     f.roll = std::clamp (rng.normal (0.0, 0.035), -0.09, 0.09);
     f.shear = std::clamp (rng.normal (0.0, 0.03), -0.06, 0.06);
     f.offsetX = std::clamp (rng.normal (0.0, 0.03), -0.08, 0.08);
-    f.offsetY = std::clamp (rng.normal (0.0, 0.006), -0.015, 0.015);
+    f.offsetY = std::clamp (rng.normal (0.0, 0.004), -0.01, 0.01);
     return f;
 }
 
@@ -58,9 +58,9 @@ ConductorStyle drawConductorStyle (uint64_t seed)
     s.bounce = rng.uniform (0.02, 0.045);
     s.lean = rng.uniform (0.015, 0.05);
     s.weightShift = rng.uniform (0.015, 0.035);
-    s.shrug = rng.uniform (0.06, 0.16);
+    s.shrug = rng.uniform (0.02, 0.05);
     s.headTurn = rng.uniform (0.25, 0.6);
-    rng.uniform(); // a draw no field uses any more, kept so that a seed's datasets stay the bundled model's
+    s.roll = rng.uniform (0.2, 0.45); // the draw an earlier field made, so that the other fields keep their values
     s.facing = std::clamp (rng.normal (0.0, 0.4), -0.7, 0.7);
     s.framing = drawFraming (rng);
     return s;

@@ -39,6 +39,7 @@ struct ConductorStyle
     double bounce = 0.006;       ///< the whole body's dip into each ictus (knees), scaled by the dynamics
     double lean = 0.015;         ///< the head and shoulders leaning in with the dynamics and phrases (y at the head)
     double weightShift = 0.02;   ///< slow lateral shift of the hips from foot to foot
+    double roll = 0.08;          ///< how far the upper body rolls towards the beat hand as it rises (radians per unit of elevation)
     double shrug = 0.06;         ///< how much a shoulder rises as its hand rises (fraction of the hand's rise)
     double headTurn = 0.25;
     double facing = 0.0;         ///< radians the head is turned from the camera on average (where the orchestra sits)      ///< radians of the head turning to look at the orchestra and follow the cues

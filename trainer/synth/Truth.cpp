@@ -75,7 +75,7 @@ nlohmann::json styleJson (const ConductorStyle& s)
     return { { "size", s.size }, { "dynamicRange", s.dynamicRange }, { "height", s.height }, { "rebound", s.rebound },
              { "smoothness", s.smoothness }, { "click", s.click }, { "leadSeconds", s.lead },
              { "leftActivity", s.leftActivity }, { "nod", s.nod }, { "sway", s.sway }, { "width", s.width },
-             { "bounce", s.bounce }, { "lean", s.lean }, { "weightShift", s.weightShift }, { "shrug", s.shrug },
+             { "bounce", s.bounce }, { "lean", s.lean }, { "weightShift", s.weightShift }, { "shrug", s.shrug }, { "roll", s.roll },
              { "headTurn", s.headTurn }, { "facing", s.facing }, { "jitter", s.jitter },
              { "outlierRate", s.outlierRate },
              { "camera", { { "scale", s.framing.scale }, { "roll", s.framing.roll }, { "shear", s.framing.shear },
