@@ -94,6 +94,9 @@ LongFormOptions longFormOptions (const GenerateOptions& g, const DiffusionModelC
     o.sample.guidance = g.guidance;
     o.sample.guidanceLow = g.guidanceLow;
     o.sample.guidanceHigh = g.guidanceHigh;
+    o.holdFraming = g.holdFraming;
+    for (float m : config.motionMean)
+        o.sample.imageOffset.push_back (float (m / config.motionScale));
     o.window = g.windowFrames > 0 ? g.windowFrames : longest;
     o.overlap = g.overlapFrames;
     o.frames = g.untilFrame;

@@ -1,5 +1,7 @@
 #include "diffusion/LongForm.h"
 
+#include "diffusion/Framing.h"
+
 #include "core/Error.h"
 
 #include <algorithm>
@@ -119,7 +121,10 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
                 control.progress ((double (w) + double (i) / n) / double (plan.size()));
             return ! (control.cancel && control.cancel->load());
         };
-        auto x = ddimSample (den, diffusion, cond, o.sample.guidance != 1.0 ? &uncond : nullptr, xT, o.sample, gen,
+        auto sample = o.sample;
+        if (o.holdFraming && p.start + p.known > 0)
+            sample.framingSize = torsoSize (out.narrow (0, 0, p.start + p.known).unsqueeze (0), sample.imageOffset);
+        auto x = ddimSample (den, diffusion, cond, o.sample.guidance != 1.0 ? &uncond : nullptr, xT, sample, gen,
                              known, onStep);
         if (! x.defined())
             break;

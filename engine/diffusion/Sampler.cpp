@@ -1,5 +1,7 @@
 #include "diffusion/Sampler.h"
 
+#include "diffusion/Framing.h"
+
 #include "core/Error.h"
 #include "core/Threads.h"
 
@@ -86,6 +88,8 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
         const double where = double (ts[i]) / double (d.steps());
         const bool guided = where >= o.guidanceLow && where <= o.guidanceHigh;
         auto x0 = predict (den, d, x, ts[i], cond, uncond, guided ? o.guidance : 1.0, given);
+        if (o.framingSize.defined())
+            x0 = holdFraming (x0, o.framingSize, o.imageOffset);
         const int64_t tPrev = i + 1 < ts.size() ? ts[i + 1] : -1;
         auto noise = o.eta > 0.0 ? torch::randn (x.sizes(), gen, x.options()) : torch::Tensor();
         x = d.ddimStep (x, x0, ts[i], tPrev, o.eta, noise);

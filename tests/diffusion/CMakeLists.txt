@@ -1,5 +1,5 @@
 ictus_add_test(test_diffusion TORCH
-  SOURCES DenoiserTest.cpp ScheduleTest.cpp LossTest.cpp SamplerTest.cpp FeatureCacheTest.cpp
+  SOURCES DenoiserTest.cpp ScheduleTest.cpp LossTest.cpp SamplerTest.cpp FramingTest.cpp FeatureCacheTest.cpp
   LIBS ictus_diffusion)
 ictus_add_test(test_diffusion_golden TORCH
   SOURCES GoldenTest.cpp

@@ -3,6 +3,7 @@
 // then show as a jump larger than the steps inside windows. The music encoder is replaced by a cheap pooling
 // featurizer (the same 3:1 frame alignment) so that a 10-minute input runs in CI time on 2 cores.
 #include "core/Error.h"
+#include "diffusion/Framing.h"
 #include "diffusion/Losses.h"
 #include "TestModels.h"
 
@@ -135,6 +136,27 @@ TEST (LongForm, APieceInEqualShorterWindowsJoinsWithoutSeams)
     std::printf ("[long-form] 30 s in %zu windows of %d: largest step at joins %.4g, inside windows %.4g\n", plan.size(),
                  plan[0].end - plan[0].start, boundary, inner);
     EXPECT_LE (boundary, joinTolerance * inner);
+}
+
+TEST (LongForm, HeldFramingContinuesAPastAtItsOwnSizeWhereFreeFramingReturnsToTheModels)
+{
+    // a past of 4 s zoomed in by 30 % (as a different camera would show it), then 8 s more: held, the new motion
+    // keeps the past's size; free, the tiny model draws its bodies at the size it was trained on
+    auto& t = trained();
+    auto o = options();
+    const auto mel = test::syntheticMel (12 * 90);
+    auto past = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 4 * 90), {}, o);
+    const auto modelSize = torsoSize (past.unsqueeze (0), {});
+    past = holdFraming (past.unsqueeze (0), modelSize * 1.3, {})[0];
+    auto sizeAfterPast = [&] (bool hold) {
+        o.holdFraming = hold;
+        const auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, past, o);
+        return (torsoSize (x.narrow (0, past.size (0), x.size (0) - past.size (0)).unsqueeze (0), {}) / modelSize).item<double>();
+    };
+    const double held = sizeAfterPast (true), free = sizeAfterPast (false);
+    std::printf ("[long-form] torso size after a past zoomed to 1.3: held %.3f, free %.3f (of the model's)\n", held, free);
+    EXPECT_NEAR (held, 1.3, 0.01);
+    EXPECT_LT (free, 1.2) << "the tiny model kept the past's size by itself: the test cannot tell held from free";
 }
 
 TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
