@@ -98,18 +98,16 @@ const std::vector<Motion>& twoHours()
 
 TEST (SynthConductor, SpreadOfEveryKeypointGroupMatchesConductorMotion100)
 {
-    // Issue 27: each group's pooled standard deviation in x and y within 0.8-1.25 times ConductorMotion100's. The
-    // elbows' x is allowed 1.4: a planar arm of constant bone lengths that puts the hand exactly on its beat path moves
-    // its elbow sideways with the hand, where a filmed arm foreshortens (resources/models/README.md, issue 27 section).
+    // Issue 27: each group's pooled standard deviation in x and y within 0.8-1.25 times ConductorMotion100's (the
+    // elbows too, since their bend foreshortens as a filmed arm's: Body.cpp's poseArm)
     for (const Group& g : cm100Groups)
         for (int c : { 0, 1 })
         {
             const auto [pooled, within] = groupSpread (twoHours(), g, c);
             std::printf ("%-12s %c: pooled %.4f (CM100 %.3f, ratio %.2f), within a clip %.4f\n", g.name, "xy"[c], pooled, g.std[c],
                          pooled / g.std[c], within);
-            const bool elbowX = g.name == std::string ("elbows") && c == 0;
-            EXPECT_GT (pooled, 0.75 * g.std[c]) << g.name << " " << "xy"[c];
-            EXPECT_LT (pooled, (elbowX ? 1.4 : 1.25) * g.std[c]) << g.name << " " << "xy"[c];
+            EXPECT_GT (pooled, 0.8 * g.std[c]) << g.name << " " << "xy"[c];
+            EXPECT_LT (pooled, 1.25 * g.std[c]) << g.name << " " << "xy"[c];
         }
 }
 
@@ -139,9 +137,7 @@ TEST (SynthConductor, MeanPoseIsConductorMotion100s)
             for (int f = 0; f < m.frames; ++f)
                 x.add (m.x (f, j)), y.add (m.y (f, j));
         std::printf ("joint %2d mean (%.3f, %.3f), CM100 (%.3f, %.3f)\n", j, x.mean(), y.mean(), cm100Mean[j][0], cm100Mean[j][1]);
-        // the elbows sit higher and further out than ConductorMotion100's (its forearms foreshorten; ours keep their length)
-        const bool elbow = j == skeleton::leftElbow || j == skeleton::rightElbow;
-        EXPECT_LT (std::hypot (x.mean() - cm100Mean[j][0], y.mean() - cm100Mean[j][1]), elbow ? 0.05 : 0.025) << skeleton::jointNames[std::size_t (j)];
+        EXPECT_LT (std::hypot (x.mean() - cm100Mean[j][0], y.mean() - cm100Mean[j][1]), 0.025) << skeleton::jointNames[std::size_t (j)];
     }
 }
 
