@@ -17,6 +17,7 @@ int main (int argc, char** argv)
     CLI::App app { "Ictus: music in, orchestral conductor motion out (Diffusion-Conductor)", "ictus" };
     app.require_subcommand (1);
     ictus::cli::addGenerateCommand (app);
+    ictus::cli::addBeatsCommand (app);
     ictus::cli::addImportCommand (app);
     ictus::cli::addInfoCommand (app);
     ictus::cli::addStripCommand (app);

@@ -358,6 +358,8 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     }
     expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir + "/x --beats " + dir + "/beats.txt"),
                       "does not follow beats");
+    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir + "/x"),
+                      "does not find beats");
     expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/m2snet.ictus --out " + dir + "/x.ictus"),
                       "beatnet");
     expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/bar.ictus --out " + dir + "/x.ictus"),
@@ -365,6 +367,26 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     test::writeTinyDataset (dir + "/untrue", 2, 1, 1, 6);
     expectCleanError (runIctus ("train-beats --data " + dir + "/untrue --out " + dir + "/x.ictus --steps 1" + tinyBeats), "no true beats");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus")) << "refusals leave nothing behind";
+}
+
+TEST (Cli, BeatsWritesARecordingsBeatsAsABeatListLabelsATempoMapAndAPage)
+{
+    const auto dir = test::tempDir ("cli-beats");
+    test::writeClickWav (dir + "/clicks.wav", 12.0, 120.0);
+    const auto r = runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/b --report --threads 1"); // the bundled model
+    ASSERT_EQ (r.exitCode, 0) << r.err;
+    EXPECT_NE (r.out.find ("median tempo"), std::string::npos) << r.out;
+    const auto grid = readBeatFile (dir + "/b/clicks.beats.txt");
+    ASSERT_GE (grid.seconds.size(), 6u);
+    const double period = (grid.seconds.back() - grid.seconds.front()) / double (grid.seconds.size() - 1);
+    EXPECT_TRUE (std::abs (period - 0.5) < 0.03 || std::abs (period - 1.0) < 0.05) << "clicks at 120 BPM, beats " << period << " s apart";
+    EXPECT_EQ (readBeatFile (dir + "/b/clicks.labels.txt").seconds.size(), grid.seconds.size()) << "the Audacity labels hold the same beats";
+    std::ifstream midi (dir + "/b/clicks.tempo.mid", std::ios::binary);
+    char magic[4] = {};
+    midi.read (magic, 4);
+    EXPECT_EQ (std::string (magic, 4), "MThd");
+    EXPECT_TRUE (std::filesystem::exists (dir + "/b/clicks.beats.html"));
+    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/c --start 30"), "no audio after --start");
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

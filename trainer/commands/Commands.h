@@ -17,6 +17,9 @@ void addImportCommand (CLI::App& app);
 /** `ictus generate --audio FILE --model CKPT --out DIR`: conducts a piece of music. */
 void addGenerateCommand (CLI::App& app);
 
+/** `ictus beats --audio FILE --out DIR`: a recording's beats and bars as a beat list, Audacity labels and a MIDI tempo map. */
+void addBeatsCommand (CLI::App& app);
+
 /** `ictus train-diffusion --data DIR --music-encoder CKPT --out CKPT`: the diffusion stage. */
 void addTrainDiffusionCommand (CLI::App& app);
 

@@ -1,0 +1,104 @@
+// `ictus beats`: the beats and bars of any recording, as the bundled model finds them for conducting, written as a
+// beat list, Audacity labels and a MIDI tempo map (and an HTML page of them over the waveform).
+#include "commands/BeatsReport.h"
+#include "commands/Commands.h"
+#include "api/Conductor.h"
+#include "audio/MelSpectrogram.h"
+#include "core/Error.h"
+#include "core/Threads.h"
+#include "data/BeatFile.h"
+#include "BeatExporter.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+namespace
+{
+struct BeatsArgs
+{
+    std::string audio, model, out;
+    double start = 0.0, duration = 0.0;
+    bool report = false;
+    int threads = 0;
+};
+
+/** "4/4 (12 bars), 3/4 (2 bars)": the meters of the grid's bars, most bars first. */
+std::string meters (const BeatGrid& g)
+{
+    if (! g.hasBars())
+        return "no bars";
+    std::vector<std::pair<int, int>> count; // (bars, beats per bar)
+    for (std::size_t i = 0; i < g.seconds.size(); ++i)
+        if (g.indexInBar[i] == 0)
+        {
+            auto it = std::find_if (count.begin(), count.end(), [&] (auto& c) { return c.second == g.beatsPerBar[i]; });
+            it == count.end() ? count.push_back ({ 1, g.beatsPerBar[i] }) : void (++it->first);
+        }
+    std::sort (count.rbegin(), count.rend());
+    std::string out;
+    for (const auto& [bars, beats] : count)
+        out += (out.empty() ? "" : ", ") + std::to_string (beats) + " beats a bar (" + std::to_string (bars) + " bars)";
+    return out.empty() ? "no whole bar" : out;
+}
+
+double medianTempo (const BeatGrid& g)
+{
+    std::vector<double> periods;
+    for (std::size_t i = 1; i < g.seconds.size(); ++i)
+        periods.push_back (g.seconds[i] - g.seconds[i - 1]);
+    std::nth_element (periods.begin(), periods.begin() + std::ptrdiff_t (periods.size() / 2), periods.end());
+    return 60.0 / periods[periods.size() / 2];
+}
+
+void runBeats (const BeatsArgs& args)
+{
+    setThreadCount (args.threads);
+    const auto modelPath = args.model.empty() ? defaultModelPath() : args.model;
+    if (! fs::exists (modelPath))
+        throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
+    auto conductor = Conductor::load (modelPath);
+    if (! conductor->info().followsBeats)
+        throw Error (modelPath, "this model does not find beats", "a model with a beat network (as the bundled one)", conductor->modelId());
+    const auto samples = loadExcerptForMel (args.audio, args.start, args.duration);
+    if (melFrameCount (samples.size()) < 1)
+        throw Error (args.audio, "no audio after --start", "--start below the length of the audio", "--start " + std::to_string (args.start) + " s");
+    const auto grid = shiftedBeats (conductor->followedBeats (melSpectrogram (samples), {}), args.start, 0.0);
+    if (grid.seconds.size() < 2)
+        throw Error (args.audio, "fewer than two beats found", "music with a beat", std::to_string (grid.seconds.size()) + " beats");
+    fs::create_directories (args.out);
+    const auto stem = (fs::path (args.out) / fs::path (args.audio).stem()).string();
+    const auto paths = exportBeats (stem, grid, "# beats of " + fs::path (args.audio).filename().string() + " found by " + conductor->modelId()
+                                                    + ": seconds from the audio's start, place in the bar (1 = downbeat)\n");
+    std::printf ("%zu beats from %.2f s to %.2f s, median tempo %.1f BPM, %s\n", grid.seconds.size(), grid.seconds.front(),
+                 grid.seconds.back(), medianTempo (grid), meters (grid).c_str());
+    for (const auto& p : paths)
+        std::printf ("wrote %s\n", p.c_str());
+    if (args.report)
+    {
+        writeBeatsPage (stem + ".beats.html", fs::path (args.audio).filename().string(), samples, layout::sampleRate, args.start, grid);
+        std::printf ("wrote %s.beats.html\n", stem.c_str());
+    }
+}
+} // namespace
+
+void addBeatsCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand ("beats", "Find the beats and bars of a recording as the model conducts them: a beat list, Audacity labels and a MIDI tempo map for a DAW");
+    auto args = std::make_shared<BeatsArgs>();
+    command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
+    command->add_option ("--out", args->out, "Folder to write NAME.beats.txt, NAME.labels.txt and NAME.tempo.mid to")->required();
+    command->add_option ("--model", args->model, "A model with a beat network (default: the bundled model)");
+    command->add_option ("--start", args->start, "Start of the excerpt in seconds (the files keep the audio's own times)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
+    command->add_flag ("--report", args->report, "Also write NAME.beats.html: the beats and the tempo over the waveform");
+    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    command->callback ([args] { runBeats (*args); });
+}
+
+} // namespace ictus::cli
