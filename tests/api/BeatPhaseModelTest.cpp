@@ -75,6 +75,7 @@ TEST (BeatPhaseModel, GenerationConditionsEveryWindowOnThePiecesBeatPhase)
     const auto mel = clickMel();
     GenerateOptions o;
     o.steps = 3;
+    o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
     const auto motion = makeConductor (model, "test:beat-phase", "0")->generate (mel, o);
     ASSERT_EQ (motion.frames, 600);
     LongFormOptions lf;
@@ -115,6 +116,7 @@ TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
     const auto mel = clickMel();
     GenerateOptions o;
     o.steps = 3;
+    o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
     o.untilFrame = 450; // 15 s of the 20
     auto conductor = makeConductor (model, "test:beat-phase", "0");
     const auto ahead = conductor->extend (Motion(), mel, o);

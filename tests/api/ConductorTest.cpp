@@ -126,7 +126,9 @@ TEST (Conductor, NormalizedModelsGenerateInDataCoordinatesAndKeepThePastExactly)
 {
     auto plain = makeConductor (tinyModel (false), "test:plain", "0");
     auto normalized = makeConductor (tinyModel (false, true), "test:normalized", "0");
-    const auto a = plain->generate (mel (300), fast()), b = normalized->generate (mel (300), fast());
+    auto o = fast();
+    o.holdFraming = false; // held, each window is scaled about the body in the picture, which the two models draw apart
+    const auto a = plain->generate (mel (300), o), b = normalized->generate (mel (300), o);
     ASSERT_EQ (a.frames, b.frames);
     for (std::size_t i = 0; i < a.xy.size(); i += 97) // the same network output, mapped by x * 0.05 + mean
         EXPECT_NEAR (b.xy[i], a.xy[i] * 0.05f + (0.3f + 0.01f * float (i % 26)), 1e-5f) << i;
