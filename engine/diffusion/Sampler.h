@@ -36,8 +36,8 @@ using StepCallback = std::function<bool (int, int)>;
     inpainted: at every step they are replaced by q_sample(known, t) before the network sees them, and the
     result's first K frames equal `known` exactly; a context model is also given the first min(K, contextFrames)
     of them clean; with a framingSize, each step's x0 prediction is first scaled to that torso size (one camera
-    across windows). `uncond` is the condition for guidance (needed when
-    guidance != 1). Returns the sample, or an undefined tensor when the callback cancelled.
+    across windows). `uncond` is the condition for guidance (needed when guidance != 1). Returns the sample, or an
+    undefined tensor when the callback cancelled.
 */
 torch::Tensor ddimSample (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicCondition& cond,
                           const MusicCondition* uncond, const torch::Tensor& xT, const SampleOptions& options,

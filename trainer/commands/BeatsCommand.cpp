@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 namespace fs = std::filesystem;
 
@@ -33,13 +34,13 @@ std::string meters (const BeatGrid& g)
 {
     if (! g.hasBars())
         return "no bars";
-    std::vector<std::pair<int, int>> count; // (bars, beats per bar)
+    std::map<int, int> bars; // beats per bar -> bars of it
     for (std::size_t i = 0; i < g.seconds.size(); ++i)
         if (g.indexInBar[i] == 0)
-        {
-            auto it = std::find_if (count.begin(), count.end(), [&] (auto& c) { return c.second == g.beatsPerBar[i]; });
-            it == count.end() ? count.push_back ({ 1, g.beatsPerBar[i] }) : void (++it->first);
-        }
+            ++bars[g.beatsPerBar[i]];
+    std::vector<std::pair<int, int>> count; // (bars, beats per bar), most bars first
+    for (const auto& [beats, n] : bars)
+        count.push_back ({ n, beats });
     std::sort (count.rbegin(), count.rend());
     std::string out;
     for (const auto& [bars, beats] : count)
@@ -59,12 +60,9 @@ double medianTempo (const BeatGrid& g)
 void runBeats (const BeatsArgs& args)
 {
     setThreadCount (args.threads);
-    const auto modelPath = args.model.empty() ? defaultModelPath() : args.model;
-    if (! fs::exists (modelPath))
-        throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
-    auto conductor = Conductor::load (modelPath);
+    auto conductor = loadConductor (args.model);
     if (! conductor->info().followsBeats)
-        throw Error (modelPath, "this model does not find beats", "a model with a beat network (as the bundled one)", conductor->modelId());
+        throw Error (args.model.empty() ? defaultModelPath() : args.model, "this model does not find beats", "a model with a beat network (as the bundled one)", conductor->modelId());
     const auto samples = loadExcerptForMel (args.audio, args.start, args.duration);
     if (melFrameCount (samples.size()) < 1)
         throw Error (args.audio, "no audio after --start", "--start below the length of the audio", "--start " + std::to_string (args.start) + " s");

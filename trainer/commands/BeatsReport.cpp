@@ -1,4 +1,5 @@
 #include "commands/BeatsReport.h"
+#include "commands/HtmlReport.h"
 
 #include "core/AtomicFile.h"
 
@@ -12,14 +13,6 @@ namespace ictus::cli
 namespace
 {
 constexpr double pixelsPerSecond = 40, waveHeight = 120, tempoHeight = 90, left = 50;
-
-std::string escape (const std::string& text)
-{
-    std::string out;
-    for (char c : text)
-        out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string (1, c);
-    return out;
-}
 
 /** The waveform's peak envelope, one column per pixel, as an SVG polygon mirrored about the middle. */
 std::string envelope (const std::vector<float>& samples, int sampleRate, double seconds, double start)
@@ -81,9 +74,9 @@ void writeBeatsPage (const std::string& path, const std::string& title, const st
     const double seconds = double (samples.size()) / sampleRate;
     const double width = left + (start + seconds) * pixelsPerSecond + 20, height = waveHeight + tempoHeight + 40;
     std::ostringstream h;
-    h << "<!doctype html><meta charset=\"utf-8\"><title>Beats of " << escape (title) << "</title>"
+    h << "<!doctype html><meta charset=\"utf-8\"><title>Beats of " << escapeHtml (title) << "</title>"
       << "<style>body{font-family:sans-serif;margin:1em}div{overflow-x:auto}</style>"
-      << "<h1>Beats of " << escape (title) << "</h1><p>" << grid.seconds.size() << " beats";
+      << "<h1>Beats of " << escapeHtml (title) << "</h1><p>" << grid.seconds.size() << " beats";
     if (grid.hasBars())
         h << " in " << std::count (grid.indexInBar.begin(), grid.indexInBar.end(), 0) << " bars (dark lines: downbeats, numbered)";
     h << "; below, the tempo between beats (beats per minute). The same beats are in the .beats.txt, .labels.txt (Audacity)"

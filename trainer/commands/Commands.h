@@ -2,6 +2,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
+#include <string>
+
+namespace ictus
+{
+class Conductor;
+}
+
 namespace ictus::cli
 {
 
@@ -40,5 +48,8 @@ void addSynthDataCommand (CLI::App& app);
 
 /** The bundled default model (resources/models/default.ictus) found beside the executable or the source tree. */
 std::string defaultModelPath();
+
+/** The model a command was given (`--model`, or the bundled one when empty), loaded; ictus::Error when missing. */
+std::unique_ptr<Conductor> loadConductor (const std::string& given);
 
 } // namespace ictus::cli

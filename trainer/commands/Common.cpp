@@ -1,4 +1,6 @@
 #include "commands/Commands.h"
+#include "api/Conductor.h"
+#include "core/Error.h"
 #include "core/Threads.h"
 
 #include <filesystem>
@@ -27,6 +29,14 @@ std::string defaultModelPath()
         if (fs::exists (c, ec))
             return fs::weakly_canonical (c).string();
     return (fs::path (ICTUS_SOURCE_DIR) / "resources/models/default.ictus").string();
+}
+
+std::unique_ptr<Conductor> loadConductor (const std::string& given)
+{
+    const auto path = given.empty() ? defaultModelPath() : given;
+    if (! fs::exists (path))
+        throw Error (path, "model not found" + std::string (given.empty() ? " (the bundled default model)" : ""));
+    return Conductor::load (path);
 }
 
 } // namespace ictus::cli

@@ -122,10 +122,7 @@ void useBeatFile (GenerateArgs& args, const Conductor& conductor)
 void runGenerate (GenerateArgs& args)
 {
     setThreadCount (args.threads);
-    const auto modelPath = args.model.empty() ? defaultModelPath() : args.model;
-    if (! fs::exists (modelPath))
-        throw Error (modelPath, "model not found" + std::string (args.model.empty() ? " (the bundled default model)" : ""));
-    auto conductor = Conductor::load (modelPath);
+    auto conductor = loadConductor (args.model);
     std::tie (args.options.guidanceLow, args.options.guidanceHigh) = args.guidanceInterval;
     if (! args.guidanceGiven)
         args.options.guidance = defaultGuidance (conductor->info());
@@ -151,7 +148,7 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
     command->add_option ("--overlap", args->options.overlapFrames, "Motion frames each window shares with the one before (0 = a quarter of the window)")->check (CLI::NonNegativeNumber);
-    command->add_flag ("!--free-framing", args->options.holdFraming, "Frame each window as the model draws it (default: one camera across the piece, each window's body at the size and place of the window before)");
+    command->add_flag ("!--free-framing", args->options.holdFraming, "Frame each window as the model draws it (default: one camera across the piece, each window's body at the size of all the motion before it)");
     command->add_flag ("!--float32", args->options.bfloat16, "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 where the CPU does them natively, ~20 % faster)");
     command->add_option ("--beats", args->beats, "Follow these beats instead of finding them: one per line, seconds from the audio's start and optionally the beat's place in its bar (\"12.48 1\": a downbeat); Audacity label exports too")->check (CLI::ExistingFile);
     command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);

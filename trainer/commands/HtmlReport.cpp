@@ -15,13 +15,7 @@ namespace
 {
 const char* const palette[] = { "#222", "#888", "#bbb", "#d0342c", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e" };
 
-std::string escape (const std::string& text)
-{
-    std::string out;
-    for (char c : text)
-        out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string (1, c);
-    return out;
-}
+std::string escape (const std::string& text) { return escapeHtml (text); }
 
 std::string number (double v, int digits = 4)
 {
@@ -193,6 +187,14 @@ void writeHtmlReport (const std::string& path, const Evaluation& e, const std::s
         h << "<h2>Training</h2>" << lossCurves (trainingLog);
     h << "</body></html>\n";
     writeTextAtomically (path, h.str());
+}
+
+std::string escapeHtml (const std::string& text)
+{
+    std::string out;
+    for (char c : text)
+        out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string (1, c);
+    return out;
 }
 
 } // namespace ictus::cli

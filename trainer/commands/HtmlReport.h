@@ -9,6 +9,9 @@
 namespace ictus::cli
 {
 
+/** Text made safe for HTML: <, >, & and " as entities. */
+std::string escapeHtml (const std::string& text);
+
 /** Writes the evaluation as one self-contained HTML file (inline SVG plots): the metric table, music- versus
     motion-beat timelines and wrist trajectories for the first `clips` clips, and the loss curves of a training
     log (JSON lines) when one is given. Atomic. */
