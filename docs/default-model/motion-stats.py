@@ -64,6 +64,8 @@ def stats(motions):
     out["bone_cv_max"] = float(cv.mean(axis=0).max())  # the least steady bone's mean coefficient of variation
     out["bone_cv"] = cv.mean(axis=0).tolist()
     out["outside"] = float(np.mean((pooled < 0) | (pooled > 1)))
+    tilt = [np.degrees(np.arctan2(m[:, 5, 1] - m[:, 6, 1], m[:, 5, 0] - m[:, 6, 0])) for m in motions]
+    out["shoulder_tilt_within_deg"] = float(np.mean([t.std() for t in tilt]))  # the shoulder line's roll in a piece
     out["speed_right_wrist"] = float(np.mean([np.linalg.norm(np.diff(m[:, 10], axis=0), axis=1).mean() for m in motions]))
     return out
 
@@ -81,6 +83,7 @@ def show(s):
     print(f"bones: median change {100 * s['bone_change_median']:.2f} %, largest coefficient of variation "
           f"{s['bone_cv_max']:.4f}; outside the image {100 * s['outside']:.3f} % of coordinates; "
           f"right wrist speed {s['speed_right_wrist']:.4f} per frame")
+    print(f"shoulder line's tilt within a piece: standard deviation {s['shoulder_tilt_within_deg']:.1f} degrees")
 
 
 def main(argv):

@@ -87,11 +87,15 @@ public:
         const std::vector<V> leftTrack = leftHandTrack (score, style, body, rightTrack, rng);
         handCentreX = 0;
         handElevation = 0;
-        for (const V& p : rightTrack)
+        slowElevation.assign (std::size_t (frames), 0.0);
+        for (int f = 0; f < frames; ++f)
         {
+            const V p = rightTrack[std::size_t (f)];
             handCentreX += p.x / double (std::max (1, frames));
-            handElevation += elevation (p, body.rightShoulder) / double (std::max (1, frames));
+            slowElevation[std::size_t (f)] = elevation (p, body.rightShoulder);
+            handElevation += slowElevation[std::size_t (f)] / double (std::max (1, frames));
         }
+        smoothBothWays (slowElevation, 1.2);
         Motion m;
         m.frames = frames;
         m.xy.resize (std::size_t (frames) * layout::joints * 2);
@@ -110,8 +114,19 @@ private:
     SlowNoise sway, weight, leanNoise, look, tilt;
     double headSize = 1.0, handCentreX = 0.345; ///< the beat hand's mean x: the body follows it from there
     double handElevation = 0.5;                 ///< the beat hand's mean elevation: the body rolls about it
+    std::vector<double> slowElevation;          ///< the beat hand's elevation followed slowly (over phrases, not strokes)
     int currentFrame = 0;
     std::array<std::vector<V>, 2> arms; ///< where each hand is asked to be per frame (right, left), in the picture
+
+    /** Smooths a track forwards and backwards by a first-order lag of the given seconds (no delay). */
+    static void smoothBothWays (std::vector<double>& track, double seconds)
+    {
+        const double a = 1.0 - std::exp (-1.0 / (layout::motionFps * seconds));
+        for (std::size_t i = 1; i < track.size(); ++i)
+            track[i] += (track[i - 1] - track[i]) * (1.0 - a);
+        for (std::size_t i = track.size(); i-- > 1;)
+            track[i - 1] += (track[i] - track[i - 1]) * (1.0 - a);
+    }
 
     void set (Motion& m, int joint, V p)
     {
@@ -133,7 +148,10 @@ private:
         const V hip = body.hipCentre + V { style.weightShift * weight.at (t), dip };
         const double swayX = style.sway * sway.at (t) + 0.12 * (rightWrist.x - handCentreX) + 0.3 * style.weightShift * weight.at (t);
         // the upper body rolls as one (its bones keep their lengths): with the sway, and towards the beat hand as it rises
-        const double reachRoll = style.roll * (elevation (rightWrist, body.rightShoulder) - handElevation);
+        // fully with the hand's height over a phrase, 0.6 with each stroke (a whole-stroke roll tilts the torso 10-15
+        // degrees on every upbeat and adds speed minima off the beat)
+        const double slow = slowElevation[std::size_t (f)];
+        const double reachRoll = style.roll * (slow - handElevation + 0.6 * (elevation (rightWrist, body.rightShoulder) - slow));
         const double angle = std::asin (std::clamp (swayX / style.torso, -0.4, 0.4)) + reachRoll;
         // leaning in: with the dynamics and the phrase; the head most, the shoulders a little (keeps the torso's length)
         const double lean = style.lean * (0.7 * leanNoise.at (t) + 1.4 * (dynamic - 0.5));
@@ -192,7 +210,7 @@ private:
             // the bend seen at an angle (the elbow also points back or towards the camera): its offset from the line
             // shoulder-hand foreshortened, so the elbow stays nearer the body than a flat arm's would
             const V onLine = shoulder + d * ((previous - shoulder).x * d.x + (previous - shoulder).y * d.y);
-            set (m, elbowJoint, onLine + (previous - onLine) * 0.7);
+            set (m, elbowJoint, onLine + (previous - onLine) * 0.75);
             set (m, wristJoint, hand);
         }
     }

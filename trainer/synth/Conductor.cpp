@@ -15,7 +15,8 @@ using namespace detail;
 namespace
 {
 
-/** A camera framing as concert videos vary: a little zoom, shear and roll, the conductor off centre (mostly sideways). */
+/** A camera framing as concert videos vary: a little zoom, shear and roll, the conductor off centre (mostly sideways),
+    the height foreshortened or stretched by a camera above or below. */
 Framing drawFraming (Random& rng)
 {
     Framing f;
@@ -24,6 +25,7 @@ Framing drawFraming (Random& rng)
     f.shear = std::clamp (rng.normal (0.0, 0.03), -0.06, 0.06);
     f.offsetX = std::clamp (rng.normal (0.0, 0.03), -0.08, 0.08);
     f.offsetY = std::clamp (rng.normal (0.0, 0.004), -0.01, 0.01);
+    f.aspect = std::exp (std::clamp (rng.normal (0.0, 0.06), -0.15, 0.15));
     return f;
 }
 
@@ -47,7 +49,7 @@ ConductorStyle drawConductorStyle (uint64_t seed)
     s.restAtSide = rng.chance (0.4);
     s.nod = rng.uniform (0.008, 0.025);
     s.sway = rng.uniform (0.008, 0.03);
-    s.upperArm = 0.15 * rng.uniform (0.9, 1.1);
+    s.upperArm = 0.155 * rng.uniform (0.9, 1.1);
     s.forearm = 0.11 * rng.uniform (0.9, 1.1);
     s.torso = 0.26 * rng.uniform (0.93, 1.07);
     s.hipWidth = 0.126 * rng.uniform (0.9, 1.1);
@@ -101,14 +103,14 @@ void addPoseNoise (Motion& m, const ConductorStyle& style, Random& rng)
     }
 }
 
-/** The camera's view: scale, shear and roll about the hip centre, then the offset. */
+/** The camera's view: the height foreshortened, scale, shear and roll about the hip centre, then the offset. */
 void applyFraming (Motion& m, const Framing& f)
 {
     const double cx = skeleton::normalization::hipCentreX, cy = skeleton::normalization::hipCentreY;
     const double c = std::cos (f.roll), s = std::sin (f.roll);
     for (std::size_t i = 0; i < m.xy.size(); i += 2)
     {
-        const double y = m.xy[i + 1] - cy, x = m.xy[i] - cx - f.shear * y;
+        const double y = f.aspect * (m.xy[i + 1] - cy), x = m.xy[i] - cx - f.shear * y;
         m.xy[i] = float (cx + f.offsetX + f.scale * (c * x - s * y));
         m.xy[i + 1] = float (cy + f.offsetY + f.scale * (s * x + c * y));
     }

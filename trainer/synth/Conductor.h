@@ -16,6 +16,7 @@ struct Framing
     double roll = 0.0;            ///< radians, the camera's tilt about its axis
     double shear = 0.0;           ///< x shift per unit of height above the hips (a camera off to one side, a lean in the picture)
     double offsetX = 0.0, offsetY = 0.0; ///< where the conductor stands in the picture
+    double aspect = 1.0;          ///< heights against widths: a camera above or below the conductor foreshortens the body
 };
 
 /** One conductor's personal style and body, drawn at random per clip. */
@@ -41,8 +42,8 @@ struct ConductorStyle
     double weightShift = 0.02;   ///< slow lateral shift of the hips from foot to foot
     double roll = 0.08;          ///< how far the upper body rolls towards the beat hand as it rises (radians per unit of elevation)
     double shrug = 0.06;         ///< how much a shoulder rises as its hand rises (fraction of the hand's rise)
-    double headTurn = 0.25;
-    double facing = 0.0;         ///< radians the head is turned from the camera on average (where the orchestra sits)      ///< radians of the head turning to look at the orchestra and follow the cues
+    double headTurn = 0.25;      ///< radians of the head turning to look at the orchestra and follow the cues
+    double facing = 0.0;         ///< radians the head is turned from the camera on average (where the orchestra sits)
     double upperArm = 0.15, forearm = 0.11, torso = 0.26, hipWidth = 0.126, neck = 0.072;
     double jitter = 0.001;       ///< pose-estimation noise (std per coordinate)
     double outlierRate = 0.003;  ///< outlier frames per frame

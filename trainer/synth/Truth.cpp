@@ -79,7 +79,7 @@ nlohmann::json styleJson (const ConductorStyle& s)
              { "headTurn", s.headTurn }, { "facing", s.facing }, { "jitter", s.jitter },
              { "outlierRate", s.outlierRate },
              { "camera", { { "scale", s.framing.scale }, { "roll", s.framing.roll }, { "shear", s.framing.shear },
-                           { "offset", { s.framing.offsetX, s.framing.offsetY } } } } };
+                           { "offset", { s.framing.offsetX, s.framing.offsetY } }, { "aspect", s.framing.aspect } } } };
 }
 
 } // namespace
