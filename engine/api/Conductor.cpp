@@ -160,7 +160,7 @@ Motion Conductor::generate (const MelFrames& mel, const GenerateOptions& options
 }
 
 Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const GenerateOptions& options,
-                          const GenerateProgress& progress, const std::atomic<bool>* cancel)
+                          const GenerateProgress& progress, const std::atomic<bool>* cancel, BeatGrid* followed)
 {
     std::lock_guard<std::mutex> lock (impl->mutex);
     auto mel = fromMel (melSoFar);
@@ -168,7 +168,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     auto o = longFormOptions (options, impl->model->config);
     impl->model->denoiser->useBfloat16Stylization (options.bfloat16);
     auto xy = generateLongForm (impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
-                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, options.beats));
+                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, options.beats, followed));
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
     return out;

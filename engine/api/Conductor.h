@@ -104,9 +104,14 @@ public:
         frames), or options.untilFrame when that is fewer, the first new window's overlap constrained to the end of
         `sofar` so the join has no seam.
         With an empty `sofar` this equals generate().
+        `followed`, when not null, gets the beats (and bars) the new frames follow, found in the same pass, in
+        seconds from the mel's start: options.beats when given, else the ones found in the music tracked for this
+        call (from 30 s before its first window on; with an empty `sofar`, followedBeats (melSoFar, options) less
+        any given beats more than 1 s before the mel's start); none for a model without the beat phase.
     */
     Motion extend (const Motion& sofar, const MelFrames& melSoFar, const GenerateOptions& options,
-                   const GenerateProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+                   const GenerateProgress& progress = {}, const std::atomic<bool>* cancel = nullptr,
+                   BeatGrid* followed = nullptr);
 
     /** The beats (and bars) a beat-phase model follows for this music: options.beats when given, else the ones it
         finds (its beat network, or librosa's tracker); empty for a model without the beat phase. */

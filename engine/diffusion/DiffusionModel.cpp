@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -117,14 +118,18 @@ torch::Tensor DiffusionModelImpl::beatRows (const BeatGrid& grid, int frames) co
     return torch::cat ({ rows, torch::from_blob (bars.data(), { frames, barPhaseWidth }) }, 1);
 }
 
-torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame, const BeatGrid& given)
+torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame, const BeatGrid& given, BeatGrid* followed)
 {
+    if (followed != nullptr)
+        *followed = {};
     if (! config.beatPhase)
         return {};
     const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, mel.frames / 3);
     check (std::is_sorted (given.seconds.begin(), given.seconds.end()), "beat phase: the given beats are not in ascending order");
     const double offset = first / double (layout::motionFps);
     const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shiftedBeats (given, -offset, -1.0));
+    if (followed != nullptr)
+        *followed = first == 0 ? grid : shiftedBeats (grid, offset, -std::numeric_limits<double>::infinity());
     auto out = torch::zeros ({ total, beatPhaseWidth + (config.barPhase ? barPhaseWidth : 0) });
     out.narrow (0, first, total - first).copy_ (beatRows (grid, total - first));
     return out;

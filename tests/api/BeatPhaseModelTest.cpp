@@ -221,3 +221,42 @@ TEST (BeatPhaseModel, BarPhaseWithoutBeatPhaseOrWithTheWrongWidthIsRefused)
     json["bar_phase"] = true;
     EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error);
 }
+
+TEST (BeatPhaseModel, AGenerationReportsTheBeatsItFollowedFromItsOwnPass)
+{
+    auto model = barPhaseModel();
+    const auto mel = clickMel();
+    auto conductor = makeConductor (model, "test:bar-phase", "0");
+    GenerateOptions o;
+    o.steps = 2;
+    BeatGrid followed;
+    const auto motion = conductor->extend (Motion(), mel, o, {}, nullptr, &followed);
+    const auto found = conductor->followedBeats (mel, o);
+    ASSERT_GE (found.seconds.size(), 2u);
+    EXPECT_EQ (followed.seconds, found.seconds) << "the beats followedBeats finds, without finding them again";
+    EXPECT_EQ (followed.indexInBar, found.indexInBar);
+    EXPECT_EQ (followed.beatsPerBar, found.beatsPerBar);
+    EXPECT_EQ (motion.xy, conductor->generate (mel, o).xy) << "asking for them changes nothing";
+    o.beats = BeatGrid { { 1.0, 1.6, 2.2, 2.8 }, { 0, 1, 2, 0 }, { 3, 3, 3, 3 } };
+    conductor->extend (Motion(), mel, o, {}, nullptr, &followed);
+    EXPECT_EQ (followed.seconds, o.beats.seconds) << "given beats are the ones followed";
+    EXPECT_EQ (followed.indexInBar, o.beats.indexInBar);
+}
+
+TEST (BeatPhaseModel, AnExtensionReportsTheBeatsOfTheMusicItTrackedFromThePiecesStart)
+{
+    auto model = barPhaseModel();
+    const auto mel = clickMel (90);
+    BeatGrid tracked;
+    model->pieceFeatures (mel, 2000, {}, &tracked);
+    const int first = 2000 - DiffusionModelImpl::trackingContext;
+    MelFrames tail = mel;
+    tail.frames -= 3 * first;
+    tail.values.erase (tail.values.begin(), tail.values.begin() + std::ptrdiff_t (3) * first * 128);
+    const auto inTail = model->findBeats (tail.values.data(), tail.frames);
+    ASSERT_GE (inTail.seconds.size(), 2u);
+    ASSERT_EQ (tracked.seconds.size(), inTail.seconds.size());
+    for (std::size_t i = 0; i < inTail.seconds.size(); ++i)
+        EXPECT_NEAR (tracked.seconds[i], inTail.seconds[i] + first / 30.0, 1e-9) << "beat " << i << ", moved to the piece's time";
+    EXPECT_EQ (tracked.indexInBar, inTail.indexInBar);
+}
