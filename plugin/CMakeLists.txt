@@ -38,6 +38,7 @@ target_sources(ictus_plugin PRIVATE
   Source/StandalonePlayer.cpp
   Source/ExportJob.cpp
   Source/ConductorView.cpp
+  Source/BeatStrip.cpp
   Source/PluginEditor.cpp
   Source/PluginProcessor.cpp)
 

@@ -25,6 +25,7 @@ public:
     Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
+        followed = {};
         updateMel (std::int64_t (sofar.frames) * samplesPerMotionFrame, audio);
         finishWhenIdle();
         const int until = std::min (targetFrames, Conductor::motionFramesFor (mel.frames) - (finished ? 0 : lookaheadFrames));
@@ -42,8 +43,11 @@ public:
         options.untilFrame = until;
         if (settings.hostTempo && audio.hostBeats && conductor->info().followsBeats)
             options.beats = hostBeatsOf (audio, input.frames);
-        return conductor->extend (sofar, input, options, [&] (double p) { if (progress) progress (float (p)); }, &cancel);
+        return conductor->extend (sofar, input, options, [&] (double p) { if (progress) progress (float (p)); }, &cancel, &followed);
     }
+
+    /** The beats the last extension followed, found in its own pass (no second run of the beat network). */
+    BeatGrid followedBeats() const override { return followed; }
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -94,6 +98,7 @@ private:
     StreamingMel streaming;
     MelFrames mel;
     std::int64_t fed = 0;
+    BeatGrid followed;
 };
 
 GeneratorFactory defaultGeneratorFactory()

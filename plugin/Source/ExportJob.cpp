@@ -1,9 +1,12 @@
 #include "ExportJob.h"
 
 #if ICTUS_HAVE_EXPORTERS
+ #include "BeatExporter.h"
  #include "GltfExporter.h"
  #include "VideoExporter.h"
 #endif
+
+#include <cstring>
 
 namespace ictus
 {
@@ -11,6 +14,39 @@ namespace ictus
 bool ExportJob::available()
 {
     return ICTUS_HAVE_EXPORTERS != 0;
+}
+
+/** The path of a beat export's files less their endings. */
+[[maybe_unused]] static juce::String beatStem (const juce::File& target)
+{
+    auto path = target.getFullPathName();
+    for (const char* ending : { ".beats.txt", ".labels.txt", ".tempo.mid", ".txt", ".mid" })
+        if (path.endsWithIgnoreCase (ending))
+            return path.dropLastCharacters (int (std::strlen (ending)));
+    return path;
+}
+
+juce::String ExportJob::exportBeats (const juce::File& target, const BeatGrid& beats)
+{
+#if ICTUS_HAVE_EXPORTERS
+    try
+    {
+        const auto stem = beatStem (target);
+        ictus::exportBeats (stem.toStdString(), beats, "# beats the model followed: seconds from the host timeline's start, "
+                                                       "place in the bar (1 = downbeat)\n");
+        return "Exported beats to " + stem + ".beats.txt, .labels.txt and .tempo.mid";
+    }
+    catch (const std::exception& e)
+    {
+        return "Beat export failed: " + juce::String (e.what());
+    }
+    catch (...)
+    {
+        return "Beat export failed: unknown error";
+    }
+#else
+    return "Export is not available: this build has no exporters";
+#endif
 }
 
 bool ExportJob::start (Request request)

@@ -53,6 +53,11 @@ public:
     /** Whether this build has the exporters. */
     static bool available();
 
+    /** Writes the beats now, as `ictus beats` does: stem.beats.txt, stem.labels.txt (Audacity) and stem.tempo.mid,
+        the stem being the target less any of those endings (or .txt, .mid); returns the status line's message
+        ("Exported beats to ..." or why not). Never throws. */
+    static juce::String exportBeats (const juce::File& target, const BeatGrid& beats);
+
 private:
     void run() override;
     void setMessage (const juce::String& m);

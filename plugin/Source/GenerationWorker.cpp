@@ -3,13 +3,41 @@
 #include "data/Presentation.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace ictus
 {
+namespace
+{
+/** Appends the grid's beats in [from, to) seconds to `out`, with their bars when the grid has them. */
+void appendBeats (BeatGrid& out, const BeatGrid& grid, double from, double to)
+{
+    for (std::size_t i = 0; i < grid.seconds.size(); ++i)
+        if (grid.seconds[i] >= from && grid.seconds[i] < to)
+        {
+            out.seconds.push_back (grid.seconds[i]);
+            if (grid.hasBars())
+                out.indexInBar.push_back (grid.indexInBar[i]), out.beatsPerBar.push_back (grid.beatsPerBar[i]);
+        }
+}
+
+/** The beats of motion whose frames before `fromFrame` followed `before` and the frames from there to `toFrame`
+    followed `after`; bars only when every beat has them. */
+BeatGrid joinedBeats (const BeatGrid& before, const BeatGrid& after, int fromFrame, int toFrame)
+{
+    const double from = double (fromFrame) / layout::motionFps, to = double (toFrame) / layout::motionFps;
+    BeatGrid out;
+    appendBeats (out, before, -std::numeric_limits<double>::infinity(), from);
+    appendBeats (out, after, from, to);
+    if (! out.hasBars())
+        out.indexInBar.clear(), out.beatsPerBar.clear();
+    return out;
+}
+} // namespace
 
 GenerationWorker::GenerationWorker (CaptureTimeline& t, GeneratorFactory f, std::unique_ptr<MotionGenerator> initial)
     : juce::Thread ("Ictus generation"), timeline (t), factory (std::move (f)), generator (std::move (initial)),
-      current (std::make_shared<const Motion>()), presented (current)
+      current (std::make_shared<const Motion>()), presented (current), beats (std::make_shared<const BeatGrid>())
 {
     modelInfo = generator != nullptr ? generator->info() : ModelInfo { "none", {}, {} };
     stat.text = "Listening";
@@ -75,7 +103,7 @@ void GenerationWorker::setMotion (Motion m)
 {
     auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // outside the lock
     std::lock_guard<std::mutex> guard (lock);
-    store (std::make_shared<const Motion> (std::move (m)), std::move (shown));
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::make_shared<const BeatGrid>()); // beats unknown
     if (settingsSource)
         settings = settingsSource(); // the motion belongs to the parameters as they are now, not as last polled
     usedSettings = settings;
@@ -101,6 +129,12 @@ std::shared_ptr<const Motion> GenerationWorker::presentedMotion() const
 {
     std::lock_guard<std::mutex> guard (lock);
     return presented;
+}
+
+std::shared_ptr<const BeatGrid> GenerationWorker::followedBeats() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return beats;
 }
 
 WorkerStatus GenerationWorker::status() const
@@ -201,14 +235,20 @@ int GenerationWorker::framesToKeep (int currentFrames, std::uint64_t& startedEpo
 
 bool GenerationWorker::generateStep()
 {
-    auto have = motion();
+    std::shared_ptr<const Motion> have;
+    std::shared_ptr<const BeatGrid> haveBeats;
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        have = current, haveBeats = beats;
+    }
     std::uint64_t started = 0;
     const int keep = framesToKeep (have->frames, started);
     const int target = int (timeline.end() / samplesPerMotionFrame);
     if (generator == nullptr || target <= keep)
     {
         if (keep < have->frames)
-            publish (Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } }, keep, started);
+            publish (Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } },
+                     joinedBeats (*haveBeats, {}, keep, keep), keep, started);
         setState (WorkerStatus::State::ready, target > 0 ? "Ready" : "Listening");
         return false;
     }
@@ -239,24 +279,28 @@ bool GenerationWorker::generateStep()
         throw std::runtime_error ("the generator returned malformed motion");
     const bool progressed = result.frames > keep;
     framesProduced += result.frames - keep;
-    publish (std::move (result), target, started);
+    auto followed = joinedBeats (*haveBeats, generator->followedBeats(), keep, result.frames);
+    publish (std::move (result), std::move (followed), target, started);
     return progressed; // no new frames (the mel needs more audio): wait for it
 }
 
-void GenerationWorker::publish (Motion m, int targetFrames, std::uint64_t startedEpoch)
+void GenerationWorker::publish (Motion m, BeatGrid followed, int targetFrames, std::uint64_t startedEpoch)
 {
     auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // before the lock: readers never wait for it
+    auto grid = std::make_shared<const BeatGrid> (std::move (followed));
     std::lock_guard<std::mutex> guard (lock);
     if (startedEpoch != epoch)
         return; // the motion was replaced (restored state) while this step ran
-    store (std::make_shared<const Motion> (std::move (m)), std::move (shown));
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::move (grid));
     stat.behindSeconds = double (std::max (0, targetFrames - current->frames)) / layout::motionFps;
 }
 
-void GenerationWorker::store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown)
+void GenerationWorker::store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown,
+                              std::shared_ptr<const BeatGrid> followed)
 {
     current = std::move (motion);
     presented = std::move (shown);
+    beats = std::move (followed);
     stat.motionFrames = current->frames;
 }
 

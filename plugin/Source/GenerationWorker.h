@@ -63,6 +63,10 @@ public:
         on this worker, not on the thread that draws it: 0.6 us a frame, 67 ms for an hour. */
     std::shared_ptr<const Motion> presentedMotion() const;
 
+    /** The beats and bars that motion follows, published with it (never null; empty when its generator follows
+        none, or for a restored motion until it is generated again). Not for the audio thread. */
+    std::shared_ptr<const BeatGrid> followedBeats() const;
+
     /** The status now. */
     WorkerStatus status() const;
 
@@ -79,8 +83,9 @@ private:
     void applySettings (const GenerationSettings& s); // lock held
     bool generateStep();
     int framesToKeep (int current, std::uint64_t& startedEpoch);
-    void publish (Motion m, int targetFrames, std::uint64_t startedEpoch);
-    void store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown); // lock held
+    void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch);
+    void store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown,
+                std::shared_ptr<const BeatGrid> followed); // lock held
     void setState (WorkerStatus::State state, const std::string& text);
 
     CaptureTimeline& timeline;
@@ -94,6 +99,7 @@ private:
 
     mutable std::mutex lock; // guards everything below
     std::shared_ptr<const Motion> current, presented; // presented: current smoothed and limbs held
+    std::shared_ptr<const BeatGrid> beats; // the beats current follows
     std::optional<std::string> pendingModel;
     GenerationSettings settings, usedSettings;
     bool restartRequested = false;

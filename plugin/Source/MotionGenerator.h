@@ -65,6 +65,11 @@ public:
     virtual Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames,
                            const GenerationSettings& settings, const std::function<void (float)>& progress,
                            const std::atomic<bool>& cancel) = 0;
+
+    /** The beats and bars (seconds from the timeline's start) that the frames the last extend call added follow,
+        at least over those frames (the worker keeps earlier calls' beats before them); none by default: a
+        generator that follows no beats. */
+    virtual BeatGrid followedBeats() const { return {}; }
 };
 
 /** Makes a generator from a checkpoint path; throws with the reason when the file is not a usable model. */

@@ -10,19 +10,22 @@ IctusEditor::IctusEditor (IctusProcessor& p) : juce::AudioProcessorEditor (p), i
     const auto remembered = p.editorSize(); // read first: the resize limits below resize (and remember) already
     standalone = p.wrapperType == juce::AudioProcessor::wrapperType_Standalone;
     addAndMakeVisible (view);
+    addAndMakeVisible (beatStrip);
     addSlider (steps, stepsLabel, "steps", "Steps");
     addSlider (guidance, guidanceLabel, "guidance", "Guidance");
     addSlider (seed, seedLabel, "seed", "Seed");
     smoothingAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "smoothing", smoothing);
     hostTempoAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "hostTempo", hostTempo);
     hostTempo.setTooltip ("Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
-    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &cancelButton, &status, &progressBar })
+    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton, &status, &progressBar })
         addAndMakeVisible (c);
     if (standalone)
         addAndMakeVisible (openButton), addAndMakeVisible (playButton);
     modelButton.onClick = [this] { chooseModel(); };
     gltfButton.onClick = [this] { exportMotion (false); };
     mp4Button.onClick = [this] { exportMotion (true); };
+    beatsButton.onClick = [this] { chooseBeatsFile(); };
+    beatsButton.setTooltip ("Write the beats the model follows: a list for ictus generate --beats, Audacity labels and a MIDI tempo map");
     cancelButton.onClick = [this] { ictus.exporter().cancel(); };
     openButton.onClick = [this] { openAudio(); };
     playButton.onClick = [this] { ictus.player().isPlaying() ? ictus.player().stop() : ictus.player().play(); };
@@ -95,14 +98,16 @@ void IctusEditor::resized()
     steps.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
     guidance.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
     seed.setBounds (row1.withTrimmedLeft (50));
-    std::vector<juce::Button*> buttons { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &cancelButton };
+    std::vector<juce::Button*> buttons { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton };
     if (standalone)
         buttons.insert (buttons.end(), { &openButton, &playButton });
     layOutButtons (area, buttons);
     auto bottom = area.removeFromBottom (24);
     progressBar.setBounds (bottom.removeFromRight (juce::jmin (160, bottom.getWidth() / 3)));
     status.setBounds (bottom);
-    view.setBounds (area.withTrimmedTop (4).withTrimmedBottom (4));
+    area = area.withTrimmedTop (4).withTrimmedBottom (4);
+    beatStrip.setBounds (area.removeFromBottom (juce::jmin (12, area.getHeight() / 8)));
+    view.setBounds (area.withTrimmedBottom (2));
     ictus.setEditorSize (getWidth(), getHeight());
 }
 
@@ -137,16 +142,26 @@ juce::String IctusEditor::composeStatus() const
         text << "  |  " << juce::String (w.notice);
     if (ictus.stateMessage().isNotEmpty())
         text << "  |  " << ictus.stateMessage();
-    if (ictus.exporter().message().isNotEmpty())
+    if (beatsMessage.isNotEmpty())
+        text << "  |  " << beatsMessage;
+    else if (ictus.exporter().message().isNotEmpty())
         text << "  |  " << ictus.exporter().message();
     if (ictus.droppedBlocks() > 0)
         text << "  |  " << juce::String (ictus.droppedBlocks()) << " blocks dropped";
     return text;
 }
 
+double IctusEditor::capturedSeconds() const
+{
+    return juce::jmax (double (ictus.timeline().end()) / CaptureTimeline::rate, ictus.worker().motion()->seconds());
+}
+
 void IctusEditor::refresh()
 {
-    view.show (currentFrame());
+    auto frame = currentFrame();
+    const auto beats = ictus.worker().followedBeats();
+    beatStrip.show (beats, capturedSeconds(), frame.frame / layout::motionFps);
+    view.show (std::move (frame));
     status.setText (composeStatus(), juce::dontSendNotification);
     const auto w = ictus.worker().status();
     progressValue = ictus.exporter().running() ? ictus.exporter().progress()
@@ -154,6 +169,7 @@ void IctusEditor::refresh()
     cancelButton.setEnabled (ictus.exporter().running());
     gltfButton.setEnabled (ExportJob::available() && ! ictus.exporter().running());
     mp4Button.setEnabled (ExportJob::available() && ! ictus.exporter().running());
+    beatsButton.setEnabled (ExportJob::available() && beats->seconds.size() >= 2);
     playButton.setButtonText (ictus.player().isPlaying() ? "Stop" : "Play");
 }
 
@@ -174,9 +190,28 @@ void IctusEditor::exportMotion (bool video)
     chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
                           [this, video] (const juce::FileChooser& c)
                           {
-                              if (c.getResult() != juce::File())
-                                  ictus.startExport (c.getResult(), video);
+                              if (c.getResult() == juce::File())
+                                  return;
+                              beatsMessage.clear();
+                              ictus.startExport (c.getResult(), video);
                           });
+}
+
+void IctusEditor::chooseBeatsFile()
+{
+    chooser = std::make_unique<juce::FileChooser> ("Export beats (.beats.txt, .labels.txt, .tempo.mid)", juce::File(), "*.beats.txt");
+    chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
+                          [this] (const juce::FileChooser& c)
+                          {
+                              if (c.getResult() != juce::File())
+                                  exportBeatsTo (c.getResult());
+                          });
+}
+
+void IctusEditor::exportBeatsTo (const juce::File& target)
+{
+    beatsMessage = ExportJob::exportBeats (target, *ictus.worker().followedBeats());
+    refresh();
 }
 
 void IctusEditor::openAudio()

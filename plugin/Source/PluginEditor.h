@@ -1,5 +1,6 @@
 #pragma once
 
+#include "BeatStrip.h"
 #include "ConductorView.h"
 #include "PluginProcessor.h"
 
@@ -8,8 +9,9 @@
 namespace ictus
 {
 
-/** The editor: the conductor moving with the host playhead, beat markers, status, progress, the parameters,
-    the model file, and glTF / MP4 export (and, in the Standalone, an audio file player). */
+/** The editor: the conductor moving with the host playhead, beat markers, the strip of the beats the model
+    follows, status, progress, the parameters, the model file, glTF / MP4 / beat export (and, in the Standalone,
+    an audio file player). */
 class IctusEditor : public juce::AudioProcessorEditor, private juce::Timer
 {
 public:
@@ -29,6 +31,10 @@ public:
     /** Updates the view and the status (the timer's work; public for tests). */
     void refresh();
 
+    /** Writes the beats the motion follows beside `target` (Export beats' work once a name is chosen; public for
+        tests); the outcome goes to the status line. */
+    void exportBeatsTo (const juce::File& target);
+
     /** The width at which the button's label fits on one line at this height (JUCE's own measure for text buttons). */
     static int widthToFit (juce::Button& button, int height);
 
@@ -39,6 +45,8 @@ private:
     void addSlider (juce::Slider& slider, juce::Label& label, const juce::String& id, const juce::String& name);
     void chooseModel();
     void exportMotion (bool video);
+    void chooseBeatsFile();
+    double capturedSeconds() const;
     void openAudio();
     juce::String composeStatus() const;
 
@@ -49,16 +57,18 @@ private:
 
     IctusProcessor& ictus;
     ConductorView view;
+    BeatStrip beatStrip;
     juce::Label status, stepsLabel, guidanceLabel, seedLabel;
     juce::Slider steps, guidance, seed;
     juce::ToggleButton smoothing { "Smoothing" }, hostTempo { "Host tempo" };
     juce::TextButton modelButton { "Model..." }, gltfButton { "Export glTF" }, mp4Button { "Export MP4" },
-        cancelButton { "Cancel" }, openButton { "Open audio..." }, playButton { "Play" };
+        beatsButton { "Export beats" }, cancelButton { "Cancel" }, openButton { "Open audio..." }, playButton { "Play" };
     double progressValue = 0.0;
     juce::ProgressBar progressBar { progressValue };
     std::unique_ptr<SliderAttachment> stepsAttachment, guidanceAttachment, seedAttachment;
     std::unique_ptr<ButtonAttachment> smoothingAttachment, hostTempoAttachment;
     std::unique_ptr<juce::FileChooser> chooser;
+    juce::String beatsMessage; // the last beat export's outcome, shown until another export starts
     bool standalone = false;
 
     JUCE_DECLARE_NON_COPYABLE_WITH_LEAK_DETECTOR (IctusEditor)
