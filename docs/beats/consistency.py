@@ -2,7 +2,8 @@
 """Issue 28's label-free consistency of a beat finder: beats found on altered copies of a recording against those found
 on the original, as F-measures (mir_eval's definition: +-70 ms, one-to-one, beats before 5 s ignored).
 
-Usage: consistency.py OUT TRACK [TRACK ...]          (after consistency.sh has written OUT/TRACK/beats/*.beats.txt)
+Usage: consistency.py [--beats SUBDIR] OUT TRACK [TRACK ...]   (after consistency.sh has written OUT/TRACK/beats/*.beats.txt;
+                                     SUBDIR: read OUT/TRACK/SUBDIR/ instead, as bench/beats/beat_sweep decode writes)
        consistency.py --add-noise SNR_DB IN.wav OUT.wav  (white noise at that SNR, seeded; 16-bit PCM)
 Prints one row per track (F per variant; for the 0.8 and 1.25 stretches F when either tempo octave counts) and the
 mean and share >= 0.9 per variant; then the metrical-level switches of the originals: an 8 s stretch whose median
@@ -80,12 +81,15 @@ def main(argv):
     if argv[:1] == ["--add-noise"]:
         add_noise(float(argv[1]), argv[2], argv[3])
         return
+    subdir = "beats"
+    if argv[:1] == ["--beats"]:
+        subdir, argv = argv[1], argv[2:]
     out, tracks = argv[0], argv[1:]
     print("track\t" + "\t".join(VARIANTS))
     table = []
     switched = []
     for t in tracks:
-        folder = os.path.join(out, t, "beats")
+        folder = os.path.join(out, t, subdir)
         original = read_beats(os.path.join(folder, "original.beats.txt"))
         row = []
         for v in VARIANTS:

@@ -29,16 +29,22 @@ struct PeriodModel
     int shortest = 0;
     std::vector<int> periods;
     std::vector<std::vector<std::pair<int, double>>> into; ///< per target period: (source index, log p)
+    std::vector<double> prior;                             ///< per period: the log prior a beat at it pays
 
     PeriodModel (const BeatDecoderOptions& o)
     {
         const double rate = o.fps * o.substeps;
-        check (o.minBpm > 0 && o.maxBpm > o.minBpm && o.substeps >= 1 && o.beatShare > 1,
-               "beat decoder: needs 0 < minBpm < maxBpm, substeps >= 1 and beatShare > 1");
+        check (o.minBpm > 0 && o.maxBpm > o.minBpm && o.substeps >= 1 && o.beatShare > 1 && o.preferredBpm > 0 && o.preferredOctaves >= 0,
+               "beat decoder: needs 0 < minBpm < maxBpm, substeps >= 1, beatShare > 1, preferredBpm > 0 and preferredOctaves >= 0");
         shortest = std::max (2, int (std::floor (60.0 * rate / o.maxBpm)));
         for (int p = shortest; p <= int (std::ceil (60.0 * rate / o.minBpm)); ++p)
             periods.push_back (p);
         into.resize (periods.size());
+        for (int p : periods)
+        {
+            const double octaves = o.preferredOctaves > 0 ? std::log2 (60.0 * rate / p / o.preferredBpm) / o.preferredOctaves : 0.0;
+            prior.push_back (-0.5 * octaves * octaves);
+        }
         for (std::size_t from = 0; from < periods.size(); ++from)
         {
             const auto cost = [&] (int to) { return o.tempoChange * std::abs (double (to) / periods[from] - 1.0); };
@@ -82,7 +88,7 @@ std::vector<double> decodeBeats (const std::vector<float>& activation, const Bea
                     best = v;
                     back[s * count + k] = uint8_t (from);
                 }
-            next[first[k]] = best + beat;
+            next[first[k]] = best + beat + model.prior[k];
             for (std::size_t q = first[k] + 1; q < first[k + 1]; ++q)
                 next[q] = score[q - 1] + other;
         }

@@ -74,10 +74,35 @@ TEST (BeatDecoder, WeakBeatsBetweenStrongOnesAreBeatsNotAHalvedTempo)
     const auto decoded = decodeBeats (activation);
     EXPECT_GE (matched (all, decoded, 0.04), int (all.size()) - 2) << decoded.size() << " decoded of " << all.size();
     BeatDecoderOptions madmom;
-    madmom.normalizedTempoChange = true;
+    madmom.normalizedTempoChange = true; // as it was measured: the flat prior and the softer tempo change of then
+    madmom.preferredOctaves = 0.0;
+    madmom.tempoChange = 30.0;
     const auto halved = decodeBeats (activation, madmom);
     EXPECT_LE (matched (weak, halved, 0.04), int (weak.size()) / 4) << "the normalized transitions skip the weak beats";
     EXPECT_GE (matched (strong, halved, 0.04), int (strong.size()) - 1);
+}
+
+TEST (BeatDecoder, ATempoPriorBeatsFastEvenPulsesInTwoAsAConductorWould)
+{
+    // Even, weak pulses at 200 BPM (fast quavers): every pulse is a beat without the prior; with it (centred on
+    // 100 BPM), every other one, the level a conductor beats.
+    std::vector<double> pulses;
+    for (double t = 0.5; t < 30.0; t += 0.3)
+        pulses.push_back (t);
+    const auto activation = activationFor (pulses, 900, 0.3f);
+    auto medianBpm = [] (const std::vector<double>& beats) {
+        std::vector<double> periods;
+        for (std::size_t i = 1; i < beats.size(); ++i)
+            periods.push_back (beats[i] - beats[i - 1]);
+        std::nth_element (periods.begin(), periods.begin() + std::ptrdiff_t (periods.size() / 2), periods.end());
+        return periods.empty() ? 0.0 : 60.0 / periods[periods.size() / 2];
+    };
+    BeatDecoderOptions flat;
+    flat.preferredOctaves = 0.0;
+    EXPECT_NEAR (medianBpm (decodeBeats (activation, flat)), 200.0, 5.0);
+    const auto conducted = decodeBeats (activation);
+    EXPECT_NEAR (medianBpm (conducted), 100.0, 3.0);
+    EXPECT_GE (matched (pulses, conducted, 0.04), int (conducted.size()) - 1) << "the beats fall on pulses";
 }
 
 TEST (BeatDecoder, GivesNoBeatsForTooShortAnInputAndRefusesBadSettings)
@@ -87,6 +112,9 @@ TEST (BeatDecoder, GivesNoBeatsForTooShortAnInputAndRefusesBadSettings)
     BeatDecoderOptions bad;
     bad.maxBpm = bad.minBpm;
     EXPECT_THROW (decodeBeats (std::vector<float> (100, 0.1f), bad), std::exception);
+    BeatDecoderOptions negativeWidth;
+    negativeWidth.preferredOctaves = -1.0;
+    EXPECT_THROW (decodeBeats (std::vector<float> (100, 0.1f), negativeWidth), std::exception);
 }
 
 TEST (BarDecoder, FindsTheDownbeatsThroughAMeterChange)

@@ -1,0 +1,4 @@
+add_executable(beat_sweep BeatSweep.cpp)
+target_link_libraries(beat_sweep PRIVATE ictus_diffusion ictus_audio ictus_metrics ictus_core)
+ictus_link_torch(beat_sweep PRIVATE)
+ictus_warnings(beat_sweep)
