@@ -155,7 +155,10 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
     r.motion = *shownMotion();
     r.modelId = generation.model().id;
     if (video)
+    {
         r.audio = captured.copy (0, std::int64_t (r.motion.frames) * samplesPerMotionFrame);
+        r.beatTimes = generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
+    }
     return exportJob.start (std::move (r));
 }
 
