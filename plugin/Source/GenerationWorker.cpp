@@ -215,13 +215,14 @@ void GenerationWorker::loadRequestedModel()
     }
 }
 
-int GenerationWorker::framesToKeep (int currentFrames, std::uint64_t& startedEpoch)
+int GenerationWorker::framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats, std::uint64_t& startedEpoch)
 {
     const auto changed = timeline.takeChangedFrom();
     if (changed >= 0)
         unreadChange = unreadChange < 0 ? changed : std::min (unreadChange, changed);
     std::lock_guard<std::mutex> guard (lock);
-    startedEpoch = epoch;
+    have = current, haveBeats = beats, startedEpoch = epoch; // one snapshot: a setMotion in between cannot pair them
+    const int currentFrames = have->frames;
     if (restartRequested)
     {
         restartRequested = false;
@@ -237,12 +238,8 @@ bool GenerationWorker::generateStep()
 {
     std::shared_ptr<const Motion> have;
     std::shared_ptr<const BeatGrid> haveBeats;
-    {
-        std::lock_guard<std::mutex> guard (lock);
-        have = current, haveBeats = beats;
-    }
     std::uint64_t started = 0;
-    const int keep = framesToKeep (have->frames, started);
+    const int keep = framesToKeep (have, haveBeats, started);
     const int target = int (timeline.end() / samplesPerMotionFrame);
     if (generator == nullptr || target <= keep)
     {

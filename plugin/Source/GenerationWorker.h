@@ -82,7 +82,7 @@ private:
     void pollSettings();
     void applySettings (const GenerationSettings& s); // lock held
     bool generateStep();
-    int framesToKeep (int current, std::uint64_t& startedEpoch);
+    int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats, std::uint64_t& startedEpoch);
     void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch);
     void store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown,
                 std::shared_ptr<const BeatGrid> followed); // lock held
