@@ -1,5 +1,6 @@
 #pragma once
 
+#include "synth/Audio.h"
 #include "synth/Score.h"
 
 #include <cstdint>
@@ -11,16 +12,6 @@ namespace ictus::synth
 
 /** The default General MIDI soundfont (Debian's fluid-soundfont-gm). */
 inline const char* defaultSoundFont() { return "/usr/share/sounds/sf2/FluidR3_GM.sf2"; }
-
-/** Stereo audio of one rendered clip. */
-struct StereoAudio
-{
-    int sampleRate = 44100;
-    std::vector<float> left, right;
-
-    /** The channel mean, as a decoder's mono downmix (librosa's mono=True). */
-    std::vector<float> mono() const;
-};
 
 /** The room and recording chain drawn for one clip (stored in truth.json so a reader knows what was done). */
 struct RenderChain
