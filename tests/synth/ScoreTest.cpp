@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 using namespace ictus::synth;
@@ -16,9 +17,9 @@ TEST (SynthScore, SameSeedGivesTheSameScore)
     EXPECT_NE (a.notes.size(), c.notes.size());
 }
 
-TEST (SynthScore, BeatsAreOrderedAndTempoStaysIn50To180Bpm)
+TEST (SynthScore, BeatsAreOrderedAndTempoSpans40To200Bpm)
 {
-    int held = 0;
+    int held = 0, slow = 0, fast = 0;
     for (uint64_t seed = 0; seed < 60; ++seed)
     {
         const Score s = composeScore (seed);
@@ -28,12 +29,54 @@ TEST (SynthScore, BeatsAreOrderedAndTempoStaysIn50To180Bpm)
         {
             if (b.hold > 0) { ++held; continue; }
             const double bpm = 60.0 / b.duration;
-            // ritardando and rubato may bend the curve a little below 50 / above 180 (40..200 is the hard clamp)
-            EXPECT_GE (bpm, 40.0) << "seed " << seed;
-            EXPECT_LE (bpm, 200.0) << "seed " << seed;
+            EXPECT_GE (bpm, 40.0 - 1e-9) << "seed " << seed;
+            EXPECT_LE (bpm, 200.0 + 1e-9) << "seed " << seed;
+            slow += bpm < 50 ? 1 : 0;
+            fast += bpm > 180 ? 1 : 0;
         }
     }
     EXPECT_GT (held, 0) << "no fermata or final hold in 60 clips";
+    EXPECT_GT (slow, 20) << "conducted beats under 50 BPM";
+    EXPECT_GT (fast, 20) << "conducted beats over 180 BPM";
+}
+
+TEST (SynthScore, FastCommonTimeIsConductedInTwo)
+{
+    // 4/4 drawn over 150 BPM is conducted in half notes (alla breve, 75-100 conducted BPM before any accelerando);
+    // each conducted-beat count starts a meter span of its own, so truth.json's conductedBeatsPerBar is exact.
+    int allaBreve = 0;
+    for (uint64_t seed = 0; seed < 80; ++seed)
+    {
+        const Score s = composeScore (seed);
+        for (std::size_t i = 0; i < s.meters.size(); ++i)
+        {
+            const MeterSpan& m = s.meters[i];
+            const double end = i + 1 < s.meters.size() ? s.meters[i + 1].start : 1e9;
+            allaBreve += m.numerator == 4 && m.beatsPerBar == 2 ? 1 : 0;
+            for (const Beat& b : s.beats)
+                if (b.sounding && b.time >= m.start && b.time < end)
+                {
+                    ASSERT_EQ (b.beatsPerBar, m.beatsPerBar) << "seed " << seed;
+                    const bool allaBreveBeat = m.numerator == 4 && m.beatsPerBar == 2 && b.hold == 0;
+                    EXPECT_TRUE (! allaBreveBeat || 60.0 / b.duration <= 100 * 1.3 * 1.07) << "seed " << seed;
+                }
+        }
+    }
+    EXPECT_GT (allaBreve, 5);
+}
+
+TEST (SynthScore, SomeClipsHaveNoPercussion)
+{
+    // Textures without the timpani (strings, winds, brass, solo lines, pizzicato, soft tutti): whole clips without it.
+    int without = 0;
+    for (uint64_t seed = 0; seed < 60; ++seed)
+    {
+        const Score s = composeScore (seed);
+        without += std::none_of (s.notes.begin(), s.notes.end(), [] (const Note& n) { return n.channel == 5; }) ? 1 : 0;
+        for (const Note& n : s.notes)
+            ASSERT_NE (n.channel, 9) << "no General MIDI drum channel";
+    }
+    EXPECT_GT (without, 5);
 }
 
 TEST (SynthScore, AllMetersChangesFermatasAndPausesOccur)

@@ -59,14 +59,21 @@ std::vector<int> drawChords (Random& rng, int bars, bool minor)
 Phrase drawPhrase (Random& rng, const Phrase* previous)
 {
     Phrase p;
-    p.bpm = rng.logUniform (50, 180);
+    p.bpm = rng.logUniform (40, 200);
     if (previous != nullptr && rng.chance (0.7))
-        p.bpm = std::clamp (previous->bpm * previous->accel * rng.uniform (0.88, 1.12), 50.0, 180.0);
+        p.bpm = std::clamp (previous->bpm * previous->accel * rng.uniform (0.88, 1.12), 40.0, 200.0);
     MeterChoice m = drawMeter (rng, p.bpm);
     if (previous != nullptr && rng.chance (0.75))
         m = { previous->numerator, previous->denominator, previous->beatsPerBar, previous->subdivision };
     if (m.numerator == 6)
-        p.bpm = m.beatsPerBar == 2 ? std::clamp (p.bpm, 50.0, 90.0) : std::clamp (p.bpm, 90.0, 180.0);
+        p.bpm = m.beatsPerBar == 2 ? std::clamp (p.bpm, 40.0, 90.0) : std::clamp (p.bpm, 90.0, 180.0);
+    if (m.numerator == 4 && m.beatsPerBar == 4 && p.bpm > 150) // fast common time is conducted in two (alla breve)
+    {
+        m = { 4, 4, 2, 2 };
+        p.bpm /= 2;
+    }
+    else if (m.numerator == 4 && m.beatsPerBar == 2) // alla breve continued: half notes at 70-100
+        p.bpm = std::clamp (p.bpm, 70.0, 100.0);
     p.numerator = m.numerator;
     p.denominator = m.denominator;
     p.beatsPerBar = m.beatsPerBar;
@@ -160,8 +167,8 @@ double layBeats (Phrase& p, const Phrase* previous, double t, Random& rng, Score
 
 void addCurves (const Phrase& p, Score& score)
 {
-    if (score.meters.empty() || score.meters.back().numerator != p.numerator)
-        score.meters.push_back ({ score.beats[std::size_t (p.firstBeat)].time, p.numerator, p.denominator });
+    if (score.meters.empty() || score.meters.back().numerator != p.numerator || score.meters.back().beatsPerBar != p.beatsPerBar)
+        score.meters.push_back ({ score.beats[std::size_t (p.firstBeat)].time, p.numerator, p.denominator, p.beatsPerBar });
     for (int i = p.firstBeat; i < p.firstBeat + p.beatCount; ++i)
     {
         const Beat& b = score.beats[std::size_t (i)];

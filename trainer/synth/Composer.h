@@ -17,7 +17,7 @@ struct Phrase
 {
     int numerator = 4, denominator = 4;
     int beatsPerBar = 4;        ///< conducted beats per bar
-    int subdivision = 1;        ///< notated units per conducted beat (3 for 6/8 in 2)
+    int subdivision = 1;        ///< notated units per conducted beat (3 for 6/8 in 2, 2 for 4/4 alla breve)
     int bars = 4;
     double bpm = 100;           ///< conducted beats per minute at the start
     double accel = 1.0;         ///< tempo factor reached at the end (accelerando > 1)

@@ -51,11 +51,12 @@ struct Beat
     LeftHand left = LeftHand::rest;
 };
 
-/** A stretch of constant meter. */
+/** A stretch of constant meter, conducted in a constant number of beats per bar. */
 struct MeterSpan
 {
     double start = 0;
     int numerator = 4, denominator = 4;
+    int beatsPerBar = 4;    ///< conducted beats per bar (2 for 6/8 in two and for 4/4 alla breve)
 };
 
 /** A point of the tempo curve (conducted beats per minute) or of the dynamics curve (0..1, with its marking). */
