@@ -13,7 +13,7 @@ packages=(
   libtinygltf-dev libglm-dev nlohmann-json3-dev libcli11-dev
   libavformat-dev libavcodec-dev libavutil-dev libswresample-dev libswscale-dev libsoxr-dev ffmpeg
   libcairo2-dev                                # the painter (video frames and the editor)
-  libfluidsynth-dev fluid-soundfont-gm         # synthetic training data
+  libfluidsynth-dev fluid-soundfont-gm timgm6mb-soundfont musescore-general-soundfont   # synthetic training data (three GM soundfonts)
   libgtest-dev libgmock-dev libbenchmark-dev xvfb python3-numpy
   libssl-dev                                   # SHA-256 of model files (engine/api model hash)
 )

@@ -1,5 +1,7 @@
+#include "synth/Random.h"
 #include "synth/Render.h"
 #include "synth/SynthData.h"
+#include "synth/Truth.h"
 
 #include "TestSupport.h"
 #include "audio/MelSpectrogram.h"
@@ -14,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 using namespace ictus;
 using namespace ictus::synth;
@@ -94,7 +97,12 @@ TEST (SynthData, WritesConductorMotion100LayoutWithTruth)
         EXPECT_FALSE (truth["tempo"].empty());
         EXPECT_FALSE (truth["dynamics"].empty());
         EXPECT_TRUE (std::filesystem::exists (folder + "/audio.wav"));
+        const std::string font = truth["render"]["soundFont"];
+        EXPECT_NE (std::find (options.soundFonts.begin(), options.soundFonts.end(), font), options.soundFonts.end()) << font;
+        EXPECT_TRUE (truth["render"].contains ("room") && truth["render"].contains ("mastering"));
     }
+    const auto manifest = nlohmann::json::parse (std::ifstream (dir + "/synth.json"));
+    EXPECT_EQ (manifest["soundFonts"].get<std::vector<std::string>>(), options.soundFonts);
 }
 
 TEST (SynthData, MelIsTheAudioPipelinesMelOfTheRenderedAudio)
@@ -140,7 +148,7 @@ TEST (SynthData, BadOptionsGetClearErrors)
     SynthOptions options;
     EXPECT_THROW (generateDataset (options), Error); // no folder
     options.outDir = test::tempDir ("synth_bad");
-    options.soundFont = "/nonexistent.sf2";
+    options.soundFonts = { "/nonexistent.sf2" };
     try
     {
         generateDataset (options);
@@ -150,4 +158,117 @@ TEST (SynthData, BadOptionsGetClearErrors)
     {
         EXPECT_NE (std::string (e.what()).find ("nonexistent.sf2"), std::string::npos);
     }
+}
+
+TEST (SynthEnsemble, OffsetsHaveTheDrawnSpreadAndZeroMean)
+{
+    int timed = 0, tight = 0;
+    double lo = 1e9, hi = 0;
+    for (uint64_t seed = 0; seed < 60; ++seed)
+    {
+        const Score score = composeScore (seed, 4.0);
+        const RenderChain chain = drawRenderChain (mixSeed (seed + 2));
+        const std::vector<double> offsets = ensembleOffsets (score, chain);
+        ASSERT_EQ (offsets.size(), score.instruments.size());
+        double mean = 0, square = 0;
+        for (double o : offsets)
+            mean += o / double (offsets.size());
+        for (double o : offsets)
+            square += (o - mean) * (o - mean) / double (offsets.size());
+        EXPECT_NEAR (mean, 0.0, 1e-12) << "the ensemble's mean stays on the beat";
+        EXPECT_NEAR (1000 * std::sqrt (square), chain.ensembleSpreadMs, 1e-9);
+        if (chain.ensembleSpreadMs > 0)
+            ++timed, lo = std::min (lo, chain.ensembleSpreadMs), hi = std::max (hi, chain.ensembleSpreadMs);
+        else
+            ++tight;
+    }
+    EXPECT_GT (timed, 45);
+    EXPECT_GT (tight, 0);
+    EXPECT_GE (lo, 10.0);
+    EXPECT_LE (hi, 40.0);
+    EXPECT_GT (hi - lo, 15.0);
+}
+
+TEST (SynthEnsemble, NotesMoveByTheirChannelsOffsetAndTheTruthBeatsStayTheScores)
+{
+    for (uint64_t seed = 0; seed < 6; ++seed)
+    {
+        const Score score = composeScore (seed, 30.0);
+        RenderChain chain = drawRenderChain (mixSeed (seed + 2));
+        chain.ensembleSpreadMs = 25, chain.noteJitterMs = 4;
+        const std::vector<double> offsets = ensembleOffsets (score, chain);
+        const std::vector<Note> played = performedNotes (score, chain);
+        ASSERT_EQ (played.size(), score.notes.size());
+        double sum = 0, square = 0;
+        int n = 0;
+        for (std::size_t i = 0; i < played.size(); ++i)
+        {
+            double offset = 0;
+            for (std::size_t k = 0; k < score.instruments.size(); ++k)
+                if (score.instruments[k].channel == played[i].channel)
+                    offset = offsets[k];
+            const double jitter = played[i].start - score.notes[i].start - offset;
+            sum += jitter, square += jitter * jitter, ++n;
+            EXPECT_GE (played[i].end - played[i].start, 0.03 - 1e-12);
+            EXPECT_EQ (played[i].key, score.notes[i].key);
+        }
+        EXPECT_NEAR (sum / n, 0.0, 0.001);
+        EXPECT_NEAR (1000 * std::sqrt (square / n), chain.noteJitterMs, 0.5) << "seed " << seed;
+        // the truth is the score's: the same beats with or without the ensemble's timing, exactly
+        const auto truth = truthJson (score, chain, drawConductorStyle (seed));
+        const auto strict = truthJson (score, RenderChain {}, drawConductorStyle (seed));
+        EXPECT_EQ (truth["beats"], strict["beats"]);
+        EXPECT_EQ (truth["downbeats"], strict["downbeats"]);
+        EXPECT_EQ (truth["meter"], strict["meter"]);
+        EXPECT_EQ (truth["beats"].get<std::vector<double>>(), trueBeats (score));
+        ASSERT_EQ (truth["instruments"].size(), offsets.size());
+        for (std::size_t k = 0; k < offsets.size(); ++k)
+            EXPECT_DOUBLE_EQ (truth["instruments"][k]["timingOffsetMs"].get<double>(), 1000 * offsets[k]);
+    }
+}
+
+TEST (SynthData, SoundFontIsDrawnPerClipAndTheSameForTheSameSeed)
+{
+    const std::vector<std::string> list { "a.sf2", "b.sf2", "c.sf3" };
+    std::set<std::string> seen;
+    for (int k = 0; k < 30; ++k)
+    {
+        const uint64_t seed = clipSeed (1, "train", k);
+        seen.insert (chooseSoundFont (seed, list));
+        EXPECT_EQ (chooseSoundFont (seed, list), chooseSoundFont (seed, list));
+        EXPECT_EQ (chooseSoundFont (seed, { "only.sf2" }), "only.sf2");
+    }
+    EXPECT_EQ (seen.size(), list.size());
+    EXPECT_THROW (chooseSoundFont (1, {}), Error);
+    for (const std::string& path : defaultSoundFonts())
+        EXPECT_TRUE (std::filesystem::is_regular_file (path)) << path;
+}
+
+TEST (SynthRender, AudioStaysFiniteAndWithinFullScaleThroughRoomsAndMastering)
+{
+    int rooms = 0, loudness = 0, limited = 0;
+    for (uint64_t seed = 0; seed < 8; ++seed)
+    {
+        const Score score = composeScore (mixSeed (seed + 1), 8.0);
+        const RenderChain chain = drawRenderChain (mixSeed (seed + 2));
+        rooms += chain.room.dry() ? 0 : 1;
+        loudness += chain.mastering.loudness ? 1 : 0;
+        limited += chain.mastering.limiter.active ? 1 : 0;
+        const StereoAudio audio = renderScore (score, chain, 22050);
+        ASSERT_EQ (audio.left.size(), std::size_t (8 * 22050));
+        float peak = 0;
+        for (const auto* ch : { &audio.left, &audio.right })
+            for (float v : *ch)
+            {
+                ASSERT_TRUE (std::isfinite (v)) << "seed " << seed;
+                ASSERT_LE (std::fabs (v), 1.0f) << "seed " << seed;
+                peak = std::max (peak, std::fabs (v));
+            }
+        EXPECT_GT (peak, 1e-3f) << "seed " << seed;
+        const bool limitedToCeiling = chain.mastering.loudness && chain.mastering.limiter.active;
+        EXPECT_TRUE (! limitedToCeiling || peak <= float (std::pow (10.0, chain.mastering.limiter.ceilingDb / 20))) << "seed " << seed;
+    }
+    EXPECT_GT (rooms, 0);
+    EXPECT_GT (loudness, 0);
+    EXPECT_GT (limited, 0);
 }

@@ -36,7 +36,10 @@ void addSynthDataCommand (CLI::App& app)
     command->add_option ("--seed", options->seed, "Seed: the dataset is a function of it")->capture_default_str();
     command->add_option ("--threads", options->threads, "Worker threads (0 = all cores)")->check (CLI::NonNegativeNumber);
     command->add_flag ("--audio", options->keepAudio, "Also write each folder's rendered audio (audio.wav)");
-    command->add_option ("--soundfont", options->soundFont, "General MIDI soundfont (.sf2)")->check (CLI::ExistingFile)->capture_default_str();
+    command->add_option ("--soundfont", options->soundFonts,
+                         "General MIDI soundfont (.sf2/.sf3); give it several times to draw one per clip (default: those of "
+                         "FluidR3_GM, TimGM6mb and MuseScore_General_Full that are installed)")
+        ->check (CLI::ExistingFile)->allow_extra_args (false)->capture_default_str();
     command->callback ([options] { runSynthData (*options); });
 }
 

@@ -1,4 +1,5 @@
-// Offline FluidSynth rendering of a Score (fluid_synth_write_float, no audio driver).
+// Offline FluidSynth rendering of a Score (fluid_synth_write_float, no audio driver), as an ensemble plays it.
+#include "synth/Random.h"
 #include "synth/Render.h"
 
 #include "core/Error.h"
@@ -6,6 +7,7 @@
 #include <fluidsynth.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -19,6 +21,60 @@ std::vector<float> StereoAudio::mono() const
     for (std::size_t i = 0; i < m.size(); ++i)
         m[i] = 0.5f * (left[i] + right[i]);
     return m;
+}
+
+std::vector<double> ensembleOffsets (const Score& score, const RenderChain& chain)
+{
+    std::vector<double> offsets (score.instruments.size(), 0.0);
+    if (chain.ensembleSpreadMs <= 0 || offsets.size() < 2)
+        return offsets;
+    Random rng (chain.timingSeed);
+    double mean = 0, square = 0;
+    for (double& o : offsets)
+        mean += (o = rng.normal()) / double (offsets.size());
+    for (double& o : offsets)
+    {
+        o -= mean;
+        square += o * o / double (offsets.size());
+    }
+    const double scale = square > 0 ? chain.ensembleSpreadMs / 1000.0 / std::sqrt (square) : 0.0;
+    for (double& o : offsets)
+        o *= scale;
+    return offsets;
+}
+
+namespace
+{
+
+/** The ensemble offsets by MIDI channel. */
+std::array<double, 16> channelOffsets (const Score& score, const RenderChain& chain)
+{
+    const std::vector<double> offsets = ensembleOffsets (score, chain);
+    std::array<double, 16> byChannel {};
+    for (std::size_t i = 0; i < offsets.size(); ++i)
+        byChannel[std::size_t (score.instruments[i].channel & 15)] = offsets[i];
+    return byChannel;
+}
+
+} // namespace
+
+std::vector<Note> performedNotes (const Score& score, const RenderChain& chain)
+{
+    std::vector<Note> notes = score.notes;
+    if (chain.ensembleSpreadMs <= 0 && chain.noteJitterMs <= 0)
+        return notes;
+    const std::array<double, 16> byChannel = channelOffsets (score, chain);
+    Random rng (mixSeed (chain.timingSeed + 1));
+    const double jitter = chain.noteJitterMs / 1000.0;
+    for (Note& n : notes)
+    {
+        const double shift = byChannel[std::size_t (n.channel & 15)];
+        const double start = n.start + shift + jitter * rng.normal();
+        const double end = n.end + shift + jitter * rng.normal();
+        n.start = start;
+        n.end = std::max (end, start + 0.03);
+    }
+    return notes;
 }
 
 namespace
@@ -63,7 +119,7 @@ SettingsPtr makeSettings (const RenderChain& chain, int sampleRate)
     fluid_settings_setint (s.get(), "synth.cpu-cores", 1);
     fluid_settings_setint (s.get(), "synth.threadsafe-api", 0);
     fluid_settings_setnum (s.get(), "synth.gain", 0.25);
-    fluid_settings_setint (s.get(), "synth.reverb.active", 1);
+    fluid_settings_setint (s.get(), "synth.reverb.active", chain.fluidReverb() ? 1 : 0);
     fluid_settings_setnum (s.get(), "synth.reverb.room-size", chain.reverbRoom);
     fluid_settings_setnum (s.get(), "synth.reverb.damp", chain.reverbDamp);
     fluid_settings_setnum (s.get(), "synth.reverb.width", chain.reverbWidth * 100.0);
@@ -72,16 +128,18 @@ SettingsPtr makeSettings (const RenderChain& chain, int sampleRate)
     return s;
 }
 
-std::vector<Event> scheduleEvents (const Score& score)
+/** The performed notes' and the controls' events in time order; each control moves with its channel's offset. */
+std::vector<Event> scheduleEvents (const Score& score, const RenderChain& chain)
 {
     std::vector<Event> events;
-    for (const Note& n : score.notes)
+    for (const Note& n : performedNotes (score, chain))
     {
         events.push_back ({ n.start, 2, n.channel, n.key, n.velocity });
         events.push_back ({ n.end, 0, n.channel, n.key, 0 });
     }
+    const std::array<double, 16> byChannel = channelOffsets (score, chain);
     for (const Control& c : score.controls)
-        events.push_back ({ c.time, 1, c.channel, c.controller, c.value });
+        events.push_back ({ c.time + byChannel[std::size_t (c.channel & 15)], 1, c.channel, c.controller, c.value });
     std::stable_sort (events.begin(), events.end(), [] (const Event& x, const Event& y)
                       { return x.time != y.time ? x.time < y.time : x.order < y.order; });
     return events;
@@ -134,12 +192,13 @@ StereoAudio renderScore (const Score& score, const RenderChain& chain, int sampl
             pos += std::size_t (n);
         }
     };
-    for (const Event& e : scheduleEvents (score))
+    for (const Event& e : scheduleEvents (score, chain))
     {
         renderTo (std::size_t (std::max (0.0, std::round ((e.time - score.renderStart) * sampleRate))));
         applyEvent (synth.get(), e);
     }
     renderTo (total);
+    applyRoom (left, right, chain.room, sampleRate);
 
     StereoAudio audio;
     audio.sampleRate = sampleRate;

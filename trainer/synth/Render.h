@@ -1,6 +1,8 @@
 #pragma once
 
 #include "synth/Audio.h"
+#include "synth/Mastering.h"
+#include "synth/Room.h"
 #include "synth/Score.h"
 
 #include <cstdint>
@@ -26,17 +28,36 @@ struct RenderChain
     double peakDbfs = -1;                   ///< final peak level
     double drive = 0;                       ///< soft-clip drive, 0 = clean
     uint64_t noiseSeed = 0;                 ///< seeds the background noise
+    Room room;                              ///< the recording room, convolved after FluidSynth (its reverb is off then)
+    Mastering mastering;                    ///< compressor, limiter, loudness after the EQ and noise
+    double ensembleSpreadMs = 0;            ///< standard deviation of the channels' timing offsets (0 = all on time)
+    double noteJitterMs = 0;                ///< standard deviation of each note-on's and note-off's own deviation
+    uint64_t timingSeed = 0;                ///< seeds the offsets and the jitter
+
+    /** True when FluidSynth's own reverb is on (only in clips without a room). */
+    bool fluidReverb() const { return room.dry(); }
 };
 
-/** Draws a recording chain at random (wide ranges of reverb, balance, EQ, level and noise). */
+/** Draws a recording chain at random (wide ranges of reverb, balance, EQ, level and noise; a room; mastering; the
+    ensemble's timing: 90 % of clips spread 10-40 ms across channels, with 1-6 ms of jitter per note). */
 RenderChain drawRenderChain (uint64_t seed);
 
-/** Renders the score offline with FluidSynth (no audio driver), then applies the recording chain.
+/** Each instrument's timing offset in seconds (in score.instruments' order): drawn from the chain's timingSeed, with
+    zero mean and a standard deviation of exactly ensembleSpreadMs over the instruments (all 0 when it is 0). */
+std::vector<double> ensembleOffsets (const Score& score, const RenderChain& chain);
+
+/** The notes as the ensemble plays them: each moved by its channel's offset plus its own jitter at the start and at
+    the end (at least 30 ms long). The score itself, and so the truth's beats, is not changed. */
+std::vector<Note> performedNotes (const Score& score, const RenderChain& chain);
+
+/** Renders the performed notes (performedNotes) offline with FluidSynth (no audio driver), convolves the room over
+    the whole render (before the clip is cut from it), then applies the recording chain.
     Returns exactly score.duration seconds at sampleRate. Throws ictus::Error when the soundfont cannot be loaded. */
 StereoAudio renderScore (const Score& score, const RenderChain& chain, int sampleRate = 44100,
                          const std::string& soundFont = defaultSoundFont());
 
-/** Applies the chain's EQ, filters, background noise, level and soft clipping in place. */
+/** Applies the chain's EQ, filters, background noise, then its mastering and level (the loudness target when drawn,
+    else the peak level and soft clipping) in place. */
 void applyRenderChain (StereoAudio& audio, const RenderChain& chain);
 
 /** Writes 16-bit PCM WAV (stereo) atomically. */

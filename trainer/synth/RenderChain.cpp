@@ -1,4 +1,6 @@
-// The recording chain applied after FluidSynth: EQ, filters, background noise, level, soft clipping; WAV output.
+// The recording chain applied after FluidSynth and the room: EQ, filters, background noise, mastering or peak level
+// and soft clipping; WAV output.
+#include "synth/Filters.h"
 #include "synth/Random.h"
 #include "synth/Render.h"
 
@@ -12,6 +14,7 @@
 
 namespace ictus::synth
 {
+using namespace detail;
 
 RenderChain drawRenderChain (uint64_t seed)
 {
@@ -39,57 +42,18 @@ RenderChain drawRenderChain (uint64_t seed)
     c.peakDbfs = rng.uniform (-30, -0.5);
     c.drive = rng.chance (0.2) ? rng.uniform (1, 6) : 0.0;
     c.noiseSeed = rng.next();
+    c.room = drawRoom (rng.next());
+    c.mastering = drawMastering (rng.next());
+    const bool ensemble = rng.chance (0.9);
+    const double spread = rng.uniform (10, 40), jitter = rng.uniform (1, 6);
+    c.ensembleSpreadMs = ensemble ? spread : 0.0;
+    c.noteJitterMs = ensemble ? jitter : 0.0;
+    c.timingSeed = rng.next();
     return c;
 }
 
 namespace
 {
-
-/** An RBJ-cookbook biquad (direct form I) on one channel. */
-struct Biquad
-{
-    double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
-
-    void run (std::vector<float>& x) const
-    {
-        double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
-        for (float& v : x)
-        {
-            const double y = b0 * v + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
-            x2 = x1; x1 = v; y2 = y1; y1 = y;
-            v = float (y);
-        }
-    }
-
-    static Biquad make (double b0, double b1, double b2, double a0, double a1, double a2)
-    {
-        return { b0 / a0, b1 / a0, b2 / a0, a1 / a0, a2 / a0 };
-    }
-};
-
-constexpr double pi = 3.141592653589793;
-
-Biquad shelf (double hz, double db, double rate, bool high)
-{
-    const double A = std::pow (10.0, db / 40.0), w = 2 * pi * hz / rate, c = std::cos (w);
-    const double alpha = std::sin (w) / 2 * std::sqrt (2.0), s = 2 * std::sqrt (A) * alpha;
-    const double k = high ? -1.0 : 1.0;
-    return Biquad::make (A * ((A + 1) - k * (A - 1) * c + s), k * 2 * A * ((A - 1) - k * (A + 1) * c), A * ((A + 1) - k * (A - 1) * c - s),
-                         (A + 1) + k * (A - 1) * c + s, -k * 2 * ((A - 1) + k * (A + 1) * c), (A + 1) + k * (A - 1) * c - s);
-}
-
-Biquad peaking (double hz, double q, double db, double rate)
-{
-    const double A = std::pow (10.0, db / 40.0), w = 2 * pi * hz / rate, alpha = std::sin (w) / (2 * q), c = std::cos (w);
-    return Biquad::make (1 + alpha * A, -2 * c, 1 - alpha * A, 1 + alpha / A, -2 * c, 1 - alpha / A);
-}
-
-Biquad pass (double hz, double rate, bool high)
-{
-    const double w = 2 * pi * std::min (hz, 0.45 * rate) / rate, alpha = std::sin (w) / (2 * 0.7071), c = std::cos (w);
-    const double g = high ? (1 + c) / 2 : (1 - c) / 2;
-    return Biquad::make (g, high ? -2 * g : 2 * g, g, 1 + alpha, -2 * c, 1 - alpha);
-}
 
 double rms (const std::vector<float>& a, const std::vector<float>& b)
 {
@@ -143,6 +107,8 @@ void applyRenderChain (StereoAudio& audio, const RenderChain& c)
             audio.right[i] += v;
         }
 
+    if (master (audio, c.mastering))
+        return;
     float peak = 1e-9f;
     for (auto* ch : { &audio.left, &audio.right })
         for (float v : *ch)

@@ -37,13 +37,37 @@ uint64_t clipSeed (uint64_t seed, const std::string& split, int index)
     return mixSeed (h ^ (uint64_t (index) * 0x9E3779B97F4A7C15ull));
 }
 
-SynthClip generateClip (uint64_t seed, double seconds, int renderRate, const std::string& soundFont)
+const std::vector<std::string>& knownSoundFonts()
+{
+    static const std::vector<std::string> paths { "/usr/share/sounds/sf2/FluidR3_GM.sf2", "/usr/share/sounds/sf2/TimGM6mb.sf2",
+                                                  "/usr/share/sounds/sf3/MuseScore_General_Full.sf3" };
+    return paths;
+}
+
+std::vector<std::string> defaultSoundFonts()
+{
+    std::vector<std::string> present;
+    for (const std::string& path : knownSoundFonts())
+        if (std::filesystem::is_regular_file (path))
+            present.push_back (path);
+    return present;
+}
+
+const std::string& chooseSoundFont (uint64_t seed, const std::vector<std::string>& soundFonts)
+{
+    check (! soundFonts.empty(), "synth: no soundfont (install fluid-soundfont-gm or pass one)");
+    Random rng (mixSeed (seed + 5));
+    return soundFonts[std::size_t (rng.integer (0, int (soundFonts.size()) - 1))];
+}
+
+SynthClip generateClip (uint64_t seed, double seconds, int renderRate, const std::vector<std::string>& soundFonts)
 {
     SynthClip clip;
     clip.score = composeScore (mixSeed (seed + 1), seconds);
     clip.chain = drawRenderChain (mixSeed (seed + 2));
     clip.style = drawConductorStyle (mixSeed (seed + 3));
-    clip.audio = renderScore (clip.score, clip.chain, renderRate, soundFont);
+    clip.soundFont = chooseSoundFont (seed, soundFonts);
+    clip.audio = renderScore (clip.score, clip.chain, renderRate, clip.soundFont);
     std::vector<float> samples = resample (clip.audio.mono(), renderRate, layout::sampleRate);
     samples.resize (std::size_t (std::lround (seconds * layout::sampleRate)), 0.0f);
     clip.mel = melSpectrogram (samples);
@@ -56,7 +80,7 @@ void writeClip (const SynthClip& clip, const std::string& folder, bool keepAudio
     std::filesystem::create_directories (folder);
     writeNpy (folder + "/mel.npy", clip.mel.values.data(), { clip.mel.frames, layout::melBins });
     writeNpy (folder + "/motion.npy", clip.motion.xy.data(), { clip.motion.frames, layout::joints, layout::coords });
-    const std::string text = truthJson (clip.score, clip.chain, clip.style).dump (1);
+    const std::string text = truthJson (clip.score, clip.chain, clip.style, clip.soundFont).dump (1);
     writeTextAtomically (folder + "/truth.json", text + "\n");
     if (keepAudio)
         writeWav (folder + "/audio.wav", clip.audio);
@@ -77,8 +101,10 @@ void checkOptions (const SynthOptions& o)
     check (o.hours > 0 && o.hours <= 10000, "synth-data: hours must be in (0, 10000], got " + std::to_string (o.hours));
     check (o.threads >= 0, "synth-data: threads must be >= 0");
     check (o.renderRate >= 22050 && o.renderRate <= 96000, "synth-data: render rate must be 22050..96000 Hz");
-    if (! std::filesystem::exists (o.soundFont))
-        throw Error (o.soundFont, "soundfont not found", "a General MIDI .sf2 (apt install fluid-soundfont-gm)", "no such file");
+    check (! o.soundFonts.empty(), "synth-data: no soundfont (apt install fluid-soundfont-gm, or pass --soundfont)");
+    for (const std::string& path : o.soundFonts)
+        if (! std::filesystem::exists (path))
+            throw Error (path, "soundfont not found", "a General MIDI .sf2 or .sf3 (apt install fluid-soundfont-gm)", "no such file");
 }
 
 std::vector<Job> listJobs (const std::array<int, 3>& counts)
@@ -95,7 +121,7 @@ void writeManifest (const SynthOptions& o, const std::array<int, 3>& counts)
 {
     const nlohmann::json manifest { { "generator", "ictus synth" }, { "seed", o.seed }, { "hours", o.hours },
                                     { "train", counts[0] }, { "val", counts[1] }, { "test", counts[2] },
-                                    { "renderRate", o.renderRate }, { "soundFont", o.soundFont } };
+                                    { "renderRate", o.renderRate }, { "soundFonts", o.soundFonts } };
     writeTextAtomically (o.outDir + "/synth.json", manifest.dump (1) + "\n");
 }
 
@@ -122,7 +148,7 @@ SynthSummary generateDataset (const SynthOptions& options)
             {
                 const Job& job = jobs[i];
                 const std::string name = job.split + "/" + std::to_string (job.index);
-                const SynthClip clip = generateClip (clipSeed (options.seed, job.split, job.index), 60.0, options.renderRate, options.soundFont);
+                const SynthClip clip = generateClip (clipSeed (options.seed, job.split, job.index), 60.0, options.renderRate, options.soundFonts);
                 writeClip (clip, options.outDir + "/" + name, options.keepAudio);
                 std::lock_guard<std::mutex> lock (mutex);
                 const double elapsed = std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count();

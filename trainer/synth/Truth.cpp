@@ -39,15 +39,8 @@ nlohmann::json meters (const Score& score)
         const bool next = i + 1 < score.meters.size();
         if (next && score.meters[i + 1].start <= 0)
             continue;
-        int conducted = m.numerator;
-        for (const Beat& b : score.beats)
-            if (b.time >= m.start && b.sounding)
-            {
-                conducted = b.beatsPerBar;
-                break;
-            }
         out.push_back ({ { "start", std::max (0.0, m.start) }, { "meter", std::to_string (m.numerator) + "/" + std::to_string (m.denominator) },
-                         { "conductedBeatsPerBar", conducted } });
+                         { "conductedBeatsPerBar", m.beatsPerBar } });
     }
     return out;
 }
@@ -61,13 +54,44 @@ nlohmann::json spans (const std::vector<Span>& list, double duration)
     return out;
 }
 
+nlohmann::json roomJson (const Room& r)
+{
+    if (r.dry())
+        return nullptr;
+    return { { "rt60", r.rt60 }, { "crossoverHz", roomCrossoverHz }, { "preDelayMs", r.preDelayMs }, { "drrDb", r.drrDb },
+             { "reflections", r.reflections } };
+}
+
+nlohmann::json masteringJson (const Mastering& m)
+{
+    const Compressor& c = m.compressor;
+    const Limiter& l = m.limiter;
+    nlohmann::json out { { "compressor", nullptr }, { "limiter", nullptr }, { "loudnessLufs", nullptr } };
+    if (c.active)
+        out["compressor"] = { { "detector", c.rms ? "rms" : "peak" }, { "thresholdDb", c.thresholdDb }, { "ratio", c.ratio },
+                              { "attackMs", c.attackMs }, { "releaseMs", c.releaseMs }, { "kneeDb", c.kneeDb },
+                              { "makeupDb", c.makeupDb } };
+    if (l.active)
+    {
+        out["limiter"] = { { "ceilingDb", l.ceilingDb }, { "lookaheadMs", l.lookaheadMs }, { "releaseMs", l.releaseMs } };
+        if (! m.loudness)
+            out["limiter"]["driveDb"] = l.driveDb;
+    }
+    if (m.loudness)
+        out["loudnessLufs"] = m.loudnessLufs;
+    return out;
+}
+
 nlohmann::json chainJson (const RenderChain& c)
 {
     return { { "reverbRoom", c.reverbRoom }, { "reverbDamp", c.reverbDamp }, { "reverbWidth", c.reverbWidth },
              { "reverbLevel", c.reverbLevel }, { "chorus", c.chorus }, { "lowShelf", { c.lowShelfHz, c.lowShelfDb } },
              { "peak", { c.peakHz, c.peakQ, c.peakDb } }, { "highShelf", { c.highShelfHz, c.highShelfDb } },
              { "lowpassHz", c.lowpassHz }, { "highpassHz", c.highpassHz }, { "noiseSnrDb", c.noiseSnrDb },
-             { "humDb", c.humDb }, { "peakDbfs", c.peakDbfs }, { "drive", c.drive } };
+             { "humDb", c.humDb }, { "peakDbfs", c.peakDbfs }, { "drive", c.drive }, { "fluidReverb", c.fluidReverb() },
+             { "room", roomJson (c.room) }, { "mastering", masteringJson (c.mastering) },
+             { "level", c.mastering.loudness ? "loudness" : "peak" },
+             { "ensembleSpreadMs", c.ensembleSpreadMs }, { "noteJitterMs", c.noteJitterMs } };
 }
 
 nlohmann::json styleJson (const ConductorStyle& s)
@@ -84,11 +108,19 @@ nlohmann::json styleJson (const ConductorStyle& s)
 
 } // namespace
 
-nlohmann::json truthJson (const Score& score, const RenderChain& chain, const ConductorStyle& style)
+nlohmann::json truthJson (const Score& score, const RenderChain& chain, const ConductorStyle& style, const std::string& soundFont)
 {
     nlohmann::json instruments = nlohmann::json::array();
-    for (const Instrument& i : score.instruments)
-        instruments.push_back ({ { "part", i.name }, { "program", i.program }, { "volume", i.volume }, { "pan", i.pan } });
+    const std::vector<double> offsets = ensembleOffsets (score, chain);
+    for (std::size_t k = 0; k < score.instruments.size(); ++k)
+    {
+        const Instrument& i = score.instruments[k];
+        instruments.push_back ({ { "part", i.name }, { "program", i.program }, { "volume", i.volume }, { "pan", i.pan },
+                                 { "timingOffsetMs", 1000.0 * offsets[k] } });
+    }
+    nlohmann::json render = chainJson (chain);
+    if (! soundFont.empty())
+        render["soundFont"] = soundFont;
     std::vector<double> fermatas;
     for (double t : score.fermatas)
         if (t >= 0 && t < score.duration)
@@ -103,7 +135,7 @@ nlohmann::json truthJson (const Score& score, const RenderChain& chain, const Co
              { "fermatas", fermatas },
              { "pauses", spans (score.pauses, score.duration) },
              { "instruments", instruments },
-             { "render", chainJson (chain) },
+             { "render", render },
              { "conductor", styleJson (style) } };
 }
 
