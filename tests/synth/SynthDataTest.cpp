@@ -246,12 +246,13 @@ TEST (SynthData, SoundFontIsDrawnPerClipAndTheSameForTheSameSeed)
 
 TEST (SynthRender, AudioStaysFiniteAndWithinFullScaleThroughRoomsAndMastering)
 {
-    int rooms = 0, loudness = 0, limited = 0;
+    int rooms = 0, loudness = 0, limited = 0, lossy = 0;
     for (uint64_t seed = 0; seed < 8; ++seed)
     {
         const Score score = composeScore (mixSeed (seed + 1), 8.0);
         const RenderChain chain = drawRenderChain (mixSeed (seed + 2));
         rooms += chain.room.dry() ? 0 : 1;
+        lossy += chain.codec != LossyCodec::none ? 1 : 0;
         loudness += chain.mastering.loudness ? 1 : 0;
         limited += chain.mastering.limiter.active ? 1 : 0;
         const StereoAudio audio = renderScore (score, chain, 22050);
@@ -271,4 +272,5 @@ TEST (SynthRender, AudioStaysFiniteAndWithinFullScaleThroughRoomsAndMastering)
     EXPECT_GT (rooms, 0);
     EXPECT_GT (loudness, 0);
     EXPECT_GT (limited, 0);
+    EXPECT_GT (lossy, 0);
 }

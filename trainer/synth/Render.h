@@ -1,6 +1,7 @@
 #pragma once
 
 #include "synth/Audio.h"
+#include "synth/Codec.h"
 #include "synth/Mastering.h"
 #include "synth/Room.h"
 #include "synth/Score.h"
@@ -33,13 +34,16 @@ struct RenderChain
     double ensembleSpreadMs = 0;            ///< standard deviation of the channels' timing offsets (0 = all on time)
     double noteJitterMs = 0;                ///< standard deviation of each note-on's and note-off's own deviation
     uint64_t timingSeed = 0;                ///< seeds the offsets and the jitter
+    LossyCodec codec = LossyCodec::none;    ///< the lossy round trip the finished clip passes through last
+    int codecKbps = 0;                      ///< its bit rate
 
     /** True when FluidSynth's own reverb is on (only in clips without a room). */
     bool fluidReverb() const { return room.dry(); }
 };
 
 /** Draws a recording chain at random (wide ranges of reverb, balance, EQ, level and noise; a room; mastering; the
-    ensemble's timing: 90 % of clips spread 10-40 ms across channels, with 1-6 ms of jitter per note). */
+    ensemble's timing: 90 % of clips spread 10-40 ms across channels, with 1-6 ms of jitter per note; a lossy codec in
+    25 %: MP3 or AAC at 48-256 kbit/s, log-uniform). */
 RenderChain drawRenderChain (uint64_t seed);
 
 /** Each instrument's timing offset in seconds (in score.instruments' order): drawn from the chain's timingSeed, with
@@ -57,7 +61,7 @@ StereoAudio renderScore (const Score& score, const RenderChain& chain, int sampl
                          const std::string& soundFont = defaultSoundFont());
 
 /** Applies the chain's EQ, filters, background noise, then its mastering and level (the loudness target when drawn,
-    else the peak level and soft clipping) in place. */
+    else the peak level and soft clipping), then its lossy codec, in place. */
 void applyRenderChain (StereoAudio& audio, const RenderChain& chain);
 
 /** Writes 16-bit PCM WAV (stereo) atomically. */

@@ -49,6 +49,11 @@ RenderChain drawRenderChain (uint64_t seed)
     c.ensembleSpreadMs = ensemble ? spread : 0.0;
     c.noteJitterMs = ensemble ? jitter : 0.0;
     c.timingSeed = rng.next();
+    const bool lossy = rng.chance (0.25);
+    const bool mp3 = rng.chance (0.5);
+    const int kbps = int (std::lround (rng.logUniform (48, 256)));
+    c.codec = lossy ? (mp3 ? LossyCodec::mp3 : LossyCodec::aac) : LossyCodec::none;
+    c.codecKbps = lossy ? kbps : 0;
     return c;
 }
 
@@ -80,6 +85,19 @@ void addNoise (std::vector<float>& x, double level, const RenderChain& c, Random
     }
 }
 
+/** The level without a loudness target: the peak at peakDbfs, soft-clipped when drive > 0. */
+void setPeakLevel (StereoAudio& audio, const RenderChain& c)
+{
+    float peak = 1e-9f;
+    for (auto* ch : { &audio.left, &audio.right })
+        for (float v : *ch)
+            peak = std::max (peak, std::fabs (v));
+    const double gain = std::pow (10.0, c.peakDbfs / 20.0) / peak;
+    for (auto* ch : { &audio.left, &audio.right })
+        for (float& v : *ch)
+            v = c.drive > 0 ? float (std::tanh (c.drive * v / peak) / std::tanh (c.drive) * peak * gain) : float (v * gain);
+}
+
 } // namespace
 
 void applyRenderChain (StereoAudio& audio, const RenderChain& c)
@@ -107,16 +125,9 @@ void applyRenderChain (StereoAudio& audio, const RenderChain& c)
             audio.right[i] += v;
         }
 
-    if (master (audio, c.mastering))
-        return;
-    float peak = 1e-9f;
-    for (auto* ch : { &audio.left, &audio.right })
-        for (float v : *ch)
-            peak = std::max (peak, std::fabs (v));
-    const double gain = std::pow (10.0, c.peakDbfs / 20.0) / peak;
-    for (auto* ch : { &audio.left, &audio.right })
-        for (float& v : *ch)
-            v = c.drive > 0 ? float (std::tanh (c.drive * v / peak) / std::tanh (c.drive) * peak * gain) : float (v * gain);
+    if (! master (audio, c.mastering))
+        setPeakLevel (audio, c);
+    lossyRoundTrip (audio, c.codec, c.codecKbps);
 }
 
 void writeWav (const std::string& path, const StereoAudio& audio)

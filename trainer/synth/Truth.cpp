@@ -91,7 +91,9 @@ nlohmann::json chainJson (const RenderChain& c)
              { "humDb", c.humDb }, { "peakDbfs", c.peakDbfs }, { "drive", c.drive }, { "fluidReverb", c.fluidReverb() },
              { "room", roomJson (c.room) }, { "mastering", masteringJson (c.mastering) },
              { "level", c.mastering.loudness ? "loudness" : "peak" },
-             { "ensembleSpreadMs", c.ensembleSpreadMs }, { "noteJitterMs", c.noteJitterMs } };
+             { "ensembleSpreadMs", c.ensembleSpreadMs }, { "noteJitterMs", c.noteJitterMs },
+             { "codec", c.codec == LossyCodec::none ? nlohmann::json (nullptr)
+                                                    : nlohmann::json { { "name", codecName (c.codec) }, { "kbps", c.codecKbps } } } };
 }
 
 nlohmann::json styleJson (const ConductorStyle& s)
