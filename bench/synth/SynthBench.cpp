@@ -1,4 +1,6 @@
 // Throughput of the synthetic data generator: one 60-s folder end to end, and each stage.
+#include "synth/Codec.h"
+#include "synth/Random.h"
 #include "synth/SynthData.h"
 
 #include "audio/MelSpectrogram.h"
@@ -77,8 +79,66 @@ void conduct (benchmark::State& state)
     }
 }
 
+/** 61 s of stereo noise, as a render before the clip is cut from it. */
+StereoAudio noise (int rate)
+{
+    Random rng (5);
+    StereoAudio a;
+    a.sampleRate = rate;
+    for (int i = 0; i < 61 * rate; ++i)
+        a.left.push_back (float (0.1 * rng.normal())), a.right.push_back (float (0.1 * rng.normal()));
+    return a;
+}
+
+/** The room's convolution of 61 s at 44.1 kHz in the longest hall of the first 40 rooms drawn. */
+void room (benchmark::State& state)
+{
+    Room hall;
+    for (uint64_t seed = 0; seed < 40; ++seed)
+        if (const Room r = drawRoom (mixSeed (seed)); r.rt60[0] > hall.rt60[0])
+            hall = r;
+    const StereoAudio input = noise (44100);
+    for (auto _ : state)
+    {
+        StereoAudio a = input;
+        applyRoom (a.left, a.right, hall, a.sampleRate);
+        benchmark::DoNotOptimize (a.left.data());
+    }
+    state.counters["rt60_low_s"] = hall.rt60[0];
+}
+
+/** The mastering of 60 s at 44.1 kHz with compressor, limiter and a loudness target (the limiter's refinement). */
+void mastering (benchmark::State& state)
+{
+    Mastering m;
+    m.compressor.active = true, m.compressor.ratio = 3;
+    m.limiter.active = true;
+    m.loudness = true, m.loudnessLufs = -14;
+    const StereoAudio input = noise (44100);
+    for (auto _ : state)
+    {
+        StereoAudio a = input;
+        benchmark::DoNotOptimize (master (a, m));
+    }
+}
+
+/** The lossy round trip of 60 s at 44.1 kHz (0 = MP3, 1 = AAC) at 128 kbit/s. */
+void codec (benchmark::State& state)
+{
+    const StereoAudio input = noise (44100);
+    for (auto _ : state)
+    {
+        StereoAudio a = input;
+        lossyRoundTrip (a, state.range (0) == 0 ? LossyCodec::mp3 : LossyCodec::aac, 128);
+        benchmark::DoNotOptimize (a.left.data());
+    }
+}
+
 } // namespace
 
+BENCHMARK (codec)->Arg (0)->Arg (1)->Unit (benchmark::kMillisecond)->Iterations (2);
+BENCHMARK (room)->Unit (benchmark::kMillisecond)->Iterations (3);
+BENCHMARK (mastering)->Unit (benchmark::kMillisecond)->Iterations (3);
 BENCHMARK (folder)->Unit (benchmark::kSecond)->Iterations (4);
 BENCHMARK (dataset)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (compose)->Unit (benchmark::kMillisecond);
