@@ -32,7 +32,7 @@ struct GenerateOptions
                                     ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
     BeatGrid beats; ///< the music's beats (and bars) from the mel's start (a DAW's tempo map, a beat file): a
                     ///< beat-phase model follows them; none = the model finds the beats
-    bool holdFraming = true; ///< one camera across the piece: each window's body kept at the size of all the motion
+    bool holdFraming = true; ///< one camera across the piece: each window's body kept at the width and height of all the motion
                              ///< before it (false: each window framed as the model draws it)
     bool bfloat16 = true; ///< the denoiser's stylization products in bfloat16 where the CPU multiplies it natively
                           ///< (nativeBfloat16): a conditional call ~20 % faster, the motion within ~1e-3 of

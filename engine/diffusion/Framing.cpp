@@ -19,14 +19,14 @@ torch::Tensor picture (const torch::Tensor& motion, const std::vector<float>& im
     return p.reshape ({ motion.size (0), motion.size (1), skeleton::numJoints, 2 });
 }
 
-/** The torso of the picture's joints: its centre over frames (B, 1, 1, 2) and its size (B), the rms distance of the
-    shoulders and hips from that centre. */
+/** The torso of the picture's joints: its centre over frames (B, 1, 1, 2) and its size (B, 2), the rms x and y
+    distances of the shoulders and hips from that centre. */
 std::pair<torch::Tensor, torch::Tensor> torso (const torch::Tensor& joints)
 {
     using namespace skeleton;
     const auto t = joints.index_select (2, torch::tensor ({ leftShoulder, rightShoulder, leftHip, rightHip }, torch::kInt64));
     auto centre = t.mean ({ 1, 2 }, true);
-    return { centre, (t - centre).pow (2).sum (-1).mean ({ 1, 2 }).sqrt() };
+    return { centre, (t - centre).pow (2).mean ({ 1, 2 }).sqrt() };
 }
 } // namespace
 
@@ -37,11 +37,12 @@ torch::Tensor torsoSize (const torch::Tensor& motion, const std::vector<float>& 
 
 torch::Tensor holdFraming (const torch::Tensor& x0, const torch::Tensor& size, const std::vector<float>& imageOffset)
 {
-    check (size.dim() == 1 && size.size (0) == x0.size (0), "framing: one size per sample needed, got " + c10::str (size.sizes()));
+    check (size.dim() == 2 && size.size (0) == x0.size (0) && size.size (1) == 2,
+           "framing: a width and a height per sample needed, got " + c10::str (size.sizes()));
     const auto joints = picture (x0, imageOffset);
     const auto [centre, current] = torso (joints);
     const auto scale = size.to (x0.dtype()) / current.clamp_min (1e-6);
-    const auto held = (joints - centre) * scale.view ({ -1, 1, 1, 1 }) + centre;
+    const auto held = (joints - centre) * scale.view ({ -1, 1, 1, 2 }) + centre;
     return x0 + (held - joints).reshape (x0.sizes());
 }
 

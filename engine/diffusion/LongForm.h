@@ -24,7 +24,7 @@ struct LongFormOptions
     int melMargin = 16;     ///< extra motion frames of mel context on each side of a window for the encoder
     int frames = 0;         ///< motion frames to reach (0 = all the mel covers); the mel beyond is context only
     uint64_t seed = 0;      ///< each window's noise comes from (seed, window start): reproducible per window
-    bool holdFraming = false; ///< each window after the first at the torso size of all motion before it (Framing.h)
+    bool holdFraming = false; ///< each window after the first at the torso width and height of all motion before it (Framing.h)
 
     /** Throws ictus::Error when the windowing is impossible. */
     void validate (int positionTable) const;

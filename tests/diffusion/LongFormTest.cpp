@@ -138,25 +138,28 @@ TEST (LongForm, APieceInEqualShorterWindowsJoinsWithoutSeams)
     EXPECT_LE (boundary, joinTolerance * inner);
 }
 
-TEST (LongForm, HeldFramingContinuesAPastAtItsOwnSizeWhereFreeFramingReturnsToTheModels)
+TEST (LongForm, HeldFramingContinuesAPastAtItsOwnWidthAndHeightWhereFreeFramingReturnsToTheModels)
 {
-    // a past of 4 s zoomed in by 30 % (as a different camera would show it), then 8 s more: held, the new motion
-    // keeps the past's size; free, the tiny model draws its bodies at the size it was trained on
+    // a past of 4 s zoomed in by 30 % across and 15 % up and down (as a camera above would show it), then 8 s more:
+    // held, the new motion keeps the past's width and height; free, the tiny model draws its bodies at the size it
+    // was trained on
     auto& t = trained();
     auto o = options();
     const auto mel = test::syntheticMel (12 * 90);
     auto past = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 4 * 90), {}, o);
     const auto modelSize = torsoSize (past.unsqueeze (0), {});
-    past = holdFraming (past.unsqueeze (0), modelSize * 1.3, {})[0];
+    past = holdFraming (past.unsqueeze (0), modelSize * torch::tensor ({ { 1.3f, 1.15f } }), {})[0];
     auto sizeAfterPast = [&] (bool hold) {
         o.holdFraming = hold;
         const auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, past, o);
-        return (torsoSize (x.narrow (0, past.size (0), x.size (0) - past.size (0)).unsqueeze (0), {}) / modelSize).item<double>();
+        return torsoSize (x.narrow (0, past.size (0), x.size (0) - past.size (0)).unsqueeze (0), {})[0] / modelSize[0];
     };
-    const double held = sizeAfterPast (true), free = sizeAfterPast (false);
-    std::printf ("[long-form] torso size after a past zoomed to 1.3: held %.3f, free %.3f (of the model's)\n", held, free);
-    EXPECT_NEAR (held, 1.3, 0.01);
-    EXPECT_LT (free, 1.2) << "the tiny model kept the past's size by itself: the test cannot tell held from free";
+    const auto held = sizeAfterPast (true), free = sizeAfterPast (false);
+    std::printf ("[long-form] torso width, height after a past zoomed to 1.3, 1.15: held %.3f, %.3f, free %.3f, %.3f (of the model's)\n",
+                 held[0].item<double>(), held[1].item<double>(), free[0].item<double>(), free[1].item<double>());
+    EXPECT_NEAR (held[0].item<double>(), 1.3, 0.01);
+    EXPECT_NEAR (held[1].item<double>(), 1.15, 0.01);
+    EXPECT_LT (free[0].item<double>(), 1.2) << "the tiny model kept the past's size by itself: the test cannot tell held from free";
 }
 
 TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
@@ -174,7 +177,9 @@ TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
         auto next = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), part, sofar, o);
         ASSERT_EQ (next.size (0), 30 * seconds);
         if (sofar.defined())
+        {
             EXPECT_TRUE (torch::equal (next.narrow (0, 0, sofar.size (0)), sofar)) << "the past was regenerated";
+        }
         sofar = next;
     }
     auto [boundary, inner] = boundaryAndInnerSteps (sofar, plan);

@@ -186,7 +186,9 @@ TEST (Sampler, WindowPlanCoversThePieceWithTheFewestEqualOverlappingWindows)
         EXPECT_EQ (plan[i].end - plan[i].start, 750) << i;
         EXPECT_EQ (plan[i].known, i == 0 ? 0 : 225) << i;
         if (i > 0)
+        {
             EXPECT_EQ (plan[i].start, plan[i - 1].end - 225) << i;
+        }
     }
     EXPECT_EQ (plan.back().end, 1800);
     int covered = 0;
