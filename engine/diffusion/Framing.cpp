@@ -20,13 +20,13 @@ torch::Tensor picture (const torch::Tensor& motion, const std::vector<float>& im
 }
 
 /** The torso of the picture's joints: its centre over frames (B, 1, 1, 2) and its size (B, 2), the rms x and y
-    distances of the shoulders and hips from that centre. */
+    distances of the shoulders and hips from each frame's own torso centre (so that the body's sway and bounce over
+    the window, which move the centre, do not count as size). */
 std::pair<torch::Tensor, torch::Tensor> torso (const torch::Tensor& joints)
 {
     using namespace skeleton;
     const auto t = joints.index_select (2, torch::tensor ({ leftShoulder, rightShoulder, leftHip, rightHip }, torch::kInt64));
-    auto centre = t.mean ({ 1, 2 }, true);
-    return { centre, (t - centre).pow (2).mean ({ 1, 2 }).sqrt() };
+    return { t.mean ({ 1, 2 }, true), (t - t.mean (2, true)).pow (2).mean ({ 1, 2 }).sqrt() };
 }
 } // namespace
 

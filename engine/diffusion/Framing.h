@@ -11,8 +11,8 @@ namespace ictus
 {
 
 /** The torso's width and height per sample (B, 2) of motion (B, T, 26) in model space: the root mean square x and y
-    distances of the shoulders and hips from their centre over all frames, in the picture's units divided by the
-    motion scale (width and height apart: a camera above or below foreshortens the height only).
+    distances of the shoulders and hips from each frame's torso centre, over all frames, in the picture's units
+    divided by the motion scale (width and height apart: a camera above or below foreshortens the height only).
     `imageOffset` (26 values, the model's motion mean / motion scale; empty = 0) turns model coordinates into those. */
 torch::Tensor torsoSize (const torch::Tensor& motion, const std::vector<float>& imageOffset);
 
