@@ -14,21 +14,7 @@ import sys
 
 import numpy as np
 
-
-def read_beats(path):
-    return np.array([float(l.split()[0]) for l in open(path) if l.strip() and not l.startswith("#")])
-
-
-def f_measure(ref, est, window=0.07):
-    i = j = hits = 0
-    while i < len(ref) and j < len(est):
-        if abs(ref[i] - est[j]) <= window:
-            hits, i, j = hits + 1, i + 1, j + 1
-        elif est[j] < ref[i]:
-            j += 1
-        else:
-            i += 1
-    return 0.0 if hits == 0 else 2 * hits / (len(ref) + len(est))
+from consistency import f_measure, read_beats  # the same F-measure (and beat files) as the consistency check
 
 
 def variations(ref):
@@ -62,7 +48,7 @@ def scores(ref, est):
     if len(ref) < 2 or len(est) < 2:
         return 0.0, 0.0, 0.0
     totals = [total_accuracy(r, est) for r in variations(ref) if len(r) >= 2]
-    return f_measure(ref, est), totals[0], max(totals)
+    return f_measure(ref, est, skip=5.0), totals[0], max(totals)
 
 
 def main(argv):
