@@ -33,7 +33,7 @@ std::vector<Run> leftRuns (const Score& score, const ConductorStyle& style, Rand
     {
         if (r.mode != LeftHand::rest && ! rng.chance (r.mode == LeftHand::mirror ? 0.9 : style.leftActivity))
             r.mode = LeftHand::rest;
-        r.aim = { rng.uniform (-0.16, 0.22), rng.uniform (-0.15, 0.0) };
+        r.aim = { rng.uniform (-0.2, 0.26), rng.uniform (-0.15, 0.0) };
     }
     return runs;
 }
