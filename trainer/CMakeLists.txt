@@ -4,9 +4,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
 endif()
 
 # What the subcommands share (progress, logs, signals): a library so the CLI tests can link it too.
-add_library(ictus_cli_support STATIC support/Progress.cpp support/Interrupt.cpp support/JsonLog.cpp)
+add_library(ictus_cli_support STATIC support/Progress.cpp support/Interrupt.cpp support/JsonLog.cpp support/Checks.cpp support/FfmpegLog.cpp)
 target_include_directories(ictus_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ictus_cli_support PUBLIC ictus_core nlohmann_json::nlohmann_json)
+target_link_libraries(ictus_cli_support PUBLIC ictus_core nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE PkgConfig::FFMPEG)
 ictus_warnings(ictus_cli_support)
 
 file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)

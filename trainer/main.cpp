@@ -1,21 +1,20 @@
 // ictus: train, evaluate, generate, import, make synthetic data. Every subcommand is a thin layer over the engine.
 #include "commands/Commands.h"
 #include "core/Error.h"
+#include "support/FfmpegLog.h"
 
 #include <cstdio>
 #include <exception>
 
-extern "C"
-{
-#include <libavutil/log.h>
-}
-
 int main (int argc, char** argv)
 {
     std::setvbuf (stdout, nullptr, _IOLBF, 0); // progress lines appear at once in logs, too
-    av_log_set_level (AV_LOG_ERROR);            // FFmpeg's warnings ("could not update timestamps ...") are not ours to print
     CLI::App app { "Ictus: music in, orchestral conductor motion out (Diffusion-Conductor)", "ictus" };
     app.require_subcommand (1);
+    app.fallthrough(); // --verbose may come after the command
+    bool verbose = false;
+    app.add_flag ("--verbose", verbose, "Every message of FFmpeg's decoders and encoders, warnings too (default: each kind of error once, with a count)");
+    ictus::cli::installFfmpegLog (&verbose);
     ictus::cli::addGenerateCommand (app);
     ictus::cli::addBeatsCommand (app);
     ictus::cli::addImportCommand (app);
@@ -27,6 +26,10 @@ int main (int argc, char** argv)
     ictus::cli::addTrainBeatsCommand (app);
     ictus::cli::addAttachBeatsCommand (app);
     ictus::cli::addEvaluateCommand (app);
+    struct Summary
+    {
+        ~Summary() { ictus::cli::printFfmpegLogSummary(); }
+    } summary; // each kind of FFmpeg message once, then how often it came
     try
     {
         app.parse (argc, argv);

@@ -1,5 +1,6 @@
 #include "data/WindowSampler.h"
 #include "core/Error.h"
+#include "core/Format.h"
 
 #include <cmath>
 #include <numeric>
@@ -54,7 +55,7 @@ WindowSampler::WindowSampler (const ConductorDataset& dataset, SamplerOptions op
             base.push_back ({ c, s, clipFrames });
     }
     if (base.empty())
-        throw Error (dataset.folder(), "no clip is as long as the window", std::to_string (options.windowSeconds) + " s or more",
+        throw Error (dataset.folder(), "no clip is as long as the window", formatNumber (options.windowSeconds) + " s or more",
                      "all " + std::to_string (dataset.size()) + " clips shorter");
 }
 

@@ -3,6 +3,7 @@
 #include "diffusion/Framing.h"
 
 #include "core/Error.h"
+#include "core/Format.h"
 #include "core/Threads.h"
 
 #include <ATen/CPUGeneratorImpl.h>
@@ -15,12 +16,12 @@ namespace ictus
 void SampleOptions::validate (int T) const
 {
     check (steps >= 1 && steps <= T, "sampler: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
-    check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0, "sampler: eta must be in [0, 1], got " + std::to_string (eta));
+    check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0, "sampler: eta must be in [0, 1], got " + formatNumber (eta, 6));
     check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
-           "sampler: guidance must be in [0, 20], got " + std::to_string (guidance));
+           "sampler: guidance must be in [0, 20], got " + formatNumber (guidance, 6));
     check (guidanceLow >= 0.0 && guidanceLow <= guidanceHigh && guidanceHigh <= 1.0,
-           "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + std::to_string (guidanceLow) + ", "
-               + std::to_string (guidanceHigh) + "]");
+           "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + formatNumber (guidanceLow, 6) + ", "
+               + formatNumber (guidanceHigh, 6) + "]");
 }
 
 torch::Generator seededGenerator (uint64_t seed)

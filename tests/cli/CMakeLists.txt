@@ -3,3 +3,6 @@ ictus_add_test(test_cli SOURCES CliTest.cpp CliTestSupport.cpp LIBS ictus_models
 ictus_link_torch(test_cli PRIVATE)
 target_compile_definitions(test_cli PRIVATE ICTUS_EXECUTABLE="$<TARGET_FILE:ictus>")
 add_dependencies(test_cli ictus)
+
+# What every command shares: progress lines, option checks, FFmpeg's messages (no torch: the CLI's support library).
+ictus_add_test(test_cli_support SOURCES ProgressTest.cpp FfmpegLogTest.cpp LIBS ictus_cli_support PkgConfig::FFMPEG)

@@ -93,6 +93,12 @@ TEST (Cli, BadInputGivesOneErrorLineAndNonZeroExit)
     expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --music-encoder " + dir + "/fake.ictus"), "");
     expectCleanError (runIctus ("train-contrastive --data " + dir + "/empty --out " + dir + "/m.ictus --device cuda"), "--device cuda");
     expectCleanError (runIctus ("frobnicate"), "frobnicate");
+    // Ranges and values as a person writes them, never the largest double in full or six zeros.
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --duration -1"), "--duration: must be 0 or more, got -1");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --steps 0"), "--steps: must be from 1 to 1000, got 0");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --eta 1.5"), "must be from 0 to 1, got 1.5");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --start x"), "must be a number, got 'x'");
+    expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --lr 0"), "--lr: must be positive, got 0");
     EXPECT_FALSE (fs::exists (dir + "/o"));
     EXPECT_FALSE (fs::exists (dir + "/m.ictus"));
 }
@@ -167,6 +173,11 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto part = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/part --steps 2 --start 1 --duration 1.5 --threads 1");
     ASSERT_EQ (part.exitCode, 0) << part.err;
     EXPECT_NE (part.out.find ("(45 frames, 1.5 s)"), std::string::npos) << part.out;
+    EXPECT_EQ (part.err.find ("warning"), std::string::npos) << "the excerpt lies within the audio: " << part.err;
+    const auto shortOne = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/short --steps 2 --start 1 --duration 10 --threads 1");
+    ASSERT_EQ (shortOne.exitCode, 0) << shortOne.err;
+    EXPECT_NE (shortOne.err.find ("ends at 3 s, before the 11 s asked for: only its 2 s from --start 1 are used"), std::string::npos) << shortOne.err;
+    EXPECT_EQ (std::count (shortOne.err.begin(), shortOne.err.end(), '\n'), 1 + std::count (part.err.begin(), part.err.end(), '\n')) << "one warning line";
     const auto raw = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/raw --steps 2 --start 1 --duration 1.5 --threads 1 --no-smooth --no-hold-limbs");
     ASSERT_EQ (raw.exitCode, 0) << raw.err;
     const auto shown = readNpyTensor (dir + "/part/clicks.npy"), sampled = readNpyTensor (dir + "/raw/clicks.npy");
@@ -386,7 +397,7 @@ TEST (Cli, BeatsWritesARecordingsBeatsAsABeatListLabelsATempoMapAndAPage)
     midi.read (magic, 4);
     EXPECT_EQ (std::string (magic, 4), "MThd");
     EXPECT_TRUE (std::filesystem::exists (dir + "/b/clicks.beats.html"));
-    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/c --start 30"), "no audio after --start");
+    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/c --start 30"), "the audio ends before --start 30 s");
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

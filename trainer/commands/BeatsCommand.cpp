@@ -5,9 +5,11 @@
 #include "api/Conductor.h"
 #include "audio/MelSpectrogram.h"
 #include "core/Error.h"
+#include "core/Format.h"
 #include "core/Threads.h"
 #include "data/BeatFile.h"
 #include "BeatExporter.h"
+#include "support/Checks.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -65,7 +67,8 @@ void runBeats (const BeatsArgs& args)
         throw Error (args.model.empty() ? defaultModelPath() : args.model, "this model does not find beats", "a model with a beat network (as the bundled one)", conductor->modelId());
     const auto samples = loadExcerptForMel (args.audio, args.start, args.duration);
     if (melFrameCount (samples.size()) < 1)
-        throw Error (args.audio, "no audio after --start", "--start below the length of the audio", "--start " + std::to_string (args.start) + " s");
+        throw Error (args.audio, "no beats to find: the audio ends before --start " + formatNumber (args.start) + " s");
+    warnIfAudioEndsEarly (args.audio, args.start, args.duration, samples.size() / double (layout::sampleRate));
     const auto grid = shiftedBeats (conductor->followedBeats (melSpectrogram (samples), {}), args.start, 0.0);
     if (grid.seconds.size() < 2)
         throw Error (args.audio, "fewer than two beats found", "music with a beat", std::to_string (grid.seconds.size()) + " beats");
@@ -92,10 +95,10 @@ void addBeatsCommand (CLI::App& app)
     command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
     command->add_option ("--out", args->out, "Folder to write NAME.beats.txt, NAME.labels.txt and NAME.tempo.mid to")->required();
     command->add_option ("--model", args->model, "A model with a beat network (default: the bundled model)");
-    command->add_option ("--start", args->start, "Start of the excerpt in seconds (the files keep the audio's own times)")->check (CLI::NonNegativeNumber);
-    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--start", args->start, "Start of the excerpt in seconds (the files keep the audio's own times)")->check (nonNegative());
+    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (nonNegative());
     command->add_flag ("--report", args->report, "Also write NAME.beats.html: the beats and the tempo over the waveform");
-    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
     command->callback ([args] { runBeats (*args); });
 }
 

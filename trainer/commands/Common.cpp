@@ -1,8 +1,10 @@
 #include "commands/Commands.h"
 #include "api/Conductor.h"
 #include "core/Error.h"
+#include "core/Format.h"
 #include "core/Threads.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <unistd.h>
 
@@ -29,6 +31,13 @@ std::string defaultModelPath()
         if (fs::exists (c, ec))
             return fs::weakly_canonical (c).string();
     return (fs::path (ICTUS_SOURCE_DIR) / "resources/models/default.ictus").string();
+}
+
+void warnIfAudioEndsEarly (const std::string& path, double start, double asked, double got)
+{
+    if (asked > 0.0 && got < asked - 0.05)
+        std::fprintf (stderr, "warning: %s ends at %s s, before the %s s asked for: only its %s s from --start %s are used\n", path.c_str(),
+                      formatNumber (start + got, 1).c_str(), formatNumber (start + asked, 1).c_str(), formatNumber (got, 1).c_str(), formatNumber (start).c_str());
 }
 
 std::unique_ptr<Conductor> loadConductor (const std::string& given)

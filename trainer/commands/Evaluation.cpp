@@ -111,14 +111,14 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
     const auto checkpoint = loadCheckpoint (path);
     SystemResult r;
     r.name = fs::path (path).stem().string() + " (" + checkpoint.kind + ")";
-    Progress progress ("generate " + fs::path (path).filename().string(), int64_t (e.mels.size()), "clips");
+    Progress progress ("generate " + fs::path (path).filename().string(), double (e.mels.size()), { "clips" });
     if (checkpoint.kind == "m2sgan")
     {
         M2SGanGenerator generator;
         loadModule (*generator, checkpoint);
         PieceGeneration options;
         options.faithful = s.protocol == "paper";
-        for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
+        for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (double (i)))
         {
             options.seed = s.seed + i;
             const auto mel = torch::from_blob (const_cast<float*> (e.mels[i].values.data()), { e.mels[i].frames, 128 });
@@ -138,7 +138,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         options.overlapFrames = s.overlap;
         r.metrics["guidance"] = options.guidance;
         std::tie (options.guidanceLow, options.guidanceHigh) = s.guidanceInterval;
-        for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (int64_t (i)))
+        for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (double (i)))
         {
             options.seed = s.seed + i;
             options.beats = s.conditionOnTruth ? e.truthBeats[i] : BeatGrid {};

@@ -4,6 +4,7 @@
 #include "audio/MelSpectrogram.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "core/Format.h"
 #include "core/Threads.h"
 #include "data/BeatFile.h"
 #include "data/Presentation.h"
@@ -11,6 +12,7 @@
 #include "GltfExporter.h"
 #include "RawExporter.h"
 #include "VideoExporter.h"
+#include "support/Checks.h"
 #include "support/Progress.h"
 
 #include <cmath>
@@ -44,15 +46,16 @@ MelFrames melOfExcerpt (const GenerateArgs& args)
 {
     const auto y = loadExcerptForMel (args.audio, args.start, args.duration);
     if (melFrameCount (y.size()) < 1)
-        throw Error (args.audio, "nothing to conduct after --start", "--start below the length of the audio",
-                     "--start " + std::to_string (args.start) + " s leaves " + std::to_string (y.size() / double (layout::sampleRate)) + " s");
+        throw Error (args.audio, "nothing to conduct: the audio ends before --start " + formatNumber (args.start) + " s");
+    warnIfAudioEndsEarly (args.audio, args.start, args.duration, y.size() / double (layout::sampleRate));
     return melSpectrogram (y);
 }
 
 Motion generateMotion (Conductor& conductor, const MelFrames& mel, const GenerateArgs& args)
 {
-    Progress progress ("generating", 1000, "permille");
-    auto motion = conductor.generate (mel, args.options, [&] (double f) { progress.update (int64_t (f * 1000)); });
+    const double seconds = mel.frames / double (layout::melFps);
+    Progress progress ("generating", seconds, { "s of music", 1 });
+    auto motion = conductor.generate (mel, args.options, [&] (double f) { progress.update (f * seconds); });
     progress.finish();
     return presentMotion (motion, args.presentation);
 }
@@ -94,9 +97,9 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
         options.title = fs::path (args.audio).filename().string();
         if (args.beatFlash) // the beats conducted (given or found by the model), else the reference tracker's
             options.beatTimes = followed.empty() ? musicBeats (mel).seconds : followed;
-        Progress progress ("video", 1000, "permille");
+        Progress progress ("video", double (motion.frames), { "frames" });
         ExportControl control;
-        control.progress = [&] (double f) { progress.update (int64_t (f * 1000)); };
+        control.progress = [&] (double f) { progress.update (f * motion.frames); };
         exportVideoWithAudioFile (stem + ".mp4", motion, args.audio, options, control, args.start); // the music re-read as encoded
         progress.finish();
         std::printf ("wrote %s.mp4", stem.c_str());
@@ -115,7 +118,7 @@ void useBeatFile (GenerateArgs& args, const Conductor& conductor)
         throw Error (args.beats, "this model does not follow beats, so --beats would change nothing", "a model trained with --beat-phase or --bar-phase (as the bundled one)", conductor.modelId());
     args.options.beats = shiftedBeats (readBeatFile (args.beats), -args.start, -1.0);
     if (args.options.beats.seconds.size() < 2)
-        throw Error (args.beats, "fewer than two beats after --start", "beats after " + std::to_string (args.start) + " s", std::to_string (args.options.beats.seconds.size()));
+        throw Error (args.beats, "fewer than two beats after --start", "beats after " + formatNumber (args.start) + " s", std::to_string (args.options.beats.seconds.size()));
     std::printf ("following %zu beats of %s%s\n", args.options.beats.seconds.size(), args.beats.c_str(), args.options.beats.hasBars() ? " and their bars" : " (the bars found by the model)");
 }
 
@@ -142,26 +145,26 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
     command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
     command->add_option ("--out", args->out, "Folder to write the results to")->required();
-    command->add_option ("--steps", args->options.steps, "DDIM steps (1..1000)")->check (CLI::Range (1, 1000))->capture_default_str();
-    command->add_option ("--guidance-interval", args->guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")->check (CLI::Range (0.0f, 1.0f));
+    command->add_option ("--steps", args->options.steps, "DDIM steps (1..1000)")->check (between (1, 1000))->capture_default_str();
+    command->add_option ("--guidance-interval", args->guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")->check (between (0.0f, 1.0f));
     command->add_option ("--guidance", args->options.guidance, "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the bundled one, else 1)");
-    command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
+    command->add_option ("--eta", args->options.eta, "DDIM eta (0 = deterministic)")->check (between (0.0, 1.0))->capture_default_str();
     command->add_option ("--seed", args->options.seed, "Random seed")->capture_default_str();
-    command->add_option ("--overlap", args->options.overlapFrames, "Motion frames each window shares with the one before (0 = a quarter of the window)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--overlap", args->options.overlapFrames, "Motion frames each window shares with the one before (0 = a quarter of the window)")->check (nonNegative());
     command->add_flag ("!--free-framing", args->options.holdFraming, "Frame each window as the model draws it (default: one camera across the piece, each window's body at the size of all the motion before it)");
     command->add_flag ("!--float32", args->options.bfloat16, "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 where the CPU does them natively, ~20 % faster)");
     command->add_option ("--beats", args->beats, "Follow these beats instead of finding them: one per line, seconds from the audio's start and optionally the beat's place in its bar (\"12.48 1\": a downbeat); Audacity label exports too")->check (CLI::ExistingFile);
-    command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (CLI::NonNegativeNumber);
-    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--start", args->start, "Start of the excerpt in seconds")->check (nonNegative());
+    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (nonNegative());
     command->add_flag ("--smooth,!--no-smooth", args->presentation.smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
     command->add_flag ("--hold-limbs,!--no-hold-limbs", args->presentation.holdLimbs, "Arms and face at their mean lengths in every frame (after smoothing), as the glTF's rigid rig shows them (on by default)");
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
     command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML report with both beat consistencies");
     command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video (the beats the model follows, given or found; the beat tracker's for a model without beat phase)");
-    command->add_option ("--width", args->width, "Video width")->check (CLI::Range (16, 7680));
-    command->add_option ("--height", args->height, "Video height")->check (CLI::Range (16, 4320));
-    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--width", args->width, "Video width")->check (between (16, 7680));
+    command->add_option ("--height", args->height, "Video height")->check (between (16, 4320));
+    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
     command->callback ([args, command]
     {
         args->guidanceGiven = command->count ("--guidance") > 0;

@@ -55,7 +55,7 @@ nlohmann::json fgdFloor (const OtherClips& others, const std::vector<torch::Tens
     if (draws <= 0 || others.size() < n || n < 2)
         return nullptr;
     std::vector<torch::Tensor> pool;
-    Progress progress ("FGD floor: features of other clips", others.size(), "clips");
+    Progress progress ("FGD floor: features of other clips", double (others.size()), { "clips" });
     for (int i = 0; i < others.size(); progress.update (++i))
         pool.push_back (feature (others.motion (i)));
     progress.finish();

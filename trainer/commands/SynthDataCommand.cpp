@@ -1,5 +1,6 @@
 // `ictus synth-data`: a synthetic dataset in ConductorMotion100's layout (procedural music and conductor).
 #include "commands/Commands.h"
+#include "support/Checks.h"
 #include "support/Progress.h"
 #include "synth/SynthData.h"
 
@@ -14,7 +15,7 @@ namespace
 void runSynthData (synth::SynthOptions options)
 {
     const auto counts = synth::splitCounts (options.hours);
-    Progress progress ("synth-data", counts[0] + counts[1] + counts[2], "folders");
+    Progress progress ("synth-data", double (counts[0] + counts[1] + counts[2]), { "clips" });
     std::mutex lock;
     options.progress = [&] (const synth::SynthProgress& p) {
         std::lock_guard<std::mutex> guard (lock);
@@ -32,9 +33,9 @@ void addSynthDataCommand (CLI::App& app)
     auto* command = app.add_subcommand ("synth-data", "Write a synthetic dataset in ConductorMotion100's layout (procedural orchestra and conductor)");
     auto options = std::make_shared<synth::SynthOptions>();
     command->add_option ("--out", options->outDir, "Dataset root to write (train/ val/ test/)")->required();
-    command->add_option ("--hours", options->hours, "Hours of data (one 60 s folder per minute, 90/5/5 split)")->check (CLI::PositiveNumber)->capture_default_str();
+    command->add_option ("--hours", options->hours, "Hours of data (one 60 s folder per minute, 90/5/5 split)")->check (positive())->capture_default_str();
     command->add_option ("--seed", options->seed, "Seed: the dataset is a function of it")->capture_default_str();
-    command->add_option ("--threads", options->threads, "Worker threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    command->add_option ("--threads", options->threads, "Worker threads (0 = all cores)")->check (nonNegative());
     command->add_flag ("--audio", options->keepAudio, "Also write each folder's rendered audio (audio.wav)");
     command->add_option ("--soundfont", options->soundFonts,
                          "General MIDI soundfont (.sf2/.sf3); give it several times to draw one per clip (default: those of "

@@ -6,6 +6,7 @@
 #include "diffusion/FeatureCache.h"
 #include "metrics/BeatPhase.h"
 #include "models/MotionEncoder.h"
+#include "support/Checks.h"
 
 #include <chrono>
 #include <cstdio>
@@ -242,8 +243,8 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_option ("--heads", args->denoiser.heads, "Attention heads")->capture_default_str();
     command->add_option ("--positions", args->denoiser.numFrames, "Rows of the position table (longest window)")->capture_default_str();
     command->add_option ("--local-kernel", args->denoiser.localKernel, "Frames of a temporal convolution after each layer (odd; 0 = none, as the reference)")->capture_default_str();
-    command->add_option ("--context-frames", args->denoiser.contextFrames, "Train with up to this many leading frames of each window given clean (not in the reference): long pieces then continue each window from the last (0 = none)")->check (CLI::NonNegativeNumber)->capture_default_str();
-    command->add_option ("--context-dropout", args->step.contextDropout, "With --context-frames: the share of windows trained with none given (a piece's first)")->check (CLI::Range (0.0, 1.0))->capture_default_str();
+    command->add_option ("--context-frames", args->denoiser.contextFrames, "Train with up to this many leading frames of each window given clean (not in the reference): long pieces then continue each window from the last (0 = none)")->check (nonNegative())->capture_default_str();
+    command->add_option ("--context-dropout", args->step.contextDropout, "With --context-frames: the share of windows trained with none given (a piece's first)")->check (between (0.0, 1.0))->capture_default_str();
     command->add_option ("--init", args->init, "Start the denoiser from this diffusion model's weights, sizes, condition and motion normalization (new context weights start at zero)")->check (CLI::ExistingFile);
     command->add_option ("--guidance-dropout", args->step.switches.conditionDropout, "Rate of condition dropout (whole samples; per frame under B4)")->capture_default_str();
     command->add_option ("--w-rec", args->step.weights.reconstruction, "Weight of the x0 MSE")->capture_default_str();

@@ -2,6 +2,7 @@
 #include "commands/TrainingState.h"
 #include "core/Error.h"
 #include "core/Threads.h"
+#include "support/Checks.h"
 #include "support/Interrupt.h"
 #include "support/JsonLog.h"
 #include "support/Progress.h"
@@ -187,7 +188,7 @@ void logStep (Run& run, const std::map<std::string, double>& terms, double secon
     run.loader->resetWaitStats();
     char status[96];
     std::snprintf (status, sizeof status, "loss %.5f wait %.0f%%", terms.at ("loss"), wait.waitFraction() * 100.0);
-    progress.update (run.step, status);
+    progress.update (double (run.step), status);
 }
 
 void setUp (Run& run)
@@ -223,25 +224,25 @@ void addTrainingOptions (CLI::App& c, TrainingArgs& a)
     c.add_option ("--data", a.data, "Dataset root in ConductorMotion100 layout (train/, val/)")->required()->check (CLI::ExistingDirectory);
     c.add_option ("--out", a.out, "The checkpoint to write (also the periodic and resume checkpoint)")->required();
     c.add_flag ("--resume", a.resume, "Continue the run saved in --out exactly where it stopped");
-    c.add_option ("--batch", a.batch, "Batch size")->check (CLI::PositiveNumber)->capture_default_str();
-    c.add_option ("--lr", a.lr, "Adam learning rate")->check (CLI::PositiveNumber)->capture_default_str();
+    c.add_option ("--batch", a.batch, "Batch size")->check (positive())->capture_default_str();
+    c.add_option ("--lr", a.lr, "Adam learning rate")->check (positive())->capture_default_str();
     c.add_option ("--lr-decay-from", a.lrDecayFrom, "Step after which the learning rate falls linearly to --lr-final at the last step (default: constant)")
-        ->check (CLI::NonNegativeNumber);
-    c.add_option ("--lr-final", a.lrFinal, "The learning rate of the last step with --lr-decay-from")->check (CLI::NonNegativeNumber)->capture_default_str();
-    c.add_option ("--steps", a.steps, "Optimizer steps (0: use --epochs)")->check (CLI::NonNegativeNumber);
-    c.add_option ("--epochs", a.epochs, "Epochs (when --steps is 0)")->check (CLI::NonNegativeNumber);
-    c.add_option ("--window", a.windowSeconds, "Training window in seconds")->check (CLI::PositiveNumber)->capture_default_str();
+        ->check (nonNegative());
+    c.add_option ("--lr-final", a.lrFinal, "The learning rate of the last step with --lr-decay-from")->check (nonNegative())->capture_default_str();
+    c.add_option ("--steps", a.steps, "Optimizer steps (0: use --epochs)")->check (nonNegative());
+    c.add_option ("--epochs", a.epochs, "Epochs (when --steps is 0)")->check (nonNegative());
+    c.add_option ("--window", a.windowSeconds, "Training window in seconds")->check (positive())->capture_default_str();
     c.add_option ("--clip", a.clip, "Gradient-norm clipping")->capture_default_str();
-    c.add_option ("--ema", a.ema, "EMA decay of the weights (0 = off, e.g. 0.999)")->check (CLI::Range (0.0, 0.99999));
-    c.add_option ("--checkpoint-every", a.checkpointEvery, "Steps between checkpoints")->check (CLI::PositiveNumber)->capture_default_str();
+    c.add_option ("--ema", a.ema, "EMA decay of the weights (0 = off, e.g. 0.999)")->check (between (0.0, 0.99999));
+    c.add_option ("--checkpoint-every", a.checkpointEvery, "Steps between checkpoints")->check (positive())->capture_default_str();
     c.add_option ("--keep-every", a.keepEvery, "Also keep the checkpoint of every multiple of this step, as OUT.stepN.ictus, to choose a step by its results")
-        ->check (CLI::NonNegativeNumber);
-    c.add_option ("--val-every", a.valEvery, "Steps between validation passes")->check (CLI::PositiveNumber)->capture_default_str();
-    c.add_option ("--val-batches", a.valBatches, "Batches per validation pass")->check (CLI::PositiveNumber)->capture_default_str();
-    c.add_option ("--log-every", a.logEvery, "Steps between log lines")->check (CLI::PositiveNumber)->capture_default_str();
+        ->check (nonNegative());
+    c.add_option ("--val-every", a.valEvery, "Steps between validation passes")->check (positive())->capture_default_str();
+    c.add_option ("--val-batches", a.valBatches, "Batches per validation pass")->check (positive())->capture_default_str();
+    c.add_option ("--log-every", a.logEvery, "Steps between log lines")->check (positive())->capture_default_str();
     c.add_option ("--seed", a.seed, "Seed of the data order and the noise")->capture_default_str();
-    c.add_option ("--workers", a.workers, "Data loading threads")->check (CLI::PositiveNumber)->capture_default_str();
-    c.add_option ("--threads", a.threads, "libtorch intra-op threads (0 = all cores)")->check (CLI::NonNegativeNumber);
+    c.add_option ("--workers", a.workers, "Data loading threads")->check (positive())->capture_default_str();
+    c.add_option ("--threads", a.threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
     c.add_option ("--device", a.device, "cpu or cuda")->check (CLI::IsMember ({ "cpu", "cuda" }))->capture_default_str();
 }
 
@@ -250,7 +251,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
     Run run { task, args };
     setUp (run);
     installInterruptHandlers();
-    Progress progress ("train", run.total, "steps");
+    Progress progress ("train", double (run.total), { "steps" });
     auto params = task.trainableParameters();
     auto last = Clock::now();
     ScopedBlasThreading blasFirst; // measured: diffusion steps 0.77 -> 2.0 per s, contrastive 0.52 -> 0.61

@@ -1,9 +1,16 @@
 #include "support/Progress.h"
 
+#include <algorithm>
 #include <unistd.h>
 
 namespace ictus::cli
 {
+
+namespace
+{
+/** An ETA is only shown once the rate means something: a second of work and 1 % of the task behind it. */
+constexpr double etaMinSeconds = 1.0, etaMinFraction = 0.01;
+} // namespace
 
 std::string formatDuration (double seconds)
 {
@@ -17,23 +24,51 @@ std::string formatDuration (double seconds)
     return text;
 }
 
-Progress::Progress (std::string labelIn, int64_t totalIn, std::string unitIn, std::FILE* outIn)
-    : label (std::move (labelIn)), unit (std::move (unitIn)), total (totalIn), out (outIn),
+Progress::Progress (std::string labelIn, double totalIn, ProgressUnit unitIn, std::FILE* outIn)
+    : label (std::move (labelIn)), total (totalIn), unit (std::move (unitIn)), out (outIn),
       terminal (::isatty (::fileno (outIn)) != 0)
 {
 }
 
-void Progress::update (int64_t done, const std::string& status)
+std::string Progress::amount (double value) const
+{
+    char text[48];
+    std::snprintf (text, sizeof text, "%.*f", unit.decimals, value);
+    return text;
+}
+
+std::string Progress::describe (double done, double elapsed, const std::string& status, bool final) const
+{
+    const double worked = done - rateStartDone;
+    const double rate = elapsed > 0 ? worked / elapsed : 0.0;
+    std::string line = label + ": " + amount (done) + " / " + amount (total) + " " + unit.name;
+    if (total > 0 && ! final)
+        line += " (" + std::to_string (int (100.0 * done / total)) + "%)";
+    line += final ? " in " + formatDuration (elapsed) : ", " + formatDuration (elapsed) + " elapsed";
+    if (elapsed > 0 && worked > 0)
+    {
+        char text[64];
+        std::snprintf (text, sizeof text, ", %.*f %s/s", std::max (unit.decimals, rate < 10 ? 1 : 0), rate, unit.name.c_str());
+        line += text;
+    }
+    if (! final && rate > 0 && elapsed >= etaMinSeconds && total > 0 && worked >= etaMinFraction * total)
+        line += ", ETA " + formatDuration (std::max (0.0, total - done) / rate);
+    if (! status.empty())
+        line += ", " + status;
+    return line;
+}
+
+void Progress::update (double done, const std::string& status)
 {
     if (finished)
         return;
     lastDone = done;
     if (startDone < 0)
-        startDone = done, start = Clock::now();
+        startDone = done, rateStartDone = done, start = Clock::now();
     const auto now = Clock::now();
-    const auto interval = terminal ? std::chrono::milliseconds (200) : std::chrono::milliseconds (10000);
-    if (now - lastDraw < interval && done < total)
-        return;
+    const auto interval = terminal ? std::chrono::milliseconds (200) : plainInterval;
+    if (now - lastDraw < interval || (! terminal && done >= total))
+        return; // the end is finish()'s to write, once
     lastDraw = now;
     draw (done, status, false);
 }
@@ -42,33 +77,20 @@ void Progress::finish (const std::string& status)
 {
     if (finished)
         return;
+    if (startDone < 0)
+        startDone = 0, rateStartDone = 0;
     draw (lastDone > 0 ? lastDone : total, status, true);
     finished = true;
 }
 
-void Progress::draw (int64_t done, const std::string& status, bool final)
+void Progress::draw (double done, const std::string& status, bool final)
 {
     const double elapsed = std::chrono::duration<double> (Clock::now() - start).count();
-    const double rate = elapsed > 0 ? double (done - std::max<int64_t> (startDone, 0)) / elapsed : 0.0;
-    const double eta = rate > 0 ? double (total - done) / rate : 0.0;
-    const double fraction = total > 0 ? double (done) / double (total) : 1.0;
-    char line[512];
+    const auto line = describe (done, elapsed, status, final);
     if (terminal)
-    {
-        const int width = 28, filled = int (fraction * width);
-        std::string bar = std::string (std::size_t (filled), '#') + std::string (std::size_t (width - filled), '.');
-        std::snprintf (line, sizeof line, "\r%s [%s] %lld/%lld %.2f %s/s ETA %s %s\033[K", label.c_str(), bar.c_str(),
-                       (long long) done, (long long) total, rate, unit.c_str(), formatDuration (eta).c_str(), status.c_str());
-        std::fputs (line, out);
-        if (final)
-            std::fputc ('\n', out);
-    }
+        std::fprintf (out, "\r%s\033[K%s", line.c_str(), final ? "\n" : "");
     else
-    {
-        std::snprintf (line, sizeof line, "%s: %lld/%lld (%.0f%%) %.2f %s/s ETA %s %s\n", label.c_str(), (long long) done,
-                       (long long) total, fraction * 100.0, rate, unit.c_str(), formatDuration (eta).c_str(), status.c_str());
-        std::fputs (line, out);
-    }
+        std::fprintf (out, "%s\n", line.c_str());
     std::fflush (out);
 }
 

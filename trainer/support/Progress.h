@@ -8,33 +8,51 @@
 namespace ictus::cli
 {
 
-/** Shows a long task's progress: a bar with rate and ETA on a terminal, plain periodic lines otherwise (CI, logs). */
+/** The units a task is counted in: "s of music" with one decimal, "steps", "clips". */
+struct ProgressUnit
+{
+    std::string name;  ///< after the amounts: "12.0 / 60.0 s of music", "120 / 5000 steps"
+    int decimals = 0;  ///< decimals of the amounts and of the rate
+};
+
+/** Shows a long task's progress in the units of the work: elapsed time, a rate and, once it can be estimated, an
+    ETA; one line redrawn on a terminal, plain lines every 10 s otherwise (CI, logs); the end is written once. */
 class Progress
 {
 public:
-    /** A task of `total` units named `label`; `unit` names the units in the rate ("steps", "files"). */
-    Progress (std::string label, int64_t total, std::string unit, std::FILE* out = stderr);
+    /** A task of `total` units named `label`. */
+    Progress (std::string label, double total, ProgressUnit unit, std::FILE* out = stderr);
 
     /** Reports that `done` units are finished, with an optional short status ("loss 0.0123"). */
-    void update (int64_t done, const std::string& status = {});
+    void update (double done, const std::string& status = {});
 
-    /** Ends the bar at the last reported count (a final line); further updates are ignored. */
+    /** Writes the final line (the amount done, the time it took, the rate); further updates are ignored. */
     void finish (const std::string& status = {});
 
-    /** Whether the output is a terminal (bar) or not (plain lines). */
+    /** Whether the output is a terminal (one redrawn line) or not (plain lines). */
     bool isTerminal() const { return terminal; }
+
+    /** Forces plain lines with the given interval between them (tests; a terminal's output stays redrawn). */
+    void setPlainInterval (std::chrono::milliseconds interval) { plainInterval = interval; }
+
+    /** The line a draw writes, without the terminal's control characters (what the user reads). */
+    std::string describe (double done, double elapsedSeconds, const std::string& status, bool final) const;
 
 private:
     using Clock = std::chrono::steady_clock;
-    void draw (int64_t done, const std::string& status, bool final);
+    void draw (double done, const std::string& status, bool final);
+    std::string amount (double value) const;
 
-    std::string label, unit;
-    int64_t total;
+    std::string label;
+    double total;
+    ProgressUnit unit;
     std::FILE* out;
     bool terminal;
     bool finished = false;
+    std::chrono::milliseconds plainInterval { 10000 };
     Clock::time_point start = Clock::now(), lastDraw {};
-    int64_t startDone = -1, lastDone = 0;
+    double startDone = -1, lastDone = 0;
+    double rateStartDone = 0; ///< progress at `start`: what was done before (a resumed run) does not count in the rate
 };
 
 /** Formats seconds as "1h02m", "3m05s" or "12.3s". */
