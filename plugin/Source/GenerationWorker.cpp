@@ -99,11 +99,11 @@ void GenerationWorker::applySettings (const GenerationSettings& s)
     notify();
 }
 
-void GenerationWorker::setMotion (Motion m)
+void GenerationWorker::setMotion (Motion m, BeatGrid followed)
 {
     auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // outside the lock
     std::lock_guard<std::mutex> guard (lock);
-    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::make_shared<const BeatGrid>()); // beats unknown
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::make_shared<const BeatGrid> (std::move (followed)));
     if (settingsSource)
         settings = settingsSource(); // the motion belongs to the parameters as they are now, not as last polled
     usedSettings = settings;
@@ -135,6 +135,12 @@ std::shared_ptr<const BeatGrid> GenerationWorker::followedBeats() const
 {
     std::lock_guard<std::mutex> guard (lock);
     return beats;
+}
+
+std::pair<std::shared_ptr<const Motion>, std::shared_ptr<const BeatGrid>> GenerationWorker::motionAndBeats() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return { current, beats };
 }
 
 WorkerStatus GenerationWorker::status() const

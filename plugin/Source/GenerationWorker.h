@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 
 namespace ictus
 {
@@ -50,8 +51,9 @@ public:
     /** Where the worker reads the settings before each step (the plugin's parameters); set before start(). */
     void setSettingsSource (std::function<GenerationSettings()> source) { settingsSource = std::move (source); }
 
-    /** Replaces the motion (restored state), made with the settings the source gives now; generation continues after it. */
-    void setMotion (Motion motion);
+    /** Replaces the motion (restored state) and the beats it follows (empty: unknown), made with the settings the
+        source gives now; generation continues after it. */
+    void setMotion (Motion motion, BeatGrid followed = {});
 
     /** Drops the motion so that everything is generated again. */
     void regenerateAll();
@@ -64,8 +66,11 @@ public:
     std::shared_ptr<const Motion> presentedMotion() const;
 
     /** The beats and bars that motion follows, published with it (never null; empty when its generator follows
-        none, or for a restored motion until it is generated again). Not for the audio thread. */
+        none, or for a motion restored without them until it is generated again). Not for the audio thread. */
     std::shared_ptr<const BeatGrid> followedBeats() const;
+
+    /** The motion and the beats it follows, read together (what the host project saves). */
+    std::pair<std::shared_ptr<const Motion>, std::shared_ptr<const BeatGrid>> motionAndBeats() const;
 
     /** The status now. */
     WorkerStatus status() const;

@@ -225,7 +225,9 @@ void IctusProcessor::getStateInformation (juce::MemoryBlock& destData)
         std::lock_guard<std::mutex> guard (messageLock);
         s.instanceId = instanceId;
     }
-    s.motion = *generation.motion();
+    const auto [motion, beats] = generation.motionAndBeats();
+    s.motion = *motion;
+    s.beats = *beats; // so that a reopened project shows and exports the beats its motion follows
     destData = s.write();
 }
 
@@ -251,7 +253,7 @@ void IctusProcessor::applyState (PluginState& s)
         lastStateMessage = {};
     }
     generation.setSettings (settings());
-    generation.setMotion (std::move (s.motion));
+    generation.setMotion (std::move (s.motion), std::move (s.beats));
     const auto file = cacheFile();
     if (captured.end() == 0 && file.existsAsFile())
         captured.load (file);

@@ -26,6 +26,15 @@ static juce::ValueTree toTree (const PluginState& s)
     tree.setProperty ("instanceId", s.instanceId, nullptr);
     tree.setProperty ("motionFrames", s.motion.frames, nullptr);
     tree.setProperty ("motion", juce::var (juce::MemoryBlock (s.motion.xy.data(), s.motion.xy.size() * sizeof (float))), nullptr);
+    if (! s.beats.seconds.empty())
+    {
+        tree.setProperty ("beatSeconds", juce::var (juce::MemoryBlock (s.beats.seconds.data(), s.beats.seconds.size() * sizeof (double))), nullptr);
+        if (s.beats.hasBars())
+        {
+            tree.setProperty ("beatIndexInBar", juce::var (juce::MemoryBlock (s.beats.indexInBar.data(), s.beats.indexInBar.size() * sizeof (int))), nullptr);
+            tree.setProperty ("beatsPerBar", juce::var (juce::MemoryBlock (s.beats.beatsPerBar.data(), s.beats.beatsPerBar.size() * sizeof (int))), nullptr);
+        }
+    }
     if (s.parameters.isValid())
         tree.addChild (s.parameters.createCopy(), -1, nullptr);
     return tree;
@@ -68,6 +77,39 @@ static bool readMotion (const juce::ValueTree& tree, Motion& motion, juce::Strin
     return true;
 }
 
+/** One binary property as values of T: false when present but not a whole number of them. */
+template <typename T>
+static bool readValues (const juce::ValueTree& tree, const char* name, std::vector<T>& values)
+{
+    values.clear();
+    const auto* block = tree.getProperty (name).getBinaryData();
+    if (block == nullptr)
+        return ! tree.hasProperty (name);
+    if (block->getSize() % sizeof (T) != 0)
+        return false;
+    values.resize (block->getSize() / sizeof (T));
+    std::memcpy (values.data(), block->getData(), block->getSize());
+    return true;
+}
+
+static bool readBeats (const juce::ValueTree& tree, BeatGrid& beats, juce::String& error)
+{
+    if (! readValues (tree, "beatSeconds", beats.seconds) || ! readValues (tree, "beatIndexInBar", beats.indexInBar)
+        || ! readValues (tree, "beatsPerBar", beats.beatsPerBar))
+        return fail (error, "the beats are not whole numbers of values");
+    for (size_t i = 0; i < beats.seconds.size(); ++i)
+        if (! std::isfinite (beats.seconds[i]) || beats.seconds[i] < 0.0 || (i > 0 && beats.seconds[i] <= beats.seconds[i - 1]))
+            return fail (error, "the beat times are not ascending seconds");
+    if (beats.indexInBar.empty() && beats.beatsPerBar.empty())
+        return true;
+    if (! beats.hasBars())
+        return fail (error, "the beats' places in the bar do not match the beats");
+    for (size_t i = 0; i < beats.seconds.size(); ++i)
+        if (beats.beatsPerBar[i] < 1 || beats.beatsPerBar[i] > 64 || beats.indexInBar[i] < 0 || beats.indexInBar[i] >= beats.beatsPerBar[i])
+            return fail (error, "a beat's place in the bar is out of range");
+    return true;
+}
+
 bool PluginState::read (const void* data, size_t size, PluginState& out, juce::String& error)
 {
     if (data == nullptr || size < headerBytes)
@@ -89,7 +131,7 @@ bool PluginState::read (const void* data, size_t size, PluginState& out, juce::S
     if (! tree.hasType ("IctusState"))
         return fail (error, "no IctusState tree");
     PluginState s;
-    if (! readMotion (tree, s.motion, error))
+    if (! readMotion (tree, s.motion, error) || ! readBeats (tree, s.beats, error))
         return false;
     s.editorWidth = tree.getProperty ("editorWidth", 0);
     s.editorHeight = tree.getProperty ("editorHeight", 0);

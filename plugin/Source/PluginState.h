@@ -19,6 +19,7 @@ struct PluginState
     juce::String modelId, modelHash, modelPath;
     juce::String instanceId;     ///< names the captured-audio cache file
     Motion motion;               ///< the generated motion
+    BeatGrid beats;              ///< the beats and bars that motion follows (empty when unknown; absent in older states)
 
     /** Serializes as: magic, version, payload size, FNV-1a 64 checksum, then the payload (a binary ValueTree). */
     juce::MemoryBlock write() const;

@@ -171,7 +171,7 @@ TEST (FollowedBeats, ARecapturedSectionTakesItsNewGenerationsBeatsAndKeepsTheOne
     p->setPlayHead (nullptr);
 }
 
-TEST (FollowedBeats, ARestoredMotionHasNoKnownBeats)
+TEST (FollowedBeats, AMotionGivenWithoutBeatsHasNoKnownBeats)
 {
     FakePlayHead head;
     BeatReportingGenerator* g = nullptr;
@@ -181,6 +181,33 @@ TEST (FollowedBeats, ARestoredMotionHasNoKnownBeats)
     p->worker().setMotion (*p->worker().motion());
     EXPECT_TRUE (p->worker().followedBeats()->seconds.empty()) << "the beats of motion made elsewhere are not known";
     p->setPlayHead (nullptr);
+}
+
+TEST (FollowedBeats, AReopenedProjectShowsAndExportsTheBeatsItsMotionFollows)
+{
+    FakePlayHead head;
+    BeatReportingGenerator* g = nullptr;
+    auto p = beatProcessor (head, g);
+    play (*p, &head, 44100, 512, 0, 2.0, 440.0);
+    ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 60 && publishedAsCalled (*p, *g); }));
+    const auto saved = *p->worker().followedBeats();
+    ASSERT_TRUE (saved.hasBars());
+    juce::MemoryBlock state;
+    p->getStateInformation (state);
+    p->setPlayHead (nullptr);
+
+    auto reopened = makeProcessor();
+    reopened->setStateInformation (state.getData(), int (state.getSize()));
+    EXPECT_TRUE (reopened->stateMessage().isEmpty()) << reopened->stateMessage();
+    const auto beats = reopened->worker().followedBeats();
+    EXPECT_EQ (beats->seconds, saved.seconds);
+    EXPECT_EQ (beats->indexInBar, saved.indexInBar);
+    EXPECT_EQ (beats->beatsPerBar, saved.beatsPerBar);
+    IctusEditor editor (*reopened);
+    editor.refresh();
+    auto* exportBeats = buttonNamed (editor, "Export beats");
+    ASSERT_NE (exportBeats, nullptr);
+    EXPECT_EQ (exportBeats->isEnabled(), ExportJob::available()) << "the reopened project's beats can be exported at once";
 }
 
 TEST (FollowedBeats, ExportBeatsWritesTheListTheLabelsAndTheTempoMapOfTheFollowedBeats)

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 using namespace ictus;
 using namespace ictus::test;
 
@@ -115,5 +117,42 @@ TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
         EXPECT_EQ (parameter (*b, "steps"), 50.0f) << "case " << i << ": parameters reset to their defaults";
         EXPECT_EQ (b->worker().motion()->frames, 0) << "case " << i;
         std::printf ("[ message  ] case %zu: %s\n", i, b->stateMessage().toRawUTF8());
+    }
+}
+
+TEST (State, TheBeatsTheMotionFollowsComeBackAndInconsistentOnesAreRefused)
+{
+    PluginState s;
+    s.motion = someMotion (60);
+    s.beats.seconds = { 0.25, 0.75, 1.25, 1.75 };
+    s.beats.indexInBar = { 0, 1, 0, 1 };
+    s.beats.beatsPerBar = { 2, 2, 2, 2 };
+    const auto good = s.write();
+    PluginState back;
+    juce::String error;
+    ASSERT_TRUE (PluginState::read (good.getData(), good.getSize(), back, error)) << error;
+    EXPECT_EQ (back.beats.seconds, s.beats.seconds);
+    EXPECT_EQ (back.beats.indexInBar, s.beats.indexInBar);
+    EXPECT_EQ (back.beats.beatsPerBar, s.beats.beatsPerBar);
+
+    auto unbarred = s;
+    unbarred.beats.indexInBar.clear();
+    unbarred.beats.beatsPerBar.clear();
+    const auto plain = unbarred.write();
+    ASSERT_TRUE (PluginState::read (plain.getData(), plain.getSize(), back, error)) << "beats without bars are kept: " << error;
+    EXPECT_EQ (back.beats.seconds, s.beats.seconds);
+    EXPECT_FALSE (back.beats.hasBars());
+
+    for (auto breakIt : std::vector<std::function<void (BeatGrid&)>> { [] (BeatGrid& b) { b.seconds[2] = 0.5; },            // not ascending
+                                                                       [] (BeatGrid& b) { b.indexInBar[1] = 2; },          // beyond its bar
+                                                                       [] (BeatGrid& b) { b.beatsPerBar[0] = 0; } })       // a bar of none
+    {
+        auto bad = s;
+        breakIt (bad.beats);
+        const auto data = bad.write();
+        PluginState untouched;
+        EXPECT_FALSE (PluginState::read (data.getData(), data.getSize(), untouched, error));
+        EXPECT_TRUE (error.contains ("beat")) << error;
+        EXPECT_EQ (untouched.motion.frames, 0) << "nothing of a refused state is taken";
     }
 }
