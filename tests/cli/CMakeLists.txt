@@ -6,3 +6,8 @@ add_dependencies(test_cli ictus)
 
 # What every command shares: progress lines, option checks, FFmpeg's messages (no torch: the CLI's support library).
 ictus_add_test(test_cli_support SOURCES ProgressTest.cpp FfmpegLogTest.cpp LIBS ictus_cli_support PkgConfig::FFMPEG)
+
+# The report pages in headless Chromium (skipped where it is not installed): they play, draw and log no script error.
+ictus_add_test(test_report_page SOURCES ReportPageTest.cpp CliTestSupport.cpp LIBS ictus_painter ictus_core)
+target_compile_definitions(test_report_page PRIVATE ICTUS_EXECUTABLE="$<TARGET_FILE:ictus>")
+add_dependencies(test_report_page ictus)

@@ -148,7 +148,8 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
         << "the smoothed copy of a barely trained model's noisy motion";
     std::ifstream report (dir + "/report.html");
     const std::string html ((std::istreambuf_iterator<char> (report)), std::istreambuf_iterator<char>());
-    EXPECT_NE (html.find ("<svg"), std::string::npos);
+    EXPECT_NE (html.find ("<canvas"), std::string::npos) << "plots drawn by the page's script";
+    EXPECT_NE (html.find ("class='sortable'"), std::string::npos);
     const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
     EXPECT_EQ (paper.exitCode, 0) << paper.err;
     expectCleanError (runIctus ("evaluate --data " + dir + "/data --features " + dir + "/m2snet.ictus --protocol paper --fgd-floor 2"), "--fgd-floor");

@@ -35,6 +35,7 @@ struct GenerateArgs
     double start = 0.0, duration = 0.0;
     Presentation presentation;
     bool gltf = false, mp4 = false, beatFlash = true, report = false;
+    std::string reportAudio = "link"; ///< --report-audio: link (a path relative to the report) or embed
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< --guidance-interval LOW HIGH
     bool guidanceGiven = false; ///< --guidance on the command line (else suggestedGuidance where the model allows it)
     int width = 1280, height = 720, threads = 0;
@@ -74,7 +75,8 @@ void writeOutputs (const Motion& motion, const MelFrames& mel, const Conductor& 
         if (! followed.empty())
             writeTextAtomically (stem + ".beats.txt", "# beats the model followed: seconds from the audio's start, place in the bar (1 = downbeat)\n"
                                                       + formatBeatList (shiftedBeats (grid, args.start, 0.0)));
-        const auto bc = writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(), mel, motion, followed);
+        const ReportMusic music { args.audio, args.start, args.reportAudio == "embed" };
+        const auto bc = writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(), mel, motion, followed, music);
         std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
                      stem.c_str(), stem.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
         if (! followed.empty())
@@ -160,7 +162,8 @@ void addGenerateCommand (CLI::App& app)
     command->add_flag ("--hold-limbs,!--no-hold-limbs", args->presentation.holdLimbs, "Arms and face at their mean lengths in every frame (after smoothing), as the glTF's rigid rig shows them (on by default)");
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
-    command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML report with both beat consistencies");
+    command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML page to watch (.report.html, works offline): the conductor with the music, the beats with a playhead, the wrists' trajectories and both beat consistencies");
+    command->add_option ("--report-audio", args->reportAudio, "How the report plays the music: link (the audio file by its path relative to the report) or embed (the whole file inside the page, 4/3 its size)")->check (CLI::IsMember ({ "link", "embed" }))->capture_default_str();
     command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video (the beats the model follows, given or found; the beat tracker's for a model without beat phase)");
     command->add_option ("--width", args->width, "Video width")->check (between (16, 7680));
     command->add_option ("--height", args->height, "Video height")->check (between (16, 4320));
