@@ -15,6 +15,7 @@ packages=(
   libcairo2-dev                                # the painter (video frames and the editor)
   libfluidsynth-dev fluid-soundfont-gm timgm6mb-soundfont musescore-general-soundfont   # synthetic training data (three GM soundfonts)
   libgtest-dev libgmock-dev libbenchmark-dev xvfb python3-numpy
+  chromium                                     # headless, to check the HTML report pages (tests/cli/ReportPageTest.cpp)
   libssl-dev                                   # SHA-256 of model files (engine/api model hash)
 )
 

@@ -102,9 +102,11 @@ class Transport {
       a.addEventListener("play", () => this.play(true));
       a.addEventListener("pause", () => { if (!a.error) this.pause(true); }); // a file that fails pauses it: the clock goes on
       a.addEventListener("seeked", () => { const at = a.currentTime - this.offset; if (Math.abs(at - this.position()) > 0.1) this.seek(at, true); });
-      a.addEventListener("error", () => this.say("The music (" + a.getAttribute("src").slice(0, 80) + ") cannot be played here"
+      const failed = () => this.say("The music (" + a.getAttribute("src").slice(0, 80) + ") cannot be played here"
         + " (" + (a.error && a.error.message || "not found or not a format this browser plays") + "); the conductor moves by the clock."
-        + " Keep the audio file where the report says, or write the report with --report-audio embed."));
+        + " Keep the audio file where the report says, or write the report with --report-audio embed.");
+      a.addEventListener("error", failed);
+      if (a.error) failed(); // failed before the page's script was listening
     }
     let lastFrame = 0;
     const frame = () => { lastFrame = performance.now(); this.tick(); requestAnimationFrame(frame); };
