@@ -1,6 +1,8 @@
 // FFmpeg's messages through the CLI: each kind once with a count of its repeats, every one with --verbose.
 #include "support/FfmpegLog.h"
 
+#include "TestSupport.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,20 +14,11 @@ extern "C"
 #include <libavutil/log.h>
 }
 
+using namespace ictus;
 using namespace ictus::cli;
 
 namespace
 {
-std::string written (std::FILE* file)
-{
-    std::fflush (file);
-    std::rewind (file);
-    std::string text;
-    for (int c; (c = std::fgetc (file)) != EOF;)
-        text += char (c);
-    return text;
-}
-
 int lines (const std::string& text) { return int (std::count (text.begin(), text.end(), '\n')); }
 
 /** What the CLI prints for a decoder that says the same thing three times and warns once. */
@@ -39,7 +32,7 @@ std::string printedFor (bool verbose)
         av_log (nullptr, AV_LOG_ERROR, "Overread %d bits\n", bits);
     av_log (nullptr, AV_LOG_WARNING, "Could not update timestamps for skipped samples.\n");
     printFfmpegLogSummary();
-    const auto text = written (file);
+    const auto text = test::writtenTo (file);
     av_log_set_callback (av_log_default_callback);
     std::fclose (file);
     return text;

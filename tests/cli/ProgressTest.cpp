@@ -1,26 +1,18 @@
 // The command line's progress lines: in the units of the work, an ETA only once it can be estimated, the end once.
 #include "support/Progress.h"
 
+#include "TestSupport.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
 
+using namespace ictus;
 using namespace ictus::cli;
 
 namespace
 {
-/** Everything a Progress wrote to its (non-terminal) file. */
-std::string written (std::FILE* file)
-{
-    std::fflush (file);
-    std::rewind (file);
-    std::string text;
-    for (int c; (c = std::fgetc (file)) != EOF;)
-        text += char (c);
-    return text;
-}
-
 int countOf (const std::string& text, const std::string& what)
 {
     int n = 0;
@@ -49,7 +41,7 @@ TEST (Progress, ShowsNoEtaBeforeItCanBeEstimated)
     Progress progress ("train", 5000, { "steps" }, file);
     progress.setPlainInterval (std::chrono::milliseconds (0));
     progress.update (0);
-    const auto first = written (file);
+    const auto first = test::writtenTo (file);
     EXPECT_NE (first.find ("train: 0 / 5000 steps"), std::string::npos) << first;
     EXPECT_EQ (first.find ("ETA"), std::string::npos) << "no rate is known at the start: " << first;
     EXPECT_EQ (progress.describe (10, 0.5, {}, false).find ("ETA"), std::string::npos) << "half a second is too little to estimate from";
@@ -68,7 +60,7 @@ TEST (Progress, WritesTheEndOnceWithTheTimeItTook)
     progress.finish();
     progress.finish();
     progress.update (3);
-    const auto text = written (file);
+    const auto text = test::writtenTo (file);
     EXPECT_EQ (countOf (text, "3 / 3 clips"), 1) << text;
     EXPECT_EQ (countOf (text, "\n"), 3) << "two progress lines and one final line: " << text;
     EXPECT_NE (text.find ("3 / 3 clips in "), std::string::npos) << text;

@@ -54,4 +54,14 @@ std::string tempDir (const std::string& name)
     return dir.string();
 }
 
+std::string writtenTo (std::FILE* file)
+{
+    std::fflush (file);
+    std::rewind (file);
+    std::string text;
+    for (int c; (c = std::fgetc (file)) != EOF;)
+        text += char (c);
+    return text;
+}
+
 } // namespace ictus::test

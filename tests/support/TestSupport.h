@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 namespace ictus::test
@@ -15,6 +16,9 @@ std::string referencePath (const std::string& relative = {});
 
 /** A fresh, empty temporary folder for one test, removed when the process exits. */
 std::string tempDir (const std::string& name);
+
+/** Everything written to a file so far (a tmpfile() that code under test printed to), read from its start. */
+std::string writtenTo (std::FILE* file);
 
 } // namespace ictus::test
 
