@@ -121,18 +121,59 @@ void CaptureTimeline::writeSample (std::int64_t k, float value)
         return;
     }
     if (std::size_t (k) >= audio.size())
-    {
-        const auto size = std::min<std::int64_t> (maxSamples, std::max<std::int64_t> (k + 1, std::int64_t (audio.size()) * 3 / 2 + rate * 10));
-        audio.resize (std::size_t (size), 0.0f);
-        covered.resize (std::size_t (size / hop + 1), 0);
-    }
+        resizeStorage (std::size_t (std::min<std::int64_t> (maxSamples, std::max<std::int64_t> (k + 1, std::int64_t (audio.size()) * 3 / 2 + rate * 10))));
     const auto h = std::size_t (k / hop);
     float& slot = audio[std::size_t (k)];
     if (covered[h] && k >= seg.warmupEnd && k < furthest && std::abs (value - slot) > 0.01f + 0.05f * std::abs (slot))
         changedFrom = changedFrom < 0 ? k : std::min (changedFrom, k);
     slot = value;
     covered[h] = 1;
+    const bool hopStarts = k % hop == 0; // a hop written again from its start forgets its old envelope
+    hopLow[h] = hopStarts ? value : std::min (hopLow[h], value);
+    hopHigh[h] = hopStarts ? value : std::max (hopHigh[h], value);
     furthest = std::max (furthest, k + 1);
+}
+
+void CaptureTimeline::resizeStorage (std::size_t samples)
+{
+    audio.resize (samples, 0.0f);
+    covered.resize (samples / hop + 1, 0);
+    hopLow.resize (covered.size(), 0.0f);
+    hopHigh.resize (covered.size(), 0.0f);
+}
+
+void CaptureTimeline::rebuildEnvelope()
+{
+    hopLow.assign (covered.size(), 0.0f);
+    hopHigh.assign (covered.size(), 0.0f);
+    for (std::size_t i = 0; i < audio.size(); ++i)
+    {
+        hopLow[i / hop] = std::min (hopLow[i / hop], audio[i]);
+        hopHigh[i / hop] = std::max (hopHigh[i / hop], audio[i]);
+    }
+}
+
+void CaptureTimeline::overview (double fromSeconds, double toSeconds, std::vector<float>& lows, std::vector<float>& highs) const
+{
+    const auto buckets = lows.size();
+    highs.assign (buckets, 0.0f);
+    std::fill (lows.begin(), lows.end(), 0.0f);
+    if (buckets == 0 || toSeconds <= fromSeconds)
+        return;
+    const double hopsPerSecond = double (rate) / hop, perBucket = (toSeconds - fromSeconds) * hopsPerSecond / double (buckets);
+    std::lock_guard<std::mutex> guard (lock);
+    const auto hops = std::int64_t (std::min (hopLow.size(), std::size_t ((furthest + hop - 1) / hop)));
+    for (std::size_t b = 0; b < buckets; ++b)
+    {
+        const double start = fromSeconds * hopsPerSecond + double (b) * perBucket;
+        const auto first = std::max<std::int64_t> (0, (std::int64_t) std::floor (start));
+        const auto last = std::min<std::int64_t> (hops, std::max<std::int64_t> (first + 1, (std::int64_t) std::ceil (start + perBucket)));
+        for (auto h = first; h < last; ++h)
+        {
+            lows[b] = std::min (lows[b], hopLow[std::size_t (h)]);
+            highs[b] = std::max (highs[b], hopHigh[std::size_t (h)]);
+        }
+    }
 }
 
 std::int64_t CaptureTimeline::end() const
@@ -186,6 +227,8 @@ void CaptureTimeline::clear()
     std::lock_guard<std::mutex> guard (lock);
     audio.clear();
     covered.clear();
+    hopLow.clear();
+    hopHigh.clear();
     seg.active = false;
     seg.pending.clear();
     tempo.clear();
@@ -262,6 +305,7 @@ bool CaptureTimeline::load (const juce::File& file)
     std::lock_guard<std::mutex> guard (lock);
     audio = std::move (a);
     covered = std::move (c);
+    rebuildEnvelope();
     furthest = received = length;
     tempo.clear();
     tempo.restore (tempoNumbers); // a map that does not make sense is dropped, the audio kept

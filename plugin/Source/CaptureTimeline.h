@@ -41,6 +41,11 @@ public:
         position of the playing blocks filed there (kept in the cache file too); none where the host gave none. */
     BeatGrid hostBeats (double fromSeconds, double toSeconds) const;
 
+    /** The captured audio's envelope over [fromSeconds, toSeconds) in lows.size() equal buckets: each bucket's lowest
+        and highest sample (0 where nothing was captured). Cheap enough for the message thread: it reads the
+        minimum and maximum kept per hop as the audio is filed, never the samples (an hour: 324,000 hops). */
+    void overview (double fromSeconds, double toSeconds, std::vector<float>& lows, std::vector<float>& highs) const;
+
     /** Blocks dropped because they lay beyond an hour. */
     std::int64_t overflowed() const;
 
@@ -75,10 +80,13 @@ private:
     void writeSample (std::int64_t k, float value);
     double segmentEndSeconds() const;
     std::int64_t endLocked() const;
+    void resizeStorage (std::size_t samples);
+    void rebuildEnvelope();
 
     mutable std::mutex lock;
     std::vector<float> audio;
     std::vector<std::uint8_t> covered;   // one flag per hop
+    std::vector<float> hopLow, hopHigh;  // per hop: the lowest and highest sample written (the envelope)
     Segment seg;
     HostTempoMap tempo;
     std::int64_t furthest = 0, received = 0, changedFrom = -1, dropped = 0;
