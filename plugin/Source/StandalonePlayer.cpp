@@ -18,6 +18,12 @@ double StandalonePlayer::positionSeconds() const
     return r > 0.0 ? double (position.load()) / r : 0.0;
 }
 
+void StandalonePlayer::seek (double seconds)
+{
+    const double r = rate.load();
+    position = (std::int64_t) std::llround (juce::jlimit (0.0, length.load(), seconds) * r);
+}
+
 static juce::AudioBuffer<float> resampled (const juce::AudioBuffer<float>& in, double ratio)
 {
     if (std::abs (ratio - 1.0) < 1.0e-9)

@@ -31,6 +31,9 @@ public:
     /** Goes back to the start. */
     void rewind() { position = 0; }
 
+    /** Moves the play position to a moment of the file (clamped to it); playing or not, it plays on from there. */
+    void seek (double seconds);
+
     /** Whether a file is loaded. */
     bool loaded() const { return current.load() != nullptr; }
 
