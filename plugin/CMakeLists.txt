@@ -38,8 +38,11 @@ target_sources(ictus_plugin PRIVATE
   Source/StandalonePlayer.cpp
   Source/ExportJob.cpp
   Source/ConductorView.cpp
-  Source/BeatStrip.cpp
+  Source/RestPose.cpp
+  Source/TimelineStrip.cpp
+  Source/EditorLayout.cpp
   Source/PluginEditor.cpp
+  Source/EditorFiles.cpp
   Source/PluginProcessor.cpp)
 
 target_include_directories(ictus_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Source ${PROJECT_SOURCE_DIR}/engine)

@@ -55,33 +55,15 @@ void ConductorView::renderFigure (juce::Image& image, const ViewFrame& frame)
 
 void ConductorView::paint (juce::Graphics& g)
 {
-    auto area = getLocalBounds();
-    const auto strip = area.removeFromBottom (juce::jmin (24, area.getHeight() / 5));
-    if (area.getWidth() > 0 && area.getHeight() > 0)
-    {
-        if (canvas.getWidth() != area.getWidth() || canvas.getHeight() != area.getHeight())
-            canvas = juce::Image (juce::Image::ARGB, area.getWidth(), area.getHeight(), true, juce::SoftwareImageType());
-        renderFigure (canvas, current);
-        g.drawImageAt (canvas, area.getX(), area.getY());
-    }
-    paintBeats (g, strip);
-}
-
-void ConductorView::paintBeats (juce::Graphics& g, juce::Rectangle<int> area) const
-{
-    g.setColour (juce::Colour (0xff20242a));
-    g.fillRect (area);
-    const float centre = (float) area.getCentreX();
-    const float pixelsPerSecond = (float) area.getWidth() / 4.0f; // two seconds either side of now
-    for (size_t i = 0; i < current.beatOffsets.size(); ++i)
-    {
-        const float x = centre + (float) current.beatOffsets[i] * pixelsPerSecond;
-        const bool down = i < current.downbeats.size() && current.downbeats[i];
-        g.setColour (down ? juce::Colour (255, 41, 51) : juce::Colours::lightgrey);
-        g.fillRect (juce::Rectangle<float> (x - 1.5f, (float) area.getY() + (down ? 2.0f : 6.0f), 3.0f, (float) area.getHeight() - (down ? 4.0f : 12.0f)));
-    }
-    g.setColour (juce::Colours::white);
-    g.drawVerticalLine (juce::roundToInt (centre), (float) area.getY(), (float) area.getBottom());
+    const auto area = getLocalBounds();
+    const float scale = juce::jlimit (1.0f, 4.0f, g.getInternalContext().getPhysicalPixelScaleFactor());
+    const int w = juce::roundToInt ((float) area.getWidth() * scale), h = juce::roundToInt ((float) area.getHeight() * scale);
+    if (w <= 0 || h <= 0)
+        return;
+    if (canvas.getWidth() != w || canvas.getHeight() != h)
+        canvas = juce::Image (juce::Image::ARGB, w, h, true, juce::SoftwareImageType());
+    renderFigure (canvas, current);
+    g.drawImage (canvas, area.toFloat());
 }
 
 } // namespace ictus

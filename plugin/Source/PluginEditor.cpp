@@ -1,38 +1,25 @@
 #include "PluginEditor.h"
 
 #include "ExportJob.h"
+#include "RestPose.h"
 
 namespace ictus
 {
 
-IctusEditor::IctusEditor (IctusProcessor& p) : juce::AudioProcessorEditor (p), ictus (p)
+IctusEditor::IctusEditor (IctusProcessor& p)
+    : IctusEditor (p, p.wrapperType == juce::AudioProcessor::wrapperType_Standalone)
+{
+}
+
+IctusEditor::IctusEditor (IctusProcessor& p, bool standaloneControls)
+    : juce::AudioProcessorEditor (p), ictus (p), standalone (standaloneControls)
 {
     const auto remembered = p.editorSize(); // read first: the resize limits below resize (and remember) already
-    standalone = p.wrapperType == juce::AudioProcessor::wrapperType_Standalone;
-    addAndMakeVisible (view);
-    addAndMakeVisible (beatStrip);
-    addSlider (steps, stepsLabel, "steps", "Steps");
-    addSlider (guidance, guidanceLabel, "guidance", "Guidance");
-    addSlider (seed, seedLabel, "seed", "Seed");
-    smoothingAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "smoothing", smoothing);
-    hostTempoAttachment = std::make_unique<ButtonAttachment> (p.parameters(), "hostTempo", hostTempo);
-    hostTempo.setTooltip ("Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
-    for (auto* c : std::initializer_list<juce::Component*> { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton, &status, &progressBar })
-        addAndMakeVisible (c);
-    if (standalone)
-        addAndMakeVisible (openButton), addAndMakeVisible (playButton);
-    modelButton.onClick = [this] { chooseModel(); };
-    gltfButton.onClick = [this] { exportMotion (false); };
-    mp4Button.onClick = [this] { exportMotion (true); };
-    beatsButton.onClick = [this] { chooseBeatsFile(); };
-    beatsButton.setTooltip ("Write the beats the model follows: a list for ictus generate --beats, Audacity labels and a MIDI tempo map");
-    cancelButton.onClick = [this] { ictus.exporter().cancel(); };
-    openButton.onClick = [this] { openAudio(); };
-    playButton.onClick = [this] { ictus.player().isPlaying() ? ictus.player().stop() : ictus.player().play(); };
-    status.setFont (juce::Font (14.0f));
+    addControls();
+    attachParameters();
     setResizable (true, true);
-    setResizeLimits (360, 300, 3840, 2160);
-    setSize (remembered.getWidth() >= 360 ? remembered.getWidth() : 720, remembered.getHeight() >= 300 ? remembered.getHeight() : 560);
+    setResizeLimits (480, 380, 3840, 2160);
+    setSize (remembered.getWidth() >= 480 ? remembered.getWidth() : 720, remembered.getHeight() >= 380 ? remembered.getHeight() : 560);
     refresh();
     startTimerHz (60);
 }
@@ -42,24 +29,55 @@ IctusEditor::~IctusEditor()
     stopTimer();
 }
 
-void IctusEditor::addSlider (juce::Slider& slider, juce::Label& label, const juce::String& id, const juce::String& name)
+void IctusEditor::addControls()
 {
-    slider.setSliderStyle (juce::Slider::LinearHorizontal);
-    slider.setTextBoxStyle (juce::Slider::TextBoxRight, false, 50, 20);
-    label.setText (name, juce::dontSendNotification);
-    label.attachToComponent (&slider, true);
-    addAndMakeVisible (slider);
-    if (id == "steps")
-        stepsAttachment = std::make_unique<SliderAttachment> (ictus.parameters(), id, slider);
-    else if (id == "guidance")
-        guidanceAttachment = std::make_unique<SliderAttachment> (ictus.parameters(), id, slider);
-    else
-        seedAttachment = std::make_unique<SliderAttachment> (ictus.parameters(), id, slider);
+    for (auto* c : std::initializer_list<juce::Component*> { &view, &timeline, &steps, &guidance, &seed, &smoothing, &hostTempo, &modelButton,
+                                                            &gltfButton, &mp4Button, &beatsButton, &cancelButton, &status, &progressBar })
+        addAndMakeVisible (c);
+    if (standalone)
+        addAndMakeVisible (openButton), addAndMakeVisible (playButton);
+    hostTempo.setTooltip ("Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
+    beatsButton.setTooltip ("Write the beats the model follows: a list for ictus generate --beats, Audacity labels and a MIDI tempo map");
+    modelButton.setTooltip ("Load an Ictus checkpoint or one of the authors' files (or drop one on the editor)");
+    modelButton.onClick = [this] { chooseModel(); };
+    gltfButton.onClick = [this] { exportMotion (false); };
+    mp4Button.onClick = [this] { exportMotion (true); };
+    beatsButton.onClick = [this] { chooseBeatsFile(); };
+    cancelButton.onClick = [this] { ictus.exporter().cancel(); };
+    openButton.onClick = [this] { openAudio(); };
+    playButton.onClick = [this] { ictus.player().isPlaying() ? ictus.player().stop() : ictus.player().play(); };
+    if (standalone)
+    {
+        timeline.onSeek = [this] (double seconds) { ictus.player().seek (seconds); };
+        timeline.setMouseCursor (juce::MouseCursor::PointingHandCursor);
+        timeline.setTooltip ("Click or drag to move the playhead");
+    }
+    timeline.setEmptyText (standalone ? "No audio yet: Open audio... (or drop a file here) and Play"
+                                      : "No audio yet: play the track in the host, and the conductor follows it");
+    status.setFont (juce::Font (14.0f));
+    status.setMinimumHorizontalScale (1.0f); // too long: cut with an ellipsis, never squeezed
+    progressBar.setPercentageDisplay (false);
+}
+
+void IctusEditor::attachParameters()
+{
+    auto& params = ictus.parameters();
+    stepsAttachment = std::make_unique<SliderAttachment> (params, "steps", steps.slider);
+    guidanceAttachment = std::make_unique<SliderAttachment> (params, "guidance", guidance.slider);
+    seedAttachment = std::make_unique<SliderAttachment> (params, "seed", seed.slider);
+    steps.slider.setSkewFactorFromMidPoint (100.0); // 1..1000: the usual 20..100 steps get most of the track
+    smoothingAttachment = std::make_unique<ButtonAttachment> (params, "smoothing", smoothing);
+    hostTempoAttachment = std::make_unique<ButtonAttachment> (params, "hostTempo", hostTempo);
 }
 
 void IctusEditor::paint (juce::Graphics& g)
 {
     g.fillAll (juce::Colour (0xff2b3038));
+    if (dragOver)
+    {
+        g.setColour (TimelineStrip::generatedColour());
+        g.drawRect (getLocalBounds(), 3);
+    }
 }
 
 int IctusEditor::widthToFit (juce::Button& button, int height)
@@ -74,155 +92,145 @@ int IctusEditor::widthToFit (juce::Button& button, int height)
     return probe.getWidth();
 }
 
-void IctusEditor::layOutButtons (juce::Rectangle<int>& area, const std::vector<juce::Button*>& buttons)
+std::vector<juce::Button*> IctusEditor::buttons()
 {
-    int widest = 0;
-    for (auto* b : buttons)
-        widest = juce::jmax (widest, widthToFit (*b, buttonRowHeight - 4) + 4);
-    const int perRow = juce::jlimit (1, int (buttons.size()), area.getWidth() / widest);
-    const int width = juce::jmax (widest, juce::jmin (110, area.getWidth() / perRow));
-    juce::Rectangle<int> row;
-    for (size_t i = 0; i < buttons.size(); ++i)
-    {
-        if (i % size_t (perRow) == 0)
-            row = area.removeFromTop (buttonRowHeight).withTrimmedTop (4);
-        buttons[i]->setBounds (row.removeFromLeft (width).reduced (2, 0));
-    }
+    std::vector<juce::Button*> list; // in reading order: the player, the settings and the model, the exports
+    if (standalone)
+        list = { &openButton, &playButton };
+    list.insert (list.end(), { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton });
+    return list;
+}
+
+void IctusEditor::layOutControls (juce::Rectangle<int>& area)
+{
+    std::vector<LabelledSlider*> sliders { &steps, &guidance, &seed };
+    std::vector<int> widths;
+    for (auto* s : sliders)
+        widths.push_back (s->minimumWidth());
+    const auto sliderBounds = flowRows (area, widths, sliderRowHeight, 8, 240);
+    for (size_t i = 0; i < sliders.size(); ++i)
+        sliders[i]->setBounds (sliderBounds[i].reduced (0, 2));
+    area.removeFromTop (2);
+    const auto list = buttons();
+    widths.clear();
+    for (auto* b : list)
+        widths.push_back (widthToFit (*b, buttonRowHeight - 6) + 8);
+    const auto buttonBounds = flowRows (area, widths, buttonRowHeight, 4, 24);
+    for (size_t i = 0; i < list.size(); ++i)
+        list[i]->setBounds (buttonBounds[i].reduced (0, 3));
 }
 
 void IctusEditor::resized()
 {
     auto area = getLocalBounds().reduced (6);
-    auto row1 = area.removeFromTop (26);
-    const int third = row1.getWidth() / 3;
-    steps.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
-    guidance.setBounds (row1.removeFromLeft (third).withTrimmedLeft (70));
-    seed.setBounds (row1.withTrimmedLeft (50));
-    std::vector<juce::Button*> buttons { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton };
-    if (standalone)
-        buttons.insert (buttons.end(), { &openButton, &playButton });
-    layOutButtons (area, buttons);
-    auto bottom = area.removeFromBottom (24);
-    progressBar.setBounds (bottom.removeFromRight (juce::jmin (160, bottom.getWidth() / 3)));
-    status.setBounds (bottom);
+    layOutControls (area);
+    auto bottom = area.removeFromBottom (24).withTrimmedRight (resizableCorner != nullptr ? 14 : 0); // clear of the resize handle
+    progressBar.setBounds (bottom.removeFromRight (juce::jlimit (90, 180, bottom.getWidth() / 4)));
+    status.setBounds (bottom.withTrimmedRight (6));
     area = area.withTrimmedTop (4).withTrimmedBottom (4);
-    beatStrip.setBounds (area.removeFromBottom (juce::jmin (12, area.getHeight() / 8)));
-    view.setBounds (area.withTrimmedBottom (2));
+    timeline.setBounds (area.removeFromBottom (juce::jlimit (28, 64, area.getHeight() / 6)));
+    view.setBounds (area.withTrimmedBottom (4));
     ictus.setEditorSize (getWidth(), getHeight());
+}
+
+double IctusEditor::playheadSeconds (double motionSeconds) const
+{
+    if (standalone && ictus.player().loaded() && ! ictus.player().isPlaying())
+        return ictus.player().positionSeconds(); // paused: where it would play on from (and where a click moved it)
+    const auto t = ictus.transport();
+    const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (juce::Time::getMillisecondCounterHiRes() - t.stampMs) / 1000.0) : 0.0;
+    return t.seconds >= 0.0 ? t.seconds + ahead : motionSeconds;
 }
 
 ViewFrame IctusEditor::currentFrame() const
 {
     ViewFrame f;
     f.motion = ictus.shownMotion();
-    const auto t = ictus.transport();
-    const double now = juce::Time::getMillisecondCounterHiRes();
-    const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (now - t.stampMs) / 1000.0) : 0.0;
-    const double seconds = t.seconds >= 0.0 ? t.seconds + ahead : f.motion->seconds();
+    const double seconds = playheadSeconds (f.motion->seconds());
     f.frame = juce::jmax (0.0, seconds * layout::motionFps);
     f.elapsed = juce::String (int (seconds) / 60) + ":" + juce::String (std::fmod (juce::jmax (0.0, seconds), 60.0), 1).paddedLeft ('0', 4);
+    if (f.motion->frames == 0)
+    {
+        f.motion = std::make_shared<const Motion> (RestPose::at (juce::Time::getMillisecondCounterHiRes() / 1000.0));
+        f.resting = true; // one frame: drawn whatever the playhead's frame
+    }
+    const auto t = ictus.transport();
     if (t.bpm > 0.0 && t.hasPpq)
     {
-        const double beat = t.ppq + ahead * t.bpm / 60.0, secondsPerBeat = 60.0 / t.bpm;
-        f.beatFlash = juce::jmax (0.0, 1.0 - (beat - std::floor (beat)) * secondsPerBeat / 0.15);
-        for (double b = std::ceil (beat - 2.0 / secondsPerBeat); b <= beat + 2.0 / secondsPerBeat; b += 1.0)
-        {
-            f.beatOffsets.push_back ((b - beat) * secondsPerBeat);
-            f.downbeats.push_back (std::fmod (b, double (juce::jmax (1, t.numerator))) == 0.0);
-        }
+        const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (juce::Time::getMillisecondCounterHiRes() - t.stampMs) / 1000.0) : 0.0;
+        const double beat = t.ppq + ahead * t.bpm / 60.0;
+        f.beatFlash = juce::jmax (0.0, 1.0 - (beat - std::floor (beat)) * (60.0 / t.bpm) / 0.15);
     }
     return f;
 }
 
-juce::String IctusEditor::composeStatus() const
+TimelineState IctusEditor::timelineState (double positionSeconds) const
 {
-    const auto w = ictus.worker().status();
-    juce::String text = juce::String (w.text) + "  |  model: " + juce::String (ictus.worker().model().id);
-    if (! w.notice.empty())
-        text << "  |  " << juce::String (w.notice);
-    if (ictus.stateMessage().isNotEmpty())
-        text << "  |  " << ictus.stateMessage();
-    if (beatsMessage.isNotEmpty())
-        text << "  |  " << beatsMessage;
-    else if (ictus.exporter().message().isNotEmpty())
-        text << "  |  " << ictus.exporter().message();
-    if (ictus.droppedBlocks() > 0)
-        text << "  |  " << juce::String (ictus.droppedBlocks()) << " blocks dropped";
-    return text;
+    TimelineState s;
+    s.beats = ictus.worker().followedBeats();
+    s.capturedSeconds = double (ictus.timeline().end()) / CaptureTimeline::rate;
+    s.generatedSeconds = ictus.worker().motion()->seconds();
+    s.spanSeconds = juce::jmax (s.capturedSeconds, s.generatedSeconds, standalone ? ictus.player().lengthSeconds() : 0.0);
+    s.positionSeconds = positionSeconds;
+    return s;
 }
 
-double IctusEditor::capturedSeconds() const
+/** Adds a fact to the status line unless it is empty or already said there. */
+static void addFact (juce::StringArray& facts, const juce::String& fact)
 {
-    return juce::jmax (double (ictus.timeline().end()) / CaptureTimeline::rate, ictus.worker().motion()->seconds());
+    for (const auto& f : facts)
+        if (f.contains (fact))
+            return;
+    if (fact.isNotEmpty())
+        facts.add (fact);
+}
+
+juce::String IctusEditor::composeStatus (const WorkerStatus& w) const
+{
+    const juce::String model (ictus.worker().model().id), notice (w.notice);
+    juce::StringArray facts;
+    const bool noticeNamesModelOnly = notice == "Loaded model " + model; // says what "model: ..." says
+    addFact (facts, juce::String (w.text));
+    if (noticeNamesModelOnly || ! notice.contains (model))
+        addFact (facts, "model: " + model);
+    if (! noticeNamesModelOnly)
+        addFact (facts, notice);
+    addFact (facts, ictus.stateMessage());
+    addFact (facts, editorMessage.isNotEmpty() ? editorMessage : ictus.exporter().message());
+    if (ictus.droppedBlocks() > 0)
+        addFact (facts, juce::String (ictus.droppedBlocks()) + " blocks dropped");
+    return facts.joinIntoString ("  |  ");
+}
+
+void IctusEditor::updateProgress (const WorkerStatus& w)
+{
+    const bool exporting = ictus.exporter().running(), generating = w.state == WorkerStatus::State::generating;
+    progressValue = exporting ? ictus.exporter().progress() : (generating ? double (w.progress) : 0.0);
+    const auto percent = juce::String (juce::roundToInt (progressValue * 100.0)) + "%";
+    progressBar.setTextToDisplay (exporting ? "Export " + percent : (generating ? percent : juce::String()));
+    cancelButton.setEnabled (exporting);
+    gltfButton.setEnabled (ExportJob::available() && ! exporting);
+    mp4Button.setEnabled (ExportJob::available() && ! exporting);
 }
 
 void IctusEditor::refresh()
 {
     auto frame = currentFrame();
-    const auto beats = ictus.worker().followedBeats();
-    beatStrip.show (beats, capturedSeconds(), frame.frame / layout::motionFps);
+    const auto state = timelineState (playheadSeconds (ictus.shownMotion()->seconds()));
+    timeline.update (ictus.timeline(), state);
     view.show (std::move (frame));
-    status.setText (composeStatus(), juce::dontSendNotification);
     const auto w = ictus.worker().status();
-    progressValue = ictus.exporter().running() ? ictus.exporter().progress()
-                                                : (w.state == WorkerStatus::State::generating ? double (w.progress) : 1.0);
-    cancelButton.setEnabled (ictus.exporter().running());
-    gltfButton.setEnabled (ExportJob::available() && ! ictus.exporter().running());
-    mp4Button.setEnabled (ExportJob::available() && ! ictus.exporter().running());
-    beatsButton.setEnabled (ExportJob::available() && beats->seconds.size() >= 2);
+    status.setText (composeStatus (w), juce::dontSendNotification);
+    status.setTooltip (status.getText());
+    updateProgress (w);
+    beatsButton.setEnabled (ExportJob::available() && state.beats->seconds.size() >= 2);
     playButton.setButtonText (ictus.player().isPlaying() ? "Stop" : "Play");
-}
-
-void IctusEditor::chooseModel()
-{
-    chooser = std::make_unique<juce::FileChooser> ("Load an Ictus checkpoint or a Diffusion-Conductor .tar", juce::File(), "*");
-    chooser->launchAsync (juce::FileBrowserComponent::openMode | juce::FileBrowserComponent::canSelectFiles,
-                          [this] (const juce::FileChooser& c)
-                          {
-                              if (c.getResult() != juce::File())
-                                  ictus.loadModel (c.getResult().getFullPathName());
-                          });
-}
-
-void IctusEditor::exportMotion (bool video)
-{
-    chooser = std::make_unique<juce::FileChooser> (video ? "Export MP4" : "Export glTF", juce::File(), video ? "*.mp4" : "*.glb;*.gltf");
-    chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
-                          [this, video] (const juce::FileChooser& c)
-                          {
-                              if (c.getResult() == juce::File())
-                                  return;
-                              beatsMessage.clear();
-                              ictus.startExport (c.getResult(), video);
-                          });
-}
-
-void IctusEditor::chooseBeatsFile()
-{
-    chooser = std::make_unique<juce::FileChooser> ("Export beats (.beats.txt, .labels.txt, .tempo.mid)", juce::File(), "*.beats.txt");
-    chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
-                          [this] (const juce::FileChooser& c)
-                          {
-                              if (c.getResult() != juce::File())
-                                  exportBeatsTo (c.getResult());
-                          });
 }
 
 void IctusEditor::exportBeatsTo (const juce::File& target)
 {
-    beatsMessage = ExportJob::exportBeats (target, *ictus.worker().followedBeats());
+    editorMessage = ExportJob::exportBeats (target, *ictus.worker().followedBeats());
     refresh();
-}
-
-void IctusEditor::openAudio()
-{
-    chooser = std::make_unique<juce::FileChooser> ("Open an audio file", juce::File(), "*.wav;*.aif;*.aiff;*.flac;*.ogg");
-    chooser->launchAsync (juce::FileBrowserComponent::openMode | juce::FileBrowserComponent::canSelectFiles,
-                          [this] (const juce::FileChooser& c)
-                          {
-                              if (c.getResult() != juce::File())
-                                  ictus.openAudioFile (c.getResult());
-                          });
 }
 
 } // namespace ictus

@@ -1,7 +1,6 @@
-// The beats the model follows in the plugin: the worker publishes them with the motion, the editor's strip shows
-// them and its Export beats button writes them as `ictus beats` does.
+// The beats the model follows in the plugin: the worker publishes them with the motion, the editor's timeline shows
+// them (TimelineTests.cpp) and its Export beats button writes them as `ictus beats` does.
 
-#include "BeatStrip.h"
 #include "PluginEditor.h"
 #include "PluginTestSupport.h"
 #include "data/BeatFile.h"
@@ -276,27 +275,4 @@ TEST (FollowedBeats, ExportBeatsIsDisabledWithoutFollowedBeats)
     withBeats.refresh();
     EXPECT_TRUE (buttonNamed (withBeats, "Export beats")->isEnabled()) << "enabled once there are beats";
     p->setPlayHead (nullptr);
-}
-
-TEST (FollowedBeats, TheStripDrawsATickPerBeatDownbeatsTallAndThePosition)
-{
-    BeatStrip strip;
-    strip.setSize (200, 12);
-    auto grid = std::make_shared<const BeatGrid> (BeatGrid { { 1.0, 3.0, 5.0, 7.0 }, { 0, 1, 0, 1 }, { 2, 2, 2, 2 } });
-    strip.show (grid, 8.0, 4.0);
-    juce::Image image (juce::Image::RGB, 200, 12, true);
-    {
-        juce::Graphics g (image);
-        strip.paint (g);
-    }
-    const auto background = image.getPixelAt (10, 6);
-    int marked = 0;
-    for (int x = 0; x < 200; ++x)
-        marked += image.getPixelAt (x, 11) != background ? 1 : 0;
-    EXPECT_EQ (marked, 5) << "four beats and the position, one pixel each";
-    const int down = int (BeatStrip::xOf (1.0, 8.0, 200)), up = int (BeatStrip::xOf (3.0, 8.0, 200));
-    EXPECT_EQ (image.getPixelAt (down, 0), BeatStrip::downbeatColour()) << "a downbeat reaches the top";
-    EXPECT_EQ (image.getPixelAt (up, 0), background) << "another beat is shorter";
-    EXPECT_NE (image.getPixelAt (up, 11), background);
-    EXPECT_EQ (image.getPixelAt (int (BeatStrip::xOf (4.0, 8.0, 200)), 0), juce::Colours::white) << "the playback position";
 }

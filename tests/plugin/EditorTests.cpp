@@ -3,9 +3,12 @@
 
 #include "PluginEditor.h"
 #include "PluginTestSupport.h"
+#include "RestPose.h"
 #include "data/Presentation.h"
 
 #include <gtest/gtest.h>
+
+#include <map>
 
 using namespace ictus;
 using namespace ictus::test;
@@ -23,7 +26,7 @@ TEST (Editor, FollowsTheHostPlayheadNotTheClock)
     p->processBlock (buffer, midi);
     IctusEditor editor (*p);
     EXPECT_NEAR (editor.currentFrame().frame, 30.0, 1.0e-6);
-    EXPECT_FALSE (editor.currentFrame().beatOffsets.empty()) << "beat markers from the host tempo";
+    EXPECT_GT (editor.currentFrame().beatFlash, 0.9) << "on the host's beat (1 s at 120 bpm): the frame flashes";
     editor.refresh();
     EXPECT_TRUE (editor.statusText().contains ("Ready")) << editor.statusText();
     p->setPlayHead (nullptr);
@@ -60,23 +63,114 @@ TEST (Editor, RemembersItsSize)
     EXPECT_EQ (again.getHeight(), 640);
 }
 
-TEST (Editor, EveryButtonLabelFitsOnOneLineFromTheSmallestToALargeSize)
+namespace
+{
+/** How many of every other pixel (in both directions) are the figure's blue. */
+int bluePixels (const juce::Image& image)
+{
+    int blue = 0;
+    for (int y = 0; y < image.getHeight(); y += 2)
+        for (int x = 0; x < image.getWidth(); x += 2)
+        {
+            const auto c = image.getPixelAt (x, y);
+            blue += c.getBlue() > 200 && c.getRed() < 100 ? 1 : 0;
+        }
+    return blue;
+}
+
+/** The editor's conductor view. */
+ConductorView* viewOf (IctusEditor& editor)
+{
+    for (auto* child : editor.getChildren())
+        if (auto* view = dynamic_cast<ConductorView*> (child))
+            return view;
+    return nullptr;
+}
+
+/** The editor's visible direct children. */
+std::vector<juce::Component*> visibleChildren (IctusEditor& editor)
+{
+    std::vector<juce::Component*> shown;
+    for (auto* child : editor.getChildren())
+        if (child->isVisible())
+            shown.push_back (child);
+    return shown;
+}
+
+/** Checks every control's bounds at one size: inside the editor, overlapping none, none narrower than it needs. */
+void expectLaidOut (IctusEditor& editor, const std::string& where)
+{
+    const auto children = visibleChildren (editor);
+    std::map<int, int> buttonsPerRow;
+    int sliders = 0;
+    for (size_t i = 0; i < children.size(); ++i)
+    {
+        auto* c = children[i];
+        const auto name = where + ": " + c->getName().toStdString() + " " + c->getBounds().toString().toStdString();
+        EXPECT_TRUE (editor.getLocalBounds().contains (c->getBounds())) << name << " outside the editor";
+        for (size_t j = i + 1; j < children.size(); ++j)
+            EXPECT_FALSE (c->getBounds().intersects (children[j]->getBounds())) << name << " overlaps " << children[j]->getBounds().toString();
+        if (dynamic_cast<juce::ResizableCornerComponent*> (c) != nullptr)
+            continue; // the resize handle: only overlapping nothing (checked with the others)
+        if (auto* b = dynamic_cast<juce::Button*> (c))
+        {
+            EXPECT_GE (b->getWidth(), IctusEditor::widthToFit (*b, b->getHeight())) << name << " " << b->getButtonText();
+            ++buttonsPerRow[b->getY()];
+        }
+        else if (auto* s = dynamic_cast<LabelledSlider*> (c))
+        {
+            ++sliders;
+            EXPECT_GE (s->getWidth(), s->minimumWidth()) << name << " " << s->label.getText();
+            EXPECT_GE (s->trackWidth(), LabelledSlider::minimumTrack) << name << " " << s->label.getText();
+        }
+        else
+            EXPECT_GE (c->getWidth(), 90) << name;
+        EXPECT_GE (c->getHeight(), 20) << name;
+    }
+    EXPECT_EQ (sliders, 3) << where << ": steps, guidance, seed";
+    int buttons = 0, fewest = 1000, most = 0;
+    for (const auto& [y, count] : buttonsPerRow)
+        fewest = std::min (fewest, count), most = std::max (most, count), buttons += count;
+    EXPECT_GE (buttons, 7) << where;
+    EXPECT_LE (most - fewest, 1) << where << ": the button rows are balanced (no button alone on a row)";
+}
+} // namespace
+
+TEST (Editor, ControlsGetTheWidthTheyNeedAndNeverOverlapFromTheSmallestToALargeSize)
+{
+    auto p = makeProcessor();
+    for (const bool standalone : { false, true })
+    {
+        IctusEditor editor (*p, standalone);
+        auto* constrainer = editor.getConstrainer();
+        ASSERT_NE (constrainer, nullptr);
+        for (const auto size : { juce::Point<int> (constrainer->getMinimumWidth(), constrainer->getMinimumHeight()), juce::Point<int> (720, 480),
+                                 juce::Point<int> (1600, 1000) })
+        {
+            editor.setSize (size.x, size.y);
+            ASSERT_EQ (editor.getWidth(), size.x);
+            const auto where = std::string (standalone ? "Standalone" : "plugin") + " at " + std::to_string (size.x) + " x " + std::to_string (size.y);
+            expectLaidOut (editor, where);
+            ASSERT_NE (viewOf (editor), nullptr);
+            EXPECT_GE (viewOf (editor)->getHeight(), 120) << where << ": room for the conductor";
+        }
+    }
+}
+
+TEST (Editor, ScalesWithTheHostsScaleFactorAndDrawsTheConductorAtItsPixelDensity)
 {
     auto p = makeProcessor();
     IctusEditor editor (*p);
-    for (const auto size : { juce::Point<int> (360, 300), juce::Point<int> (600, 400), juce::Point<int> (720, 560), juce::Point<int> (1600, 900) })
-    {
-        editor.setSize (size.x, size.y);
-        int buttons = 0;
-        for (auto* child : editor.getChildren())
-            if (auto* b = dynamic_cast<juce::Button*> (child); b != nullptr && b->isVisible())
-            {
-                ++buttons;
-                EXPECT_GE (b->getWidth(), IctusEditor::widthToFit (*b, b->getHeight())) << b->getButtonText() << " at " << size.x << " x " << size.y;
-                EXPECT_TRUE (editor.getLocalBounds().contains (b->getBounds())) << b->getButtonText() << " outside the editor";
-            }
-        EXPECT_GE (buttons, 5);
-    }
+    editor.setSize (720, 480);
+    editor.setScaleFactor (2.0f);
+    EXPECT_TRUE (editor.getTransform() == juce::AffineTransform::scale (2.0f)) << "the whole editor is scaled";
+    EXPECT_EQ (editor.getWidth(), 720) << "laid out in logical pixels";
+    auto* view = viewOf (editor);
+    ASSERT_NE (view, nullptr);
+    const auto image = editor.createComponentSnapshot (editor.getLocalBounds(), true, 2.0f);
+    EXPECT_EQ (image.getWidth(), 1440);
+    EXPECT_EQ (view->renderedSize(), juce::Point<int> (view->getWidth() * 2, view->getHeight() * 2)) << "the figure rendered at 2 pixels a point, not enlarged";
+    expectLaidOut (editor, "at scale 2");
 }
 
 TEST (Editor, RendersASnapshotWithTheConductor)
@@ -97,14 +191,7 @@ TEST (Editor, RendersASnapshotWithTheConductor)
         ASSERT_TRUE (juce::PNGImageFormat().writeImageToStream (image, out));
     }
     std::printf ("[ snapshot ] %s\n", file.getFullPathName().toRawUTF8());
-    int blue = 0;
-    for (int y = 0; y < image.getHeight(); y += 2)
-        for (int x = 0; x < image.getWidth(); x += 2)
-        {
-            const auto c = image.getPixelAt (x, y);
-            blue += c.getBlue() > 200 && c.getRed() < 100 ? 1 : 0;
-        }
-    EXPECT_GT (blue, 50) << "the figure's blue limbs are drawn";
+    EXPECT_GT (bluePixels (image), 50) << "the figure's blue limbs are drawn";
     p->setPlayHead (nullptr);
 }
 
@@ -126,4 +213,89 @@ TEST (Editor, OpeningAndClosingWhileAudioRunsIsSafe)
     audio.join();
     p->setPlayHead (nullptr);
     SUCCEED();
+}
+
+TEST (Editor, DrawsTheConductorAtRestBreathingBeforeAnyMotionThenTheMotionAsItArrives)
+{
+    const auto exhaled = RestPose::at (0.0), inhaled = RestPose::at (0.5 * RestPose::breathSeconds);
+    for (int i = 0; i < layout::joints * 2; ++i)
+        EXPECT_FLOAT_EQ (exhaled.xy[size_t (i)], RestPose::mean()[i]) << "the mean pose, breathed out";
+    EXPECT_LT (inhaled.y (0, 5), exhaled.y (0, 5) - 0.004f) << "the shoulders rise breathing in";
+    EXPECT_EQ (inhaled.y (0, 11), exhaled.y (0, 11)) << "the hips stay";
+    FakePlayHead head;
+    auto p = makeProcessor();
+    p->setPlayHead (&head);
+    p->setRateAndBufferSizeDetails (44100, 512);
+    p->prepareToPlay (44100, 512);
+    IctusEditor editor (*p);
+    const auto rest = editor.currentFrame();
+    ASSERT_TRUE (rest.resting);
+    ASSERT_EQ (rest.motion->frames, 1);
+    for (int i = 0; i < layout::joints * 2; ++i)
+        EXPECT_NEAR (rest.motion->xy[size_t (i)], RestPose::mean()[i], 0.01f);
+    juce::Image canvas (juce::Image::ARGB, 200, 200, true);
+    ConductorView::renderFigure (canvas, rest);
+    EXPECT_GT (bluePixels (canvas), 20) << "a conductor, not a blank rectangle";
+    play (*p, &head, 44100, 512, 0, 1.0, 440.0);
+    ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 30; }));
+    EXPECT_FALSE (editor.currentFrame().resting);
+    EXPECT_EQ (editor.currentFrame().motion, p->shownMotion()) << "the generated motion replaced the rest pose";
+    p->setPlayHead (nullptr);
+}
+
+TEST (Editor, ADroppedModelFileIsLoadedAndADroppedAudioFileOpensInTheStandalone)
+{
+    auto p = makeProcessor();
+    IctusEditor plugin (*p, false), standalone (*p, true);
+    const auto dir = juce::File (tempDir ("editor-drop"));
+    const auto model = dir.getChildFile ("other.ictus"), audio = dir.getChildFile ("piece.wav"), text = dir.getChildFile ("notes.txt");
+    writeTestWav (audio, 1.0);
+    EXPECT_TRUE (plugin.isInterestedInFileDrag ({ model.getFullPathName() }));
+    EXPECT_FALSE (plugin.isInterestedInFileDrag ({ audio.getFullPathName() })) << "a plugin's audio comes from the host";
+    EXPECT_FALSE (plugin.isInterestedInFileDrag ({ text.getFullPathName() }));
+    EXPECT_TRUE (standalone.isInterestedInFileDrag ({ text.getFullPathName(), audio.getFullPathName() }));
+    plugin.filesDropped ({ model.getFullPathName() }, 10, 10);
+    EXPECT_TRUE (waitFor ([&] { plugin.refresh(); return plugin.statusText().contains ("other.ictus: not a model (test loader)"); })) << plugin.statusText();
+    standalone.filesDropped ({ text.getFullPathName(), audio.getFullPathName() }, 10, 10);
+    EXPECT_TRUE (waitFor ([&] { return p->player().loaded(); })) << "the Standalone's player opened the dropped file";
+    EXPECT_NEAR (p->player().lengthSeconds(), 1.0, 0.01);
+}
+
+namespace
+{
+/** A procedural generator under another name (a stand-in for a loaded checkpoint). */
+class NamedGenerator : public ProceduralGenerator
+{
+public:
+    ModelInfo info() const override { return { "diffusion-conductor:test.ictus", "abc", "/models/test.ictus" }; }
+};
+
+/** How many times `fact` is in `text`. */
+int occurrences (const juce::String& text, const juce::String& fact)
+{
+    int count = 0;
+    for (int at = text.indexOf (fact); at >= 0; at = text.indexOf (at + 1, fact))
+        ++count;
+    return count;
+}
+} // namespace
+
+TEST (Editor, TheStatusLineSaysEachFactOnce)
+{
+    auto p = makeProcessor ([] (const std::string& path) -> std::unique_ptr<MotionGenerator>
+    {
+        if (juce::File (path).hasFileExtension ("ictus"))
+            return std::make_unique<NamedGenerator>();
+        throw std::runtime_error ("not a checkpoint");
+    });
+    IctusEditor editor (*p);
+    p->loadModel ("/models/test.ictus");
+    ASSERT_TRUE (waitFor ([&] { return p->worker().model().id == "diffusion-conductor:test.ictus"; }));
+    editor.refresh();
+    EXPECT_EQ (occurrences (editor.statusText(), "diffusion-conductor:test.ictus"), 1) << editor.statusText();
+    EXPECT_EQ (occurrences (editor.statusText(), "Listening"), 1) << editor.statusText();
+    p->loadModel ("/models/notes.txt");
+    ASSERT_TRUE (waitFor ([&] { editor.refresh(); return editor.statusText().contains ("Model refused"); }));
+    EXPECT_EQ (occurrences (editor.statusText(), "diffusion-conductor:test.ictus"), 1) << editor.statusText();
+    EXPECT_TRUE (editor.statusText().contains ("not a checkpoint")) << editor.statusText();
 }

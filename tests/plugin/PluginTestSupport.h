@@ -4,6 +4,7 @@
 #include "ProceduralGenerator.h"
 #include "TestSupport.h"
 
+#include <juce_audio_formats/juce_audio_formats.h>
 #include <juce_audio_processors/juce_audio_processors.h>
 
 #include <cmath>
@@ -75,6 +76,17 @@ inline bool waitFor (const std::function<bool()>& condition, int timeoutMs = 200
         juce::Thread::sleep (10);
     }
     return true;
+}
+
+/** Writes `seconds` of a 440 Hz tone as a 44.1 kHz stereo WAV file. */
+inline void writeTestWav (const juce::File& file, double seconds)
+{
+    juce::AudioBuffer<float> audio (2, int (seconds * 44100));
+    for (int i = 0; i < audio.getNumSamples(); ++i)
+        audio.setSample (0, i, tone (i / 44100.0, 440.0)), audio.setSample (1, i, tone (i / 44100.0, 440.0));
+    file.deleteFile();
+    std::unique_ptr<juce::AudioFormatWriter> writer (juce::WavAudioFormat().createWriterFor (new juce::FileOutputStream (file), 44100.0, 2, 16, {}, 0));
+    writer->writeFromAudioSampleBuffer (audio, 0, audio.getNumSamples());
 }
 
 /** A processor with the procedural generator and a loader that refuses everything. */
