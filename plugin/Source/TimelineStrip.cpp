@@ -12,12 +12,12 @@ void TimelineStrip::update (const CaptureTimeline& audio, TimelineState state)
 {
     const double now = juce::Time::getMillisecondCounterHiRes();
     const auto revision = audio.revision();
-    const bool resized = lows.size() != std::size_t (juce::jmax (0, getWidth())) || state.spanSeconds != readSpan;
-    const bool changed = revision != readRevision && now - readAtMs >= 100.0;
+    const bool resized = lows.size() != std::size_t (juce::jmax (0, getWidth()));
+    const bool changed = (revision != readRevision || state.spanSeconds != readSpan) && now - readAtMs >= 100.0; // the span grows as audio comes
     if (resized || changed)
     {
         readRevision = revision;
-        readSpan = state.spanSeconds;
+        readSpan = state.spanSeconds; // until the next read the waveform keeps this span's scale
         readAtMs = now;
         readWaveform (audio);
     }

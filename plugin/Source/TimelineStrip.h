@@ -37,8 +37,8 @@ public:
     /** An empty, opaque strip. */
     TimelineStrip();
 
-    /** Shows a new state; the waveform is read again from the audio (its kept envelope) when the audio changed, at
-        most 10 times a second, or when the strip's width or span changed. Repaints only when something changed. */
+    /** Shows a new state; the waveform is read again from the audio (its kept envelope) when the audio or the span
+        changed, at most 10 times a second, or at once when the strip's width changed. Repaints only on a change. */
     void update (const CaptureTimeline& audio, TimelineState state);
 
     /** What the strip says while no audio has been captured. */
