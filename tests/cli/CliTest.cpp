@@ -273,7 +273,9 @@ TEST (Cli, StartsAContextModelFromAnotherModelsWeightsAndGeneratesWithIt)
     EXPECT_EQ (context.config["denoiser"]["context_frames"], 8);
     for (const auto& [name, value] : first.tensors)
         if (name.rfind ("denoiser.", 0) == 0)
+        {
             EXPECT_TRUE (torch::allclose (value, context.tensor (name), 0.0, 1e-12)) << name;
+        }
     EXPECT_LT (context.tensor ("denoiser.context_embed.weight").abs().max().item<float>(), 1e-20f) << "starts at zero";
     test::writeClickWav (dir + "/clicks.wav", 8.0, 120.0);
     const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/ctx.ictus --out " + dir + "/g --steps 2 --threads 1");
