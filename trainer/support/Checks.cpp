@@ -49,9 +49,9 @@ CLI::Validator nonNegative()
 
 CLI::Validator between (double low, double high)
 {
-    const auto range = formatNumber (low, 6) + " to " + formatNumber (high, 6);
-    return numberCheck ("[" + formatNumber (low, 6) + " - " + formatNumber (high, 6) + "]", [=] (double v, const std::string& text) {
-        return v >= low && v <= high ? std::string() : "must be from " + range + ", got " + text;
+    const auto lo = formatNumber (low, 6), hi = formatNumber (high, 6);
+    return numberCheck ("[" + lo + " - " + hi + "]", [=] (double v, const std::string& text) {
+        return v >= low && v <= high ? std::string() : "must be from " + lo + " to " + hi + ", got " + text;
     });
 }
 
