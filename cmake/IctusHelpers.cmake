@@ -32,6 +32,12 @@ function(ictus_engine_module name)
   ictus_warnings(ictus_${name})
 endfunction()
 
+# The ctest properties every test gets: its own audio cache folder under the build tree (ICTUS_CACHE_DIR, never
+# the user's ~/.cache/ictus) and the fixture that checks the user's cache is left untouched (tests/CMakeLists.txt).
+function(ictus_test_cache_properties out name)
+  set(${out} ENVIRONMENT "ICTUS_CACHE_DIR=${CMAKE_BINARY_DIR}/test-cache/${name}" FIXTURES_REQUIRED ictus_user_cache PARENT_SCOPE)
+endfunction()
+
 # A GoogleTest executable registered with ctest. Tests find the repository (and ../shared) via ICTUS_SOURCE_DIR.
 function(ictus_add_test name)
   cmake_parse_arguments(ARG "TORCH" "" "SOURCES;LIBS" ${ARGN})
@@ -42,7 +48,8 @@ function(ictus_add_test name)
     target_link_libraries(${name} PRIVATE ictus_core_torch)
   endif()
   ictus_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
+  ictus_test_cache_properties(cache_properties ${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800 ${cache_properties})
 endfunction()
 
 # Sources of a torch target that do not include libtorch: loading the big precompiled header costs them ~10 s each.

@@ -30,6 +30,7 @@ target_sources(ictus_plugin PRIVATE
   Source/CaptureFifo.cpp
   Source/CaptureTimeline.cpp
   Source/HostTempoMap.cpp
+  Source/CaptureCache.cpp
   Source/CaptureWriter.cpp
   Source/ProceduralGenerator.cpp
   Source/EngineGenerator.cpp

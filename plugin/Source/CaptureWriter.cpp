@@ -1,5 +1,7 @@
 #include "CaptureWriter.h"
 
+#include "CaptureCache.h"
+
 namespace ictus
 {
 
@@ -24,6 +26,8 @@ void CaptureWriter::stop()
     stopThread (4000);
     drain();
     saveCacheIfIdle (true);
+    if (evictionDue.exchange (false))
+        evictCache();
 }
 
 void CaptureWriter::drain()
@@ -33,11 +37,35 @@ void CaptureWriter::drain()
         timeline.file (header, buffer.data());
 }
 
-void CaptureWriter::setCacheFile (const juce::File& file)
+void CaptureWriter::setCache (const juce::File& file, std::int64_t folderLimitBytes)
 {
-    std::lock_guard<std::mutex> guard (cacheLock);
-    cacheFile = file;
-    savedRevision = timeline.revision();
+    {
+        std::lock_guard<std::mutex> guard (cacheLock);
+        cacheFile = file;
+        limitBytes = folderLimitBytes;
+        savedRevision = timeline.revision();
+    }
+    evictionDue = true;
+    notify();
+}
+
+void CaptureWriter::evictCache()
+{
+    juce::File file;
+    std::int64_t limit = 0;
+    {
+        std::lock_guard<std::mutex> guard (cacheLock);
+        file = cacheFile;
+        limit = limitBytes;
+    }
+    try
+    {
+        if (file != juce::File())
+            CaptureCache::evict (file.getParentDirectory(), limit);
+    }
+    catch (...) // out of memory listing the folder: the cache stays as it is until the next save
+    {
+    }
 }
 
 void CaptureWriter::saveCacheIfIdle (bool force)
@@ -51,7 +79,7 @@ void CaptureWriter::saveCacheIfIdle (bool force)
         return;
     if (force || now - lastChangeMs > 3000)
         if (timeline.save (cacheFile))
-            savedRevision = revision;
+            savedRevision = revision, evictionDue = true;
 }
 
 void CaptureWriter::run()
@@ -61,6 +89,8 @@ void CaptureWriter::run()
         const bool hadWork = ! fifo.isEmpty();
         drain();
         saveCacheIfIdle (false);
+        if (evictionDue.exchange (false))
+            evictCache();
         if (! hadWork)
             wait (2);
     }

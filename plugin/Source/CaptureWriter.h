@@ -5,6 +5,7 @@
 
 #include <juce_core/juce_core.h>
 
+#include <atomic>
 #include <mutex>
 
 namespace ictus
@@ -23,7 +24,7 @@ public:
     /** Starts draining. */
     void start();
 
-    /** Stops draining and writes the cache file if the audio changed. */
+    /** Stops draining, writes the cache file if the audio changed and evicts its folder after a save. */
     void stop();
 
     /** Wakes the thread now (used by the audio thread only in offline mode, where waiting is allowed). */
@@ -32,8 +33,12 @@ public:
     /** Drains whatever is in the FIFO on the calling thread (for tests and shutdown). */
     void drain();
 
-    /** Sets the cache file the captured audio is kept in (empty: none). */
-    void setCacheFile (const juce::File& file);
+    /** Sets the cache file the captured audio is kept in (empty: none) and the size limit of its folder (0: none);
+        the folder is evicted to the limit on this thread soon after, and after each save. */
+    void setCache (const juce::File& file, std::int64_t folderLimitBytes);
+
+    /** Evicts the cache folder to its limit now, on the calling thread (done by the thread; for tests). */
+    void evictCache();
 
 private:
     void run() override;
@@ -45,6 +50,8 @@ private:
     CaptureBlock header;
     std::mutex drainLock, cacheLock;
     juce::File cacheFile;
+    std::int64_t limitBytes = 0;
+    std::atomic<bool> evictionDue { false };
     std::uint64_t savedRevision = 0, seenRevision = 0;
     juce::uint32 lastChangeMs = 0;
 };

@@ -1,5 +1,6 @@
 #include "PluginProcessor.h"
 
+#include "CaptureCache.h"
 #include "EngineGenerator.h"
 #include "PluginEditor.h"
 #include "PluginState.h"
@@ -35,9 +36,11 @@ IctusProcessor::IctusProcessor (GeneratorFactory factory, std::unique_ptr<Motion
                                 .withOutput ("Output", juce::AudioChannelSet::stereo(), true)),
       params (*this, nullptr, "Parameters", createLayout()),
       generation (captured, std::move (factory), std::move (initial)),
-      instanceId (juce::Uuid().toString())
+      instanceId (juce::Uuid().toString()),
+      cacheDir (CaptureCache::folder())
 {
-    captureWriter.setCacheFile (cacheFile());
+    cacheLimit = CaptureCache::limitFromEnvironment (cacheNotice);
+    openCache (cacheFile(), false);
     generation.setSettingsSource ([this] { return settings(); });
     captureWriter.start();
     generation.start();
@@ -177,20 +180,19 @@ juce::AudioProcessorEditor* IctusProcessor::createEditor()
     return new IctusEditor (*this);
 }
 
-juce::File IctusProcessor::cacheFolder()
-{
-    const auto env = juce::SystemStats::getEnvironmentVariable ("ICTUS_CACHE_DIR", {});
-    if (env.isNotEmpty())
-        return juce::File (env);
-    const auto xdg = juce::SystemStats::getEnvironmentVariable ("XDG_CACHE_HOME", {});
-    const auto base = xdg.isNotEmpty() ? juce::File (xdg) : juce::File ("~/.cache");
-    return base.getChildFile ("ictus");
-}
-
 juce::File IctusProcessor::cacheFile() const
 {
     std::lock_guard<std::mutex> guard (messageLock);
-    return cacheFolder().getChildFile ("capture-" + instanceId + ".bin");
+    return CaptureCache::fileFor (cacheDir, instanceId);
+}
+
+void IctusProcessor::openCache (const juce::File& file, bool load)
+{
+    if (file != cacheLease.file())
+        cacheLease = CaptureCache::Lease (file); // held before the file is read, so that no eviction removes it
+    if (load && file.existsAsFile())
+        loadCache (file);
+    captureWriter.setCache (file, cacheLimit); // evicts the folder to the limit on the writer's thread
 }
 
 juce::File IctusProcessor::defaultModelFile()
@@ -208,7 +210,7 @@ juce::File IctusProcessor::defaultModelFile()
 juce::String IctusProcessor::stateMessage() const
 {
     std::lock_guard<std::mutex> guard (messageLock);
-    return lastStateMessage;
+    return lastStateMessage.isNotEmpty() ? lastStateMessage : cacheNotice;
 }
 
 void IctusProcessor::getStateInformation (juce::MemoryBlock& destData)
@@ -254,12 +256,17 @@ void IctusProcessor::applyState (PluginState& s)
     }
     generation.setSettings (settings());
     generation.setMotion (std::move (s.motion), std::move (s.beats));
-    const auto file = cacheFile();
-    if (captured.end() == 0 && file.existsAsFile())
-        captured.load (file);
-    captureWriter.setCacheFile (file);
+    openCache (cacheFile(), captured.end() == 0);
     if (s.modelPath.isNotEmpty() && s.modelPath.toStdString() != generation.model().path)
         generation.requestModel (s.modelPath.toStdString());
+}
+
+void IctusProcessor::loadCache (const juce::File& file)
+{
+    if (captured.load (file))
+        return CaptureCache::touch (file); // used now: the least recently used caches are evicted first
+    std::lock_guard<std::mutex> guard (messageLock);
+    lastStateMessage = "The captured audio in " + file.getFullPathName() + " could not be read: play it again to capture it";
 }
 
 void IctusProcessor::setStateInformation (const void* data, int sizeInBytes)

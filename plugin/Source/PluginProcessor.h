@@ -1,5 +1,6 @@
 #pragma once
 
+#include "CaptureCache.h"
 #include "CaptureFifo.h"
 #include "CaptureTimeline.h"
 #include "CaptureWriter.h"
@@ -110,11 +111,14 @@ public:
     /** Remembers the editor's size. */
     void setEditorSize (int w, int h) { editorWidth = w, editorHeight = h; }
 
-    /** The file this instance keeps its captured audio in. */
+    /** The file this instance keeps its captured audio in (in CaptureCache::folder() as it was at construction). */
     juce::File cacheFile() const;
 
-    /** The folder of capture caches: $ICTUS_CACHE_DIR, else $XDG_CACHE_HOME/ictus or ~/.cache/ictus. */
-    static juce::File cacheFolder();
+    /** The folder of capture caches: CaptureCache::folder() ($ICTUS_CACHE_DIR, else $XDG_CACHE_HOME/ictus or ~/.cache/ictus). */
+    static juce::File cacheFolder() { return CaptureCache::folder(); }
+
+    /** Whether this instance holds the lease that keeps its cache from being evicted. */
+    bool holdsCacheLease() const { return cacheLease.isHeld(); }
 
     /** The bundled default model: $ICTUS_DEFAULT_MODEL, the .vst3 bundle's Resources or beside the Standalone. */
     static juce::File defaultModelFile();
@@ -125,10 +129,13 @@ private:
     void publishTransport (const HostPosition& position) noexcept;
     void resetToDefaults (const juce::String& message);
     void applyState (struct PluginState& state);
+    void openCache (const juce::File& file, bool load);
+    void loadCache (const juce::File& file);
 
     juce::AudioProcessorValueTreeState params;
     CaptureFifo fifo;
     CaptureTimeline captured;
+    CaptureCache::Lease cacheLease; // given back after the writer's last save
     CaptureWriter captureWriter { fifo, captured };
     GenerationWorker generation;
     StandalonePlayer filePlayer;
@@ -138,7 +145,9 @@ private:
     std::atomic<double> hostSeconds { -1.0 }, hostBpm { 0.0 }, hostPpq { 0.0 }, hostStampMs { 0.0 };
     std::atomic<bool> hostPlaying { false }, hostHasPpq { false };
     std::atomic<int> hostNumerator { 4 }, editorWidth { 0 }, editorHeight { 0 };
-    juce::String instanceId, lastStateMessage;
+    juce::String instanceId, lastStateMessage, cacheNotice;
+    juce::File cacheDir; // the cache folder when the processor was made
+    std::int64_t cacheLimit = CaptureCache::defaultLimitBytes;
     mutable std::mutex messageLock;
 
     JUCE_DECLARE_NON_COPYABLE_WITH_LEAK_DETECTOR (IctusProcessor)

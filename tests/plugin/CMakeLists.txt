@@ -11,13 +11,14 @@ if(ICTUS_XVFB_RUN)
 endif()
 
 add_executable(test_plugin
-  ProcessorTests.cpp StateTests.cpp EditorTests.cpp TimelineTests.cpp EditorScreenshot.cpp MatrixTests.cpp ExportTests.cpp HostTempoTests.cpp BeatTests.cpp BeatPathTests.cpp
+  ProcessorTests.cpp StateTests.cpp CacheTests.cpp EditorTests.cpp TimelineTests.cpp EditorScreenshot.cpp MatrixTests.cpp ExportTests.cpp HostTempoTests.cpp BeatTests.cpp BeatPathTests.cpp
   AllocationCounter.cpp)
 target_link_libraries(test_plugin PRIVATE ictus_plugin ictus_testsupport GTest::gtest_main)
 target_include_directories(test_plugin PRIVATE $<TARGET_PROPERTY:ictus_plugin,INCLUDE_DIRECTORIES>)
 ictus_warnings(test_plugin)
 add_test(NAME plugin.processor COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin>)
-set_tests_properties(plugin.processor PROPERTIES TIMEOUT 600 RESOURCE_LOCK ictus_xvfb)
+ictus_test_cache_properties(plugin_processor_cache plugin.processor)
+set_tests_properties(plugin.processor PROPERTIES TIMEOUT 600 RESOURCE_LOCK ictus_xvfb ${plugin_processor_cache})
 
 juce_add_console_app(test_plugin_vst3 PRODUCT_NAME "IctusVst3HostTest")
 target_sources(test_plugin_vst3 PRIVATE Vst3HostTests.cpp ${PROJECT_SOURCE_DIR}/plugin/Source/PluginState.cpp)
@@ -34,4 +35,5 @@ if(TARGET ictus_plugin_default_model)
   add_dependencies(test_plugin_vst3 ictus_plugin_default_model)
 endif()
 add_test(NAME plugin.vst3 COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin_vst3> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900 RESOURCE_LOCK ictus_xvfb)
+ictus_test_cache_properties(plugin_vst3_cache plugin.vst3)
+set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900 RESOURCE_LOCK ictus_xvfb ${plugin_vst3_cache})

@@ -150,7 +150,7 @@ TEST (HostTempoMap, TheWorkerHandsTheHostBeatsAndTheSettingToTheGenerator)
 TEST (HostTempoMap, ARestoredProjectFollowsTheHostsBeatsWithoutPlayingAgain)
 {
     const auto dir = juce::File (tempDir ("plugin-tempo-cache"));
-    setenv ("ICTUS_CACHE_DIR", dir.getFullPathName().toRawUTF8(), 1);
+    ScopedEnvironment cacheDir ("ICTUS_CACHE_DIR", dir.getFullPathName());
     juce::MemoryBlock saved;
     BeatGrid played;
     {
@@ -163,7 +163,6 @@ TEST (HostTempoMap, ARestoredProjectFollowsTheHostsBeatsWithoutPlayingAgain)
     } // the destructor writes the cache
     auto b = makeProcessor();
     b->setStateInformation (saved.getData(), int (saved.getSize()));
-    unsetenv ("ICTUS_CACHE_DIR");
     const auto restored = b->timeline().hostBeats (0.0, 3.0);
     ASSERT_EQ (played.seconds.size(), 6u);
     EXPECT_EQ (restored.seconds, played.seconds);

@@ -8,10 +8,36 @@
 #include <juce_audio_processors/juce_audio_processors.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <string>
 
 namespace ictus::test
 {
+
+/** Sets an environment variable for a scope, then puts back what it was (or unsets it): a test that needs its own
+    cache folder leaves the one ctest gave the program (ICTUS_CACHE_DIR under the build tree) to the tests after it. */
+class ScopedEnvironment
+{
+public:
+    ScopedEnvironment (const char* variable, const juce::String& value) : name (variable)
+    {
+        if (const char* old = std::getenv (variable))
+            had = true, was = old;
+        setenv (variable, value.toRawUTF8(), 1);
+    }
+    ~ScopedEnvironment()
+    {
+        if (had)
+            setenv (name.c_str(), was.c_str(), 1);
+        else
+            unsetenv (name.c_str());
+    }
+
+private:
+    std::string name, was;
+    bool had = false;
+};
 
 /** A play head the test moves by hand; every field can be left out. */
 class FakePlayHead : public juce::AudioPlayHead

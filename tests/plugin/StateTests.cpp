@@ -64,7 +64,7 @@ TEST (State, RoundTripKeepsParametersEditorSizeModelAndMotion)
 TEST (State, CapturedAudioIsKeptInACacheFileAndComesBack)
 {
     const auto dir = juce::File (tempDir ("plugin-cache"));
-    setenv ("ICTUS_CACHE_DIR", dir.getFullPathName().toRawUTF8(), 1);
+    ScopedEnvironment cacheDir ("ICTUS_CACHE_DIR", dir.getFullPathName());
     juce::MemoryBlock saved;
     juce::File cache;
     {
@@ -80,7 +80,6 @@ TEST (State, CapturedAudioIsKeptInACacheFileAndComesBack)
     auto b = makeProcessor();
     b->setStateInformation (saved.getData(), int (saved.getSize()));
     EXPECT_EQ (b->timeline().end(), 2 * CaptureTimeline::rate);
-    unsetenv ("ICTUS_CACHE_DIR");
 }
 
 TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
