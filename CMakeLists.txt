@@ -20,6 +20,7 @@ option(ICTUS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(IctusDependencies)
+include(IctusSanitize)   # before the helpers: its flags must reach every target, the shared precompiled header too
 include(IctusHelpers)
 
 add_subdirectory(engine)

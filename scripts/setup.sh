@@ -16,6 +16,7 @@ packages=(
   libfluidsynth-dev fluid-soundfont-gm timgm6mb-soundfont musescore-general-soundfont   # synthetic training data (three GM soundfonts)
   libgtest-dev libgmock-dev libbenchmark-dev xvfb python3-numpy
   chromium                                     # headless, to check the HTML report pages (tests/cli/ReportPageTest.cpp)
+  clang                                        # libFuzzer and the sanitizers (tests/fuzz, scripts/sanitize.sh)
   libssl-dev                                   # SHA-256 of model files (engine/api model hash)
 )
 

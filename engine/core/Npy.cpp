@@ -1,4 +1,5 @@
 #include "core/Npy.h"
+
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <tuple>
 #include <unistd.h>
 
 namespace ictus
@@ -33,14 +35,18 @@ const char* descrOf (NpyType type)
 std::string valueOf (const std::string& dict, const std::string& key, const std::string& path)
 {
     const auto at = dict.find ("'" + key + "'");
-    if (at == std::string::npos)
+    const auto colon = at == std::string::npos ? at : dict.find (':', at);
+    const auto start = colon == std::string::npos ? colon : dict.find_first_not_of (" ", colon + 1);
+    if (start == std::string::npos)
         throw Error (path, "not a valid .npy header: no '" + key + "' entry");
-    auto colon = dict.find (':', at);
-    auto start = dict.find_first_not_of (" ", colon + 1);
     if (dict[start] == '(')
-        return dict.substr (start, dict.find (')', start) - start + 1);
-    auto end = dict.find_first_of (",}", start);
-    return dict.substr (start, end - start);
+    {
+        const auto close = dict.find (')', start);
+        if (close == std::string::npos)
+            throw Error (path, "not a valid .npy header: the '" + key + "' tuple is not closed");
+        return dict.substr (start, close - start + 1);
+    }
+    return dict.substr (start, dict.find_first_of (",}", start) - start);
 }
 
 NpyType parseDescr (std::string descr, const std::string& path)
@@ -53,23 +59,31 @@ NpyType parseDescr (std::string descr, const std::string& path)
     throw Error (path, "unsupported .npy element type", "<f4, <f8 or <i8 (little-endian)", descr);
 }
 
+/** The most elements an .npy array may have here (2^40, 4 TB of float32): a bound that keeps every size sum exact. */
+constexpr int64_t maxElements = int64_t (1) << 40;
+
 std::vector<int64_t> parseShape (const std::string& text, const std::string& path)
 {
-    if (text.empty() || text.front() != '(')
+    if (text.empty() || text.front() != '(' || text.back() != ')')
         throw Error (path, "not a valid .npy header: bad shape " + text);
     std::vector<int64_t> shape;
-    std::size_t pos = 1;
-    while (pos < text.size())
+    int64_t elements = 1;
+    for (std::size_t pos = 1; (pos = text.find_first_not_of (" ,", pos)) < text.size() - 1;)
     {
-        pos = text.find_first_not_of (" ,", pos);
-        if (pos == std::string::npos || text[pos] == ')')
-            break;
-        std::size_t used = 0;
-        long long v = std::stoll (text.substr (pos), &used);
-        if (v < 0)
-            throw Error (path, "not a valid .npy header: negative dimension");
+        int64_t v = 0;
+        const auto first = pos;
+        for (; pos < text.size() && text[pos] >= '0' && text[pos] <= '9'; ++pos)
+        {
+            v = v * 10 + (text[pos] - '0');
+            if (v > maxElements)
+                throw Error (path, "not a valid .npy header: a dimension over " + std::to_string (maxElements) + " in " + text);
+        }
+        if (pos == first || (text[pos] != ',' && text[pos] != ' ' && text[pos] != ')'))
+            throw Error (path, "not a valid .npy header: bad shape " + text);
+        if (v > 0 && elements > maxElements / v)
+            throw Error (path, "not a valid .npy header: more than " + std::to_string (maxElements) + " elements in " + text);
+        elements *= v;
         shape.push_back (v);
-        pos += used;
     }
     return shape;
 }
@@ -105,7 +119,7 @@ NpyHeader parseHeader (const std::string& path, const unsigned char* bytes, std:
 
 void checkDataSize (const NpyHeader& h, std::size_t fileSize, const std::string& path)
 {
-    const auto needed = h.dataOffset + std::size_t (h.numElements()) * elementSize (h.type);
+    const auto needed = h.dataOffset + std::size_t (h.numElements()) * elementSize (h.type); // exact: parseShape bounds it
     if (fileSize < needed)
         throw Error (path, "truncated .npy data", std::to_string (needed) + " bytes", std::to_string (fileSize) + " bytes");
 }
@@ -211,6 +225,20 @@ NpyHeader readNpyHeader (const std::string& path)
     return h;
 }
 
+/** The data of an array whose header length leaves it unaligned for its elements (numpy pads headers so that this
+    never happens, other writers need not), copied to aligned memory; otherwise the storage as it is. */
+static std::pair<std::shared_ptr<const void>, const void*> alignedData (std::shared_ptr<const void> storage, const unsigned char* data,
+                                                                        const NpyHeader& header)
+{
+    if (reinterpret_cast<std::uintptr_t> (data) % elementSize (header.type) == 0)
+        return { std::move (storage), data };
+    const auto bytes = std::size_t (header.numElements()) * elementSize (header.type);
+    auto copy = std::make_shared<std::vector<std::uint64_t>> ((bytes + 7) / 8);
+    if (bytes > 0)
+        std::memcpy (copy->data(), data, bytes);
+    return { std::shared_ptr<const void> (copy, copy->data()), copy->data() };
+}
+
 NpyArray readNpy (const std::string& path, bool memoryMap)
 {
     NpyArray array;
@@ -219,8 +247,8 @@ NpyArray readNpy (const std::string& path, bool memoryMap)
         auto buffer = std::make_shared<std::vector<unsigned char>> (readAll (path));
         array.header = parseHeader (path, buffer->data(), buffer->size());
         checkDataSize (array.header, buffer->size(), path);
-        array.bytes = buffer->data() + array.header.dataOffset;
-        array.storage = std::shared_ptr<const void> (buffer, buffer->data());
+        std::tie (array.storage, array.bytes) = alignedData (std::shared_ptr<const void> (buffer, buffer->data()),
+                                                             buffer->data() + array.header.dataOffset, array.header);
         return array;
     }
     const int fd = ::open (path.c_str(), O_RDONLY);
@@ -236,8 +264,8 @@ NpyArray readNpy (const std::string& path, bool memoryMap)
     std::shared_ptr<const void> mapping (mapped, [size] (const void* p) { ::munmap (const_cast<void*> (p), size); });
     array.header = parseHeader (path, static_cast<const unsigned char*> (mapped), size);
     checkDataSize (array.header, size, path);
-    array.storage = mapping;
-    array.bytes = static_cast<const unsigned char*> (mapped) + array.header.dataOffset;
+    std::tie (array.storage, array.bytes)
+        = alignedData (mapping, static_cast<const unsigned char*> (mapped) + array.header.dataOffset, array.header);
     return array;
 }
 

@@ -114,3 +114,24 @@ TEST (Npy, RejectsUnsupportedLittleEndianTypeAndReadsVersion3)
     EXPECT_EQ (readNpy (dir + "/v3.npy").toFloats(), (std::vector<float> { 3.5f }));
     EXPECT_EQ (readNpyHeader (dir + "/v3.npy").shape, (std::vector<int64_t> { 1 }));
 }
+
+TEST (Npy, RejectsMalformedShapesAndSizesThatOverflowWithPath)
+{
+    // Found by tests/fuzz (NpyFuzzer): a shape with text or an unclosed tuple threw std::invalid_argument from stoll.
+    const auto dir = test::tempDir ("npyshape");
+    const char* shapes[] = { "(11,  \n", "(x,)", "(3, -1)", "(2,3", "(4611686018427387904, 4)", "(1099511627776, 2)" };
+    for (std::size_t i = 0; i < std::size (shapes); ++i)
+    {
+        const auto path = dir + "/s" + std::to_string (i) + ".npy";
+        writeBytes (path, header (std::string ("{'descr': '<f4', 'fortran_order': False, 'shape': ") + shapes[i] + ", }") + "abcd");
+        try
+        {
+            readNpy (path);
+            FAIL() << "no error for shape " << shapes[i];
+        }
+        catch (const Error& e)
+        {
+            EXPECT_NE (std::string (e.what()).find (path), std::string::npos) << e.what();
+        }
+    }
+}
