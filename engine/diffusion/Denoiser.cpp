@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Threads.h"
+#include "models/ConfigJson.h"
 
 #include <cmath>
 
@@ -60,6 +61,12 @@ void DenoiserConfig::validate() const
            "denoiser config: local_kernel must be 0 or odd, got " + std::to_string (localKernel));
     check (heads > 0 && latent % heads == 0, "denoiser config: latent " + std::to_string (latent)
                                                  + " is not a multiple of heads " + std::to_string (heads));
+    // About what the layers hold (the paper preset: 5.6 of its 5.9 M), so that a corrupt config is refused before
+    // a model of that size is allocated; the bound is 17 times the paper's.
+    const double d = latent, parameters = double (layers) * (40.0 * d * d + 2.0 * d * ffn) + double (numFrames) * d
+                                          + double (musicFeats) * musicFeats + double (inputFeats) * d + double (localKernel) * d;
+    check (parameters <= 1e8, "denoiser config: about " + std::to_string (std::llround (parameters / 1e6))
+                                  + " M parameters, more than the 100 M this build loads");
 }
 
 nlohmann::json DenoiserConfig::toJson() const
@@ -72,15 +79,22 @@ nlohmann::json DenoiserConfig::toJson() const
 DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
 {
     DenoiserConfig c;
-    c.inputFeats = j.value ("input_feats", c.inputFeats);
-    c.numFrames = j.value ("num_frames", c.numFrames);
-    c.layers = j.value ("num_layers", c.layers);
-    c.latent = j.value ("latent_dim", c.latent);
-    c.ffn = j.value ("ff_size", c.ffn);
-    c.heads = j.value ("num_heads", c.heads);
-    c.musicFeats = j.value ("music_feats", c.musicFeats);
-    c.localKernel = j.value ("local_kernel", c.localKernel);
-    c.contextFrames = j.value ("context_frames", c.contextFrames);
+    try
+    {
+        c.inputFeats = configInt (j, "input_feats", c.inputFeats, "denoiser config");
+        c.numFrames = configInt (j, "num_frames", c.numFrames, "denoiser config");
+        c.layers = configInt (j, "num_layers", c.layers, "denoiser config");
+        c.latent = configInt (j, "latent_dim", c.latent, "denoiser config");
+        c.ffn = configInt (j, "ff_size", c.ffn, "denoiser config");
+        c.heads = configInt (j, "num_heads", c.heads, "denoiser config");
+        c.musicFeats = configInt (j, "music_feats", c.musicFeats, "denoiser config");
+        c.localKernel = configInt (j, "local_kernel", c.localKernel, "denoiser config");
+        c.contextFrames = configInt (j, "context_frames", c.contextFrames, "denoiser config");
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+        throw Error (std::string ("denoiser config: ") + e.what());
+    }
     c.validate();
     return c;
 }

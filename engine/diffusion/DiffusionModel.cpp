@@ -4,6 +4,7 @@
 #include "data/BeatFile.h"
 #include "metrics/BeatDecoder.h"
 #include "metrics/BeatPhase.h"
+#include "models/ConfigJson.h"
 #include "models/TorchArchive.h"
 
 #include <algorithm>
@@ -32,27 +33,36 @@ nlohmann::json DiffusionModelConfig::toJson() const
 DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
 {
     DiffusionModelConfig c;
-    c.denoiser = DenoiserConfig::fromJson (j.at ("denoiser"));
-    c.diffusionSteps = j.value ("diffusion_steps", c.diffusionSteps);
-    const auto p = j.value ("prediction", std::string ("x0"));
-    check (p == "x0" || p == "epsilon", "diffusion config: prediction must be x0 or epsilon, got " + p);
-    c.prediction = p == "x0" ? Prediction::x0 : Prediction::epsilon;
-    c.trainedFrames = j.value ("trained_frames", c.trainedFrames);
-    c.guidanceTrained = j.value ("guidance_trained", c.guidanceTrained);
-    c.beatPhase = j.value ("beat_phase", c.beatPhase);
-    c.barPhase = j.value ("bar_phase", c.barPhase);
-    if (j.contains ("beat_net") && j["beat_net"].is_object())
-        c.beatNet = BeatNetConfig::fromJson (j["beat_net"]);
+    try
+    {
+        c.denoiser = DenoiserConfig::fromJson (j.at ("denoiser"));
+        c.diffusionSteps = configInt (j, "diffusion_steps", c.diffusionSteps, "diffusion config");
+        const auto p = j.value ("prediction", std::string ("x0"));
+        check (p == "x0" || p == "epsilon", "diffusion config: prediction must be x0 or epsilon, got " + p);
+        c.prediction = p == "x0" ? Prediction::x0 : Prediction::epsilon;
+        c.trainedFrames = configInt (j, "trained_frames", c.trainedFrames, "diffusion config");
+        c.guidanceTrained = j.value ("guidance_trained", c.guidanceTrained);
+        c.beatPhase = j.value ("beat_phase", c.beatPhase);
+        c.barPhase = j.value ("bar_phase", c.barPhase);
+        if (j.contains ("beat_net") && j["beat_net"].is_object())
+            c.beatNet = BeatNetConfig::fromJson (j["beat_net"]);
+        c.motionMean = j.value ("motion_mean", c.motionMean);
+        c.motionScale = j.value ("motion_scale", c.motionScale);
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+        throw Error (std::string ("diffusion config: ") + e.what());
+    }
     check (c.beatPhase || ! c.barPhase, "diffusion config: bar_phase needs beat_phase");
     check (c.denoiser.musicFeats == c.conditionWidth(), "diffusion config: music_feats must be " + std::to_string (c.conditionWidth())
                                                            + " (beat_phase " + (c.beatPhase ? "on" : "off") + ", bar_phase "
                                                            + (c.barPhase ? "on" : "off") + "), got " + std::to_string (c.denoiser.musicFeats));
-    c.motionMean = j.value ("motion_mean", c.motionMean);
-    c.motionScale = j.value ("motion_scale", c.motionScale);
     check (c.motionMean.empty() || c.motionMean.size() == std::size_t (c.denoiser.inputFeats),
            "diffusion config: motion_mean must have " + std::to_string (c.denoiser.inputFeats) + " values");
     check (c.motionScale > 0.0 && std::isfinite (c.motionScale), "diffusion config: motion_scale must be positive");
     check (c.trainedFrames >= 2, "diffusion config: trained_frames must be at least 2");
+    check (c.diffusionSteps >= 1 && c.diffusionSteps <= 100000,
+           "diffusion config: diffusion_steps must be 1 to 100000, got " + std::to_string (c.diffusionSteps));
     return c;
 }
 

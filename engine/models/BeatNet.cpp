@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Types.h"
+#include "models/ConfigJson.h"
 
 #include <cmath>
 
@@ -33,12 +34,19 @@ nlohmann::json BeatNetConfig::toJson() const
 BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
 {
     BeatNetConfig c;
-    c.channels = j.value ("channels", c.channels);
-    c.layers = j.value ("layers", c.layers);
-    c.kernel = j.value ("kernel", c.kernel);
-    c.dropout = j.value ("dropout", c.dropout);
-    check (c.channels > 0 && c.layers > 0 && c.layers <= 16 && c.kernel > 0 && c.kernel % 2 == 1,
-           "beat net: channels and layers (1..16) must be positive and the kernel odd, got " + c.toJson().dump());
+    try
+    {
+        c.channels = configInt (j, "channels", c.channels, "beat net config");
+        c.layers = configInt (j, "layers", c.layers, "beat net config");
+        c.kernel = configInt (j, "kernel", c.kernel, "beat net config");
+        c.dropout = j.value ("dropout", c.dropout);
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+        throw Error (std::string ("beat net config: ") + e.what());
+    }
+    check (c.channels > 0 && c.channels <= 4096 && c.layers > 0 && c.layers <= 16 && c.kernel > 0 && c.kernel <= 63 && c.kernel % 2 == 1,
+           "beat net: channels (1..4096), layers (1..16) and an odd kernel (1..63), got " + c.toJson().dump());
     return c;
 }
 

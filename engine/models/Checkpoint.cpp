@@ -107,11 +107,20 @@ torch::Tensor readTensor (const nlohmann::json& entry, const std::string& data, 
     const auto type = dtypes().find (entry.at ("dtype").get<std::string>());
     if (type == dtypes().end())
         throw Error (path, "tensor " + name + " has an unknown dtype");
-    auto t = torch::empty (entry.at ("shape").get<std::vector<int64_t>>(), torch::TensorOptions().dtype (type->second));
+    const auto shape = entry.at ("shape").get<std::vector<int64_t>>();
     const auto offset = entry.at ("offset").get<size_t>(), bytes = entry.at ("bytes").get<size_t>();
-    if (bytes != size_t (t.nbytes()) || offset > data.size() || bytes > data.size() - offset)
+    // The size the shape implies, checked against the data section before anything is allocated.
+    size_t implied = c10::elementSize (type->second);
+    for (const auto d : shape)
+        if (d < 0 || (d > 0 && implied > data.size() / size_t (d)))
+            throw Error (path, "tensor " + name + " has a shape that does not fit the data section");
+        else
+            implied *= size_t (d);
+    if (bytes != implied || offset > data.size() || bytes > data.size() - offset)
         throw Error (path, "tensor " + name + " lies outside the data section or has the wrong size");
-    std::memcpy (t.data_ptr(), data.data() + offset, bytes);
+    auto t = torch::empty (shape, torch::TensorOptions().dtype (type->second));
+    if (bytes > 0)
+        std::memcpy (t.data_ptr(), data.data() + offset, bytes);
     return t;
 }
 } // namespace

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Types.h"
+#include "models/ConfigJson.h"
 
 namespace ictus
 {
@@ -42,13 +43,13 @@ ContrastiveRecipe ContrastiveRecipe::fromJson (const nlohmann::json& json)
     ContrastiveRecipe r;
     try
     {
-        r.batchSize = json.value ("batch_size", r.batchSize);
+        r.batchSize = configInt (json, "batch_size", r.batchSize, "contrastive recipe");
         r.learningRate = json.value ("learning_rate", r.learningRate);
-        r.epochs = json.value ("epochs", r.epochs);
+        r.epochs = configInt (json, "epochs", r.epochs, "contrastive recipe");
         r.sampleSeconds = json.value ("sample_seconds", r.sampleSeconds);
         r.clipSeconds = json.value ("clip_seconds", r.clipSeconds);
         r.shuffle = json.value ("shuffle", r.shuffle);
-        r.evaluateEvery = json.value ("evaluate_every", r.evaluateEvery);
+        r.evaluateEvery = configInt (json, "evaluate_every", r.evaluateEvery, "contrastive recipe");
         r.seed = json.value ("seed", r.seed);
     }
     catch (const nlohmann::json::exception& e)

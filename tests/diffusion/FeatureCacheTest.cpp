@@ -134,3 +134,28 @@ TEST (TruthBeats, AreReadFromASyntheticClipsTruthJsonAndEmptyWithoutOne)
     std::ofstream (root + "/truth.json") << "not json";
     EXPECT_TRUE (readTruthBeats (root).empty());
 }
+
+TEST (DiffusionConfig, AWrongTypeAFractionOrANumberTooLargeIsAClearError)
+{
+    // Found by tests/fuzz (ModelConfigFuzzer): a float too large for an int was undefined behaviour in the JSON
+    // library's conversion, and a string where a number belongs escaped as the library's own exception.
+    auto json = DiffusionModelConfig().toJson();
+    for (const nlohmann::json& bad : { nlohmann::json (1.8e25), nlohmann::json ("eight"), nlohmann::json (2.5), nlohmann::json::array() })
+    {
+        json["denoiser"]["num_layers"] = bad;
+        EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error) << bad.dump();
+    }
+    json["denoiser"]["num_layers"] = 8.0; // a whole number written as a float is still one
+    EXPECT_EQ (DiffusionModelConfig::fromJson (json).denoiser.layers, 8);
+    json["denoiser"]["latent_dim"] = 65536; // a corrupt size is refused before such a model is allocated
+    try
+    {
+        DiffusionModelConfig::fromJson (json);
+        ADD_FAILURE() << "a 1.4 T parameter denoiser was accepted";
+    }
+    catch (const Error& e)
+    {
+        EXPECT_NE (std::string (e.what()).find ("M parameters"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW (DiffusionModelConfig::fromJson (nlohmann::json::array()), Error);
+}

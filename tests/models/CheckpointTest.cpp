@@ -190,3 +190,25 @@ TEST (Checkpoint, AuthorsFilesConvertToOurFormatAndBackWithoutChange)
     EXPECT_THROW (convertReferenceCheckpoint (test::referencePath ("golden/dc_denoiser_2layer_T300.tar"), dir + "/dc.ictus"), Error);
     EXPECT_THROW (importM2SGan (test::referencePath ("public-weights/M2SNet_test_official_pretrained.pt")), Error);
 }
+
+TEST (Checkpoint, AShapeLargerThanTheFileIsRefusedBeforeAnythingIsAllocated)
+{
+    // Found by tests/fuzz (CheckpointFuzzer): the tensor was allocated from its header's shape (a terabyte, or a
+    // negative dimension) before its size was compared with the data section, and failed with libtorch's error.
+    const auto dir = test::tempDir ("ckpt-shape");
+    for (const auto& shape : { std::vector<int64_t> { 1 << 20, 1 << 20, 1 << 20 }, std::vector<int64_t> { 4, -1 }, std::vector<int64_t> { 3 } })
+    {
+        const std::string data (16, '\0');
+        nlohmann::json header { { "format_version", 1 }, { "kind", "test" }, { "config", nlohmann::json::object() },
+                                { "metadata", nlohmann::json::object() }, { "blobs", nlohmann::json::array() },
+                                { "tensors", { { { "name", "w" }, { "dtype", "float32" }, { "shape", shape }, { "offset", 0 }, { "bytes", 16 } } } },
+                                { "data_bytes", data.size() } };
+        header["sha256"] = sha256Hex (header.dump() + data);
+        const auto text = header.dump();
+        std::string file ("ICTUSCKP\1\0\0\0", 12);
+        for (int i = 0; i < 8; ++i)
+            file.push_back (char ((text.size() >> (8 * i)) & 0xff));
+        spit (dir + "/c.ictus", file + text + data);
+        expectLoadError (dir + "/c.ictus", "tensor w");
+    }
+}
