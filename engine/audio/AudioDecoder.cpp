@@ -138,8 +138,13 @@ struct AudioReader::Impl
         if (! std::filesystem::is_regular_file (path, ec))
             throw Error (path, "not a regular file");
         AVFormatContext* raw = nullptr;
-        if (const int rc = avformat_open_input (&raw, path.c_str(), nullptr, nullptr); rc < 0)
-            throw Error (path, "not a readable audio file (FFmpeg: " + avError (rc) + ")");
+        // Local files only: a playlist-like file (HLS, concat, ...) cannot make FFmpeg open anything on the network.
+        AVDictionary* options = nullptr;
+        av_dict_set (&options, "protocol_whitelist", "file", 0);
+        const int opened = avformat_open_input (&raw, path.c_str(), nullptr, &options);
+        av_dict_free (&options);
+        if (opened < 0)
+            throw Error (path, "not a readable audio file (FFmpeg: " + avError (opened) + ")");
         format.reset (raw);
         if (const int rc = avformat_find_stream_info (raw, nullptr); rc < 0)
             throw Error (path, "cannot read stream information (FFmpeg: " + avError (rc) + ")");
@@ -234,12 +239,14 @@ void mixBlockToMono (const std::vector<float>& interleaved, int channels, std::v
 namespace
 {
 /** Every block of the reader appended to samples, interleaved or (mono) as the channel mean, with room reserved for
-    the container's duration (capped at 2 hours); throws for zero-length audio. */
+    the container's duration (at most 64 M values: a corrupt header's duration, rate or channel count must not
+    allocate gigabytes before any audio is decoded, as one did in tests/fuzz); throws for zero-length audio. */
 void readAll (AudioReader& reader, std::vector<float>& samples, bool mono)
 {
     const double seconds = reader.durationSeconds();
-    if (seconds > 0.0 && seconds < 7200.0)
-        samples.reserve (std::size_t ((seconds + 1.0) * reader.sampleRate() * (mono ? 1 : reader.channels())));
+    const double values = (seconds + 1.0) * reader.sampleRate() * (mono ? 1 : reader.channels());
+    if (seconds > 0.0 && values < double (1 << 26))
+        samples.reserve (std::size_t (values));
     std::vector<float> block, mixed;
     while (reader.read (block))
     {
