@@ -1,6 +1,7 @@
 #include "CaptureCache.h"
 
 #include <algorithm>
+#include <cctype>
 #include <vector>
 
 #if JUCE_LINUX || JUCE_MAC || JUCE_BSD
@@ -189,10 +190,11 @@ juce::File CaptureCache::folder()
 juce::File CaptureCache::fileFor (const juce::File& dir, const juce::String& instanceId)
 {
     // The id comes from a saved project: only its letters, digits and dashes name the file, never a path.
-    juce::String name ("capture-");
-    for (const auto c : instanceId)
-        name += juce::CharacterFunctions::isLetterOrDigit (c) ? c : juce::juce_wchar ('-');
-    return dir.getChildFile (name + ".bin");
+    // Byte by byte: decoding a malformed UTF-8 id read past its end (tests/fuzz, PluginStateFuzzer).
+    std::string name ("capture-");
+    for (const char* p = instanceId.toRawUTF8(); *p != 0; ++p)
+        name += std::isalnum (static_cast<unsigned char> (*p)) != 0 ? *p : '-';
+    return dir.getChildFile (juce::String (name + ".bin"));
 }
 
 std::int64_t CaptureCache::limitFromEnvironment (juce::String& problem)

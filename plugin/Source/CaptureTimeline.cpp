@@ -271,9 +271,12 @@ bool CaptureTimeline::save (const juce::File& file) const
         std::vector<std::uint8_t> flags (covered.begin(), covered.begin() + std::ptrdiff_t (std::min (hops, covered.size())));
         flags.resize (hops, 1);
         out.writeInt64 (length);
-        out.write (audio.data(), std::size_t (furthest) * sizeof (float));
-        out.write (tail.data(), tail.size() * sizeof (float));
-        out.write (flags.data(), flags.size());
+        if (furthest > 0) // an empty vector's data() may be null, which write() must not be given
+            out.write (audio.data(), std::size_t (furthest) * sizeof (float));
+        if (! tail.empty())
+            out.write (tail.data(), tail.size() * sizeof (float));
+        if (! flags.empty())
+            out.write (flags.data(), flags.size());
         const auto tempoNumbers = tempo.serialized(); // a trailer, so that files without one still load
         out.writeInt64 (std::int64_t (tempoNumbers.size()));
         for (const auto x : tempoNumbers)
@@ -291,9 +294,11 @@ bool CaptureTimeline::load (const juce::File& file)
     if (! in.openedOk() || in.readInt() != cacheMagic || in.readInt() != rate)
         return false;
     const auto length = in.readInt64();
+    if (length < 0 || length > maxSamples) // before any size is computed from it
+        return false;
     const auto hops = std::size_t (length / hop + (length > 0 ? 1 : 0));
     const auto audioEnd = 16 + length * 4 + std::int64_t (hops);
-    if (length < 0 || length > maxSamples || in.getTotalLength() < audioEnd)
+    if (in.getTotalLength() < audioEnd)
         return false;
     std::vector<float> a (static_cast<std::size_t> (length));
     std::vector<std::uint8_t> c (hops);

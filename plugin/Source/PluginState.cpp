@@ -1,5 +1,7 @@
 #include "PluginState.h"
 
+#include <cstring>
+
 namespace ictus
 {
 
@@ -110,6 +112,27 @@ static bool readBeats (const juce::ValueTree& tree, BeatGrid& beats, juce::Strin
     return true;
 }
 
+/** Whether every text in the tree (type names, property names and string values, all children) is valid UTF-8: JUCE's
+    strings assume it, and decoding a malformed one reads past its end (tests/fuzz, PluginStateFuzzer). */
+static bool allTextIsValid (const juce::ValueTree& tree)
+{
+    const auto valid = [] (const juce::String& text)
+    { return juce::CharPointer_UTF8::isValidString (text.getCharPointer().getAddress(), (int) std::strlen (text.toRawUTF8())); };
+    if (! valid (tree.getType().toString()))
+        return false;
+    for (int i = 0; i < tree.getNumProperties(); ++i)
+    {
+        const auto name = tree.getPropertyName (i);
+        const auto& value = tree.getProperty (name);
+        if (! valid (name.toString()) || (value.isString() && ! valid (value.toString())))
+            return false;
+    }
+    for (const auto& child : tree)
+        if (! allTextIsValid (child))
+            return false;
+    return true;
+}
+
 bool PluginState::read (const void* data, size_t size, PluginState& out, juce::String& error)
 {
     if (data == nullptr || size < headerBytes)
@@ -130,6 +153,8 @@ bool PluginState::read (const void* data, size_t size, PluginState& out, juce::S
     auto tree = juce::ValueTree::readFromData (payload, payloadSize);
     if (! tree.hasType ("IctusState"))
         return fail (error, "no IctusState tree");
+    if (! allTextIsValid (tree))
+        return fail (error, "a text in it is not valid UTF-8");
     PluginState s;
     if (! readMotion (tree, s.motion, error) || ! readBeats (tree, s.beats, error))
         return false;

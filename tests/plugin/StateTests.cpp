@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 
 using namespace ictus;
@@ -117,6 +118,31 @@ TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
         EXPECT_EQ (b->worker().motion()->frames, 0) << "case " << i;
         std::printf ("[ message  ] case %zu: %s\n", i, b->stateMessage().toRawUTF8());
     }
+}
+
+TEST (State, AStateWithTextThatIsNotUtf8IsRefusedWithAMessage)
+{
+    // Found by tests/fuzz (PluginStateFuzzer): JUCE's strings assume valid UTF-8, and the cache file's name was read
+    // past the end of an instance id that ended in the first byte of a three-byte sequence.
+    PluginState s;
+    s.instanceId = "abcdefghZ";
+    auto block = s.write();
+    auto* bytes = static_cast<unsigned char*> (block.getData());
+    const auto at = std::search (bytes, bytes + block.getSize(), "ghZ", "ghZ" + 3) - bytes;
+    ASSERT_LT (size_t (at), block.getSize());
+    bytes[at + 2] = 0xe2;
+    juce::uint64 h = 14695981039346656037ull; // the header's FNV-1a checksum of the payload, made right again
+    for (size_t i = 24; i < block.getSize(); ++i)
+        h = (h ^ bytes[i]) * 1099511628211ull;
+    for (int i = 0; i < 8; ++i)
+        bytes[16 + i] = (unsigned char) (h >> (8 * i));
+    PluginState out;
+    juce::String error;
+    EXPECT_FALSE (PluginState::read (block.getData(), block.getSize(), out, error));
+    EXPECT_TRUE (error.contains ("UTF-8")) << error;
+    auto b = makeProcessor();
+    b->setStateInformation (block.getData(), int (block.getSize()));
+    EXPECT_TRUE (b->stateMessage().contains ("UTF-8")) << b->stateMessage();
 }
 
 TEST (State, TheBeatsTheMotionFollowsComeBackAndInconsistentOnesAreRefused)
