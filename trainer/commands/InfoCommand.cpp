@@ -35,12 +35,13 @@ void useRawWeights (Checkpoint& checkpoint)
     const auto raw = readTrainingState (checkpoint).rawWeights;
     if (raw.empty())
         throw Error (checkpoint.path, "no raw weights to take", "a checkpoint of a run with --ema", "no raw-weights blob");
-    for (const auto& [name, value] : raw)
+    for (const auto& entry : raw) // not a structured binding: C++17 lambdas cannot capture one (clang refuses)
     {
+        const auto& name = entry.first;
         auto it = std::find_if (checkpoint.tensors.begin(), checkpoint.tensors.end(), [&] (const auto& t) { return t.first == name; });
         if (it == checkpoint.tensors.end())
             throw Error (checkpoint.path, "raw weight '" + name + "' has no tensor of that name");
-        it->second = value;
+        it->second = entry.second;
     }
     checkpoint.metadata["weights"] = "raw (not averaged)";
 }
