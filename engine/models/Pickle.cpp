@@ -223,10 +223,13 @@ private:
         const auto type = storageType (pid.items[1]->text, path);
         const auto numel = pid.items[4]->integer;
         auto [data, size] = reader.getRecord ("data/" + key);
+        const auto element = int64_t (c10::elementSize (type)); // the size is checked before anything is allocated
+        if (numel < 0 || numel > int64_t (size) / element || size_t (numel * element) != size)
+            fail ("storage " + key + " holds " + std::to_string (size) + " bytes, not " + std::to_string (numel) + " elements of "
+                  + std::to_string (element));
         auto t = torch::empty ({ numel }, torch::TensorOptions().dtype (type)); // CPU, whatever the tag said
-        if (size != size_t (t.nbytes()))
-            fail ("storage " + key + " holds " + std::to_string (size) + " bytes, expected " + std::to_string (t.nbytes()));
-        std::memcpy (t.data_ptr(), data.get(), size);
+        if (size > 0)
+            std::memcpy (t.data_ptr(), data.get(), size);
         return storages[key] = t;
     }
 
@@ -238,10 +241,23 @@ private:
         const auto offset = args.items[1]->integer;
         const auto sizes = intsOf (*args.items[2], path);
         const auto strides = intsOf (*args.items[3], path);
-        int64_t last = offset;
+        if (sizes.size() != strides.size() || offset < 0 || offset > base.numel())
+            fail ("tensor view outside its storage");
+        // The view's last element must lie in the storage (found by tests/fuzz: sizes and strides of different
+        // lengths were read past the end, a view of an empty storage was not checked, the sum could overflow).
+        bool empty = false;
         for (size_t i = 0; i < sizes.size(); ++i)
-            last += (sizes[i] - 1) * strides[i];
-        if (sizes.size() != strides.size() || offset < 0 || (base.numel() > 0 && last >= base.numel()))
+            if (sizes[i] < 0 || strides[i] < 0)
+                fail ("a tensor view with a negative size or stride");
+            else
+                empty = empty || sizes[i] == 0;
+        int64_t last = offset;
+        for (size_t i = 0; i < sizes.size() && ! empty; ++i)
+            if (sizes[i] > 1 && strides[i] > (base.numel() - last) / (sizes[i] - 1))
+                fail ("tensor view outside its storage");
+            else
+                last += (sizes[i] - 1) * strides[i];
+        if (! empty && last >= base.numel())
             fail ("tensor view outside its storage");
         auto v = make (PickleValue::Kind::tensor);
         v->tensor = base.as_strided (sizes, strides, offset);

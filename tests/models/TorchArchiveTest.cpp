@@ -65,3 +65,23 @@ TEST (TorchArchive, MissingOrForeignFilesAreClearErrors)
         EXPECT_NE (std::string (e.what()).find ("not a PyTorch zip checkpoint"), std::string::npos) << e.what();
     }
 }
+
+TEST (TorchArchive, TheArchivesTheFuzzerCrashedOnAreRefusedWithAClearError)
+{
+    // tests/fuzz/corpus/*/regression-*: a tensor view whose sizes and strides differ in length (read past the end of
+    // the strides) and one beyond an empty storage. Under scripts/test.sh --sanitize the old reads fail this test.
+    for (const auto* name : { "torch_archive/regression-empty-shape-stride.pt", "checkpoint/regression-empty-shape-stride.tar" })
+    {
+        const auto path = std::string (ICTUS_SOURCE_DIR) + "/tests/fuzz/corpus/" + name;
+        ASSERT_TRUE (std::ifstream (path).good()) << path;
+        try
+        {
+            readTorchArchive (path);
+            ADD_FAILURE() << "no error for " << name;
+        }
+        catch (const Error& e)
+        {
+            EXPECT_NE (std::string (e.what()).find (path), std::string::npos) << e.what();
+        }
+    }
+}
