@@ -88,6 +88,12 @@ target_link_libraries(ictus_plugin
     juce::juce_recommended_config_flags)
 target_compile_options(ictus_plugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
+# Sanitized with clang, the .so takes the sanitizers' runtime from the host that loads it (clang links it into
+# executables only), so JUCE's -Wl,--no-undefined is lifted for it.
+if(ICTUS_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_link_options(ictus_plugin_VST3 PRIVATE -Wl,-z,undefs)
+endif()
+
 # Where the built bundle is, for the hosting tests.
 get_target_property(ictus_vst3_artefact ictus_plugin_VST3 JUCE_PLUGIN_ARTEFACT_FILE)
 set(ICTUS_VST3_BUNDLE "${ictus_vst3_artefact}" CACHE INTERNAL "The built Ictus.vst3 bundle")

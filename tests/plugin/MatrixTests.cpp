@@ -13,7 +13,8 @@ class RateBlock : public ::testing::TestWithParam<std::tuple<double, int, bool>>
 
 TEST_P (RateBlock, PassesThroughCapturesEveryBlockAndGenerates)
 {
-    const auto [rate, block, offline] = GetParam();
+    const auto [rate, block, offlineParam] = GetParam();
+    const bool offline = offlineParam; // a copy the lambda below can capture (C++17 lambdas cannot capture a binding)
     auto p = makeProcessor();
     FakePlayHead head;
     p->setPlayHead (&head);
