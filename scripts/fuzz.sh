@@ -6,7 +6,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}; shift || true
-./scripts/sanitize.sh --fuzzers || exit 1
+[ -n "${ICTUS_FUZZ_NO_BUILD:-}" ] || ./scripts/sanitize.sh --fuzzers || exit 1 # ICTUS_FUZZ_NO_BUILD=1: as built
 bin=build/sanitize/tests/fuzz work=build/sanitize/tests/fuzz/fuzz-runs
 names=("$@")
 [ ${#names[@]} -gt 0 ] || names=($(ls "$bin" | sed -n 's/^fuzz_\(.*\)$/\1/p' | grep -v make_seeds))

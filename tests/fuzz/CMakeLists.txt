@@ -34,7 +34,7 @@ set(ictus_fuzz_runner ${CMAKE_CURRENT_SOURCE_DIR}/run-fuzzer.sh)
 function(ictus_fuzz_test name binary)
   set(prefix)
   if(name STREQUAL "plugin_state" AND ICTUS_XVFB_RUN_FUZZ)
-    set(prefix env ICTUS_FUZZ_WRAPPER=${ICTUS_XVFB_RUN_FUZZ})
+    set(prefix env "ICTUS_FUZZ_WRAPPER=${ICTUS_XVFB_RUN_FUZZ} -a")
   endif()
   add_test(NAME fuzz.${name}
            COMMAND ${prefix} ${ictus_fuzz_runner} ${binary} ${CMAKE_CURRENT_SOURCE_DIR} ${name} ${ICTUS_FUZZ_SECONDS}

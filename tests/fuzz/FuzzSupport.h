@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include <unistd.h>
@@ -18,11 +20,25 @@
 namespace ictus::fuzz
 {
 
+/** The scratch files of this process, removed when it exits normally. */
+struct ScratchFiles
+{
+    std::set<std::string> paths;
+    ~ScratchFiles()
+    {
+        for (const auto& p : paths)
+            std::filesystem::remove_all (p);
+    }
+};
+
 /** The scratch file of this process with the given suffix (the readers look at some suffixes). */
 inline std::string scratchPath (const std::string& suffix)
 {
+    static ScratchFiles files;
     const char* dir = access ("/dev/shm", W_OK) == 0 ? "/dev/shm" : (std::getenv ("TMPDIR") ? std::getenv ("TMPDIR") : "/tmp");
-    return std::string (dir) + "/ictus-fuzz-" + std::to_string (getpid()) + suffix;
+    auto path = std::string (dir) + "/ictus-fuzz-" + std::to_string (getpid()) + suffix;
+    files.paths.insert (path);
+    return path;
 }
 
 /** Writes the bytes to the scratch file with that suffix and returns its path. */

@@ -13,9 +13,8 @@ args=(-max_total_time="$seconds" -timeout=25 -rss_limit_mb=2560 -print_final_sta
 [ -f "$dir/dict/$name.dict" ] && args+=(-dict="$dir/dict/$name.dict")
 [ -n "${ICTUS_FUZZ_RUNS:-}" ] && args+=(-runs="$ICTUS_FUZZ_RUNS") # stop at that many executions if sooner
 source "$(dirname "$0")/../sanitizer-options.sh"
-case $name in # only these reach libtorch's zip reader, whose known leak needs the full (slow) stack to be recognised
-  checkpoint|torch_archive|importer) ;;
-  *) LSAN_OPTIONS=${LSAN_OPTIONS/fast_unwind_on_malloc=0/fast_unwind_on_malloc=1} ;;
+case $name in # these reach libtorch's zip reader, whose known leak (tests/lsan.supp) needs the full, slower stack
+  checkpoint|torch_archive|importer) export LSAN_OPTIONS="$LSAN_OPTIONS:fast_unwind_on_malloc=0" ;;
 esac
 # shellcheck disable=SC2086
 exec ${ICTUS_FUZZ_WRAPPER:-} "$binary" "${args[@]}" "$work/corpus" "$dir/corpus/$name"
