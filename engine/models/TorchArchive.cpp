@@ -3,7 +3,9 @@
 #include "core/Error.h"
 #include "models/Pickle.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 namespace ictus
@@ -43,6 +45,60 @@ void flatten (const PickleValue& v, const std::string& key, TorchArchive& out)
         case PickleValue::Kind::real: out.scalars.emplace_back (key, v.real); break;
         case PickleValue::Kind::string: out.scalars.emplace_back (key, v.text); break;
         case PickleValue::Kind::global: break;
+    }
+}
+
+/** A little-endian unsigned integer of `bytes` bytes at `at` (the caller checked the range). */
+std::uint64_t littleEndian (const std::string& data, std::size_t at, int bytes)
+{
+    std::uint64_t v = 0;
+    for (int i = bytes - 1; i >= 0; --i)
+        v = (v << 8) | std::uint8_t (data[at + std::size_t (i)]);
+    return v;
+}
+
+/** Refuses a zip whose directory declares a record larger than the file could hold (PyTorch stores records
+    uncompressed; deflate expands at most about 1032 times). libtorch's reader allocates a record's declared size
+    before reading it: a 4 GB "version" record in a 2 KB file was a 4 GB allocation (found by tests/fuzz). A file
+    whose directory cannot be found is left to libtorch's reader, which refuses it. */
+void checkDeclaredSizes (const std::string& path)
+{
+    std::ifstream in (path, std::ios::binary);
+    const std::string file ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
+    if (file.size() < 22)
+        return;
+    std::size_t end = std::string::npos; // the end-of-central-directory record: within the last 64 KB + 22 bytes
+    for (std::size_t at = file.size() - 22;; --at)
+    {
+        if (littleEndian (file, at, 4) == 0x06054b50)
+        {
+            end = at;
+            break;
+        }
+        if (at == 0 || file.size() - at > 65536 + 22)
+            return;
+    }
+    const auto count = littleEndian (file, end + 10, 2);
+    auto at = std::size_t (littleEndian (file, end + 16, 4));
+    for (std::uint64_t i = 0; i < count && at <= file.size() && file.size() - at >= 46 && littleEndian (file, at, 4) == 0x02014b50; ++i)
+    {
+        const auto method = littleEndian (file, at + 10, 2);
+        std::uint64_t size = littleEndian (file, at + 24, 4);
+        const auto nameBytes = littleEndian (file, at + 28, 2), extraBytes = littleEndian (file, at + 30, 2);
+        const auto commentBytes = littleEndian (file, at + 32, 2);
+        const auto extra = at + 46 + nameBytes;
+        if (size == 0xffffffffu && extra + extraBytes <= file.size()) // zip64: the size is in the 0x0001 extra field
+            for (auto e = extra; e + 4 <= extra + extraBytes; e += 4 + littleEndian (file, e + 2, 2))
+                if (littleEndian (file, e, 2) == 1 && e + 12 <= file.size())
+                {
+                    size = littleEndian (file, e + 4, 8);
+                    break;
+                }
+        const double most = double (file.size()) * (method == 0 ? 1.0 : 1032.0);
+        if (double (size) > most)
+            throw Error (path, "not a PyTorch zip checkpoint: a record declares " + std::to_string (size) + " bytes in a file of "
+                                   + std::to_string (file.size()));
+        at = extra + extraBytes + commentBytes;
     }
 }
 } // namespace
@@ -92,12 +148,13 @@ TorchArchive readTorchArchive (const std::string& path)
 {
     if (! std::filesystem::is_regular_file (path))
         throw Error (path, "no such file");
+    checkDeclaredSizes (path);
     std::unique_ptr<caffe2::serialize::PyTorchStreamReader> reader;
     try
     {
         reader = std::make_unique<caffe2::serialize::PyTorchStreamReader> (path);
     }
-    catch (const c10::Error&)
+    catch (const std::exception&) // c10::Error, and std::invalid_argument for a version record that is not a number
     {
         throw Error (path, "not a PyTorch zip checkpoint (torch.save with the zip format, PyTorch >= 1.6)");
     }
