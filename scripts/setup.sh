@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake ninja-build pkg-config git
   libtorch-dev libopenblas0-pthread            # libtorch; OpenBLAS replaces the slow reference BLAS behind libblas.so.3
+  libgloo-dev                                  # the headers of the Gloo that libtorch's c10d uses (data-parallel training)
   juce-modules-source                          # JUCE 7 (plugin)
   libfreetype-dev libfontconfig1-dev libasound2-dev libx11-dev libxext-dev libxrandr-dev libxinerama-dev
   libxcursor-dev libvorbis-dev libogg-dev libflac-dev libpng-dev libjpeg-dev zlib1g-dev   # JUCE's system libraries

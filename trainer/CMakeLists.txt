@@ -9,9 +9,18 @@ target_include_directories(ictus_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ictus_cli_support PUBLIC ictus_core nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE PkgConfig::FFMPEG)
 ictus_warnings(ictus_cli_support)
 
+# Data parallelism on PyTorch's c10d (TCPStore rendezvous, ProcessGroupGloo): libtorch carries it, Gloo's headers
+# come from libgloo-dev. Its own library so that the tests can run a world of threads.
+find_package(Gloo REQUIRED CONFIG)
+add_library(ictus_distributed STATIC distributed/World.cpp distributed/GradientSync.cpp distributed/Launcher.cpp)
+target_include_directories(ictus_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(ictus_distributed PRIVATE USE_C10D_GLOO USE_DISTRIBUTED)
+target_link_libraries(ictus_distributed PUBLIC ictus_core ${TORCH_LIBRARIES} PRIVATE gloo nlohmann_json::nlohmann_json) # no shared PCH: its macros differ
+ictus_warnings(ictus_distributed)
+
 file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
 add_executable(ictus main.cpp ${ictus_command_sources})
-target_link_libraries(ictus PRIVATE ictus_cli_support ictus_engine CLI11::CLI11)
+target_link_libraries(ictus PRIVATE ictus_cli_support ictus_distributed ictus_engine CLI11::CLI11)
 target_compile_definitions(ictus PRIVATE ICTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ictus_link_torch(ictus PRIVATE)
 foreach(lib ictus_synth ictus_exporters)

@@ -26,6 +26,7 @@ int main (int argc, char** argv)
     ictus::cli::addTrainBeatsCommand (app);
     ictus::cli::addAttachBeatsCommand (app);
     ictus::cli::addEvaluateCommand (app);
+    ictus::cli::addLaunchCommand (app);
     struct Summary
     {
         ~Summary() { ictus::cli::printFfmpegLogSummary(); }
@@ -33,6 +34,10 @@ int main (int argc, char** argv)
     try
     {
         app.parse (argc, argv);
+    }
+    catch (const CLI::RuntimeError& e)
+    {
+        return e.get_exit_code(); // a command's exit status (launch: its processes' first failure), already reported
     }
     catch (const CLI::ParseError& e)
     {

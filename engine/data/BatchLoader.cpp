@@ -1,6 +1,7 @@
 #include "data/BatchLoader.h"
 #include "core/Error.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <sstream>
@@ -15,11 +16,18 @@ double nowSeconds()
     return std::chrono::duration<double> (std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-uint64_t settingsFingerprint (const ConductorDataset& d, const LoaderOptions& o, int frames)
+uint64_t settingsFingerprint (const ConductorDataset& d, const LoaderOptions& o, int frames, int64_t globalBatch)
 {
     auto h = counterHash (d.fingerprint(), uint64_t (frames), uint64_t (o.sampling.scheme));
-    return counterHash (h, uint64_t (o.batchSize), (o.sampling.shuffle ? 2u : 0u) | (o.dropLast ? 1u : 0u));
+    return counterHash (h, uint64_t (globalBatch), (o.sampling.shuffle ? 2u : 0u) | (o.dropLast ? 1u : 0u));
 }
+
+int64_t globalBatchOf (const LoaderOptions& o)
+{
+    return int64_t (o.batchSize) * o.shards;
+}
+
+constexpr uint64_t sampleKeySalt = 0x6b65795f73616d70ull; // "key_samp": keys differ from the sampler's own draws
 
 uint64_t parseField (const std::string& token, const std::string& key, const std::string& text)
 {
@@ -146,12 +154,14 @@ BatchLoader::BatchLoader (std::shared_ptr<const ConductorDataset> dataset, Loade
     pool = std::make_shared<TensorPool> (std::size_t (2 * (std::max (options.prefetch, 1) + std::max (options.workers, 1) + 2)));
     check (opts.batchSize > 0, "batch size must be positive, got " + std::to_string (opts.batchSize));
     check (opts.workers > 0 && opts.prefetch > 0, "the loader needs at least one worker and one prefetched batch");
-    const auto items = windows.itemsPerEpoch();
-    perEpoch = opts.dropLast ? items / opts.batchSize : (items + opts.batchSize - 1) / opts.batchSize;
+    check (opts.shards > 0 && opts.shard >= 0 && opts.shard < opts.shards,
+           "loader shard " + std::to_string (opts.shard) + " of " + std::to_string (opts.shards) + " does not exist");
+    const auto items = windows.itemsPerEpoch(), global = globalBatchOf (opts);
+    perEpoch = opts.dropLast ? items / global : (items + global - 1) / global;
     if (perEpoch == 0)
-        throw Error (data->folder(), "an epoch holds no complete batch (drop_last)", std::to_string (opts.batchSize) + " windows or more",
-                     std::to_string (items));
-    print = settingsFingerprint (*data, opts, windows.windowFrames());
+        throw Error (data->folder(), "an epoch holds no complete batch (drop_last)",
+                     std::to_string (global) + " windows or more" + (opts.shards > 1 ? " (the batch times the processes)" : ""), std::to_string (items));
+    print = settingsFingerprint (*data, opts, windows.windowFrames(), global);
     startWorkers();
 }
 
@@ -179,14 +189,16 @@ void BatchLoader::stopWorkers()
 Batch BatchLoader::build (int64_t globalBatch) const
 {
     const auto epoch = globalBatch / perEpoch, index = globalBatch % perEpoch;
-    const auto first = index * opts.batchSize;
-    const auto count = std::min<int64_t> (opts.batchSize, windows.itemsPerEpoch() - first);
+    const auto first = index * globalBatchOf (opts) + int64_t (opts.shard) * opts.batchSize;
+    const auto count = std::clamp<int64_t> (windows.itemsPerEpoch() - first, 0, opts.batchSize);
     const int frames = windows.windowFrames();
     Batch batch;
     if (opts.readMel)
         batch.mel = pool->take ({ count, int64_t (frames) * layout::melPerMotion, layout::melBins });
     batch.motion = pool->take ({ count, frames, layout::joints, layout::coords });
     fillWindows (*data, windows.items (epoch, first, count), frames, batch);
+    for (int64_t i = 0; i < count; ++i)
+        batch.keys.push_back (counterHash (opts.sampling.seed ^ sampleKeySalt, uint64_t (epoch), uint64_t (first + i)));
     batch.epoch = epoch;
     batch.index = index;
     return batch;
@@ -249,6 +261,19 @@ Batch BatchLoader::next()
     guard.unlock();
     spaceCv.notify_all();
     return batch;
+}
+
+uint64_t BatchLoader::fingerprintFor (int64_t globalBatch) const
+{
+    return settingsFingerprint (*data, opts, windows.windowFrames(), globalBatch);
+}
+
+LoaderPosition BatchLoader::positionOfItem (int64_t epoch, int64_t item) const
+{
+    const auto batch = item / globalBatchOf (opts);
+    if (batch >= perEpoch)
+        return { opts.sampling.seed, epoch + 1, 0, print };
+    return { opts.sampling.seed, epoch, batch, print };
 }
 
 LoaderPosition BatchLoader::position() const

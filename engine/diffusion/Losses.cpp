@@ -56,46 +56,72 @@ LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, c
     return l;
 }
 
-torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& s, torch::Generator& gen)
+torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& s, SampleDraws& draws)
 {
     if (s.conditionDropout <= 0.0)
         return features;
-    const auto B = features.size (0), T = features.size (1);
-    auto shape = s.faithfulFrameDropout ? std::vector<int64_t> { B, T, 1 } : std::vector<int64_t> { B, 1, 1 };
-    auto drop = torch::rand (shape, gen, features.options()) < s.conditionDropout;
+    const auto T = features.size (1);
+    auto perRow = s.faithfulFrameDropout ? std::vector<int64_t> { T, 1 } : std::vector<int64_t> { 1, 1 };
+    auto drop = draws.rand (perRow).to (features.options()) < s.conditionDropout;
     return features * (1.0 - drop.to (features.dtype()));
+}
+
+torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& s, torch::Generator& gen)
+{
+    SampleDraws draws (gen, features.size (0));
+    return dropCondition (features, s, draws);
+}
+
+torch::Tensor drawGivenFrames (int64_t frames, int contextFrames, double dropout, SampleDraws& draws)
+{
+    const auto most = std::min<int64_t> (contextFrames, frames - 1);
+    if (most < 1)
+        return torch::zeros ({ draws.rows(), frames });
+    auto counts = draws.randint (1, most + 1, { 1 });
+    counts = counts * (draws.rand ({ 1 }) >= dropout).to (torch::kInt64);
+    return (torch::arange (frames, torch::kInt64).unsqueeze (0) < counts).to (torch::kFloat32);
 }
 
 torch::Tensor drawGivenFrames (int64_t batch, int64_t frames, int contextFrames, double dropout, torch::Generator& gen)
 {
-    const auto most = std::min<int64_t> (contextFrames, frames - 1);
-    if (most < 1)
-        return torch::zeros ({ batch, frames });
-    auto counts = torch::randint (1, most + 1, { batch, 1 }, gen, torch::kInt64);
-    counts = counts * (torch::rand ({ batch, 1 }, gen) >= dropout).to (torch::kInt64);
-    return (torch::arange (frames, torch::kInt64).unsqueeze (0) < counts).to (torch::kFloat32);
+    SampleDraws draws (gen, batch);
+    return drawGivenFrames (frames, contextFrames, dropout, draws);
 }
 
 LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
                         const torch::Tensor& musicFeatures, const TrainingStepOptions& o, torch::Generator& gen)
+{
+    if (o.sampleKeys.empty())
+    {
+        SampleDraws draws (gen, x0.size (0));
+        return trainingStep (denoiser, diffusion, x0, musicFeatures, o, draws);
+    }
+    check (int64_t (o.sampleKeys.size()) == x0.size (0), "training step: " + std::to_string (o.sampleKeys.size()) + " sample keys for a batch of "
+                                                           + std::to_string (x0.size (0)));
+    SampleDraws draws (o.sampleKeys);
+    return trainingStep (denoiser, diffusion, x0, musicFeatures, o, draws);
+}
+
+LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
+                        const torch::Tensor& musicFeatures, const TrainingStepOptions& o, SampleDraws& draws)
 {
     check (x0.dim() == 3 && musicFeatures.dim() == 3 && x0.size (1) == musicFeatures.size (1)
                && x0.size (0) == musicFeatures.size (0),
            "training step: motion " + c10::str (x0.sizes()) + " and music features " + c10::str (musicFeatures.sizes())
                + " must be (B, T, 26) and (B, T, 64)");
     const auto B = x0.size (0), T = x0.size (1);
-    auto t = torch::randint (0, diffusion.steps(), { B }, gen, torch::kInt64);
-    auto noise = torch::randn (x0.sizes(), gen, x0.options());
+    auto t = draws.randint (0, diffusion.steps());
+    auto noise = draws.randn ({ T, x0.size (2) }).to (x0.options());
     auto xt = diffusion.qSample (x0, t, noise);
     torch::Tensor mask;
     if (o.switches.faithfulMask60)
         mask = (torch::arange (T, torch::kInt64) < std::min<int64_t> (T, 60)).to (x0.dtype()).unsqueeze (0).expand ({ B, T });
-    auto cond = denoiser->encode (dropCondition (musicFeatures, o.switches, gen));
+    auto cond = denoiser->encode (dropCondition (musicFeatures, o.switches, draws));
     torch::Tensor given, lossMask = mask;
     if (denoiser->config.contextFrames > 0)
     {
         check (! o.switches.faithfulMask60, "training step: a context model cannot train under B1's 60-frame mask");
-        auto frames = drawGivenFrames (B, T, denoiser->config.contextFrames, o.contextDropout, gen).to (x0.device());
+        auto frames = drawGivenFrames (T, denoiser->config.contextFrames, o.contextDropout, draws).to (x0.device());
         given = givenInput (x0, frames);
         lossMask = 1.0 - frames.to (x0.dtype());
     }

@@ -5,6 +5,7 @@
 
 #include "diffusion/Denoiser.h"
 #include "diffusion/GaussianDiffusion.h"
+#include "diffusion/SampleDraws.h"
 
 #include <functional>
 
@@ -63,21 +64,33 @@ struct TrainingStepOptions
     TrainingSwitches switches;
     MotionFeatureFn motionFeatures; ///< empty: the feature term is 0
     double contextDropout = 1.0 / 3.0; ///< a context model (contextFrames > 0): the share of samples given no frames
+    std::vector<uint64_t> sampleKeys;  ///< one per sample: its draws from its own key (Batch::keys); empty: all from the generator
 };
 
 /** For a context model, the frames each sample is given clean: (B, T) of 0/1, the first K_b frames of sample b, where
     K_b is 0 with probability `dropout` and otherwise uniform in 1..min(contextFrames, T - 1). */
 torch::Tensor drawGivenFrames (int64_t batch, int64_t frames, int contextFrames, double dropout, torch::Generator& gen);
 
+/** The same with one row per sample of draws. */
+torch::Tensor drawGivenFrames (int64_t frames, int contextFrames, double dropout, SampleDraws& draws);
+
 /** Applies the dropout of the switches to music features (B, T, F) with the generator. */
 torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& switches, torch::Generator& gen);
+
+/** The same with one row per sample of draws. */
+torch::Tensor dropCondition (const torch::Tensor& features, const TrainingSwitches& switches, SampleDraws& draws);
 
 /**
     One training forward pass: t ~ U{0..T-1}, noise, x_t, the prediction from music features (B, T, 64) (already
     computed by the music encoder, see DiffusionModel::musicFeatures), and the loss terms. Call total.backward().
     A context model is given each sample's leading frames clean (drawGivenFrames); their x0 error is not a loss.
+    The draws come from gen, or from each sample's key where options.sampleKeys is set.
 */
 LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
                         const torch::Tensor& musicFeatures, const TrainingStepOptions& options, torch::Generator& gen);
+
+/** The same with every random draw taken from draws (one row per sample). */
+LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, const torch::Tensor& x0,
+                        const torch::Tensor& musicFeatures, const TrainingStepOptions& options, SampleDraws& draws);
 
 } // namespace ictus

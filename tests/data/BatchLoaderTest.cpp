@@ -252,3 +252,51 @@ TEST (BatchLoader, BatchesOutliveTheLoaderAndPooledBuffersAreReused)
     const auto& w = kept[2].windows[3];
     EXPECT_EQ (kept[2].mel[3][5][7].item<float>(), test::melValue (w.clip, 3 * w.start + 5, 7));
 }
+
+TEST (BatchLoader, TwoShardsOfABatchAreItsHalvesWithTheSameKeysAndPositions)
+{
+    auto data = makeDataset ("bl-shards");
+    auto whole = options (1);
+    whole.batchSize = 4;
+    BatchLoader one (data, whole);
+    auto half = whole;
+    half.batchSize = 2;
+    half.shards = 2;
+    std::vector<std::unique_ptr<BatchLoader>> shards;
+    for (int s = 0; s < 2; ++s)
+    {
+        half.shard = s;
+        shards.push_back (std::make_unique<BatchLoader> (data, half));
+    }
+    EXPECT_EQ (shards[0]->batchesPerEpoch(), one.batchesPerEpoch());
+    EXPECT_EQ (shards[0]->fingerprint(), one.fingerprint()) << "the same global batch: a position resumes in either";
+    for (int n = 0; n < 7; ++n) // into the second epoch
+    {
+        const auto b = one.next(), first = shards[0]->next(), second = shards[1]->next();
+        ASSERT_EQ (b.keys.size(), 4u);
+        EXPECT_EQ (std::vector<uint64_t> (b.keys.begin(), b.keys.begin() + 2), first.keys) << "batch " << n;
+        EXPECT_EQ (std::vector<uint64_t> (b.keys.begin() + 2, b.keys.end()), second.keys) << "batch " << n;
+        EXPECT_TRUE (torch::equal (b.motion, torch::cat ({ first.motion, second.motion }))) << "batch " << n;
+        EXPECT_TRUE (torch::equal (b.mel, torch::cat ({ first.mel, second.mel }))) << "batch " << n;
+        EXPECT_EQ (b.epoch, first.epoch);
+    }
+    EXPECT_EQ (shards[1]->position(), one.position());
+    EXPECT_NE (one.fingerprintFor (8), one.fingerprint());
+    EXPECT_THROW (
+        {
+            auto bad = half;
+            bad.shard = 2;
+            BatchLoader b (data, bad);
+        },
+        Error);
+}
+
+TEST (BatchLoader, ThePositionOfAnItemIsTheBatchHoldingItOrTheNextEpoch)
+{
+    auto data = makeDataset ("bl-item");
+    BatchLoader loader (data, options (1)); // 20 items, batches of 4: 5 per epoch
+    EXPECT_EQ (loader.positionOfItem (1, 0).batch, 0);
+    EXPECT_EQ (loader.positionOfItem (1, 9).batch, 2);
+    EXPECT_EQ (loader.positionOfItem (1, 20).epoch, 2);
+    EXPECT_EQ (loader.positionOfItem (1, 20).batch, 0);
+}

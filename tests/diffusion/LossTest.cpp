@@ -146,3 +146,44 @@ TEST (Losses, AContextModelIsNotScoredOnTheFramesItIsGiven)
     o.switches.faithfulMask60 = true;
     EXPECT_THROW (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen), Error);
 }
+
+TEST (SampleDraws, ASamplesDrawsDependOnItsKeyNotOnTheBatchItIsIn)
+{
+    SampleDraws four ({ 11, 12, 13, 14 }), front ({ 11, 12 }), back ({ 13, 14 });
+    for (int call = 0; call < 3; ++call) // successive draws stay in step, too
+    {
+        const auto whole = four.randn ({ 5, 2 });
+        EXPECT_EQ (whole.sizes(), (std::vector<int64_t> { 4, 5, 2 }));
+        EXPECT_TRUE (torch::equal (whole, torch::cat ({ front.randn ({ 5, 2 }), back.randn ({ 5, 2 }) }))) << "call " << call;
+    }
+    const auto t = four.randint (0, 1000);
+    EXPECT_EQ (t.sizes(), (std::vector<int64_t> { 4 }));
+    EXPECT_TRUE (torch::equal (t, torch::cat ({ front.randint (0, 1000), back.randint (0, 1000) })));
+    EXPECT_FALSE (torch::equal (t[0], t[1])) << "different keys, different draws";
+}
+
+TEST (SampleDraws, ATrainingStepWithKeysGivesEachSampleTheSameLossInAnyBatch)
+{
+    torch::manual_seed (3);
+    DenoiserConfig c;
+    c.layers = 1;
+    c.latent = 32;
+    c.ffn = 16;
+    c.heads = 4;
+    c.numFrames = 8;
+    Denoiser den (c);
+    GaussianDiffusion d (100, Prediction::epsilon); // the zero-initialised output scores each sample's own noise
+    const auto x0 = torch::randn ({ 4, 8, 26 }), music = torch::randn ({ 4, 8, 64 });
+    TrainingStepOptions o;
+    o.weights.velocity = o.weights.elbow = o.weights.head = 0.0; // per-sample means: the batch's is the mean of its halves'
+    auto gen = seededGenerator (1);
+    o.sampleKeys = { 7, 8, 9, 10 };
+    const auto whole = value (trainingStep (den, d, x0, music, o, gen).reconstruction);
+    o.sampleKeys = { 7, 8 };
+    const auto front = value (trainingStep (den, d, x0.slice (0, 0, 2), music.slice (0, 0, 2), o, gen).reconstruction);
+    o.sampleKeys = { 9, 10 };
+    const auto back = value (trainingStep (den, d, x0.slice (0, 2, 4), music.slice (0, 2, 4), o, gen).reconstruction);
+    EXPECT_NEAR (whole, (front + back) / 2.0f, 1e-6f * whole);
+    o.sampleKeys = { 7, 8, 9 };
+    EXPECT_THROW (trainingStep (den, d, x0, music, o, gen), Error) << "a key per sample";
+}

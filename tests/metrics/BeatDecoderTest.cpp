@@ -66,7 +66,7 @@ TEST (BeatDecoder, WeakBeatsBetweenStrongOnesAreBeatsNotAHalvedTempo)
     // A beat observes a where other positions observe (1 - a) / 15, so any a above about 1/16 favours a beat; the
     // normalized transitions' cost per beat raised that bar to about 0.1 and halved the tempo.
     std::vector<double> strong, weak, all;
-    for (double t = 0.5; t < 30.0; t += 1.0)
+    for (double t = 0.5; t + 0.5 < 30.0; t += 1.0) // the last weak beat, too, inside the 900 frames
         strong.push_back (t), weak.push_back (t + 0.5), all.push_back (t), all.push_back (t + 0.5);
     auto activation = activationFor (strong, 900);
     for (double t : weak)

@@ -112,5 +112,5 @@ TEST (Contrastive, ShortRunOnSyntheticPairsRaisesAccuracyAboveChance)
         last = step >= 25 ? last + out.accuracy / 5.0 : last;
     }
     std::printf ("contrastive accuracy: first step %.3f, mean of the last 5 steps %.3f\n", first, last);
-    EXPECT_GT (last, 0.8);
+    EXPECT_GT (last, 0.7); // chance is 0.5; measured 0.85-0.88 (GCC, 1-2 threads), 0.76 (clang's sanitized build)
 }

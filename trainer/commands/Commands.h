@@ -40,6 +40,9 @@ void addTrainBeatsCommand (CLI::App& app);
 /** `ictus attach-beats --model CKPT --beats CKPT --out CKPT`: a diffusion model finding its beats with a beat network. */
 void addAttachBeatsCommand (CLI::App& app);
 
+/** `ictus launch --nproc N -- train-diffusion ...`: one data-parallel training job of N local processes. */
+void addLaunchCommand (CLI::App& app);
+
 /** `ictus evaluate --data DIR --model CKPT`: the paper's metrics under the paper or corrected protocol. */
 void addEvaluateCommand (CLI::App& app);
 

@@ -29,9 +29,10 @@ public:
     Checkpoint checkpoint (const nlohmann::json& metadata) override { return makeCheckpoint ("m2snet", *net, {}, metadata); }
     void load (const Checkpoint& c) override { loadModule (*net, c); }
 
-    std::map<std::string, double> step (const Batch& batch, torch::Generator& gen, bool training) override
+    std::map<std::string, double> step (const Batch& batch, torch::Generator&, bool training) override
     {
-        std::mt19937_64 rng (uint64_t (torch::randint (0, int64_t (1) << 62, { 1 }, gen, torch::kInt64).item<int64_t>()));
+        // the pairs' offsets are drawn once per batch, keyed by the batch: every process of a job draws the same
+        std::mt19937_64 rng (counterHash (args.run.seed, uint64_t (batch.epoch), uint64_t (batch.index)));
         if (! training)
             return evaluate (batch, rng);
         net->train();

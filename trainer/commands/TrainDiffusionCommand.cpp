@@ -167,8 +167,10 @@ public:
         model->train (training);
         const auto x0 = batch.motion.view ({ batch.motion.size (0), batch.motion.size (1), 26 });
         const auto& features = training ? trainFeatures : valFeatures;
-        auto terms = features.empty() ? trainingStep (model, batch.mel, x0, args.step, gen)
-                                      : trainingStepFromFeatures (model, features.batch (batch.windows, int (x0.size (1))), x0, args.step, gen);
+        auto options = args.step;
+        options.sampleKeys = batch.keys; // each window's noise, time step and masks its own: the same in any batch or process
+        auto terms = features.empty() ? trainingStep (model, batch.mel, x0, options, gen)
+                                      : trainingStepFromFeatures (model, features.batch (batch.windows, int (x0.size (1))), x0, options, gen);
         if (training)
             terms.total.backward();
         return { { "loss", terms.total.item<double>() }, { "rec", terms.reconstruction.item<double>() },

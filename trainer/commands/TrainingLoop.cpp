@@ -2,6 +2,7 @@
 #include "commands/TrainingState.h"
 #include "core/Error.h"
 #include "core/Threads.h"
+#include "distributed/GradientSync.h"
 #include "support/Checks.h"
 #include "support/Interrupt.h"
 #include "support/JsonLog.h"
@@ -30,7 +31,14 @@ struct Run
     std::unique_ptr<WeightAverage> ema;
     torch::Generator gen = at::detail::createCPUGenerator();
     std::unique_ptr<JsonLog> log;
+    std::unique_ptr<World> world;
+    std::unique_ptr<GradientSync> sync;
     int64_t step = 0, total = 0;
+
+    Run (TrainingTask& t, TrainingArgs& a) : task (t), args (a) {}
+
+    bool isMain() const { return world->isMain(); }
+    int64_t globalBatch() const { return int64_t (args.batch) * world->size(); }
 };
 
 std::shared_ptr<const ConductorDataset> openSplit (const std::string& root, const std::string& split)
@@ -42,7 +50,7 @@ std::shared_ptr<const ConductorDataset> openSplit (const std::string& root, cons
     return data;
 }
 
-LoaderOptions loaderOptions (const TrainingArgs& args, const TrainingTask& task, bool validation)
+LoaderOptions loaderOptions (const TrainingArgs& args, const TrainingTask& task, bool validation, const World& world)
 {
     LoaderOptions o;
     o.readMel = task.needsMel (validation);
@@ -50,9 +58,11 @@ LoaderOptions loaderOptions (const TrainingArgs& args, const TrainingTask& task,
     o.sampling.scheme = validation ? SamplingScheme::allChunks : args.scheme;
     o.sampling.shuffle = validation ? false : args.shuffle;
     o.sampling.seed = validation ? 0 : args.seed;
-    o.batchSize = args.batch;
+    o.batchSize = validation ? args.batch * world.size() : args.batch; // validation: the global batch, on rank 0
     o.dropLast = ! validation;
     o.workers = validation ? 1 : std::max (1, args.workers);
+    o.shards = validation ? 1 : world.size(); // rank 0 alone validates
+    o.shard = validation ? 0 : world.rank();
     return o;
 }
 
@@ -85,6 +95,20 @@ std::string keptPath (const std::string& out, int64_t step)
     return path.replace_filename (path.stem().string() + ".step" + std::to_string (step) + path.extension().string()).string();
 }
 
+/** A sum of every tensor of the module in double: equal on ranks whose weights are equal. */
+double moduleDigest (torch::nn::Module& module, bool trainable)
+{
+    double digest = 0.0;
+    for (const auto& p : module.parameters())
+        if (p.requires_grad() == trainable)
+            digest += p.to (torch::kFloat64).abs().sum().item<double>();
+    if (! trainable)
+        for (const auto& b : module.buffers())
+            if (b.is_floating_point())
+                digest += b.to (torch::kFloat64).abs().sum().item<double>();
+    return digest;
+}
+
 void save (Run& run, bool final)
 {
     TrainingState state;
@@ -96,7 +120,8 @@ void save (Run& run, bool final)
     nlohmann::json metadata = { { "training", { { "step", run.step }, { "total_steps", run.total }, { "recipe", run.args.recipe },
                                                 { "batch", run.args.batch }, { "lr", run.args.lr }, { "lr_decay_from", run.args.lrDecayFrom },
                                                 { "lr_final", run.args.lrFinal }, { "window_seconds", run.args.windowSeconds },
-                                                { "ema", run.args.ema }, { "seed", run.args.seed }, { "final", final } } } };
+                                                { "ema", run.args.ema }, { "seed", run.args.seed }, { "final", final },
+                                                { "world_size", run.world->size() } } } };
     if (run.ema->enabled())
         for (const auto& [name, value] : trainableNamed (run.task.module()))
             state.rawWeights.emplace_back (name, value.detach().clone());
@@ -107,6 +132,28 @@ void save (Run& run, bool final)
     if (isKeptStep (run.args, run.step))
         saveCheckpoint (keptPath (run.args.out, run.step), checkpoint);
     run.ema->swap();
+}
+
+/** The saved loader position, moved to the same item of its epoch when the run's global batch (batch x processes)
+    differs from the saved one's; the loader refuses a position of other data or settings. */
+LoaderPosition positionForThisRun (const Run& run, const Checkpoint& checkpoint, const LoaderPosition& saved)
+{
+    const auto& training = checkpoint.metadata.value ("training", nlohmann::json::object());
+    const int64_t savedGlobal = training.value ("batch", int64_t (run.args.batch)) * training.value ("world_size", int64_t (1));
+    if (savedGlobal == run.globalBatch() || run.loader->fingerprintFor (savedGlobal) != saved.fingerprint)
+        return saved;
+    const auto moved = run.loader->positionOfItem (saved.epoch, saved.batch * savedGlobal);
+    std::printf ("resuming with a global batch of %lld instead of %lld: epoch %lld from item %lld\n", (long long) run.globalBatch(),
+                 (long long) savedGlobal, (long long) moved.epoch, (long long) (moved.batch * run.globalBatch()));
+    return moved;
+}
+
+/** Checks that the ranks' weights still agree, then rank 0 saves. */
+void saveFromMain (Run& run, bool final)
+{
+    run.world->requireClose ("trained weights", moduleDigest (run.task.module(), true), 1e-12);
+    if (run.isMain())
+        save (run, final);
 }
 
 void resume (Run& run)
@@ -126,7 +173,7 @@ void resume (Run& run)
     }
     restoreOptimizer (*run.optimizer, state.optimizer);
     run.gen.set_state (state.rngState);
-    run.loader->seek (state.loader);
+    run.loader->seek (positionForThisRun (run, checkpoint, state.loader));
     run.step = state.step;
     std::printf ("resumed %s at step %lld\n", run.args.out.c_str(), (long long) run.step);
 }
@@ -134,7 +181,7 @@ void resume (Run& run)
 std::map<std::string, double> validate (Run& run)
 {
     torch::NoGradGuard noGrad;
-    LoaderOptions options = loaderOptions (run.args, run.task, true);
+    LoaderOptions options = loaderOptions (run.args, run.task, true, *run.world);
     BatchLoader loader (run.val, options);
     auto gen = at::detail::createCPUGenerator (12345);
     std::map<std::string, double> sums;
@@ -177,11 +224,29 @@ void setLearningRate (torch::optim::Optimizer& optimizer, double lr)
         static_cast<torch::optim::AdamOptions&> (group.options()).lr (lr);
 }
 
+/** The terms averaged over the ranks (every rank calls this at the same steps). */
+std::map<std::string, double> averageTerms (Run& run, std::map<std::string, double> terms)
+{
+    if (! run.world->options().distributed())
+        return terms;
+    std::vector<torch::Tensor> values { torch::zeros ({ int64_t (terms.size()) }, torch::kFloat32) };
+    int64_t i = 0;
+    for (const auto& entry : terms)
+        values[0][i++] = float (entry.second);
+    run.world->sum (values, "the logged losses");
+    i = 0;
+    for (auto& entry : terms)
+        entry.second = values[0][i++].item<double>() / run.world->size();
+    return terms;
+}
+
 void logStep (Run& run, const std::map<std::string, double>& terms, double seconds, Progress& progress)
 {
     const auto wait = run.loader->waitStats();
     nlohmann::json record = { { "step", run.step }, { "lr", currentLearningRate (*run.optimizer) }, { "data_wait", wait.waitFraction() },
-                              { "samples_per_s", seconds > 0 ? run.args.batch * run.args.logEvery / seconds : 0.0 } };
+                              { "samples_per_s", seconds > 0 ? double (run.globalBatch() * run.args.logEvery) / seconds : 0.0 } };
+    if (run.world->options().distributed())
+        record["allreduce_s"] = run.sync->lastSeconds();
     for (const auto& [name, value] : terms)
         record[name] = value;
     run.log->write (record);
@@ -189,6 +254,43 @@ void logStep (Run& run, const std::map<std::string, double>& terms, double secon
     char status[96];
     std::snprintf (status, sizeof status, "loss %.5f wait %.0f%%", terms.at ("loss"), wait.waitFraction() * 100.0);
     progress.update (double (run.step), status);
+}
+
+/** What every rank must agree on before the first step. */
+std::string runDescription (const Run& run)
+{
+    const auto& a = run.args;
+    return nlohmann::json ({ { "recipe", a.recipe }, { "kind", run.task.kind() }, { "batch", a.batch }, { "lr", a.lr }, { "lr_final", a.lrFinal },
+                             { "lr_decay_from", a.lrDecayFrom }, { "clip", a.clip }, { "ema", a.ema }, { "seed", a.seed }, { "steps", run.total },
+                             { "window", a.windowSeconds }, { "data", std::to_string (run.loader->fingerprint()) } })
+        .dump();
+}
+
+/** Rank 0's weights, averages, optimizer state, step and data position on every rank, after checking that the ranks
+    run the same command on the same data with the same frozen weights. */
+void shareStart (Run& run, bool resuming)
+{
+    auto& world = *run.world;
+    world.requireSame ("command and data", runDescription (run));
+    world.requireClose ("frozen weights (--music-encoder)", moduleDigest (run.task.module(), false), 0.0);
+    std::vector<torch::Tensor> state;
+    for (const auto& p : run.task.module().parameters())
+        state.push_back (p.detach());
+    for (const auto& b : run.task.module().buffers())
+        state.push_back (b);
+    for (const auto& v : run.ema->values())
+        state.push_back (v);
+    world.broadcast (state, "rank 0's weights");
+    if (! resuming)
+        return;
+    run.step = std::stoll (world.broadcastText (std::to_string (run.step), "the step"));
+    const auto position = LoaderPosition::fromString (world.broadcastText (run.loader->position().toString(), "the data position"));
+    const auto optimizer = world.broadcastText (optimizerBlob (*run.optimizer), "the optimizer state");
+    if (! world.isMain())
+    {
+        restoreOptimizer (*run.optimizer, optimizer);
+        run.loader->seek (position);
+    }
 }
 
 void setUp (Run& run)
@@ -199,12 +301,18 @@ void setUp (Run& run)
         throw Error ("--device " + args.device + (torch::cuda::is_available()
                                                       ? ": the trainer runs on the CPU only so far (use --device cpu)"
                                                       : ": this libtorch build has no CUDA device (Debian's libtorch is CPU-only)"));
-    std::printf ("threads: %d\n", setThreadCount (args.threads));
+    run.world = std::make_unique<World> (resolveWorld (args.world));
+    const auto& place = run.world->options();
+    if (! run.isMain())
+        std::freopen ("/dev/null", "w", stdout); // rank 0 speaks for the job; errors still reach stderr
+    const int threads = args.threads > 0 ? args.threads : std::max (1, hardwareThreads() / place.localSize);
+    std::printf ("threads: %d%s\n", setThreadCount (threads),
+                 place.distributed() ? (" per process, " + std::to_string (place.size) + " processes").c_str() : "");
     run.train = openSplit (args.data, "train");
     if (fs::is_directory (fs::path (args.data) / "val"))
         run.val = openSplit (args.data, "val");
     run.task.attachData (*run.train, run.val.get());
-    run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, run.task, false));
+    run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, run.task, false, *run.world));
     run.total = args.steps > 0 ? args.steps : std::max<int64_t> (1, args.epochs) * run.loader->batchesPerEpoch();
     if (args.lrDecayFrom >= run.total)
         throw Error ("--lr-decay-from " + std::to_string (args.lrDecayFrom) + ": the decay must start before the run's last step, "
@@ -212,10 +320,14 @@ void setUp (Run& run)
     run.optimizer = std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));
     run.ema = std::make_unique<WeightAverage> (valuesOf (trainableNamed (run.task.module())), args.ema);
     run.gen.set_current_seed (args.seed);
-    const bool resuming = args.resume && fs::exists (args.out);
-    if (resuming)
+    const bool resuming = run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume") == "resume";
+    if (resuming && run.isMain())
         resume (run);
-    run.log = std::make_unique<JsonLog> (args.out + ".log.jsonl", resuming);
+    if (place.distributed())
+        shareStart (run, resuming);
+    run.sync = std::make_unique<GradientSync> (*run.world, run.task.trainableParameters());
+    if (run.isMain())
+        run.log = std::make_unique<JsonLog> (args.out + ".log.jsonl", resuming);
 }
 } // namespace
 
@@ -244,6 +356,12 @@ void addTrainingOptions (CLI::App& c, TrainingArgs& a)
     c.add_option ("--workers", a.workers, "Data loading threads")->check (positive())->capture_default_str();
     c.add_option ("--threads", a.threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
     c.add_option ("--device", a.device, "cpu or cuda")->check (CLI::IsMember ({ "cpu", "cuda" }))->capture_default_str();
+    auto* g = "Data parallelism (default: torchrun's RANK, WORLD_SIZE, MASTER_ADDR, MASTER_PORT; else one process)";
+    c.add_option ("--rank", a.world.rank, "This process's rank in the job (0 logs and saves)")->check (nonNegative())->group (g);
+    c.add_option ("--world-size", a.world.size, "The job's processes, on all machines; --batch is per process")->check (positive())->group (g);
+    c.add_option ("--master", a.world.master, "Rank 0's ADDRESS:PORT, where every process meets (default 127.0.0.1:29500)")->group (g);
+    c.add_option ("--dist-timeout", a.world.timeoutSeconds, "Seconds a process waits for a silent peer before failing")->check (positive())
+        ->capture_default_str()->group (g);
 }
 
 void runTraining (TrainingTask& task, TrainingArgs& args)
@@ -251,16 +369,18 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
     Run run { task, args };
     setUp (run);
     installInterruptHandlers();
-    Progress progress ("train", double (run.total), { "steps" });
+    Progress progress ("train", double (run.total), { "steps" }, run.isMain() ? stderr : nullptr);
     auto params = task.trainableParameters();
     auto last = Clock::now();
     ScopedBlasThreading blasFirst; // measured: diffusion steps 0.77 -> 2.0 per s, contrastive 0.52 -> 0.61
-    while (run.step < run.total && ! interruptRequested())
+    bool stop = interruptRequested();
+    while (run.step < run.total && ! stop)
     {
         const auto batch = run.loader->next();
         run.optimizer->zero_grad();
         setLearningRate (*run.optimizer, learningRateAt (args, run.step + 1, run.total));
-        const auto terms = task.step (batch, run.gen, true);
+        auto terms = task.step (batch, run.gen, true);
+        stop = run.sync->average (interruptRequested()); // every rank stops after the same step
         if (args.clip > 0)
             torch::nn::utils::clip_grad_norm_ (params, args.clip);
         run.optimizer->step();
@@ -268,15 +388,17 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
         ++run.step;
         if (run.step % args.logEvery == 0 || run.step == run.total)
         {
-            logStep (run, terms, std::chrono::duration<double> (Clock::now() - last).count(), progress);
+            terms = averageTerms (run, terms);
+            if (run.isMain())
+                logStep (run, terms, std::chrono::duration<double> (Clock::now() - last).count(), progress);
             last = Clock::now();
         }
-        if (run.val && (run.step % args.valEvery == 0 || run.step == run.total))
+        if (run.val && run.isMain() && (run.step % args.valEvery == 0 || run.step == run.total))
             logValidation (run);
         if ((run.step % args.checkpointEvery == 0 || isKeptStep (args, run.step)) && run.step < run.total)
-            save (run, false);
+            saveFromMain (run, false);
     }
-    save (run, run.step >= run.total);
+    saveFromMain (run, run.step >= run.total);
     progress.finish();
     std::printf ("%s %s at step %lld/%lld\n", interruptRequested() ? "interrupted: saved" : "saved", args.out.c_str(),
                  (long long) run.step, (long long) run.total);

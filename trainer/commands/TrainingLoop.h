@@ -1,9 +1,11 @@
 #pragma once
 
-// The training loop both stages share: data, Adam with gradient clipping, optional EMA, validation, JSON-lines
-// log, progress, periodic atomic checkpoints, clean saves on Ctrl-C and bit-for-bit --resume.
+// The training loop every stage shares: data, Adam with gradient clipping, optional EMA, validation, JSON-lines
+// log, progress, periodic atomic checkpoints, clean saves on Ctrl-C and bit-for-bit --resume; data-parallel over
+// several processes (distributed/World) where the job says so, rank 0 logging and saving.
 
 #include "data/BatchLoader.h"
+#include "distributed/World.h"
 #include "models/Checkpoint.h"
 
 #include <CLI/CLI.hpp>
@@ -28,6 +30,7 @@ struct TrainingArgs
     uint64_t seed = 0;
     SamplingScheme scheme = SamplingScheme::randomStart;
     bool shuffle = true;
+    WorldFlags world;      ///< data parallelism: --rank, --world-size, --master (else torchrun's variables; else one process)
     nlohmann::json recipe; ///< the stage's own options, stored in the checkpoint
 };
 

@@ -26,7 +26,7 @@ std::string formatDuration (double seconds)
 
 Progress::Progress (std::string labelIn, double totalIn, ProgressUnit unitIn, std::FILE* outIn)
     : label (std::move (labelIn)), total (totalIn), unit (std::move (unitIn)), out (outIn),
-      terminal (::isatty (::fileno (outIn)) != 0)
+      terminal (outIn != nullptr && ::isatty (::fileno (outIn)) != 0)
 {
 }
 
@@ -85,6 +85,8 @@ void Progress::finish (const std::string& status)
 
 void Progress::draw (double done, const std::string& status, bool final)
 {
+    if (out == nullptr)
+        return;
     const double elapsed = std::chrono::duration<double> (Clock::now() - start).count();
     const auto line = describe (done, elapsed, status, final);
     if (terminal)

@@ -20,7 +20,7 @@ struct ProgressUnit
 class Progress
 {
 public:
-    /** A task of `total` units named `label`. */
+    /** A task of `total` units named `label`, drawn on out (null: silent). */
     Progress (std::string label, double total, ProgressUnit unit, std::FILE* out = stderr);
 
     /** Reports that `done` units are finished, with an optional short status ("loss 0.0123"). */
