@@ -12,10 +12,10 @@ ictus_warnings(ictus_cli_support)
 # Data parallelism on PyTorch's c10d (TCPStore rendezvous, ProcessGroupGloo): libtorch carries it, Gloo's headers
 # come from libgloo-dev. Its own library so that the tests can run a world of threads.
 find_package(Gloo REQUIRED CONFIG)
-add_library(ictus_distributed STATIC distributed/World.cpp distributed/GradientSync.cpp distributed/Launcher.cpp)
+add_library(ictus_distributed STATIC distributed/World.cpp distributed/GradientSync.cpp distributed/Launcher.cpp distributed/SyncBatchNorm.cpp)
 target_include_directories(ictus_distributed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(ictus_distributed PRIVATE USE_C10D_GLOO USE_DISTRIBUTED)
-target_link_libraries(ictus_distributed PUBLIC ictus_core ${TORCH_LIBRARIES} PRIVATE gloo nlohmann_json::nlohmann_json) # no shared PCH: its macros differ
+target_link_libraries(ictus_distributed PUBLIC ictus_core ictus_models ${TORCH_LIBRARIES} PRIVATE gloo nlohmann_json::nlohmann_json) # no shared PCH: its macros differ
 ictus_warnings(ictus_distributed)
 
 file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)

@@ -39,9 +39,9 @@ StGcnBlockImpl::StGcnBlockImpl (int64_t cin, int64_t cout, bool residual) : hasR
 {
     check (! residual || cin == cout, "StGcnBlock: an identity residual needs cin == cout");
     gcn = register_module ("gcn", std::make_shared<GraphConvImpl> (cin, cout));
-    tcn = register_module ("tcn", torch::nn::Sequential (torch::nn::BatchNorm2d (cout), torch::nn::ReLU(),
+    tcn = register_module ("tcn", torch::nn::Sequential (SyncableBatchNorm2d (cout), torch::nn::ReLU(),
                                                         torch::nn::Conv2d (torch::nn::Conv2dOptions (cout, cout, { 3, 1 }).padding ({ 1, 0 })),
-                                                        torch::nn::BatchNorm2d (cout), torch::nn::Dropout (0.0)));
+                                                        SyncableBatchNorm2d (cout), torch::nn::Dropout (0.0)));
 }
 
 torch::Tensor StGcnBlockImpl::forward (const torch::Tensor& x, const torch::Tensor& adjacency)
@@ -55,7 +55,7 @@ torch::Tensor StGcnBlockImpl::forward (const torch::Tensor& x, const torch::Tens
 StGcnImpl::StGcnImpl()
 {
     A = register_buffer ("A", conductorGraph());
-    data_bn = register_module ("data_bn", torch::nn::BatchNorm1d (nodes * 2));
+    data_bn = register_module ("data_bn", SyncableBatchNorm1d (nodes * 2));
     st_gcn_networks = register_module ("st_gcn_networks", torch::nn::ModuleList());
     edge_importance = register_module ("edge_importance", torch::nn::ParameterList());
     for (int i = 0; i < 10; ++i)
@@ -87,7 +87,7 @@ MotionEncoderImpl::MotionEncoderImpl()
 {
     st_gcn = register_module ("st_gcn", StGcn());
     fc = register_module ("fc", torch::nn::Sequential (torch::nn::Conv1d (torch::nn::Conv1dOptions (32 * nodes, 64, 1)),
-                                                      torch::nn::BatchNorm1d (64)));
+                                                      SyncableBatchNorm1d (64)));
 }
 
 torch::Tensor MotionEncoderImpl::head (const torch::Tensor& trunk)

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "models/SyncableBatchNorm.h"
+
 #include <torch/torch.h>
 
 #include <vector>
@@ -47,7 +49,7 @@ public:
 
 private:
     torch::Tensor A;
-    torch::nn::BatchNorm1d data_bn { nullptr };
+    SyncableBatchNorm data_bn { nullptr };
     torch::nn::ModuleList st_gcn_networks { nullptr };
     torch::nn::ParameterList edge_importance { nullptr };
     torch::nn::Conv2d fcn { nullptr };

@@ -1,6 +1,7 @@
 #include "models/MusicEncoder.h"
 
 #include "core/Error.h"
+#include "models/SyncableBatchNorm.h"
 
 namespace ictus
 {
@@ -23,11 +24,11 @@ using Residual = Conv2dResLayerImpl::Residual;
 Conv2dResLayerImpl::Conv2dResLayerImpl (int64_t cin, int64_t cout, Residual residualKind) : kind (residualKind)
 {
     conv2d_layer = register_module ("conv2d_layer", torch::nn::Sequential (conv3x3 (cin, cout),
-                                                                          torch::nn::BatchNorm2d (cout),
+                                                                          SyncableBatchNorm2d (cout),
                                                                           torch::nn::ReLU()));
     if (kind == Residual::projection)
         residual = register_module ("residual", torch::nn::Sequential (torch::nn::Conv2d (torch::nn::Conv2dOptions (cin, cout, 1)),
-                                                                      torch::nn::BatchNorm2d (cout)));
+                                                                      SyncableBatchNorm2d (cout)));
     check (kind != Residual::identity || cin == cout, "Conv2dResLayer: an identity residual needs cin == cout");
 }
 
@@ -54,7 +55,7 @@ MusicEncoderImpl::MusicEncoderImpl()
                                                             Conv2dResLayer (32, 32, Residual::identity),
                                                             maxPool (3, 1, 2)));
     conv4 = register_module ("conv4", torch::nn::Sequential (torch::nn::Conv1d (torch::nn::Conv1dOptions (512, 64, 1)),
-                                                            torch::nn::BatchNorm1d (64)));
+                                                            SyncableBatchNorm1d (64)));
 }
 
 namespace

@@ -69,10 +69,15 @@ void writeClip (const std::string& folder, int seconds, double bpm, std::mt19937
 
 CommandResult runIctus (const std::string& arguments)
 {
+    return runIctusWith ("", arguments);
+}
+
+CommandResult runIctusWith (const std::string& environment, const std::string& arguments)
+{
     const auto dir = fs::temp_directory_path() / ("ictus-cli-" + std::to_string (std::random_device {}()));
     fs::create_directories (dir);
     const auto out = (dir / "out").string(), err = (dir / "err").string();
-    const auto command = std::string (ICTUS_EXECUTABLE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
+    const auto command = environment + " " + std::string (ICTUS_EXECUTABLE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
     const int status = std::system (command.c_str());
     CommandResult r { WIFEXITED (status) ? WEXITSTATUS (status) : -1, slurp (out), slurp (err) };
     fs::remove_all (dir);

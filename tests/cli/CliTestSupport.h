@@ -15,6 +15,9 @@ struct CommandResult
 /** Runs `ictus <arguments>` (a shell-quoted argument string), capturing stdout and stderr. */
 CommandResult runIctus (const std::string& arguments);
 
+/** Runs `<environment> ictus <arguments>`, the environment's NAME=value words set for this run only. */
+CommandResult runIctusWith (const std::string& environment, const std::string& arguments);
+
 /** Writes a small dataset in ConductorMotion100 layout: clips of `seconds` whose motion follows a beat in the mel;
     with `truth`, each folder has a truth.json with those beats, four to the bar. */
 void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds, bool truth = false);

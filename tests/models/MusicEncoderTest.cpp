@@ -1,6 +1,7 @@
 #include "models/MusicEncoder.h"
 
 #include "core/Error.h"
+#include "models/SyncableBatchNorm.h"
 
 #include <gtest/gtest.h>
 
@@ -91,7 +92,9 @@ TEST (MusicEncoder, ConvolutionPadsByReflectionAtShortInputs)
     ASSERT_NE (conv, nullptr);
     const auto manual = torch::nn::functional::conv2d (torch::nn::functional::pad (x, torch::nn::functional::PadFuncOptions ({ 1, 1, 1, 1 }).mode (torch::kReflect)),
                                                        (*conv)[0]->named_parameters()["weight"], torch::nn::functional::Conv2dFuncOptions().bias ((*conv)[0]->named_parameters()["bias"]));
-    const auto bnReLU = (*conv)[2]->as<torch::nn::ReLU>()->forward ((*conv)[1]->as<torch::nn::BatchNorm2d>()->forward (manual));
+    auto* batchNorm = (*conv)[1]->as<SyncableBatchNorm>();
+    ASSERT_NE (batchNorm, nullptr);
+    const auto bnReLU = (*conv)[2]->as<torch::nn::ReLU>()->forward (batchNorm->forward (manual));
     EXPECT_LT ((y - bnReLU).abs().max().item<float>(), 1e-6f);
 }
 
@@ -113,4 +116,32 @@ TEST (MusicEncoder, BatchNormTrainModeUsesBatchStatisticsAndEvalModeRunningOnes)
     // The train-mode pass updated the running statistics, so eval output moved.
     EXPECT_GT ((evalAfter - evalBefore).abs().max().item<float>(), 1e-6f);
     EXPECT_TRUE (torch::allclose (evalAfter, encoder->forward (mel)));
+}
+
+TEST (MusicEncoder, ItsBatchNormsComputeWhatTorchsDoInBothModes)
+{
+    torch::manual_seed (4);
+    auto ours = SyncableBatchNorm2d (3);
+    torch::nn::BatchNorm2d torchs (3);
+    torch::NoGradGuard noGrad;
+    ours->weight.uniform_ (0.5, 1.5), ours->bias.uniform_ (-0.5, 0.5);
+    torchs->weight.copy_ (ours->weight), torchs->bias.copy_ (ours->bias);
+    for (int step = 0; step < 3; ++step)
+    {
+        const auto x = torch::randn ({ 4, 3, 5, 6 }) * 2.0f + 1.0f;
+        EXPECT_TRUE (torch::allclose (ours->forward (x), torchs->forward (x), 1e-6, 1e-6)) << "training step " << step;
+    }
+    EXPECT_TRUE (torch::allclose (ours->running_mean, torchs->running_mean));
+    EXPECT_TRUE (torch::allclose (ours->running_var, torchs->running_var));
+    EXPECT_EQ (ours->num_batches_tracked.item<int64_t>(), 3);
+    ours->eval(), torchs->eval();
+    const auto x = torch::randn ({ 2, 3, 5, 6 });
+    EXPECT_TRUE (torch::allclose (ours->forward (x), torchs->forward (x), 1e-6, 1e-6));
+    std::vector<std::string> names;
+    for (const auto& p : ours->named_parameters())
+        names.push_back (p.key());
+    for (const auto& b : ours->named_buffers())
+        names.push_back (b.key());
+    EXPECT_EQ (names, (std::vector<std::string> { "weight", "bias", "running_mean", "running_var", "num_batches_tracked" })) << "checkpoints keep their names";
+    EXPECT_THROW (SyncableBatchNorm1d (3)->forward (torch::zeros ({ 2, 3, 4, 5 })), Error);
 }

@@ -3,6 +3,7 @@
 #include "core/Error.h"
 #include "core/Threads.h"
 #include "distributed/GradientSync.h"
+#include "distributed/SyncBatchNorm.h"
 #include "support/Checks.h"
 #include "support/Interrupt.h"
 #include "support/JsonLog.h"
@@ -368,6 +369,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
 {
     Run run { task, args };
     setUp (run);
+    SyncBatchNormScope syncedNorms (*run.world); // the encoders' BatchNorms see the global batch, as in one process
     installInterruptHandlers();
     Progress progress ("train", double (run.total), { "steps" }, run.isMain() ? stderr : nullptr);
     auto params = task.trainableParameters();
