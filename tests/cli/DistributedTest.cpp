@@ -209,3 +209,24 @@ TEST (Distributed, LaunchRefusesWhatIsNotATrainingCommandAndReportsAFailedProces
     EXPECT_NE (failed.err.find ("--data: Directory does not exist"), std::string::npos) << failed.err;
     EXPECT_NE (failed.err.find ("launch: rank "), std::string::npos) << failed.err;
 }
+
+TEST (Distributed, CtrlCToTheLauncherStopsEveryProcessAfterTheSameStepAndRankZeroSaves)
+{
+    const auto dir = test::tempDir ("dist-interrupt");
+    const auto common = prepare (dir);
+    const auto script = "sh -c '" + std::string (ICTUS_EXECUTABLE) + " launch --nproc 2 --master-port 0 -- train-diffusion" + common
+                        + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus >" + dir + "/out 2>" + dir + "/err & p=$!; sleep 10; kill -INT $p; wait $p; echo $? >"
+                        + dir + "/status'";
+    ASSERT_EQ (std::system (script.c_str()), 0);
+    const auto slurp = [] (const std::string& path) {
+        std::ifstream in (path);
+        return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
+    };
+    EXPECT_EQ (slurp (dir + "/status"), "0\n") << slurp (dir + "/err");
+    const auto out = slurp (dir + "/out");
+    const auto saved = out.find ("interrupted: saved " + dir + "/m.ictus at step ");
+    ASSERT_NE (saved, std::string::npos) << out;
+    const auto step = std::stoll (out.substr (out.find ("at step ", saved) + 8));
+    EXPECT_EQ (loadCheckpoint (dir + "/m.ictus").metadata.at ("training").at ("step").get<int64_t>(), step);
+    EXPECT_EQ (loadCheckpoint (dir + "/m.ictus").metadata.at ("training").at ("world_size").get<int>(), 2);
+}

@@ -327,6 +327,9 @@ void setUp (Run& run)
     if (place.distributed())
         shareStart (run, resuming);
     run.sync = std::make_unique<GradientSync> (*run.world, run.task.trainableParameters());
+    if (place.distributed())
+        std::printf ("data parallel: %d processes, global batch %lld, gradients of %.2f M parameters in %d all-reduce%s per step\n", place.size,
+                     (long long) run.globalBatch(), double (run.sync->parameterCount()) / 1e6, run.sync->bucketCount(), run.sync->bucketCount() == 1 ? "" : "s");
     if (run.isMain())
         run.log = std::make_unique<JsonLog> (args.out + ".log.jsonl", resuming);
 }

@@ -29,6 +29,14 @@ GradientSync::GradientSync (World& worldIn, std::vector<torch::Tensor> parameter
     close();
 }
 
+int64_t GradientSync::parameterCount() const
+{
+    int64_t n = 0;
+    for (const auto& p : params)
+        n += p.numel();
+    return n;
+}
+
 void GradientSync::writeFlags (torch::Tensor flags, bool stopRequested) const
 {
     float* f = flags.data_ptr<float>();

@@ -27,6 +27,9 @@ public:
     /** Seconds spent in the last average() (copying and communication). */
     double lastSeconds() const { return seconds; }
 
+    /** The number of values averaged (the parameters' elements). */
+    int64_t parameterCount() const;
+
     /** The number of all-reduces per step. */
     int bucketCount() const { return int (buckets.size()); }
 
