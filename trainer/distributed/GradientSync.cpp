@@ -8,12 +8,12 @@ namespace ictus::cli
 GradientSync::GradientSync (World& worldIn, std::vector<torch::Tensor> parameters, int64_t bucketBytes)
     : world (worldIn), params (std::move (parameters))
 {
-    if (! world.options().distributed())
+    if (! world.options().distributed() || params.empty())
         return;
     int64_t elements = 0;
     Bucket current;
     const auto close = [&] {
-        current.flat = torch::zeros ({ elements }, torch::kFloat32);
+        current.flat = torch::zeros ({ elements }, params.front().options().dtype (torch::kFloat32)); // on the model's device
         buckets.push_back (std::move (current));
         current = {};
         elements = 0;
@@ -39,15 +39,17 @@ int64_t GradientSync::parameterCount() const
 
 void GradientSync::writeFlags (torch::Tensor flags, bool stopRequested) const
 {
-    float* f = flags.data_ptr<float>();
+    auto host = torch::zeros ({ flags.size (0) }, torch::kFloat32);
+    float* f = host.data_ptr<float>();
     for (std::size_t i = 0; i < params.size(); ++i)
         f[i] = params[i].grad().defined() ? 1.0f : 0.0f;
     f[params.size()] = stopRequested ? 1.0f : 0.0f;
+    flags.copy_ (host);
 }
 
 bool GradientSync::average (bool stopRequested)
 {
-    if (! world.options().distributed())
+    if (buckets.empty())
         return stopRequested;
     const auto start = std::chrono::steady_clock::now();
     torch::NoGradGuard noGrad;
@@ -71,7 +73,7 @@ bool GradientSync::average (bool stopRequested)
     }
     world.sum (flats, "the gradients");
     const auto& last = buckets.back().flat;
-    const auto flags = last.narrow (0, last.size (0) - int64_t (params.size()) - 1, int64_t (params.size()) + 1);
+    const auto flags = last.narrow (0, last.size (0) - int64_t (params.size()) - 1, int64_t (params.size()) + 1).cpu();
     const float* had = flags.data_ptr<float>();
     const float scale = 1.0f / float (world.size());
     for (auto& bucket : buckets)
