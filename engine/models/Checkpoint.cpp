@@ -1,6 +1,7 @@
 #include "models/Checkpoint.h"
 
 #include "core/AtomicFile.h"
+#include "core/Bytes.h"
 #include "core/Error.h"
 #include "core/Types.h"
 
@@ -37,20 +38,6 @@ std::string dtypeName (torch::ScalarType type)
     throw Error ("saveCheckpoint: unsupported tensor dtype " + std::string (c10::toString (type)));
 }
 
-void putLittleEndian (std::string& out, uint64_t value, int bytes)
-{
-    for (int i = 0; i < bytes; ++i)
-        out += char ((value >> (8 * i)) & 0xff);
-}
-
-uint64_t getLittleEndian (const std::string& in, size_t at, int bytes)
-{
-    uint64_t v = 0;
-    for (int i = 0; i < bytes; ++i)
-        v |= uint64_t (uint8_t (in[at + size_t (i)])) << (8 * i);
-    return v;
-}
-
 size_t aligned (size_t n)
 {
     return (n + alignment - 1) / alignment * alignment;
@@ -83,11 +70,11 @@ nlohmann::json parseHeader (const std::string& file, const std::string& path)
 {
     if (file.size() < prologueBytes || std::memcmp (file.data(), magic, sizeof (magic)) != 0)
         throw Error (path, "not an Ictus checkpoint (bad magic)");
-    const auto version = getLittleEndian (file, 8, 4);
+    const auto version = readLittleEndian (file, 8, 4);
     if (version > Checkpoint::formatVersion)
         throw Error (path, "checkpoint format is newer than this build reads", "version <= " + std::to_string (Checkpoint::formatVersion),
                      std::to_string (version));
-    const auto headerBytes = getLittleEndian (file, 12, 8);
+    const auto headerBytes = readLittleEndian (file, 12, 8);
     if (headerBytes > file.size() - prologueBytes)
         throw Error (path, "truncated checkpoint (header)", std::to_string (headerBytes) + " header bytes",
                      std::to_string (file.size() - prologueBytes));
@@ -214,8 +201,8 @@ void saveCheckpoint (const std::string& path, Checkpoint& checkpoint)
     header["sha256"] = checkpoint.contentHash;
     const auto headerText = header.dump();
     std::string prologue (magic, sizeof (magic));
-    putLittleEndian (prologue, Checkpoint::formatVersion, 4);
-    putLittleEndian (prologue, headerText.size(), 8);
+    appendLittleEndian (prologue, Checkpoint::formatVersion, 4);
+    appendLittleEndian (prologue, headerText.size(), 8);
     writeFileAtomically (path, [&] (const std::string& temp) {
         std::ofstream out (temp, std::ios::binary);
         out << prologue << headerText << data;
@@ -233,7 +220,7 @@ Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedK
     c.path = path;
     try
     {
-        const auto dataStart = prologueBytes + getLittleEndian (file, 12, 8);
+        const auto dataStart = prologueBytes + readLittleEndian (file, 12, 8);
         const auto dataBytes = header.at ("data_bytes").get<size_t>();
         if (file.size() - dataStart < dataBytes)
             throw Error (path, "truncated checkpoint (data)", std::to_string (dataBytes) + " data bytes", std::to_string (file.size() - dataStart));

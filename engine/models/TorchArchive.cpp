@@ -1,8 +1,10 @@
 #include "models/TorchArchive.h"
 
+#include "core/Bytes.h"
 #include "core/Error.h"
 #include "models/Pickle.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -48,13 +50,14 @@ void flatten (const PickleValue& v, const std::string& key, TorchArchive& out)
     }
 }
 
-/** A little-endian unsigned integer of `bytes` bytes at `at` (the caller checked the range). */
-std::uint64_t littleEndian (const std::string& data, std::size_t at, int bytes)
+/** `count` bytes of the file from `offset` (fewer where it ends). */
+std::string readRange (std::ifstream& in, std::uint64_t offset, std::uint64_t count)
 {
-    std::uint64_t v = 0;
-    for (int i = bytes - 1; i >= 0; --i)
-        v = (v << 8) | std::uint8_t (data[at + std::size_t (i)]);
-    return v;
+    std::string bytes (std::size_t (count), '\0');
+    in.seekg (std::streamoff (offset));
+    in.read (bytes.data(), std::streamsize (count));
+    bytes.resize (std::size_t (std::max<std::streamsize> (in.gcount(), 0)));
+    return bytes;
 }
 
 /** Refuses a zip whose directory declares a record larger than the file could hold (PyTorch stores records
@@ -63,42 +66,54 @@ std::uint64_t littleEndian (const std::string& data, std::size_t at, int bytes)
     whose directory cannot be found is left to libtorch's reader, which refuses it. */
 void checkDeclaredSizes (const std::string& path)
 {
+    std::error_code error;
+    const auto fileSize = std::uint64_t (std::filesystem::file_size (path, error));
     std::ifstream in (path, std::ios::binary);
-    const std::string file ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
-    if (file.size() < 22)
+    if (error || ! in || fileSize < 22)
         return;
-    std::size_t end = std::string::npos; // the end-of-central-directory record: within the last 64 KB + 22 bytes
-    for (std::size_t at = file.size() - 22;; --at)
+    // the end-of-central-directory record: within the last 64 KB + 22 bytes; only it and the directory are read
+    const auto tailStart = fileSize - std::min<std::uint64_t> (fileSize, 65536 + 22);
+    const auto tail = readRange (in, tailStart, fileSize - tailStart);
+    std::size_t end = std::string::npos;
+    for (std::size_t at = tail.size() >= 22 ? tail.size() - 22 : 0; tail.size() >= 22; --at)
     {
-        if (littleEndian (file, at, 4) == 0x06054b50)
+        if (readLittleEndian (tail, at, 4) == 0x06054b50)
         {
             end = at;
             break;
         }
-        if (at == 0 || file.size() - at > 65536 + 22)
-            return;
+        if (at == 0)
+            break;
     }
-    const auto count = littleEndian (file, end + 10, 2);
-    auto at = std::size_t (littleEndian (file, end + 16, 4));
-    for (std::uint64_t i = 0; i < count && at <= file.size() && file.size() - at >= 46 && littleEndian (file, at, 4) == 0x02014b50; ++i)
+    if (end == std::string::npos)
+        return;
+    const auto count = readLittleEndian (tail, end + 10, 2);
+    const auto directoryBytes = readLittleEndian (tail, end + 12, 4), directoryStart = readLittleEndian (tail, end + 16, 4);
+    if (directoryStart > fileSize || directoryBytes > fileSize - directoryStart)
+        return; // zip64 or broken: libtorch's reader decides
+    const auto directory = readRange (in, directoryStart, directoryBytes);
+    std::size_t at = 0;
+    for (std::uint64_t i = 0; i < count && directory.size() - at >= 46 && readLittleEndian (directory, at, 4) == 0x02014b50; ++i)
     {
-        const auto method = littleEndian (file, at + 10, 2);
-        std::uint64_t size = littleEndian (file, at + 24, 4);
-        const auto nameBytes = littleEndian (file, at + 28, 2), extraBytes = littleEndian (file, at + 30, 2);
-        const auto commentBytes = littleEndian (file, at + 32, 2);
+        const auto method = readLittleEndian (directory, at + 10, 2);
+        std::uint64_t size = readLittleEndian (directory, at + 24, 4);
+        const auto nameBytes = readLittleEndian (directory, at + 28, 2), extraBytes = readLittleEndian (directory, at + 30, 2);
+        const auto commentBytes = readLittleEndian (directory, at + 32, 2);
         const auto extra = at + 46 + nameBytes;
-        if (size == 0xffffffffu && extra + extraBytes <= file.size()) // zip64: the size is in the 0x0001 extra field
-            for (auto e = extra; e + 4 <= extra + extraBytes; e += 4 + littleEndian (file, e + 2, 2))
-                if (littleEndian (file, e, 2) == 1 && e + 12 <= file.size())
+        if (size == 0xffffffffu && extra + extraBytes <= directory.size()) // zip64: the size is in the 0x0001 extra field
+            for (auto e = extra; e + 4 <= extra + extraBytes; e += 4 + readLittleEndian (directory, e + 2, 2))
+                if (readLittleEndian (directory, e, 2) == 1 && e + 12 <= directory.size())
                 {
-                    size = littleEndian (file, e + 4, 8);
+                    size = readLittleEndian (directory, e + 4, 8);
                     break;
                 }
-        const double most = double (file.size()) * (method == 0 ? 1.0 : 1032.0);
+        const double most = double (fileSize) * (method == 0 ? 1.0 : 1032.0);
         if (double (size) > most)
             throw Error (path, "not a PyTorch zip checkpoint: a record declares " + std::to_string (size) + " bytes in a file of "
-                                   + std::to_string (file.size()));
+                                   + std::to_string (fileSize));
         at = extra + extraBytes + commentBytes;
+        if (at > directory.size())
+            break;
     }
 }
 } // namespace
