@@ -304,8 +304,6 @@ void setUp (Run& run)
                                                       : ": this libtorch build has no CUDA device (Debian's libtorch is CPU-only)"));
     run.world = std::make_unique<World> (resolveWorld (args.world));
     const auto& place = run.world->options();
-    if (! run.isMain())
-        std::freopen ("/dev/null", "w", stdout); // rank 0 speaks for the job; errors still reach stderr
     const int threads = args.threads > 0 ? args.threads : std::max (1, hardwareThreads() / place.localSize);
     std::printf ("threads: %d%s\n", setThreadCount (threads),
                  place.distributed() ? (" per process, " + std::to_string (place.size) + " processes").c_str() : "");
@@ -366,6 +364,10 @@ void addTrainingOptions (CLI::App& c, TrainingArgs& a)
     c.add_option ("--master", a.world.master, "Rank 0's ADDRESS:PORT, where every process meets (default 127.0.0.1:29500)")->group (g);
     c.add_option ("--dist-timeout", a.world.timeoutSeconds, "Seconds a process waits for a silent peer before failing")->check (positive())
         ->capture_default_str()->group (g);
+    c.parse_complete_callback ([&a] {
+        if (resolveWorld (a.world).rank != 0)
+            std::freopen ("/dev/null", "w", stdout); // rank 0 speaks for the job, from the start; errors still reach stderr
+    });
 }
 
 void runTraining (TrainingTask& task, TrainingArgs& args)
