@@ -206,6 +206,8 @@ std::string World::broadcastText (const std::string& text, const std::string& wh
     std::vector<torch::Tensor> length { torch::full ({ 1 }, int64_t (text.size()), torch::kInt64) };
     broadcast (length, what + " (its length)");
     const auto n = length[0].item<int64_t>();
+    if (n == 0)
+        return {}; // every rank knows: no second broadcast
     std::vector<torch::Tensor> bytes { torch::zeros ({ n }, torch::kUInt8) };
     if (isMain())
         std::memcpy (bytes[0].data_ptr(), text.data(), std::size_t (n));
