@@ -215,8 +215,9 @@ TEST (Distributed, CtrlCToTheLauncherStopsEveryProcessAfterTheSameStepAndRankZer
     const auto dir = test::tempDir ("dist-interrupt");
     const auto common = prepare (dir);
     const auto script = "sh -c '" + std::string (ICTUS_EXECUTABLE) + " launch --nproc 2 --master-port 0 -- train-diffusion" + common
-                        + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus >" + dir + "/out 2>" + dir + "/err & p=$!; sleep 10; kill -INT $p; wait $p; echo $? >"
-                        + dir + "/status'";
+                        + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus >" + dir + "/out 2>" + dir + "/err & p=$!; "
+                        + "for i in $(seq 600); do [ -s " + dir + "/m.ictus.log.jsonl ] && break; sleep 0.2; done; " // training has begun
+                        + "sleep 1; kill -INT $p; wait $p; echo $? >" + dir + "/status'";
     ASSERT_EQ (std::system (script.c_str()), 0);
     const auto slurp = [] (const std::string& path) {
         std::ifstream in (path);
