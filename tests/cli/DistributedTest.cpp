@@ -143,11 +143,11 @@ TEST (Distributed, TheContrastiveStageOfTwoProcessesNormalisesWithTheGlobalBatch
     // where the same run on 2 threads instead of 1 parts by 0.056.
     const auto dir = test::tempDir ("dist-contrastive");
     test::writeTinyDataset (dir + "/data", 8, 1, 0, 12);
-    const auto common = " --data " + dir + "/data --window 6 --clip-seconds 2 --workers 1 --steps 4 --pairs hard --log-every 1";
-    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --out " + dir + "/one.ictus").exitCode, 0);
-    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 2 --batch 8 --out " + dir + "/threads.ictus").exitCode, 0);
-    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --lr 1e-30 --out " + dir + "/start.ictus").exitCode, 0);
-    const auto two = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common) + " --threads 1 --batch 4 --out " + dir + "/two.ictus");
+    const auto common = " --data " + dir + "/data --window 6 --clip-seconds 2 --workers 1 --pairs hard --log-every 1";
+    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --steps 4 --out " + dir + "/one.ictus").exitCode, 0);
+    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 2 --batch 8 --steps 4 --out " + dir + "/threads.ictus").exitCode, 0);
+    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --steps 4 --lr 1e-30 --out " + dir + "/start.ictus").exitCode, 0);
+    const auto two = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common) + " --threads 1 --batch 4 --steps 4 --out " + dir + "/two.ictus");
     ASSERT_EQ (two.exitCode, 0) << two.err;
     const double first = firstLoss (dir + "/one.ictus.log.jsonl"), firstOfTwo = firstLoss (dir + "/two.ictus.log.jsonl");
     const double moved = distance (dir + "/start.ictus", dir + "/one.ictus", "running_");
@@ -157,6 +157,12 @@ TEST (Distributed, TheContrastiveStageOfTwoProcessesNormalisesWithTheGlobalBatch
                  "training moved them %.4g)\n", firstOfTwo, first, parted, rounding, moved);
     EXPECT_NEAR (firstOfTwo, first, 1e-4 * first);
     EXPECT_LT (parted, 4.0 * rounding + 1e-6 * moved);
+
+    // A job resumes the contrastive stage too (rank 0's checkpoint has trained BatchNorm statistics the others lack).
+    const auto resumed = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common) + " --threads 1 --batch 4 --steps 6 --resume --out "
+                                   + dir + "/two.ictus");
+    EXPECT_EQ (resumed.exitCode, 0) << resumed.err;
+    EXPECT_NE (resumed.out.find ("resumed"), std::string::npos) << resumed.out;
 }
 
 TEST (Distributed, ARankThatDiesMakesTheOthersFailWithAClearErrorWithinTheTimeout)

@@ -267,13 +267,18 @@ std::string runDescription (const Run& run)
         .dump();
 }
 
-/** Rank 0's weights, averages, optimizer state, step and data position on every rank, after checking that the ranks
-    run the same command on the same data with the same frozen weights. */
+/** Refuses to start a job whose ranks run different commands, on different data or with different frozen weights
+    (before rank 0 resumes: its checkpoint's buffers are not the others'). */
+void checkJob (Run& run)
+{
+    run.world->requireSame ("command and data", runDescription (run));
+    run.world->requireClose ("frozen weights (--music-encoder)", moduleDigest (run.task.module(), false), 0.0);
+}
+
+/** Rank 0's weights, buffers, averages, optimizer state, step and data position on every rank. */
 void shareStart (Run& run, bool resuming)
 {
     auto& world = *run.world;
-    world.requireSame ("command and data", runDescription (run));
-    world.requireClose ("frozen weights (--music-encoder)", moduleDigest (run.task.module(), false), 0.0);
     std::vector<torch::Tensor> state;
     for (const auto& p : run.task.module().parameters())
         state.push_back (p.detach());
@@ -320,6 +325,8 @@ void setUp (Run& run)
     run.ema = std::make_unique<WeightAverage> (valuesOf (trainableNamed (run.task.module())), args.ema);
     run.gen.set_current_seed (args.seed);
     const bool resuming = run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume") == "resume";
+    if (place.distributed())
+        checkJob (run);
     if (resuming && run.isMain())
         resume (run);
     if (place.distributed())
