@@ -69,7 +69,7 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
 {
     const auto top = runIctus ("--help");
     EXPECT_EQ (top.exitCode, 0);
-    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip", "synth-data", "train-beats", "attach-beats" })
+    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip", "synth-data", "train-beats", "attach-beats", "beats", "launch" })
     {
         EXPECT_NE (top.out.find (command), std::string::npos) << command;
         const auto help = runIctus (std::string (command) + " --help");
