@@ -37,28 +37,38 @@ std::string prepare (const std::string& dir)
     return " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --ema 0.9" + tiny + " --seed 3";
 }
 
-/** The largest absolute difference between two checkpoints' tensors (the same names in both), leaving out those
-    whose name contains `skip` (when given). */
-double largestDifference (const std::string& a, const std::string& b, const std::string& skip = {})
+/** How far apart two checkpoints' floating-point tensors are (the same names in both), leaving out those whose name
+    contains `skip` (when given): the largest absolute difference and the Euclidean distance. */
+struct Apart
+{
+    double largest = 0.0, distance = 0.0;
+};
+
+Apart apart (const std::string& a, const std::string& b, const std::string& skip = {})
 {
     const auto first = loadCheckpoint (a), second = loadCheckpoint (b);
     EXPECT_EQ (first.tensors.size(), second.tensors.size());
-    double largest = 0.0;
-    for (const auto& [name, value] : first.tensors)
-        if ((skip.empty() || name.find (skip) == std::string::npos) && value.is_floating_point())
-            largest = std::max (largest, (value.to (torch::kFloat64) - second.tensor (name).to (torch::kFloat64)).abs().max().item<double>());
-    return largest;
-}
-
-/** The Euclidean distance between two checkpoints' floating-point tensors, leaving out names containing skip. */
-double distance (const std::string& a, const std::string& b, const std::string& skip)
-{
-    const auto first = loadCheckpoint (a), second = loadCheckpoint (b);
+    Apart result;
     double squares = 0.0;
     for (const auto& [name, value] : first.tensors)
-        if (name.find (skip) == std::string::npos && value.is_floating_point())
-            squares += (value.to (torch::kFloat64) - second.tensor (name).to (torch::kFloat64)).pow (2).sum().item<double>();
-    return std::sqrt (squares);
+        if ((skip.empty() || name.find (skip) == std::string::npos) && value.is_floating_point())
+        {
+            const auto d = (value.to (torch::kFloat64) - second.tensor (name).to (torch::kFloat64)).abs();
+            result.largest = std::max (result.largest, d.max().item<double>());
+            squares += d.pow (2).sum().item<double>();
+        }
+    result.distance = std::sqrt (squares);
+    return result;
+}
+
+double largestDifference (const std::string& a, const std::string& b)
+{
+    return apart (a, b).largest;
+}
+
+double distance (const std::string& a, const std::string& b, const std::string& skip)
+{
+    return apart (a, b, skip).distance;
 }
 
 std::string jobOf (int rank, int port)

@@ -248,10 +248,7 @@ void World::requireClose (const std::string& what, double value, double toleranc
         return;
     std::vector<torch::Tensor> values { torch::zeros ({ opts.size }, torch::kFloat64) };
     values[0][opts.rank] = value;
-    guarded (*this, "the comparison of " + what, [&] {
-        std::vector<at::Tensor> one { values[0] };
-        group->gloo->allreduce (one)->wait();
-    });
+    sum (values, "the comparison of " + what);
     const auto lowest = values[0].min().item<double>(), highest = values[0].max().item<double>();
     if (highest - lowest > tolerance * std::max (1.0, std::abs (highest)))
         throw Error ("distributed training: the ranks' " + what + " disagree (" + std::to_string (lowest) + " to " + std::to_string (highest)

@@ -62,7 +62,7 @@ public:
     /** The options the world was made with. */
     const WorldOptions& options() const { return opts; }
 
-    /** Sums float32 contiguous tensors in place across ranks (all launched, then all waited for). */
+    /** Sums contiguous tensors in place across ranks (all launched, then all waited for). */
     void sum (std::vector<torch::Tensor>& tensors, const std::string& what);
 
     /** Replaces the tensors with rank 0's in place. */
