@@ -3,6 +3,7 @@
 #include "core/AtomicFile.h"
 #include "core/Bytes.h"
 #include "core/Error.h"
+#include "models/ConfigJson.h"
 #include "core/Types.h"
 
 #include <openssl/evp.h>
@@ -94,8 +95,11 @@ torch::Tensor readTensor (const nlohmann::json& entry, const std::string& data, 
     const auto type = dtypes().find (entry.at ("dtype").get<std::string>());
     if (type == dtypes().end())
         throw Error (path, "tensor " + name + " has an unknown dtype");
-    const auto shape = entry.at ("shape").get<std::vector<int64_t>>();
-    const auto offset = entry.at ("offset").get<size_t>(), bytes = entry.at ("bytes").get<size_t>();
+    std::vector<int64_t> shape;
+    for (const auto& d : entry.at ("shape"))
+        shape.push_back (wholeNumber<int64_t> (d, path + ": tensor " + name + "'s shape"));
+    const auto offset = wholeNumber<size_t> (entry.at ("offset"), path + ": tensor " + name + "'s offset");
+    const auto bytes = wholeNumber<size_t> (entry.at ("bytes"), path + ": tensor " + name + "'s size");
     // The size the shape implies, checked against the data section before anything is allocated.
     size_t implied = c10::elementSize (type->second);
     for (const auto d : shape)
@@ -221,7 +225,7 @@ Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedK
     try
     {
         const auto dataStart = prologueBytes + readLittleEndian (file, 12, 8);
-        const auto dataBytes = header.at ("data_bytes").get<size_t>();
+        const auto dataBytes = wholeNumber<size_t> (header.at ("data_bytes"), path + ": data_bytes");
         if (file.size() - dataStart < dataBytes)
             throw Error (path, "truncated checkpoint (data)", std::to_string (dataBytes) + " data bytes", std::to_string (file.size() - dataStart));
         const auto data = file.substr (dataStart, dataBytes);
@@ -236,7 +240,8 @@ Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedK
             c.tensors.emplace_back (entry.at ("name").get<std::string>(), readTensor (entry, data, path));
         for (const auto& entry : header.at ("blobs"))
         {
-            const auto offset = entry.at ("offset").get<size_t>(), bytes = entry.at ("bytes").get<size_t>();
+            const auto offset = wholeNumber<size_t> (entry.at ("offset"), path + ": a blob's offset");
+            const auto bytes = wholeNumber<size_t> (entry.at ("bytes"), path + ": a blob's size");
             check (offset <= data.size() && bytes <= data.size() - offset, path + ": a blob lies outside the data section");
             c.blobs.emplace_back (entry.at ("name").get<std::string>(), data.substr (offset, bytes));
         }

@@ -50,7 +50,7 @@ ContrastiveRecipe ContrastiveRecipe::fromJson (const nlohmann::json& json)
         r.clipSeconds = json.value ("clip_seconds", r.clipSeconds);
         r.shuffle = json.value ("shuffle", r.shuffle);
         r.evaluateEvery = configInt (json, "evaluate_every", r.evaluateEvery, "contrastive recipe");
-        r.seed = json.value ("seed", r.seed);
+        r.seed = configWhole<uint64_t> (json, "seed", r.seed, "contrastive recipe");
     }
     catch (const nlohmann::json::exception& e)
     {

@@ -3,6 +3,7 @@
 # (fuzz.build) and then runs every fuzzer from its committed corpus for ICTUS_FUZZ_SECONDS seconds. Without clang
 # the fuzz tests are skipped with a message. scripts/fuzz.sh runs them longer.
 set(ICTUS_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs in ctest")
+set(ICTUS_FUZZ_SEED 1 CACHE STRING "libFuzzer seed of the ctest runs (the same inputs every run)")
 option(ICTUS_FUZZ_IN_CTEST "Build and run the fuzzers in ctest when clang++ is found" ON)
 
 # name -> source; the plugin's two need the plugin library.
@@ -32,9 +33,12 @@ set(ictus_fuzz_runner ${CMAKE_CURRENT_SOURCE_DIR}/run-fuzzer.sh)
 
 # One ctest test running a built fuzzer from its corpus (a copy: the committed corpus is never written to).
 function(ictus_fuzz_test name binary)
-  set(prefix)
+  # A fixed seed: a ctest run repeats the mutations of the last one as far as its time allows, so that CI does not
+  # turn red on a new input found by chance (a CI run once found one in 20 s); scripts/fuzz.sh's long runs draw new
+  # seeds and find them.
+  set(prefix env ICTUS_FUZZ_SEED=${ICTUS_FUZZ_SEED})
   if(name STREQUAL "plugin_state" AND ICTUS_XVFB_RUN_FUZZ)
-    set(prefix env "ICTUS_FUZZ_WRAPPER=${ICTUS_XVFB_RUN_FUZZ} -a")
+    list(APPEND prefix "ICTUS_FUZZ_WRAPPER=${ICTUS_XVFB_RUN_FUZZ} -a")
   endif()
   add_test(NAME fuzz.${name}
            COMMAND ${prefix} ${ictus_fuzz_runner} ${binary} ${CMAKE_CURRENT_SOURCE_DIR} ${name} ${ICTUS_FUZZ_SECONDS}

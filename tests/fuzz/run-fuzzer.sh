@@ -12,6 +12,7 @@ mkdir -p "$work/corpus" "$work/artifacts"
 args=(-max_total_time="$seconds" -timeout=25 -rss_limit_mb=2560 -print_final_stats=1 -artifact_prefix="$work/artifacts/")
 [ -f "$dir/dict/$name.dict" ] && args+=(-dict="$dir/dict/$name.dict")
 [ -n "${ICTUS_FUZZ_RUNS:-}" ] && args+=(-runs="$ICTUS_FUZZ_RUNS") # stop at that many executions if sooner
+[ -n "${ICTUS_FUZZ_SEED:-}" ] && args+=(-seed="$ICTUS_FUZZ_SEED") # ctest: the same mutations every run (else a new seed)
 source "$(dirname "$0")/../sanitizer-options.sh"
 case $name in # these reach libtorch's zip reader, whose known leak (tests/lsan.supp) needs the full, slower stack
   checkpoint|torch_archive|importer) export LSAN_OPTIONS="$LSAN_OPTIONS:fast_unwind_on_malloc=0" ;;

@@ -1,6 +1,7 @@
 #include "commands/TrainingLoop.h"
 #include "commands/TrainingState.h"
 #include "core/Error.h"
+#include "models/ConfigJson.h"
 #include "core/Threads.h"
 #include "distributed/GradientSync.h"
 #include "distributed/SyncBatchNorm.h"
@@ -140,7 +141,8 @@ void save (Run& run, bool final)
 LoaderPosition positionForThisRun (const Run& run, const Checkpoint& checkpoint, const LoaderPosition& saved)
 {
     const auto& training = checkpoint.metadata.value ("training", nlohmann::json::object());
-    const int64_t savedGlobal = training.value ("batch", int64_t (run.args.batch)) * training.value ("world_size", int64_t (1));
+    const int64_t savedGlobal = int64_t (configInt (training, "batch", run.args.batch, checkpoint.path))
+                                * configInt (training, "world_size", 1, checkpoint.path);
     if (savedGlobal == run.globalBatch() || run.loader->fingerprintFor (savedGlobal) != saved.fingerprint)
         return saved;
     const auto moved = run.loader->positionOfItem (saved.epoch, saved.batch * savedGlobal);

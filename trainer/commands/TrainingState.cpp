@@ -1,5 +1,6 @@
 #include "commands/TrainingState.h"
 #include "core/Error.h"
+#include "models/ConfigJson.h"
 
 #include <sstream>
 
@@ -51,7 +52,7 @@ TrainingState readTrainingState (const Checkpoint& checkpoint)
         throw Error (checkpoint.path, "cannot resume from this checkpoint", "a checkpoint written during training", "no training state");
     const auto training = nlohmann::json::parse (checkpoint.blob ("training"));
     TrainingState state;
-    state.step = training.at ("step").get<int64_t>();
+    state.step = wholeNumber<int64_t> (training.at ("step"), checkpoint.path + ": the training step");
     state.loader = LoaderPosition::fromString (training.at ("loader").get<std::string>());
     state.recipe = training.at ("recipe");
     state.optimizer = checkpoint.blob ("optimizer");
