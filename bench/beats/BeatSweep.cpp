@@ -11,7 +11,7 @@
 #include "core/Threads.h"
 #include "data/BeatFile.h"
 #include "diffusion/DiffusionCheckpoint.h"
-#include "metrics/BeatDecoder.h"
+#include "beats/BeatDecoder.h"
 
 #include <cstdio>
 #include <cstdlib>

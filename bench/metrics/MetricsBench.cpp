@@ -1,6 +1,7 @@
 // Beat tracking on 60 s of mel, and FGD (paper protocol) on 294 clips x (64, 1800) features.
 #include "core/Threads.h"
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
+#include "metrics/MotionBeats.h"
 #include "metrics/Metrics.h"
 
 #include <benchmark/benchmark.h>

@@ -2,7 +2,8 @@
 #include "SynthPictures.h"
 
 #include "data/Skeleton.h"
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
+#include "metrics/MotionBeats.h"
 
 #include <cairo.h>
 

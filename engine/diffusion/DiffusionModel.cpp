@@ -2,8 +2,8 @@
 
 #include "core/Error.h"
 #include "data/BeatFile.h"
-#include "metrics/BeatDecoder.h"
-#include "metrics/BeatPhase.h"
+#include "beats/BeatDecoder.h"
+#include "beats/BeatPhase.h"
 #include "models/ConfigJson.h"
 #include "models/TorchArchive.h"
 

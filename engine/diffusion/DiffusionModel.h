@@ -8,7 +8,7 @@
 #include "diffusion/GaussianDiffusion.h"
 #include "diffusion/LongForm.h"
 #include "diffusion/Losses.h"
-#include "metrics/BeatPhase.h"
+#include "beats/BeatPhase.h"
 #include "models/BeatNet.h"
 #include "models/MusicEncoder.h"
 

@@ -2,7 +2,7 @@
 
 #include "core/Error.h"
 #include "core/NpyTensor.h"
-#include "metrics/BeatPhase.h"
+#include "beats/BeatPhase.h"
 
 namespace ictus
 {

@@ -1,6 +1,6 @@
 // Motion beats (spec §7): strict local minima of the summed joint speed. Torch-free, so that a plugin host test can
 // check the beats of the motion a loaded plugin made without linking libtorch.
-#include "metrics/Beats.h"
+#include "metrics/MotionBeats.h"
 
 #include "core/Error.h"
 

@@ -2,7 +2,7 @@
 
 // A small beat and downbeat network: a dilated temporal convolution network over the mel at the motion rate, in
 // the spirit of the TCN beat trackers of Davies and Boeck (2019), trained on the synthetic data's true beats. Its
-// activations, decoded by metrics/BeatDecoder, tell a beat-phase diffusion model where the beat is; librosa's
+// activations, decoded by beats/BeatDecoder, tell a beat-phase diffusion model where the beat is; librosa's
 // tracker (one tempo per piece) found the conducted tempo in 3 of 15 synthetic test clips.
 
 #include <nlohmann/json.hpp>

@@ -3,8 +3,8 @@
 #include "api/ConductorImpl.h"
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
-#include "metrics/BeatDecoder.h"
-#include "metrics/BeatPhase.h"
+#include "beats/BeatDecoder.h"
+#include "beats/BeatPhase.h"
 #include "TestSupport.h"
 #include "TinyModel.h"
 

@@ -5,7 +5,7 @@
 #include "TestSupport.h"
 #include "core/Error.h"
 #include "core/NpyTensor.h"
-#include "metrics/BeatPhase.h"
+#include "beats/BeatPhase.h"
 
 #include <gtest/gtest.h>
 

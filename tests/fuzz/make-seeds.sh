@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 corpus=corpus
 "${1:-../../build/sanitize/tests/fuzz/fuzz_make_seeds}" "$corpus"
-cp ../data/fixtures/savgol_coeffs_11_3.npy ../metrics/fixtures/beats_steady128_tempo.npy "$corpus/npy/"
+cp ../data/fixtures/savgol_coeffs_11_3.npy ../beats/fixtures/beats_steady128_tempo.npy "$corpus/npy/"
 mkdir -p "$corpus/beat_file" "$corpus/audio"
 printf '0.5 1\n1.0 2\n1.5 3\n2.0 1\n' > "$corpus/beat_file/positions.txt"
 printf '# a click track\n0.25\n0.75\n1.25\n' > "$corpus/beat_file/times.txt"

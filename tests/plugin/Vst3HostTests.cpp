@@ -5,7 +5,8 @@
 #include "PluginState.h"
 #include "data/Presentation.h"
 #include "metrics/BeatConsistency.h"
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
+#include "metrics/MotionBeats.h"
 
 #include <juce_audio_processors/juce_audio_processors.h>
 

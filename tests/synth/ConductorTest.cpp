@@ -5,7 +5,8 @@
 
 #include "data/Skeleton.h"
 #include "metrics/BeatConsistency.h"
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
+#include "metrics/MotionBeats.h"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 #include "core/Threads.h"
 #include "data/BeatFile.h"
 #include "data/Presentation.h"
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
 #include "GltfExporter.h"
 #include "RawExporter.h"
 #include "VideoExporter.h"

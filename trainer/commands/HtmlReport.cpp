@@ -2,7 +2,8 @@
 #include "commands/ReportPage.h"
 #include "core/AtomicFile.h"
 #include "metrics/BeatConsistency.h"
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
+#include "metrics/MotionBeats.h"
 #include "support/JsonLog.h"
 
 #include <cmath>

@@ -4,7 +4,7 @@
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "diffusion/FeatureCache.h"
-#include "metrics/BeatPhase.h"
+#include "beats/BeatPhase.h"
 #include "models/MotionEncoder.h"
 #include "support/Checks.h"
 

@@ -1,5 +1,5 @@
 // librosa 0.10 tempo(): the autocorrelation tempogram and the log-normal tempo prior (spec §11).
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
 
 #include "core/Error.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
 
 #include <vector>
 

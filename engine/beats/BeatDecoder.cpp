@@ -1,4 +1,4 @@
-#include "metrics/BeatDecoder.h"
+#include "beats/BeatDecoder.h"
 
 #include "core/Error.h"
 

@@ -1,6 +1,6 @@
 // The beat and bar decoders on activations made from known beats: a steady tempo, a tempo that doubles, a meter
 // that changes, silence.
-#include "metrics/BeatDecoder.h"
+#include "beats/BeatDecoder.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The C++ beat tracker against the independent numpy port (scripts/fixtures/beats_fixtures.py).
-#include "metrics/Beats.h"
+#include "beats/Beats.h"
 
 #include "core/Npy.h"
 
@@ -15,7 +15,7 @@ namespace
 /** A fixture file of one case. */
 ictus::NpyArray fixture (const std::string& name, const std::string& part)
 {
-    return ictus::readNpy (ictus::test::repoPath ("tests/metrics/fixtures/beats_" + name + "_" + part + ".npy"));
+    return ictus::readNpy (ictus::test::repoPath ("tests/beats/fixtures/beats_" + name + "_" + part + ".npy"));
 }
 
 } // namespace

@@ -1,7 +1,7 @@
 // End to end: a 120 BPM click track as audio -> the §2 mel (engine/audio) -> music beats 0.5 s apart.
 #include "audio/MelSpectrogram.h"
-#include "metrics/BeatPhase.h"
-#include "metrics/Beats.h"
+#include "beats/BeatPhase.h"
+#include "beats/Beats.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,8 @@
 
 #include <vector>
 
-// Pinned to librosa 0.10.0 / 0.10.1 semantics; engine/metrics/README.md lists every rule and edge case.
+// The music's beats as the reference evaluation and the beat-phase condition take them: onset strength, tempo and
+// librosa's tracker, pinned to librosa 0.10.0 / 0.10.1 semantics; engine/beats/README.md lists every rule and edge case.
 
 namespace ictus
 {
@@ -52,17 +53,5 @@ Beats beatTrack (const std::vector<double>& envelope, const BeatTrackerOptions& 
 
 /** Music beats of a 90 Hz mel as the reference BC metric takes them: onsetStrength then beatTrack. */
 Beats musicBeats (const MelFrames& mel, const BeatTrackerOptions& options = {});
-
-/** Summed joint speed at 30 Hz: v[0] = 0, v[t] = sum_j |x_j[t] - x_j[t-1]|_2 (spec §7). xy is frames x joints x 2. */
-std::vector<double> motionSpeed (const float* xy, int frames, int joints);
-
-/** scipy argrelextrema(values, np.less, order, mode='clip'): strict local minima over +-order (endpoints never). */
-std::vector<int> strictLocalMinima (const std::vector<double>& values, int order);
-
-/** Motion beats: strict local minima (order 10) of the summed joint speed; frames and seconds at fps. */
-Beats motionBeats (const float* xy, int frames, int joints, double fps = layout::motionFps, int order = 10);
-
-/** motionBeats on a ConductorMotion100 motion (30 fps, 13 joints). */
-Beats motionBeats (const Motion& motion, int order = 10);
 
 } // namespace ictus

@@ -1,5 +1,5 @@
 // beatPhaseFeatures on hand-computed cases: where each frame sits in the beat, before, between and after beats.
-#include "metrics/BeatPhase.h"
+#include "beats/BeatPhase.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "metrics/BeatPhase.h"
+#include "beats/BeatPhase.h"
 
 #include "core/Error.h"
 
