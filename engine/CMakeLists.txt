@@ -9,7 +9,7 @@ foreach(module audio data beats models diffusion metrics api)
 endforeach()
 
 add_library(ictus_engine INTERFACE)
-foreach(module core core_torch audio data loader beats models diffusion beat_consistency metrics api)
+foreach(module core core_torch audio data loader beats models diffusion diffusion_training beat_consistency metrics api)
   if(TARGET ictus_${module})
     target_link_libraries(ictus_engine INTERFACE ictus_${module})
   endif()

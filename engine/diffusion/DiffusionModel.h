@@ -1,13 +1,12 @@
 #pragma once
 
 // The whole diffusion-stage model: the (frozen) contrastive music encoder, the denoiser, the Gaussian diffusion
-// and what the model was trained with. Import of the authors' Diffusion-Conductor checkpoints.
+// and what the model was trained with. Import of the authors' Diffusion-Conductor checkpoints. Inference only: the
+// training step is in diffusion/DiffusionTraining.h (library ictus_diffusion_training).
 
-#include "data/Dataset.h"
 #include "diffusion/Denoiser.h"
 #include "diffusion/GaussianDiffusion.h"
 #include "diffusion/LongForm.h"
-#include "diffusion/Losses.h"
 #include "beats/BeatPhase.h"
 #include "models/BeatNet.h"
 #include "models/MusicEncoder.h"
@@ -102,23 +101,6 @@ struct DiffusionModelImpl : torch::nn::Module
     BeatNet beat_net { nullptr };
 };
 TORCH_MODULE (DiffusionModel);
-
-/**
-    One training step from a batch of mel (B, 3T, 128) and motion (B, T, 26): music features through the frozen
-    encoder (BatchNorm in train mode only under the faithful B10 switch), then Losses' trainingStep. The CLI's
-    training loop calls this, then total.backward(), gradient clipping and the optimizer step.
-*/
-LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const torch::Tensor& x0,
-                        const TrainingStepOptions& options, torch::Generator& gen);
-
-/** The same from the condition (B, T, 64 or 67) already computed (the trainer's feature cache); x0 (B, T, 26) in data
-    coordinates, normalized here (the feature loss sees de-normalized motion). */
-LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& features, const torch::Tensor& x0,
-                                    const TrainingStepOptions& options, torch::Generator& gen);
-
-/** The per-coordinate mean (26) over every frame of a split, and one overall scale: the root mean square of the
-    deviations from that mean (one scale keeps the x : y proportions and the losses' relative weights). */
-std::pair<std::vector<float>, double> motionStatistics (const ConductorDataset& data);
 
 /** Loads named tensors (reference keys, optional `module.` prefix) into the model; throws on missing/extra/shape. */
 void loadReferenceStateDict (DiffusionModel& model, const std::vector<std::pair<std::string, torch::Tensor>>& tensors,

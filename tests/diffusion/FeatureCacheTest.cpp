@@ -1,5 +1,6 @@
 // The music-feature cache of the diffusion trainer: each window's cached features are the whole clip's eval-mode
 // encoder output at the window's frames, and windows leaving a clip are refused.
+#include "diffusion/DiffusionTraining.h"
 #include "diffusion/FeatureCache.h"
 
 #include "TestSupport.h"

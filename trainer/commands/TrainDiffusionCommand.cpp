@@ -3,6 +3,7 @@
 #include "commands/TrainingLoop.h"
 #include "core/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
+#include "diffusion/DiffusionTraining.h"
 #include "diffusion/FeatureCache.h"
 #include "beats/BeatPhase.h"
 #include "models/MotionEncoder.h"
