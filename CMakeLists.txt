@@ -25,6 +25,7 @@ include(IctusHelpers)
 
 add_subdirectory(engine)
 add_subdirectory(exporters)
+add_subdirectory(synth)     # the synthetic data generator
 add_subdirectory(trainer)
 if(ICTUS_BUILD_PLUGIN)
   add_subdirectory(plugin)

@@ -1,7 +1,7 @@
 #include "BeatExporter.h"
 
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/BeatFile.h"
 
 #include <cmath>

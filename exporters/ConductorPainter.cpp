@@ -1,7 +1,7 @@
 #include "ConductorPainter.h"
 
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 
 #include <cairo.h>

@@ -1,6 +1,6 @@
 #include "ExportControl.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "core/Types.h"
+#include "ictus/Types.h"
 
 #include <atomic>
 #include <functional>

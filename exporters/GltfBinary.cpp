@@ -1,6 +1,6 @@
 #include "GltfBinary.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cerrno>
 #include <cstring>

@@ -4,7 +4,7 @@
 #include "GltfMesh.h"
 #include "GltfRig.h"
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "ExportControl.h"
-#include "core/Types.h"
+#include "ictus/Types.h"
 
 #include <string>
 

@@ -1,7 +1,7 @@
 #include "MusicFeed.h"
 
 #include "VideoEncoder.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 #include "GltfBinary.h"
 #include "GltfExporter.h"
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 #include "data/Skeleton.h"
 

@@ -1,6 +1,6 @@
 #include "VideoEncoder.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 extern "C"
 {

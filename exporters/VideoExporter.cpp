@@ -3,7 +3,7 @@
 #include "MusicFeed.h"
 #include "VideoEncoder.h"
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Smoothing.h"
 
 #include <algorithm>

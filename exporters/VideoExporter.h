@@ -2,7 +2,7 @@
 
 #include "ConductorPainter.h"
 #include "ExportControl.h"
-#include "core/Types.h"
+#include "ictus/Types.h"
 
 #include <cstddef>
 #include <string>

@@ -3,7 +3,7 @@
 # One static library, `ictus_plugin` (JUCE's "shared code" target made by juce_add_plugin), holds every plugin
 # source and the JUCE modules, compiled once. The VST3 and Standalone wrappers (ictus_plugin_VST3,
 # ictus_plugin_Standalone) and the tests (tests/plugin) all link it. No plugin source includes libtorch: the
-# engine is reached only through its torch-free facade (engine/api/Conductor.h).
+# engine is reached only through its torch-free facade (engine/include/ictus/Conductor.h).
 
 find_package(JUCE CONFIG REQUIRED)     # /usr/lib/x86_64-linux-gnu/cmake/JUCE-7.0.5 (juce-modules-source)
 # Debian's JUCE leaves the codec and image libraries to the project (README.Debian).
@@ -46,7 +46,7 @@ target_sources(ictus_plugin PRIVATE
   Source/EditorFiles.cpp
   Source/PluginProcessor.cpp)
 
-target_include_directories(ictus_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Source ${PROJECT_SOURCE_DIR}/engine)
+target_include_directories(ictus_plugin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/Source ${PROJECT_SOURCE_DIR}/engine/include)
 
 target_compile_definitions(ictus_plugin PUBLIC
   JUCE_WEB_BROWSER=0
@@ -61,11 +61,14 @@ target_compile_definitions(ictus_plugin PUBLIC
 # The engine (model loading, streaming mel) and the exporters (painter, glTF, MP4), when they are built.
 # ICTUS_PLUGIN_LINK_ENGINE=OFF builds the plugin alone (procedural motion, JUCE drawing, no export): quick to iterate.
 option(ICTUS_PLUGIN_LINK_ENGINE "Link the plugin with the engine and the exporters" ON)
-target_link_libraries(ictus_plugin PUBLIC ictus_data) # torch-free: the presentation of motion (smoothing, held limbs)
+# The plugin links the engine's front door alone (ictus_api: ictus/Conductor.h, ictus/ConductorSession.h,
+# ictus/Presentation.h) and includes only ictus/... headers of it (tests/plugin's PluginIncludesOnlyTheFacade).
 set(ictus_plugin_engine OFF)
-if(ICTUS_PLUGIN_LINK_ENGINE AND TARGET ictus_api AND TARGET ictus_audio)
+if(ICTUS_PLUGIN_LINK_ENGINE AND TARGET ictus_api)
   set(ictus_plugin_engine ON)
-  target_link_libraries(ictus_plugin PUBLIC ictus_api ictus_audio)
+  target_link_libraries(ictus_plugin PUBLIC ictus_api)
+else()
+  target_link_libraries(ictus_plugin PUBLIC ictus_data) # torch-free: the presentation of motion (ictus/Presentation.h)
 endif()
 set(ictus_plugin_exporters OFF)
 if(ICTUS_PLUGIN_LINK_ENGINE AND TARGET ictus_exporters)

@@ -1,8 +1,4 @@
 # The `ictus` command: thin subcommands over the engine and exporters.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/synth/CMakeLists.txt)
-  add_subdirectory(synth)
-endif()
-
 # What the subcommands share (progress, logs, signals): a library so the CLI tests can link it too.
 add_library(ictus_cli_support STATIC support/Progress.cpp support/Interrupt.cpp support/JsonLog.cpp support/Checks.cpp support/FfmpegLog.cpp)
 target_include_directories(ictus_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -18,10 +14,12 @@ target_compile_definitions(ictus_distributed PRIVATE USE_C10D_GLOO USE_DISTRIBUT
 target_link_libraries(ictus_distributed PUBLIC ictus_core ictus_models ${TORCH_LIBRARIES} PRIVATE gloo nlohmann_json::nlohmann_json) # no shared PCH: its macros differ
 ictus_warnings(ictus_distributed)
 
-file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+# commands/: one file per subcommand (parse -> call -> print); training/: the loop, state and options the training
+# commands share; report/: the evaluation and the HTML pages and reports generate and evaluate write.
+file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/training/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp)
 add_executable(ictus main.cpp ${ictus_command_sources})
 target_link_libraries(ictus PRIVATE ictus_cli_support ictus_distributed ictus_engine CLI11::CLI11)
-target_compile_definitions(ictus PRIVATE ICTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ictus_link_torch(ictus PRIVATE)
 foreach(lib ictus_synth ictus_exporters)
   if(TARGET ${lib})

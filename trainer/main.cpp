@@ -1,6 +1,6 @@
 // ictus: train, evaluate, generate, import, make synthetic data. Every subcommand is a thin layer over the engine.
 #include "commands/Commands.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "support/FfmpegLog.h"
 
 #include <cstdio>

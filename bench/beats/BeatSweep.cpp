@@ -6,7 +6,7 @@
 // KEY is a BeatDecoderOptions field: tempoChange, beatShare, minBpm, maxBpm, normalized (0/1), preferredBpm,
 // preferredOctaves. Not part of Ictus: a reading aid for the decoder's defaults.
 #include "audio/MelSpectrogram.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 #include "core/Threads.h"
 #include "data/BeatFile.h"

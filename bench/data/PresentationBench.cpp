@@ -1,6 +1,6 @@
 // bench_presentation: presentMotion (Savitzky-Golay 19/5, then limbs held) on a whole piece, as the plugin runs it
 // on its message thread each time the worker extends the motion (ShownMotion) and as `ictus generate` runs it once.
-#include "data/Presentation.h"
+#include "ictus/Presentation.h"
 
 #include <benchmark/benchmark.h>
 

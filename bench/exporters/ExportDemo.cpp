@@ -7,7 +7,7 @@
 #include "RawExporter.h"
 #include "TestMotion.h"
 #include "VideoExporter.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 
 #include <cstdio>

@@ -1,37 +1,18 @@
 #include "api/ConductorImpl.h"
 
-#include "core/Error.h"
+#include "api/DefaultModel.h"
+#include "api/RequestRules.h"
+#include "core/Sha256.h"
 #include "diffusion/DiffusionCheckpoint.h"
+#include "ictus/Error.h"
+#include "ictus/Presentation.h"
 
-#include <openssl/evp.h>
-
-#include <cmath>
-#include <fstream>
 #include <algorithm>
-#include <iomanip>
-#include <sstream>
+#include <cmath>
+#include <filesystem>
 
 namespace ictus
 {
-
-std::string fileSha256 (const std::string& path)
-{
-    std::ifstream in (path, std::ios::binary);
-    if (! in)
-        throw Error (path, "cannot be read");
-    std::unique_ptr<EVP_MD_CTX, decltype (&EVP_MD_CTX_free)> ctx (EVP_MD_CTX_new(), EVP_MD_CTX_free);
-    EVP_DigestInit_ex (ctx.get(), EVP_sha256(), nullptr);
-    std::vector<char> buffer (1 << 16);
-    while (in.read (buffer.data(), std::streamsize (buffer.size())) || in.gcount() > 0)
-        EVP_DigestUpdate (ctx.get(), buffer.data(), size_t (in.gcount()));
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int n = 0;
-    EVP_DigestFinal_ex (ctx.get(), digest, &n);
-    std::ostringstream hex;
-    for (unsigned int i = 0; i < n; ++i)
-        hex << std::hex << std::setw (2) << std::setfill ('0') << int (digest[i]);
-    return hex.str();
-}
 
 Motion toMotion (const torch::Tensor& xy)
 {
@@ -76,35 +57,6 @@ torch::Tensor fromMel (const MelFrames& mel)
     return torch::from_blob (const_cast<float*> (mel.values.data()), { mel.frames, layout::melBins }, torch::kFloat32).clone();
 }
 
-namespace
-{
-LongFormOptions longFormOptions (const GenerateOptions& g, const DiffusionModelConfig& config)
-{
-    check (g.guidance == 1.0f || config.guidanceTrained,
-           "generate: this model was not trained with condition dropout, so guidance must be 1 (got "
-               + std::to_string (g.guidance) + ")");
-    const int longest = g.faithfulPositions ? config.denoiser.numFrames : config.maxWindow();
-    check (g.windowFrames <= longest, "generate: window of " + std::to_string (g.windowFrames)
-                                          + " frames is longer than the model's " + (g.faithfulPositions ? "position table" : "trained window")
-                                          + " of " + std::to_string (longest));
-    LongFormOptions o;
-    o.sample.steps = g.steps;
-    o.sample.spacing = g.trailing ? Spacing::trailing : Spacing::evenly;
-    o.sample.eta = g.eta;
-    o.sample.guidance = g.guidance;
-    o.sample.guidanceLow = g.guidanceLow;
-    o.sample.guidanceHigh = g.guidanceHigh;
-    o.holdFraming = g.holdFraming;
-    for (float m : config.motionMean)
-        o.sample.imageOffset.push_back (float (m / config.motionScale));
-    o.window = g.windowFrames > 0 ? g.windowFrames : longest;
-    o.overlap = g.overlapFrames;
-    o.frames = g.untilFrame;
-    o.seed = g.seed;
-    return o;
-}
-} // namespace
-
 std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::string& id, const std::string& hash,
                                           MusicFeaturizer featurizer)
 {
@@ -117,15 +69,16 @@ std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::strin
     return std::make_unique<Conductor> (std::move (impl));
 }
 
-std::unique_ptr<Conductor> Conductor::load (const std::string& path)
+std::unique_ptr<Conductor> Conductor::load (const std::string& given)
 {
-    const auto hash = fileSha256 (path);
-    const auto name = path.substr (path.find_last_of ('/') + 1);
-    if (isZipFile (path))
-        return makeConductor (importReferenceDiffusion (path), "diffusion-conductor:" + name, hash);
-    auto checkpoint = loadCheckpoint (path, diffusionKind);
-    const auto id = checkpoint.metadata.value ("name", std::string());
-    return makeConductor (diffusionModelFrom (checkpoint), id.empty() ? std::string (diffusionKind) + ":" + name : id, hash);
+    const auto path = given.empty() ? defaultModelPath() : given;
+    if (path.empty())
+        throw Error ("the bundled default model was not found (looked for " + defaultModelPlaces() + "); give a model's path");
+    std::error_code ec;
+    if (! std::filesystem::is_regular_file (path, ec))
+        throw Error (path, "model not found");
+    auto loaded = loadDiffusionModelWithId (path);
+    return makeConductor (std::move (loaded.model), loaded.id, fileSha256 (path));
 }
 
 Conductor::Conductor (std::unique_ptr<Impl> i) : impl (std::move (i)) {}
@@ -153,34 +106,66 @@ int Conductor::motionFramesFor (int melFrames)
     return melFrames <= 0 ? 0 : (melFrames + 2) / 3;
 }
 
-Motion Conductor::generate (const MelFrames& mel, const GenerateOptions& options, const GenerateProgress& progress,
-                            const std::atomic<bool>* cancel)
+float Conductor::guidanceFor (const Request& request) const
 {
-    return extend (Motion(), mel, options, progress, cancel);
+    return resolvedGuidance (request, impl->model->config);
 }
 
-Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const GenerateOptions& options,
+Result Conductor::generate (const Music& music, const Request& request, const GenerateProgress& progress,
+                            const std::atomic<bool>* cancel)
+{
+    Result r;
+    r.guidance = guidanceFor (request);
+    auto resolved = request;
+    resolved.guidance = r.guidance;
+    resolved.beats = beatsForExcerpt (request, music.start, impl->model->config);
+    r.raw = extend (Motion(), music.mel, resolved, progress, cancel, &r.beats);
+    r.motion = presentMotion (r.raw, { request.smooth, request.holdLimbs });
+    return r;
+}
+
+Result Conductor::generate (const std::string& audioPath, const Request& request, const GenerateProgress& progress,
+                            const std::atomic<bool>* cancel)
+{
+    return generate (listen (audioPath, request), request, progress, cancel);
+}
+
+Result Conductor::generate (const std::vector<float>& samples, double sampleRate, const Request& request,
+                            const GenerateProgress& progress, const std::atomic<bool>* cancel)
+{
+    return generate (listen (samples, sampleRate, request), request, progress, cancel);
+}
+
+Result Conductor::generate (const MelFrames& mel, const Request& request, const GenerateProgress& progress,
+                            const std::atomic<bool>* cancel)
+{
+    check (request.start == 0.0 && request.duration == 0.0,
+           "generate: a mel is conducted whole (the request's start and duration are for audio)");
+    return generate (Music { mel, 0.0, mel.frames / double (layout::melFps) }, request, progress, cancel);
+}
+
+Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const Request& request,
                           const GenerateProgress& progress, const std::atomic<bool>* cancel, BeatGrid* followed)
 {
     std::lock_guard<std::mutex> lock (impl->mutex);
     auto mel = fromMel (melSoFar);
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
-    auto o = longFormOptions (options, impl->model->config);
-    impl->model->denoiser->useBfloat16Stylization (options.bfloat16);
+    const auto o = longFormOptions (request, impl->model->config);
+    impl->model->denoiser->useBfloat16Stylization (request.bfloat16);
     auto xy = generateLongForm (impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
-                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, options.beats, followed));
+                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed));
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
     return out;
 }
 
-BeatGrid Conductor::followedBeats (const MelFrames& mel, const GenerateOptions& options) const
+BeatGrid Conductor::followedBeats (const MelFrames& mel, const Request& request) const
 {
     std::lock_guard<std::mutex> lock (impl->mutex);
     if (! impl->model->config.beatPhase)
         return {};
     checkMel (mel);
-    return impl->model->findBeats (mel.values.data(), mel.frames, options.beats);
+    return impl->model->findBeats (mel.values.data(), mel.frames, request.beats);
 }
 
 } // namespace ictus

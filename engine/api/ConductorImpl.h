@@ -2,7 +2,7 @@
 
 // The engine side of the Conductor facade (includes libtorch): for engine code and tests, never for the plugin.
 
-#include "api/Conductor.h"
+#include "ictus/Conductor.h"
 #include "diffusion/DiffusionModel.h"
 
 #include <mutex>
@@ -22,9 +22,6 @@ struct Conductor::Impl
 /** A Conductor around an in-memory model (tests, the trainer's previews). */
 std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::string& id, const std::string& hash,
                                           MusicFeaturizer featurizer = {});
-
-/** The hex SHA-256 of a file's bytes; throws ictus::Error when it cannot be read. */
-std::string fileSha256 (const std::string& path);
 
 /** Converts motion (N, 26) to and from the torch-free Motion, checking sizes and values. */
 Motion toMotion (const torch::Tensor& xy);

@@ -1,6 +1,6 @@
 #include "audio/AudioDecoder.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #include "audio/MelKernel.h"
 
 #include "audio/MelSpectrogram.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cmath>
 

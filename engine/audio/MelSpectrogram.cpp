@@ -3,7 +3,7 @@
 #include "audio/AudioDecoder.h"
 #include "audio/MelKernel.h"
 #include "audio/Resampler.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cstdint>

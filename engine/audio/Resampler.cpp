@@ -1,6 +1,6 @@
 #include "audio/Resampler.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cmath>
 #include <string>

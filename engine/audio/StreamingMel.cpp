@@ -3,7 +3,7 @@
 #include "audio/MelKernel.h"
 #include "audio/MelSpectrogram.h"
 #include "audio/Resampler.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 

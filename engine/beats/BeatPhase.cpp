@@ -1,6 +1,6 @@
 #include "beats/BeatPhase.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Music beats (librosa 0.10.0/0.10.1 onset_strength + beat_track semantics) and motion beats (spec §7, §11).
 #include "beats/Beats.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cmath>

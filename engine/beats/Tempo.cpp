@@ -1,7 +1,7 @@
 // librosa 0.10 tempo(): the autocorrelation tempogram and the log-normal tempo prior (spec §11).
 #include "beats/Beats.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <torch/torch.h>
 

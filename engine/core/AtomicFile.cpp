@@ -1,5 +1,5 @@
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cerrno>
 #include <cstdio>

@@ -1,7 +1,7 @@
 #include "core/Npy.h"
 
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cstring>

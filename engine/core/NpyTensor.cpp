@@ -1,5 +1,5 @@
 #include "core/NpyTensor.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <torch/torch.h>
 

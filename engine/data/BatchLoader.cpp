@@ -1,5 +1,5 @@
 #include "data/BatchLoader.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,6 +1,6 @@
 #include "data/BeatFile.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #include "data/Dataset.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-#include "data/Presentation.h"
+#include "ictus/Presentation.h"
 
 #include "data/Skeleton.h"
 #include "data/Smoothing.h"

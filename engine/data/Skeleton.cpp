@@ -1,5 +1,5 @@
 #include "data/Skeleton.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cmath>

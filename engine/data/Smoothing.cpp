@@ -1,5 +1,5 @@
 #include "data/Smoothing.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 
 #include <cmath>

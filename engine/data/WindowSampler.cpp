@@ -1,5 +1,5 @@
 #include "data/WindowSampler.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Format.h"
 
 #include <cmath>

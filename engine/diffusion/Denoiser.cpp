@@ -1,6 +1,6 @@
 #include "diffusion/Denoiser.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Threads.h"
 #include "models/ConfigJson.h"
 

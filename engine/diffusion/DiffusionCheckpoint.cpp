@@ -1,6 +1,6 @@
 #include "diffusion/DiffusionCheckpoint.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <fstream>
 
@@ -41,11 +41,20 @@ bool isZipFile (const std::string& path)
     return in && magic[0] == 'P' && magic[1] == 'K';
 }
 
+LoadedDiffusionModel loadDiffusionModelWithId (const std::string& path)
+{
+    const auto name = path.substr (path.find_last_of ('/') + 1);
+    if (isZipFile (path))
+        return { importReferenceDiffusion (path), std::string (diffusionKind) + ":" + name };
+    const auto checkpoint = loadCheckpoint (path, diffusionKind);
+    const auto id = checkpoint.metadata.is_object() && checkpoint.metadata.contains ("name") && checkpoint.metadata["name"].is_string()
+                        ? checkpoint.metadata["name"].get<std::string>() : std::string();
+    return { diffusionModelFrom (checkpoint), id.empty() ? std::string (diffusionKind) + ":" + name : id };
+}
+
 DiffusionModel loadDiffusionModel (const std::string& path)
 {
-    if (isZipFile (path))
-        return importReferenceDiffusion (path);
-    return diffusionModelFrom (loadCheckpoint (path, diffusionKind));
+    return loadDiffusionModelWithId (path).model;
 }
 
 void convertReferenceDiffusion (const std::string& inputPath, const std::string& outputPath)

@@ -20,7 +20,17 @@ Checkpoint makeDiffusionCheckpoint (const DiffusionModel& model, const nlohmann:
 /** The model stored in a checkpoint of kind "diffusion-conductor" (strict: every tensor present, shapes equal). */
 DiffusionModel diffusionModelFrom (const Checkpoint& checkpoint);
 
+/** A diffusion model as loaded, with a readable id: the checkpoint's name, else "<kind>:<file name>". */
+struct LoadedDiffusionModel
+{
+    DiffusionModel model { nullptr };
+    std::string id;
+};
+
 /** Loads an Ictus diffusion checkpoint or, recognised by its zip magic, imports an authors' .tar. */
+LoadedDiffusionModel loadDiffusionModelWithId (const std::string& path);
+
+/** loadDiffusionModelWithId's model alone. */
 DiffusionModel loadDiffusionModel (const std::string& path);
 
 /** Converts an authors' Diffusion-Conductor .tar into an Ictus checkpoint, atomically (for `ictus import`). */

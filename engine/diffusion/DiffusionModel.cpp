@@ -1,6 +1,6 @@
 #include "diffusion/DiffusionModel.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/BeatFile.h"
 #include "beats/BeatDecoder.h"
 #include "beats/BeatPhase.h"

@@ -1,6 +1,6 @@
 #include "diffusion/DiffusionTraining.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cmath>
 

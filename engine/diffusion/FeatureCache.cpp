@@ -1,6 +1,6 @@
 #include "diffusion/FeatureCache.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/NpyTensor.h"
 #include "beats/BeatPhase.h"
 

@@ -1,6 +1,6 @@
 #include "diffusion/Framing.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 
 namespace ictus

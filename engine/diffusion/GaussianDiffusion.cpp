@@ -1,6 +1,6 @@
 #include "diffusion/GaussianDiffusion.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cmath>
 

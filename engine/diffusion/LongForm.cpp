@@ -2,7 +2,7 @@
 
 #include "diffusion/Framing.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 

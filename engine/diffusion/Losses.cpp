@@ -1,6 +1,6 @@
 #include "diffusion/Losses.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 

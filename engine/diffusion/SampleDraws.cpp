@@ -1,5 +1,5 @@
 #include "diffusion/SampleDraws.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>

@@ -1,7 +1,7 @@
 // Beat Consistency (BC), paper protocol (units mixed, bug B5) and corrected protocol (seconds, both directions).
 #include "metrics/BeatConsistency.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cmath>
 #include <limits>

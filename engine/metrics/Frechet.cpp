@@ -1,7 +1,7 @@
 // FGD (Frechet distance of Gaussians) under the paper protocol (B6) and the corrected one, float64 BLAS + eigh.
 #include "metrics/Metrics.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cmath>
 #include <limits>

@@ -1,7 +1,7 @@
 // MSE, SE, latent MSE, Diversity (spec §7) in float64.
 #include "metrics/Metrics.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <random>
 #include <string>

@@ -2,7 +2,7 @@
 // check the beats of the motion a loaded plugin made without linking libtorch.
 #include "metrics/MotionBeats.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <cmath>

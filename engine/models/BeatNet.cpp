@@ -1,7 +1,7 @@
 #include "models/BeatNet.h"
 
-#include "core/Error.h"
-#include "core/Types.h"
+#include "ictus/Error.h"
+#include "ictus/Types.h"
 #include "models/ConfigJson.h"
 
 #include <cmath>

@@ -2,11 +2,10 @@
 
 #include "core/AtomicFile.h"
 #include "core/Bytes.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
+#include "core/Sha256.h"
 #include "models/ConfigJson.h"
-#include "core/Types.h"
-
-#include <openssl/evp.h>
+#include "ictus/Types.h"
 
 #include <cstring>
 #include <fstream>
@@ -271,19 +270,6 @@ void blobToArchive (const std::string& blob, torch::serialize::InputArchive& arc
 {
     std::istringstream in (blob);
     archive.load_from (in);
-}
-
-std::string sha256Hex (const std::string& bytes)
-{
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int length = 0;
-    if (EVP_Digest (bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1)
-        throw Error ("sha256: OpenSSL EVP_Digest failed");
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    for (unsigned int i = 0; i < length; ++i)
-        out += { hex[digest[i] >> 4], hex[digest[i] & 15] };
-    return out;
 }
 
 } // namespace ictus

@@ -75,7 +75,4 @@ std::string archiveToBlob (torch::serialize::OutputArchive& archive);
 /** Loads a blob made by archiveToBlob into an InputArchive. */
 void blobToArchive (const std::string& blob, torch::serialize::InputArchive& archive);
 
-/** The SHA-256 of bytes as 64 lowercase hex digits (OpenSSL). */
-std::string sha256Hex (const std::string& bytes);
-
 } // namespace ictus

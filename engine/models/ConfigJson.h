@@ -4,7 +4,7 @@
 // nlohmann's own conversion of a float outside the target type (1.8e25 to int, -39.98 to uint64) is undefined
 // behaviour (found by tests/fuzz, ModelConfigFuzzer, twice), and a wrong type throws its own exception type.
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <nlohmann/json.hpp>
 

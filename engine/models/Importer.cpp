@@ -1,6 +1,6 @@
 #include "models/Importer.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "models/Checkpoint.h"
 
 #include <regex>

@@ -1,7 +1,7 @@
 #include "models/M2SGan.h"
 
-#include "core/Error.h"
-#include "core/Types.h"
+#include "ictus/Error.h"
+#include "ictus/Types.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 

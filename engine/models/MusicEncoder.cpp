@@ -1,6 +1,6 @@
 #include "models/MusicEncoder.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "models/SyncableBatchNorm.h"
 
 namespace ictus

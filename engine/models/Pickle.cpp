@@ -1,6 +1,6 @@
 #include "models/Pickle.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cstring>
 #include <map>

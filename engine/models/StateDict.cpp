@@ -1,6 +1,6 @@
 #include "models/StateDict.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <map>
 #include <set>

@@ -1,5 +1,5 @@
 #include "models/SyncableBatchNorm.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <torch/nn/functional/batchnorm.h>
 

@@ -1,7 +1,7 @@
 #include "models/TorchArchive.h"
 
 #include "core/Bytes.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "models/Pickle.h"
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "GenerationWorker.h"
 
-#include "data/Presentation.h"
+#include "ictus/Presentation.h"
 
 #include <algorithm>
 #include <limits>

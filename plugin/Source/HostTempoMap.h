@@ -2,7 +2,7 @@
 
 #include "HostPosition.h"
 
-#include "core/Types.h"
+#include "ictus/Types.h"
 
 #include <vector>
 

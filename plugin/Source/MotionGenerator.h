@@ -1,7 +1,7 @@
 #pragma once
 
-#include "api/Conductor.h"
-#include "core/Types.h"
+#include "ictus/ConductorSession.h"
+#include "ictus/Types.h"
 
 #include <atomic>
 #include <cstdint>
@@ -37,18 +37,8 @@ struct ModelInfo
     std::string path;        ///< where it was loaded from (empty for built-in generators)
 };
 
-/** Captured audio handed to a generator: mono 22.05 kHz from the timeline's start up to `end`. */
-struct AudioSpan
-{
-    std::int64_t end = 0; ///< timeline samples available
-    /** Reads [start, start + count) (silence where nothing was captured). */
-    std::function<std::vector<float> (std::int64_t start, std::int64_t count)> read;
-    /** The host's beats in [from, to) seconds of the timeline (none where the host gave no tempo); may be empty. */
-    std::function<BeatGrid (double from, double to)> hostBeats;
-    /** The earliest sample captured again with other audio since the previous call (-1: none): anything a
-        generator derived from the audio there (a mel it keeps) is stale, even beyond the motion so far. */
-    std::int64_t changedFrom = -1;
-};
+/** Captured audio handed to a generator: the engine's session audio (mono 22.05 kHz from the timeline's start). */
+using AudioSpan = SessionAudio;
 
 /** Turns captured audio into conductor motion, incrementally. Implementations may throw ictus::Error or any
     std::exception: the worker turns every one into a status message. Called from the worker thread only. */
@@ -74,8 +64,5 @@ public:
 
 /** Makes a generator from a checkpoint path; throws with the reason when the file is not a usable model. */
 using GeneratorFactory = std::function<std::unique_ptr<MotionGenerator> (const std::string& path)>;
-
-/** Timeline samples (22.05 kHz) per motion frame (30 fps). */
-constexpr int samplesPerMotionFrame = 735;
 
 } // namespace ictus

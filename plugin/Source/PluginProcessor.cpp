@@ -197,14 +197,12 @@ void IctusProcessor::openCache (const juce::File& file, bool load)
 
 juce::File IctusProcessor::defaultModelFile()
 {
-    const auto env = juce::SystemStats::getEnvironmentVariable ("ICTUS_DEFAULT_MODEL", {});
-    if (env.isNotEmpty())
-        return juce::File (env);
-    // In a .vst3 the library is Ictus.vst3/Contents/x86_64-linux/Ictus.so; the Standalone has the model beside it.
-    const auto folder = juce::File::getSpecialLocation (juce::File::currentExecutableFile).getParentDirectory();
-    const auto inBundle = folder.getParentDirectory().getChildFile ("Resources/default.ictus");
-    const auto beside = folder.getChildFile ("default.ictus");
-    return inBundle.existsAsFile() || ! beside.existsAsFile() ? inBundle : beside;
+#if ICTUS_HAVE_ENGINE
+    const auto path = defaultModelPath(); // the engine's lookup: a .vst3's Contents/Resources, beside the Standalone
+    return path.empty() ? juce::File() : juce::File (path);
+#else
+    return {};
+#endif
 }
 
 juce::String IctusProcessor::stateMessage() const

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "CaptureTimeline.h"
-#include "core/Types.h"
+#include "ictus/Types.h"
 
 #include <juce_gui_basics/juce_gui_basics.h>
 

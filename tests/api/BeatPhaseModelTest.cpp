@@ -1,7 +1,7 @@
 // A beat-phase model (train-diffusion --beat-phase): its condition is the music encoder's features and the beat
 // phase tracked over the whole piece, in training (musicFeatures) and in generation (Conductor, long-form) alike.
 #include "api/ConductorImpl.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "beats/BeatDecoder.h"
 #include "beats/BeatPhase.h"
@@ -73,10 +73,11 @@ TEST (BeatPhaseModel, GenerationConditionsEveryWindowOnThePiecesBeatPhase)
 {
     auto model = beatPhaseModel();
     const auto mel = clickMel();
-    GenerateOptions o;
+    Request o;
+    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
     o.steps = 3;
     o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
-    const auto motion = makeConductor (model, "test:beat-phase", "0")->generate (mel, o);
+    const auto motion = makeConductor (model, "test:beat-phase", "0")->generate (mel, o).raw;
     ASSERT_EQ (motion.frames, 600);
     LongFormOptions lf;
     lf.sample.steps = 3;
@@ -114,7 +115,8 @@ TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
 {
     auto model = beatPhaseModel();
     const auto mel = clickMel();
-    GenerateOptions o;
+    Request o;
+    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
     o.steps = 3;
     o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
     o.untilFrame = 450; // 15 s of the 20
@@ -133,7 +135,7 @@ TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
     cut.frames = 1350;
     cut.values.resize (std::size_t (cut.frames) * 128);
     o.untilFrame = 0;
-    EXPECT_NE (conductor->generate (cut, o).xy, ahead.xy) << "the mel after frame 450 changes the frames before it";
+    EXPECT_NE (conductor->generate (cut, o).raw.xy, ahead.xy) << "the mel after frame 450 changes the frames before it";
     const auto all = conductor->extend (ahead, mel, o);
     ASSERT_EQ (all.frames, 600);
     EXPECT_TRUE (std::equal (ahead.xy.begin(), ahead.xy.end(), all.xy.begin())) << "and a later extension keeps them";
@@ -183,14 +185,15 @@ TEST (BeatPhaseModel, GivenBeatsAreFollowedAndTheirBarsFoundWhenNotGiven)
     BeatGrid beatsOnly { given.seconds, {}, {} };
     const auto a = model->beat_net->activations (mel.values.data(), mel.frames);
     EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, beatsOnly), model->beatRows (decodeBars (given.seconds, a.downbeat), 600)));
-    GenerateOptions o;
+    Request o;
+    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
     o.steps = 2;
     auto conductor = makeConductor (model, "test:bar-phase", "0");
-    const auto found = conductor->generate (mel, o);
+    const auto found = conductor->generate (mel, o).raw;
     o.beats = given;
-    EXPECT_NE (conductor->generate (mel, o).xy, found.xy) << "the given beats change the motion";
+    EXPECT_NE (conductor->generate (mel, o).raw.xy, found.xy) << "the given beats change the motion";
     o.beats.seconds = { 2.0, 1.0 };
-    EXPECT_THROW (conductor->generate (mel, o), Error) << "beats out of order";
+    EXPECT_THROW (conductor->generate (mel, o).raw, Error) << "beats out of order";
 }
 
 TEST (BeatPhaseModel, AnExtensionFollowsGivenBeatsAsTheWholePieceDoes)
@@ -227,7 +230,8 @@ TEST (BeatPhaseModel, AGenerationReportsTheBeatsItFollowedFromItsOwnPass)
     auto model = barPhaseModel();
     const auto mel = clickMel();
     auto conductor = makeConductor (model, "test:bar-phase", "0");
-    GenerateOptions o;
+    Request o;
+    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
     o.steps = 2;
     BeatGrid followed;
     const auto motion = conductor->extend (Motion(), mel, o, {}, nullptr, &followed);
@@ -236,7 +240,7 @@ TEST (BeatPhaseModel, AGenerationReportsTheBeatsItFollowedFromItsOwnPass)
     EXPECT_EQ (followed.seconds, found.seconds) << "the beats followedBeats finds, without finding them again";
     EXPECT_EQ (followed.indexInBar, found.indexInBar);
     EXPECT_EQ (followed.beatsPerBar, found.beatsPerBar);
-    EXPECT_EQ (motion.xy, conductor->generate (mel, o).xy) << "asking for them changes nothing";
+    EXPECT_EQ (motion.xy, conductor->generate (mel, o).raw.xy) << "asking for them changes nothing";
     o.beats = BeatGrid { { 1.0, 1.6, 2.2, 2.8 }, { 0, 1, 2, 0 }, { 3, 3, 3, 3 } };
     conductor->extend (Motion(), mel, o, {}, nullptr, &followed);
     EXPECT_EQ (followed.seconds, o.beats.seconds) << "given beats are the ones followed";

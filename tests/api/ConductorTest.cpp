@@ -1,5 +1,5 @@
 #include "api/ConductorImpl.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Threads.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "TestSupport.h"
@@ -40,10 +40,11 @@ MelFrames mel (int frames)
     return m;
 }
 
-GenerateOptions fast()
+Request fast()
 {
-    GenerateOptions o;
+    Request o;
     o.steps = 3;
+    o.guidance = 1.0f; // conditional sampling, as these tests were written for
     return o;
 }
 
@@ -79,7 +80,7 @@ TEST (Conductor, GeneratesOneMotionFramePerThreeMelFrames)
     auto c = tinyConductor();
     EXPECT_EQ (Conductor::motionFramesFor (900), 300);
     EXPECT_EQ (Conductor::motionFramesFor (901), 301);
-    auto m = c->generate (mel (400), fast());
+    auto m = c->generate (mel (400), fast()).raw;
     EXPECT_EQ (m.frames, 134);
     EXPECT_EQ (m.xy.size(), size_t (134 * 26));
     EXPECT_EQ (c->info().maxWindowFrames, 60);
@@ -91,8 +92,8 @@ TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)
     auto c = tinyConductor();
     auto o = fast();
     o.guidance = 2.0f;
-    auto a = c->generate (mel (300), o);
-    EXPECT_EQ (a.xy, c->generate (mel (300), o).xy);
+    auto a = c->generate (mel (300), o).raw;
+    EXPECT_EQ (a.xy, c->generate (mel (300), o).raw.xy);
     auto more = c->extend (a, mel (600), o);
     ASSERT_EQ (more.frames, 200);
     EXPECT_TRUE (std::equal (a.xy.begin(), a.xy.end(), more.xy.begin()));
@@ -104,11 +105,11 @@ TEST (Conductor, Float32OptionTurnsTheBfloat16ProductsOffAndBfloat16StaysClose)
     auto o = fast();
     o.guidance = 2.0f;
     o.bfloat16 = false;
-    const auto exact = c->generate (mel (300), o);
+    const auto exact = c->generate (mel (300), o).raw;
     o.bfloat16 = true;
-    const auto fast16 = c->generate (mel (300), o);
+    const auto fast16 = c->generate (mel (300), o).raw;
     o.bfloat16 = false;
-    EXPECT_EQ (c->generate (mel (300), o).xy, exact.xy) << "float32 again after bfloat16";
+    EXPECT_EQ (c->generate (mel (300), o).raw.xy, exact.xy) << "float32 again after bfloat16";
     float scale = 0.0f, diff = 0.0f;
     for (std::size_t i = 0; i < exact.xy.size(); ++i)
         scale = std::max (scale, std::abs (exact.xy[i])), diff = std::max (diff, std::abs (exact.xy[i] - fast16.xy[i]));
@@ -128,7 +129,7 @@ TEST (Conductor, NormalizedModelsGenerateInDataCoordinatesAndKeepThePastExactly)
     auto normalized = makeConductor (tinyModel (false, true), "test:normalized", "0");
     auto o = fast();
     o.holdFraming = false; // held, each window is scaled about the body in the picture, which the two models draw apart
-    const auto a = plain->generate (mel (300), o), b = normalized->generate (mel (300), o);
+    const auto a = plain->generate (mel (300), o).raw, b = normalized->generate (mel (300), o).raw;
     ASSERT_EQ (a.frames, b.frames);
     for (std::size_t i = 0; i < a.xy.size(); i += 97) // the same network output, mapped by x * 0.05 + mean
         EXPECT_NEAR (b.xy[i], a.xy[i] * 0.05f + (0.3f + 0.01f * float (i % 26)), 1e-5f) << i;
@@ -139,22 +140,22 @@ TEST (Conductor, NormalizedModelsGenerateInDataCoordinatesAndKeepThePastExactly)
 TEST (Conductor, BadInputsGiveClearErrors)
 {
     auto c = tinyConductor (false);
-    expectErrorMentioning ([&] { c->generate (MelFrames(), fast()); }, "empty");
+    expectErrorMentioning ([&] { c->generate (MelFrames(), fast()).raw; }, "empty");
     auto nan = mel (30);
     nan.values[130] = std::nanf ("");
-    expectErrorMentioning ([&] { c->generate (nan, fast()); }, "NaN");
+    expectErrorMentioning ([&] { c->generate (nan, fast()).raw; }, "NaN");
     auto shortValues = mel (30);
     shortValues.values.pop_back();
-    expectErrorMentioning ([&] { c->generate (shortValues, fast()); }, "values");
+    expectErrorMentioning ([&] { c->generate (shortValues, fast()).raw; }, "values");
     auto o = fast();
     o.guidance = 3.0f;
-    expectErrorMentioning ([&] { c->generate (mel (30), o); }, "guidance");
+    expectErrorMentioning ([&] { c->generate (mel (30), o).raw; }, "guidance");
     o = fast();
     o.steps = 0;
-    expectErrorMentioning ([&] { c->generate (mel (30), o); }, "steps");
+    expectErrorMentioning ([&] { c->generate (mel (30), o).raw; }, "steps");
     o = fast();
     o.windowFrames = 61;
-    expectErrorMentioning ([&] { c->generate (mel (300), o); }, "window");
+    expectErrorMentioning ([&] { c->generate (mel (300), o).raw; }, "window");
     Motion wrong;
     wrong.frames = 5;
     wrong.xy.resize (26 * 4);
@@ -172,7 +173,7 @@ TEST (Conductor, CancelFromAnotherThreadReturnsFinishedWindows)
     std::vector<double> progress;
     Motion m;
     std::thread worker ([&] {
-        m = c->generate (mel (90 * 20), fast(), [&] (double p) { progress.push_back (p); if (p > 0.3) cancel = true; }, &cancel);
+        m = c->generate (mel (90 * 20), fast(), [&] (double p) { progress.push_back (p); if (p > 0.3) cancel = true; }, &cancel).raw;
     });
     worker.join();
     EXPECT_GT (m.frames, 0);
@@ -191,7 +192,7 @@ TEST (Conductor, LoadsTheAuthorsCheckpointWithItsHash)
     EXPECT_FALSE (c->info().supportsGuidance);
     EXPECT_EQ (c->modelHash(), sha256sumOf (path));
     EXPECT_NE (c->modelId().find ("dc_denoiser_2layer_T300"), std::string::npos);
-    auto m = c->generate (mel (450), fast());
+    auto m = c->generate (mel (450), fast()).raw;
     EXPECT_EQ (m.frames, 150);
 }
 
@@ -218,7 +219,7 @@ TEST (Conductor, SavedCheckpointLoadsAndGeneratesTheSameMotion)
     EXPECT_TRUE (loaded->info().supportsGuidance);
     auto o = fast();
     o.guidance = 1.5f;
-    EXPECT_EQ (loaded->generate (mel (200), o).xy, makeConductor (model, "x", "0")->generate (mel (200), o).xy);
+    EXPECT_EQ (loaded->generate (mel (200), o).raw.xy, makeConductor (model, "x", "0")->generate (mel (200), o).raw.xy);
 }
 
 TEST (Conductor, ConvertedAuthorsCheckpointEqualsTheImportedOne)
@@ -227,8 +228,8 @@ TEST (Conductor, ConvertedAuthorsCheckpointEqualsTheImportedOne)
     const auto tar = test::referencePath ("golden/dc_denoiser_2layer_T300.tar");
     const auto path = test::tempDir ("conductor-convert") + "/dc.ictus";
     convertReferenceDiffusion (tar, path);
-    auto a = Conductor::load (tar)->generate (mel (300), fast());
-    auto b = Conductor::load (path)->generate (mel (300), fast());
+    auto a = Conductor::load (tar)->generate (mel (300), fast()).raw;
+    auto b = Conductor::load (path)->generate (mel (300), fast()).raw;
     EXPECT_EQ (a.xy, b.xy);
     EXPECT_THROW (diffusionModelFrom (loadCheckpoint (path, "m2snet")), Error);
 }
@@ -239,7 +240,7 @@ TEST (Conductor, FaithfulPositionsAllowWindowsUpToThePositionTable)
     auto o = fast();
     o.faithfulPositions = true;
     o.windowFrames = 90; // the table; trained window 60
-    EXPECT_EQ (c->generate (mel (270), o).frames, 90);
+    EXPECT_EQ (c->generate (mel (270), o).raw.frames, 90);
     o.windowFrames = 91;
-    expectErrorMentioning ([&] { c->generate (mel (300), o); }, "position table");
+    expectErrorMentioning ([&] { c->generate (mel (300), o).raw; }, "position table");
 }

@@ -3,7 +3,7 @@
 #include "AudioTestUtil.h"
 
 #include "audio/AudioDecoder.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <fstream>
 

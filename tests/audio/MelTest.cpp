@@ -5,7 +5,7 @@
 
 #include "audio/MelSpectrogram.h"
 #include "audio/Resampler.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 
 #include <algorithm>

@@ -7,7 +7,7 @@
 #include "audio/MelSpectrogram.h"
 #include "audio/Resampler.h"
 #include "audio/StreamingMel.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <random>
 

@@ -1,7 +1,7 @@
 // Music beats (onset strength + beat tracker): hand cases, click tracks, tempo change, silence.
 #include "beats/Beats.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <gtest/gtest.h>
 

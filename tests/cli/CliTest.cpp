@@ -1,5 +1,5 @@
 #include "CliTestSupport.h"
-#include "api/Conductor.h"
+#include "ictus/Conductor.h"
 #include "TestSupport.h"
 #include "core/NpyTensor.h"
 #include "data/BeatFile.h"

@@ -1,5 +1,5 @@
 // The c10d world and the gradient averaging, with two ranks as two threads of this process over loopback.
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "distributed/GradientSync.h"
 #include "distributed/Launcher.h"
 #include "distributed/World.h"

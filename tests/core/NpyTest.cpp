@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 #include "core/NpyTensor.h"
 #include "TestSupport.h"

@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/BeatFile.h"
 
 #include <gtest/gtest.h>
@@ -57,7 +57,7 @@ TEST (BeatFile, WhatItWritesReadsBackTheSame)
     EXPECT_EQ (back.seconds, grid.seconds);
     EXPECT_EQ (back.indexInBar, grid.indexInBar);
     EXPECT_EQ (back.beatsPerBar, grid.beatsPerBar);
-    EXPECT_FALSE (parseBeatList (formatBeatList (BeatGrid { { 1.0, 2.0 } }), "written").hasBars());
+    EXPECT_FALSE (parseBeatList (formatBeatList (BeatGrid { { 1.0, 2.0 }, {}, {} }), "written").hasBars());
 }
 
 TEST (BeatFile, BadListsAreRefusedNamingTheFileAndTheLine)

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "core/Npy.h"
-#include "core/Types.h"
+#include "ictus/Types.h"
 
 #include <filesystem>
 #include <string>

@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
-#include "data/Presentation.h"
+#include "ictus/Presentation.h"
 #include "data/Skeleton.h"
 #include "data/Smoothing.h"
 #include "TestSupport.h"

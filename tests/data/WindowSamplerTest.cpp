@@ -1,6 +1,6 @@
 #include "DataFixtures.h"
 #include "TestSupport.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/WindowSampler.h"
 
 #include <algorithm>

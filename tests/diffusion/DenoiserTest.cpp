@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Threads.h"
 #include "diffusion/Denoiser.h"
 

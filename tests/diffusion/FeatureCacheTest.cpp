@@ -4,7 +4,7 @@
 #include "diffusion/FeatureCache.h"
 
 #include "TestSupport.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/NpyTensor.h"
 #include "beats/BeatPhase.h"
 

@@ -1,5 +1,5 @@
 // One camera across windows (diffusion/Framing.h): the torso's size in the picture, and x0 scaled to a size.
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 #include "diffusion/Framing.h"
 

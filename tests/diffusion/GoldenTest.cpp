@@ -1,6 +1,6 @@
 // Exactness against the reference code's outputs (../shared/reference/golden, see its README): the imported
 // 2-layer denoiser's x0 predictions at t = 0, 500, 999 and the 1000-step DDIM sample.
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/NpyTensor.h"
 #include "diffusion/DiffusionModel.h"
 #include "diffusion/Sampler.h"

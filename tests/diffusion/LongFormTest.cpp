@@ -2,7 +2,7 @@
 // trained here for a few hundred steps on smooth synthetic motion so that its samples are smooth: a seam would
 // then show as a jump larger than the steps inside windows. The music encoder is replaced by a cheap pooling
 // featurizer (the same 3:1 frame alignment) so that a 10-minute input runs in CI time on 2 cores.
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "diffusion/Framing.h"
 #include "diffusion/Losses.h"
 #include "TestModels.h"

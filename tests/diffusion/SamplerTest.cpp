@@ -1,4 +1,4 @@
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "diffusion/LongForm.h"
 #include "diffusion/Sampler.h"
 #include "TestModels.h"

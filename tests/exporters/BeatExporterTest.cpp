@@ -1,7 +1,7 @@
 // The beats as files other software reads (exporters/BeatExporter.h): Audacity labels and a Standard MIDI File
 // tempo map, read back here by a small SMF reader written from the format's specification.
 #include "BeatExporter.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/BeatFile.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 #include "ExporterTestSupport.h"
 #include "GltfExporter.h"
 #include "TestMotion.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "data/Skeleton.h"
 
 #include <glm/glm.hpp>

@@ -1,7 +1,7 @@
 #include "ExporterTestSupport.h"
 #include "RawExporter.h"
 #include "TestMotion.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,7 @@
 #include "ExporterTestSupport.h"
 #include "TestMotion.h"
 #include "VideoExporter.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 extern "C"
 {

@@ -6,8 +6,9 @@
 
 #include "FuzzSupport.h"
 
-#include "api/Conductor.h"
+#include "ictus/Conductor.h"
 #include "models/Checkpoint.h"
+#include "core/Sha256.h"
 
 #include <cstring>
 

@@ -4,7 +4,7 @@
 // /dev/shm where it exists: memory, not disk). Bad input must be refused with an ictus::Error that says something
 // (issue 31: an unclear refusal is a bug); any other exception escaping a reader aborts the run as a crash would.
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <cstdint>
 #include <cstdio>

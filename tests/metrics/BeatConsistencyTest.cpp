@@ -1,7 +1,7 @@
 // Beat Consistency: paper protocol (90 Hz vs 30 Hz indices unconverted, sigma 3) and corrected (seconds, both ways).
 #include "metrics/BeatConsistency.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <gtest/gtest.h>
 

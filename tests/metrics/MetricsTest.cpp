@@ -1,7 +1,7 @@
 // MSE, SE, latent MSE, FGD and Diversity in both protocols, against hand-computed values.
 #include "metrics/Metrics.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Motion beats: summed joint speed and its strict minima, as scipy's argrelextrema finds them.
 #include "metrics/MotionBeats.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The beat network: shapes, chunked inference equal to one pass, its targets and loss, and that it learns the
 // beats of a click track well enough for the decoder to find them.
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "beats/BeatDecoder.h"
 #include "models/BeatNet.h"
 

@@ -1,7 +1,8 @@
 #include "models/Checkpoint.h"
+#include "core/Sha256.h"
 #include "models/Importer.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include "TestSupport.h"
 

@@ -1,6 +1,6 @@
 #include "models/Contrastive.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include "models/M2SNet.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <gtest/gtest.h>
 

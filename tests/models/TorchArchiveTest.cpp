@@ -1,6 +1,6 @@
 #include "models/TorchArchive.h"
 
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include "TestSupport.h"
 

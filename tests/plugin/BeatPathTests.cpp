@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 
 #if ICTUS_HAVE_ENGINE
- #include "api/Conductor.h"
+ #include "ictus/Conductor.h"
  #include "audio/MelSpectrogram.h"
  #include "audio/StreamingMel.h"
  #include "data/BeatFile.h"
@@ -112,11 +112,11 @@ std::pair<MelFrames, MelFrames> streamedMel (const std::vector<float>& y)
 }
 
 /** The options the engine generator and `ictus generate` both use for these settings on this model. */
-GenerateOptions optionsFor (const Conductor& conductor, const BeatGrid& beats = {})
+Request optionsFor (const Conductor& conductor, const BeatGrid& beats = {})
 {
-    GenerateOptions o;
+    Request o;
     o.steps = 4;
-    o.guidance = defaultGuidance (conductor.info());
+    o.guidance = conductor.guidanceFor (Request {});
     o.beats = beats;
     return o;
 }
@@ -179,8 +179,8 @@ TEST (BeatPaths, HostTempoGivesTheMotionABeatFileOfTheSameGridGives)
     EXPECT_NE (host.xy, pluginMotion (y, &map, false).xy) << "the host's 80 BPM steers the motion away from the clicks' 120";
 
     // What `ictus generate --beats` itself makes (one call on the whole file's mel), against the plugin's motion.
-    const auto oneShot = conductor->generate (streamedMel (y).second, optionsFor (*conductor, fromFile));
-    const auto fileMel = conductor->generate (melSpectrogram (y), optionsFor (*conductor, fromFile));
+    const auto oneShot = conductor->generate (streamedMel (y).second, optionsFor (*conductor, fromFile)).raw;
+    const auto fileMel = conductor->generate (melSpectrogram (y), optionsFor (*conductor, fromFile)).raw;
     const auto [lookMax, lookMean] = difference (host, oneShot);
     const auto [melMax, melMean] = difference (oneShot, fileMel);
     std::printf ("[ measured ] plugin (two calls) vs one call, same streamed mel: max %.4f mean %.5f; streamed vs "
@@ -198,14 +198,14 @@ TEST (BeatPaths, GivingTheModelTheBeatsItFindsChangesNothing)
     const auto found = conductor->followedBeats (mel, none);
     ASSERT_GE (found.seconds.size(), 8u);
     ASSERT_TRUE (found.hasBars());
-    const auto withFound = conductor->generate (mel, none);
-    EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, found)).xy, withFound.xy)
+    const auto withFound = conductor->generate (mel, none).raw;
+    EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, found)).raw.xy, withFound.xy)
         << "bit-identical: given beats and bars are followed as they are, found ones are followed as found";
-    EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, BeatGrid { found.seconds, {}, {} })).xy, withFound.xy)
+    EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, BeatGrid { found.seconds, {}, {} })).raw.xy, withFound.xy)
         << "given the beats alone, the model finds the same bars for them";
 
     // The beat file keeps milliseconds: the found beats written and read back are up to 0.5 ms off.
-    const auto [fileMax, fileMean] = difference (conductor->generate (mel, optionsFor (*conductor, throughBeatFile (found, "found.beats.txt"))), withFound);
+    const auto [fileMax, fileMean] = difference (conductor->generate (mel, optionsFor (*conductor, throughBeatFile (found, "found.beats.txt"))).raw, withFound);
     std::printf ("[ measured ] the found beats through a beat file (ms) vs found: max %.5f mean %.6f\n", fileMax, fileMean);
 }
 

@@ -37,3 +37,6 @@ endif()
 add_test(NAME plugin.vst3 COMMAND ${ictus_xvfb} $<TARGET_FILE:test_plugin_vst3> WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 ictus_test_cache_properties(plugin_vst3_cache plugin.vst3)
 set_tests_properties(plugin.vst3 PROPERTIES TIMEOUT 900 RESOURCE_LOCK ictus_xvfb ${plugin_vst3_cache})
+
+# The plugin includes only the engine's front door (ictus/...), as its CMakeLists.txt says it links only that.
+add_test(NAME plugin.IncludesOnlyTheEngineFrontDoor COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-facade.sh ${PROJECT_SOURCE_DIR}/plugin/Source)

@@ -4,7 +4,7 @@
 #include "PluginEditor.h"
 #include "PluginTestSupport.h"
 #include "RestPose.h"
-#include "data/Presentation.h"
+#include "ictus/Presentation.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // wait for motion, save and restore state, open the editor under Xvfb and write a snapshot PNG.
 
 #include "PluginState.h"
-#include "data/Presentation.h"
+#include "ictus/Presentation.h"
 #include "metrics/BeatConsistency.h"
 #include "beats/Beats.h"
 #include "metrics/MotionBeats.h"

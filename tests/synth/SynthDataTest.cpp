@@ -5,7 +5,7 @@
 
 #include "TestSupport.h"
 #include "audio/MelSpectrogram.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Npy.h"
 
 #include <nlohmann/json.hpp>

@@ -1,10 +1,10 @@
 // `ictus beats`: the beats and bars of any recording, as the bundled model finds them for conducting, written as a
 // beat list, Audacity labels and a MIDI tempo map (and an HTML page of them over the waveform).
-#include "commands/BeatsReport.h"
+#include "report/BeatsReport.h"
 #include "commands/Commands.h"
-#include "api/Conductor.h"
+#include "ictus/Conductor.h"
 #include "audio/MelSpectrogram.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "core/Format.h"
 #include "core/Threads.h"
 #include "data/BeatFile.h"
@@ -62,14 +62,14 @@ double medianTempo (const BeatGrid& g)
 void runBeats (const BeatsArgs& args)
 {
     setThreadCount (args.threads);
-    auto conductor = loadConductor (args.model);
+    auto conductor = Conductor::load (args.model);
     if (! conductor->info().followsBeats)
         throw Error (args.model.empty() ? defaultModelPath() : args.model, "this model does not find beats", "a model with a beat network (as the bundled one)", conductor->modelId());
     const auto samples = loadExcerptForMel (args.audio, args.start, args.duration);
     if (melFrameCount (samples.size()) < 1)
         throw Error (args.audio, "no beats to find: the audio ends before --start " + formatNumber (args.start) + " s");
     warnIfAudioEndsEarly (args.audio, args.start, args.duration, samples.size() / double (layout::sampleRate));
-    const auto grid = shiftedBeats (conductor->followedBeats (melSpectrogram (samples), {}), args.start, 0.0);
+    const auto grid = shiftedBeats (conductor->followedBeats (melSpectrogram (samples), Request {}), args.start, 0.0);
     if (grid.seconds.size() < 2)
         throw Error (args.audio, "fewer than two beats found", "music with a beat", std::to_string (grid.seconds.size()) + " beats");
     fs::create_directories (args.out);

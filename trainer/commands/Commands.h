@@ -5,11 +5,6 @@
 #include <memory>
 #include <string>
 
-namespace ictus
-{
-class Conductor;
-}
-
 namespace ictus::cli
 {
 
@@ -49,13 +44,7 @@ void addEvaluateCommand (CLI::App& app);
 /** `ictus synth-data --out DIR --hours H --seed S`: a synthetic dataset in ConductorMotion100's layout. */
 void addSynthDataCommand (CLI::App& app);
 
-/** The bundled default model (resources/models/default.ictus) found beside the executable or the source tree. */
-std::string defaultModelPath();
-
 /** Warns in one line when the audio ended before the excerpt asked for (a truncated file conducts only its start). */
 void warnIfAudioEndsEarly (const std::string& path, double startSeconds, double askedSeconds, double gotSeconds);
-
-/** The model a command was given (`--model`, or the bundled one when empty), loaded; ictus::Error when missing. */
-std::unique_ptr<Conductor> loadConductor (const std::string& given);
 
 } // namespace ictus::cli

@@ -1,9 +1,9 @@
 // `ictus evaluate`: MSE, FGD, Beat Consistency, Diversity and SE of a model, baselines and reference rows.
 #include "commands/Commands.h"
-#include "commands/Evaluation.h"
-#include "commands/HtmlReport.h"
+#include "report/Evaluation.h"
+#include "report/HtmlReport.h"
 #include "core/AtomicFile.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "RawExporter.h"
 #include "support/Checks.h"
 

@@ -1,5 +1,5 @@
 #include "commands/Commands.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "models/Importer.h"
 

@@ -1,6 +1,6 @@
 #include "commands/Commands.h"
-#include "commands/TrainingState.h"
-#include "core/Error.h"
+#include "training/TrainingState.h"
+#include "ictus/Error.h"
 #include "models/Checkpoint.h"
 
 #include <algorithm>

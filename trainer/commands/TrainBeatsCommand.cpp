@@ -1,8 +1,8 @@
 // `ictus train-beats`: the beat network on data with true beats (truth.json, from synth-data); `ictus attach-beats`:
 // a copy of a diffusion model that finds its condition's beats with that network.
 #include "commands/Commands.h"
-#include "commands/TrainingLoop.h"
-#include "core/Error.h"
+#include "training/TrainingLoop.h"
+#include "ictus/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "models/BeatNet.h"
 

@@ -1,7 +1,7 @@
 // `ictus train-contrastive`: the M2S-Net stage (spec §3.4), the paper recipe by default.
 #include "commands/Commands.h"
-#include "commands/TrainingLoop.h"
-#include "core/Error.h"
+#include "training/TrainingLoop.h"
+#include "ictus/Error.h"
 #include "models/Contrastive.h"
 
 #include <random>

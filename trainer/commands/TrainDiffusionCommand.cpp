@@ -1,7 +1,7 @@
 // `ictus train-diffusion`: the diffusion stage (spec §6) on a folder in ConductorMotion100 layout.
 #include "commands/Commands.h"
-#include "commands/TrainingLoop.h"
-#include "core/Error.h"
+#include "training/TrainingLoop.h"
+#include "ictus/Error.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "diffusion/DiffusionTraining.h"
 #include "diffusion/FeatureCache.h"

@@ -1,5 +1,5 @@
 #include "distributed/Launcher.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>

@@ -1,5 +1,5 @@
 #include "distributed/World.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 #include <nlohmann/json.hpp>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>

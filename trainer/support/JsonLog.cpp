@@ -1,5 +1,5 @@
 #include "support/JsonLog.h"
-#include "core/Error.h"
+#include "ictus/Error.h"
 
 namespace ictus::cli
 {

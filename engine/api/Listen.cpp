@@ -1,0 +1,52 @@
+// Conductor::listen: the music of a request's excerpt, from a file or from samples in memory.
+#include "ictus/Conductor.h"
+
+#include "audio/MelSpectrogram.h"
+#include "audio/Resampler.h"
+#include "core/Format.h"
+#include "ictus/Error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ictus
+{
+
+namespace
+{
+Music musicOf (const std::vector<float>& y22k, double start, const std::string& source)
+{
+    if (melFrameCount (y22k.size()) < 1)
+        throw Error (source, "nothing to conduct: the audio ends before the excerpt's start, " + formatNumber (start) + " s");
+    return { melSpectrogram (y22k), start, y22k.size() / double (layout::sampleRate) };
+}
+
+void checkExcerpt (const Request& r)
+{
+    check (std::isfinite (r.start) && r.start >= 0.0 && std::isfinite (r.duration) && r.duration >= 0.0,
+           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and " + formatNumber (r.duration));
+}
+} // namespace
+
+Music Conductor::listen (const std::string& audioPath, const Request& request)
+{
+    checkExcerpt (request);
+    return musicOf (loadExcerptForMel (audioPath, request.start, request.duration), request.start, audioPath);
+}
+
+Music Conductor::listen (const std::vector<float>& samples, double sampleRate, const Request& request)
+{
+    checkExcerpt (request);
+    const int rate = int (std::lround (sampleRate));
+    check (rate > 0 && std::abs (sampleRate - rate) < 1e-9, "generate: the sample rate must be a positive whole number of Hz, got " + formatNumber (sampleRate));
+    // cut at the samples' own rate, as a file's excerpt is (loadExcerptForMel)
+    const auto first = std::min (samples.size(), std::size_t (std::llround (request.start * rate)));
+    const auto count = request.duration > 0.0 ? std::size_t (std::llround (request.duration * rate)) : samples.size();
+    const std::vector<float> excerpt (samples.begin() + std::ptrdiff_t (first),
+                                      samples.begin() + std::ptrdiff_t (first + std::min (count, samples.size() - first)));
+    for (float v : excerpt)
+        check (std::isfinite (v), "generate: the samples contain NaN or infinite values");
+    return musicOf (rate == layout::sampleRate ? excerpt : resample (excerpt, rate), request.start, "samples");
+}
+
+} // namespace ictus

@@ -1,0 +1,27 @@
+#pragma once
+
+// How a Request becomes the engine's options, in one place: its defaults resolved by the model (guidance), each
+// option checked with one clear error, the given beats moved to the excerpt. Engine code only (includes libtorch).
+
+#include "diffusion/DiffusionModel.h"
+#include "ictus/Conductor.h"
+
+namespace ictus
+{
+
+/** The guidance a request gets with a model of this config: its own, else suggestedGuidance for a model trained for
+    guidance and 1 for the others; ictus::Error when the model was not trained for the guidance asked. */
+float resolvedGuidance (const Request& request, const DiffusionModelConfig& config);
+
+/** Throws ictus::Error for the first option out of range (steps, guidance and its interval, eta, window, overlap,
+    excerpt, beats), each with its own message. */
+void validateRequest (const Request& request, const DiffusionModelConfig& config);
+
+/** The long-form options of a valid request. */
+LongFormOptions longFormOptions (const Request& request, const DiffusionModelConfig& config);
+
+/** The given beats moved to an excerpt starting at `start` s (those more than 1 s before it dropped); ictus::Error
+    when beats were given to a model that does not follow them or fewer than two remain. */
+BeatGrid beatsForExcerpt (const Request& request, double start, const DiffusionModelConfig& config);
+
+} // namespace ictus

@@ -1,0 +1,68 @@
+#pragma once
+
+// Conducting music that arrives over time (a plugin capturing its host's audio): the session keeps the streaming mel
+// of the timeline, holds the newest second back as look-ahead while audio keeps coming, follows the host's beats
+// when asked and extends the motion so far without a seam. Torch-free, JUCE-free; tested without a host.
+
+#include "ictus/Conductor.h"
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace ictus
+{
+
+/** Timeline samples (22.05 kHz) per motion frame (30 fps). */
+constexpr int samplesPerMotionFrame = layout::sampleRate / layout::motionFps;
+
+/** The captured audio a session reads: mono 22.05 kHz from the timeline's start up to `end`. */
+struct SessionAudio
+{
+    std::int64_t end = 0; ///< timeline samples available
+    /** Reads [start, start + count) (silence where nothing was captured). */
+    std::function<std::vector<float> (std::int64_t start, std::int64_t count)> read;
+    /** The host's beats in [from, to) seconds of the timeline (none where the host gave no tempo); may be empty. */
+    std::function<BeatGrid (double from, double to)> hostBeats;
+    /** The earliest sample captured again with other audio since the previous call (-1: none): anything derived from
+        the audio there (the mel the session keeps) is stale, even beyond the motion so far. */
+    std::int64_t changedFrom = -1;
+};
+
+/**
+    One piece conducted as its audio arrives, on one Conductor. Call extend from one thread (a background worker);
+    the Conductor may be shared with other sessions (its calls are serialized).
+*/
+class ConductorSession
+{
+public:
+    /** While audio keeps coming, the newest second of it is only context (its beats, the music features), not yet
+        conducted. Extensions every second over 27 synthetic clips (guidance 2, 20 steps, shown): BC 0.716 / 0.653
+        with it, 0.697 / 0.642 without, one-shot generation 0.724 / 0.668; capture-to-motion latency (bench_plugin)
+        1.82 s mean against 0.88 s. When no audio came for 300 ms (the host stopped), the rest is made. */
+    static constexpr int lookaheadFrames = layout::motionFps;
+
+    /** A session on a loaded model (which must outlive it). */
+    explicit ConductorSession (Conductor& conductor);
+
+    ~ConductorSession();
+
+    /** Returns `sofar` (raw motion, 30 fps) extended toward targetFrames for the audio, leaving its frames as they
+        are; returns what it has (at least sofar) when cancel becomes true. `followHostBeats`: a model that follows
+        beats takes the host's (when it gives at least two) instead of finding them. A guidance the model was not
+        trained for is left out (a plugin's knob applies to the models that have it). progress gets 0..1. */
+    Motion extend (const Motion& sofar, const SessionAudio& audio, int targetFrames, const Request& request, bool followHostBeats,
+                   const GenerateProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+    /** The beats and bars (seconds from the timeline's start) the frames of the last extend call follow. */
+    BeatGrid followedBeats() const;
+
+private:
+    struct State;
+    Conductor& conductor;
+    std::unique_ptr<State> state;
+};
+
+} // namespace ictus

@@ -1,0 +1,156 @@
+// The front door's Request and Result: defaults decided in one place (guidance by the model's training), one clear
+// error per option, the excerpt and its beats, the motion as presented and raw, audio from a file or from samples.
+#include "api/ConductorImpl.h"
+#include "ictus/Error.h"
+#include "ictus/Presentation.h"
+#include "TestSupport.h"
+#include "TinyModel.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+using namespace ictus;
+
+namespace
+{
+std::unique_ptr<Conductor> tinyConductor (bool guidanceTrained, bool beatPhase = false)
+{
+    DiffusionModelConfig c;
+    c.guidanceTrained = guidanceTrained;
+    c.beatPhase = beatPhase;
+    c.denoiser.musicFeats = c.conditionWidth();
+    return makeConductor (test::tinyDiffusionModel (c, 9), "test:request", "0");
+}
+
+MelFrames mel (int frames)
+{
+    MelFrames m;
+    m.frames = frames;
+    for (int i = 0; i < frames * 128; ++i)
+        m.values.push_back (0.5f + 0.4f * std::sin (0.013f * i));
+    return m;
+}
+
+std::vector<float> tone (double seconds, int rate)
+{
+    std::vector<float> y (std::size_t (seconds * rate));
+    for (std::size_t i = 0; i < y.size(); ++i)
+        y[i] = float (0.3 * std::sin (2 * M_PI * 440.0 * double (i) / rate) * (1.0 + std::sin (2 * M_PI * 2.0 * double (i) / rate)));
+    return y;
+}
+
+Request quick()
+{
+    Request r;
+    r.steps = 2;
+    return r;
+}
+
+void expectErrorMentioning (const std::function<void()>& f, const std::string& words)
+{
+    try
+    {
+        f();
+        ADD_FAILURE() << "no error; expected one mentioning \"" << words << "\"";
+    }
+    catch (const Error& e)
+    {
+        EXPECT_NE (std::string (e.what()).find (words), std::string::npos) << e.what();
+    }
+}
+} // namespace
+
+TEST (Request, GuidanceIsTheModelsDefaultUnlessGivenAndRefusedWhereTheModelWasNotTrainedForIt)
+{
+    const auto trained = tinyConductor (true), plain = tinyConductor (false);
+    EXPECT_EQ (trained->guidanceFor (Request {}), suggestedGuidance);
+    EXPECT_EQ (plain->guidanceFor (Request {}), 1.0f);
+    auto r = quick();
+    r.guidance = 3.5f;
+    EXPECT_EQ (trained->guidanceFor (r), 3.5f);
+    expectErrorMentioning ([&] { plain->guidanceFor (r); }, "guidance must be 1");
+    EXPECT_EQ (trained->generate (mel (300), quick()).guidance, suggestedGuidance) << "the result says what was used";
+}
+
+TEST (Request, EachOptionOutOfRangeIsRefusedWithItsOwnMessage)
+{
+    const auto c = tinyConductor (true);
+    const std::vector<std::pair<std::function<void (Request&)>, std::string>> cases {
+        { [] (Request& r) { r.steps = 0; }, "steps must be in 1..1000" },
+        { [] (Request& r) { r.guidance = 25.0f; }, "guidance must be in [0, 20]" },
+        { [] (Request& r) { r.guidanceLow = 0.6f, r.guidanceHigh = 0.4f; }, "guidance interval" },
+        { [] (Request& r) { r.eta = 2.0f; }, "eta must be in [0, 1]" },
+        { [] (Request& r) { r.windowFrames = 100000; }, "window of 100000 frames" },
+        { [] (Request& r) { r.overlapFrames = -1; }, "overlap" },
+        { [] (Request& r) { r.untilFrame = -5; }, "untilFrame" },
+        { [] (Request& r) { r.beats.seconds = { 2.0, 1.0 }; }, "ascending" },
+    };
+    for (const auto& [change, words] : cases)
+    {
+        auto r = quick();
+        change (r);
+        expectErrorMentioning ([&] { c->extend (Motion(), mel (300), r); }, words);
+    }
+    auto excerpt = quick();
+    excerpt.start = 1.0;
+    expectErrorMentioning ([&] { c->generate (mel (300), excerpt); }, "a mel is conducted whole");
+    excerpt.start = -1.0;
+    expectErrorMentioning ([&] { Conductor::listen (tone (2.0, 22050), 22050, excerpt); }, "start and duration");
+    expectErrorMentioning ([&] { Conductor::listen (tone (2.0, 22050), 22050.5, quick()); }, "sample rate");
+}
+
+TEST (Request, GivenBeatsAreMovedToTheExcerptAndRefusedByAModelThatDoesNotFollowThem)
+{
+    const auto follower = tinyConductor (true, true);
+    const auto y = tone (8.0, 22050);
+    auto r = quick();
+    r.start = 2.0;
+    r.duration = 4.0;
+    for (double t = 0.25; t < 8.0; t += 0.5)
+        r.beats.seconds.push_back (t);
+    const auto result = follower->generate (y, 22050, r);
+    ASSERT_FALSE (result.beats.seconds.empty());
+    EXPECT_DOUBLE_EQ (result.beats.seconds.front(), -0.75) << "beats from a second before the excerpt on, in its time";
+    EXPECT_DOUBLE_EQ (result.beats.seconds[3], 0.75);
+    expectErrorMentioning ([&] { tinyConductor (true)->generate (y, 22050, r); }, "does not follow beats");
+    r.beats.seconds = { 0.1, 0.2 };
+    expectErrorMentioning ([&] { follower->generate (y, 22050, r); }, "fewer than two of the given beats");
+}
+
+TEST (Conductor, GenerateGivesTheMotionAsPresentedAndAsMadeWithTheBeatsItFollowed)
+{
+    const auto c = tinyConductor (true, true);
+    const auto result = c->generate (mel (450), quick());
+    EXPECT_EQ (result.raw.frames, 150);
+    EXPECT_EQ (result.motion.xy, presentMotion (result.raw, {}).xy) << "smoothed and limbs held by default";
+    EXPECT_NE (result.motion.xy, result.raw.xy);
+    EXPECT_EQ (result.beats.seconds, c->followedBeats (mel (450), quick()).seconds);
+    auto unpresented = quick();
+    unpresented.smooth = unpresented.holdLimbs = false;
+    EXPECT_EQ (c->generate (mel (450), unpresented).motion.xy, result.raw.xy);
+    EXPECT_EQ (c->extend (Motion(), mel (450), quick()).xy, result.raw.xy) << "the streaming path's first call is the same";
+}
+
+TEST (Conductor, SamplesAtAnyRateAndAFileGiveTheMusicOfTheExcerpt)
+{
+    auto r = quick();
+    r.start = 1.0;
+    r.duration = 2.0;
+    const auto at44 = Conductor::listen (tone (5.0, 44100), 44100, r);
+    EXPECT_EQ (at44.mel.frames, 180);
+    EXPECT_DOUBLE_EQ (at44.start, 1.0);
+    EXPECT_NEAR (at44.seconds, 2.0, 1e-3);
+    const auto at22 = Conductor::listen (tone (5.0, 22050), 22050, r);
+    ASSERT_EQ (at22.mel.frames, 180);
+    double largest = 0.0;
+    for (std::size_t i = 0; i < at22.mel.values.size(); ++i)
+        largest = std::max (largest, double (std::abs (at22.mel.values[i] - at44.mel.values[i])));
+    EXPECT_LT (largest, 0.05) << "the same music at either rate";
+    r.start = 10.0;
+    expectErrorMentioning ([&] { Conductor::listen (tone (5.0, 22050), 22050, r); }, "nothing to conduct");
+    expectErrorMentioning ([&] { Conductor::listen (test::repoPath ("no/such/file.wav"), quick()); }, "no/such/file.wav");
+    const auto example = Conductor::listen (test::repoPath ("resources/example/example.ogg"), r = [] { Request e; e.duration = 3.0; return e; }());
+    EXPECT_EQ (example.mel.frames, 270);
+}
