@@ -74,7 +74,7 @@ TEST (BeatPhaseModel, GenerationConditionsEveryWindowOnThePiecesBeatPhase)
     auto model = beatPhaseModel();
     const auto mel = clickMel();
     Request o;
-    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
+    o.guidance = 1.0f; // conditional sampling, as the direct paths below
     o.steps = 3;
     o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
     const auto motion = makeConductor (model, "test:beat-phase", "0")->generate (mel, o).raw;
@@ -116,7 +116,7 @@ TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
     auto model = beatPhaseModel();
     const auto mel = clickMel();
     Request o;
-    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
+    o.guidance = 1.0f; // conditional sampling, as the direct paths below
     o.steps = 3;
     o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
     o.untilFrame = 450; // 15 s of the 20
@@ -186,7 +186,7 @@ TEST (BeatPhaseModel, GivenBeatsAreFollowedAndTheirBarsFoundWhenNotGiven)
     const auto a = model->beat_net->activations (mel.values.data(), mel.frames);
     EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, beatsOnly), model->beatRows (decodeBars (given.seconds, a.downbeat), 600)));
     Request o;
-    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
+    o.guidance = 1.0f; // conditional sampling, as the direct paths below
     o.steps = 2;
     auto conductor = makeConductor (model, "test:bar-phase", "0");
     const auto found = conductor->generate (mel, o).raw;
@@ -231,7 +231,7 @@ TEST (BeatPhaseModel, AGenerationReportsTheBeatsItFollowedFromItsOwnPass)
     const auto mel = clickMel();
     auto conductor = makeConductor (model, "test:bar-phase", "0");
     Request o;
-    o.guidance = 1.0f; // the old GenerateOptions default, which the direct paths below use
+    o.guidance = 1.0f; // conditional sampling, as the direct paths below
     o.steps = 2;
     BeatGrid followed;
     const auto motion = conductor->extend (Motion(), mel, o, {}, nullptr, &followed);
