@@ -30,8 +30,11 @@ public:
     void tempo (uint32_t delta, uint32_t microsecondsPerQuarter)
     {
         check (microsecondsPerQuarter >= 1 && microsecondsPerQuarter <= 0xFFFFFF,
-               "tempo map: a beat of " + std::to_string (microsecondsPerQuarter / 1e6) + " s is longer than MIDI's longest quarter (16.7 s)");
-        meta (delta, 0x51, { uint8_t (microsecondsPerQuarter >> 16), uint8_t (microsecondsPerQuarter >> 8), uint8_t (microsecondsPerQuarter) });
+               "tempo map: a beat of " + std::to_string (microsecondsPerQuarter / 1e6)
+                   + " s is longer than MIDI's longest quarter (16.7 s)");
+        meta (delta, 0x51,
+              { uint8_t (microsecondsPerQuarter >> 16), uint8_t (microsecondsPerQuarter >> 8),
+                uint8_t (microsecondsPerQuarter) });
     }
 
     void timeSignature (uint32_t delta, int beats) { meta (delta, 0x58, { uint8_t (beats), 2, 24, 8 }); }
@@ -58,13 +61,17 @@ void bigEndian (std::vector<uint8_t>& out, uint32_t v, int bytes)
 }
 
 /** Microseconds from the audio's start, rounded once, so that tempo events summed give every beat exactly. */
-uint32_t between (double from, double to) { return uint32_t (std::llround (to * 1e6) - std::llround (from * 1e6)); }
+uint32_t between (double from, double to)
+{
+    return uint32_t (std::llround (to * 1e6) - std::llround (from * 1e6));
+}
 
 void checkGrid (const BeatGrid& grid)
 {
     check (grid.seconds.size() >= 2, "tempo map: fewer than two beats");
     for (std::size_t i = 1; i < grid.seconds.size(); ++i)
-        check (grid.seconds[i] > grid.seconds[i - 1], "tempo map: beat " + std::to_string (i + 1) + " does not come after the one before");
+        check (grid.seconds[i] > grid.seconds[i - 1],
+               "tempo map: beat " + std::to_string (i + 1) + " does not come after the one before");
     check (grid.seconds.front() >= 0.0, "tempo map: a beat before the audio's start");
 }
 } // namespace
@@ -76,7 +83,8 @@ std::string audacityLabels (const BeatGrid& grid)
     for (std::size_t i = 0; i < grid.seconds.size(); ++i)
     {
         if (grid.hasBars())
-            std::snprintf (line, sizeof line, "%.6f\t%.6f\t%d\n", grid.seconds[i], grid.seconds[i], grid.indexInBar[i] + 1);
+            std::snprintf (line, sizeof line, "%.6f\t%.6f\t%d\n", grid.seconds[i], grid.seconds[i],
+                           grid.indexInBar[i] + 1);
         else
             std::snprintf (line, sizeof line, "%.6f\t%.6f\t\n", grid.seconds[i], grid.seconds[i]);
         out += line;
@@ -122,7 +130,8 @@ std::vector<uint8_t> tempoMapMidi (const BeatGrid& grid)
             }
         }
         const std::size_t next = i + 1 < grid.seconds.size() ? i + 1 : i;
-        track.tempo (delta, next > i ? between (grid.seconds[i], grid.seconds[next]) : between (grid.seconds[i - 1], grid.seconds[i]));
+        track.tempo (delta, next > i ? between (grid.seconds[i], grid.seconds[next])
+                                     : between (grid.seconds[i - 1], grid.seconds[i]));
         delta = ticksPerQuarter;
     }
     track.meta (delta, 0x2F, {});
@@ -143,11 +152,13 @@ std::vector<std::string> exportBeats (const std::string& stem, const BeatGrid& g
     const std::vector<std::string> paths { stem + ".beats.txt", stem + ".labels.txt", stem + ".tempo.mid" };
     writeTextAtomically (paths[0], header + formatBeatList (grid));
     writeTextAtomically (paths[1], audacityLabels (grid));
-    writeFileAtomically (paths[2], [&] (const std::string& temp) {
-        std::ofstream file (temp, std::ios::binary);
-        file.write (reinterpret_cast<const char*> (midi.data()), std::streamsize (midi.size()));
-        check (bool (file), "tempo map: could not write " + paths[2]);
-    });
+    writeFileAtomically (paths[2],
+                         [&] (const std::string& temp)
+                         {
+                             std::ofstream file (temp, std::ios::binary);
+                             file.write (reinterpret_cast<const char*> (midi.data()), std::streamsize (midi.size()));
+                             check (bool (file), "tempo map: could not write " + paths[2]);
+                         });
     return paths;
 }
 

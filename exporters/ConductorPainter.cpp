@@ -220,22 +220,26 @@ std::string formatElapsed (double seconds)
 
 void writePng (const PixelImage& image, const std::string& path)
 {
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        SurfacePtr surface (cairo_image_surface_create_for_data (const_cast<std::uint8_t*> (image.data.data()),
-                                                                 CAIRO_FORMAT_ARGB32, image.width, image.height,
-                                                                 image.stride),
-                            &cairo_surface_destroy);
-        const cairo_status_t status = cairo_surface_write_to_png (surface.get(), temp.c_str());
-        if (status != CAIRO_STATUS_SUCCESS)
-            throw Error (path, std::string ("cannot write PNG: ") + cairo_status_to_string (status));
-    });
+    writeFileAtomically (
+        path,
+        [&] (const std::string& temp)
+        {
+            SurfacePtr surface (cairo_image_surface_create_for_data (const_cast<std::uint8_t*> (image.data.data()),
+                                                                     CAIRO_FORMAT_ARGB32, image.width, image.height,
+                                                                     image.stride),
+                                &cairo_surface_destroy);
+            const cairo_status_t status = cairo_surface_write_to_png (surface.get(), temp.c_str());
+            if (status != CAIRO_STATUS_SUCCESS)
+                throw Error (path, std::string ("cannot write PNG: ") + cairo_status_to_string (status));
+        });
 }
 
 PixelImage readPng (const std::string& path)
 {
     SurfacePtr surface (cairo_image_surface_create_from_png (path.c_str()), &cairo_surface_destroy);
     if (cairo_surface_status (surface.get()) != CAIRO_STATUS_SUCCESS)
-        throw Error (path, std::string ("cannot read PNG: ") + cairo_status_to_string (cairo_surface_status (surface.get())));
+        throw Error (path,
+                     std::string ("cannot read PNG: ") + cairo_status_to_string (cairo_surface_status (surface.get())));
     PixelImage image (cairo_image_surface_get_width (surface.get()), cairo_image_surface_get_height (surface.get()));
     cairo_surface_flush (surface.get());
     const int sourceStride = cairo_image_surface_get_stride (surface.get());

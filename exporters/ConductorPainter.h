@@ -51,7 +51,7 @@ struct PainterOverlay
 struct PainterStyle
 {
     ConductorPalette palette = ConductorPalette::diffusionConductor;
-    int trailFrames = 30;  ///< wrist trail length in frames (§8: 30); 0 for none
+    int trailFrames = 30; ///< wrist trail length in frames (§8: 30); 0 for none
     bool wristMarkers = true;
     bool whiteBackground = true; ///< false: leave the image's pixels under the figure
 };

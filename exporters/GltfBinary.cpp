@@ -55,11 +55,13 @@ void BufferPlan::write (FileSink& sink, const std::function<void (double)>& prog
     }
 }
 
-void writeGlb (FileSink& sink, const std::string& json, const BufferPlan& plan, const std::function<void (double)>& progress)
+void writeGlb (FileSink& sink, const std::string& json, const BufferPlan& plan,
+               const std::function<void (double)>& progress)
 {
     const std::uint32_t jsonLength = std::uint32_t ((json.size() + 3) / 4 * 4);
     const std::uint32_t binLength = std::uint32_t (plan.size());
-    const std::uint32_t header[5] = { 0x46546C67u, 2u, 12u + 8u + jsonLength + 8u + binLength, jsonLength, 0x4E4F534Au };
+    const std::uint32_t header[5] = { 0x46546C67u, 2u, 12u + 8u + jsonLength + 8u + binLength, jsonLength,
+                                      0x4E4F534Au };
     sink.write (header, sizeof (header));
     sink.write (json.data(), json.size());
     sink.write ("   ", jsonLength - json.size());

@@ -45,10 +45,11 @@ public:
     std::size_t add (std::size_t length, std::function<void (FileSink&)> write);
 
     /** Adds a block holding a copy of a small vector. */
-    template <typename T>
+    template<typename T>
     std::size_t addCopy (const std::vector<T>& values)
     {
-        return add (values.size() * sizeof (T), [values] (FileSink& sink) { sink.write (values.data(), values.size() * sizeof (T)); });
+        return add (values.size() * sizeof (T),
+                    [values] (FileSink& sink) { sink.write (values.data(), values.size() * sizeof (T)); });
     }
 
     /** The total length, a multiple of 4. */
@@ -63,6 +64,7 @@ private:
 };
 
 /** Writes a GLB container: header, JSON chunk (space padded), BIN chunk streamed from the plan. */
-void writeGlb (FileSink& sink, const std::string& json, const BufferPlan& plan, const std::function<void (double)>& progress);
+void writeGlb (FileSink& sink, const std::string& json, const BufferPlan& plan,
+               const std::function<void (double)>& progress);
 
 } // namespace ictus::gltfrig

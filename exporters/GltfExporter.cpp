@@ -50,8 +50,8 @@ int addView (Document& doc, std::size_t offset, std::size_t length, int target =
     return int (doc.model.bufferViews.size() - 1);
 }
 
-int addAccessor (Document& doc, int view, int componentType, std::size_t count, int type,
-                 std::vector<double> min = {}, std::vector<double> max = {})
+int addAccessor (Document& doc, int view, int componentType, std::size_t count, int type, std::vector<double> min = {},
+                 std::vector<double> max = {})
 {
     tinygltf::Accessor accessor;
     accessor.bufferView = view;
@@ -64,13 +64,14 @@ int addAccessor (Document& doc, int view, int componentType, std::size_t count, 
     return int (doc.model.accessors.size() - 1);
 }
 
-template <typename T>
+template<typename T>
 int addStatic (Document& doc, const std::vector<T>& values, int componentType, int type, int components, int target,
                std::vector<double> min = {}, std::vector<double> max = {})
 {
     const std::size_t offset = doc.plan.addCopy (values);
     const int view = addView (doc, offset, values.size() * sizeof (T), target);
-    return addAccessor (doc, view, componentType, values.size() / std::size_t (components), type, std::move (min), std::move (max));
+    return addAccessor (doc, view, componentType, values.size() / std::size_t (components), type, std::move (min),
+                        std::move (max));
 }
 
 /** Adds a float stream of frames x components written chunk by chunk by fill (frame range -> floats). */
@@ -79,17 +80,21 @@ int addStream (Document& doc, const Motion& motion, int type, int components,
                const std::string& path)
 {
     const std::size_t length = std::size_t (motion.frames) * std::size_t (components) * sizeof (float);
-    const std::size_t offset = doc.plan.add (length, [&motion, components, fill, &control, path] (FileSink& sink) {
-        std::vector<float> chunk (std::size_t (chunkFrames) * std::size_t (components));
-        for (int first = 0; first < motion.frames; first += chunkFrames)
+    const std::size_t offset = doc.plan.add (
+        length,
+        [&motion, components, fill, &control, path] (FileSink& sink)
         {
-            control.throwIfCancelled (path);
-            const int count = std::min (chunkFrames, motion.frames - first);
-            fill (first, count, chunk.data());
-            sink.write (chunk.data(), std::size_t (count) * std::size_t (components) * sizeof (float));
-        }
-    });
-    return addAccessor (doc, addView (doc, offset, length), TINYGLTF_COMPONENT_TYPE_FLOAT, std::size_t (motion.frames), type);
+            std::vector<float> chunk (std::size_t (chunkFrames) * std::size_t (components));
+            for (int first = 0; first < motion.frames; first += chunkFrames)
+            {
+                control.throwIfCancelled (path);
+                const int count = std::min (chunkFrames, motion.frames - first);
+                fill (first, count, chunk.data());
+                sink.write (chunk.data(), std::size_t (count) * std::size_t (components) * sizeof (float));
+            }
+        });
+    return addAccessor (doc, addView (doc, offset, length), TINYGLTF_COMPONENT_TYPE_FLOAT, std::size_t (motion.frames),
+                        type);
 }
 
 void minMax (const std::vector<float>& xyz, std::vector<double>& min, std::vector<double>& max)
@@ -108,14 +113,19 @@ int addMesh (Document& doc, const MeshData& mesh, int material, const char* name
     std::vector<double> min, max;
     minMax (mesh.positions, min, max);
     tinygltf::Primitive primitive;
-    primitive.attributes["POSITION"] = addStatic (doc, mesh.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, arrayBuffer, min, max);
-    primitive.attributes["NORMAL"] = addStatic (doc, mesh.normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, arrayBuffer);
+    primitive.attributes["POSITION"] =
+        addStatic (doc, mesh.positions, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, arrayBuffer, min, max);
+    primitive.attributes["NORMAL"] =
+        addStatic (doc, mesh.normals, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3, arrayBuffer);
     if (skinned)
     {
-        primitive.attributes["JOINTS_0"] = addStatic (doc, mesh.joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 4, arrayBuffer);
-        primitive.attributes["WEIGHTS_0"] = addStatic (doc, mesh.weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4, arrayBuffer);
+        primitive.attributes["JOINTS_0"] =
+            addStatic (doc, mesh.joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 4, arrayBuffer);
+        primitive.attributes["WEIGHTS_0"] =
+            addStatic (doc, mesh.weights, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, 4, arrayBuffer);
     }
-    primitive.indices = addStatic (doc, mesh.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, 1, elementArrayBuffer);
+    primitive.indices = addStatic (doc, mesh.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, 1,
+                                   elementArrayBuffer);
     primitive.material = material;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
     tinygltf::Mesh result;
@@ -150,8 +160,8 @@ void addArmature (Document& doc, const Rig& rig)
             if (nodes[c].parent == int (i))
                 node.children.push_back (int (c));
         doc.model.nodes.push_back (node);
-        inverseBind.insert (inverseBind.end(), { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
-                                                 float (-rig.rest[i].x), float (-rig.rest[i].y), 0, 1 });
+        inverseBind.insert (inverseBind.end(), { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float (-rig.rest[i].x),
+                                                 float (-rig.rest[i].y), 0, 1 });
     }
     tinygltf::Skin skin;
     skin.name = "conductor";
@@ -182,33 +192,41 @@ void addChannel (tinygltf::Animation& animation, int input, int output, int node
 }
 
 /** The animation: times, root translation, one rotation per aiming node, marker translations. */
-void addAnimation (Document& doc, const Motion& motion, const Rig& rig, const MetreMap& map, const std::vector<int>& markerNodes,
-                   const ExportControl& control, const std::string& path)
+void addAnimation (Document& doc, const Motion& motion, const Rig& rig, const MetreMap& map,
+                   const std::vector<int>& markerNodes, const ExportControl& control, const std::string& path)
 {
     tinygltf::Animation animation;
     animation.name = "conducting";
     const double last = (motion.frames - 1) / double (layout::motionFps);
-    const std::size_t timesOffset = doc.plan.add (std::size_t (motion.frames) * sizeof (float), [&motion] (FileSink& sink) {
-        std::vector<float> times (std::size_t (std::min (motion.frames, chunkFrames)));
-        for (int first = 0; first < motion.frames; first += chunkFrames)
-        {
-            const int count = std::min (chunkFrames, motion.frames - first);
-            for (int i = 0; i < count; ++i)
-                times[std::size_t (i)] = float ((first + i) / double (layout::motionFps));
-            sink.write (times.data(), std::size_t (count) * sizeof (float));
-        }
-    });
+    const std::size_t timesOffset =
+        doc.plan.add (std::size_t (motion.frames) * sizeof (float),
+                      [&motion] (FileSink& sink)
+                      {
+                          std::vector<float> times (std::size_t (std::min (motion.frames, chunkFrames)));
+                          for (int first = 0; first < motion.frames; first += chunkFrames)
+                          {
+                              const int count = std::min (chunkFrames, motion.frames - first);
+                              for (int i = 0; i < count; ++i)
+                                  times[std::size_t (i)] = float ((first + i) / double (layout::motionFps));
+                              sink.write (times.data(), std::size_t (count) * sizeof (float));
+                          }
+                      });
     const int input = addAccessor (doc, addView (doc, timesOffset, std::size_t (motion.frames) * sizeof (float)),
                                    TINYGLTF_COMPONENT_TYPE_FLOAT, std::size_t (motion.frames), TINYGLTF_TYPE_SCALAR,
                                    { 0.0 }, { double (float (last)) });
-    auto pointStream = [&] (int point) {
-        return addStream (doc, motion, TINYGLTF_TYPE_VEC3, 3, [&motion, map, point] (int first, int count, float* out) {
-            for (int i = 0; i < count; ++i)
+    auto pointStream = [&] (int point)
+    {
+        return addStream (
+            doc, motion, TINYGLTF_TYPE_VEC3, 3,
+            [&motion, map, point] (int first, int count, float* out)
             {
-                const Vec2 p = pointAt (motion, first + i, point, map);
-                out[3 * i] = float (p.x), out[3 * i + 1] = float (p.y), out[3 * i + 2] = 0.0f;
-            }
-        }, control, path);
+                for (int i = 0; i < count; ++i)
+                {
+                    const Vec2 p = pointAt (motion, first + i, point, map);
+                    out[3 * i] = float (p.x), out[3 * i + 1] = float (p.y), out[3 * i + 2] = 0.0f;
+                }
+            },
+            control, path);
     };
     addChannel (animation, input, pointStream (hipCentrePoint), 0, "translation");
     for (std::size_t n = 0; n < nodes.size(); ++n)
@@ -216,13 +234,18 @@ void addAnimation (Document& doc, const Motion& motion, const Rig& rig, const Me
         if (! nodes[n].aims())
             continue;
         auto track = std::make_shared<RotationTrack> (rig, int (n), map);
-        const int output = addStream (doc, motion, TINYGLTF_TYPE_VEC4, 4, [&motion, track] (int first, int count, float* out) {
-            for (int i = 0; i < count; ++i)
+        const int output = addStream (
+            doc, motion, TINYGLTF_TYPE_VEC4, 4,
+            [&motion, track] (int first, int count, float* out)
             {
-                const double half = 0.5 * track->next (motion, first + i);
-                out[4 * i] = 0.0f, out[4 * i + 1] = 0.0f, out[4 * i + 2] = float (std::sin (half)), out[4 * i + 3] = float (std::cos (half));
-            }
-        }, control, path);
+                for (int i = 0; i < count; ++i)
+                {
+                    const double half = 0.5 * track->next (motion, first + i);
+                    out[4 * i] = 0.0f, out[4 * i + 1] = 0.0f, out[4 * i + 2] = float (std::sin (half)),
+                            out[4 * i + 3] = float (std::cos (half));
+                }
+            },
+            control, path);
         addChannel (animation, input, output, int (n), "rotation");
     }
     for (std::size_t j = 0; j < markerNodes.size(); ++j)
@@ -255,7 +278,8 @@ void addAsset (Document& doc, const Motion& motion, const GltfOptions& options)
     extras["source_audio"] = tinygltf::Value (options.sourceAudio);
     extras["frames"] = tinygltf::Value (motion.frames);
     extras["fps"] = tinygltf::Value (layout::motionFps);
-    extras["coordinates"] = tinygltf::Value (std::string ("metres, Y up, figure in z = 0 facing +z; from ConductorMotion100 (x right, y down)"));
+    extras["coordinates"] = tinygltf::Value (
+        std::string ("metres, Y up, figure in z = 0 facing +z; from ConductorMotion100 (x right, y down)"));
     doc.model.asset.extras = tinygltf::Value (extras);
 }
 
@@ -295,7 +319,8 @@ void gltfPosition (const GltfOptions& options, double x, double y, double& outX,
     outY = p.y;
 }
 
-void exportGltf (const std::string& path, const Motion& motion, const GltfOptions& options, const ExportControl& control)
+void exportGltf (const std::string& path, const Motion& motion, const GltfOptions& options,
+                 const ExportControl& control)
 {
     const std::string ext = lowerExtension (path);
     if (ext != ".glb" && ext != ".gltf")
@@ -321,26 +346,33 @@ void exportGltf (const std::string& path, const Motion& motion, const GltfOption
     auto progress = [&] (double f) { control.update (f, path); };
     if (ext == ".glb")
     {
-        writeFileAtomically (path, [&] (const std::string& temp) {
-            FileSink sink (temp, path);
-            writeGlb (sink, documentJson (doc, {}), doc.plan, progress);
-            sink.close();
-        });
+        writeFileAtomically (path,
+                             [&] (const std::string& temp)
+                             {
+                                 FileSink sink (temp, path);
+                                 writeGlb (sink, documentJson (doc, {}), doc.plan, progress);
+                                 sink.close();
+                             });
         return;
     }
     const std::string binPath = path.substr (0, path.size() - ext.size()) + ".bin";
-    const std::string binName = binPath.substr (binPath.find_last_of ('/') == std::string::npos ? 0 : binPath.find_last_of ('/') + 1);
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        writeFileAtomically (binPath, [&] (const std::string& binTemp) {
-            FileSink bin (binTemp, binPath);
-            doc.plan.write (bin, progress);
-            bin.close();
-        });
-        FileSink json (temp, path);
-        const std::string text = documentJson (doc, percentEncode (binName));
-        json.write (text.data(), text.size());
-        json.close();
-    });
+    const std::string binName =
+        binPath.substr (binPath.find_last_of ('/') == std::string::npos ? 0 : binPath.find_last_of ('/') + 1);
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             writeFileAtomically (binPath,
+                                                  [&] (const std::string& binTemp)
+                                                  {
+                                                      FileSink bin (binTemp, binPath);
+                                                      doc.plan.write (bin, progress);
+                                                      bin.close();
+                                                  });
+                             FileSink json (temp, path);
+                             const std::string text = documentJson (doc, percentEncode (binName));
+                             json.write (text.data(), text.size());
+                             json.close();
+                         });
 }
 
 } // namespace ictus

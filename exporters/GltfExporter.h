@@ -11,12 +11,12 @@ namespace ictus
 /** Options of the glTF export. */
 struct GltfOptions
 {
-    std::string generator = "Ictus";  ///< asset.generator and asset.extras.generator
-    std::string modelId;              ///< asset.extras.model_id (the checkpoint that made the motion)
-    std::string sourceAudio;          ///< asset.extras.source_audio (the music's file name)
-    bool markers = true;              ///< also write 13 marker nodes with translation tracks at the exact keypoints
-    double shoulderWidth = 0.4;       ///< metres the dataset's 0.2 shoulder width becomes (scale = this / 0.2)
-    double hipHeight = 1.0;           ///< metres above the origin of the mean hip centre
+    std::string generator = "Ictus"; ///< asset.generator and asset.extras.generator
+    std::string modelId;             ///< asset.extras.model_id (the checkpoint that made the motion)
+    std::string sourceAudio;         ///< asset.extras.source_audio (the music's file name)
+    bool markers = true;             ///< also write 13 marker nodes with translation tracks at the exact keypoints
+    double shoulderWidth = 0.4;      ///< metres the dataset's 0.2 shoulder width becomes (scale = this / 0.2)
+    double hipHeight = 1.0;          ///< metres above the origin of the mean hip centre
 };
 
 /**

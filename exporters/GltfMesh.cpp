@@ -18,9 +18,8 @@ struct Limb
 
 /** The drawn limbs (§8) with the nodes that carry each end rigidly. */
 constexpr Limb limbs[] = {
-    { 0, 1, 12, 12 }, { 0, 2, 15, 15 }, { 1, 3, 13, 13 }, { 2, 4, 16, 16 },
-    { 5, 6, 3, 3 },   { 5, 7, 4, 4 },   { 7, 9, 5, 5 },   { 6, 8, 7, 7 },  { 8, 10, 8, 8 },
-    { 11, 12, 18, 18 }, { 5, 11, 3, 18 }, { 6, 12, 3, 18 },
+    { 0, 1, 12, 12 }, { 0, 2, 15, 15 }, { 1, 3, 13, 13 }, { 2, 4, 16, 16 },   { 5, 6, 3, 3 },   { 5, 7, 4, 4 },
+    { 7, 9, 5, 5 },   { 6, 8, 7, 7 },   { 8, 10, 8, 8 },  { 11, 12, 18, 18 }, { 5, 11, 3, 18 }, { 6, 12, 3, 18 },
 };
 
 constexpr int headNode = 10;
@@ -85,14 +84,16 @@ void addSphere (MeshData& mesh, Vec2 centre, double radius, int node)
         for (int s = 0; s < segments; ++s)
         {
             const double theta = 2 * M_PI * s / segments;
-            const double nx = std::sin (phi) * std::cos (theta), ny = std::cos (phi), nz = std::sin (phi) * std::sin (theta);
+            const double nx = std::sin (phi) * std::cos (theta), ny = std::cos (phi),
+                         nz = std::sin (phi) * std::sin (theta);
             addVertex (mesh, centre.x + radius * nx, centre.y + radius * ny, radius * nz, nx, ny, nz, node);
         }
     }
     for (int r = 0; r < rings; ++r)
         for (int s = 0; s < segments; ++s)
         {
-            const auto a = std::uint16_t (base + r * segments + s), b = std::uint16_t (base + r * segments + (s + 1) % segments);
+            const auto a = std::uint16_t (base + r * segments + s),
+                       b = std::uint16_t (base + r * segments + (s + 1) % segments);
             const auto c = std::uint16_t (a + segments), d = std::uint16_t (b + segments);
             if (r > 0)
                 mesh.indices.insert (mesh.indices.end(), { a, b, c });
@@ -127,14 +128,15 @@ MeshData buildMarker (double size)
         for (int sy = 2; sy < 4; ++sy)
             for (int sz = 4; sz < 6; ++sz)
             {
-                const double* a = axes[sx], *b = axes[sy], *c = axes[sz];
+                const double *a = axes[sx], *b = axes[sy], *c = axes[sz];
                 const double nx = a[0] + b[0] + c[0], ny = a[1] + b[1] + c[1], nz = a[2] + b[2] + c[2];
                 const bool flip = (nx * ny * nz) < 0;
                 const double* tri[3] = { a, flip ? c : b, flip ? b : c };
                 const auto base = std::uint16_t (mesh.vertices());
                 for (const double* v : tri)
                 {
-                    mesh.positions.insert (mesh.positions.end(), { float (v[0] * size), float (v[1] * size), float (v[2] * size) });
+                    mesh.positions.insert (mesh.positions.end(),
+                                           { float (v[0] * size), float (v[1] * size), float (v[2] * size) });
                     const double n = std::sqrt (3.0);
                     mesh.normals.insert (mesh.normals.end(), { float (nx / n), float (ny / n), float (nz / n) });
                 }

@@ -127,7 +127,8 @@ Rig buildRig (const Motion& motion, const MetreMap& map)
         }
         const RigNode& parent = nodes[std::size_t (node.parent)];
         const bool moves = parent.aims() && node.point != parent.point;
-        rig.rest[i] = moves ? restUnder (parent, rig.rest[std::size_t (node.parent)], bones[std::size_t (node.parent)], node.point)
+        rig.rest[i] = moves ? restUnder (parent, rig.rest[std::size_t (node.parent)], bones[std::size_t (node.parent)],
+                                         node.point)
                             : rig.rest[std::size_t (node.parent)];
         int above = node.parent;
         while (above >= 0 && ! nodes[std::size_t (above)].aims())

@@ -50,9 +50,9 @@ extern const std::array<RigNode, 21> nodes;
 /** The rest pose and constant bone data measured over a piece. */
 struct Rig
 {
-    std::vector<Vec2> rest;           ///< per node, global rest position (rest rotations are identity)
-    std::vector<double> restAngle;    ///< per node, the rest angle of its aimed bone (circular mean), radians
-    std::vector<int> rotationParent;  ///< per node, the nearest aiming node above it, -1 if none
+    std::vector<Vec2> rest;          ///< per node, global rest position (rest rotations are identity)
+    std::vector<double> restAngle;   ///< per node, the rest angle of its aimed bone (circular mean), radians
+    std::vector<int> rotationParent; ///< per node, the nearest aiming node above it, -1 if none
 };
 
 /** A rig point in metres at a frame. */

@@ -25,8 +25,11 @@ MusicFeed::MusicFeed (const std::string& audioPath, double startSeconds, const s
     check (reader->channels(), reader->sampleRate());
     reader->skip (std::size_t (std::llround (std::max (0.0, startSeconds) * reader->sampleRate())));
     if (! reader->read (block))
-        throw Error (audioPath, reader->framesRead() == 0 ? "contains no audio samples (zero-length audio)" : "no audio after the start",
-                     "audio after " + std::to_string (startSeconds) + " s", std::to_string (reader->framesRead() / double (reader->sampleRate())) + " s of audio");
+        throw Error (audioPath,
+                     reader->framesRead() == 0 ? "contains no audio samples (zero-length audio)"
+                                               : "no audio after the start",
+                     "audio after " + std::to_string (startSeconds) + " s",
+                     std::to_string (reader->framesRead() / double (reader->sampleRate())) + " s of audio");
     channelCount = reader->channels();
     rate = reader->sampleRate();
     checkFinite (block.data(), block.size(), 0);
@@ -44,7 +47,8 @@ void MusicFeed::checkFinite (const float* samples, std::size_t count, std::size_
 {
     for (std::size_t i = 0; i < count; ++i)
         if (! std::isfinite (samples[i]))
-            throw Error (videoPath, "audio has a non-finite sample at frame " + std::to_string (firstFrame + i / std::size_t (channelCount)));
+            throw Error (videoPath, "audio has a non-finite sample at frame "
+                                        + std::to_string (firstFrame + i / std::size_t (channelCount)));
 }
 
 bool MusicFeed::nextBlock()

@@ -22,7 +22,7 @@ class TextWriter
 public:
     TextWriter (const std::string& temp, const std::string& shown) : sink (temp, shown) {}
 
-    template <typename... Args>
+    template<typename... Args>
     void print (const char* format, Args... args)
     {
         char text[64];
@@ -61,48 +61,55 @@ void exportNpy (const std::string& path, const Motion& motion)
 void exportCsv (const std::string& path, const Motion& motion, const ExportControl& control)
 {
     checkExportableMotion (motion, path);
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        TextWriter out (temp, path);
-        out.append ("time");
-        for (const char* name : skeleton::jointNames)
-            out.append (std::string (",") + name + "_x," + name + "_y");
-        out.append ("\n");
-        for (int f = 0; f < motion.frames; ++f)
-        {
-            if (f % 4096 == 0)
-                control.update (double (f) / motion.frames, path);
-            out.print ("%.6f", f / double (layout::motionFps));
-            for (int j = 0; j < layout::joints; ++j)
-                out.print (",%.9g,%.9g", double (motion.x (f, j)), double (motion.y (f, j)));
-            out.append ("\n");
-        }
-        out.close();
-    });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             TextWriter out (temp, path);
+                             out.append ("time");
+                             for (const char* name : skeleton::jointNames)
+                                 out.append (std::string (",") + name + "_x," + name + "_y");
+                             out.append ("\n");
+                             for (int f = 0; f < motion.frames; ++f)
+                             {
+                                 if (f % 4096 == 0)
+                                     control.update (double (f) / motion.frames, path);
+                                 out.print ("%.6f", f / double (layout::motionFps));
+                                 for (int j = 0; j < layout::joints; ++j)
+                                     out.print (",%.9g,%.9g", double (motion.x (f, j)), double (motion.y (f, j)));
+                                 out.append ("\n");
+                             }
+                             out.close();
+                         });
     control.update (1.0, path);
 }
 
 void exportJson (const std::string& path, const Motion& motion, const ExportControl& control)
 {
     checkExportableMotion (motion, path);
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        TextWriter out (temp, path);
-        out.append ("{\"format\": \"ictus-motion\", \"version\": 1, \"fps\": 30, ");
-        out.print ("\"frames\": %d, \"joints\": [", motion.frames);
-        for (int j = 0; j < layout::joints; ++j)
-            out.append (std::string (j > 0 ? ", \"" : "\"") + skeleton::jointNames[std::size_t (j)] + "\"");
-        out.append ("],\n \"coordinates\": \"ConductorMotion100: x right, y down, shoulder width 0.2, hip centre (0.5, 0.75)\",\n \"motion\": [\n");
-        for (int f = 0; f < motion.frames; ++f)
-        {
-            if (f % 4096 == 0)
-                control.update (double (f) / motion.frames, path);
-            out.append ("  [");
-            for (int j = 0; j < layout::joints; ++j)
-                out.print (j > 0 ? ", [%.9g, %.9g]" : "[%.9g, %.9g]", double (motion.x (f, j)), double (motion.y (f, j)));
-            out.append (f + 1 < motion.frames ? "],\n" : "]\n");
-        }
-        out.append (" ]\n}\n");
-        out.close();
-    });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             TextWriter out (temp, path);
+                             out.append ("{\"format\": \"ictus-motion\", \"version\": 1, \"fps\": 30, ");
+                             out.print ("\"frames\": %d, \"joints\": [", motion.frames);
+                             for (int j = 0; j < layout::joints; ++j)
+                                 out.append (std::string (j > 0 ? ", \"" : "\"") + skeleton::jointNames[std::size_t (j)]
+                                             + "\"");
+                             out.append ("],\n \"coordinates\": \"ConductorMotion100: x right, y down, shoulder width "
+                                         "0.2, hip centre (0.5, 0.75)\",\n \"motion\": [\n");
+                             for (int f = 0; f < motion.frames; ++f)
+                             {
+                                 if (f % 4096 == 0)
+                                     control.update (double (f) / motion.frames, path);
+                                 out.append ("  [");
+                                 for (int j = 0; j < layout::joints; ++j)
+                                     out.print (j > 0 ? ", [%.9g, %.9g]" : "[%.9g, %.9g]", double (motion.x (f, j)),
+                                                double (motion.y (f, j)));
+                                 out.append (f + 1 < motion.frames ? "],\n" : "]\n");
+                             }
+                             out.append (" ]\n}\n");
+                             out.close();
+                         });
     control.update (1.0, path);
 }
 
@@ -118,7 +125,8 @@ void exportMotion (const std::string& path, const Motion& motion, const ExportCo
     else if (ext == ".glb" || ext == ".gltf")
         exportGltf (path, motion, {}, control);
     else
-        throw Error (path, "unknown motion file type", ".npy, .csv, .json, .glb or .gltf", ext.empty() ? "no extension" : ext);
+        throw Error (path, "unknown motion file type", ".npy, .csv, .json, .glb or .gltf",
+                     ext.empty() ? "no extension" : ext);
 }
 
 } // namespace ictus

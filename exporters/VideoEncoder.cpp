@@ -55,8 +55,8 @@ struct Mp4Encoder::State
     AVFrame* audioFrame = nullptr;
     AVPacket* packet = nullptr;
     long long framesWritten = 0;
-    long long audioSent = 0;   ///< samples given to the AAC encoder
-    long long audioTotal = 0;  ///< samples the audio stream must hold (the video's duration)
+    long long audioSent = 0;  ///< samples given to the AAC encoder
+    long long audioTotal = 0; ///< samples the audio stream must hold (the video's duration)
     int outRate = 0;
     bool headerWritten = false;
 
@@ -187,7 +187,8 @@ struct Mp4Encoder::State
         const int capacity = swr_get_out_samples (swr, frames);
         if (capacity <= 0)
             return;
-        std::vector<std::vector<float>> planes (std::size_t (audio->ch_layout.nb_channels), std::vector<float> (std::size_t (capacity)));
+        std::vector<std::vector<float>> planes (std::size_t (audio->ch_layout.nb_channels),
+                                                std::vector<float> (std::size_t (capacity)));
         std::vector<uint8_t*> pointers;
         for (auto& plane : planes)
             pointers.push_back (reinterpret_cast<uint8_t*> (plane.data()));
@@ -203,7 +204,8 @@ struct Mp4Encoder::State
         const long long missing = audioTotal - audioSent - av_audio_fifo_size (fifo);
         if (missing <= 0)
             return;
-        std::vector<std::vector<float>> planes (std::size_t (audio->ch_layout.nb_channels), std::vector<float> (std::size_t (missing), 0.0f));
+        std::vector<std::vector<float>> planes (std::size_t (audio->ch_layout.nb_channels),
+                                                std::vector<float> (std::size_t (missing), 0.0f));
         std::vector<void*> pointers;
         for (auto& plane : planes)
             pointers.push_back (plane.data());

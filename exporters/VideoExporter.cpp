@@ -164,7 +164,8 @@ void exportWithFeed (const std::string& path, const Motion& motion, MusicFeed& m
 {
     const Motion smoothed = options.smooth ? smoothing::smoothMotion (motion) : Motion {};
     const Motion& drawn = options.smooth ? smoothed : motion;
-    writeFileAtomically (path, [&] (const std::string& temp) { encodeAll (temp, path, drawn, music, options, control); });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp) { encodeAll (temp, path, drawn, music, options, control); });
 }
 } // namespace
 

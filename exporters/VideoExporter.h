@@ -23,17 +23,17 @@ struct VideoAudio
 /** Options of the MP4 export. */
 struct VideoOptions
 {
-    int width = 1280;                ///< even, at least 16
-    int height = 720;                ///< even, at least 16
-    PainterStyle style;              ///< the painter's style (palette, trails, markers)
-    std::vector<double> beatTimes;   ///< music beats in seconds: each flashes a frame around the picture (empty: none)
-    double beatFlashSeconds = 0.15;  ///< how long a flash fades
-    bool showElapsed = false;        ///< elapsed time at the bottom left
-    std::string title;               ///< a title at the top left (empty: none)
-    bool smooth = false;             ///< Savitzky-Golay smoothing (window 19, order 5, as §8) before drawing
-    int crf = 20;                    ///< libx264 constant rate factor (0 = lossless .. 51)
+    int width = 1280;                 ///< even, at least 16
+    int height = 720;                 ///< even, at least 16
+    PainterStyle style;               ///< the painter's style (palette, trails, markers)
+    std::vector<double> beatTimes;    ///< music beats in seconds: each flashes a frame around the picture (empty: none)
+    double beatFlashSeconds = 0.15;   ///< how long a flash fades
+    bool showElapsed = false;         ///< elapsed time at the bottom left
+    std::string title;                ///< a title at the top left (empty: none)
+    bool smooth = false;              ///< Savitzky-Golay smoothing (window 19, order 5, as §8) before drawing
+    int crf = 20;                     ///< libx264 constant rate factor (0 = lossless .. 51)
     std::string preset = "superfast"; ///< libx264 preset (superfast: ~2x the bytes of veryfast, ~0.7x the CPU)
-    int audioBitrate = 192000;       ///< AAC bits per second
+    int audioBitrate = 192000;        ///< AAC bits per second
 };
 
 /**

@@ -13,7 +13,10 @@ namespace ictus::synth::detail
 namespace
 {
 
-V rotate (V v, double angle) { return { v.x * std::cos (angle) - v.y * std::sin (angle), v.x * std::sin (angle) + v.y * std::cos (angle) }; }
+V rotate (V v, double angle)
+{
+    return { v.x * std::cos (angle) - v.y * std::sin (angle), v.x * std::sin (angle) + v.y * std::cos (angle) };
+}
 
 /** The dynamic level (0..1) at a time, linear between the score's per-beat points. */
 double dynamicAt (const Score& score, double t)
@@ -21,7 +24,8 @@ double dynamicAt (const Score& score, double t)
     const auto& d = score.dynamics;
     if (d.empty())
         return 0.5;
-    const auto next = std::upper_bound (d.begin(), d.end(), t, [] (double x, const CurvePoint& p) { return x < p.time; });
+    const auto next =
+        std::upper_bound (d.begin(), d.end(), t, [] (double x, const CurvePoint& p) { return x < p.time; });
     if (next == d.begin())
         return next->value;
     if (next == d.end())
@@ -57,8 +61,9 @@ struct Point3
 
 /** The face keypoints about the head's pivot in the neck, behind them (ConductorMotion100's mean face, facing the
     camera). The face is kept flat, so that turning and nodding move it more than they foreshorten its bones. */
-constexpr std::array<Point3, 5> face { { { 0.0, 0.028, 0.07 }, { 0.02, 0.004, 0.07 }, { -0.02, 0.004, 0.07 },
-                                         { 0.051, 0.0, 0.07 }, { -0.051, 0.0, 0.07 } } };
+constexpr std::array<Point3, 5> face {
+    { { 0.0, 0.028, 0.07 }, { 0.02, 0.004, 0.07 }, { -0.02, 0.004, 0.07 }, { 0.051, 0.0, 0.07 }, { -0.051, 0.0, 0.07 } }
+};
 
 /** A face point turned by yaw (positive: towards the picture's right) and pitched by pitch (positive: nodding down)
     about the pivot behind the face, as the camera sees it to first order (the face moves, its shape stays), then rolled
@@ -114,7 +119,7 @@ private:
     SlowNoise sway, weight, leanNoise, look, tilt;
     double headSize = 1.0, handCentreX = 0.345; ///< the beat hand's mean x: the body follows it from there
     double handElevation = 0.5;                 ///< the beat hand's mean elevation: the body rolls about it
-    std::vector<double> slowElevation;          ///< the beat hand's elevation followed slowly (over phrases, not strokes)
+    std::vector<double> slowElevation; ///< the beat hand's elevation followed slowly (over phrases, not strokes)
     int currentFrame = 0;
     std::array<std::vector<V>, 2> arms; ///< where each hand is asked to be per frame (right, left), in the picture
 
@@ -135,7 +140,10 @@ private:
     }
 
     /** How far a hand is raised above its low position (0 at the waist, 1 at the shoulder). */
-    static double elevation (V wrist, V shoulder) { return std::clamp ((shoulder.y + 0.26 - wrist.y) / 0.26, 0.0, 1.3); }
+    static double elevation (V wrist, V shoulder)
+    {
+        return std::clamp ((shoulder.y + 0.26 - wrist.y) / 0.26, 0.0, 1.3);
+    }
 
     void poseFrame (Motion& m, int f, V rightWrist, V leftWrist)
     {
@@ -144,20 +152,26 @@ private:
         const double t = f / double (layout::motionFps);
         const double dynamic = dynamicAt (score, t);
         const double dip = style.bounce * beatBumps (score, t, style.lead, 0.09, false);
-        // the hips shift slowly from foot to foot and dip with the knees; the torso sways about them and follows the beat hand
+        // the hips shift slowly from foot to foot and dip with the knees; the torso sways about them and follows the
+        // beat hand
         const V hip = body.hipCentre + V { style.weightShift * weight.at (t), dip };
-        const double swayX = style.sway * sway.at (t) + 0.12 * (rightWrist.x - handCentreX) + 0.3 * style.weightShift * weight.at (t);
-        // the upper body rolls as one (its bones keep their lengths): with the sway, and towards the beat hand as it rises
-        // fully with the hand's height over a phrase, 0.6 with each stroke (a whole-stroke roll tilts the torso 10-15
-        // degrees on every upbeat and adds speed minima off the beat)
+        const double swayX =
+            style.sway * sway.at (t) + 0.12 * (rightWrist.x - handCentreX) + 0.3 * style.weightShift * weight.at (t);
+        // the upper body rolls as one (its bones keep their lengths): with the sway, and towards the beat hand as it
+        // rises fully with the hand's height over a phrase, 0.6 with each stroke (a whole-stroke roll tilts the torso
+        // 10-15 degrees on every upbeat and adds speed minima off the beat)
         const double slow = slowElevation[std::size_t (f)];
-        const double reachRoll = style.roll * (slow - handElevation + 0.6 * (elevation (rightWrist, body.rightShoulder) - slow));
+        const double reachRoll =
+            style.roll * (slow - handElevation + 0.6 * (elevation (rightWrist, body.rightShoulder) - slow));
         const double angle = std::asin (std::clamp (swayX / style.torso, -0.4, 0.4)) + reachRoll;
-        // leaning in: with the dynamics and the phrase; the head most, the shoulders a little (keeps the torso's length)
+        // leaning in: with the dynamics and the phrase; the head most, the shoulders a little (keeps the torso's
+        // length)
         const double lean = style.lean * (0.7 * leanNoise.at (t) + 1.4 * (dynamic - 0.5));
         const V shoulderCentre = hip + rotate ({ 0, -style.torso }, angle) + V { 0, 0.05 * lean };
-        const V rsRest = shoulderCentre + rotate ({ -0.1, 0 }, angle), lsRest = shoulderCentre + rotate ({ 0.1, 0 }, angle);
-        // a shoulder rises a little with its hand: a little, as the bone to the hip would otherwise stretch in the picture
+        const V rsRest = shoulderCentre + rotate ({ -0.1, 0 }, angle),
+                lsRest = shoulderCentre + rotate ({ 0.1, 0 }, angle);
+        // a shoulder rises a little with its hand: a little, as the bone to the hip would otherwise stretch in the
+        // picture
         const double riseR = std::min (0.01, style.shrug * 0.26 * elevation (rightWrist, body.rightShoulder));
         const double riseL = std::min (0.01, style.shrug * 0.26 * elevation (leftWrist, body.leftShoulder));
         const V rs = rsRest + V { -0.15 * riseR, -riseR }, ls = lsRest + V { 0.15 * riseL, -riseL };
@@ -174,12 +188,16 @@ private:
     void poseHead (Motion& m, double t, V shoulderCentre, double angle, double lean, V rightWrist, V leftWrist)
     {
         const double nod = style.nod * beatBumps (score, t, style.lead, 0.12, true);
-        const double cue = elevation (leftWrist, body.leftShoulder) * std::clamp (2.5 * (leftWrist.x - body.leftShoulder.x), -0.3, 0.6);
-        const double yaw = std::clamp (style.facing + style.headTurn * (0.8 * look.at (t) + cue) + 0.5 * (rightWrist.x - handCentreX), -0.7, 0.7);
+        const double cue = elevation (leftWrist, body.leftShoulder)
+                           * std::clamp (2.5 * (leftWrist.x - body.leftShoulder.x), -0.3, 0.6);
+        const double yaw = std::clamp (
+            style.facing + style.headTurn * (0.8 * look.at (t) + cue) + 0.5 * (rightWrist.x - handCentreX), -0.7, 0.7);
         const double pitch = 0.12 * tilt.at (t) + 4.0 * nod + 1.5 * lean;
         const double roll = 0.8 * angle + 0.25 * (rightWrist.x - body.rightShoulder.x) + 0.04 * tilt.at (t + 17.0);
-        const V pivot = shoulderCentre + rotate ({ 0, -(style.neck + 0.042) }, angle) + V { 0.3 * lean * std::sin (yaw), lean + nod };
-        const int joints[] = { skeleton::nose, skeleton::leftEye, skeleton::rightEye, skeleton::leftEar, skeleton::rightEar };
+        const V pivot = shoulderCentre + rotate ({ 0, -(style.neck + 0.042) }, angle)
+                        + V { 0.3 * lean * std::sin (yaw), lean + nod };
+        const int joints[] = { skeleton::nose, skeleton::leftEye, skeleton::rightEye, skeleton::leftEar,
+                               skeleton::rightEar };
         for (std::size_t i = 0; i < face.size(); ++i)
             set (m, joints[i], pivot + facePoint (face[i], yaw, pitch, roll, headSize));
     }
@@ -187,9 +205,10 @@ private:
     V at (const Motion& m, int f, int joint) const { return { m.x (f, joint), m.y (f, joint) }; }
 
     /** An arm by two-bone IK: the hand where it is asked to be (its strokes carry the beat; moved into reach where it
-        is too far), the elbow the solution nearer its home (down and a little out from the shoulder), kept on its side between
-        frames unless the other is clearly nearer. */
-    void poseArm (Motion& m, const std::vector<V>& hands, int shoulderJoint, int elbowJoint, int wristJoint, double outward)
+        is too far), the elbow the solution nearer its home (down and a little out from the shoulder), kept on its side
+       between frames unless the other is clearly nearer. */
+    void poseArm (Motion& m, const std::vector<V>& hands, int shoulderJoint, int elbowJoint, int wristJoint,
+                  double outward)
     {
         V previous;
         for (int f = 0; f < m.frames; ++f)
@@ -199,12 +218,15 @@ private:
             V hand = hands[std::size_t (f)];
             const double upper = style.upperArm, lower = style.forearm;
             V d = hand - shoulder;
-            const double len = std::max (d.length(), 1e-6), reach = std::clamp (len, std::abs (upper - lower) + 1e-3, upper + lower - 1e-3);
+            const double len = std::max (d.length(), 1e-6),
+                         reach = std::clamp (len, std::abs (upper - lower) + 1e-3, upper + lower - 1e-3);
             d = d * (1.0 / len);
             hand = shoulder + d * reach;
-            const double a = std::acos (std::clamp ((upper * upper + reach * reach - lower * lower) / (2 * upper * reach), -1.0, 1.0));
+            const double a = std::acos (
+                std::clamp ((upper * upper + reach * reach - lower * lower) / (2 * upper * reach), -1.0, 1.0));
             const V e1 = shoulder + rotate (d, a) * upper, e2 = shoulder + rotate (d, -a) * upper;
-            const V home = shoulder + V { outward * 0.45, 0.89 } * upper; // down and a little out: where a conductor's elbow hangs
+            const V home =
+                shoulder + V { outward * 0.45, 0.89 } * upper; // down and a little out: where a conductor's elbow hangs
             auto cost = [&] (V e) { return (e - home).length() + (f > 0 ? 0.2 * (e - previous).length() : 0.0); };
             previous = cost (e1) < cost (e2) ? e1 : e2;
             // the bend seen at an angle (the elbow also points back or towards the camera): its offset from the line

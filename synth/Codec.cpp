@@ -24,9 +24,12 @@ const char* codecName (LossyCodec codec)
 {
     switch (codec)
     {
-        case LossyCodec::mp3: return "mp3";
-        case LossyCodec::aac: return "aac";
-        case LossyCodec::none: break;
+        case LossyCodec::mp3:
+            return "mp3";
+        case LossyCodec::aac:
+            return "aac";
+        case LossyCodec::none:
+            break;
     }
     return "none";
 }
@@ -52,7 +55,8 @@ struct Contexts
     AVFrame* frame = nullptr;
     AVFrame* decoded = nullptr;
     AVPacket* packet = nullptr;
-    int64_t skippedByDecoder = 0; ///< priming the encoder marked on its packets (AV_PKT_DATA_SKIP_SAMPLES): the decoder drops it
+    int64_t skippedByDecoder =
+        0; ///< priming the encoder marked on its packets (AV_PKT_DATA_SKIP_SAMPLES): the decoder drops it
 
     ~Contexts()
     {
@@ -73,7 +77,8 @@ AVCodecContext* openCodec (const AVCodec* codec, int rate, int kbps, const AVCod
     av_channel_layout_default (&c->ch_layout, 2);
     if (encoder != nullptr && encoder->extradata_size > 0)
     {
-        c->extradata = static_cast<uint8_t*> (av_mallocz (std::size_t (encoder->extradata_size) + AV_INPUT_BUFFER_PADDING_SIZE));
+        c->extradata =
+            static_cast<uint8_t*> (av_mallocz (std::size_t (encoder->extradata_size) + AV_INPUT_BUFFER_PADDING_SIZE));
         ictus::check (c->extradata != nullptr, "lossy codec: out of memory");
         std::copy (encoder->extradata, encoder->extradata + encoder->extradata_size, c->extradata);
         c->extradata_size = encoder->extradata_size;
@@ -103,13 +108,15 @@ void receiveDecoded (Contexts& x, std::array<std::vector<float>, 2>& out)
             return;
         checkAv (got, "decoding failed");
         const auto format = AVSampleFormat (x.decoded->format);
-        ictus::check (format == AV_SAMPLE_FMT_FLTP || format == AV_SAMPLE_FMT_FLT, "lossy codec: the decoder gives no float samples");
+        ictus::check (format == AV_SAMPLE_FMT_FLTP || format == AV_SAMPLE_FMT_FLT,
+                      "lossy codec: the decoder gives no float samples");
         const int channels = x.decoded->ch_layout.nb_channels;
         for (int c = 0; c < 2; ++c)
             for (int i = 0; i < x.decoded->nb_samples; ++i)
             {
                 const int source = std::min (c, channels - 1);
-                const auto* data = reinterpret_cast<const float*> (x.decoded->extended_data[format == AV_SAMPLE_FMT_FLTP ? source : 0]);
+                const auto* data = reinterpret_cast<const float*> (
+                    x.decoded->extended_data[format == AV_SAMPLE_FMT_FLTP ? source : 0]);
                 out[std::size_t (c)].push_back (format == AV_SAMPLE_FMT_FLTP ? data[i] : data[i * channels + source]);
             }
         av_frame_unref (x.decoded);
@@ -133,8 +140,10 @@ void encode (Contexts& x, AVFrame* frame, std::array<std::vector<float>, 2>& out
         }
         checkAv (got, "encoding failed");
         std::size_t size = 0;
-        if (const uint8_t* skip = av_packet_get_side_data (x.packet, AV_PKT_DATA_SKIP_SAMPLES, &size); skip != nullptr && size >= 4)
-            x.skippedByDecoder += int64_t (skip[0]) | int64_t (skip[1]) << 8 | int64_t (skip[2]) << 16 | int64_t (skip[3]) << 24;
+        if (const uint8_t* skip = av_packet_get_side_data (x.packet, AV_PKT_DATA_SKIP_SAMPLES, &size);
+            skip != nullptr && size >= 4)
+            x.skippedByDecoder +=
+                int64_t (skip[0]) | int64_t (skip[1]) << 8 | int64_t (skip[2]) << 16 | int64_t (skip[3]) << 24;
         checkAv (avcodec_send_packet (x.decoder, x.packet), "decoding failed");
         av_packet_unref (x.packet);
         receiveDecoded (x, out);
@@ -167,8 +176,10 @@ void lossyRoundTrip (StereoAudio& audio, LossyCodec codec, int kbps)
         return;
     ictus::check (audio.left.size() == audio.right.size(), "lossy codec: the channels differ in length");
     ictus::check (kbps >= 8 && kbps <= 512, "lossy codec: bit rate must be 8-512 kbit/s");
-    const AVCodec* encoder = codec == LossyCodec::mp3 ? avcodec_find_encoder_by_name ("libmp3lame") : avcodec_find_encoder (AV_CODEC_ID_AAC);
-    ictus::check (encoder != nullptr, std::string ("lossy codec: FFmpeg has no ") + (codec == LossyCodec::mp3 ? "libmp3lame" : "AAC") + " encoder");
+    const AVCodec* encoder =
+        codec == LossyCodec::mp3 ? avcodec_find_encoder_by_name ("libmp3lame") : avcodec_find_encoder (AV_CODEC_ID_AAC);
+    ictus::check (encoder != nullptr, std::string ("lossy codec: FFmpeg has no ")
+                                          + (codec == LossyCodec::mp3 ? "libmp3lame" : "AAC") + " encoder");
     const AVCodec* decoder = avcodec_find_decoder (encoder->id);
     ictus::check (decoder != nullptr, "lossy codec: FFmpeg has no decoder for " + std::string (encoder->name));
     if (codec == LossyCodec::mp3 && audio.sampleRate < 32000)

@@ -6,7 +6,12 @@ namespace ictus::synth
 {
 
 /** A lossy codec a clip may pass through last, as a distributed copy of a recording does. */
-enum class LossyCodec { none, mp3, aac };
+enum class LossyCodec
+{
+    none,
+    mp3,
+    aac
+};
 
 /** The codec's name in truth.json: "none", "mp3" (LAME through libavcodec) or "aac" (libavcodec's own encoder). */
 const char* codecName (LossyCodec codec);

@@ -26,10 +26,14 @@ MeterChoice drawMeter (Random& rng, double bpm)
 {
     switch (rng.weighted ({ 2.0, 3.0, 4.0, 1.5 }))
     {
-        case 0: return { 2, 4, 2, 1 };
-        case 1: return { 3, 4, 3, 1 };
-        case 2: return { 4, 4, 4, 1 };
-        default: return bpm < 100 ? MeterChoice { 6, 8, 2, 3 } : MeterChoice { 6, 8, 6, 1 };
+        case 0:
+            return { 2, 4, 2, 1 };
+        case 1:
+            return { 3, 4, 3, 1 };
+        case 2:
+            return { 4, 4, 4, 1 };
+        default:
+            return bpm < 100 ? MeterChoice { 6, 8, 2, 3 } : MeterChoice { 6, 8, 6, 1 };
     }
 }
 
@@ -46,8 +50,8 @@ double drawLegato (Random& rng)
 
 std::vector<int> drawChords (Random& rng, int bars, bool minor)
 {
-    static const std::vector<std::vector<int>> cadences { { 0, 3, 4, 0 }, { 0, 5, 1, 4 }, { 0, 4, 5, 3 }, { 0, 1, 4, 0 },
-                                                          { 5, 3, 4, 0 }, { 0, 3, 0, 4 } };
+    static const std::vector<std::vector<int>> cadences { { 0, 3, 4, 0 }, { 0, 5, 1, 4 }, { 0, 4, 5, 3 },
+                                                          { 0, 1, 4, 0 }, { 5, 3, 4, 0 }, { 0, 3, 0, 4 } };
     std::vector<int> chords;
     const auto& base = rng.pick (cadences);
     for (int b = 0; b < bars; ++b)
@@ -167,8 +171,10 @@ double layBeats (Phrase& p, const Phrase* previous, double t, Random& rng, Score
 
 void addCurves (const Phrase& p, Score& score)
 {
-    if (score.meters.empty() || score.meters.back().numerator != p.numerator || score.meters.back().beatsPerBar != p.beatsPerBar)
-        score.meters.push_back ({ score.beats[std::size_t (p.firstBeat)].time, p.numerator, p.denominator, p.beatsPerBar });
+    if (score.meters.empty() || score.meters.back().numerator != p.numerator
+        || score.meters.back().beatsPerBar != p.beatsPerBar)
+        score.meters.push_back (
+            { score.beats[std::size_t (p.firstBeat)].time, p.numerator, p.denominator, p.beatsPerBar });
     for (int i = p.firstBeat; i < p.firstBeat + p.beatCount; ++i)
     {
         const Beat& b = score.beats[std::size_t (i)];

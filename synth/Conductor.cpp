@@ -80,7 +80,9 @@ void addPoseNoise (Motion& m, const ConductorStyle& style, Random& rng)
     for (int f = 0; f < m.frames; ++f)
         for (int j = 0; j < layout::joints; ++j)
         {
-            const double scale = (j >= 7 && j <= 10) ? 1.5 : j <= 4 ? 0.4 : 1.0; // face keypoints are found more precisely
+            const double scale = (j >= 7 && j <= 10) ? 1.5
+                                 : j <= 4            ? 0.4
+                                                     : 1.0; // face keypoints are found more precisely
             for (int c = 0; c < 2; ++c)
             {
                 double& e = state[std::size_t (j * 2 + c)];
@@ -120,7 +122,8 @@ void applyFraming (Motion& m, const Framing& f)
     stays at least `margin` inside the picture (a clip whose hands would leave it). */
 Framing fittedFraming (const Motion& normalized, Framing f, double margin = 0.02)
 {
-    auto extent = [&] (const Framing& g) {
+    auto extent = [&] (const Framing& g)
+    {
         Motion m = normalized;
         applyFraming (m, g);
         std::array<double, 4> e { 1e9, -1e9, 1e9, -1e9 };

@@ -12,11 +12,11 @@ namespace ictus::synth
 /** How the camera framed one clip: applied to the normalized pose about the hip centre (0.5, 0.75). */
 struct Framing
 {
-    double scale = 1.0;           ///< zoom (1 = shoulder width 0.2 on average)
-    double roll = 0.0;            ///< radians, the camera's tilt about its axis
-    double shear = 0.0;           ///< x shift per unit of height above the hips (a camera off to one side, a lean in the picture)
+    double scale = 1.0; ///< zoom (1 = shoulder width 0.2 on average)
+    double roll = 0.0;  ///< radians, the camera's tilt about its axis
+    double shear = 0.0; ///< x shift per unit of height above the hips (a camera off to one side, a lean in the picture)
     double offsetX = 0.0, offsetY = 0.0; ///< where the conductor stands in the picture
-    double aspect = 1.0;          ///< heights against widths: a camera above or below the conductor foreshortens the body
+    double aspect = 1.0; ///< heights against widths: a camera above or below the conductor foreshortens the body
 };
 
 /** One conductor's personal style and body, drawn at random per clip. */
@@ -40,14 +40,15 @@ struct ConductorStyle
     double bounce = 0.006;       ///< the whole body's dip into each ictus (knees), scaled by the dynamics
     double lean = 0.015;         ///< the head and shoulders leaning in with the dynamics and phrases (y at the head)
     double weightShift = 0.02;   ///< slow lateral shift of the hips from foot to foot
-    double roll = 0.08;          ///< how far the upper body rolls towards the beat hand as it rises (radians per unit of elevation)
-    double shrug = 0.06;         ///< how much a shoulder rises as its hand rises (fraction of the hand's rise)
-    double headTurn = 0.25;      ///< radians of the head turning to look at the orchestra and follow the cues
-    double facing = 0.0;         ///< radians the head is turned from the camera on average (where the orchestra sits)
+    double roll =
+        0.08; ///< how far the upper body rolls towards the beat hand as it rises (radians per unit of elevation)
+    double shrug = 0.06;    ///< how much a shoulder rises as its hand rises (fraction of the hand's rise)
+    double headTurn = 0.25; ///< radians of the head turning to look at the orchestra and follow the cues
+    double facing = 0.0;    ///< radians the head is turned from the camera on average (where the orchestra sits)
     double upperArm = 0.15, forearm = 0.11, torso = 0.26, hipWidth = 0.126, neck = 0.072;
-    double jitter = 0.001;       ///< pose-estimation noise (std per coordinate)
-    double outlierRate = 0.003;  ///< outlier frames per frame
-    Framing framing;             ///< the camera's view of this clip
+    double jitter = 0.001;      ///< pose-estimation noise (std per coordinate)
+    double outlierRate = 0.003; ///< outlier frames per frame
+    Framing framing;            ///< the camera's view of this clip
 };
 
 /** Draws a conductor at random. */
@@ -55,7 +56,8 @@ ConductorStyle drawConductorStyle (uint64_t seed);
 
 /** The conductor's motion for the score at 30 fps (score.duration seconds): normalized as ConductorMotion100
     (mean shoulder width 0.2, mean hip centre (0.5, 0.75)), then seen through the style's camera framing, every value
-    in [0, 1]. noisy = false leaves out the pose-estimation noise (jitter and outliers) so tests can see the clean gesture. */
+    in [0, 1]. noisy = false leaves out the pose-estimation noise (jitter and outliers) so tests can see the clean
+   gesture. */
 Motion conductScore (const Score& score, const ConductorStyle& style, uint64_t seed, bool noisy = true);
 
 } // namespace ictus::synth

@@ -23,7 +23,10 @@ struct Biquad
         for (float& v : x)
         {
             const double y = b0 * v + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
-            x2 = x1; x1 = v; y2 = y1; y1 = y;
+            x2 = x1;
+            x1 = v;
+            y2 = y1;
+            y1 = y;
             v = float (y);
         }
     }
@@ -41,14 +44,16 @@ inline Biquad shelf (double hz, double db, double rate, bool high)
     const double A = std::pow (10.0, db / 40.0), w = 2 * pi * hz / rate, c = std::cos (w);
     const double alpha = std::sin (w) / 2 * std::sqrt (2.0), s = 2 * std::sqrt (A) * alpha;
     const double k = high ? -1.0 : 1.0;
-    return Biquad::make (A * ((A + 1) - k * (A - 1) * c + s), k * 2 * A * ((A - 1) - k * (A + 1) * c), A * ((A + 1) - k * (A - 1) * c - s),
-                         (A + 1) + k * (A - 1) * c + s, -k * 2 * ((A - 1) + k * (A + 1) * c), (A + 1) + k * (A - 1) * c - s);
+    return Biquad::make (A * ((A + 1) - k * (A - 1) * c + s), k * 2 * A * ((A - 1) - k * (A + 1) * c),
+                         A * ((A + 1) - k * (A - 1) * c - s), (A + 1) + k * (A - 1) * c + s,
+                         -k * 2 * ((A - 1) + k * (A + 1) * c), (A + 1) + k * (A - 1) * c - s);
 }
 
 /** A peaking band. */
 inline Biquad peaking (double hz, double q, double db, double rate)
 {
-    const double A = std::pow (10.0, db / 40.0), w = 2 * pi * hz / rate, alpha = std::sin (w) / (2 * q), c = std::cos (w);
+    const double A = std::pow (10.0, db / 40.0), w = 2 * pi * hz / rate, alpha = std::sin (w) / (2 * q),
+                 c = std::cos (w);
     return Biquad::make (1 + alpha * A, -2 * c, 1 - alpha * A, 1 + alpha / A, -2 * c, 1 - alpha / A);
 }
 
@@ -64,7 +69,8 @@ inline Biquad pass (double hz, double rate, bool high, double q = 0.7071)
     Butterworth filters, 48 dB per octave), -6 dB at hz. */
 inline void linkwitzRiley (std::vector<float>& x, double hz, double rate, bool high, int order = 4)
 {
-    const std::vector<double> qs = order == 8 ? std::vector<double> { 0.5411961001461971, 1.3065629648763766 } : std::vector<double> { 0.7071067811865476 };
+    const std::vector<double> qs = order == 8 ? std::vector<double> { 0.5411961001461971, 1.3065629648763766 }
+                                              : std::vector<double> { 0.7071067811865476 };
     for (int twice = 0; twice < 2; ++twice)
         for (double q : qs)
             pass (hz, rate, high, q).run (x);

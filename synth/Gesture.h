@@ -26,9 +26,9 @@ struct V
 struct Key
 {
     double time = 0;
-    V pos, in, out;          ///< handles: the curve arrives from pos + in and leaves towards pos + out
-    double sharpness = 1.0;  ///< exponent of the speed profile of the move that leaves this key
-    double click = 0.0;      ///< fraction of the move spent still at this key first
+    V pos, in, out;         ///< handles: the curve arrives from pos + in and leaves towards pos + out
+    double sharpness = 1.0; ///< exponent of the speed profile of the move that leaves this key
+    double click = 0.0;     ///< fraction of the move spent still at this key first
 };
 
 /** A hand trajectory through keys: cubic Bezier moves whose speed falls to zero at every key. */

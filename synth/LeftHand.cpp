@@ -14,7 +14,7 @@ struct Run
 {
     double start = 0, end = 0;
     LeftHand mode = LeftHand::rest;
-    V aim;  ///< where this gesture points: the section cued, the side a dynamic is shaped on
+    V aim; ///< where this gesture points: the section cued, the side a dynamic is shaped on
 };
 
 std::vector<Run> leftRuns (const Score& score, const ConductorStyle& style, Random& rng)
@@ -56,10 +56,15 @@ V target (const Run& run, double t, const ConductorStyle& style, const Body& bod
     const V shoulder = body.leftShoulder;
     switch (run.mode)
     {
-        case LeftHand::crescendo: return shoulder + run.aim + V { 0.03, 0.17 - 0.3 * f };    // palm up, rising
-        case LeftHand::diminuendo: return shoulder + run.aim + V { 0.02, -0.06 + 0.22 * f }; // palm down, sinking
-        case LeftHand::cue: return shoulder + run.aim * 1.5 + V { 0.08, 0.0 };               // pointing at a section
-        default: return restTarget (style, body) + V { 0.5 * (run.aim.x - 0.04), 0.0 }; // where each rest falls varies a little
+        case LeftHand::crescendo:
+            return shoulder + run.aim + V { 0.03, 0.17 - 0.3 * f }; // palm up, rising
+        case LeftHand::diminuendo:
+            return shoulder + run.aim + V { 0.02, -0.06 + 0.22 * f }; // palm down, sinking
+        case LeftHand::cue:
+            return shoulder + run.aim * 1.5 + V { 0.08, 0.0 }; // pointing at a section
+        default:
+            return restTarget (style, body)
+                   + V { 0.5 * (run.aim.x - 0.04), 0.0 }; // where each rest falls varies a little
     }
 }
 

@@ -42,7 +42,10 @@ Mastering drawMastering (uint64_t seed)
 namespace
 {
 
-double dbToGain (double db) { return std::pow (10.0, db / 20.0); }
+double dbToGain (double db)
+{
+    return std::pow (10.0, db / 20.0);
+}
 
 /** The mean of z (the channels' mean squares summed) over the blocks that pass BS.1770's gates; 0 when none do. */
 double gatedPower (const std::vector<float>& left, const std::vector<float>& right, int rate)
@@ -66,7 +69,8 @@ double gatedPower (const std::vector<float>& left, const std::vector<float>& rig
             sum += double (left[i]) * left[i] + double (right[i]) * right[i];
         blocks.push_back (sum / double (left.size()));
     }
-    auto loud = [] (double z) { return z > 0 ? -0.691 + 10.0 * std::log10 (z) : -std::numeric_limits<double>::infinity(); };
+    auto loud = [] (double z)
+    { return z > 0 ? -0.691 + 10.0 * std::log10 (z) : -std::numeric_limits<double>::infinity(); };
     auto meanAbove = [&] (double gate)
     {
         double sum = 0;
@@ -102,11 +106,13 @@ std::array<detail::Biquad, 2> kWeighting (double rate)
 {
     double f0 = 1681.974450955533, q = 0.7071752369554196, k = std::tan (detail::pi * f0 / rate);
     const double vh = std::pow (10.0, 3.999843853973347 / 20.0), vb = std::pow (vh, 0.4996667741545416);
-    const detail::Biquad shelf = detail::Biquad::make (vh + vb * k / q + k * k, 2 * (k * k - vh), vh - vb * k / q + k * k,
-                                                       1 + k / q + k * k, 2 * (k * k - 1), 1 - k / q + k * k);
+    const detail::Biquad shelf =
+        detail::Biquad::make (vh + vb * k / q + k * k, 2 * (k * k - vh), vh - vb * k / q + k * k, 1 + k / q + k * k,
+                              2 * (k * k - 1), 1 - k / q + k * k);
     f0 = 38.13547087602444, q = 0.5003270373238773, k = std::tan (detail::pi * f0 / rate);
-    const detail::Biquad highPass = detail::Biquad::make (1 + k / q + k * k, -2 * (1 + k / q + k * k), 1 + k / q + k * k,
-                                                          1 + k / q + k * k, 2 * (k * k - 1), 1 - k / q + k * k);
+    const detail::Biquad highPass =
+        detail::Biquad::make (1 + k / q + k * k, -2 * (1 + k / q + k * k), 1 + k / q + k * k, 1 + k / q + k * k,
+                              2 * (k * k - 1), 1 - k / q + k * k);
     return { shelf, highPass };
 }
 
@@ -162,7 +168,8 @@ double programmeLevelDb (const StereoAudio& audio)
 
 void compress (StereoAudio& audio, const Compressor& c, double thresholdDbfs)
 {
-    check (c.ratio >= 1 && c.attackMs > 0 && c.releaseMs > 0 && c.kneeDb >= 0, "compressor: ratio >= 1, attack and release > 0, knee >= 0");
+    check (c.ratio >= 1 && c.attackMs > 0 && c.releaseMs > 0 && c.kneeDb >= 0,
+           "compressor: ratio >= 1, attack and release > 0, knee >= 0");
     const double rate = audio.sampleRate;
     const double attack = std::exp (-1000.0 / (c.attackMs * rate)), release = std::exp (-1000.0 / (c.releaseMs * rate));
     const double window = std::exp (-1.0 / (0.01 * rate)), makeup = dbToGain (c.makeupDb);
@@ -192,12 +199,14 @@ void compress (StereoAudio& audio, const Compressor& c, double thresholdDbfs)
 
 void limit (StereoAudio& audio, const Limiter& limiter)
 {
-    check (limiter.lookaheadMs > 0 && limiter.releaseMs > 0 && limiter.ceilingDb <= 0, "limiter: look-ahead and release > 0, ceiling <= 0 dBFS");
+    check (limiter.lookaheadMs > 0 && limiter.releaseMs > 0 && limiter.ceilingDb <= 0,
+           "limiter: look-ahead and release > 0, ceiling <= 0 dBFS");
     const std::size_t n = audio.left.size();
     if (n == 0)
         return;
     const double ceiling = dbToGain (limiter.ceilingDb) * (1 - 1e-6);
-    const auto window = std::max<std::size_t> (1, std::size_t (std::lround (limiter.lookaheadMs / 1000.0 * audio.sampleRate)));
+    const auto window =
+        std::max<std::size_t> (1, std::size_t (std::lround (limiter.lookaheadMs / 1000.0 * audio.sampleRate)));
     std::vector<double> needed (n);
     for (std::size_t i = 0; i < n; ++i)
     {

@@ -11,22 +11,22 @@ namespace ictus::synth
 struct Compressor
 {
     bool active = false;
-    bool rms = true;          ///< detector: RMS over 10 ms, else a peak follower (instant rise, falls at the release time)
-    double thresholdDb = 0;   ///< relative to the clip's programme level (its gated RMS, programmeLevelDb)
-    double ratio = 1;         ///< input dB above the threshold per output dB
+    bool rms = true; ///< detector: RMS over 10 ms, else a peak follower (instant rise, falls at the release time)
+    double thresholdDb = 0; ///< relative to the clip's programme level (its gated RMS, programmeLevelDb)
+    double ratio = 1;       ///< input dB above the threshold per output dB
     double attackMs = 10, releaseMs = 150;
-    double kneeDb = 0;        ///< width of the soft knee (0 = hard)
-    double makeupDb = 0;      ///< gain after the compression
+    double kneeDb = 0;   ///< width of the soft knee (0 = hard)
+    double makeupDb = 0; ///< gain after the compression
 };
 
 /** A look-ahead peak limiter: no sample leaves above the ceiling, with no delay between input and output. */
 struct Limiter
 {
     bool active = false;
-    double ceilingDb = -1;    ///< dBFS
-    double lookaheadMs = 5;   ///< the gain falls over this long before a peak
-    double releaseMs = 80;    ///< and recovers with this time constant after it
-    double driveDb = 0;       ///< without a loudness target: how far the peak is pushed above the ceiling into the limiter
+    double ceilingDb = -1;  ///< dBFS
+    double lookaheadMs = 5; ///< the gain falls over this long before a peak
+    double releaseMs = 80;  ///< and recovers with this time constant after it
+    double driveDb = 0; ///< without a loudness target: how far the peak is pushed above the ceiling into the limiter
 };
 
 /** The mastering drawn for one clip: compressor, limiter, loudness normalisation (each may be off). */
@@ -34,7 +34,7 @@ struct Mastering
 {
     Compressor compressor;
     Limiter limiter;
-    bool loudness = false;    ///< normalise to loudnessLufs (else the chain's peak normalisation sets the level)
+    bool loudness = false; ///< normalise to loudnessLufs (else the chain's peak normalisation sets the level)
     double loudnessLufs = -23;
 };
 

@@ -64,7 +64,10 @@ private:
     Random& rng;
     Score& score;
 
-    const Beat& beat (int i) const { return score.beats[std::size_t (phrase.firstBeat + std::clamp (i, 0, phrase.beatCount - 1))]; }
+    const Beat& beat (int i) const
+    {
+        return score.beats[std::size_t (phrase.firstBeat + std::clamp (i, 0, phrase.beatCount - 1))];
+    }
 
     /** Seconds at a position in conducted beats from the phrase start. */
     double timeAt (double pos) const
@@ -82,16 +85,25 @@ private:
             case Texture::tutti:
             {
                 std::vector<int> parts { melody, pad, bass, winds, counter };
-                if (dyn > 0.35) parts.push_back (brass);
-                if (dyn > 0.45 && rng.chance (0.8)) parts.push_back (timpani);
-                if (dyn > 0.5) parts.push_back (lowBrass);
+                if (dyn > 0.35)
+                    parts.push_back (brass);
+                if (dyn > 0.45 && rng.chance (0.8))
+                    parts.push_back (timpani);
+                if (dyn > 0.5)
+                    parts.push_back (lowBrass);
                 return parts;
             }
-            case Texture::strings: return rng.chance (0.5) ? std::vector<int> { melody, pad, bass, counter } : std::vector<int> { melody, pad, bass };
-            case Texture::winds: return { melody, winds, bass };
-            case Texture::brass: return { melody, brass, lowBrass };
-            case Texture::solo: return rng.chance (0.5) ? std::vector<int> { melody, pad } : std::vector<int> { melody };
-            case Texture::pizzicato: return { melody, pizzicato };
+            case Texture::strings:
+                return rng.chance (0.5) ? std::vector<int> { melody, pad, bass, counter }
+                                        : std::vector<int> { melody, pad, bass };
+            case Texture::winds:
+                return { melody, winds, bass };
+            case Texture::brass:
+                return { melody, brass, lowBrass };
+            case Texture::solo:
+                return rng.chance (0.5) ? std::vector<int> { melody, pad } : std::vector<int> { melody };
+            case Texture::pizzicato:
+                return { melody, pizzicato };
         }
         return { melody };
     }
@@ -115,25 +127,40 @@ private:
         double end = timeAt (b);
         const bool lastBeat = b >= phrase.beatCount - 1e-6;
         if (lastBeat)
-            end = beat (phrase.beatCount - 1).time + beat (phrase.beatCount - 1).duration * (phrase.fermata || phrase.final ? 1.0 : 0.95);
+            end = beat (phrase.beatCount - 1).time
+                  + beat (phrase.beatCount - 1).duration * (phrase.fermata || phrase.final ? 1.0 : 0.95);
         else
             end = start + (end - start) * (legato > 0.6 ? 1.02 : legato > 0.3 ? 0.8 : 0.4);
-        while (midiKey > 100) midiKey -= 12;
-        while (midiKey < 28) midiKey += 12;
+        while (midiKey > 100)
+            midiKey -= 12;
+        while (midiKey < 28)
+            midiKey += 12;
         score.notes.push_back ({ start, std::max (end, start + 0.06), ch, midiKey, vel });
     }
 
-    int chordAt (int i) const { return phrase.chords[std::size_t (std::clamp (i / phrase.beatsPerBar, 0, phrase.bars - 1))]; }
+    int chordAt (int i) const
+    {
+        return phrase.chords[std::size_t (std::clamp (i / phrase.beatsPerBar, 0, phrase.bars - 1))];
+    }
 
     void writePart (int ch)
     {
         using namespace channel;
-        if (ch == melody) writeMelody (ch, 7, phrase.legato);
-        else if (ch == counter) writeMelody (ch, -7, std::max (phrase.legato, 0.6));
-        else if (ch == bass || ch == lowBrass) writeBass (ch, phrase.texture == Texture::pizzicato ? 0.1 : phrase.legato);
-        else if (ch == timpani) writeTimpani (ch);
-        else if (ch == pizzicato) { writeBass (ch, 0.1); writeChords (ch, 0.1); }
-        else writeChords (ch, phrase.legato);
+        if (ch == melody)
+            writeMelody (ch, 7, phrase.legato);
+        else if (ch == counter)
+            writeMelody (ch, -7, std::max (phrase.legato, 0.6));
+        else if (ch == bass || ch == lowBrass)
+            writeBass (ch, phrase.texture == Texture::pizzicato ? 0.1 : phrase.legato);
+        else if (ch == timpani)
+            writeTimpani (ch);
+        else if (ch == pizzicato)
+        {
+            writeBass (ch, 0.1);
+            writeChords (ch, 0.1);
+        }
+        else
+            writeChords (ch, phrase.legato);
     }
 
     /** A stepwise melody, chord tones on strong beats, a long note on the last beat. */
@@ -150,7 +177,8 @@ private:
             {
                 note (ch, scaleKey (key, degree), pos, pos + length, velocity (i, accent (i)), legato);
                 pos += length;
-                degree = std::clamp (degree + rng.pick (std::vector<int> { -2, -1, -1, 1, 1, 2, 0, 3, -3 }), register_ - 3, register_ + 9);
+                degree = std::clamp (degree + rng.pick (std::vector<int> { -2, -1, -1, 1, 1, 2, 0, 3, -3 }),
+                                     register_ - 3, register_ + 9);
             }
             i = int (std::lround (pos));
         }
@@ -171,10 +199,13 @@ private:
         if (beatsLeft <= 1)
             return { 1.0 };
         if (phrase.subdivision == 3)
-            return rng.pick (std::vector<std::vector<double>> { { 1.0 }, { 2.0 / 3, 1.0 / 3 }, { 1.0 / 3, 1.0 / 3, 1.0 / 3 } });
+            return rng.pick (
+                std::vector<std::vector<double>> { { 1.0 }, { 2.0 / 3, 1.0 / 3 }, { 1.0 / 3, 1.0 / 3, 1.0 / 3 } });
         if (legato > 0.6)
-            return rng.pick (std::vector<std::vector<double>> { { 1.0 }, { 2.0 }, { 1.0 }, { 1.5, 0.5 }, { 0.5, 0.5 } });
-        return rng.pick (std::vector<std::vector<double>> { { 0.5, 0.5 }, { 1.0 }, { 0.75, 0.25 }, { 0.5, 0.5 }, { 0.25, 0.25, 0.5 } });
+            return rng.pick (
+                std::vector<std::vector<double>> { { 1.0 }, { 2.0 }, { 1.0 }, { 1.5, 0.5 }, { 0.5, 0.5 } });
+        return rng.pick (std::vector<std::vector<double>> {
+            { 0.5, 0.5 }, { 1.0 }, { 0.75, 0.25 }, { 0.5, 0.5 }, { 0.25, 0.25, 0.5 } });
     }
 
     /** Root on the downbeat, fifth on the bar's middle beat (2, 4, 6 beats), held or short. */
@@ -190,7 +221,8 @@ private:
             const int root = chordAt (i) - 14;
             const int degree = index == 0 ? root : root + 4;
             const double length = legato > 0.3 ? (index == 0 ? std::min (half, bpb) : bpb - half) : 1.0;
-            note (ch, scaleKey (key, degree), i, std::min<double> (i + length, phrase.beatCount), velocity (i, accent (i) + 4), legato);
+            note (ch, scaleKey (key, degree), i, std::min<double> (i + length, phrase.beatCount),
+                  velocity (i, accent (i) + 4), legato);
         }
     }
 
@@ -223,7 +255,8 @@ private:
         }
         if (phrase.dynEnd > phrase.dynStart + 0.2 && phrase.beatCount > 2)
             for (double pos = phrase.beatCount - 2; pos < phrase.beatCount - 1; pos += 0.125)
-                note (ch, tonic, pos, pos + 0.1, std::clamp (int (40 + 60 * (pos - phrase.beatCount + 2)), 1, 127), 0.2);
+                note (ch, tonic, pos, pos + 0.1, std::clamp (int (40 + 60 * (pos - phrase.beatCount + 2)), 1, 127),
+                      0.2);
     }
 
     /** Expression (CC 11) on every beat following the dynamics curve. */
@@ -231,7 +264,8 @@ private:
     {
         for (int i = 0; i < phrase.beatCount; ++i)
             for (int ch : parts)
-                score.controls.push_back ({ beat (i).time - 0.01, ch, 11, std::clamp (int (78 + 49 * beat (i).dynamic), 0, 127) });
+                score.controls.push_back (
+                    { beat (i).time - 0.01, ch, 11, std::clamp (int (78 + 49 * beat (i).dynamic), 0, 127) });
     }
 };
 

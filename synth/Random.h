@@ -80,8 +80,11 @@ public:
     }
 
     /** A uniformly chosen element. */
-    template <typename T>
-    const T& pick (const std::vector<T>& items) { return items[std::size_t (integer (0, int (items.size()) - 1))]; }
+    template<typename T>
+    const T& pick (const std::vector<T>& items)
+    {
+        return items[std::size_t (integer (0, int (items.size()) - 1))];
+    }
 
     /** An independent generator for a named sub-task (derived, so adding draws here does not shift it). */
     Random fork (uint64_t salt) { return Random (mixSeed (next() ^ mixSeed (salt))); }

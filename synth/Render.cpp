@@ -83,12 +83,18 @@ namespace
 struct Event
 {
     double time;
-    int order;      ///< note-offs before controls before note-ons at the same time
+    int order; ///< note-offs before controls before note-ons at the same time
     int channel, a, b;
 };
 
-struct SettingsDeleter { void operator() (fluid_settings_t* s) const { delete_fluid_settings (s); } };
-struct SynthDeleter { void operator() (fluid_synth_t* s) const { delete_fluid_synth (s); } };
+struct SettingsDeleter
+{
+    void operator() (fluid_settings_t* s) const { delete_fluid_settings (s); }
+};
+struct SynthDeleter
+{
+    void operator() (fluid_synth_t* s) const { delete_fluid_synth (s); }
+};
 using SettingsPtr = std::unique_ptr<fluid_settings_t, SettingsDeleter>;
 using SynthPtr = std::unique_ptr<fluid_synth_t, SynthDeleter>;
 
@@ -140,7 +146,8 @@ std::vector<Event> scheduleEvents (const Score& score, const RenderChain& chain)
     const std::array<double, 16> byChannel = channelOffsets (score, chain);
     for (const Control& c : score.controls)
         events.push_back ({ c.time + byChannel[std::size_t (c.channel & 15)], 1, c.channel, c.controller, c.value });
-    std::stable_sort (events.begin(), events.end(), [] (const Event& x, const Event& y)
+    std::stable_sort (events.begin(), events.end(),
+                      [] (const Event& x, const Event& y)
                       { return x.time != y.time ? x.time < y.time : x.order < y.order; });
     return events;
 }

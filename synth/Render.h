@@ -14,7 +14,10 @@ namespace ictus::synth
 {
 
 /** The default General MIDI soundfont (Debian's fluid-soundfont-gm). */
-inline const char* defaultSoundFont() { return "/usr/share/sounds/sf2/FluidR3_GM.sf2"; }
+inline const char* defaultSoundFont()
+{
+    return "/usr/share/sounds/sf2/FluidR3_GM.sf2";
+}
 
 /** The room and recording chain drawn for one clip (stored in truth.json so a reader knows what was done). */
 struct RenderChain
@@ -22,20 +25,20 @@ struct RenderChain
     double reverbRoom = 0.5, reverbDamp = 0.3, reverbWidth = 0.8, reverbLevel = 0.6;
     bool chorus = false;
     double lowShelfHz = 150, lowShelfDb = 0, peakHz = 1000, peakQ = 1, peakDb = 0, highShelfHz = 5000, highShelfDb = 0;
-    double lowpassHz = 0, highpassHz = 0;   ///< 0 = off
-    double noiseSnrDb = 0;                  ///< 0 = no background noise
+    double lowpassHz = 0, highpassHz = 0; ///< 0 = off
+    double noiseSnrDb = 0;                ///< 0 = no background noise
     double noisePink = 0.5, noiseBrown = 0.2;
-    double humDb = 0, humHz = 50;           ///< humDb 0 = no hum, else its level re the signal RMS (negative)
-    double peakDbfs = -1;                   ///< final peak level
-    double drive = 0;                       ///< soft-clip drive, 0 = clean
-    uint64_t noiseSeed = 0;                 ///< seeds the background noise
-    Room room;                              ///< the recording room, convolved after FluidSynth (its reverb is off then)
-    Mastering mastering;                    ///< compressor, limiter, loudness after the EQ and noise
-    double ensembleSpreadMs = 0;            ///< standard deviation of the channels' timing offsets (0 = all on time)
-    double noteJitterMs = 0;                ///< standard deviation of each note-on's and note-off's own deviation
-    uint64_t timingSeed = 0;                ///< seeds the offsets and the jitter
-    LossyCodec codec = LossyCodec::none;    ///< the lossy round trip the finished clip passes through last
-    int codecKbps = 0;                      ///< its bit rate
+    double humDb = 0, humHz = 50;        ///< humDb 0 = no hum, else its level re the signal RMS (negative)
+    double peakDbfs = -1;                ///< final peak level
+    double drive = 0;                    ///< soft-clip drive, 0 = clean
+    uint64_t noiseSeed = 0;              ///< seeds the background noise
+    Room room;                           ///< the recording room, convolved after FluidSynth (its reverb is off then)
+    Mastering mastering;                 ///< compressor, limiter, loudness after the EQ and noise
+    double ensembleSpreadMs = 0;         ///< standard deviation of the channels' timing offsets (0 = all on time)
+    double noteJitterMs = 0;             ///< standard deviation of each note-on's and note-off's own deviation
+    uint64_t timingSeed = 0;             ///< seeds the offsets and the jitter
+    LossyCodec codec = LossyCodec::none; ///< the lossy round trip the finished clip passes through last
+    int codecKbps = 0;                   ///< its bit rate
 
     /** True when FluidSynth's own reverb is on (only in clips without a room). */
     bool fluidReverb() const { return room.dry(); }

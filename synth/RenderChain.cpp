@@ -95,7 +95,8 @@ void setPeakLevel (StereoAudio& audio, const RenderChain& c)
     const double gain = std::pow (10.0, c.peakDbfs / 20.0) / peak;
     for (auto* ch : { &audio.left, &audio.right })
         for (float& v : *ch)
-            v = c.drive > 0 ? float (std::tanh (c.drive * v / peak) / std::tanh (c.drive) * peak * gain) : float (v * gain);
+            v = c.drive > 0 ? float (std::tanh (c.drive * v / peak) / std::tanh (c.drive) * peak * gain)
+                            : float (v * gain);
 }
 
 } // namespace
@@ -103,10 +104,13 @@ void setPeakLevel (StereoAudio& audio, const RenderChain& c)
 void applyRenderChain (StereoAudio& audio, const RenderChain& c)
 {
     const double rate = audio.sampleRate;
-    std::vector<Biquad> filters { shelf (c.lowShelfHz, c.lowShelfDb, rate, false), peaking (c.peakHz, c.peakQ, c.peakDb, rate),
+    std::vector<Biquad> filters { shelf (c.lowShelfHz, c.lowShelfDb, rate, false),
+                                  peaking (c.peakHz, c.peakQ, c.peakDb, rate),
                                   shelf (c.highShelfHz, c.highShelfDb, rate, true) };
-    if (c.lowpassHz > 0) filters.push_back (pass (c.lowpassHz, rate, false));
-    if (c.highpassHz > 0) filters.push_back (pass (c.highpassHz, rate, true));
+    if (c.lowpassHz > 0)
+        filters.push_back (pass (c.lowpassHz, rate, false));
+    if (c.highpassHz > 0)
+        filters.push_back (pass (c.highpassHz, rate, true));
     for (auto* ch : { &audio.left, &audio.right })
         for (const Biquad& f : filters)
             f.run (*ch);
@@ -132,28 +136,40 @@ void applyRenderChain (StereoAudio& audio, const RenderChain& c)
 
 void writeWav (const std::string& path, const StereoAudio& audio)
 {
-    writeFileAtomically (path, [&] (const std::string& temp)
-    {
-        FILE* f = std::fopen (temp.c_str(), "wb");
-        if (f == nullptr)
-            throw Error (temp, "cannot open for writing");
-        const uint32_t frames = uint32_t (audio.left.size()), bytes = frames * 4, rate = uint32_t (audio.sampleRate);
-        const uint32_t byteRate = rate * 4, chunk = 36 + bytes, fmtSize = 16;
-        const uint16_t pcm = 1, channels = 2, align = 4, bits = 16;
-        std::fwrite ("RIFF", 1, 4, f); std::fwrite (&chunk, 4, 1, f); std::fwrite ("WAVEfmt ", 1, 8, f);
-        std::fwrite (&fmtSize, 4, 1, f); std::fwrite (&pcm, 2, 1, f); std::fwrite (&channels, 2, 1, f);
-        std::fwrite (&rate, 4, 1, f); std::fwrite (&byteRate, 4, 1, f); std::fwrite (&align, 2, 1, f); std::fwrite (&bits, 2, 1, f);
-        std::fwrite ("data", 1, 4, f); std::fwrite (&bytes, 4, 1, f);
-        std::vector<int16_t> pcmData (std::size_t (frames) * 2);
-        for (std::size_t i = 0; i < frames; ++i)
-        {
-            pcmData[2 * i] = int16_t (std::lround (std::clamp (audio.left[i], -1.0f, 1.0f) * 32767.0f));
-            pcmData[2 * i + 1] = int16_t (std::lround (std::clamp (audio.right[i], -1.0f, 1.0f) * 32767.0f));
-        }
-        const bool ok = std::fwrite (pcmData.data(), 2, pcmData.size(), f) == pcmData.size();
-        if (std::fclose (f) != 0 || ! ok)
-            throw Error (temp, "cannot write the WAV data");
-    });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             FILE* f = std::fopen (temp.c_str(), "wb");
+                             if (f == nullptr)
+                                 throw Error (temp, "cannot open for writing");
+                             const uint32_t frames = uint32_t (audio.left.size()), bytes = frames * 4,
+                                            rate = uint32_t (audio.sampleRate);
+                             const uint32_t byteRate = rate * 4, chunk = 36 + bytes, fmtSize = 16;
+                             const uint16_t pcm = 1, channels = 2, align = 4, bits = 16;
+                             std::fwrite ("RIFF", 1, 4, f);
+                             std::fwrite (&chunk, 4, 1, f);
+                             std::fwrite ("WAVEfmt ", 1, 8, f);
+                             std::fwrite (&fmtSize, 4, 1, f);
+                             std::fwrite (&pcm, 2, 1, f);
+                             std::fwrite (&channels, 2, 1, f);
+                             std::fwrite (&rate, 4, 1, f);
+                             std::fwrite (&byteRate, 4, 1, f);
+                             std::fwrite (&align, 2, 1, f);
+                             std::fwrite (&bits, 2, 1, f);
+                             std::fwrite ("data", 1, 4, f);
+                             std::fwrite (&bytes, 4, 1, f);
+                             std::vector<int16_t> pcmData (std::size_t (frames) * 2);
+                             for (std::size_t i = 0; i < frames; ++i)
+                             {
+                                 pcmData[2 * i] =
+                                     int16_t (std::lround (std::clamp (audio.left[i], -1.0f, 1.0f) * 32767.0f));
+                                 pcmData[2 * i + 1] =
+                                     int16_t (std::lround (std::clamp (audio.right[i], -1.0f, 1.0f) * 32767.0f));
+                             }
+                             const bool ok = std::fwrite (pcmData.data(), 2, pcmData.size(), f) == pcmData.size();
+                             if (std::fclose (f) != 0 || ! ok)
+                                 throw Error (temp, "cannot write the WAV data");
+                         });
 }
 
 } // namespace ictus::synth

@@ -67,7 +67,8 @@ V HandPath::at (double time) const
         return path.front().pos;
     if (time >= path.back().time)
         return path.back().pos;
-    const auto next = std::upper_bound (path.begin(), path.end(), time, [] (double t, const Key& k) { return t < k.time; });
+    const auto next =
+        std::upper_bound (path.begin(), path.end(), time, [] (double t, const Key& k) { return t < k.time; });
     const Key& a = *(next - 1);
     const Key& b = *next;
     const double fraction = warp ((time - a.time) / (b.time - a.time), a.sharpness, a.click);
@@ -92,7 +93,8 @@ V patternPoint (int index, int beats)
     static const std::vector<V> two { { 0, 0.5 }, { -0.15, 0.32 } };
     static const std::vector<V> three { { 0, 0.5 }, { -0.5, 0.35 }, { -0.12, 0.25 } };
     static const std::vector<V> four { { 0, 0.5 }, { 0.38, 0.4 }, { -0.5, 0.38 }, { -0.12, 0.25 } };
-    static const std::vector<V> six { { 0, 0.5 }, { 0.12, 0.46 }, { 0.26, 0.42 }, { -0.5, 0.4 }, { -0.38, 0.34 }, { -0.12, 0.25 } };
+    static const std::vector<V> six { { 0, 0.5 },    { 0.12, 0.46 },  { 0.26, 0.42 },
+                                      { -0.5, 0.4 }, { -0.38, 0.34 }, { -0.12, 0.25 } };
     const auto& p = beats == 2 ? two : beats == 3 ? three : beats == 6 ? six : four;
     return p[std::size_t (std::clamp (index, 0, int (p.size()) - 1))];
 }
@@ -100,7 +102,8 @@ V patternPoint (int index, int beats)
 class RightHandBuilder
 {
 public:
-    RightHandBuilder (const Score& s, const ConductorStyle& st, const Body& b, Random& r) : score (s), style (st), body (b), rng (r)
+    RightHandBuilder (const Score& s, const ConductorStyle& st, const Body& b, Random& r)
+        : score (s), style (st), body (b), rng (r)
     {
         centre = body.rightShoulder + V { -0.02 + style.centreX, 0.165 + style.height };
     }
@@ -129,7 +132,10 @@ private:
     V centre;
     HandPath path;
 
-    bool isPrep (std::size_t i) const { return ! score.beats[i].sounding && i + 1 < score.beats.size() && score.beats[i + 1].entry; }
+    bool isPrep (std::size_t i) const
+    {
+        return ! score.beats[i].sounding && i + 1 < score.beats.size() && score.beats[i + 1].entry;
+    }
     bool conducted (std::size_t i) const { return score.beats[i].sounding || isPrep (i); }
 
     double sizeFor (const Beat& b) const { return style.size * (1.0 - style.dynamicRange * (1.0 - b.dynamic)); }

@@ -105,7 +105,10 @@ std::vector<float> earlyReflections (const Room& room, int rate, std::size_t len
     return early;
 }
 
-struct AvFree { void operator() (float* p) const { av_free (p); } };
+struct AvFree
+{
+    void operator() (float* p) const { av_free (p); }
+};
 using AvBuffer = std::unique_ptr<float, AvFree>;
 
 AvBuffer allocate (std::size_t floats)
@@ -148,8 +151,8 @@ struct Term
     overlap-add: the kernels cut into partitions of P samples (a power of two >= the longest kernel, at most 2^16:
     libavutil 5.1's real DFT is fast up to 2^18 points and falls back to a naive one above), blocks of P input samples,
     each block's spectrum kept for as many blocks as there are partitions, one inverse DFT of 2 P per output block. */
-std::vector<std::vector<float>> convolveTerms (const std::vector<const std::vector<float>*>& inputs, const std::vector<Term>& terms,
-                                               std::size_t outputs, std::size_t length)
+std::vector<std::vector<float>> convolveTerms (const std::vector<const std::vector<float>*>& inputs,
+                                               const std::vector<Term>& terms, std::size_t outputs, std::size_t length)
 {
     std::size_t m = 1, n = 0;
     for (const Term& t : terms)
@@ -173,7 +176,8 @@ std::vector<std::vector<float>> convolveTerms (const std::vector<const std::vect
         {
             std::fill (time.get(), time.get() + size, 0.0f);
             if (p * part < t.kernel->size())
-                std::copy (t.kernel->begin() + long (p * part), t.kernel->begin() + long (std::min (t.kernel->size(), (p + 1) * part)), time.get());
+                std::copy (t.kernel->begin() + long (p * part),
+                           t.kernel->begin() + long (std::min (t.kernel->size(), (p + 1) * part)), time.get());
             kernels.push_back (spectrum());
             forward (kernels.back().get(), time.get());
         }
@@ -236,7 +240,8 @@ RoomResponse roomResponse (const Room& room, int sampleRate)
     check (room.preDelayMs >= 0 && room.preDelayMs < 500, "room: the pre-delay must be in [0, 500) ms");
     const double longest = *std::max_element (room.rt60.begin(), room.rt60.end());
     const auto start = std::size_t (std::lround (room.preDelayMs / 1000.0 * sampleRate));
-    const auto length = std::max (start + 2, std::size_t (std::ceil ((room.preDelayMs / 1000.0 + 1.5 * longest) * sampleRate)));
+    const auto length =
+        std::max (start + 2, std::size_t (std::ceil ((room.preDelayMs / 1000.0 + 1.5 * longest) * sampleRate)));
 
     Random rng (room.seed);
     std::array<std::vector<float>, 2> early, tail;
@@ -252,7 +257,8 @@ RoomResponse roomResponse (const Room& room, int sampleRate)
     // The reverberant energy against the direct sound's (1): a share for the reflections, less in longer rooms.
     const double reverberant = std::pow (10.0, -room.drrDb / 10.0), share = 1.0 / (1.0 + 2.0 * room.rt60[1]);
     const double earlyGain = earlyEnergy > 0 ? std::sqrt (share * reverberant / earlyEnergy) : 0.0;
-    const double tailGain = std::sqrt ((earlyEnergy > 0 ? 1.0 - share : 1.0) * reverberant / std::max (tailEnergy, 1e-30));
+    const double tailGain =
+        std::sqrt ((earlyEnergy > 0 ? 1.0 - share : 1.0) * reverberant / std::max (tailEnergy, 1e-30));
     for (std::size_t c = 0; c < 2; ++c)
     {
         r.own[c].resize (length);
@@ -273,8 +279,9 @@ void applyRoom (std::vector<float>& left, std::vector<float>& right, const Room&
         return;
     check (left.size() == right.size(), "room: the channels differ in length");
     const RoomResponse r = roomResponse (room, sampleRate);
-    auto out = convolveTerms ({ &left, &right }, { { 0, 0, &r.own[0] }, { 1, 0, &r.cross[0] }, { 1, 1, &r.own[1] }, { 0, 1, &r.cross[1] } },
-                              2, left.size());
+    auto out = convolveTerms (
+        { &left, &right }, { { 0, 0, &r.own[0] }, { 1, 0, &r.cross[0] }, { 1, 1, &r.own[1] }, { 0, 1, &r.cross[1] } },
+        2, left.size());
     left = std::move (out[0]);
     right = std::move (out[1]);
 }

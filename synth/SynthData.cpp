@@ -39,7 +39,8 @@ uint64_t clipSeed (uint64_t seed, const std::string& split, int index)
 
 const std::vector<std::string>& knownSoundFonts()
 {
-    static const std::vector<std::string> paths { "/usr/share/sounds/sf2/FluidR3_GM.sf2", "/usr/share/sounds/sf2/TimGM6mb.sf2",
+    static const std::vector<std::string> paths { "/usr/share/sounds/sf2/FluidR3_GM.sf2",
+                                                  "/usr/share/sounds/sf2/TimGM6mb.sf2",
                                                   "/usr/share/sounds/sf3/MuseScore_General_Full.sf3" };
     return paths;
 }
@@ -104,7 +105,8 @@ void checkOptions (const SynthOptions& o)
     check (! o.soundFonts.empty(), "synth-data: no soundfont (apt install fluid-soundfont-gm, or pass --soundfont)");
     for (const std::string& path : o.soundFonts)
         if (! std::filesystem::exists (path))
-            throw Error (path, "soundfont not found", "a General MIDI .sf2 or .sf3 (apt install fluid-soundfont-gm)", "no such file");
+            throw Error (path, "soundfont not found", "a General MIDI .sf2 or .sf3 (apt install fluid-soundfont-gm)",
+                         "no such file");
 }
 
 std::vector<Job> listJobs (const std::array<int, 3>& counts)
@@ -119,8 +121,9 @@ std::vector<Job> listJobs (const std::array<int, 3>& counts)
 
 void writeManifest (const SynthOptions& o, const std::array<int, 3>& counts)
 {
-    const nlohmann::json manifest { { "generator", "ictus synth" }, { "seed", o.seed }, { "hours", o.hours },
-                                    { "train", counts[0] }, { "val", counts[1] }, { "test", counts[2] },
+    const nlohmann::json manifest { { "generator", "ictus synth" }, { "seed", o.seed },
+                                    { "hours", o.hours },           { "train", counts[0] },
+                                    { "val", counts[1] },           { "test", counts[2] },
                                     { "renderRate", o.renderRate }, { "soundFonts", o.soundFonts } };
     writeTextAtomically (o.outDir + "/synth.json", manifest.dump (1) + "\n");
 }
@@ -148,7 +151,8 @@ SynthSummary generateDataset (const SynthOptions& options)
             {
                 const Job& job = jobs[i];
                 const std::string name = job.split + "/" + std::to_string (job.index);
-                const SynthClip clip = generateClip (clipSeed (options.seed, job.split, job.index), 60.0, options.renderRate, options.soundFonts);
+                const SynthClip clip = generateClip (clipSeed (options.seed, job.split, job.index), 60.0,
+                                                     options.renderRate, options.soundFonts);
                 writeClip (clip, options.outDir + "/" + name, options.keepAudio);
                 std::lock_guard<std::mutex> lock (mutex);
                 const double elapsed = std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count();
@@ -171,7 +175,8 @@ SynthSummary generateDataset (const SynthOptions& options)
         t.join();
     if (error)
         std::rethrow_exception (error);
-    return { counts[0], counts[1], counts[2], std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count() };
+    return { counts[0], counts[1], counts[2],
+             std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count() };
 }
 
 } // namespace ictus::synth

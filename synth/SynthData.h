@@ -18,9 +18,9 @@ namespace ictus::synth
 /** Progress of generateDataset, reported after each finished folder. */
 struct SynthProgress
 {
-    int done = 0;             ///< folders finished so far
-    int total = 0;            ///< folders to write
-    std::string folder;       ///< the folder just finished, e.g. "train/12"
+    int done = 0;       ///< folders finished so far
+    int total = 0;      ///< folders to write
+    std::string folder; ///< the folder just finished, e.g. "train/12"
     double elapsedSeconds = 0;
 };
 
@@ -38,13 +38,13 @@ const std::string& chooseSoundFont (uint64_t seed, const std::vector<std::string
 /** What `ictus synth-data` asks for. */
 struct SynthOptions
 {
-    std::string outDir;                        ///< dataset root; train/ val/ test/ are created inside
-    double hours = 1.0;                        ///< total length; one folder per minute, split 90/5/5 like ConductorMotion100
-    uint64_t seed = 0;                         ///< the whole dataset is a function of this seed (not of threads)
-    int threads = 0;                           ///< worker threads; 0 = all cores
-    bool keepAudio = false;                    ///< also write audio.wav (the rendered stereo mix) per folder
+    std::string outDir;     ///< dataset root; train/ val/ test/ are created inside
+    double hours = 1.0;     ///< total length; one folder per minute, split 90/5/5 like ConductorMotion100
+    uint64_t seed = 0;      ///< the whole dataset is a function of this seed (not of threads)
+    int threads = 0;        ///< worker threads; 0 = all cores
+    bool keepAudio = false; ///< also write audio.wav (the rendered stereo mix) per folder
     std::vector<std::string> soundFonts = defaultSoundFonts(); ///< General MIDI .sf2/.sf3; one drawn per clip
-    int renderRate = 44100;                    ///< FluidSynth's rate; the mel path resamples to 22050 Hz as for real audio
+    int renderRate = 44100; ///< FluidSynth's rate; the mel path resamples to 22050 Hz as for real audio
     std::function<void (const SynthProgress&)> progress; ///< optional; called from worker threads, one at a time
 };
 
@@ -52,7 +52,7 @@ struct SynthOptions
 struct SynthSummary
 {
     int train = 0, val = 0, test = 0;
-    double seconds = 0;       ///< wall time
+    double seconds = 0; ///< wall time
 };
 
 /** Everything generated for one 60-s folder. */
@@ -61,10 +61,10 @@ struct SynthClip
     Score score;
     RenderChain chain;
     ConductorStyle style;
-    std::string soundFont;    ///< the soundfont it was rendered with
+    std::string soundFont; ///< the soundfont it was rendered with
     StereoAudio audio;
-    MelFrames mel;            ///< (5400, 128) from the audio pipeline of engine/audio
-    Motion motion;            ///< (1800, 13, 2)
+    MelFrames mel; ///< (5400, 128) from the audio pipeline of engine/audio
+    Motion motion; ///< (1800, 13, 2)
 };
 
 /** Folder counts for a number of hours: {train, val, test}, 60 folders per hour, 5 % each for val and test. */

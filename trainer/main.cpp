@@ -13,7 +13,9 @@ int main (int argc, char** argv)
     app.require_subcommand (1);
     app.fallthrough(); // --verbose may come after the command
     bool verbose = false;
-    app.add_flag ("--verbose", verbose, "Every message of FFmpeg's decoders and encoders, warnings too (default: each kind of error once, with a count)");
+    app.add_flag ("--verbose", verbose,
+                  "Every message of FFmpeg's decoders and encoders, warnings too (default: each kind of error once, "
+                  "with a count)");
     ictus::cli::installFfmpegLog (&verbose);
     ictus::cli::addGenerateCommand (app);
     ictus::cli::addBeatsCommand (app);

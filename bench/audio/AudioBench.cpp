@@ -23,13 +23,25 @@ constexpr int seconds = 60;
 /** Writes 60 s of 16-bit stereo: two detuned harmonic tones with a beat and some noise. */
 std::string writeTestWav()
 {
-    const auto path = (std::filesystem::temp_directory_path() / ("ictus-bench-audio-" + std::to_string (::getpid()) + ".wav")).string();
+    const auto path =
+        (std::filesystem::temp_directory_path() / ("ictus-bench-audio-" + std::to_string (::getpid()) + ".wav"))
+            .string();
     std::ofstream f (path, std::ios::binary);
     const auto u32 = [&f] (uint32_t v) { f.write (reinterpret_cast<const char*> (&v), 4); };
     const auto u16 = [&f] (uint16_t v) { f.write (reinterpret_cast<const char*> (&v), 2); };
     const uint32_t frames = rate * seconds, dataBytes = frames * 4;
-    f.write ("RIFF", 4); u32 (36 + dataBytes); f.write ("WAVEfmt ", 8); u32 (16);
-    u16 (1); u16 (2); u32 (rate); u32 (rate * 4); u16 (4); u16 (16); f.write ("data", 4); u32 (dataBytes);
+    f.write ("RIFF", 4);
+    u32 (36 + dataBytes);
+    f.write ("WAVEfmt ", 8);
+    u32 (16);
+    u16 (1);
+    u16 (2);
+    u32 (rate);
+    u32 (rate * 4);
+    u16 (4);
+    u16 (16);
+    f.write ("data", 4);
+    u32 (dataBytes);
     uint32_t seed = 1;
     for (uint32_t i = 0; i < frames; ++i)
     {
@@ -39,7 +51,8 @@ std::string writeTestWav()
         const double kick = 0.5 * std::sin (2 * M_PI * 60 * beat) * std::exp (-beat * 30);
         const double l = 0.2 * std::sin (2 * M_PI * 220 * t) + 0.1 * std::sin (2 * M_PI * 660 * t) + kick + noise;
         const double r = 0.2 * std::sin (2 * M_PI * 277 * t) + 0.1 * std::sin (2 * M_PI * 1108 * t) + kick - noise;
-        u16 (uint16_t (int16_t (std::lround (l * 32767)))); u16 (uint16_t (int16_t (std::lround (r * 32767))));
+        u16 (uint16_t (int16_t (std::lround (l * 32767))));
+        u16 (uint16_t (int16_t (std::lround (r * 32767))));
     }
     return path;
 }
@@ -102,7 +115,8 @@ BENCHMARK (streamingMel512)->Unit (benchmark::kMillisecond)->UseRealTime();
 
 int main (int argc, char** argv)
 {
-    std::printf ("threads in use: %d; input: %d s of %d Hz 16-bit stereo WAV\n", ictus::setThreadCount (0), seconds, rate);
+    std::printf ("threads in use: %d; input: %d s of %d Hz 16-bit stereo WAV\n", ictus::setThreadCount (0), seconds,
+                 rate);
     testWav();
     benchmark::Initialize (&argc, argv);
     benchmark::RunSpecifiedBenchmarks();

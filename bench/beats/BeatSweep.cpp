@@ -59,8 +59,12 @@ void writeActivations (const std::string& modelPath, const fs::path& root)
 BeatDecoderOptions decoderOptions (int argc, char** argv, int first)
 {
     BeatDecoderOptions o;
-    std::map<std::string, double*> fields { { "tempoChange", &o.tempoChange }, { "beatShare", &o.beatShare }, { "minBpm", &o.minBpm },
-                                            { "maxBpm", &o.maxBpm }, { "preferredBpm", &o.preferredBpm }, { "preferredOctaves", &o.preferredOctaves } };
+    std::map<std::string, double*> fields { { "tempoChange", &o.tempoChange },
+                                            { "beatShare", &o.beatShare },
+                                            { "minBpm", &o.minBpm },
+                                            { "maxBpm", &o.maxBpm },
+                                            { "preferredBpm", &o.preferredBpm },
+                                            { "preferredOctaves", &o.preferredOctaves } };
     for (int i = first; i < argc; ++i)
     {
         const std::string arg = argv[i];
@@ -93,7 +97,8 @@ void decode (const fs::path& root, const std::string& subdir, const BeatDecoderO
             for (std::size_t i = 0; i + 1 < values.size(); i += 2)
                 beat.push_back (values[i]), downbeat.push_back (values[i + 1]);
             const auto grid = decodeBars (decodeBeats (beat, options), downbeat);
-            std::ofstream (track.path() / subdir / (file.path().stem().string() + ".beats.txt")) << formatBeatList (grid);
+            std::ofstream (track.path() / subdir / (file.path().stem().string() + ".beats.txt"))
+                << formatBeatList (grid);
         }
     }
 }
@@ -113,7 +118,8 @@ int main (int argc, char** argv)
             decode (argv[2], argv[3], decoderOptions (argc, argv, 4));
         else
         {
-            std::fprintf (stderr, "usage: beat_sweep activations MODEL ROOT | beat_sweep decode ROOT SUBDIR [KEY=VALUE ...]\n");
+            std::fprintf (stderr,
+                          "usage: beat_sweep activations MODEL ROOT | beat_sweep decode ROOT SUBDIR [KEY=VALUE ...]\n");
             return 2;
         }
         return 0;

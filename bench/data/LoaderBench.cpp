@@ -139,8 +139,8 @@ void report (benchmark::State& state, BatchLoader& loader)
 {
     const auto stats = loader.waitStats();
     state.counters["batches_per_s"] = benchmark::Counter (double (state.iterations()), benchmark::Counter::kIsRate);
-    state.counters["MB_per_s"] = benchmark::Counter (double (state.iterations()) * 32 * (2700 * 128 + 900 * 26) * 4 / 1e6,
-                                                     benchmark::Counter::kIsRate);
+    state.counters["MB_per_s"] = benchmark::Counter (
+        double (state.iterations()) * 32 * (2700 * 128 + 900 * 26) * 4 / 1e6, benchmark::Counter::kIsRate);
     state.counters["data_wait_fraction"] = stats.waitFraction();
     state.counters["wait_ms_per_batch"] = stats.batches ? 1e3 * stats.waitSeconds / double (stats.batches) : 0.0;
 }
@@ -205,7 +205,15 @@ void BM_LoaderWithTrainingStep (benchmark::State& state)
 
 BENCHMARK (BM_LoaderThroughput)->Arg (2)->Arg (1)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
 BENCHMARK (BM_LoaderThroughputMemoryMap)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (3.0);
-BENCHMARK (BM_LoaderWithTrainingStep)->Args ({ 2, 100, 1 })->Args ({ 2, 300, 1 })->Args ({ 2, 1000, 1 })->Args ({ 2, 100, 0 })->Args ({ 2, 300, 0 })->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (12);
+BENCHMARK (BM_LoaderWithTrainingStep)
+    ->Args ({ 2, 100, 1 })
+    ->Args ({ 2, 300, 1 })
+    ->Args ({ 2, 1000, 1 })
+    ->Args ({ 2, 100, 0 })
+    ->Args ({ 2, 300, 0 })
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations (12);
 // Last: it leaves the files out of the page cache.
 BENCHMARK (BM_LoaderColdCache)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->Iterations (20);
 

@@ -24,8 +24,8 @@ Motion wanderingMotion (int frames)
             for (int c = 0; c < layout::coords; ++c)
             {
                 const float rest = c == 0 ? 0.5f + 0.03f * float (j % 5 - 2) : 0.75f - 0.04f * float (j);
-                m.xy[(std::size_t (f) * layout::joints + std::size_t (j)) * 2 + std::size_t (c)]
-                    = rest + 0.02f * std::sin (0.1f * float (f) + float (j + c)) + noise (rng);
+                m.xy[(std::size_t (f) * layout::joints + std::size_t (j)) * 2 + std::size_t (c)] =
+                    rest + 0.02f * std::sin (0.1f * float (f) + float (j + c)) + noise (rng);
             }
     return m;
 }
@@ -37,9 +37,9 @@ void BM_PresentMotion (benchmark::State& state)
     for (auto _ : state)
         benchmark::DoNotOptimize (presentMotion (motion, Presentation {}));
     state.counters["frames"] = motion.frames;
-    state.counters["time_per_frame"] = benchmark::Counter (double (motion.frames),
-                                                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert,
-                                                         benchmark::Counter::kIs1000);
+    state.counters["time_per_frame"] = benchmark::Counter (
+        double (motion.frames), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert,
+        benchmark::Counter::kIs1000);
 }
 } // namespace
 

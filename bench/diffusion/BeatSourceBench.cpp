@@ -20,7 +20,8 @@ MelFrames clickMel (int minutes)
     m.values.resize (std::size_t (m.frames) * 128);
     for (int f = 0; f < m.frames; ++f)
         for (int b = 0; b < 128; ++b)
-            m.values[std::size_t (f) * 128 + std::size_t (b)] = (f % 45 == 0 ? 0.9f : 0.2f) + 0.05f * std::sin (0.1f * f + b);
+            m.values[std::size_t (f) * 128 + std::size_t (b)] =
+                (f % 45 == 0 ? 0.9f : 0.2f) + 0.05f * std::sin (0.1f * f + b);
     return m;
 }
 
@@ -47,8 +48,15 @@ void BM_PieceBeats (benchmark::State& state)
         benchmark::DoNotOptimize (model->pieceFeatures (mel));
     state.SetLabel (state.range (0) == 1 ? "beat network + Viterbi" : "librosa tracker");
 }
-BENCHMARK (BM_PieceBeats)->ArgNames ({ "network", "minutes" })->Args ({ 0, 1 })->Args ({ 1, 1 })->Args ({ 0, 10 })->Args ({ 1, 10 })
-    ->Args ({ 1, 60 })->Unit (benchmark::kMillisecond)->Iterations (1);
+BENCHMARK (BM_PieceBeats)
+    ->ArgNames ({ "network", "minutes" })
+    ->Args ({ 0, 1 })
+    ->Args ({ 1, 1 })
+    ->Args ({ 0, 10 })
+    ->Args ({ 1, 10 })
+    ->Args ({ 1, 60 })
+    ->Unit (benchmark::kMillisecond)
+    ->Iterations (1);
 } // namespace
 
 BENCHMARK_MAIN();

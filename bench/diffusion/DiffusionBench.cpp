@@ -53,13 +53,14 @@ void denoiserCall (benchmark::State& state)
     auto x = torch::randn ({ 1, T, 26 });
     auto t = torch::tensor ({ int64_t (500) });
     const bool bfloat16 = m->denoiser->useBfloat16Stylization (state.range (1) != 0);
-    ScopedBlasThreading blasFirst; // as the sampler runs it
+    ScopedBlasThreading blasFirst;     // as the sampler runs it
     m->denoiser->forward (x, t, cond); // warm-up: fused weights, allocator
     for (auto _ : state)
         benchmark::DoNotOptimize (m->denoiser->forward (x, t, cond));
     const double flops = denoiserFlops (m->config.denoiser, T);
     state.counters["GFLOP"] = flops / 1e9;
-    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000); // per wall second (UseRealTime)
+    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate,
+                                                    benchmark::Counter::kIs1000); // per wall second (UseRealTime)
     state.counters["intra_op"] = torch::get_num_threads(); // libtorch's pool; OpenBLAS keeps its own threads
     state.counters["bf16"] = bfloat16; // the stylization products in bfloat16 (granted on native-bfloat16 CPUs only)
     m->denoiser->useBfloat16Stylization (false);
@@ -100,14 +101,16 @@ void generate60s (benchmark::State& state)
 }
 
 /** The stylization GEMMs alone: per layer, silu(emb) (T, 512) x that layer's fused emb weights (512, 3 x 2 D), the
-    largest matrix products of a conditional call, as the BLAS runs them (what the rest of the call is measured against). */
+    largest matrix products of a conditional call, as the BLAS runs them (what the rest of the call is measured
+   against). */
 void stylizationGemm (benchmark::State& state)
 {
     setThreadCount();
     const auto& c = paperModel()->config.denoiser;
     const int64_t T = state.range (0), width = 3 * 2 * c.latent;
     const auto type = state.range (1) != 0 && nativeBfloat16() ? torch::kBFloat16 : torch::kFloat32;
-    auto act = torch::randn ({ T, c.timeEmbed() }), weight = torch::randn ({ c.timeEmbed(), width }).to (type), bias = torch::randn ({ width }).to (type);
+    auto act = torch::randn ({ T, c.timeEmbed() }), weight = torch::randn ({ c.timeEmbed(), width }).to (type),
+         bias = torch::randn ({ width }).to (type);
     ScopedBlasThreading blasFirst;
     for (auto _ : state)
     {
@@ -118,7 +121,8 @@ void stylizationGemm (benchmark::State& state)
     state.counters["bf16"] = type == torch::kBFloat16;
     const double flops = 2.0 * double (T) * c.timeEmbed() * double (width) * c.layers;
     state.counters["GFLOP"] = flops / 1e9;
-    state.counters["GFLOP/s"] = benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+    state.counters["GFLOP/s"] =
+        benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 
 void musicEncoder60s (benchmark::State& state)
@@ -131,9 +135,26 @@ void musicEncoder60s (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (denoiserCall)->Args ({ 1800, 0 })->Args ({ 1800, 1 })->Args ({ 900, 0 })->Unit (benchmark::kMillisecond)->MinTime (3.0)->UseRealTime();
-BENCHMARK (stylizationGemm)->Args ({ 1800, 0 })->Args ({ 1800, 1 })->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
+BENCHMARK (denoiserCall)
+    ->Args ({ 1800, 0 })
+    ->Args ({ 1800, 1 })
+    ->Args ({ 900, 0 })
+    ->Unit (benchmark::kMillisecond)
+    ->MinTime (3.0)
+    ->UseRealTime();
+BENCHMARK (stylizationGemm)
+    ->Args ({ 1800, 0 })
+    ->Args ({ 1800, 1 })
+    ->Unit (benchmark::kMillisecond)
+    ->MinTime (2.0)
+    ->UseRealTime();
 BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3)->UseRealTime();
-BENCHMARK (generate60s)->Args ({ 900, 0 })->Args ({ 1800, 0 })->Args ({ 1800, 1 })->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
+BENCHMARK (generate60s)
+    ->Args ({ 900, 0 })
+    ->Args ({ 1800, 0 })
+    ->Args ({ 1800, 1 })
+    ->Unit (benchmark::kSecond)
+    ->Iterations (1)
+    ->UseRealTime();
 BENCHMARK_MAIN();

@@ -15,7 +15,8 @@ namespace
 std::vector<torch::Tensor> gradientsOf (int64_t parameters)
 {
     std::vector<torch::Tensor> params;
-    for (int64_t left = parameters; left > 0; left -= 65536) // tensors of 64 K values, as a transformer's are (more or less)
+    for (int64_t left = parameters; left > 0;
+         left -= 65536) // tensors of 64 K values, as a transformer's are (more or less)
     {
         params.push_back (torch::zeros ({ std::min<int64_t> (left, 65536) }, torch::requires_grad()));
         params.back().mutable_grad() = torch::randn ({ params.back().numel() });
@@ -27,7 +28,8 @@ void averageOnTwoRanks (benchmark::State& state)
 {
     const int64_t parameters = state.range (0);
     const int port = freePort();
-    auto world = [port] (int rank) {
+    auto world = [port] (int rank)
+    {
         WorldOptions o;
         o.rank = rank;
         o.size = 2;
@@ -51,6 +53,11 @@ void averageOnTwoRanks (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (averageOnTwoRanks)->Arg (1000000)->Arg (5880000)->Arg (20000000)->Unit (benchmark::kMillisecond)->UseRealTime();
+BENCHMARK (averageOnTwoRanks)
+    ->Arg (1000000)
+    ->Arg (5880000)
+    ->Arg (20000000)
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -29,7 +29,8 @@ double processCpuSeconds()
 {
     rusage usage {};
     ::getrusage (RUSAGE_SELF, &usage);
-    return double (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+    return double (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec)
+           + 1e-6 * double (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
 const char* presets[] = { "superfast", "veryfast", "ultrafast" }; // the default first
@@ -54,7 +55,8 @@ void Mp4SixtySeconds720pWithAudio (benchmark::State& state)
     const std::string path = tempFile ("60s.mp4");
     const double cpuBefore = processCpuSeconds();
     for (auto _ : state)
-        exportVideo (path, motion, withAudio ? VideoAudio { music.data(), music.size() / 2, 2, 44100 } : VideoAudio {}, options);
+        exportVideo (path, motion, withAudio ? VideoAudio { music.data(), music.size() / 2, 2, 44100 } : VideoAudio {},
+                     options);
     state.counters["cpu_s"] = processCpuSeconds() - cpuBefore;
     state.counters["realtime_x"] = benchmark::Counter (60.0 * double (state.iterations()), benchmark::Counter::kIsRate);
     state.counters["MB"] = megabytes (path);
@@ -100,7 +102,14 @@ void PaintFrame (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (Mp4SixtySeconds720pWithAudio)->Args ({ 0, 1 })->Args ({ 1, 1 })->Args ({ 2, 1 })->Args ({ 0, 0 })->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
+BENCHMARK (Mp4SixtySeconds720pWithAudio)
+    ->Args ({ 0, 1 })
+    ->Args ({ 1, 1 })
+    ->Args ({ 2, 1 })
+    ->Args ({ 0, 0 })
+    ->Unit (benchmark::kSecond)
+    ->Iterations (1)
+    ->UseRealTime();
 BENCHMARK (GltfOneHour)->Arg (1)->Arg (0)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (CsvOneHour)->Unit (benchmark::kSecond)->Iterations (1)->UseRealTime();
 BENCHMARK (PaintFrame)->Args ({ 1280, 720 })->Args ({ 600, 600 })->Unit (benchmark::kMillisecond);

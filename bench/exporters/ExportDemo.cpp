@@ -39,7 +39,8 @@ int main (int argc, char** argv)
     try
     {
         const std::string out = argv[1];
-        const Motion motion = argc > 2 && std::string (argv[2]) != "-" ? loadMotion (argv[2]) : test::conductingMotion (300);
+        const Motion motion =
+            argc > 2 && std::string (argv[2]) != "-" ? loadMotion (argv[2]) : test::conductingMotion (300);
         GltfOptions gltf;
         gltf.modelId = "demo";
         gltf.sourceAudio = argc > 3 ? argv[3] : "";

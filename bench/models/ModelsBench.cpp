@@ -19,8 +19,10 @@ void musicEncoder60s (benchmark::State& state)
     const auto mel = torch::rand ({ 1, 5400, 128 });
     for (auto _ : state)
         benchmark::DoNotOptimize (encoder->forward (mel));
-    state.counters["mel_frames_per_s"] = benchmark::Counter (5400.0 * double (state.iterations()), benchmark::Counter::kIsRate);
-    state.counters["realtime_factor"] = benchmark::Counter (60.0 * double (state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["mel_frames_per_s"] =
+        benchmark::Counter (5400.0 * double (state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["realtime_factor"] =
+        benchmark::Counter (60.0 * double (state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void motionEncoder1800 (benchmark::State& state)
@@ -33,7 +35,8 @@ void motionEncoder1800 (benchmark::State& state)
     const auto motion = torch::rand ({ 1, 1800, 13, 2 });
     for (auto _ : state)
         benchmark::DoNotOptimize (encoder->forward (motion));
-    state.counters["motion_frames_per_s"] = benchmark::Counter (1800.0 * double (state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["motion_frames_per_s"] =
+        benchmark::Counter (1800.0 * double (state.iterations()), benchmark::Counter::kIsRate);
 }
 } // namespace
 

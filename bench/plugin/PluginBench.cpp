@@ -78,7 +78,9 @@ static ViewFrame someFrame()
     auto m = std::make_shared<Motion>();
     ProceduralGenerator g;
     std::atomic<bool> cancel { false };
-    AudioSpan audio { 30 * 735, [] (std::int64_t, std::int64_t n) { return std::vector<float> (size_t (n), 0.1f); }, {} };
+    AudioSpan audio { 30 * 735,
+                      [] (std::int64_t, std::int64_t n) { return std::vector<float> (size_t (n), 0.1f); },
+                      {} };
     *m = g.extend ({}, audio, 60, {}, {}, cancel);
     f.motion = m;
     f.frame = 45.5;
@@ -89,7 +91,8 @@ static ViewFrame someFrame()
 
 static void BM_PaintFigure (benchmark::State& state)
 {
-    juce::Image image (juce::Image::ARGB, int (state.range (0)), int (state.range (1)), true, juce::SoftwareImageType());
+    juce::Image image (juce::Image::ARGB, int (state.range (0)), int (state.range (1)), true,
+                       juce::SoftwareImageType());
     const auto frame = someFrame();
     for (auto _ : state)
         ConductorView::renderFigure (image, frame);
@@ -143,8 +146,9 @@ static void BM_CaptureToMotion (benchmark::State& state)
         std::vector<double> capturedAt;
         juce::int64 position = 0;
         int nextSecond = 1;
-        while (position < 44100 * 10 || (! capturedAt.empty() && p->worker().motion()->frames < 300
-                                         && juce::Time::getMillisecondCounterHiRes() - start < 120000))
+        while (position < 44100 * 10
+               || (! capturedAt.empty() && p->worker().motion()->frames < 300
+                   && juce::Time::getMillisecondCounterHiRes() - start < 120000))
         {
             const double now = juce::Time::getMillisecondCounterHiRes();
             if (position < 44100 * 10 && now - start >= double (position) / 44.1)

@@ -68,7 +68,8 @@ void save (cairo_surface_t* surface, const std::string& path)
 void drawFrames (const Motion& m, const std::vector<int>& frames, const std::string& pngPath)
 {
     const double size = 400;
-    cairo_surface_t* surface = cairo_image_surface_create (CAIRO_FORMAT_RGB24, int (size * double (frames.size())), int (size));
+    cairo_surface_t* surface =
+        cairo_image_surface_create (CAIRO_FORMAT_RGB24, int (size * double (frames.size())), int (size));
     cairo_t* cr = cairo_create (surface);
     cairo_set_source_rgb (cr, 1, 1, 1);
     cairo_paint (cr);
@@ -100,7 +101,10 @@ void drawTrajectory (const Motion& m, const std::vector<double>& trueBeats, cons
     auto py = [&] (double y) { return 40 + (y - 0.2) / 0.7 * pathSize; };
     for (int w : skeleton::wrists)
     {
-        if (w == skeleton::rightWrist) cairo_set_source_rgb (cr, 0.85, 0.1, 0.1); else cairo_set_source_rgb (cr, 0.1, 0.3, 0.9);
+        if (w == skeleton::rightWrist)
+            cairo_set_source_rgb (cr, 0.85, 0.1, 0.1);
+        else
+            cairo_set_source_rgb (cr, 0.1, 0.3, 0.9);
         cairo_set_line_width (cr, 1.5);
         for (int f = f0; f < f1; ++f)
             (f == f0 ? cairo_move_to : cairo_line_to) (cr, px (m.x (f, w)), py (m.y (f, w)));
@@ -142,7 +146,8 @@ void drawTrajectory (const Motion& m, const std::vector<double>& trueBeats, cons
             cairo_fill (cr);
         }
     label (cr, x0, 24, title);
-    label (cr, x0, 44, "summed joint speed (black), true beats (grey lines), motion beats = speed minima, order 10 (red)", 12);
+    label (cr, x0, 44,
+           "summed joint speed (black), true beats (grey lines), motion beats = speed minima, order 10 (red)", 12);
     char text[64];
     std::snprintf (text, sizeof text, "%.0f s", from);
     label (cr, x0, y1 + 20, text, 12);
@@ -152,9 +157,11 @@ void drawTrajectory (const Motion& m, const std::vector<double>& trueBeats, cons
     save (surface, pngPath);
 }
 
-void drawMel (const MelFrames& mel, const std::vector<double>& trueBeats, double from, double to, const std::string& pngPath)
+void drawMel (const MelFrames& mel, const std::vector<double>& trueBeats, double from, double to,
+              const std::string& pngPath)
 {
-    const int f0 = int (from * layout::melFps), f1 = std::min (mel.frames, int (to * layout::melFps)), w = f1 - f0, h = layout::melBins * 2;
+    const int f0 = int (from * layout::melFps), f1 = std::min (mel.frames, int (to * layout::melFps)), w = f1 - f0,
+              h = layout::melBins * 2;
     cairo_surface_t* surface = cairo_image_surface_create (CAIRO_FORMAT_RGB24, w, h + 20);
     unsigned char* data = cairo_image_surface_get_data (surface);
     const int stride = cairo_image_surface_get_stride (surface);

@@ -16,6 +16,7 @@ void drawTrajectory (const Motion& motion, const std::vector<double>& trueBeats,
                      double from, double to, const std::string& title, const std::string& pngPath);
 
 /** Draws [from, to) seconds of a 90 Hz mel (row 0 = highest band at the top) with the true beats marked. */
-void drawMel (const MelFrames& mel, const std::vector<double>& trueBeats, double from, double to, const std::string& pngPath);
+void drawMel (const MelFrames& mel, const std::vector<double>& trueBeats, double from, double to,
+              const std::string& pngPath);
 
 } // namespace ictus::synth

@@ -36,7 +36,10 @@ double percentile (std::vector<double> v, double p)
     return v.empty() ? 0.0 : v[std::min (v.size() - 1, std::size_t (p * double (v.size())))];
 }
 
-double mean (const std::vector<double>& v) { return std::accumulate (v.begin(), v.end(), 0.0) / double (std::max<std::size_t> (1, v.size())); }
+double mean (const std::vector<double>& v)
+{
+    return std::accumulate (v.begin(), v.end(), 0.0) / double (std::max<std::size_t> (1, v.size()));
+}
 
 /** Relative deviations |len / mean - 1| of every drawn limb in every frame. */
 std::vector<double> boneDeviations (const Motion& m)
@@ -108,7 +111,8 @@ void pictures (const std::string& dir)
     drawFrames (m, frames, dir + "/frames.png");
     char title[160];
     const auto bc = beatAlignment (beats, motionBeats (m).seconds, 0.1);
-    std::snprintf (title, sizeof title, "dataset seed %llu train/0, %s, BC(true beats) = %.2f", (unsigned long long) k, clip.score.key.c_str(), bc.score);
+    std::snprintf (title, sizeof title, "dataset seed %llu train/0, %s, BC(true beats) = %.2f", (unsigned long long) k,
+                   clip.score.key.c_str(), bc.score);
     drawTrajectory (m, beats, motionBeats (m).seconds, at - 4, at + 4, title, dir + "/trajectory.png");
     drawMel (clip.mel, beats, at - 4, at + 4, dir + "/mel.png");
     std::printf ("pictures: dataset seed %llu train/0 around %.1f s\n", (unsigned long long) k, at);
@@ -120,13 +124,15 @@ void pictures (const std::string& dir)
         const auto b = trueBeats (sc);
         const double start = b.empty() ? 0.0 : std::floor (b[b.size() / 2]);
         std::snprintf (title, sizeof title, "dataset seed %llu train/0, %s", (unsigned long long) s, sc.key.c_str());
-        drawTrajectory (mo, b, motionBeats (mo).seconds, start, start + 8, title, dir + "/trajectory_" + std::to_string (s) + ".png");
+        drawTrajectory (mo, b, motionBeats (mo).seconds, start, start + 8, title,
+                        dir + "/trajectory_" + std::to_string (s) + ".png");
     }
 }
 
 } // namespace
 
-/** How well the reference's music beat tracker (librosa beat_track on the mel) finds the true beats of rendered clips. */
+/** How well the reference's music beat tracker (librosa beat_track on the mel) finds the true beats of rendered
+    clips. */
 void audioBeats (int clips)
 {
     std::vector<double> found, precise, motionVsTracked;
@@ -136,14 +142,19 @@ void audioBeats (int clips)
         const auto truth = trueBeats (clip.score);
         const auto tracked = musicBeats (clip.mel).seconds;
         const auto bc = beatConsistencyCorrected (truth, tracked);
-        if (bc.musicToMotion.defined) found.push_back (bc.musicToMotion.score);
-        if (bc.motionToMusic.defined) precise.push_back (bc.motionToMusic.score);
+        if (bc.musicToMotion.defined)
+            found.push_back (bc.musicToMotion.score);
+        if (bc.motionToMusic.defined)
+            precise.push_back (bc.motionToMusic.score);
         const auto m = beatAlignment (tracked, motionBeats (clip.motion).seconds, 0.1);
-        if (m.defined) motionVsTracked.push_back (m.score);
+        if (m.defined)
+            motionVsTracked.push_back (m.score);
     }
-    std::printf ("rendered clips: %d; librosa-style beat_track on the mel vs true beats (sigma 0.1 s): true->tracked %.3f, tracked->true %.3f\n",
+    std::printf ("rendered clips: %d; librosa-style beat_track on the mel vs true beats (sigma 0.1 s): true->tracked "
+                 "%.3f, tracked->true %.3f\n",
                  clips, mean (found), mean (precise));
-    std::printf ("ground-truth motion vs tracked music beats (the BC protocol of spec 7, in seconds): %.3f\n", mean (motionVsTracked));
+    std::printf ("ground-truth motion vs tracked music beats (the BC protocol of spec 7, in seconds): %.3f\n",
+                 mean (motionVsTracked));
 }
 
 int main (int argc, char** argv)
@@ -157,11 +168,12 @@ int main (int argc, char** argv)
     for (int i = 0; i < clips; ++i)
         measure (uint64_t (i), s);
     std::printf ("clips: %d (60 s each, dataset seeds 0..%d, train/0)\n", clips, clips - 1);
-    std::printf ("BC seconds (music->motion, sigma 0.1 s), noisy motion: mean %.3f, p10 %.3f, p50 %.3f, p90 %.3f\n", mean (s.bc),
-                 percentile (s.bc, 0.1), percentile (s.bc, 0.5), percentile (s.bc, 0.9));
+    std::printf ("BC seconds (music->motion, sigma 0.1 s), noisy motion: mean %.3f, p10 %.3f, p50 %.3f, p90 %.3f\n",
+                 mean (s.bc), percentile (s.bc, 0.1), percentile (s.bc, 0.5), percentile (s.bc, 0.9));
     std::printf ("BC seconds (motion->music): mean %.3f\n", mean (s.bcReverse));
     std::printf ("BC seconds without pose noise: mean %.3f\n", mean (s.bcClean));
-    std::printf ("bone length |len/mean - 1| (12 drawn limbs, noisy): median over clips of p50 %.4f, of p95 %.4f; worst clip p95 %.4f\n",
+    std::printf ("bone length |len/mean - 1| (12 drawn limbs, noisy): median over clips of p50 %.4f, of p95 %.4f; "
+                 "worst clip p95 %.4f\n",
                  percentile (s.boneP50, 0.5), percentile (s.boneP95, 0.5), percentile (s.boneP95, 1.0));
     std::printf ("bone length, clean motion: worst frame over all clips %.4f\n", percentile (s.cleanBoneMax, 1.0));
     std::printf ("value range: [%.4f, %.4f]\n", s.lo, s.hi);

@@ -27,8 +27,9 @@ torch::Tensor fromMotion (const Motion& m)
 {
     const size_t width = layout::joints * layout::coords;
     check (m.frames >= 0 && m.xy.size() == size_t (m.frames) * width,
-           "motion: " + std::to_string (m.frames) + " frames need " + std::to_string (size_t (std::max (m.frames, 0)) * width)
-               + " values, got " + std::to_string (m.xy.size()));
+           "motion: " + std::to_string (m.frames) + " frames need "
+               + std::to_string (size_t (std::max (m.frames, 0)) * width) + " values, got "
+               + std::to_string (m.xy.size()));
     for (float v : m.xy)
         check (std::isfinite (v), "motion: contains NaN or infinite values");
     if (m.frames == 0)
@@ -40,8 +41,9 @@ void checkMel (const MelFrames& mel)
 {
     check (mel.frames > 0, "mel: empty (0 frames): there is no music to conduct");
     check (mel.values.size() == size_t (mel.frames) * layout::melBins,
-           "mel: " + std::to_string (mel.frames) + " frames need " + std::to_string (size_t (mel.frames) * layout::melBins)
-               + " values, got " + std::to_string (mel.values.size()));
+           "mel: " + std::to_string (mel.frames) + " frames need "
+               + std::to_string (size_t (mel.frames) * layout::melBins) + " values, got "
+               + std::to_string (mel.values.size()));
     for (size_t i = 0; i < mel.values.size(); ++i)
         if (! std::isfinite (mel.values[i]))
             throw Error ("mel: NaN or infinite value at frame " + std::to_string (i / layout::melBins) + ", bin "
@@ -54,7 +56,8 @@ void checkMel (const MelFrames& mel)
 torch::Tensor fromMel (const MelFrames& mel)
 {
     checkMel (mel);
-    return torch::from_blob (const_cast<float*> (mel.values.data()), { mel.frames, layout::melBins }, torch::kFloat32).clone();
+    return torch::from_blob (const_cast<float*> (mel.values.data()), { mel.frames, layout::melBins }, torch::kFloat32)
+        .clone();
 }
 
 std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::string& id, const std::string& hash,
@@ -73,7 +76,8 @@ std::unique_ptr<Conductor> Conductor::load (const std::string& given)
 {
     const auto path = given.empty() ? defaultModelPath() : given;
     if (path.empty())
-        throw Error ("the bundled default model was not found (looked for " + defaultModelPlaces() + "); give a model's path");
+        throw Error ("the bundled default model was not found (looked for " + defaultModelPlaces()
+                     + "); give a model's path");
     std::error_code ec;
     if (! std::filesystem::is_regular_file (path, ec))
         throw Error (path, "model not found");
@@ -152,8 +156,9 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     const auto o = longFormOptions (request, impl->model->config);
     impl->model->denoiser->useBfloat16Stylization (request.bfloat16);
-    auto xy = generateLongForm (impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
-                                { progress, cancel }, impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed));
+    auto xy = generateLongForm (
+        impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o, { progress, cancel },
+        impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed));
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
     return out;

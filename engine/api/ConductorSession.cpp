@@ -64,20 +64,23 @@ BeatGrid hostBeatsOf (const SessionAudio& audio, int melFrames)
 }
 } // namespace
 
-Motion ConductorSession::extend (const Motion& sofar, const SessionAudio& audio, int targetFrames, const Request& request,
-                                 bool followHostBeats, const GenerateProgress& progress, const std::atomic<bool>* cancel)
+Motion ConductorSession::extend (const Motion& sofar, const SessionAudio& audio, int targetFrames,
+                                 const Request& request, bool followHostBeats, const GenerateProgress& progress,
+                                 const std::atomic<bool>* cancel)
 {
     auto& s = *state;
     s.followed = {};
     s.update (std::int64_t (sofar.frames) * samplesPerMotionFrame, audio);
     s.finishWhenIdle();
-    const int until = std::min (targetFrames, Conductor::motionFramesFor (s.mel.frames) - (s.finished ? 0 : lookaheadFrames));
+    const int until =
+        std::min (targetFrames, Conductor::motionFramesFor (s.mel.frames) - (s.finished ? 0 : lookaheadFrames));
     if (until <= sofar.frames)
         return sofar;
     const int melFrames = std::min (s.mel.frames, (until + lookaheadFrames) * layout::melPerMotion);
     MelFrames prefix; // a copy only when catching up in chunks; while playing the whole mel is the input
     if (melFrames < s.mel.frames)
-        prefix = { melFrames, { s.mel.values.begin(), s.mel.values.begin() + std::ptrdiff_t (melFrames) * layout::melBins } };
+        prefix = { melFrames,
+                   { s.mel.values.begin(), s.mel.values.begin() + std::ptrdiff_t (melFrames) * layout::melBins } };
     const auto& input = melFrames < s.mel.frames ? prefix : s.mel;
     const auto info = conductor.info();
     auto r = request;

@@ -39,9 +39,9 @@ std::vector<std::string> defaultModelCandidates()
     std::vector<std::string> out;
     const auto folder = engineFolder();
     if (! folder.empty())
-        for (const char* relative : { "../Resources/default.ictus",            // Ictus.vst3/Contents/x86_64-linux/Ictus.so
-                                      "default.ictus",                         // beside the Standalone
-                                      "../../resources/models/default.ictus",  // build/trainer/ictus in the source tree
+        for (const char* relative : { "../Resources/default.ictus", // Ictus.vst3/Contents/x86_64-linux/Ictus.so
+                                      "default.ictus",              // beside the Standalone
+                                      "../../resources/models/default.ictus", // build/trainer/ictus in the source tree
                                       "../share/ictus/default.ictus" })       // an installed tree (bin/, share/ictus/)
             out.push_back ((folder / relative).lexically_normal().string());
 #ifdef ICTUS_SOURCE_DIR

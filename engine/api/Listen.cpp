@@ -17,14 +17,16 @@ namespace
 Music musicOf (const std::vector<float>& y22k, double start, const std::string& source)
 {
     if (melFrameCount (y22k.size()) < 1)
-        throw Error (source, "nothing to conduct: the audio ends before the excerpt's start, " + formatNumber (start) + " s");
+        throw Error (source,
+                     "nothing to conduct: the audio ends before the excerpt's start, " + formatNumber (start) + " s");
     return { melSpectrogram (y22k), start, y22k.size() / double (layout::sampleRate) };
 }
 
 void checkExcerpt (const Request& r)
 {
     check (std::isfinite (r.start) && r.start >= 0.0 && std::isfinite (r.duration) && r.duration >= 0.0,
-           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and " + formatNumber (r.duration));
+           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and "
+               + formatNumber (r.duration));
 }
 } // namespace
 
@@ -38,12 +40,14 @@ Music Conductor::listen (const std::vector<float>& samples, double sampleRate, c
 {
     checkExcerpt (request);
     const int rate = int (std::lround (sampleRate));
-    check (rate > 0 && std::abs (sampleRate - rate) < 1e-9, "generate: the sample rate must be a positive whole number of Hz, got " + formatNumber (sampleRate));
+    check (rate > 0 && std::abs (sampleRate - rate) < 1e-9,
+           "generate: the sample rate must be a positive whole number of Hz, got " + formatNumber (sampleRate));
     // cut at the samples' own rate, as a file's excerpt is (loadExcerptForMel)
     const auto first = std::min (samples.size(), std::size_t (std::llround (request.start * rate)));
     const auto count = request.duration > 0.0 ? std::size_t (std::llround (request.duration * rate)) : samples.size();
     const std::vector<float> excerpt (samples.begin() + std::ptrdiff_t (first),
-                                      samples.begin() + std::ptrdiff_t (first + std::min (count, samples.size() - first)));
+                                      samples.begin()
+                                          + std::ptrdiff_t (first + std::min (count, samples.size() - first)));
     for (float v : excerpt)
         check (std::isfinite (v), "generate: the samples contain NaN or infinite values");
     return musicOf (rate == layout::sampleRate ? excerpt : resample (excerpt, rate), request.start, "samples");

@@ -13,7 +13,8 @@ float resolvedGuidance (const Request& request, const DiffusionModelConfig& conf
 {
     const float g = request.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
     check (g == 1.0f || config.guidanceTrained,
-           "generate: this model was not trained with condition dropout, so guidance must be 1 (got " + std::to_string (g) + ")");
+           "generate: this model was not trained with condition dropout, so guidance must be 1 (got "
+               + std::to_string (g) + ")");
     return g;
 }
 
@@ -23,21 +24,24 @@ void validateBeats (const BeatGrid& beats)
 {
     for (std::size_t i = 0; i < beats.seconds.size(); ++i)
         check (std::isfinite (beats.seconds[i]) && (i == 0 || beats.seconds[i] > beats.seconds[i - 1]),
-               "generate: the given beats must be finite and in ascending order (beat " + std::to_string (i + 1) + " at "
-                   + formatNumber (beats.seconds[i], 3) + " s)");
+               "generate: the given beats must be finite and in ascending order (beat " + std::to_string (i + 1)
+                   + " at " + formatNumber (beats.seconds[i], 3) + " s)");
 }
 } // namespace
 
 void validateRequest (const Request& r, const DiffusionModelConfig& config)
 {
     const int T = config.diffusionSteps;
-    check (r.steps >= 1 && r.steps <= T, "generate: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (r.steps));
+    check (r.steps >= 1 && r.steps <= T,
+           "generate: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (r.steps));
     const float g = resolvedGuidance (r, config);
-    check (std::isfinite (g) && g >= 0.0f && g <= 20.0f, "generate: guidance must be in [0, 20], got " + formatNumber (g, 6));
+    check (std::isfinite (g) && g >= 0.0f && g <= 20.0f,
+           "generate: guidance must be in [0, 20], got " + formatNumber (g, 6));
     check (r.guidanceLow >= 0.0f && r.guidanceLow <= r.guidanceHigh && r.guidanceHigh <= 1.0f,
-           "generate: the guidance interval must lie in [0, 1] with low <= high, got [" + formatNumber (r.guidanceLow, 6) + ", "
-               + formatNumber (r.guidanceHigh, 6) + "]");
-    check (std::isfinite (r.eta) && r.eta >= 0.0f && r.eta <= 1.0f, "generate: eta must be in [0, 1], got " + formatNumber (r.eta, 6));
+           "generate: the guidance interval must lie in [0, 1] with low <= high, got ["
+               + formatNumber (r.guidanceLow, 6) + ", " + formatNumber (r.guidanceHigh, 6) + "]");
+    check (std::isfinite (r.eta) && r.eta >= 0.0f && r.eta <= 1.0f,
+           "generate: eta must be in [0, 1], got " + formatNumber (r.eta, 6));
     const int longest = r.faithfulPositions ? config.denoiser.numFrames : config.maxWindow();
     check (r.windowFrames >= 0 && r.windowFrames <= longest,
            "generate: window of " + std::to_string (r.windowFrames) + " frames is longer than the model's "
@@ -45,7 +49,8 @@ void validateRequest (const Request& r, const DiffusionModelConfig& config)
     check (r.overlapFrames >= 0, "generate: overlap must be >= 0 frames, got " + std::to_string (r.overlapFrames));
     check (r.untilFrame >= 0, "generate: untilFrame must be >= 0, got " + std::to_string (r.untilFrame));
     check (std::isfinite (r.start) && r.start >= 0.0 && std::isfinite (r.duration) && r.duration >= 0.0,
-           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and " + formatNumber (r.duration));
+           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and "
+               + formatNumber (r.duration));
     validateBeats (r.beats);
 }
 
@@ -62,7 +67,8 @@ LongFormOptions longFormOptions (const Request& r, const DiffusionModelConfig& c
     o.holdFraming = r.holdFraming;
     for (float m : config.motionMean)
         o.sample.imageOffset.push_back (float (m / config.motionScale));
-    o.window = r.windowFrames > 0 ? r.windowFrames : (r.faithfulPositions ? config.denoiser.numFrames : config.maxWindow());
+    o.window =
+        r.windowFrames > 0 ? r.windowFrames : (r.faithfulPositions ? config.denoiser.numFrames : config.maxWindow());
     o.overlap = r.overlapFrames;
     o.frames = r.untilFrame;
     o.seed = r.seed;
@@ -73,8 +79,9 @@ BeatGrid beatsForExcerpt (const Request& r, double start, const DiffusionModelCo
 {
     if (r.beats.seconds.empty())
         return {};
-    check (config.beatPhase, "generate: this model does not follow beats, so the given beats would change nothing (a model "
-                             "trained with --beat-phase or --bar-phase, as the bundled one, follows them)");
+    check (config.beatPhase,
+           "generate: this model does not follow beats, so the given beats would change nothing (a model "
+           "trained with --beat-phase or --bar-phase, as the bundled one, follows them)");
     validateBeats (r.beats);
     auto beats = shiftedBeats (r.beats, -start, -1.0);
     check (beats.seconds.size() >= 2, "generate: fewer than two of the given beats lie after the excerpt's start ("

@@ -26,13 +26,25 @@ std::string avError (int code)
     return text;
 }
 
-struct FormatCloser { void operator() (AVFormatContext* f) const { avformat_close_input (&f); } };
-struct CodecCloser { void operator() (AVCodecContext* c) const { avcodec_free_context (&c); } };
-struct PacketFree { void operator() (AVPacket* p) const { av_packet_free (&p); } };
-struct FrameFree { void operator() (AVFrame* f) const { av_frame_free (&f); } };
+struct FormatCloser
+{
+    void operator() (AVFormatContext* f) const { avformat_close_input (&f); }
+};
+struct CodecCloser
+{
+    void operator() (AVCodecContext* c) const { avcodec_free_context (&c); }
+};
+struct PacketFree
+{
+    void operator() (AVPacket* p) const { av_packet_free (&p); }
+};
+struct FrameFree
+{
+    void operator() (AVFrame* f) const { av_frame_free (&f); }
+};
 
 /** One integer or float sample as float (integers scaled like FFmpeg and libsndfile: / 2^(bits - 1)). */
-template <typename T>
+template<typename T>
 float toFloat (T v)
 {
     if constexpr (std::is_same_v<T, uint8_t>)
@@ -48,7 +60,7 @@ float toFloat (T v)
 }
 
 /** Appends a decoded frame's samples, interleaved, to out (planar layouts are interleaved on the way). */
-template <typename T>
+template<typename T>
 void appendFrame (const AVFrame& frame, int channels, bool planar, float* out)
 {
     const auto n = std::size_t (frame.nb_samples), c = std::size_t (channels);
@@ -73,13 +85,26 @@ void convertFrame (const AVFrame& frame, int channels, float* out)
     const bool planar = av_sample_fmt_is_planar (format) != 0;
     switch (av_get_packed_sample_fmt (format))
     {
-        case AV_SAMPLE_FMT_U8:  appendFrame<uint8_t> (frame, channels, planar, out); break;
-        case AV_SAMPLE_FMT_S16: appendFrame<int16_t> (frame, channels, planar, out); break;
-        case AV_SAMPLE_FMT_S32: appendFrame<int32_t> (frame, channels, planar, out); break;
-        case AV_SAMPLE_FMT_S64: appendFrame<int64_t> (frame, channels, planar, out); break;
-        case AV_SAMPLE_FMT_FLT: appendFrame<float> (frame, channels, planar, out); break;
-        case AV_SAMPLE_FMT_DBL: appendFrame<double> (frame, channels, planar, out); break;
-        default: throw Error ("decoder: unsupported sample format " + std::to_string (frame.format));
+        case AV_SAMPLE_FMT_U8:
+            appendFrame<uint8_t> (frame, channels, planar, out);
+            break;
+        case AV_SAMPLE_FMT_S16:
+            appendFrame<int16_t> (frame, channels, planar, out);
+            break;
+        case AV_SAMPLE_FMT_S32:
+            appendFrame<int32_t> (frame, channels, planar, out);
+            break;
+        case AV_SAMPLE_FMT_S64:
+            appendFrame<int64_t> (frame, channels, planar, out);
+            break;
+        case AV_SAMPLE_FMT_FLT:
+            appendFrame<float> (frame, channels, planar, out);
+            break;
+        case AV_SAMPLE_FMT_DBL:
+            appendFrame<double> (frame, channels, planar, out);
+            break;
+        default:
+            throw Error ("decoder: unsupported sample format " + std::to_string (frame.format));
     }
 }
 
@@ -155,7 +180,8 @@ struct AudioReader::Impl
         const AVCodec* codec = nullptr;
         stream = av_find_best_stream (format.get(), AVMEDIA_TYPE_AUDIO, -1, -1, &codec, 0);
         if (stream < 0 || codec == nullptr)
-            throw Error (path, stream == AVERROR_DECODER_NOT_FOUND ? "no decoder for its audio stream" : "no audio stream");
+            throw Error (path,
+                         stream == AVERROR_DECODER_NOT_FOUND ? "no decoder for its audio stream" : "no audio stream");
         codecContext.reset (avcodec_alloc_context3 (codec));
         avcodec_parameters_to_context (codecContext.get(), format->streams[stream]->codecpar);
         if (const int rc = avcodec_open2 (codecContext.get(), codec, nullptr); rc < 0)
@@ -215,12 +241,30 @@ AudioReader::AudioReader (const std::string& path) : impl (std::make_unique<Impl
 AudioReader::~AudioReader() = default;
 AudioReader::AudioReader (AudioReader&&) noexcept = default;
 AudioReader& AudioReader::operator= (AudioReader&&) noexcept = default;
-int AudioReader::sampleRate() const { return impl->sampleRate; }
-int AudioReader::channels() const { return impl->channels; }
-const std::string& AudioReader::path() const { return impl->path; }
-std::size_t AudioReader::framesRead() const { return impl->framesRead; }
-bool AudioReader::read (std::vector<float>& interleaved) { return impl->read (interleaved); }
-void AudioReader::skip (std::size_t frames) { impl->skip (frames); }
+int AudioReader::sampleRate() const
+{
+    return impl->sampleRate;
+}
+int AudioReader::channels() const
+{
+    return impl->channels;
+}
+const std::string& AudioReader::path() const
+{
+    return impl->path;
+}
+std::size_t AudioReader::framesRead() const
+{
+    return impl->framesRead;
+}
+bool AudioReader::read (std::vector<float>& interleaved)
+{
+    return impl->read (interleaved);
+}
+void AudioReader::skip (std::size_t frames)
+{
+    impl->skip (frames);
+}
 
 double AudioReader::durationSeconds() const
 {

@@ -45,8 +45,10 @@ const FilterSpans& filterSpans()
         {
             const float* row = fb.data() + std::size_t (m) * melspec::fftBins;
             int a = 0, b = melspec::fftBins;
-            while (a < b && row[a] == 0.0f) ++a;
-            while (b > a && row[b - 1] == 0.0f) --b;
+            while (a < b && row[a] == 0.0f)
+                ++a;
+            while (b > a && row[b - 1] == 0.0f)
+                --b;
             s.first.push_back (a);
             s.last.push_back (b);
         }

@@ -83,7 +83,8 @@ MelPower melPower (const std::vector<float>& samples22k)
     power.values.resize (std::size_t (power.frames) * layout::melBins);
     detail::MelKernel kernel;
     for (int t = 0; t < power.frames; ++t)
-        kernel.process (padded.data() + std::size_t (t) * melspec::hop, power.values.data() + std::size_t (t) * layout::melBins);
+        kernel.process (padded.data() + std::size_t (t) * melspec::hop,
+                        power.values.data() + std::size_t (t) * layout::melBins);
     return power;
 }
 
@@ -178,7 +179,8 @@ MelFrames melFromFile (const std::string& path, double maxSeconds)
 {
     const std::vector<float> y = loadForMel (path, maxSeconds);
     if (melFrameCount (y.size()) < 1)
-        throw Error (path, "audio too short for one 90 Hz mel frame", "at least 1/90 s", std::to_string (y.size()) + " samples at 22050 Hz");
+        throw Error (path, "audio too short for one 90 Hz mel frame", "at least 1/90 s",
+                     std::to_string (y.size()) + " samples at 22050 Hz");
     return melSpectrogram (y);
 }
 

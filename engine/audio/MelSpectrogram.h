@@ -12,11 +12,11 @@ namespace ictus
 /** ConductorMotion100's mel settings (spec §2, librosa >= 0.10 defaults). */
 namespace melspec
 {
-constexpr int nFft = 2048;                 ///< STFT size, periodic Hann window of the same length
-constexpr int hop = 256;                   ///< STFT hop in samples (86.13 frames per second at 22050 Hz)
-constexpr int fftBins = nFft / 2 + 1;      ///< 1025 frequency bins
-constexpr double amin = 1e-10;             ///< power floor of power_to_db
-constexpr double topDb = 80.0;             ///< dynamic range kept below the reference
+constexpr int nFft = 2048;            ///< STFT size, periodic Hann window of the same length
+constexpr int hop = 256;              ///< STFT hop in samples (86.13 frames per second at 22050 Hz)
+constexpr int fftBins = nFft / 2 + 1; ///< 1025 frequency bins
+constexpr double amin = 1e-10;        ///< power floor of power_to_db
+constexpr double topDb = 80.0;        ///< dynamic range kept below the reference
 /** The nominal STFT frames per 90 Hz frame (22050 / 256 / 90 = 245 / 256): the streaming path's resize ratio. */
 constexpr double nominalScale = 245.0 / 256.0;
 } // namespace melspec
@@ -69,7 +69,8 @@ std::vector<float> loadForMel (const std::string& path, double maxSeconds = 0.0)
 
 /** Seconds [start, start + duration) of a file (duration 0: to the end), cut at the file's own rate, mixed to mono
     and resampled to 22050 Hz, read block by block so that only the result is ever held (an hour: 318 MB, where
-    the whole decoded stereo file at 44.1 kHz is 1.27 GB). Empty when start is past the end; decoder errors propagate. */
+    the whole decoded stereo file at 44.1 kHz is 1.27 GB). Empty when start is past the end; decoder errors
+    propagate. */
 std::vector<float> loadExcerptForMel (const std::string& path, double startSeconds, double durationSeconds);
 
 } // namespace ictus

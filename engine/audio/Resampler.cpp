@@ -34,7 +34,8 @@ SwrContext* makeContext (int fromRate, int toRate)
 {
     AVChannelLayout mono = AV_CHANNEL_LAYOUT_MONO;
     SwrContext* swr = nullptr;
-    if (swr_alloc_set_opts2 (&swr, &mono, AV_SAMPLE_FMT_FLT, toRate, &mono, AV_SAMPLE_FMT_FLT, fromRate, 0, nullptr) < 0)
+    if (swr_alloc_set_opts2 (&swr, &mono, AV_SAMPLE_FMT_FLT, toRate, &mono, AV_SAMPLE_FMT_FLT, fromRate, 0, nullptr)
+        < 0)
         throw Error ("resampler: swr_alloc_set_opts2 failed");
     av_opt_set (swr, "resampler", "soxr", 0);
     av_opt_set_double (swr, "precision", 20.0, 0);
@@ -76,7 +77,8 @@ struct StreamingResampler::Impl
     ~Impl() { swr_free (&swr); }
 };
 
-StreamingResampler::StreamingResampler (int from, int to) : impl (std::make_unique<Impl>()), fromRate (from), toRate (to)
+StreamingResampler::StreamingResampler (int from, int to)
+    : impl (std::make_unique<Impl>()), fromRate (from), toRate (to)
 {
     checkRates (from, to);
     if (from != to)

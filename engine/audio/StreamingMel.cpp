@@ -23,7 +23,8 @@ struct StreamingMel::Impl
     {
         padded.insert (padded.end(), y.begin(), y.end());
         samples22k += y.size();
-        while (paddedStart + padded.size() >= std::size_t (stftFrames) * melspec::hop + melspec::nFft && stftFrames < frameLimit)
+        while (paddedStart + padded.size() >= std::size_t (stftFrames) * melspec::hop + melspec::nFft
+               && stftFrames < frameLimit)
             computeFrame();
         trim();
     }
@@ -50,9 +51,11 @@ struct StreamingMel::Impl
     /** Emits the 90 Hz frames whose source frames exist (limit = frame count once the end is known). */
     void emit (MelFrames& out, int limit, int srcFrames)
     {
-        while (emitted < limit && (srcFrames > 0 || detail::lastSourceFrameNeeded (emitted, melspec::nominalScale) < stftFrames))
+        while (emitted < limit
+               && (srcFrames > 0 || detail::lastSourceFrameNeeded (emitted, melspec::nominalScale) < stftFrames))
         {
-            const auto tap = detail::linearTap (emitted, melspec::nominalScale, srcFrames > 0 ? srcFrames : stftFrames + 1);
+            const auto tap =
+                detail::linearTap (emitted, melspec::nominalScale, srcFrames > 0 ? srcFrames : stftFrames + 1);
             const float* a = frameAt (tap.index);
             const float* b = tap.frac > 0.0f ? frameAt (tap.index + 1) : a;
             for (int m = 0; m < layout::melBins; ++m)
@@ -79,7 +82,8 @@ struct StreamingMel::Impl
         const int keepFrom = std::max (0, detail::linearTap (emitted, melspec::nominalScale, stftFrames + 1).index - 1);
         if (keepFrom - normalizedBase > 1024)
         {
-            normalized.erase (normalized.begin(), normalized.begin() + long (std::size_t (keepFrom - normalizedBase) * layout::melBins));
+            normalized.erase (normalized.begin(),
+                              normalized.begin() + long (std::size_t (keepFrom - normalizedBase) * layout::melBins));
             normalizedBase = keepFrom;
         }
     }
@@ -87,17 +91,17 @@ struct StreamingMel::Impl
     StreamingMelOptions options;
     StreamingResampler resampler;
     detail::MelKernel kernel;
-    std::vector<float> padded;      ///< padded 22050 Hz audio from paddedStart on
-    std::size_t paddedStart = 0;    ///< index in the padded signal of padded[0]
-    std::size_t samples22k = 0;     ///< resampled samples received
-    std::size_t fed = 0;            ///< input samples received
-    int stftFrames = 0;             ///< STFT frames computed
-    int frameLimit = 1 << 30;       ///< total STFT frames, once the end is known
-    std::vector<float> normalized;  ///< normalized, flipped STFT frames from normalizedBase on
+    std::vector<float> padded;     ///< padded 22050 Hz audio from paddedStart on
+    std::size_t paddedStart = 0;   ///< index in the padded signal of padded[0]
+    std::size_t samples22k = 0;    ///< resampled samples received
+    std::size_t fed = 0;           ///< input samples received
+    int stftFrames = 0;            ///< STFT frames computed
+    int frameLimit = 1 << 30;      ///< total STFT frames, once the end is known
+    std::vector<float> normalized; ///< normalized, flipped STFT frames from normalizedBase on
     int normalizedBase = 0;
     int emitted = 0;
     float runningMax = 0.0f;
-    std::vector<float> scratch;     ///< resampled block
+    std::vector<float> scratch; ///< resampled block
     bool finished = false;
 };
 

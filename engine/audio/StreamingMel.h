@@ -30,12 +30,16 @@ namespace ictus
     Output frames are emitted about 4 frames (45 ms) after their audio arrives; latencySamples() gives the bound. */
 struct StreamingMelOptions
 {
-    enum class Normalization { RunningMax, Fixed };
+    enum class Normalization
+    {
+        RunningMax,
+        Fixed
+    };
 
-    int inputRate = layout::sampleRate;                  ///< host rate; resampled to 22050 Hz internally
+    int inputRate = layout::sampleRate; ///< host rate; resampled to 22050 Hz internally
     Normalization normalization = Normalization::RunningMax;
-    float floorPower = 1.0f;                             ///< RunningMax: the lowest reference used
-    float fixedPower = 100.0f;                           ///< Fixed: the reference power (mel power units)
+    float floorPower = 1.0f;   ///< RunningMax: the lowest reference used
+    float fixedPower = 100.0f; ///< Fixed: the reference power (mel power units)
 };
 
 /** The §2 mel computed chunk by chunk as audio arrives; emits each 90 Hz frame as soon as it is final. */

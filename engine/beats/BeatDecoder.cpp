@@ -34,15 +34,18 @@ struct PeriodModel
     PeriodModel (const BeatDecoderOptions& o)
     {
         const double rate = o.fps * o.substeps;
-        check (o.minBpm > 0 && o.maxBpm > o.minBpm && o.substeps >= 1 && o.beatShare > 1 && o.preferredBpm > 0 && o.preferredOctaves >= 0,
-               "beat decoder: needs 0 < minBpm < maxBpm, substeps >= 1, beatShare > 1, preferredBpm > 0 and preferredOctaves >= 0");
+        check (o.minBpm > 0 && o.maxBpm > o.minBpm && o.substeps >= 1 && o.beatShare > 1 && o.preferredBpm > 0
+                   && o.preferredOctaves >= 0,
+               "beat decoder: needs 0 < minBpm < maxBpm, substeps >= 1, beatShare > 1, preferredBpm > 0 and "
+               "preferredOctaves >= 0");
         shortest = std::max (2, int (std::floor (60.0 * rate / o.maxBpm)));
         for (int p = shortest; p <= int (std::ceil (60.0 * rate / o.minBpm)); ++p)
             periods.push_back (p);
         into.resize (periods.size());
         for (int p : periods)
         {
-            const double octaves = o.preferredOctaves > 0 ? std::log2 (60.0 * rate / p / o.preferredBpm) / o.preferredOctaves : 0.0;
+            const double octaves =
+                o.preferredOctaves > 0 ? std::log2 (60.0 * rate / p / o.preferredBpm) / o.preferredOctaves : 0.0;
             prior.push_back (-0.5 * octaves * octaves);
         }
         for (std::size_t from = 0; from < periods.size(); ++from)
@@ -50,7 +53,8 @@ struct PeriodModel
             const auto cost = [&] (int to) { return o.tempoChange * std::abs (double (to) / periods[from] - 1.0); };
             double norm = 0.0; // log sum_p exp(-cost), paid per beat only when normalized
             if (o.normalizedTempoChange)
-                norm = std::log (std::accumulate (periods.begin(), periods.end(), 0.0, [&] (double sum, int to) { return sum + std::exp (-cost (to)); }));
+                norm = std::log (std::accumulate (periods.begin(), periods.end(), 0.0,
+                                                  [&] (double sum, int to) { return sum + std::exp (-cost (to)); }));
             for (std::size_t to = 0; to < periods.size(); ++to)
             {
                 const double logP = -cost (periods[to]) - norm;
@@ -113,13 +117,15 @@ std::vector<double> decodeBeats (const std::vector<float>& activation, const Bea
     return beats;
 }
 
-BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& downbeat, double fps, const BarDecoderOptions& o)
+BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& downbeat, double fps,
+                     const BarDecoderOptions& o)
 {
     BeatGrid grid;
     grid.seconds = std::move (beatSeconds);
     if (grid.seconds.empty() || downbeat.empty())
         return grid;
-    check (! o.meters.empty() && o.meterChange > 0 && o.meterChange < 1, "bar decoder: needs meters and 0 < meterChange < 1");
+    check (! o.meters.empty() && o.meterChange > 0 && o.meterChange < 1,
+           "bar decoder: needs meters and 0 < meterChange < 1");
     std::vector<std::pair<int, int>> states; // (meter, index in bar)
     for (int m : o.meters)
         for (int i = 0; i < m; ++i)
@@ -127,12 +133,15 @@ BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& 
     const std::size_t n = grid.seconds.size(), count = states.size();
     std::vector<double> score (count, 0.0), next (count);
     std::vector<int> back (n * count, -1);
-    const double stay = std::log (1.0 - o.meterChange), change = std::log (o.meterChange / std::max<std::size_t> (1, o.meters.size() - 1));
+    const double stay = std::log (1.0 - o.meterChange),
+                 change = std::log (o.meterChange / std::max<std::size_t> (1, o.meters.size() - 1));
     std::vector<double> at (n);
     for (std::size_t b = 0; b < n; ++b)
     {
         const double frame = grid.seconds[b] * fps;
-        at[b] = std::clamp (std::max ({ activationAt (downbeat, frame - 1), activationAt (downbeat, frame), activationAt (downbeat, frame + 1) }), 1.0e-6, 1.0 - 1.0e-6);
+        at[b] = std::clamp (std::max ({ activationAt (downbeat, frame - 1), activationAt (downbeat, frame),
+                                        activationAt (downbeat, frame + 1) }),
+                            1.0e-6, 1.0 - 1.0e-6);
     }
     double mean = 0.5;
     if (o.relative)
@@ -146,15 +155,18 @@ BeatGrid decodeBars (std::vector<double> beatSeconds, const std::vector<float>& 
             for (std::size_t from = 0; b > 0 && from < count; ++from)
             {
                 const auto [m, i] = states[from];
-                const bool follows = states[to].first == m ? states[to].second == (i + 1) % m : i == m - 1 && states[to].second == 0;
-                const double v = follows ? score[from] + (states[to].first == m ? (i == m - 1 ? stay : 0.0) : change) : minusInf;
+                const bool follows =
+                    states[to].first == m ? states[to].second == (i + 1) % m : i == m - 1 && states[to].second == 0;
+                const double v =
+                    follows ? score[from] + (states[to].first == m ? (i == m - 1 ? stay : 0.0) : change) : minusInf;
                 if (v > best)
                 {
                     best = v;
                     back[b * count + to] = int (from);
                 }
             }
-            next[to] = best + (states[to].second == 0 ? onDownbeat : offDownbeat) - (states[to].first == o.preferredMeter ? 0.0 : o.preference);
+            next[to] = best + (states[to].second == 0 ? onDownbeat : offDownbeat)
+                       - (states[to].first == o.preferredMeter ? 0.0 : o.preference);
         }
         std::swap (score, next);
     }

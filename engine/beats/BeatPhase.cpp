@@ -22,7 +22,8 @@ struct BeatPosition
 BeatPosition positionAt (const std::vector<double>& beats, double t)
 {
     const auto next = std::upper_bound (beats.begin(), beats.end(), t);
-    const auto i = std::size_t (std::clamp<std::ptrdiff_t> (next - beats.begin() - 1, 0, std::ptrdiff_t (beats.size()) - 2));
+    const auto i =
+        std::size_t (std::clamp<std::ptrdiff_t> (next - beats.begin() - 1, 0, std::ptrdiff_t (beats.size()) - 2));
     const double period = beats[i + 1] - beats[i];
     return { i, (t - beats[i]) / period, period };
 }
@@ -71,7 +72,8 @@ std::vector<float> barPhaseFeatures (const BeatGrid& grid, int frames, double fp
 
 BeatTrackerOptions conditionTracker()
 {
-    BeatTrackerOptions o; // chosen on the synthetic val split: true beats found with F 0.64 (0.56 with the metric's 100 / 120 BPM)
+    BeatTrackerOptions
+        o; // chosen on the synthetic val split: true beats found with F 0.64 (0.56 with the metric's 100 / 120 BPM)
     o.tightness = 30.0;
     o.startBpm = 80.0;
     return o;
@@ -89,8 +91,8 @@ std::vector<float> beatPhaseFeatures (const float* mel, int frames)
 
 std::vector<float> beatPhaseFeatures (const MelFrames& mel)
 {
-    check (mel.values.size() == std::size_t (mel.frames) * layout::melBins, "beat phase: the mel holds "
-               + std::to_string (mel.values.size()) + " values, expected frames x 128");
+    check (mel.values.size() == std::size_t (mel.frames) * layout::melBins,
+           "beat phase: the mel holds " + std::to_string (mel.values.size()) + " values, expected frames x 128");
     return beatPhaseFeatures (mel.values.data(), mel.frames);
 }
 

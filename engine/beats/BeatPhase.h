@@ -36,7 +36,8 @@ BeatTrackerOptions conditionTracker();
     onset strength, then librosa's tracker with conditionTracker. */
 std::vector<double> conditionBeats (const float* mel, int frames);
 
-/** beatPhaseFeatures of a 90 Hz mel's beats tracked with conditionTracker, at the motion rate (30 Hz, ceil(mel / 3) frames). */
+/** beatPhaseFeatures of a 90 Hz mel's beats tracked with conditionTracker, at the motion rate (30 Hz, ceil(mel / 3)
+ * frames). */
 std::vector<float> beatPhaseFeatures (const MelFrames& mel);
 
 /** The same for `frames` row-major rows of 128 bins anywhere in memory (a tail of a longer mel, a tensor's rows). */

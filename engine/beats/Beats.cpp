@@ -64,8 +64,8 @@ std::vector<double> localScore (const std::vector<double>& envelope, int period)
 }
 
 /** librosa __beat_track_dp: cumulative score and back-links (negative = no predecessor). */
-void beatDynamicProgramme (const std::vector<double>& score, int period, double tightness,
-                           std::vector<int>& backlink, std::vector<double>& cumscore)
+void beatDynamicProgramme (const std::vector<double>& score, int period, double tightness, std::vector<int>& backlink,
+                           std::vector<double>& cumscore)
 {
     check (tightness > 0.0, "beat_track: tightness must be strictly positive");
     const int first = -2 * period, last = -int (std::nearbyint (period / 2.0));

@@ -5,7 +5,8 @@
 #include <vector>
 
 // The music's beats as the reference evaluation and the beat-phase condition take them: onset strength, tempo and
-// librosa's tracker, pinned to librosa 0.10.0 / 0.10.1 semantics; engine/beats/README.md lists every rule and edge case.
+// librosa's tracker, pinned to librosa 0.10.0 / 0.10.1 semantics; engine/beats/README.md lists every rule and edge
+// case.
 
 namespace ictus
 {

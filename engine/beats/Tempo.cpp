@@ -75,8 +75,8 @@ double estimateTempo (const std::vector<double>& envelope, const BeatTrackerOpti
     check (options.startBpm > 0.0, "tempo: start_bpm must be positive");
     const int win = tempogramWindow (options);
     const auto tg = meanTempogram (envelope, win);
-    const auto bpmOf = [&] (int lag) { return lag == 0 ? std::numeric_limits<double>::infinity()
-                                                       : 60.0 * options.frameRate / lag; };
+    const auto bpmOf = [&] (int lag)
+    { return lag == 0 ? std::numeric_limits<double>::infinity() : 60.0 * options.frameRate / lag; };
     int maxIndex = 0; // np.argmax(bpms < max_tempo): 0 when no lag qualifies
     while (maxIndex < win && ! (bpmOf (maxIndex) < options.maxTempo))
         ++maxIndex;

@@ -47,13 +47,14 @@ void writeFileAtomically (const std::string& path, const std::function<void (con
 
 void writeTextAtomically (const std::string& path, const std::string& text)
 {
-    writeFileAtomically (path, [&] (const std::string& temp)
-    {
-        std::ofstream out (temp, std::ios::binary);
-        out << text;
-        if (! out.flush())
-            throw Error (path, "cannot write the file");
-    });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             std::ofstream out (temp, std::ios::binary);
+                             out << text;
+                             if (! out.flush())
+                                 throw Error (path, "cannot write the file");
+                         });
 }
 
 } // namespace ictus

@@ -1,7 +1,7 @@
 #pragma once
 
-// Little-endian integers in byte strings, for the binary formats the engine reads and writes (its checkpoints' prologue,
-// zip directories). Callers check the range before reading.
+// Little-endian integers in byte strings, for the binary formats the engine reads and writes (its checkpoints'
+// prologue, zip directories). Callers check the range before reading.
 
 #include <cstddef>
 #include <cstdint>

@@ -10,7 +10,8 @@ Error::Error (const std::string& file, const std::string& problem)
 {
 }
 
-Error::Error (const std::string& file, const std::string& problem, const std::string& expected, const std::string& actual)
+Error::Error (const std::string& file, const std::string& problem, const std::string& expected,
+              const std::string& actual)
     : std::runtime_error (file + ": " + problem + " (expected " + expected + ", got " + actual + ")"), filePath (file)
 {
 }

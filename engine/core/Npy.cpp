@@ -19,15 +19,21 @@ namespace
 {
 const char magic[] = "\x93NUMPY";
 
-std::size_t elementSize (NpyType type) { return type == NpyType::float32 ? 4 : 8; }
+std::size_t elementSize (NpyType type)
+{
+    return type == NpyType::float32 ? 4 : 8;
+}
 
 const char* descrOf (NpyType type)
 {
     switch (type)
     {
-        case NpyType::float32: return "<f4";
-        case NpyType::float64: return "<f8";
-        case NpyType::int64: return "<i8";
+        case NpyType::float32:
+            return "<f4";
+        case NpyType::float64:
+            return "<f8";
+        case NpyType::int64:
+            return "<i8";
     }
     return "";
 }
@@ -53,9 +59,12 @@ NpyType parseDescr (std::string descr, const std::string& path)
 {
     if (descr.size() >= 2 && (descr.front() == '\'' || descr.front() == '"'))
         descr = descr.substr (1, descr.size() - 2);
-    if (descr == "<f4") return NpyType::float32;
-    if (descr == "<f8") return NpyType::float64;
-    if (descr == "<i8") return NpyType::int64;
+    if (descr == "<f4")
+        return NpyType::float32;
+    if (descr == "<f8")
+        return NpyType::float64;
+    if (descr == "<i8")
+        return NpyType::int64;
     throw Error (path, "unsupported .npy element type", "<f4, <f8 or <i8 (little-endian)", descr);
 }
 
@@ -76,12 +85,14 @@ std::vector<int64_t> parseShape (const std::string& text, const std::string& pat
         {
             v = v * 10 + (text[pos] - '0');
             if (v > maxElements)
-                throw Error (path, "not a valid .npy header: a dimension over " + std::to_string (maxElements) + " in " + text);
+                throw Error (path, "not a valid .npy header: a dimension over " + std::to_string (maxElements) + " in "
+                                       + text);
         }
         if (pos == first || (text[pos] != ',' && text[pos] != ' ' && text[pos] != ')'))
             throw Error (path, "not a valid .npy header: bad shape " + text);
         if (v > 0 && elements > maxElements / v)
-            throw Error (path, "not a valid .npy header: more than " + std::to_string (maxElements) + " elements in " + text);
+            throw Error (path,
+                         "not a valid .npy header: more than " + std::to_string (maxElements) + " elements in " + text);
         elements *= v;
         shape.push_back (v);
     }
@@ -119,9 +130,11 @@ NpyHeader parseHeader (const std::string& path, const unsigned char* bytes, std:
 
 void checkDataSize (const NpyHeader& h, std::size_t fileSize, const std::string& path)
 {
-    const auto needed = h.dataOffset + std::size_t (h.numElements()) * elementSize (h.type); // exact: parseShape bounds it
+    const auto needed =
+        h.dataOffset + std::size_t (h.numElements()) * elementSize (h.type); // exact: parseShape bounds it
     if (fileSize < needed)
-        throw Error (path, "truncated .npy data", std::to_string (needed) + " bytes", std::to_string (fileSize) + " bytes");
+        throw Error (path, "truncated .npy data", std::to_string (needed) + " bytes",
+                     std::to_string (fileSize) + " bytes");
 }
 
 std::vector<unsigned char> readAll (const std::string& path)
@@ -132,43 +145,50 @@ std::vector<unsigned char> readAll (const std::string& path)
     return std::vector<unsigned char> ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
 }
 
-template <typename T>
+template<typename T>
 void writeTyped (const std::string& path, const T* data, const std::vector<int64_t>& shape, NpyType type)
 {
     std::string shapeText = "(";
     for (std::size_t i = 0; i < shape.size(); ++i)
         shapeText += std::to_string (shape[i]) + (shape.size() == 1 ? "," : (i + 1 < shape.size() ? ", " : ""));
     shapeText += ")";
-    std::string dict = "{'descr': '" + std::string (descrOf (type)) + "', 'fortran_order': False, 'shape': " + shapeText + ", }";
+    std::string dict =
+        "{'descr': '" + std::string (descrOf (type)) + "', 'fortran_order': False, 'shape': " + shapeText + ", }";
     const std::size_t unpadded = 10 + dict.size() + 1;
     dict.append ((64 - unpadded % 64) % 64, ' ');
     dict += '\n';
     int64_t count = 1;
     for (auto d : shape)
         count *= d;
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        std::ofstream out (temp, std::ios::binary);
-        const unsigned char version[2] = { 1, 0 };
-        const unsigned char len[2] = { static_cast<unsigned char> (dict.size() & 0xff), static_cast<unsigned char> (dict.size() >> 8) };
-        out.write (magic, 6);
-        out.write (reinterpret_cast<const char*> (version), 2);
-        out.write (reinterpret_cast<const char*> (len), 2);
-        out << dict;
-        out.write (reinterpret_cast<const char*> (data), std::streamsize (count * sizeof (T)));
-        if (! out.flush())
-            throw Error (path, "cannot write file (disk full or not writable?)");
-    });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             std::ofstream out (temp, std::ios::binary);
+                             const unsigned char version[2] = { 1, 0 };
+                             const unsigned char len[2] = { static_cast<unsigned char> (dict.size() & 0xff),
+                                                            static_cast<unsigned char> (dict.size() >> 8) };
+                             out.write (magic, 6);
+                             out.write (reinterpret_cast<const char*> (version), 2);
+                             out.write (reinterpret_cast<const char*> (len), 2);
+                             out << dict;
+                             out.write (reinterpret_cast<const char*> (data), std::streamsize (count * sizeof (T)));
+                             if (! out.flush())
+                                 throw Error (path, "cannot write file (disk full or not writable?)");
+                         });
 }
 
-template <typename Out>
+template<typename Out>
 std::vector<Out> convert (const void* data, NpyType type, int64_t n)
 {
     std::vector<Out> out (static_cast<std::size_t> (n));
     for (int64_t i = 0; i < n; ++i)
     {
-        if (type == NpyType::float32) out[i] = Out (static_cast<const float*> (data)[i]);
-        else if (type == NpyType::float64) out[i] = Out (static_cast<const double*> (data)[i]);
-        else out[i] = Out (static_cast<const int64_t*> (data)[i]);
+        if (type == NpyType::float32)
+            out[i] = Out (static_cast<const float*> (data)[i]);
+        else if (type == NpyType::float64)
+            out[i] = Out (static_cast<const double*> (data)[i]);
+        else
+            out[i] = Out (static_cast<const int64_t*> (data)[i]);
     }
     return out;
 }
@@ -182,11 +202,20 @@ int64_t NpyHeader::numElements() const
     return n;
 }
 
-std::vector<float> NpyArray::toFloats() const { return convert<float> (bytes, header.type, numElements()); }
+std::vector<float> NpyArray::toFloats() const
+{
+    return convert<float> (bytes, header.type, numElements());
+}
 
-std::vector<double> NpyArray::toDoubles() const { return convert<double> (bytes, header.type, numElements()); }
+std::vector<double> NpyArray::toDoubles() const
+{
+    return convert<double> (bytes, header.type, numElements());
+}
 
-std::string NpyArray::shapeText() const { return shapeToString (header.shape); }
+std::string NpyArray::shapeText() const
+{
+    return shapeToString (header.shape);
+}
 
 std::string shapeToString (const std::vector<int64_t>& shape)
 {
@@ -208,8 +237,9 @@ NpyHeader readNpyHeader (const std::string& path)
     if (got >= 10 && std::memcmp (head.data(), magic, 6) == 0)
     {
         const bool v1 = head[6] == 1;
-        const std::size_t len = v1 ? std::size_t (head[8] | (head[9] << 8))
-                                   : std::size_t (head[8] | (head[9] << 8) | (head[10] << 16) | (std::size_t (head[11]) << 24));
+        const std::size_t len =
+            v1 ? std::size_t (head[8] | (head[9] << 8))
+               : std::size_t (head[8] | (head[9] << 8) | (head[10] << 16) | (std::size_t (head[11]) << 24));
         const std::size_t total = (v1 ? 10 : 12) + std::min<std::size_t> (len, std::size_t (1) << 20);
         head.resize (total);
         if (total > 12)
@@ -227,8 +257,8 @@ NpyHeader readNpyHeader (const std::string& path)
 
 /** The data of an array whose header length leaves it unaligned for its elements (numpy pads headers so that this
     never happens, other writers need not), copied to aligned memory; otherwise the storage as it is. */
-static std::pair<std::shared_ptr<const void>, const void*> alignedData (std::shared_ptr<const void> storage, const unsigned char* data,
-                                                                        const NpyHeader& header)
+static std::pair<std::shared_ptr<const void>, const void*>
+alignedData (std::shared_ptr<const void> storage, const unsigned char* data, const NpyHeader& header)
 {
     if (reinterpret_cast<std::uintptr_t> (data) % elementSize (header.type) == 0)
         return { std::move (storage), data };
@@ -254,7 +284,9 @@ NpyArray readNpy (const std::string& path, bool memoryMap)
     const int fd = ::open (path.c_str(), O_RDONLY);
     if (fd < 0)
         throw Error (path, std::string ("cannot open file: ") + std::strerror (errno));
-    struct stat st {};
+    struct stat st
+    {
+    };
     ::fstat (fd, &st);
     const auto size = static_cast<std::size_t> (st.st_size);
     void* mapped = size > 0 ? ::mmap (nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0) : MAP_FAILED;
@@ -264,15 +296,24 @@ NpyArray readNpy (const std::string& path, bool memoryMap)
     std::shared_ptr<const void> mapping (mapped, [size] (const void* p) { ::munmap (const_cast<void*> (p), size); });
     array.header = parseHeader (path, static_cast<const unsigned char*> (mapped), size);
     checkDataSize (array.header, size, path);
-    std::tie (array.storage, array.bytes)
-        = alignedData (mapping, static_cast<const unsigned char*> (mapped) + array.header.dataOffset, array.header);
+    std::tie (array.storage, array.bytes) =
+        alignedData (mapping, static_cast<const unsigned char*> (mapped) + array.header.dataOffset, array.header);
     return array;
 }
 
-void writeNpy (const std::string& path, const float* data, const std::vector<int64_t>& shape) { writeTyped (path, data, shape, NpyType::float32); }
+void writeNpy (const std::string& path, const float* data, const std::vector<int64_t>& shape)
+{
+    writeTyped (path, data, shape, NpyType::float32);
+}
 
-void writeNpy (const std::string& path, const double* data, const std::vector<int64_t>& shape) { writeTyped (path, data, shape, NpyType::float64); }
+void writeNpy (const std::string& path, const double* data, const std::vector<int64_t>& shape)
+{
+    writeTyped (path, data, shape, NpyType::float64);
+}
 
-void writeNpy (const std::string& path, const int64_t* data, const std::vector<int64_t>& shape) { writeTyped (path, data, shape, NpyType::int64); }
+void writeNpy (const std::string& path, const int64_t* data, const std::vector<int64_t>& shape)
+{
+    writeTyped (path, data, shape, NpyType::int64);
+}
 
 } // namespace ictus

@@ -9,7 +9,12 @@ namespace ictus
 {
 
 /** The element types Ictus reads and writes in .npy files (little-endian only). */
-enum class NpyType { float32, float64, int64 };
+enum class NpyType
+{
+    float32,
+    float64,
+    int64
+};
 
 /** What an .npy header says: element type, shape and where the data starts. */
 struct NpyHeader

@@ -25,7 +25,7 @@ std::string hexOf (const unsigned char* digest, unsigned int length)
 }
 
 /** Feeds the digest whatever `next` gives (a block and its size; 0 at the end) and returns it in hex. */
-template <typename Next>
+template<typename Next>
 std::string digestOf (Next&& next)
 {
     DigestContext ctx (EVP_MD_CTX_new(), EVP_MD_CTX_free);
@@ -46,13 +46,14 @@ std::string digestOf (Next&& next)
 std::string sha256Hex (const std::string& bytes)
 {
     bool given = false;
-    return digestOf ([&] (const char*& block) -> std::size_t
-    {
-        if (given || bytes.empty())
-            return 0;
-        given = true, block = bytes.data();
-        return bytes.size();
-    });
+    return digestOf (
+        [&] (const char*& block) -> std::size_t
+        {
+            if (given || bytes.empty())
+                return 0;
+            given = true, block = bytes.data();
+            return bytes.size();
+        });
 }
 
 std::string fileSha256 (const std::string& path)
@@ -61,12 +62,13 @@ std::string fileSha256 (const std::string& path)
     if (! in)
         throw Error (path, "cannot be read");
     std::vector<char> buffer (1 << 16);
-    auto hash = digestOf ([&] (const char*& block) -> std::size_t
-    {
-        in.read (buffer.data(), std::streamsize (buffer.size()));
-        block = buffer.data();
-        return std::size_t (in.gcount());
-    });
+    auto hash = digestOf (
+        [&] (const char*& block) -> std::size_t
+        {
+            in.read (buffer.data(), std::streamsize (buffer.size()));
+            block = buffer.data();
+            return std::size_t (in.gcount());
+        });
     if (in.bad())
         throw Error (path, "could not be read to the end");
     return hash;

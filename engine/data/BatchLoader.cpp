@@ -32,7 +32,8 @@ constexpr uint64_t sampleKeySalt = 0x6b65795f73616d70ull; // "key_samp": keys di
 uint64_t parseField (const std::string& token, const std::string& key, const std::string& text)
 {
     if (token.rfind (key + "=", 0) != 0 || token.size() == key.size() + 1)
-        throw Error ("not a loader position: '" + text + "' (expected ictus-loader-v1 seed=N epoch=N batch=N fingerprint=N)");
+        throw Error ("not a loader position: '" + text
+                     + "' (expected ictus-loader-v1 seed=N epoch=N batch=N fingerprint=N)");
     try
     {
         std::size_t used = 0;
@@ -49,8 +50,8 @@ uint64_t parseField (const std::string& token, const std::string& key, const std
 
 std::string LoaderPosition::toString() const
 {
-    return "ictus-loader-v1 seed=" + std::to_string (seed) + " epoch=" + std::to_string (epoch) + " batch="
-           + std::to_string (batch) + " fingerprint=" + std::to_string (fingerprint);
+    return "ictus-loader-v1 seed=" + std::to_string (seed) + " epoch=" + std::to_string (epoch)
+           + " batch=" + std::to_string (batch) + " fingerprint=" + std::to_string (fingerprint);
 }
 
 LoaderPosition LoaderPosition::fromString (const std::string& text)
@@ -59,7 +60,8 @@ LoaderPosition LoaderPosition::fromString (const std::string& text)
     std::string magic, s, e, b, f, extra;
     in >> magic >> s >> e >> b >> f;
     if (magic != "ictus-loader-v1" || (in >> extra))
-        throw Error ("not a loader position: '" + text + "' (expected ictus-loader-v1 seed=N epoch=N batch=N fingerprint=N)");
+        throw Error ("not a loader position: '" + text
+                     + "' (expected ictus-loader-v1 seed=N epoch=N batch=N fingerprint=N)");
     LoaderPosition p;
     p.seed = parseField (s, "seed", text);
     p.epoch = int64_t (parseField (e, "epoch", text));
@@ -90,7 +92,8 @@ public:
         if (p == nullptr && ::posix_memalign (&p, 64, bytes) != 0)
             throw Error ("out of memory for a batch of " + std::to_string (bytes) + " bytes");
         auto self = shared_from_this();
-        return torch::from_blob (p, sizes, [self, bytes] (void* q) { self->give (q, bytes); }, torch::kFloat32);
+        return torch::from_blob (
+            p, sizes, [self, bytes] (void* q) { self->give (q, bytes); }, torch::kFloat32);
     }
 
 private:
@@ -131,7 +134,8 @@ void fillWindows (const ConductorDataset& dataset, const std::vector<WindowRef>&
     for (int64_t i = 0; i < b; ++i)
     {
         const auto& w = windows[std::size_t (i)];
-        dataset.readWindow (w.clip, w.start, frames, batch.mel.defined() ? batch.mel.data_ptr<float>() + i * melStride : nullptr,
+        dataset.readWindow (w.clip, w.start, frames,
+                            batch.mel.defined() ? batch.mel.data_ptr<float>() + i * melStride : nullptr,
                             batch.motion.data_ptr<float>() + i * motionStride);
     }
     batch.windows = windows;
@@ -151,7 +155,8 @@ Batch loadWindows (const ConductorDataset& dataset, const std::vector<WindowRef>
 BatchLoader::BatchLoader (std::shared_ptr<const ConductorDataset> dataset, LoaderOptions options)
     : data (std::move (dataset)), opts (options), windows (*data, options.sampling)
 {
-    pool = std::make_shared<TensorPool> (std::size_t (2 * (std::max (options.prefetch, 1) + std::max (options.workers, 1) + 2)));
+    pool = std::make_shared<TensorPool> (
+        std::size_t (2 * (std::max (options.prefetch, 1) + std::max (options.workers, 1) + 2)));
     check (opts.batchSize > 0, "batch size must be positive, got " + std::to_string (opts.batchSize));
     check (opts.workers > 0 && opts.prefetch > 0, "the loader needs at least one worker and one prefetched batch");
     check (opts.shards > 0 && opts.shard >= 0 && opts.shard < opts.shards,
@@ -160,12 +165,17 @@ BatchLoader::BatchLoader (std::shared_ptr<const ConductorDataset> dataset, Loade
     perEpoch = opts.dropLast ? items / global : (items + global - 1) / global;
     if (perEpoch == 0)
         throw Error (data->folder(), "an epoch holds no complete batch (drop_last)",
-                     std::to_string (global) + " windows or more" + (opts.shards > 1 ? " (the batch times the processes)" : ""), std::to_string (items));
+                     std::to_string (global) + " windows or more"
+                         + (opts.shards > 1 ? " (the batch times the processes)" : ""),
+                     std::to_string (items));
     print = settingsFingerprint (*data, opts, windows.windowFrames(), global);
     startWorkers();
 }
 
-BatchLoader::~BatchLoader() { stopWorkers(); }
+BatchLoader::~BatchLoader()
+{
+    stopWorkers();
+}
 
 void BatchLoader::startWorkers()
 {
@@ -285,7 +295,8 @@ LoaderPosition BatchLoader::position() const
 void BatchLoader::seek (const LoaderPosition& p)
 {
     if (p.fingerprint != print || p.seed != opts.sampling.seed)
-        throw Error ("cannot resume the data loader: the saved position belongs to other data or loader settings (dataset, window, "
+        throw Error ("cannot resume the data loader: the saved position belongs to other data or loader settings "
+                     "(dataset, window, "
                      "scheme, shuffle, batch size, drop_last or seed changed)");
     check (p.epoch >= 0 && p.batch >= 0 && p.batch < perEpoch, "cannot resume the data loader: position out of range");
     stopWorkers();

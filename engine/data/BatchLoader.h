@@ -25,12 +25,13 @@ struct LoaderOptions
 {
     SamplerOptions sampling; ///< window length, scheme, shuffle, seed
     int batchSize = 32;
-    bool dropLast = true;    ///< leave out an epoch's incomplete last batch (as both references do)
-    int workers = 2;         ///< prefetching threads (at least 1)
-    int prefetch = 4;        ///< batches built ahead of the consumer (at least 1)
-    bool readMel = true;     ///< false: batches carry motion only (the consumer has the music features cached), 1/15 of the bytes
-    int shards = 1;          ///< data parallelism: the processes sharing each batch (a global batch is batchSize x shards)
-    int shard = 0;           ///< which of them this loader feeds: rows [shard x batchSize, (shard + 1) x batchSize) of each
+    bool dropLast = true; ///< leave out an epoch's incomplete last batch (as both references do)
+    int workers = 2;      ///< prefetching threads (at least 1)
+    int prefetch = 4;     ///< batches built ahead of the consumer (at least 1)
+    bool readMel =
+        true; ///< false: batches carry motion only (the consumer has the music features cached), 1/15 of the bytes
+    int shards = 1; ///< data parallelism: the processes sharing each batch (a global batch is batchSize x shards)
+    int shard = 0;  ///< which of them this loader feeds: rows [shard x batchSize, (shard + 1) x batchSize) of each
 };
 
 /** One batch of aligned windows, float32 on the CPU. */
@@ -39,9 +40,9 @@ struct Batch
     torch::Tensor mel;              ///< (B, 3 T, 128); undefined when the loader reads no mel
     torch::Tensor motion;           ///< (B, T, 13, 2)
     std::vector<WindowRef> windows; ///< where each row came from
-    std::vector<uint64_t> keys;     ///< each row's random key, a function of (seed, epoch, item): not of the batch or shard
+    std::vector<uint64_t> keys; ///< each row's random key, a function of (seed, epoch, item): not of the batch or shard
     int64_t epoch = 0;
-    int64_t index = 0;              ///< batch number within the epoch
+    int64_t index = 0; ///< batch number within the epoch
 };
 
 /** Where a loader stands: enough to continue bit-for-bit (the sampler is counter-based: no other RNG state exists). */
@@ -122,7 +123,8 @@ public:
     /** The fingerprint the same data and settings would have with another global batch size (batchSize x shards). */
     uint64_t fingerprintFor (int64_t globalBatch) const;
 
-    /** The position of the batch holding the epoch's item `item` (its earlier items are read again; past the last batch: the next epoch). */
+    /** The position of the batch holding the epoch's item `item` (its earlier items are read again; past the last
+     * batch: the next epoch). */
     LoaderPosition positionOfItem (int64_t epoch, int64_t item) const;
 
 private:

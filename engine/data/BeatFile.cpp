@@ -38,7 +38,8 @@ bool parseNumber (const std::string& s, double& value)
     return end != s.c_str() && *end == '\0' && std::isfinite (value);
 }
 
-Error lineError (const std::string& source, int number, const std::string& problem, const std::string& expected, const std::string& actual)
+Error lineError (const std::string& source, int number, const std::string& problem, const std::string& expected,
+                 const std::string& actual)
 {
     return Error (source, "line " + std::to_string (number) + ": " + problem, expected, actual);
 }
@@ -46,7 +47,8 @@ Error lineError (const std::string& source, int number, const std::string& probl
 /** Whether a field is written as a place in the bar: one or two digits (Audacity writes its times with decimals). */
 bool isWholeNumber (const std::string& s)
 {
-    return ! s.empty() && s.size() <= 2 && std::all_of (s.begin(), s.end(), [] (char c) { return c >= '0' && c <= '9'; });
+    return ! s.empty() && s.size() <= 2
+           && std::all_of (s.begin(), s.end(), [] (char c) { return c >= '0' && c <= '9'; });
 }
 
 /** The position a line gives, 0 for none: "TIME POSITION", or Audacity's "START END [LABEL]" (the label a position
@@ -54,19 +56,22 @@ bool isWholeNumber (const std::string& s)
 int positionOf (const std::vector<std::string>& f, const std::string& source, int number)
 {
     if (f.size() > 3)
-        throw lineError (source, number, "too many fields", "TIME [POSITION] or START END [LABEL]", std::to_string (f.size()) + " fields");
+        throw lineError (source, number, "too many fields", "TIME [POSITION] or START END [LABEL]",
+                         std::to_string (f.size()) + " fields");
     if (f.size() == 1)
         return 0;
     double end = 0.0;
     const bool audacity = f.size() == 3 || ! isWholeNumber (f[1]);
     if (audacity && (isWholeNumber (f[1]) || ! parseNumber (f[1], end)))
-        throw lineError (source, number, "the second field is neither a position in the bar nor an end time", "TIME [POSITION] or START END [LABEL]", f[1]);
+        throw lineError (source, number, "the second field is neither a position in the bar nor an end time",
+                         "TIME [POSITION] or START END [LABEL]", f[1]);
     const std::string label = audacity ? (f.size() == 3 ? f[2] : std::string()) : f[1];
     if (! isWholeNumber (label))
         return 0; // no label, or a text label
     const int position = std::stoi (label);
     if (position < 1)
-        throw lineError (source, number, "the beat's position in its bar is not a whole number from 1", "1, 2, ... (1 on downbeats)", label);
+        throw lineError (source, number, "the beat's position in its bar is not a whole number from 1",
+                         "1, 2, ... (1 on downbeats)", label);
     return position;
 }
 
@@ -104,18 +109,22 @@ void checkOrder (const std::vector<Line>& lines, const std::string& source)
     {
         const Line& l = lines[i];
         if ((l.position > 0) != positioned)
-            throw lineError (source, l.number, "positions in the bar are given on some lines only", "on every line or on none", positioned ? "none" : std::to_string (l.position));
+            throw lineError (source, l.number, "positions in the bar are given on some lines only",
+                             "on every line or on none", positioned ? "none" : std::to_string (l.position));
         if (i == 0)
             continue;
         const Line& p = lines[i - 1];
         if (l.time <= p.time)
-            throw lineError (source, l.number, "the beats do not rise", "a time after " + std::to_string (p.time), std::to_string (l.time));
+            throw lineError (source, l.number, "the beats do not rise", "a time after " + std::to_string (p.time),
+                             std::to_string (l.time));
         if (positioned && l.position != 1 && l.position != p.position + 1)
-            throw lineError (source, l.number, "the position does not continue the bar", "1 or " + std::to_string (p.position + 1), std::to_string (l.position));
+            throw lineError (source, l.number, "the position does not continue the bar",
+                             "1 or " + std::to_string (p.position + 1), std::to_string (l.position));
     }
 }
 
-/** Each beat's conducted beats per bar: the largest position of its bar; an unfinished last bar takes the one before. */
+/** Each beat's conducted beats per bar: the largest position of its bar; an unfinished last bar takes the one
+    before. */
 std::vector<int> barLengths (const std::vector<int>& index)
 {
     std::vector<int> lengths (index.size());

@@ -26,7 +26,8 @@ constexpr int motionValues = layout::joints * layout::coords;
 
 bool isNumber (const std::string& s)
 {
-    return ! s.empty() && s.size() < 19 && std::all_of (s.begin(), s.end(), [] (char c) { return c >= '0' && c <= '9'; });
+    return ! s.empty() && s.size() < 19
+           && std::all_of (s.begin(), s.end(), [] (char c) { return c >= '0' && c <= '9'; });
 }
 
 bool folderOrder (const std::string& a, const std::string& b)
@@ -62,7 +63,8 @@ int64_t checkMelShape (const NpyArray& mel, const std::string& path)
     if (s.size() != 2 || s[1] != layout::melBins)
         throw Error (path, "wrong mel shape", "(90 x seconds, 128)", mel.shapeText());
     if (s[0] <= 0 || s[0] % layout::melFps != 0)
-        throw Error (path, "mel length is not a positive whole number of seconds at 90 Hz", "a multiple of 90 frames", std::to_string (s[0]));
+        throw Error (path, "mel length is not a positive whole number of seconds at 90 Hz", "a multiple of 90 frames",
+                     std::to_string (s[0]));
     return s[0];
 }
 
@@ -72,7 +74,8 @@ int64_t checkMotionShape (const NpyArray& motion, const std::string& path)
     if (s.size() != 3 || s[1] != layout::joints || s[2] != layout::coords)
         throw Error (path, "wrong motion shape", "(30 x seconds, 13, 2)", motion.shapeText());
     if (s[0] <= 0 || s[0] % layout::motionFps != 0)
-        throw Error (path, "motion length is not a positive whole number of seconds at 30 fps", "a multiple of 30 frames", std::to_string (s[0]));
+        throw Error (path, "motion length is not a positive whole number of seconds at 30 fps",
+                     "a multiple of 30 frames", std::to_string (s[0]));
     return s[0];
 }
 
@@ -108,26 +111,31 @@ ClipInfo::FileLayout layoutOf (const std::string& path, const NpyArray& array)
     unsigned char prefix[12] {};
     in.read (reinterpret_cast<char*> (prefix), 12);
     const bool v1 = prefix[6] == 1;
-    const std::size_t headerLen = v1 ? std::size_t (prefix[8] | (prefix[9] << 8))
-                                     : std::size_t (prefix[8] | (prefix[9] << 8) | (prefix[10] << 16)) | (std::size_t (prefix[11]) << 24);
+    const std::size_t headerLen =
+        v1 ? std::size_t (prefix[8] | (prefix[9] << 8))
+           : std::size_t (prefix[8] | (prefix[9] << 8) | (prefix[10] << 16)) | (std::size_t (prefix[11]) << 24);
     f.dataOffset = (v1 ? 10 : 12) + headerLen;
     f.fileBytes = std::size_t (fs::file_size (path));
     f.float64 = array.type() == NpyType::float64;
     return f;
 }
 
-/** Reads count values from value index first of an .npy file with one positioned read, checking the file is unchanged. */
+/** Reads count values from value index first of an .npy file with one positioned read, checking the file is
+    unchanged. */
 void preadValues (const std::string& path, const ClipInfo::FileLayout& f, int64_t first, int64_t count, float* out)
 {
     const int fd = ::open (path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0)
         throw Error (path, std::string ("cannot open file: ") + std::strerror (errno));
-    struct stat st {};
+    struct stat st
+    {
+    };
     ::fstat (fd, &st);
     if (std::size_t (st.st_size) != f.fileBytes)
     {
         ::close (fd);
-        throw Error (path, "file changed since the dataset was opened", std::to_string (f.fileBytes) + " bytes", std::to_string (st.st_size) + " bytes");
+        throw Error (path, "file changed since the dataset was opened", std::to_string (f.fileBytes) + " bytes",
+                     std::to_string (st.st_size) + " bytes");
     }
     const std::size_t element = f.float64 ? 8 : 4, bytes = std::size_t (count) * element;
     std::vector<double> wide (f.float64 ? std::size_t (count) : 0);
@@ -135,11 +143,13 @@ void preadValues (const std::string& path, const ClipInfo::FileLayout& f, int64_
     std::size_t done = 0;
     while (done < bytes)
     {
-        const auto got = ::pread (fd, static_cast<char*> (dest) + done, bytes - done, off_t (f.dataOffset + std::size_t (first) * element + done));
+        const auto got = ::pread (fd, static_cast<char*> (dest) + done, bytes - done,
+                                  off_t (f.dataOffset + std::size_t (first) * element + done));
         if (got <= 0 && ! (got < 0 && errno == EINTR))
         {
             ::close (fd);
-            throw Error (path, got == 0 ? "file ended early (truncated since opening)" : std::string ("read failed: ") + std::strerror (errno));
+            throw Error (path, got == 0 ? "file ended early (truncated since opening)"
+                                        : std::string ("read failed: ") + std::strerror (errno));
         }
         done += std::size_t (std::max<ssize_t> (got, 0));
     }
@@ -198,8 +208,9 @@ void ConductorDataset::scan (BadFolderPolicy policy)
         }
     }
     if (clips.empty())
-        throw Error (splitFolder, "no valid clip folder <k>/{mel.npy, motion.npy} among " + std::to_string (names.size())
-                                      + " folders" + (skipped.empty() ? std::string() : "; first problem: " + skipped.front()));
+        throw Error (splitFolder, "no valid clip folder <k>/{mel.npy, motion.npy} among "
+                                      + std::to_string (names.size()) + " folders"
+                                      + (skipped.empty() ? std::string() : "; first problem: " + skipped.front()));
 }
 
 ClipInfo ConductorDataset::inspectFolder (const std::string& folder)
@@ -217,7 +228,8 @@ ClipInfo ConductorDataset::inspectFolder (const std::string& folder)
     c.motionFile = layoutOf (c.motionPath, motion);
     if (melFrames != motionFrames * layout::melPerMotion)
         throw Error (c.melPath, "mel and motion lengths disagree",
-                     std::to_string (motionFrames * layout::melPerMotion) + " mel frames (3 per motion frame)", std::to_string (melFrames));
+                     std::to_string (motionFrames * layout::melPerMotion) + " mel frames (3 per motion frame)",
+                     std::to_string (melFrames));
     c.motionFrames = int (motionFrames);
     return c;
 }
@@ -239,7 +251,8 @@ int64_t ConductorDataset::totalSeconds() const
 uint64_t ConductorDataset::fingerprint() const
 {
     uint64_t h = 1469598103934665603ull;
-    auto mix = [&h] (const std::string& s) {
+    auto mix = [&h] (const std::string& s)
+    {
         for (unsigned char ch : s)
             h = (h ^ ch) * 1099511628211ull;
         h = (h ^ 0xff) * 1099511628211ull;
@@ -260,11 +273,13 @@ void ConductorDataset::readWindow (int clipIndex, int startFrame, int frames, fl
     {
         if (mel != nullptr)
             preadValues (c.melPath, c.melFile, m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
-        preadValues (c.motionPath, c.motionFile, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
+        preadValues (c.motionPath, c.motionFile, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues,
+                     motion);
         return;
     }
     if (mel != nullptr)
-        copyRows (openChecked (c.melPath, { c.melFrames(), layout::melBins }), m * startFrame * layout::melBins, m * frames * layout::melBins, mel);
+        copyRows (openChecked (c.melPath, { c.melFrames(), layout::melBins }), m * startFrame * layout::melBins,
+                  m * frames * layout::melBins, mel);
     const auto motionArray = openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords });
     copyRows (motionArray, int64_t (startFrame) * motionValues, int64_t (frames) * motionValues, motion);
 }
@@ -273,7 +288,8 @@ MelFrames ConductorDataset::readMel (int clipIndex) const
 {
     const auto& c = clip (clipIndex);
     MelFrames m { c.melFrames(), std::vector<float> (std::size_t (c.melFrames()) * layout::melBins) };
-    copyRows (openChecked (c.melPath, { c.melFrames(), layout::melBins }), 0, int64_t (m.values.size()), m.values.data());
+    copyRows (openChecked (c.melPath, { c.melFrames(), layout::melBins }), 0, int64_t (m.values.size()),
+              m.values.data());
     return m;
 }
 
@@ -281,7 +297,8 @@ Motion ConductorDataset::readMotion (int clipIndex) const
 {
     const auto& c = clip (clipIndex);
     Motion m { c.motionFrames, std::vector<float> (std::size_t (c.motionFrames) * motionValues) };
-    copyRows (openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords }), 0, int64_t (m.xy.size()), m.xy.data());
+    copyRows (openChecked (c.motionPath, { c.motionFrames, layout::joints, layout::coords }), 0, int64_t (m.xy.size()),
+              m.xy.data());
     return m;
 }
 
@@ -344,7 +361,9 @@ BeatGrid readTruthGrid (const std::string& folder)
     }
     for (std::size_t i = grid.seconds.size(); i-- > 0;) // the pick-up beats count back from the first downbeat
         if (grid.indexInBar[i] < 0)
-            grid.indexInBar[i] = i + 1 < grid.seconds.size() ? (grid.indexInBar[i + 1] + grid.beatsPerBar[i] - 1) % grid.beatsPerBar[i] : 0;
+            grid.indexInBar[i] = i + 1 < grid.seconds.size()
+                                     ? (grid.indexInBar[i + 1] + grid.beatsPerBar[i] - 1) % grid.beatsPerBar[i]
+                                     : 0;
     for (std::size_t i = 0; i < grid.seconds.size(); ++i)
         grid.indexInBar[i] %= grid.beatsPerBar[i];
     return grid;

@@ -57,8 +57,10 @@ enum class WindowReads
 class ConductorDataset
 {
 public:
-    /** Opens <root>/<split> (split: train, val or test, or any sub-folder name). Throws when the split folder is missing or holds no valid clip. */
-    ConductorDataset (const std::string& root, const std::string& split, BadFolderPolicy policy = BadFolderPolicy::skip);
+    /** Opens <root>/<split> (split: train, val or test, or any sub-folder name). Throws when the split folder is
+     * missing or holds no valid clip. */
+    ConductorDataset (const std::string& root, const std::string& split,
+                      BadFolderPolicy policy = BadFolderPolicy::skip);
 
     /** Opens one folder of clips directly: <splitFolder>/<k>/{mel.npy, motion.npy}. */
     static ConductorDataset openFolder (const std::string& splitFolder, BadFolderPolicy policy = BadFolderPolicy::skip);
@@ -100,7 +102,8 @@ public:
     /** A whole clip's motion. */
     Motion readMotion (int clipIndex) const;
 
-    /** Checks one folder from its headers: returns its ClipInfo or throws the one-line ictus::Error naming the bad file. */
+    /** Checks one folder from its headers: returns its ClipInfo or throws the one-line ictus::Error naming the bad
+     * file. */
     static ClipInfo inspectFolder (const std::string& folder);
 
 private:

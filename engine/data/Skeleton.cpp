@@ -57,7 +57,8 @@ std::vector<float> graphAdjacency()
     std::vector<float> a (adj.size());
     for (int i = 0; i < numJoints; ++i)
         for (int j = 0; j < numJoints; ++j)
-            a[std::size_t (i * numJoints + j)] = float (adj[std::size_t (i * numJoints + j)]) / float (degree[std::size_t (j)]);
+            a[std::size_t (i * numJoints + j)] =
+                float (adj[std::size_t (i * numJoints + j)]) / float (degree[std::size_t (j)]);
     return a;
 }
 
@@ -158,10 +159,13 @@ Plausibility plausibility (const Motion& motion, double tolerance)
     {
         bool outside = false, stretched = false;
         for (int j = 0; j < numJoints; ++j)
-            outside = outside || ! (motion.x (f, j) >= 0.0f && motion.x (f, j) <= 1.0f && motion.y (f, j) >= 0.0f && motion.y (f, j) <= 1.0f);
+            outside = outside
+                      || ! (motion.x (f, j) >= 0.0f && motion.x (f, j) <= 1.0f && motion.y (f, j) >= 0.0f
+                            && motion.y (f, j) <= 1.0f);
         for (std::size_t b = 0; b < limbs; ++b)
         {
-            const double stretch = mean[b] > 0.0 ? std::abs (lengths[std::size_t (f) * limbs + b] / mean[b] - 1.0) : 0.0;
+            const double stretch =
+                mean[b] > 0.0 ? std::abs (lengths[std::size_t (f) * limbs + b] / mean[b] - 1.0) : 0.0;
             p.maxStretch = std::max (p.maxStretch, stretch);
             stretched = stretched || stretch > tolerance;
         }
@@ -181,8 +185,10 @@ Motion keepLimbLengths (const Motion& motion)
         for (std::size_t b = 0; b < limbs.size(); ++b)
         {
             const auto [parent, child] = limbs[b];
-            const double dx = motion.x (f, child) - motion.x (f, parent), dy = motion.y (f, child) - motion.y (f, parent);
-            const double length = lengths[std::size_t (f) * limbs.size() + b], scale = length > 0.0 ? mean[b] / length : 1.0;
+            const double dx = motion.x (f, child) - motion.x (f, parent),
+                         dy = motion.y (f, child) - motion.y (f, parent);
+            const double length = lengths[std::size_t (f) * limbs.size() + b],
+                         scale = length > 0.0 ? mean[b] / length : 1.0;
             out.xy[std::size_t (f * numJoints + child) * 2] = float (out.x (f, parent) + scale * dx);
             out.xy[std::size_t (f * numJoints + child) * 2 + 1] = float (out.y (f, parent) + scale * dy);
         }

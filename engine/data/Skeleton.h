@@ -36,30 +36,49 @@ using JointPair = std::pair<int, int>;
 
 /** The joint names in dataset order, COCO spelling ("nose", "left_eye", ...). */
 constexpr std::array<const char*, numJoints> jointNames {
-    "nose", "left_eye", "right_eye", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
-    "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip", "right_hip"
+    "nose",       "left_eye",    "right_eye",  "left_ear",    "right_ear", "left_shoulder", "right_shoulder",
+    "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip",  "right_hip"
 };
 
 /** The ST-GCN graph edges of layout 'ConductorMotionX' (§3.2), undirected, self loops not listed. */
 constexpr std::array<JointPair, 14> graphEdges { {
-    { 0, 1 }, { 0, 2 }, { 1, 3 }, { 2, 4 },                     // head
-    { 0, 5 }, { 0, 6 },                                         // "fake neck"
-    { 5, 6 }, { 5, 7 }, { 7, 9 }, { 6, 8 }, { 8, 10 },          // upper body
-    { 11, 12 }, { 5, 11 }, { 6, 12 }                            // torso
+    { 0, 1 },
+    { 0, 2 },
+    { 1, 3 },
+    { 2, 4 }, // head
+    { 0, 5 },
+    { 0, 6 }, // "fake neck"
+    { 5, 6 },
+    { 5, 7 },
+    { 7, 9 },
+    { 6, 8 },
+    { 8, 10 }, // upper body
+    { 11, 12 },
+    { 5, 11 },
+    { 6, 12 } // torso
 } };
 
 /** The 12 limbs the reference renderer draws (§8), in its drawing order: head 4, arms/shoulders 5, torso 3. */
-constexpr std::array<JointPair, 12> drawnLimbs { {
-    { 0, 1 }, { 0, 2 }, { 1, 3 }, { 2, 4 },
-    { 5, 6 }, { 5, 7 }, { 7, 9 }, { 6, 8 }, { 8, 10 },
-    { 11, 12 }, { 5, 11 }, { 6, 12 }
-} };
+constexpr std::array<JointPair, 12> drawnLimbs { { { 0, 1 },
+                                                   { 0, 2 },
+                                                   { 1, 3 },
+                                                   { 2, 4 },
+                                                   { 5, 6 },
+                                                   { 5, 7 },
+                                                   { 7, 9 },
+                                                   { 6, 8 },
+                                                   { 8, 10 },
+                                                   { 11, 12 },
+                                                   { 5, 11 },
+                                                   { 6, 12 } } };
 
 /** The left/right joint pairs (left first), swapped when mirroring. */
-constexpr std::array<JointPair, 6> leftRightPairs { {
-    { leftEye, rightEye }, { leftEar, rightEar }, { leftShoulder, rightShoulder },
-    { leftElbow, rightElbow }, { leftWrist, rightWrist }, { leftHip, rightHip }
-} };
+constexpr std::array<JointPair, 6> leftRightPairs { { { leftEye, rightEye },
+                                                      { leftEar, rightEar },
+                                                      { leftShoulder, rightShoulder },
+                                                      { leftElbow, rightElbow },
+                                                      { leftWrist, rightWrist },
+                                                      { leftHip, rightHip } } };
 
 /** For each joint, the joint it becomes in a mirror image (nose stays, left <-> right). */
 constexpr std::array<int, numJoints> mirroredJoint { 0, 2, 1, 4, 3, 6, 5, 8, 7, 10, 9, 12, 11 };
@@ -68,10 +87,14 @@ constexpr std::array<int, numJoints> mirroredJoint { 0, 2, 1, 4, 3, 6, 5, 8, 7, 
 constexpr std::array<int, 2> wrists { leftWrist, rightWrist };
 
 /** The limbs keepLimbLengths holds, parent joint first, parents before children: the arms and the face. */
-constexpr std::array<JointPair, 8> heldLimbs { {
-    { leftShoulder, leftElbow }, { leftElbow, leftWrist }, { rightShoulder, rightElbow }, { rightElbow, rightWrist },
-    { nose, leftEye }, { leftEye, leftEar }, { nose, rightEye }, { rightEye, rightEar }
-} };
+constexpr std::array<JointPair, 8> heldLimbs { { { leftShoulder, leftElbow },
+                                                 { leftElbow, leftWrist },
+                                                 { rightShoulder, rightElbow },
+                                                 { rightElbow, rightWrist },
+                                                 { nose, leftEye },
+                                                 { leftEye, leftEar },
+                                                 { nose, rightEye },
+                                                 { rightEye, rightEar } } };
 
 /** ConductorMotion100's coordinate normalization (§1, VC norm_motion): image convention, y down. */
 namespace normalization
@@ -97,7 +120,8 @@ std::array<int, numJoints> graphDegrees();
  */
 Motion normalizeMotion (const Motion& pixels, double frameWidth);
 
-/** Mirrors motion left-right: x -> 2 * axisX - x and every left/right joint pair swapped (axisX 0.5 keeps the hip centre). */
+/** Mirrors motion left-right: x -> 2 * axisX - x and every left/right joint pair swapped (axisX 0.5 keeps the hip
+ * centre). */
 Motion mirrorMotion (const Motion& motion, double axisX = normalization::hipCentreX);
 
 /** Per-frame lengths of the given limbs, row-major frames x limbs.size(). */
@@ -106,13 +130,15 @@ std::vector<float> boneLengths (const Motion& motion, const std::vector<JointPai
 /** Per-frame lengths of the 12 drawn limbs, row-major frames x 12. */
 std::vector<float> boneLengths (const Motion& motion);
 
-/** How plausible a motion is as a picture of a person (issue 6's bar: no frame outside the image, no bone stretched). */
+/** How plausible a motion is as a picture of a person (issue 6's bar: no frame outside the image, no bone
+    stretched). */
 struct Plausibility
 {
     int frames = 0;
-    int framesOutside = 0;     ///< frames with a keypoint outside the unit square [0, 1] x [0, 1]
-    int framesStretched = 0;   ///< frames with a drawn limb longer or shorter than its mean length by more than the tolerance
-    double maxStretch = 0.0;   ///< the largest |length / mean length - 1| of any drawn limb in any frame
+    int framesOutside = 0; ///< frames with a keypoint outside the unit square [0, 1] x [0, 1]
+    int framesStretched =
+        0; ///< frames with a drawn limb longer or shorter than its mean length by more than the tolerance
+    double maxStretch = 0.0; ///< the largest |length / mean length - 1| of any drawn limb in any frame
 };
 
 /** The plausibility checks of one motion; tolerance is the allowed relative departure from each limb's mean length. */

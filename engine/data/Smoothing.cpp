@@ -12,9 +12,11 @@ namespace
 {
 void checkArguments (int window, int polyorder)
 {
-    check (window > 0 && window % 2 == 1, "Savitzky-Golay window must be a positive odd number, got " + std::to_string (window));
-    check (polyorder >= 0 && polyorder < window,
-           "Savitzky-Golay polyorder must be in [0, window), got " + std::to_string (polyorder) + " for window " + std::to_string (window));
+    check (window > 0 && window % 2 == 1,
+           "Savitzky-Golay window must be a positive odd number, got " + std::to_string (window));
+    check (polyorder >= 0 && polyorder < window, "Savitzky-Golay polyorder must be in [0, window), got "
+                                                     + std::to_string (polyorder) + " for window "
+                                                     + std::to_string (window));
 }
 
 /** Solves the symmetric positive definite system g x = b in place (Cholesky; n is at most a few dozen). */

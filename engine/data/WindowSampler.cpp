@@ -55,7 +55,8 @@ WindowSampler::WindowSampler (const ConductorDataset& dataset, SamplerOptions op
             base.push_back ({ c, s, clipFrames });
     }
     if (base.empty())
-        throw Error (dataset.folder(), "no clip is as long as the window", formatNumber (options.windowSeconds) + " s or more",
+        throw Error (dataset.folder(), "no clip is as long as the window",
+                     formatNumber (options.windowSeconds) + " s or more",
                      "all " + std::to_string (dataset.size()) + " clips shorter");
 }
 

@@ -14,9 +14,12 @@ namespace ictus
 /** How an epoch's windows are chosen. */
 enum class SamplingScheme
 {
-    allChunks,   ///< contrastive / GAN reference: a fixed list of every whole window-length chunk (2 per 60 s clip at 30 s)
-    randomChunk, ///< diffusion reference: one item per clip (len = number of folders), a uniformly random whole chunk of it
-    randomStart  ///< Ictus default: floor(seconds / window) items per clip, each starting at a uniformly random motion frame
+    allChunks, ///< contrastive / GAN reference: a fixed list of every whole window-length chunk (2 per 60 s clip at 30
+               ///< s)
+    randomChunk, ///< diffusion reference: one item per clip (len = number of folders), a uniformly random whole chunk
+                 ///< of it
+    randomStart  ///< Ictus default: floor(seconds / window) items per clip, each starting at a uniformly random motion
+                 ///< frame
 };
 
 /** An aligned window: motion frames [start, start + frames) of a clip, mel frames [3 start, 3 (start + frames)). */
@@ -31,13 +34,14 @@ struct WindowRef
 /** What the sampler draws. */
 struct SamplerOptions
 {
-    double windowSeconds = 30.0;                     ///< window length; times 30 must be a whole number of frames
+    double windowSeconds = 30.0; ///< window length; times 30 must be a whole number of frames
     SamplingScheme scheme = SamplingScheme::randomStart;
-    bool shuffle = true;                             ///< shuffle the item order each epoch (reference: on for diffusion, off for contrastive)
+    bool shuffle = true; ///< shuffle the item order each epoch (reference: on for diffusion, off for contrastive)
     uint64_t seed = 0;
 };
 
-/** The motion frames of a window length in seconds; throws ictus::Error unless positive and a whole number of frames. */
+/** The motion frames of a window length in seconds; throws ictus::Error unless positive and a whole number of
+    frames. */
 int windowFramesFor (double seconds);
 
 /**
@@ -73,7 +77,7 @@ private:
     struct BaseItem
     {
         int clip;
-        int slot;       ///< chunk index (allChunks) or item number within the clip (randomStart)
+        int slot; ///< chunk index (allChunks) or item number within the clip (randomStart)
         int clipFrames;
     };
 

@@ -56,7 +56,8 @@ void DenoiserConfig::validate() const
 {
     check (inputFeats > 0 && numFrames > 0 && layers > 0 && ffn > 0 && musicFeats > 0,
            "denoiser config: every size must be positive");
-    check (contextFrames >= 0, "denoiser config: context_frames must not be negative, got " + std::to_string (contextFrames));
+    check (contextFrames >= 0,
+           "denoiser config: context_frames must not be negative, got " + std::to_string (contextFrames));
     check (localKernel == 0 || (localKernel > 0 && localKernel % 2 == 1),
            "denoiser config: local_kernel must be 0 or odd, got " + std::to_string (localKernel));
     check (heads > 0 && latent % heads == 0, "denoiser config: latent " + std::to_string (latent)
@@ -64,16 +65,23 @@ void DenoiserConfig::validate() const
     // About what the layers hold (the paper preset: 5.6 of its 5.9 M), so that a corrupt config is refused before
     // a model of that size is allocated; the bound is 17 times the paper's.
     const double d = latent, parameters = double (layers) * (40.0 * d * d + 2.0 * d * ffn) + double (numFrames) * d
-                                          + double (musicFeats) * musicFeats + double (inputFeats) * d + double (localKernel) * d;
+                                          + double (musicFeats) * musicFeats + double (inputFeats) * d
+                                          + double (localKernel) * d;
     check (parameters <= 1e8, "denoiser config: about " + std::to_string (std::llround (parameters / 1e6))
                                   + " M parameters, more than the 100 M this build loads");
 }
 
 nlohmann::json DenoiserConfig::toJson() const
 {
-    return { { "input_feats", inputFeats }, { "num_frames", numFrames }, { "num_layers", layers },
-             { "latent_dim", latent },      { "ff_size", ffn },          { "num_heads", heads },
-             { "music_feats", musicFeats }, { "local_kernel", localKernel }, { "context_frames", contextFrames } };
+    return { { "input_feats", inputFeats },
+             { "num_frames", numFrames },
+             { "num_layers", layers },
+             { "latent_dim", latent },
+             { "ff_size", ffn },
+             { "num_heads", heads },
+             { "music_feats", musicFeats },
+             { "local_kernel", localKernel },
+             { "context_frames", contextFrames } };
 }
 
 DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
@@ -203,7 +211,8 @@ torch::Tensor FeedForwardImpl::forward (const torch::Tensor& h, const torch::Ten
 LocalMixImpl::LocalMixImpl (int latent, int kernel)
 {
     norm = register_module ("norm", layerNorm (latent));
-    conv = register_module ("conv", nn::Conv1d (nn::Conv1dOptions (latent, latent, kernel).padding (kernel / 2).groups (latent)));
+    conv = register_module (
+        "conv", nn::Conv1d (nn::Conv1dOptions (latent, latent, kernel).padding (kernel / 2).groups (latent)));
     torch::NoGradGuard noGrad;
     conv->weight.zero_();
     conv->bias.zero_();
@@ -339,11 +348,13 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
                                      const torch::Tensor& mask, const torch::Tensor& given)
 {
     const auto frames = x.size (1);
-    check (x.dim() == 3 && x.size (2) == config.inputFeats, "denoiser: x must be (B, T, 26), got " + c10::str (x.sizes()));
+    check (x.dim() == 3 && x.size (2) == config.inputFeats,
+           "denoiser: x must be (B, T, 26), got " + c10::str (x.sizes()));
     check (frames <= config.numFrames, "denoiser: " + std::to_string (frames) + " frames exceed the position table of "
                                            + std::to_string (config.numFrames));
     check (cond.emb.size (1) == 1 || cond.emb.size (1) == frames,
-           "denoiser: condition has " + std::to_string (cond.emb.size (1)) + " frames, motion has " + std::to_string (frames));
+           "denoiser: condition has " + std::to_string (cond.emb.size (1)) + " frames, motion has "
+               + std::to_string (frames));
     check (t.dim() == 1 && t.size (0) == x.size (0), "denoiser: t must be (B)");
     auto act = torch::silu (time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb);
     auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
@@ -352,14 +363,16 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
         check (! given.defined() || given.sizes() == at::IntArrayRef ({ x.size (0), frames, config.inputFeats + 1 }),
                "denoiser: given frames must be (B, T, " + std::to_string (config.inputFeats + 1) + "), got "
                    + (given.defined() ? c10::str (given.sizes()) : std::string()));
-        h = h + (given.defined() ? context_embed (given) : context_embed->bias); // a Linear of nothing given is its bias
+        h = h
+            + (given.defined() ? context_embed (given) : context_embed->bias); // a Linear of nothing given is its bias
     }
     auto m = mask.defined() ? mask.to (h.dtype()).unsqueeze (-1) : torch::Tensor();
     const bool fused = prepareFusedEmb();
     const auto act16 = fused && bfloat16Stylization && act.size (1) > 1 ? act.to (torch::kBFloat16) : torch::Tensor();
     for (size_t i = 0; i < layers.size(); ++i)
     {
-        auto styl = stylizationParams (act, act16, i, fused); // per layer: its (T, 6 D) product stays small and reused by malloc
+        auto styl = stylizationParams (act, act16, i,
+                                       fused); // per layer: its (T, 6 D) product stays small and reused by malloc
         h = layers[i]->sa_block (h, styl[0], m);
         h = layers[i]->ca_block (h, styl[1], cond.crossContext[i]);
         h = layers[i]->ffn (h, styl[2]);

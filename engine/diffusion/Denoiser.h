@@ -15,15 +15,17 @@ namespace ictus
 /** Sizes of the denoiser (spec §4.1). */
 struct DenoiserConfig
 {
-    int inputFeats = 26;     ///< 13 joints x 2, joint-major
-    int numFrames = 1800;    ///< rows of the learned position table: the longest window
+    int inputFeats = 26;  ///< 13 joints x 2, joint-major
+    int numFrames = 1800; ///< rows of the learned position table: the longest window
     int layers = 8;
-    int latent = 128;        ///< model width D
-    int ffn = 64;            ///< FFN hidden width
-    int heads = 8;           ///< D / heads is the head width (16)
-    int musicFeats = 64;     ///< the music encoder's feature width
-    int localKernel = 0;     ///< odd width of a per-channel temporal convolution after each layer (0 = none, as the reference)
-    int contextFrames = 0;   ///< the most leading frames trained as given clean motion (givenPrefix); 0 = none, as the reference
+    int latent = 128;    ///< model width D
+    int ffn = 64;        ///< FFN hidden width
+    int heads = 8;       ///< D / heads is the head width (16)
+    int musicFeats = 64; ///< the music encoder's feature width
+    int localKernel =
+        0; ///< odd width of a per-channel temporal convolution after each layer (0 = none, as the reference)
+    int contextFrames =
+        0; ///< the most leading frames trained as given clean motion (givenPrefix); 0 = none, as the reference
 
     /** The time-embedding (and music) width, 4 x latent = 512 in the paper preset. */
     int timeEmbed() const { return 4 * latent; }
@@ -41,9 +43,9 @@ struct DenoiserConfig
 /** The music condition of one piece (or window), computed once and reused by every denoising step. */
 struct MusicCondition
 {
-    torch::Tensor emb;                      ///< linear(proj(m)): (B, T, 512), or (B, 1, 512) when constant
+    torch::Tensor emb;                       ///< linear(proj(m)): (B, T, 512), or (B, 1, 512) when constant
     std::vector<torch::Tensor> crossContext; ///< per layer: softmax_T(K)^T V per head, (B, H, d, d)
-    int frames = 0;                         ///< T of the music features it came from
+    int frames = 0;                          ///< T of the music features it came from
 
     /** The batch size. */
     int64_t batch() const { return emb.size (0); }
@@ -138,7 +140,8 @@ struct DenoiserImpl : torch::nn::Module
 {
     explicit DenoiserImpl (const DenoiserConfig& config = DenoiserConfig::paper());
 
-    /** The condition from music features (B, T, musicFeats: 64, or 67 with the beat phase) (zeroed samples or frames act as dropped conditions). */
+    /** The condition from music features (B, T, musicFeats: 64, or 67 with the beat phase) (zeroed samples or frames
+     * act as dropped conditions). */
     MusicCondition encode (const torch::Tensor& musicFeatures);
 
     /** The condition of "no music" (all features zero), batch B: constant over time, so cheap. */
@@ -167,15 +170,17 @@ struct DenoiserImpl : torch::nn::Module
 
 private:
     bool prepareFusedEmb(); ///< outside grad mode: (re)fuses the emb weights if stale and returns true
-    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, const torch::Tensor& act16, size_t layer, bool fused);
+    std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, const torch::Tensor& act16, size_t layer,
+                                                  bool fused);
     MusicCondition conditionFrom (const torch::Tensor& m);
     std::vector<torch::nn::Linear> embLinears (size_t layer) const;
     int64_t embWeightsVersion() const;
     void fuseEmbWeights();
-    std::vector<torch::Tensor> fusedEmbWeights, fusedEmbBiases; ///< per layer, its 3 stylization emb Linears as one GEMM (inference only)
+    std::vector<torch::Tensor> fusedEmbWeights,
+        fusedEmbBiases; ///< per layer, its 3 stylization emb Linears as one GEMM (inference only)
     std::vector<torch::Tensor> fusedEmbWeights16, fusedEmbBiases16; ///< the same in bfloat16
     bool bfloat16Stylization = false;
-    int64_t fusedVersion = -1;                 ///< the weights' version counters when fused (refused when stale)
+    int64_t fusedVersion = -1; ///< the weights' version counters when fused (refused when stale)
 };
 TORCH_MODULE (Denoiser);
 

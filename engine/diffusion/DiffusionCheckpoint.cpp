@@ -15,7 +15,8 @@ Checkpoint makeDiffusionCheckpoint (const DiffusionModel& model, const nlohmann:
 DiffusionModel diffusionModelFrom (const Checkpoint& checkpoint)
 {
     check (checkpoint.kind == diffusionKind, checkpoint.path + ": a '" + checkpoint.kind
-                                                 + "' checkpoint, not a diffusion model (kind '" + diffusionKind + "')");
+                                                 + "' checkpoint, not a diffusion model (kind '" + diffusionKind
+                                                 + "')");
     DiffusionModelConfig config;
     try
     {
@@ -47,8 +48,10 @@ LoadedDiffusionModel loadDiffusionModelWithId (const std::string& path)
     if (isZipFile (path))
         return { importReferenceDiffusion (path), std::string (diffusionKind) + ":" + name };
     const auto checkpoint = loadCheckpoint (path, diffusionKind);
-    const auto id = checkpoint.metadata.is_object() && checkpoint.metadata.contains ("name") && checkpoint.metadata["name"].is_string()
-                        ? checkpoint.metadata["name"].get<std::string>() : std::string();
+    const auto id = checkpoint.metadata.is_object() && checkpoint.metadata.contains ("name")
+                            && checkpoint.metadata["name"].is_string()
+                        ? checkpoint.metadata["name"].get<std::string>()
+                        : std::string();
     return { diffusionModelFrom (checkpoint), id.empty() ? std::string (diffusionKind) + ":" + name : id };
 }
 

@@ -15,7 +15,8 @@ namespace ictus
 inline const char* const diffusionKind = "diffusion-conductor";
 
 /** A checkpoint of the model (the caller may add blobs, e.g. optimizer state, before saving). */
-Checkpoint makeDiffusionCheckpoint (const DiffusionModel& model, const nlohmann::json& extraMetadata = nlohmann::json::object());
+Checkpoint makeDiffusionCheckpoint (const DiffusionModel& model,
+                                    const nlohmann::json& extraMetadata = nlohmann::json::object());
 
 /** The model stored in a checkpoint of kind "diffusion-conductor" (strict: every tensor present, shapes equal). */
 DiffusionModel diffusionModelFrom (const Checkpoint& checkpoint);

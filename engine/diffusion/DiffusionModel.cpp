@@ -54,9 +54,10 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
         throw Error (std::string ("diffusion config: ") + e.what());
     }
     check (c.beatPhase || ! c.barPhase, "diffusion config: bar_phase needs beat_phase");
-    check (c.denoiser.musicFeats == c.conditionWidth(), "diffusion config: music_feats must be " + std::to_string (c.conditionWidth())
-                                                           + " (beat_phase " + (c.beatPhase ? "on" : "off") + ", bar_phase "
-                                                           + (c.barPhase ? "on" : "off") + "), got " + std::to_string (c.denoiser.musicFeats));
+    check (c.denoiser.musicFeats == c.conditionWidth(),
+           "diffusion config: music_feats must be " + std::to_string (c.conditionWidth()) + " (beat_phase "
+               + (c.beatPhase ? "on" : "off") + ", bar_phase " + (c.barPhase ? "on" : "off") + "), got "
+               + std::to_string (c.denoiser.musicFeats));
     check (c.motionMean.empty() || c.motionMean.size() == std::size_t (c.denoiser.inputFeats),
            "diffusion config: motion_mean must have " + std::to_string (c.denoiser.inputFeats) + " values");
     check (c.motionScale > 0.0 && std::isfinite (c.motionScale), "diffusion config: motion_scale must be positive");
@@ -128,16 +129,19 @@ torch::Tensor DiffusionModelImpl::beatRows (const BeatGrid& grid, int frames) co
     return torch::cat ({ rows, torch::from_blob (bars.data(), { frames, barPhaseWidth }) }, 1);
 }
 
-torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame, const BeatGrid& given, BeatGrid* followed)
+torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame, const BeatGrid& given,
+                                                 BeatGrid* followed)
 {
     if (followed != nullptr)
         *followed = {};
     if (! config.beatPhase)
         return {};
     const int total = (mel.frames + 2) / 3, first = std::clamp (fromFrame - trackingContext, 0, mel.frames / 3);
-    check (std::is_sorted (given.seconds.begin(), given.seconds.end()), "beat phase: the given beats are not in ascending order");
+    check (std::is_sorted (given.seconds.begin(), given.seconds.end()),
+           "beat phase: the given beats are not in ascending order");
     const double offset = first / double (layout::motionFps);
-    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins, mel.frames - 3 * first, shiftedBeats (given, -offset, -1.0));
+    const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins,
+                                 mel.frames - 3 * first, shiftedBeats (given, -offset, -1.0));
     if (followed != nullptr)
         *followed = first == 0 ? grid : shiftedBeats (grid, offset, -std::numeric_limits<double>::infinity());
     auto out = torch::zeros ({ total, beatPhaseWidth + (config.barPhase ? barPhaseWidth : 0) });

@@ -45,7 +45,10 @@ struct DiffusionModelConfig
     static DiffusionModelConfig fromJson (const nlohmann::json& json);
 
     /** The width of the condition: the music encoder's 64 features plus the beat and bar rows the model uses. */
-    int conditionWidth() const { return musicFeatureWidth + (beatPhase ? beatPhaseWidth : 0) + (barPhase ? barPhaseWidth : 0); }
+    int conditionWidth() const
+    {
+        return musicFeatureWidth + (beatPhase ? beatPhaseWidth : 0) + (barPhase ? barPhaseWidth : 0);
+    }
 
     /** The longest window that may be generated: min(trainedFrames, position table). */
     int maxWindow() const { return std::min (trainedFrames, denoiser.numFrames); }
@@ -69,8 +72,10 @@ struct DiffusionModelImpl : torch::nn::Module
         before it is tracked (an extension: tracking a whole hour again took 9 s) and the rows before that stay 0.
         Given beats (from the piece's start: a DAW's tempo map, a beat file) are followed instead of found (those
         more than 1 s before the tracked music are dropped); their bars, when not given, come from the beat network.
-        `followed`, when not null, gets the grid the rows follow, in seconds from the mel's start (none without beat phase). */
-    torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0, const BeatGrid& given = {}, BeatGrid* followed = nullptr);
+        `followed`, when not null, gets the grid the rows follow, in seconds from the mel's start (none without beat
+       phase). */
+    torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0, const BeatGrid& given = {},
+                                 BeatGrid* followed = nullptr);
 
     /** The beats (and, with a beat network and bar phase, bars) of `frames` mel rows: the beat network decoded when
         the model has one, else librosa's tracker (conditionTracker); `given` beats are kept. */

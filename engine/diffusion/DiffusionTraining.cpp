@@ -35,8 +35,10 @@ LossTerms trainingStep (DiffusionModel& model, const torch::Tensor& mel, const t
                         const TrainingStepOptions& options, torch::Generator& gen)
 {
     check (mel.dim() == 3 && x0.dim() == 3 && (mel.size (1) + 2) / 3 == x0.size (1),
-           "training step: mel " + c10::str (mel.sizes()) + " must be (B, 3T, 128) for motion " + c10::str (x0.sizes()));
-    return trainingStepFromFeatures (model, model->musicFeatures (mel, options.switches.faithfulEncoderBatchNorm), x0, options, gen);
+           "training step: mel " + c10::str (mel.sizes()) + " must be (B, 3T, 128) for motion "
+               + c10::str (x0.sizes()));
+    return trainingStepFromFeatures (model, model->musicFeatures (mel, options.switches.faithfulEncoderBatchNorm), x0,
+                                     options, gen);
 }
 
 LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& features, const torch::Tensor& x0,
@@ -46,7 +48,8 @@ LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& 
         return trainingStep (model->denoiser, model->diffusion, x0, features, options, gen);
     auto o = options;
     if (options.motionFeatures)
-        o.motionFeatures = [&] (const torch::Tensor& x) { return options.motionFeatures (model->denormalizeMotion (x)); };
+        o.motionFeatures = [&] (const torch::Tensor& x)
+        { return options.motionFeatures (model->denormalizeMotion (x)); };
     return trainingStep (model->denoiser, model->diffusion, model->normalizeMotion (x0), features, o, gen);
 }
 

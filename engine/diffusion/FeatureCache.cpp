@@ -11,13 +11,16 @@ namespace
 {
 /** A clip's condition (frames, 64, 67 or 73): for a beat-phase model asked for the truth, the phase of the clip's
     true beats (and bars) where it has them (and then no tracking at all), else the model's own. */
-torch::Tensor conditionOf (DiffusionModel& model, const torch::Tensor& mel, const std::string& folder, BeatSource source)
+torch::Tensor conditionOf (DiffusionModel& model, const torch::Tensor& mel, const std::string& folder,
+                           BeatSource source)
 {
-    const auto grid = model->config.beatPhase && source == BeatSource::truthWhereKnown ? readTruthGrid (folder) : BeatGrid {};
+    const auto grid =
+        model->config.beatPhase && source == BeatSource::truthWhereKnown ? readTruthGrid (folder) : BeatGrid {};
     if (grid.seconds.size() < 2)
         return model->musicFeatures (mel.unsqueeze (0), false)[0].contiguous();
     auto encoded = model->encoderFeatures (mel.unsqueeze (0), false)[0];
-    return torch::cat ({ encoded, model->beatRows (grid, int (encoded.size (0))).to (encoded.dtype()) }, 1).contiguous();
+    return torch::cat ({ encoded, model->beatRows (grid, int (encoded.size (0))).to (encoded.dtype()) }, 1)
+        .contiguous();
 }
 } // namespace
 
@@ -28,7 +31,8 @@ MusicFeatureCache::MusicFeatureCache (DiffusionModel& model, const ConductorData
     for (int i = 0; i < data.size(); ++i)
     {
         const auto mel = readNpyTensor (data.clip (i).melPath).to (torch::kFloat32);
-        check (mel.dim() == 2 && mel.size (1) == layout::melBins, data.clip (i).melPath + ": mel must be (frames, 128)");
+        check (mel.dim() == 2 && mel.size (1) == layout::melBins,
+               data.clip (i).melPath + ": mel must be (frames, 128)");
         clips.push_back (conditionOf (model, mel, data.clip (i).folder, beats));
         if (progress)
             progress (i + 1, data.size());

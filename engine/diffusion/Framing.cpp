@@ -14,7 +14,8 @@ torch::Tensor picture (const torch::Tensor& motion, const std::vector<float>& im
     check (motion.dim() == 3 && motion.size (2) == skeleton::numJoints * 2,
            "framing: motion must be (B, T, 26), got " + c10::str (motion.sizes()));
     check (imageOffset.empty() || imageOffset.size() == std::size_t (motion.size (2)),
-           "framing: the image offset has " + std::to_string (imageOffset.size()) + " values, not " + std::to_string (motion.size (2)));
+           "framing: the image offset has " + std::to_string (imageOffset.size()) + " values, not "
+               + std::to_string (motion.size (2)));
     const auto p = imageOffset.empty() ? motion : motion + torch::tensor (imageOffset, motion.options());
     return p.reshape ({ motion.size (0), motion.size (1), skeleton::numJoints, 2 });
 }
@@ -25,7 +26,8 @@ torch::Tensor picture (const torch::Tensor& motion, const std::vector<float>& im
 std::pair<torch::Tensor, torch::Tensor> torso (const torch::Tensor& joints)
 {
     using namespace skeleton;
-    const auto t = joints.index_select (2, torch::tensor ({ leftShoulder, rightShoulder, leftHip, rightHip }, torch::kInt64));
+    const auto t =
+        joints.index_select (2, torch::tensor ({ leftShoulder, rightShoulder, leftHip, rightHip }, torch::kInt64));
     return { t.mean ({ 1, 2 }, true), (t - t.mean (2, true)).pow (2).mean ({ 1, 2 }).sqrt() };
 }
 } // namespace

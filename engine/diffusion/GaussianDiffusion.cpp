@@ -9,8 +9,8 @@ namespace ictus
 
 std::vector<int64_t> respacedTimesteps (int T, int steps, Spacing spacing)
 {
-    check (steps >= 1 && steps <= T, "diffusion: steps must be in 1.." + std::to_string (T) + ", got "
-                                         + std::to_string (steps));
+    check (steps >= 1 && steps <= T,
+           "diffusion: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
     std::vector<int64_t> ts;
     for (int i = 0; i < steps; ++i)
     {
@@ -53,17 +53,20 @@ torch::Tensor GaussianDiffusion::coefficient (const std::vector<double>& table, 
     return c.view (shape);
 }
 
-torch::Tensor GaussianDiffusion::qSample (const torch::Tensor& x0, const torch::Tensor& t, const torch::Tensor& noise) const
+torch::Tensor GaussianDiffusion::qSample (const torch::Tensor& x0, const torch::Tensor& t,
+                                          const torch::Tensor& noise) const
 {
     return coefficient (sqrtAb, t, x0) * x0 + coefficient (sqrtOneMinusAb, t, x0) * noise;
 }
 
-torch::Tensor GaussianDiffusion::epsilonFrom (const torch::Tensor& xt, const torch::Tensor& t, const torch::Tensor& x0) const
+torch::Tensor GaussianDiffusion::epsilonFrom (const torch::Tensor& xt, const torch::Tensor& t,
+                                              const torch::Tensor& x0) const
 {
     return (coefficient (sqrtRecipAb, t, xt) * xt - x0) / coefficient (sqrtRecipM1Ab, t, xt);
 }
 
-torch::Tensor GaussianDiffusion::predictX0 (const torch::Tensor& output, const torch::Tensor& xt, const torch::Tensor& t) const
+torch::Tensor GaussianDiffusion::predictX0 (const torch::Tensor& output, const torch::Tensor& xt,
+                                            const torch::Tensor& t) const
 {
     if (mean == Prediction::x0)
         return output;

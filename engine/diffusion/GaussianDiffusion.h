@@ -13,15 +13,15 @@ namespace ictus
 /** What the network predicts. */
 enum class Prediction
 {
-    x0,      ///< START_X, the reference's choice
-    epsilon  ///< the paper's ablation
+    x0,     ///< START_X, the reference's choice
+    epsilon ///< the paper's ablation
 };
 
 /** How a schedule of N < T sampling steps is chosen. */
 enum class Spacing
 {
-    evenly,   ///< t_i = round(i (T-1) / (N-1)), i = 0..N-1: both 0 and T-1 (N = 1 gives {T-1})
-    trailing  ///< t_i = round(T - i T / N) - 1: starts at T-1, ends at T/N - 1
+    evenly,  ///< t_i = round(i (T-1) / (N-1)), i = 0..N-1: both 0 and T-1 (N = 1 gives {T-1})
+    trailing ///< t_i = round(T - i T / N) - 1: starts at T-1, ends at T/N - 1
 };
 
 /** The timesteps of an N-step schedule over T, in sampling order (descending). Throws for N outside 1..T. */
@@ -56,7 +56,8 @@ public:
                             const torch::Tensor& noise) const;
 
     /** A per-sample coefficient table (float64 values at t, cast to float32), shaped to broadcast over x. */
-    torch::Tensor coefficient (const std::vector<double>& table, const torch::Tensor& t, const torch::Tensor& like) const;
+    torch::Tensor coefficient (const std::vector<double>& table, const torch::Tensor& t,
+                               const torch::Tensor& like) const;
 
     std::vector<double> betas, alphasCumprod, alphasCumprodPrev;
 

@@ -14,7 +14,8 @@ void LongFormOptions::validate (int positionTable) const
     check (window >= 2 && window <= positionTable, "long-form: window of " + std::to_string (window)
                                                        + " frames must be in 2.." + std::to_string (positionTable));
     check (overlap >= 0 && overlapFrames() < window, "long-form: overlap " + std::to_string (overlapFrames())
-                                                         + " must be smaller than the window " + std::to_string (window));
+                                                         + " must be smaller than the window "
+                                                         + std::to_string (window));
     check (melMargin >= 0, "long-form: negative mel margin");
     check (frames >= 0, "long-form: negative frame count " + std::to_string (frames));
 }
@@ -77,8 +78,8 @@ torch::Tensor windowFeatures (const MusicFeaturizer& music, const torch::Tensor&
     const int64_t melFrom = 3 * from, melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (w.end + margin));
     auto f = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
     check (f.dim() == 3 && f.size (1) >= w.end - from, "long-form: the music featurizer returned "
-                                                           + c10::str (f.sizes()) + " for " + std::to_string (melTo - melFrom)
-                                                           + " mel frames");
+                                                           + c10::str (f.sizes()) + " for "
+                                                           + std::to_string (melTo - melFrom) + " mel frames");
     f = f.narrow (1, w.start - from, w.end - w.start);
     if (! piece.defined())
         return f;
@@ -92,7 +93,8 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
 {
     o.validate (den->config.numFrames);
     o.sample.validate (diffusion.steps());
-    check (mel.dim() == 2 && mel.size (1) == 128, "long-form: mel must be (frames, 128), got " + c10::str (mel.sizes()));
+    check (mel.dim() == 2 && mel.size (1) == 128,
+           "long-form: mel must be (frames, 128), got " + c10::str (mel.sizes()));
     const int covered = static_cast<int> ((mel.size (0) + 2) / 3);
     const int done = sofar.defined() ? static_cast<int> (sofar.size (0)) : 0;
     const int total = o.frames > 0 ? std::max (done, std::min (o.frames, covered)) : covered;
@@ -124,11 +126,12 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
         auto sample = o.sample;
         if (o.holdFraming && p.start + p.known > 0)
             sample.framingSize = torsoSize (out.narrow (0, 0, p.start + p.known).unsqueeze (0), sample.imageOffset);
-        auto x = ddimSample (den, diffusion, cond, o.sample.guidance != 1.0 ? &uncond : nullptr, xT, sample, gen,
-                             known, onStep);
+        auto x = ddimSample (den, diffusion, cond, o.sample.guidance != 1.0 ? &uncond : nullptr, xT, sample, gen, known,
+                             onStep);
         if (! x.defined())
             break;
-        out.narrow (0, p.start + p.known, p.end - p.start - p.known).copy_ (x[0].narrow (0, p.known, p.end - p.start - p.known));
+        out.narrow (0, p.start + p.known, p.end - p.start - p.known)
+            .copy_ (x[0].narrow (0, p.known, p.end - p.start - p.known));
         finished = p.end;
     }
     if (control.progress && finished == total)

@@ -19,12 +19,13 @@ using MusicFeaturizer = std::function<torch::Tensor (const torch::Tensor&)>;
 struct LongFormOptions
 {
     SampleOptions sample;
-    int window = 900;       ///< motion frames per window (<= the position table and the trained length)
-    int overlap = 0;        ///< frames shared with the previous window; 0 = window / 4
-    int melMargin = 16;     ///< extra motion frames of mel context on each side of a window for the encoder
-    int frames = 0;         ///< motion frames to reach (0 = all the mel covers); the mel beyond is context only
-    uint64_t seed = 0;      ///< each window's noise comes from (seed, window start): reproducible per window
-    bool holdFraming = false; ///< each window after the first at the torso width and height of all motion before it (Framing.h)
+    int window = 900;   ///< motion frames per window (<= the position table and the trained length)
+    int overlap = 0;    ///< frames shared with the previous window; 0 = window / 4
+    int melMargin = 16; ///< extra motion frames of mel context on each side of a window for the encoder
+    int frames = 0;     ///< motion frames to reach (0 = all the mel covers); the mel beyond is context only
+    uint64_t seed = 0;  ///< each window's noise comes from (seed, window start): reproducible per window
+    bool holdFraming =
+        false; ///< each window after the first at the torso width and height of all motion before it (Framing.h)
 
     /** Throws ictus::Error when the windowing is impossible. */
     void validate (int positionTable) const;

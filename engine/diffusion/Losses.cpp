@@ -96,8 +96,9 @@ LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, 
         SampleDraws draws (gen, x0.size (0));
         return trainingStep (denoiser, diffusion, x0, musicFeatures, o, draws);
     }
-    check (int64_t (o.sampleKeys.size()) == x0.size (0), "training step: " + std::to_string (o.sampleKeys.size()) + " sample keys for a batch of "
-                                                           + std::to_string (x0.size (0)));
+    check (int64_t (o.sampleKeys.size()) == x0.size (0), "training step: " + std::to_string (o.sampleKeys.size())
+                                                             + " sample keys for a batch of "
+                                                             + std::to_string (x0.size (0)));
     SampleDraws draws (o.sampleKeys);
     return trainingStep (denoiser, diffusion, x0, musicFeatures, o, draws);
 }
@@ -115,7 +116,10 @@ LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, 
     auto xt = diffusion.qSample (x0, t, noise);
     torch::Tensor mask;
     if (o.switches.faithfulMask60)
-        mask = (torch::arange (T, torch::kInt64) < std::min<int64_t> (T, 60)).to (x0.dtype()).unsqueeze (0).expand ({ B, T });
+        mask = (torch::arange (T, torch::kInt64) < std::min<int64_t> (T, 60))
+                   .to (x0.dtype())
+                   .unsqueeze (0)
+                   .expand ({ B, T });
     auto cond = denoiser->encode (dropCondition (musicFeatures, o.switches, draws));
     torch::Tensor given, lossMask = mask;
     if (denoiser->config.contextFrames > 0)

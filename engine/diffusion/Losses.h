@@ -15,15 +15,15 @@ namespace ictus
 /** Sign of the elbow/wrist velocity term. */
 enum class ElbowSign
 {
-    code,  ///< the reference code: L -= w clamp(E, -c, c), i.e. it rewards elbow/wrist speed (B8)
-    paper  ///< a penalty as the paper presents its extra terms: L += w clamp(E, -c, c)
+    code, ///< the reference code: L -= w clamp(E, -c, c), i.e. it rewards elbow/wrist speed (B8)
+    paper ///< a penalty as the paper presents its extra terms: L += w clamp(E, -c, c)
 };
 
 /** Loss weights (reference values as defaults, spec §6). */
 struct LossWeights
 {
     double reconstruction = 1.0;
-    double feature = 1e-6;     ///< L1 between frozen motion-encoder features of prediction and target
+    double feature = 1e-6; ///< L1 between frozen motion-encoder features of prediction and target
     double velocity = 0.1;
     double elbow = 0.1;
     double elbowClamp = 2e-4;
@@ -34,10 +34,10 @@ struct LossWeights
 /** Faithful (reference) versus fixed behaviour per reference bug; fixed is the default. */
 struct TrainingSwitches
 {
-    bool faithfulMask60 = false;        ///< B1: mask and attention keys keep only the first 60 frames
-    bool faithfulFrameDropout = false;  ///< B4: zero single frames' music with p, instead of whole samples
+    bool faithfulMask60 = false;           ///< B1: mask and attention keys keep only the first 60 frames
+    bool faithfulFrameDropout = false;     ///< B4: zero single frames' music with p, instead of whole samples
     bool faithfulEncoderBatchNorm = false; ///< B10: music-encoder BatchNorm in train mode (batch stats, drift)
-    double conditionDropout = 0.1;      ///< rate of whole-sample (fixed) or per-frame (faithful) dropout
+    double conditionDropout = 0.1;         ///< rate of whole-sample (fixed) or per-frame (faithful) dropout
 };
 
 /** The loss terms of one step, each a scalar tensor (total carries the gradient). */
@@ -62,9 +62,10 @@ struct TrainingStepOptions
 {
     LossWeights weights;
     TrainingSwitches switches;
-    MotionFeatureFn motionFeatures; ///< empty: the feature term is 0
+    MotionFeatureFn motionFeatures;    ///< empty: the feature term is 0
     double contextDropout = 1.0 / 3.0; ///< a context model (contextFrames > 0): the share of samples given no frames
-    std::vector<uint64_t> sampleKeys;  ///< one per sample: its draws from its own key (Batch::keys); empty: all from the generator
+    std::vector<uint64_t>
+        sampleKeys; ///< one per sample: its draws from its own key (Batch::keys); empty: all from the generator
 };
 
 /** For a context model, the frames each sample is given clean: (B, T) of 0/1, the first K_b frames of sample b, where

@@ -16,7 +16,7 @@ SampleDraws::SampleDraws (const std::vector<uint64_t>& keys) : count (int64_t (k
         own.push_back (at::detail::createCPUGenerator (key));
 }
 
-template <typename Draw>
+template<typename Draw>
 torch::Tensor SampleDraws::draw (const std::vector<int64_t>& perRow, Draw&& one)
 {
     if (shared != nullptr)
@@ -35,17 +35,20 @@ torch::Tensor SampleDraws::draw (const std::vector<int64_t>& perRow, Draw&& one)
 
 torch::Tensor SampleDraws::randint (int64_t low, int64_t high, const std::vector<int64_t>& perRow)
 {
-    return draw (perRow, [&] (const std::vector<int64_t>& shape, torch::Generator& g) { return torch::randint (low, high, shape, g, torch::kInt64); });
+    return draw (perRow, [&] (const std::vector<int64_t>& shape, torch::Generator& g)
+                 { return torch::randint (low, high, shape, g, torch::kInt64); });
 }
 
 torch::Tensor SampleDraws::rand (const std::vector<int64_t>& perRow)
 {
-    return draw (perRow, [] (const std::vector<int64_t>& shape, torch::Generator& g) { return torch::rand (shape, g); });
+    return draw (perRow,
+                 [] (const std::vector<int64_t>& shape, torch::Generator& g) { return torch::rand (shape, g); });
 }
 
 torch::Tensor SampleDraws::randn (const std::vector<int64_t>& perRow)
 {
-    return draw (perRow, [] (const std::vector<int64_t>& shape, torch::Generator& g) { return torch::randn (shape, g); });
+    return draw (perRow,
+                 [] (const std::vector<int64_t>& shape, torch::Generator& g) { return torch::randn (shape, g); });
 }
 
 } // namespace ictus

@@ -35,7 +35,7 @@ public:
     torch::Tensor randn (const std::vector<int64_t>& perRow);
 
 private:
-    template <typename Draw>
+    template<typename Draw>
     torch::Tensor draw (const std::vector<int64_t>& perRow, Draw&& one);
 
     torch::Generator* shared = nullptr;

@@ -15,13 +15,15 @@ namespace ictus
 
 void SampleOptions::validate (int T) const
 {
-    check (steps >= 1 && steps <= T, "sampler: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
-    check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0, "sampler: eta must be in [0, 1], got " + formatNumber (eta, 6));
+    check (steps >= 1 && steps <= T,
+           "sampler: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
+    check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0,
+           "sampler: eta must be in [0, 1], got " + formatNumber (eta, 6));
     check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
            "sampler: guidance must be in [0, 20], got " + formatNumber (guidance, 6));
     check (guidanceLow >= 0.0 && guidanceLow <= guidanceHigh && guidanceHigh <= 1.0,
-           "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + formatNumber (guidanceLow, 6) + ", "
-               + formatNumber (guidanceHigh, 6) + "]");
+           "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + formatNumber (guidanceLow, 6)
+               + ", " + formatNumber (guidanceHigh, 6) + "]");
 }
 
 torch::Generator seededGenerator (uint64_t seed)
@@ -54,7 +56,8 @@ torch::Tensor leading (const torch::Tensor& known, int most)
 }
 
 torch::Tensor predict (Denoiser& den, const GaussianDiffusion& d, const torch::Tensor& x, int64_t t,
-                       const MusicCondition& cond, const MusicCondition* uncond, double guidance, const torch::Tensor& given)
+                       const MusicCondition& cond, const MusicCondition* uncond, double guidance,
+                       const torch::Tensor& given)
 {
     auto tt = torch::full ({ x.size (0) }, t, torch::kInt64);
     auto x0 = d.predictX0 (den->forward (x, tt, cond, {}, given), x, tt);
@@ -78,9 +81,10 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
     ScopedBlasThreading blasFirst;
     const auto ts = respacedTimesteps (d.steps(), o.steps, o.spacing);
     auto x = xT;
-    // a context model also sees the known frames clean, the music-free guidance branch too, but no more than it was trained
-    // to be given (the rest of a longer known part is only inpainted)
-    const auto given = den->context_embed ? givenPrefix (leading (known, den->config.contextFrames), xT) : torch::Tensor();
+    // a context model also sees the known frames clean, the music-free guidance branch too, but no more than it was
+    // trained to be given (the rest of a longer known part is only inpainted)
+    const auto given =
+        den->context_embed ? givenPrefix (leading (known, den->config.contextFrames), xT) : torch::Tensor();
     for (size_t i = 0; i < ts.size(); ++i)
     {
         if (onStep && ! onStep (static_cast<int> (i), static_cast<int> (ts.size())))

@@ -15,14 +15,15 @@ namespace ictus
 /** The sampler's settings. */
 struct SampleOptions
 {
-    int steps = 50;                  ///< 1..T
+    int steps = 50; ///< 1..T
     Spacing spacing = Spacing::evenly;
     double eta = 0.0;
-    double guidance = 1.0;           ///< x0 = x0(uncond) + s (x0(cond) - x0(uncond)); 1 = conditional only
-    double guidanceLow = 0.0;        ///< guidance only at steps whose t / T lies in [guidanceLow, guidanceHigh]
-    double guidanceHigh = 1.0;       ///< (Kynkaanniemi et al. 2024's limited interval); elsewhere conditional only
-    torch::Tensor framingSize;       ///< (B, 2) when defined: each step's x0 scaled to this torso width and height (diffusion/Framing.h)
-    std::vector<float> imageOffset;  ///< the model's motion mean / motion scale, for framingSize (empty = 0)
+    double guidance = 1.0;          ///< x0 = x0(uncond) + s (x0(cond) - x0(uncond)); 1 = conditional only
+    double guidanceLow = 0.0;       ///< guidance only at steps whose t / T lies in [guidanceLow, guidanceHigh]
+    double guidanceHigh = 1.0;      ///< (Kynkaanniemi et al. 2024's limited interval); elsewhere conditional only
+    torch::Tensor framingSize;      ///< (B, 2) when defined: each step's x0 scaled to this torso width and height
+                                    ///< (diffusion/Framing.h)
+    std::vector<float> imageOffset; ///< the model's motion mean / motion scale, for framingSize (empty = 0)
 
     /** Throws ictus::Error when out of range for a T-step diffusion. */
     void validate (int T) const;
@@ -35,8 +36,8 @@ using StepCallback = std::function<bool (int, int)>;
     DDIM from x_T (B, T, 26) under the condition. When `known` (B, K, 26) is given, the first K frames are
     inpainted: at every step they are replaced by q_sample(known, t) before the network sees them, and the
     result's first K frames equal `known` exactly; a context model is also given the first min(K, contextFrames)
-    of them clean; with a framingSize, each step's x0 prediction is first scaled to that torso width and height (one camera
-    across windows). `uncond` is the condition for guidance (needed when guidance != 1). Returns the sample, or an
+    of them clean; with a framingSize, each step's x0 prediction is first scaled to that torso width and height (one
+   camera across windows). `uncond` is the condition for guidance (needed when guidance != 1). Returns the sample, or an
     undefined tensor when the callback cancelled.
 */
 torch::Tensor ddimSample (Denoiser& denoiser, const GaussianDiffusion& diffusion, const MusicCondition& cond,

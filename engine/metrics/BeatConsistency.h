@@ -38,9 +38,9 @@ BeatConsistencyBoth beatConsistencyCorrected (const std::vector<double>& musicSe
 /** Mean of the defined scores and how many clips were defined (undefined clips are left out, not counted as 0). */
 struct BeatScoreMean
 {
-    double mean = 0.0;        ///< NaN when no clip is defined
-    std::size_t defined = 0;  ///< clips that entered the mean
-    std::size_t skipped = 0;  ///< clips without source beats
+    double mean = 0.0;       ///< NaN when no clip is defined
+    std::size_t defined = 0; ///< clips that entered the mean
+    std::size_t skipped = 0; ///< clips without source beats
 };
 
 /** The average over clips of the defined scores. */

@@ -120,8 +120,8 @@ FrechetResult frechetDistance (const Gaussian& first, const Gaussian& second, do
         return result;
     }
     const auto diff = first.mean.to (torch::kFloat64) - second.mean.to (torch::kFloat64);
-    result.distance = diff.dot (diff).item<double>() + s1.trace().item<double>() + s2.trace().item<double>()
-                      - 2.0 * trace;
+    result.distance =
+        diff.dot (diff).item<double>() + s1.trace().item<double>() + s2.trace().item<double>() - 2.0 * trace;
     return result;
 }
 

@@ -25,14 +25,16 @@ void checkPaired (const ClipTensors& a, const ClipTensors& b, const std::string&
 {
     check (! a.empty(), metric + ": no clips");
     if (a.size() != b.size())
-        throw Error (metric, "the two clip lists differ in length", std::to_string (a.size()), std::to_string (b.size()));
+        throw Error (metric, "the two clip lists differ in length", std::to_string (a.size()),
+                     std::to_string (b.size()));
     for (std::size_t i = 0; i < a.size(); ++i)
         if (a[i].sizes() != b[i].sizes())
-            throw Error (metric, "clip " + std::to_string (i) + " differs in shape", shapeText (a[i]), shapeText (b[i]));
+            throw Error (metric, "clip " + std::to_string (i) + " differs in shape", shapeText (a[i]),
+                         shapeText (b[i]));
 }
 
 /** The mean over clips of a per-clip reduction of (a - b) in float64. */
-template <typename Reduce>
+template<typename Reduce>
 double meanOverClips (const ClipTensors& a, const ClipTensors& b, const std::string& metric, Reduce reduce)
 {
     checkPaired (a, b, metric);
@@ -66,7 +68,8 @@ double motionJitter (const ClipTensors& motions)
 
 double featureL1 (const ClipTensors& predictedFeatures, const ClipTensors& truthFeatures)
 {
-    return meanOverClips (predictedFeatures, truthFeatures, "SE", [] (const torch::Tensor& d) { return d.abs().mean(); });
+    return meanOverClips (predictedFeatures, truthFeatures, "SE",
+                          [] (const torch::Tensor& d) { return d.abs().mean(); });
 }
 
 double featureMse (const ClipTensors& predictedFeatures, const ClipTensors& truthFeatures)
@@ -105,7 +108,8 @@ double diversityPaper (const ClipTensors& features, const std::vector<int64_t>& 
     check (! features.empty(), "diversity: no clips");
     const int64_t n = int64_t (features.size()), count = std::min (n, maxClips);
     if (int64_t (permutation.size()) < count)
-        throw Error ("diversity", "the permutation is too short", std::to_string (count), std::to_string (permutation.size()));
+        throw Error ("diversity", "the permutation is too short", std::to_string (count),
+                     std::to_string (permutation.size()));
     double sum = 0.0;
     for (int64_t i = 0; i < count; ++i)
     {
@@ -145,7 +149,8 @@ double diversityOfPairs (const ClipTensors& features, const std::vector<std::pai
     for (const auto& [i, j] : pairs)
     {
         check (i >= 0 && i < n && j >= 0 && j < n, "diversity: a pair index is out of range");
-        check (i != j, "diversity: the corrected protocol never pairs a clip with itself (pair " + std::to_string (i) + ")");
+        check (i != j,
+               "diversity: the corrected protocol never pairs a clip with itself (pair " + std::to_string (i) + ")");
         sum += clipRowL1 (features[std::size_t (i)], features[std::size_t (j)]);
     }
     return sum / double (pairs.size());

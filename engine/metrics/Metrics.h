@@ -46,10 +46,10 @@ Gaussian fitGaussian (const torch::Tensor& rows);
 /** A Frechet distance and how it was reached. */
 struct FrechetResult
 {
-    double distance = 0.0;       ///< |mu1 - mu2|^2 + tr S1 + tr S2 - 2 tr sqrt(S1 S2); 1e10 on the fallback
-    bool retried = false;        ///< the first attempt was not finite and eps * I was added to both covariances
-    bool fellBack = false;       ///< the imaginary part exceeded 1e-3, so distance = 1e10 (reference behaviour)
-    double maxImaginary = 0.0;   ///< the largest sqrt(-lambda) over negative eigenvalues of sqrt(S1) S2 sqrt(S1)
+    double distance = 0.0;     ///< |mu1 - mu2|^2 + tr S1 + tr S2 - 2 tr sqrt(S1 S2); 1e10 on the fallback
+    bool retried = false;      ///< the first attempt was not finite and eps * I was added to both covariances
+    bool fellBack = false;     ///< the imaginary part exceeded 1e-3, so distance = 1e10 (reference behaviour)
+    double maxImaginary = 0.0; ///< the largest sqrt(-lambda) over negative eigenvalues of sqrt(S1) S2 sqrt(S1)
 };
 
 /** The Frechet distance of two Gaussians, tr sqrtm(S1 S2) as sum sqrt(eig(sqrt(S1) S2 sqrt(S1))) with symmetric

@@ -19,8 +19,10 @@ torch::Tensor frontEnd (const torch::Tensor& mel)
     const auto frames = (mel.size (1) + melPerFrame - 1) / melPerFrame;
     auto padded = mel;
     if (const auto missing = frames * melPerFrame - mel.size (1); missing > 0)
-        padded = torch::cat ({ mel, mel.narrow (1, mel.size (1) - 1, 1).expand ({ mel.size (0), missing, melBins }) }, 1);
-    auto flux = torch::relu (padded - torch::cat ({ padded.narrow (1, 0, 1), padded.narrow (1, 0, padded.size (1) - 1) }, 1));
+        padded =
+            torch::cat ({ mel, mel.narrow (1, mel.size (1) - 1, 1).expand ({ mel.size (0), missing, melBins }) }, 1);
+    auto flux =
+        torch::relu (padded - torch::cat ({ padded.narrow (1, 0, 1), padded.narrow (1, 0, padded.size (1) - 1) }, 1));
     auto stacked = torch::cat ({ padded, flux }, 2).reshape ({ mel.size (0), frames, 2 * melPerFrame * melBins });
     return stacked.transpose (1, 2);
 }
@@ -45,20 +47,23 @@ BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
     {
         throw Error (std::string ("beat net config: ") + e.what());
     }
-    check (c.channels > 0 && c.channels <= 4096 && c.layers > 0 && c.layers <= 16 && c.kernel > 0 && c.kernel <= 63 && c.kernel % 2 == 1,
+    check (c.channels > 0 && c.channels <= 4096 && c.layers > 0 && c.layers <= 16 && c.kernel > 0 && c.kernel <= 63
+               && c.kernel % 2 == 1,
            "beat net: channels (1..4096), layers (1..16) and an odd kernel (1..63), got " + c.toJson().dump());
     return c;
 }
 
 BeatNetImpl::BeatNetImpl (const BeatNetConfig& c) : config (c)
 {
-    input = register_module ("input", torch::nn::Conv1d (torch::nn::Conv1dOptions (2 * melPerFrame * melBins, c.channels, 1)));
+    input = register_module ("input",
+                             torch::nn::Conv1d (torch::nn::Conv1dOptions (2 * melPerFrame * melBins, c.channels, 1)));
     layers = register_module ("layers", torch::nn::ModuleList());
     for (int i = 0; i < c.layers; ++i)
     {
         const int dilation = 1 << i;
         layers->push_back (torch::nn::Conv1d (torch::nn::Conv1dOptions (c.channels, c.channels, c.kernel)
-                                                  .dilation (dilation).padding (dilation * (c.kernel - 1) / 2)));
+                                                  .dilation (dilation)
+                                                  .padding (dilation * (c.kernel - 1) / 2)));
     }
     output = register_module ("output", torch::nn::Conv1d (torch::nn::Conv1dOptions (c.channels, 2, 1)));
 }
@@ -69,7 +74,8 @@ torch::Tensor BeatNetImpl::forward (const torch::Tensor& mel)
            "beat net: mel must be (batch, frames > 0, 128), got " + std::string (c10::str (mel.sizes())));
     auto x = torch::elu (input (frontEnd (mel)));
     for (const auto& layer : *layers)
-        x = x + torch::dropout (torch::elu (layer->as<torch::nn::Conv1d>()->forward (x)), config.dropout, is_training());
+        x = x
+            + torch::dropout (torch::elu (layer->as<torch::nn::Conv1d>()->forward (x)), config.dropout, is_training());
     return output (x).transpose (1, 2);
 }
 
@@ -79,14 +85,16 @@ BeatActivations BeatNetImpl::activations (const float* mel, int frames)
     eval();
     torch::NoGradGuard noGrad;
     BeatActivations out;
-    const int total = (std::max (frames, 0) + melPerFrame - 1) / melPerFrame, halo = receptiveRadius() + 1; // + the flux's row before
+    const int total = (std::max (frames, 0) + melPerFrame - 1) / melPerFrame,
+              halo = receptiveRadius() + 1; // + the flux's row before
     for (int first = 0; first < total; first += chunkFrames)
     {
         const int from = std::max (0, first - halo), to = std::min (total, first + chunkFrames + halo);
         const int melFrom = from * melPerFrame, melTo = std::min (frames, to * melPerFrame);
         const auto rows = torch::from_blob (const_cast<float*> (mel) + std::ptrdiff_t (melFrom) * melBins,
                                             { 1, melTo - melFrom, melBins }, torch::kFloat32);
-        const auto both = torch::sigmoid (forward (rows)[0]).narrow (0, first - from, std::min (chunkFrames, total - first));
+        const auto both =
+            torch::sigmoid (forward (rows)[0]).narrow (0, first - from, std::min (chunkFrames, total - first));
         for (auto [channel, into] : { std::pair { 0, &out.beat }, std::pair { 1, &out.downbeat } })
         {
             const auto values = both.select (1, channel).contiguous();
@@ -102,7 +110,8 @@ int BeatNetImpl::receptiveRadius() const
     return ((1 << config.layers) - 1) * (config.kernel - 1) / 2;
 }
 
-torch::Tensor beatTargets (const std::vector<double>& beatSeconds, const std::vector<double>& downbeatSeconds, int frames)
+torch::Tensor beatTargets (const std::vector<double>& beatSeconds, const std::vector<double>& downbeatSeconds,
+                           int frames)
 {
     auto targets = torch::zeros ({ frames, 2 });
     auto t = targets.accessor<float, 2>();

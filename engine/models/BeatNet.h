@@ -16,10 +16,10 @@ namespace ictus
 /** The size of a BeatNet. */
 struct BeatNetConfig
 {
-    int channels = 32;     ///< width of every temporal layer
-    int layers = 7;        ///< residual dilated layers, dilations 1, 2, 4, ...: 7 layers of kernel 5 see +-8.5 s
-    int kernel = 5;        ///< temporal kernel (odd)
-    double dropout = 0.1;  ///< dropout after every layer while training
+    int channels = 32;    ///< width of every temporal layer
+    int layers = 7;       ///< residual dilated layers, dilations 1, 2, 4, ...: 7 layers of kernel 5 see +-8.5 s
+    int kernel = 5;       ///< temporal kernel (odd)
+    double dropout = 0.1; ///< dropout after every layer while training
 
     nlohmann::json toJson() const;
     static BeatNetConfig fromJson (const nlohmann::json& json);
@@ -63,7 +63,8 @@ TORCH_MODULE (BeatNet);
 
 /** The per-frame targets of one clip at the motion rate (frames x 2: beat, downbeat): 1 on the frame nearest each
     event, 0.5 on its neighbours (the widening of Boeck's beat trackers), 0 elsewhere. */
-torch::Tensor beatTargets (const std::vector<double>& beatSeconds, const std::vector<double>& downbeatSeconds, int frames);
+torch::Tensor beatTargets (const std::vector<double>& beatSeconds, const std::vector<double>& downbeatSeconds,
+                           int frames);
 
 /** The binary cross-entropy of BeatNet logits (B, T, 2) against beatTargets rows (B, T, 2), unweighted so that the
     activations stay probabilities, which the decoders' observation models take them for. */

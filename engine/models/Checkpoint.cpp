@@ -24,9 +24,11 @@ constexpr size_t alignment = 64;
 const std::map<std::string, torch::ScalarType>& dtypes()
 {
     static const std::map<std::string, torch::ScalarType> table {
-        { "float32", torch::kFloat }, { "float64", torch::kDouble }, { "float16", torch::kHalf }, { "bfloat16", torch::kBFloat16 },
-        { "int64", torch::kLong }, { "int32", torch::kInt }, { "int16", torch::kShort }, { "int8", torch::kChar },
-        { "uint8", torch::kByte }, { "bool", torch::kBool } };
+        { "float32", torch::kFloat },     { "float64", torch::kDouble }, { "float16", torch::kHalf },
+        { "bfloat16", torch::kBFloat16 }, { "int64", torch::kLong },     { "int32", torch::kInt },
+        { "int16", torch::kShort },       { "int8", torch::kChar },      { "uint8", torch::kByte },
+        { "bool", torch::kBool }
+    };
     return table;
 }
 
@@ -72,15 +74,16 @@ nlohmann::json parseHeader (const std::string& file, const std::string& path)
         throw Error (path, "not an Ictus checkpoint (bad magic)");
     const auto version = readLittleEndian (file, 8, 4);
     if (version > Checkpoint::formatVersion)
-        throw Error (path, "checkpoint format is newer than this build reads", "version <= " + std::to_string (Checkpoint::formatVersion),
-                     std::to_string (version));
+        throw Error (path, "checkpoint format is newer than this build reads",
+                     "version <= " + std::to_string (Checkpoint::formatVersion), std::to_string (version));
     const auto headerBytes = readLittleEndian (file, 12, 8);
     if (headerBytes > file.size() - prologueBytes)
         throw Error (path, "truncated checkpoint (header)", std::to_string (headerBytes) + " header bytes",
                      std::to_string (file.size() - prologueBytes));
     try
     {
-        return nlohmann::json::parse (file.begin() + long (prologueBytes), file.begin() + long (prologueBytes + headerBytes));
+        return nlohmann::json::parse (file.begin() + long (prologueBytes),
+                                      file.begin() + long (prologueBytes + headerBytes));
     }
     catch (const nlohmann::json::exception& e)
     {
@@ -161,14 +164,25 @@ void Checkpoint::setBlob (const std::string& name, std::string bytes)
 
 nlohmann::json standardMetadata()
 {
-    return { { "mel", { { "sample_rate", layout::sampleRate }, { "n_fft", 2048 }, { "hop_length", 256 }, { "n_mels", layout::melBins },
-                        { "fps", layout::melFps }, { "db_range", 80 }, { "frequency_axis", "flipped: row 0 = highest band" } } },
-             { "motion", { { "fps", layout::motionFps }, { "joints", layout::joints }, { "coords", layout::coords },
-                           { "layout", "COCO-13: nose, l-eye, r-eye, l-ear, r-ear, l-shoulder, r-shoulder, l-elbow, r-elbow, l-wrist, r-wrist, l-hip, r-hip" },
-                           { "coordinates", "image convention (y down), normalised as ConductorMotion100" } } } };
+    return { { "mel",
+               { { "sample_rate", layout::sampleRate },
+                 { "n_fft", 2048 },
+                 { "hop_length", 256 },
+                 { "n_mels", layout::melBins },
+                 { "fps", layout::melFps },
+                 { "db_range", 80 },
+                 { "frequency_axis", "flipped: row 0 = highest band" } } },
+             { "motion",
+               { { "fps", layout::motionFps },
+                 { "joints", layout::joints },
+                 { "coords", layout::coords },
+                 { "layout", "COCO-13: nose, l-eye, r-eye, l-ear, r-ear, l-shoulder, r-shoulder, l-elbow, r-elbow, "
+                             "l-wrist, r-wrist, l-hip, r-hip" },
+                 { "coordinates", "image convention (y down), normalised as ConductorMotion100" } } } };
 }
 
-Checkpoint makeCheckpoint (const std::string& kind, const torch::nn::Module& module, nlohmann::json config, const nlohmann::json& extraMetadata)
+Checkpoint makeCheckpoint (const std::string& kind, const torch::nn::Module& module, nlohmann::json config,
+                           const nlohmann::json& extraMetadata)
 {
     Checkpoint c;
     c.kind = kind;
@@ -183,13 +197,19 @@ Checkpoint makeCheckpoint (const std::string& kind, const torch::nn::Module& mod
 void saveCheckpoint (const std::string& path, Checkpoint& checkpoint)
 {
     check (! checkpoint.kind.empty(), path + ": a checkpoint needs a kind");
-    nlohmann::json header { { "format_version", Checkpoint::formatVersion }, { "kind", checkpoint.kind }, { "config", checkpoint.config },
-                            { "metadata", checkpoint.metadata }, { "tensors", nlohmann::json::array() }, { "blobs", nlohmann::json::array() } };
+    nlohmann::json header { { "format_version", Checkpoint::formatVersion },
+                            { "kind", checkpoint.kind },
+                            { "config", checkpoint.config },
+                            { "metadata", checkpoint.metadata },
+                            { "tensors", nlohmann::json::array() },
+                            { "blobs", nlohmann::json::array() } };
     std::string data;
     for (const auto& [name, t] : checkpoint.tensors)
     {
         const auto cpu = t.detach().to (torch::kCPU).contiguous();
-        nlohmann::json entry { { "name", name }, { "dtype", dtypeName (cpu.scalar_type()) }, { "shape", cpu.sizes().vec() } };
+        nlohmann::json entry { { "name", name },
+                               { "dtype", dtypeName (cpu.scalar_type()) },
+                               { "shape", cpu.sizes().vec() } };
         appendAligned (data, cpu.data_ptr(), size_t (cpu.nbytes()), entry);
         header["tensors"].push_back (entry);
     }
@@ -206,13 +226,15 @@ void saveCheckpoint (const std::string& path, Checkpoint& checkpoint)
     std::string prologue (magic, sizeof (magic));
     appendLittleEndian (prologue, Checkpoint::formatVersion, 4);
     appendLittleEndian (prologue, headerText.size(), 8);
-    writeFileAtomically (path, [&] (const std::string& temp) {
-        std::ofstream out (temp, std::ios::binary);
-        out << prologue << headerText << data;
-        out.close();
-        if (! out)
-            throw Error (temp, "write failed");
-    });
+    writeFileAtomically (path,
+                         [&] (const std::string& temp)
+                         {
+                             std::ofstream out (temp, std::ios::binary);
+                             out << prologue << headerText << data;
+                             out.close();
+                             if (! out)
+                                 throw Error (temp, "write failed");
+                         });
 }
 
 Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedKind)
@@ -226,7 +248,8 @@ Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedK
         const auto dataStart = prologueBytes + readLittleEndian (file, 12, 8);
         const auto dataBytes = wholeNumber<size_t> (header.at ("data_bytes"), path + ": data_bytes");
         if (file.size() - dataStart < dataBytes)
-            throw Error (path, "truncated checkpoint (data)", std::to_string (dataBytes) + " data bytes", std::to_string (file.size() - dataStart));
+            throw Error (path, "truncated checkpoint (data)", std::to_string (dataBytes) + " data bytes",
+                         std::to_string (file.size() - dataStart));
         const auto data = file.substr (dataStart, dataBytes);
         c.contentHash = header.at ("sha256").get<std::string>();
         header.erase ("sha256");
@@ -241,7 +264,8 @@ Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedK
         {
             const auto offset = wholeNumber<size_t> (entry.at ("offset"), path + ": a blob's offset");
             const auto bytes = wholeNumber<size_t> (entry.at ("bytes"), path + ": a blob's size");
-            check (offset <= data.size() && bytes <= data.size() - offset, path + ": a blob lies outside the data section");
+            check (offset <= data.size() && bytes <= data.size() - offset,
+                   path + ": a blob lies outside the data section");
             c.blobs.emplace_back (entry.at ("name").get<std::string>(), data.substr (offset, bytes));
         }
     }

@@ -19,22 +19,22 @@ namespace ictus
       bytes 8-11   uint32 format version (Checkpoint::formatVersion)
       bytes 12-19  uint64 header length H
       next H bytes header, UTF-8 JSON: { "format_version", "kind", "config", "metadata",
-                   "tensors": [ { "name", "dtype", "shape", "offset", "bytes" } ], "blobs": [ { "name", "offset", "bytes" } ],
-                   "data_bytes", "sha256" }
-      then         the data section: raw little-endian tensor data (C order) and blobs at their offsets (64-byte aligned).
-    "sha256" is the SHA-256 (OpenSSL) of the header JSON without the "sha256" field, as nlohmann::json::dump() writes
-    it, followed by the data section; loading recomputes it. Writes go through core/AtomicFile.h (temp file + rename). */
+                   "tensors": [ { "name", "dtype", "shape", "offset", "bytes" } ], "blobs": [ { "name", "offset",
+   "bytes" } ], "data_bytes", "sha256" } then         the data section: raw little-endian tensor data (C order) and
+   blobs at their offsets (64-byte aligned). "sha256" is the SHA-256 (OpenSSL) of the header JSON without the "sha256"
+   field, as nlohmann::json::dump() writes it, followed by the data section; loading recomputes it. Writes go through
+   core/AtomicFile.h (temp file + rename). */
 struct Checkpoint
 {
     static constexpr uint32_t formatVersion = 1; ///< the newest version this build reads and the one it writes
 
-    std::string kind;                                          ///< "m2snet", "m2sgan", "diffusion-conductor", ...
-    nlohmann::json config = nlohmann::json::object();          ///< the model's configuration
-    nlohmann::json metadata = nlohmann::json::object();        ///< mel parameters, fps, keypoint layout, recipe, step, ...
-    NamedTensors tensors;                                      ///< weights and buffers (CPU; any dtype below)
-    std::vector<std::pair<std::string, std::string>> blobs;    ///< opaque bytes: optimizer state, RNG states, ...
-    std::string contentHash;                                   ///< filled by load and save: the file's SHA-256, hex
-    std::string path;                                          ///< filled by load: the file it came from
+    std::string kind;                                       ///< "m2snet", "m2sgan", "diffusion-conductor", ...
+    nlohmann::json config = nlohmann::json::object();       ///< the model's configuration
+    nlohmann::json metadata = nlohmann::json::object();     ///< mel parameters, fps, keypoint layout, recipe, step, ...
+    NamedTensors tensors;                                   ///< weights and buffers (CPU; any dtype below)
+    std::vector<std::pair<std::string, std::string>> blobs; ///< opaque bytes: optimizer state, RNG states, ...
+    std::string contentHash;                                ///< filled by load and save: the file's SHA-256, hex
+    std::string path;                                       ///< filled by load: the file it came from
 
     /** The tensor with this name; throws ictus::Error when absent. */
     const torch::Tensor& tensor (const std::string& name) const;
@@ -53,7 +53,8 @@ struct Checkpoint
 };
 
 /** A checkpoint of a module: its state dict, a kind, a config, and standardMetadata() merged with extra metadata. */
-Checkpoint makeCheckpoint (const std::string& kind, const torch::nn::Module& module, nlohmann::json config = nlohmann::json::object(),
+Checkpoint makeCheckpoint (const std::string& kind, const torch::nn::Module& module,
+                           nlohmann::json config = nlohmann::json::object(),
                            const nlohmann::json& extraMetadata = nlohmann::json::object());
 
 /** The metadata every Ictus checkpoint carries: mel parameters (§2), frame rates, keypoint layout (§1). */

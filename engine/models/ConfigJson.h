@@ -18,13 +18,16 @@ namespace ictus
 {
 
 /** The JSON value as a whole number of type T; a non-number, a fraction or a value outside T is an ictus::Error. */
-template <typename T>
+template<typename T>
 T wholeNumber (const nlohmann::json& v, const std::string& what)
 {
     static_assert (std::is_integral_v<T> && ! std::is_same_v<T, bool>);
     using Limits = std::numeric_limits<T>;
-    const auto refuse = [&] { return Error (what + " must be a whole number from " + std::to_string (Limits::min()) + " to "
-                                            + std::to_string (Limits::max()) + ", got " + v.dump()); };
+    const auto refuse = [&]
+    {
+        return Error (what + " must be a whole number from " + std::to_string (Limits::min()) + " to "
+                      + std::to_string (Limits::max()) + ", got " + v.dump());
+    };
     if (v.is_number_unsigned())
     {
         const auto u = v.get<std::uint64_t>();
@@ -49,7 +52,7 @@ T wholeNumber (const nlohmann::json& v, const std::string& what)
 }
 
 /** The whole number at key (fallback when absent or when json is not an object); see wholeNumber. */
-template <typename T>
+template<typename T>
 T configWhole (const nlohmann::json& json, const char* key, T fallback, const std::string& what)
 {
     if (! json.is_object() || ! json.contains (key))

@@ -14,7 +14,8 @@ double uniform (std::mt19937_64& rng, double high)
     return high <= 0.0 ? 0.0 : std::uniform_real_distribution<double> (0.0, high) (rng);
 }
 
-void cut (const torch::Tensor& mel, const torch::Tensor& motion, double start, double clip, torch::Tensor& melClip, torch::Tensor& motionClip)
+void cut (const torch::Tensor& mel, const torch::Tensor& motion, double start, double clip, torch::Tensor& melClip,
+          torch::Tensor& motionClip)
 {
     const auto motionStart = int64_t (layout::motionFps * start);
     const auto motionFrames = int64_t (std::llround (layout::motionFps * clip));
@@ -33,9 +34,16 @@ torch::Tensor timeMean (const torch::Tensor& p)
 
 nlohmann::json ContrastiveRecipe::toJson() const
 {
-    return { { "batch_size", batchSize }, { "learning_rate", learningRate }, { "epochs", epochs }, { "sample_seconds", sampleSeconds },
-             { "clip_seconds", clipSeconds }, { "shuffle", shuffle }, { "evaluate_every", evaluateEvery }, { "seed", seed },
-             { "optimizer", "adam" }, { "pairs", "easy in epoch 0, then hard" } };
+    return { { "batch_size", batchSize },
+             { "learning_rate", learningRate },
+             { "epochs", epochs },
+             { "sample_seconds", sampleSeconds },
+             { "clip_seconds", clipSeconds },
+             { "shuffle", shuffle },
+             { "evaluate_every", evaluateEvery },
+             { "seed", seed },
+             { "optimizer", "adam" },
+             { "pairs", "easy in epoch 0, then hard" } };
 }
 
 ContrastiveRecipe ContrastiveRecipe::fromJson (const nlohmann::json& json)
@@ -62,10 +70,11 @@ ContrastiveRecipe ContrastiveRecipe::fromJson (const nlohmann::json& json)
 
 void ContrastiveRecipe::validate() const
 {
-    check (batchSize > 0 && epochs >= 0 && learningRate > 0.0 && evaluateEvery > 0, "contrastive recipe: sizes and rates must be positive");
+    check (batchSize > 0 && epochs >= 0 && learningRate > 0.0 && evaluateEvery > 0,
+           "contrastive recipe: sizes and rates must be positive");
     check (clipSeconds > 0.0 && clipSeconds * 3.0 <= sampleSeconds + 1e-9,
-           "contrastive recipe: clip_seconds must be > 0 and <= sample_seconds / 3 (got " + std::to_string (clipSeconds) + " and "
-               + std::to_string (sampleSeconds) + ")");
+           "contrastive recipe: clip_seconds must be > 0 and <= sample_seconds / 3 (got " + std::to_string (clipSeconds)
+               + " and " + std::to_string (sampleSeconds) + ")");
 }
 
 PairMode pairModeForEpoch (int epoch)
@@ -78,9 +87,11 @@ std::string pairModeName (PairMode mode)
     return mode == PairMode::easy ? "easy" : mode == PairMode::hard ? "hard" : "super_hard";
 }
 
-ContrastivePairs buildPairs (const torch::Tensor& mel, const torch::Tensor& motion, PairMode mode, double clipSeconds, std::mt19937_64& rng)
+ContrastivePairs buildPairs (const torch::Tensor& mel, const torch::Tensor& motion, PairMode mode, double clipSeconds,
+                             std::mt19937_64& rng)
 {
-    check (mel.dim() == 3 && motion.dim() == 4 && mel.size (0) == motion.size (0) && mel.size (1) == 3 * motion.size (1),
+    check (mel.dim() == 3 && motion.dim() == 4 && mel.size (0) == motion.size (0)
+               && mel.size (1) == 3 * motion.size (1),
            "buildPairs: expected mel (B, 90S, 128) and motion (B, 30S, 13, 2)");
     const double sample = double (motion.size (1)) / layout::motionFps, c = clipSeconds;
     check (c > 0.0 && c <= sample, "buildPairs: the clip is longer than the sample");
@@ -119,7 +130,8 @@ ContrastiveOutcome contrastiveObjective (M2SNet& net, const ContrastivePairs& pa
     const auto p11 = net->forward (pairs.mel1, pairs.motion1), p12 = net->forward (pairs.mel1, pairs.motion2);
     const auto p22 = net->forward (pairs.mel2, pairs.motion2), p21 = net->forward (pairs.mel2, pairs.motion1);
     namespace F = torch::nn::functional;
-    auto bce = [] (const torch::Tensor& p, float target) { return F::binary_cross_entropy (timeMean (p), torch::full_like (timeMean (p), target)); };
+    auto bce = [] (const torch::Tensor& p, float target)
+    { return F::binary_cross_entropy (timeMean (p), torch::full_like (timeMean (p), target)); };
     ContrastiveOutcome out;
     out.loss = bce (p11, 1.0f) + bce (p12, 0.0f) + bce (p22, 1.0f) + bce (p21, 0.0f);
     out.accuracy = syncAccuracy (p11.detach(), p12.detach());

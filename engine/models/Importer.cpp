@@ -43,7 +43,8 @@ NamedTensors referenceTensors (const std::string& path, ReferenceKind expected)
     const auto archive = readTorchArchive (path);
     const auto kind = detectReferenceKind (archive);
     if (kind != expected)
-        throw Error (path, "this is not the authors' " + kindName (expected) + " file", kindName (expected), kindName (kind));
+        throw Error (path, "this is not the authors' " + kindName (expected) + " file", kindName (expected),
+                     kindName (kind));
     return normaliseReferenceKeys (archive.tensors);
 }
 } // namespace
@@ -52,10 +53,14 @@ std::string kindName (ReferenceKind kind)
 {
     switch (kind)
     {
-        case ReferenceKind::m2snet: return "m2snet";
-        case ReferenceKind::m2sgan: return "m2sgan";
-        case ReferenceKind::diffusionConductor: return "diffusion-conductor";
-        case ReferenceKind::unknown: break;
+        case ReferenceKind::m2snet:
+            return "m2snet";
+        case ReferenceKind::m2sgan:
+            return "m2sgan";
+        case ReferenceKind::diffusionConductor:
+            return "diffusion-conductor";
+        case ReferenceKind::unknown:
+            break;
     }
     return "unknown";
 }
@@ -115,14 +120,19 @@ M2SGanGenerator importM2SGan (const std::string& path)
 ReferenceKind convertReferenceCheckpoint (const std::string& inputPath, const std::string& outputPath)
 {
     const auto kind = detectReferenceKind (readTorchArchive (inputPath));
-    const nlohmann::json provenance { { "source", { { "file", inputPath }, { "origin", "authors' public PyTorch weights (research use only)" } } } };
+    const nlohmann::json provenance {
+        { "source", { { "file", inputPath }, { "origin", "authors' public PyTorch weights (research use only)" } } }
+    };
     Checkpoint checkpoint;
     if (kind == ReferenceKind::m2snet)
-        checkpoint = makeCheckpoint ("m2snet", *importM2SNet (inputPath), { { "architecture", "M2SNet (spec 3.1-3.3)" } }, provenance);
+        checkpoint = makeCheckpoint ("m2snet", *importM2SNet (inputPath),
+                                     { { "architecture", "M2SNet (spec 3.1-3.3)" } }, provenance);
     else if (kind == ReferenceKind::m2sgan)
-        checkpoint = makeCheckpoint ("m2sgan", *importM2SGan (inputPath), { { "architecture", "M2S-GAN generator (spec 9.1)" } }, provenance);
+        checkpoint = makeCheckpoint ("m2sgan", *importM2SGan (inputPath),
+                                     { { "architecture", "M2S-GAN generator (spec 9.1)" } }, provenance);
     else
-        throw Error (inputPath, "cannot convert this file here", "an authors' M2SNet or M2S-GAN state dict", kindName (kind));
+        throw Error (inputPath, "cannot convert this file here", "an authors' M2SNet or M2S-GAN state dict",
+                     kindName (kind));
     saveCheckpoint (outputPath, checkpoint);
     return kind;
 }

@@ -11,7 +11,13 @@ namespace ictus
 {
 
 /** Which of the authors' models a PyTorch file holds. */
-enum class ReferenceKind { m2snet, m2sgan, diffusionConductor, unknown };
+enum class ReferenceKind
+{
+    m2snet,
+    m2sgan,
+    diffusionConductor,
+    unknown
+};
 
 /** Names a kind as our checkpoint format does: "m2snet", "m2sgan", "diffusion-conductor", "unknown". */
 std::string kindName (ReferenceKind kind);
@@ -20,7 +26,8 @@ std::string kindName (ReferenceKind kind);
 ReferenceKind detectReferenceKind (const TorchArchive& archive);
 
 /** The authors' state dict made ready for our modules (spec §9.4): a leading `module.` (DataParallel) removed,
-    weight_g / weight_v folded into weight = g v / ||v|| (norm per output channel), `network.N.net.*` aliases dropped. */
+    weight_g / weight_v folded into weight = g v / ||v|| (norm per output channel), `network.N.net.*` aliases
+    dropped. */
 NamedTensors normaliseReferenceKeys (const NamedTensors& tensors);
 
 /** Loads VirtualConductor's M2SNet_official_pretrained.pt or M2SNet_test_official_pretrained.pt (or a DC

@@ -13,7 +13,10 @@ namespace
 /** A module that only holds one named child, to reproduce the reference's nesting of names. */
 struct HolderImpl : torch::nn::Module
 {
-    HolderImpl (const std::string& name, std::shared_ptr<torch::nn::Module> child) { register_module (name, std::move (child)); }
+    HolderImpl (const std::string& name, std::shared_ptr<torch::nn::Module> child)
+    {
+        register_module (name, std::move (child));
+    }
 };
 
 std::shared_ptr<torch::nn::Module> hold (const std::string& name, std::shared_ptr<torch::nn::Module> child)
@@ -39,7 +42,8 @@ constexpr int64_t motionPerSecond = layout::motionFps;
 TemporalBlockImpl::TemporalBlockImpl (int64_t cin, int64_t cout, int64_t dilation) : pad (2 * dilation)
 {
     // Reference: padding 4d (reflect) then a chomp of 2d from each side; identical to a reflect pad of 2d.
-    auto conv = [dilation] (int64_t in, int64_t out) { return torch::nn::Conv1d (torch::nn::Conv1dOptions (in, out, 5).dilation (dilation)); };
+    auto conv = [dilation] (int64_t in, int64_t out)
+    { return torch::nn::Conv1d (torch::nn::Conv1dOptions (in, out, 5).dilation (dilation)); };
     conv1 = register_module ("conv1", conv (cin, cout));
     bn1 = register_module ("bn1", torch::nn::BatchNorm1d (cout));
     conv2 = register_module ("conv2", conv (cout, cout));
@@ -72,15 +76,16 @@ M2SGanGeneratorImpl::M2SGanGeneratorImpl()
     auto tcnWrapper = std::make_shared<HolderPairImpl>();
     tcnWrapper->register_module ("tcn", temporalConvNet);
     tcnWrapper->register_module ("linear", tcnLinear.ptr());
-    fc = torch::nn::Sequential (torch::nn::Linear (64, 64), torch::nn::ReLU(), torch::nn::Linear (64, 64), torch::nn::ReLU(),
-                                torch::nn::Linear (64, 26), torch::nn::Sigmoid());
+    fc = torch::nn::Sequential (torch::nn::Linear (64, 64), torch::nn::ReLU(), torch::nn::Linear (64, 64),
+                                torch::nn::ReLU(), torch::nn::Linear (64, 26), torch::nn::Sigmoid());
     auto poseDecoder = std::make_shared<HolderPairImpl>();
     poseDecoder->register_module ("TCN", hold ("tcn", tcnWrapper));
     poseDecoder->register_module ("fc", fc.ptr());
     register_module ("tcn", poseDecoder);
-    noise_convTranspose = register_module ("noise_convTranspose",
-                                           torch::nn::Sequential (convT (8, 16, 3, 1, 1), torch::nn::ReLU(), convT (16, 16, 11, 5, 3), torch::nn::ReLU(),
-                                                                  convT (16, 32, 5, 3, 1), torch::nn::ReLU(), convT (32, 64, 6, 2, 2), torch::nn::ReLU()));
+    noise_convTranspose = register_module (
+        "noise_convTranspose",
+        torch::nn::Sequential (convT (8, 16, 3, 1, 1), torch::nn::ReLU(), convT (16, 16, 11, 5, 3), torch::nn::ReLU(),
+                               convT (16, 32, 5, 3, 1), torch::nn::ReLU(), convT (32, 64, 6, 2, 2), torch::nn::ReLU()));
     noise_BN = register_module ("noise_BN", torch::nn::BatchNorm1d (64));
 }
 
@@ -91,9 +96,10 @@ torch::Tensor M2SGanGeneratorImpl::forward (const torch::Tensor& mel, const torc
     if (! ok)
         throw Error ("M2SGanGenerator", "bad input shapes", "mel (B, 90L, 128) and noise (B, L >= 3, 8)",
                      std::string (c10::str (mel.sizes(), " and ", noise.sizes())));
-    const auto music = music_encoder->forward (mel);                                                   // (B, 30L, 64)
-    const auto noiseFeatures = noise_BN->forward (noise_convTranspose->forward (noise.transpose (1, 2))); // (B, 64, 30L)
-    auto x = torch::cat ({ music, noiseFeatures.transpose (1, 2) }, 2).transpose (1, 2);                 // (B, 128, 30L)
+    const auto music = music_encoder->forward (mel); // (B, 30L, 64)
+    const auto noiseFeatures =
+        noise_BN->forward (noise_convTranspose->forward (noise.transpose (1, 2)));       // (B, 64, 30L)
+    auto x = torch::cat ({ music, noiseFeatures.transpose (1, 2) }, 2).transpose (1, 2); // (B, 128, 30L)
     for (auto& block : blocks)
         x = block->forward (x);
     const auto y = fc->forward (tcnLinear->forward (x.transpose (1, 2)));

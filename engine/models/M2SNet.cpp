@@ -17,8 +17,9 @@ M2SNetImpl::M2SNetImpl (bool initReference)
 {
     music_encoder = register_module ("music_encoder", MusicEncoder());
     motion_encoder = register_module ("motion_encoder", MotionEncoder());
-    fuse_layer = register_module ("fuse_layer", torch::nn::Sequential (pointwise (128, 64), torch::nn::ReLU(), pointwise (64, 64),
-                                                                      torch::nn::ReLU(), pointwise (64, 1), torch::nn::Sigmoid()));
+    fuse_layer = register_module ("fuse_layer",
+                                  torch::nn::Sequential (pointwise (128, 64), torch::nn::ReLU(), pointwise (64, 64),
+                                                         torch::nn::ReLU(), pointwise (64, 1), torch::nn::Sigmoid()));
     if (initReference)
         kaimingInitReference (*this);
 }
@@ -26,8 +27,8 @@ M2SNetImpl::M2SNetImpl (bool initReference)
 torch::Tensor M2SNetImpl::fuse (const torch::Tensor& musicFeatures, const torch::Tensor& motionFeatures)
 {
     if (musicFeatures.sizes() != motionFeatures.sizes())
-        throw Error ("M2SNet", "music and motion features differ in shape", std::string (c10::str (musicFeatures.sizes())),
-                     std::string (c10::str (motionFeatures.sizes())));
+        throw Error ("M2SNet", "music and motion features differ in shape",
+                     std::string (c10::str (musicFeatures.sizes())), std::string (c10::str (motionFeatures.sizes())));
     const auto x = torch::cat ({ musicFeatures, motionFeatures }, 2).transpose (1, 2);
     return fuse_layer->forward (x).transpose (1, 2);
 }

@@ -7,7 +7,8 @@ namespace ictus
 {
 
 /** M2S-Net (spec §3.3): music and motion encoders plus the fuse head giving a per-frame sync probability.
-    162,287 parameters; names equal the reference keys: `music_encoder.*`, `motion_encoder.*`, `fuse_layer.{0,2,4}.*`. */
+    162,287 parameters; names equal the reference keys: `music_encoder.*`, `motion_encoder.*`,
+    `fuse_layer.{0,2,4}.*`. */
 class M2SNetImpl : public torch::nn::Module
 {
 public:

@@ -19,8 +19,8 @@ void checkMotion (const torch::Tensor& motion)
 
 torch::Tensor conductorGraph()
 {
-    static const int edges[][2] = { { 0, 1 }, { 0, 2 }, { 1, 3 }, { 2, 4 }, { 0, 5 }, { 0, 6 }, { 5, 6 }, { 5, 7 },
-                                    { 7, 9 }, { 6, 8 }, { 8, 10 }, { 11, 12 }, { 5, 11 }, { 6, 12 } };
+    static const int edges[][2] = { { 0, 1 }, { 0, 2 }, { 1, 3 }, { 2, 4 },  { 0, 5 },   { 0, 6 },  { 5, 6 },
+                                    { 5, 7 }, { 7, 9 }, { 6, 8 }, { 8, 10 }, { 11, 12 }, { 5, 11 }, { 6, 12 } };
     auto adj = torch::eye (nodes);
     for (const auto& e : edges)
     {
@@ -39,9 +39,11 @@ StGcnBlockImpl::StGcnBlockImpl (int64_t cin, int64_t cout, bool residual) : hasR
 {
     check (! residual || cin == cout, "StGcnBlock: an identity residual needs cin == cout");
     gcn = register_module ("gcn", std::make_shared<GraphConvImpl> (cin, cout));
-    tcn = register_module ("tcn", torch::nn::Sequential (SyncableBatchNorm2d (cout), torch::nn::ReLU(),
-                                                        torch::nn::Conv2d (torch::nn::Conv2dOptions (cout, cout, { 3, 1 }).padding ({ 1, 0 })),
-                                                        SyncableBatchNorm2d (cout), torch::nn::Dropout (0.0)));
+    tcn = register_module (
+        "tcn",
+        torch::nn::Sequential (SyncableBatchNorm2d (cout), torch::nn::ReLU(),
+                               torch::nn::Conv2d (torch::nn::Conv2dOptions (cout, cout, { 3, 1 }).padding ({ 1, 0 })),
+                               SyncableBatchNorm2d (cout), torch::nn::Dropout (0.0)));
 }
 
 torch::Tensor StGcnBlockImpl::forward (const torch::Tensor& x, const torch::Tensor& adjacency)
@@ -71,7 +73,11 @@ torch::Tensor StGcnImpl::forward (const torch::Tensor& motion, std::vector<torch
     const auto n = motion.size (0), t = motion.size (1);
     // (B, T, V, C) -> (B, V*C, T) with channel v*2 + c, as the reference's (N*M, V*C, T) view with M = 1.
     auto x = data_bn->forward (motion.reshape ({ n, t, nodes * 2 }).transpose (1, 2));
-    auto collect = [&] (const torch::Tensor& y) { if (features) features->push_back (y.permute ({ 0, 1, 3, 2 }).reshape ({ n, -1, t })); };
+    auto collect = [&] (const torch::Tensor& y)
+    {
+        if (features)
+            features->push_back (y.permute ({ 0, 1, 3, 2 }).reshape ({ n, -1, t }));
+    };
     x = x.reshape ({ n, nodes, 2, t }).permute ({ 0, 2, 3, 1 }).contiguous(); // (N, C, T, V)
     if (features)
         features->push_back (x.permute ({ 0, 3, 1, 2 }).reshape ({ n, nodes * 2, t }));
@@ -87,7 +93,7 @@ MotionEncoderImpl::MotionEncoderImpl()
 {
     st_gcn = register_module ("st_gcn", StGcn());
     fc = register_module ("fc", torch::nn::Sequential (torch::nn::Conv1d (torch::nn::Conv1dOptions (32 * nodes, 64, 1)),
-                                                      SyncableBatchNorm1d (64)));
+                                                       SyncableBatchNorm1d (64)));
 }
 
 torch::Tensor MotionEncoderImpl::head (const torch::Tensor& trunk)

@@ -44,7 +44,8 @@ public:
     /** Builds the trunk with PyTorch's default initialisation and edge importance at ones. */
     StGcnImpl();
 
-    /** (B, T, 13, 2) motion -> (B, 32, T, 13), optionally appending data_bn's and every block's output as (B, C*V, T). */
+    /** (B, T, 13, 2) motion -> (B, 32, T, 13), optionally appending data_bn's and every block's output as (B, C*V,
+        T). */
     torch::Tensor forward (const torch::Tensor& motion, std::vector<torch::Tensor>* features = nullptr);
 
 private:
@@ -67,7 +68,8 @@ public:
     /** (B, T, 13, 2) motion -> (B, T, 64) features. Throws ictus::Error on a bad shape. */
     torch::Tensor forward (const torch::Tensor& motion);
 
-    /** The reference features(): 12 maps, data_bn then the 10 blocks as (B, C*V, T), last the embedding as (B, 64, T). */
+    /** The reference features(): 12 maps, data_bn then the 10 blocks as (B, C*V, T), last the embedding as (B, 64,
+        T). */
     std::vector<torch::Tensor> features (const torch::Tensor& motion);
 
 private:

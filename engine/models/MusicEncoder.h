@@ -11,7 +11,12 @@ class Conv2dResLayerImpl : public torch::nn::Module
 {
 public:
     /** What the residual branch is. */
-    enum class Residual { none, identity, projection };
+    enum class Residual
+    {
+        none,
+        identity,
+        projection
+    };
 
     /** A layer from cin to cout channels with the given residual kind. */
     Conv2dResLayerImpl (int64_t cin, int64_t cout, Residual residualKind);

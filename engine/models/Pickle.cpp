@@ -34,10 +34,12 @@ PickleValuePtr makeText (PickleValue::Kind kind, std::string s)
 torch::ScalarType storageType (const std::string& global, const std::string& path)
 {
     static const std::map<std::string, torch::ScalarType> types {
-        { "torch.FloatStorage", torch::kFloat }, { "torch.DoubleStorage", torch::kDouble }, { "torch.HalfStorage", torch::kHalf },
-        { "torch.BFloat16Storage", torch::kBFloat16 }, { "torch.LongStorage", torch::kLong }, { "torch.IntStorage", torch::kInt },
-        { "torch.ShortStorage", torch::kShort }, { "torch.CharStorage", torch::kChar }, { "torch.ByteStorage", torch::kByte },
-        { "torch.BoolStorage", torch::kBool } };
+        { "torch.FloatStorage", torch::kFloat }, { "torch.DoubleStorage", torch::kDouble },
+        { "torch.HalfStorage", torch::kHalf },   { "torch.BFloat16Storage", torch::kBFloat16 },
+        { "torch.LongStorage", torch::kLong },   { "torch.IntStorage", torch::kInt },
+        { "torch.ShortStorage", torch::kShort }, { "torch.CharStorage", torch::kChar },
+        { "torch.ByteStorage", torch::kByte },   { "torch.BoolStorage", torch::kBool }
+    };
     const auto it = types.find (global);
     if (it == types.end())
         throw Error (path, "unsupported storage type " + global);
@@ -121,7 +123,11 @@ private:
         return s;
     }
 
-    std::string text (size_t n) { const auto* p = take (n); return std::string (reinterpret_cast<const char*> (p), n); }
+    std::string text (size_t n)
+    {
+        const auto* p = take (n);
+        return std::string (reinterpret_cast<const char*> (p), n);
+    }
 
     void push (PickleValuePtr v) { stack.push_back (std::move (v)); }
 
@@ -225,8 +231,8 @@ private:
         auto [data, size] = reader.getRecord ("data/" + key);
         const auto element = int64_t (c10::elementSize (type)); // the size is checked before anything is allocated
         if (numel < 0 || numel > int64_t (size) / element || size_t (numel * element) != size)
-            fail ("storage " + key + " holds " + std::to_string (size) + " bytes, not " + std::to_string (numel) + " elements of "
-                  + std::to_string (element));
+            fail ("storage " + key + " holds " + std::to_string (size) + " bytes, not " + std::to_string (numel)
+                  + " elements of " + std::to_string (element));
         auto t = torch::empty ({ numel }, torch::TensorOptions().dtype (type)); // CPU, whatever the tag said
         if (size > 0)
             std::memcpy (t.data_ptr(), data.get(), size);
@@ -289,44 +295,141 @@ private:
     {
         switch (op)
         {
-            case 0x80: byte(); break;                                     // PROTO
-            case 0x95: take (8); break;                                   // FRAME
-            case '(': marks.push_back (stack.size()); break;              // MARK
-            case '}': push (make (PickleValue::Kind::dict)); break;             // EMPTY_DICT
-            case ']': push (make (PickleValue::Kind::list)); break;             // EMPTY_LIST
-            case ')': push (tuple ({})); break;                           // EMPTY_TUPLE
-            case 't': push (tuple (popToMark())); break;                  // TUPLE
-            case 0x85: push (tupleOf (1)); break;                         // TUPLE1
-            case 0x86: push (tupleOf (2)); break;                         // TUPLE2
-            case 0x87: push (tupleOf (3)); break;                         // TUPLE3
-            case 'l': { auto l = make (PickleValue::Kind::list); l->items = popToMark(); push (l); break; } // LIST
-            case 'q': memo[byte()] = top(); break;                        // BINPUT
-            case 'r': memo[int64_t (littleEndian (4))] = top(); break;    // LONG_BINPUT
-            case 0x94: memo[int64_t (memo.size())] = top(); break;        // MEMOIZE
-            case 'h': push (recall (byte())); break;                      // BINGET
-            case 'j': push (recall (int64_t (littleEndian (4)))); break;  // LONG_BINGET
-            case 'X': push (makeText (PickleValue::Kind::string, text (littleEndian (4)))); break; // BINUNICODE
-            case 0x8c: push (makeText (PickleValue::Kind::string, text (byte()))); break;          // SHORT_BINUNICODE
-            case 'T': push (makeText (PickleValue::Kind::string, text (littleEndian (4)))); break; // BINSTRING
-            case 'U': push (makeText (PickleValue::Kind::string, text (byte()))); break;           // SHORT_BINSTRING
-            case 'J': push (makeInt (int32_t (littleEndian (4)))); break; // BININT
-            case 'K': push (makeInt (byte())); break;                     // BININT1
-            case 'M': push (makeInt (int64_t (littleEndian (2)))); break; // BININT2
-            case 0x8a: push (long1()); break;                             // LONG1
-            case 'G': push (floatValue()); break;                         // BINFLOAT
-            case 'N': push (make (PickleValue::Kind::none)); break;             // NONE
-            case 0x88: { auto b = make (PickleValue::Kind::boolean); b->integer = 1; push (b); break; } // NEWTRUE
-            case 0x89: push (make (PickleValue::Kind::boolean)); break;         // NEWFALSE
-            case 'c': { auto m = line(); push (makeText (PickleValue::Kind::global, m + "." + line())); break; } // GLOBAL
-            case 'R': { auto args = pop(); auto f = pop(); push (reduce (*f, *args)); break; }            // REDUCE
-            case 'b': pop(); break;                                       // BUILD: state (e.g. _metadata) dropped
-            case 'Q': persistentLoad(); break;                            // BINPERSID
-            case 's': { auto v = pop(); auto k = pop(); setItems ({ k, v }); break; } // SETITEM
-            case 'u': setItems (popToMark()); break;                      // SETITEMS
-            case 'a': { auto v = pop(); append ({ v }); break; }          // APPEND
-            case 'e': append (popToMark()); break;                        // APPENDS
-            case '0': pop(); break;                                       // POP
-            default: fail ("unsupported pickle opcode 0x" + c10::str (std::hex, int (op)));
+            case 0x80:
+                byte();
+                break; // PROTO
+            case 0x95:
+                take (8);
+                break; // FRAME
+            case '(':
+                marks.push_back (stack.size());
+                break; // MARK
+            case '}':
+                push (make (PickleValue::Kind::dict));
+                break; // EMPTY_DICT
+            case ']':
+                push (make (PickleValue::Kind::list));
+                break; // EMPTY_LIST
+            case ')':
+                push (tuple ({}));
+                break; // EMPTY_TUPLE
+            case 't':
+                push (tuple (popToMark()));
+                break; // TUPLE
+            case 0x85:
+                push (tupleOf (1));
+                break; // TUPLE1
+            case 0x86:
+                push (tupleOf (2));
+                break; // TUPLE2
+            case 0x87:
+                push (tupleOf (3));
+                break; // TUPLE3
+            case 'l':
+            {
+                auto l = make (PickleValue::Kind::list);
+                l->items = popToMark();
+                push (l);
+                break;
+            } // LIST
+            case 'q':
+                memo[byte()] = top();
+                break; // BINPUT
+            case 'r':
+                memo[int64_t (littleEndian (4))] = top();
+                break; // LONG_BINPUT
+            case 0x94:
+                memo[int64_t (memo.size())] = top();
+                break; // MEMOIZE
+            case 'h':
+                push (recall (byte()));
+                break; // BINGET
+            case 'j':
+                push (recall (int64_t (littleEndian (4))));
+                break; // LONG_BINGET
+            case 'X':
+                push (makeText (PickleValue::Kind::string, text (littleEndian (4))));
+                break; // BINUNICODE
+            case 0x8c:
+                push (makeText (PickleValue::Kind::string, text (byte())));
+                break; // SHORT_BINUNICODE
+            case 'T':
+                push (makeText (PickleValue::Kind::string, text (littleEndian (4))));
+                break; // BINSTRING
+            case 'U':
+                push (makeText (PickleValue::Kind::string, text (byte())));
+                break; // SHORT_BINSTRING
+            case 'J':
+                push (makeInt (int32_t (littleEndian (4))));
+                break; // BININT
+            case 'K':
+                push (makeInt (byte()));
+                break; // BININT1
+            case 'M':
+                push (makeInt (int64_t (littleEndian (2))));
+                break; // BININT2
+            case 0x8a:
+                push (long1());
+                break; // LONG1
+            case 'G':
+                push (floatValue());
+                break; // BINFLOAT
+            case 'N':
+                push (make (PickleValue::Kind::none));
+                break; // NONE
+            case 0x88:
+            {
+                auto b = make (PickleValue::Kind::boolean);
+                b->integer = 1;
+                push (b);
+                break;
+            } // NEWTRUE
+            case 0x89:
+                push (make (PickleValue::Kind::boolean));
+                break; // NEWFALSE
+            case 'c':
+            {
+                auto m = line();
+                push (makeText (PickleValue::Kind::global, m + "." + line()));
+                break;
+            } // GLOBAL
+            case 'R':
+            {
+                auto args = pop();
+                auto f = pop();
+                push (reduce (*f, *args));
+                break;
+            } // REDUCE
+            case 'b':
+                pop();
+                break; // BUILD: state (e.g. _metadata) dropped
+            case 'Q':
+                persistentLoad();
+                break; // BINPERSID
+            case 's':
+            {
+                auto v = pop();
+                auto k = pop();
+                setItems ({ k, v });
+                break;
+            } // SETITEM
+            case 'u':
+                setItems (popToMark());
+                break; // SETITEMS
+            case 'a':
+            {
+                auto v = pop();
+                append ({ v });
+                break;
+            } // APPEND
+            case 'e':
+                append (popToMark());
+                break; // APPENDS
+            case '0':
+                pop();
+                break; // POP
+            default:
+                fail ("unsupported pickle opcode 0x" + c10::str (std::hex, int (op)));
         }
     }
 };

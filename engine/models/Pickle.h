@@ -17,7 +17,19 @@ namespace ictus
 /** One value of the pickle machine. Containers are shared so that memo references see later SETITEMS. */
 struct PickleValue
 {
-    enum class Kind { none, boolean, integer, real, string, tuple, list, dict, global, tensor };
+    enum class Kind
+    {
+        none,
+        boolean,
+        integer,
+        real,
+        string,
+        tuple,
+        list,
+        dict,
+        global,
+        tensor
+    };
     Kind kind = Kind::none;
     int64_t integer = 0;
     double real = 0.0;

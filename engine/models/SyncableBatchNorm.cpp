@@ -24,7 +24,8 @@ void setBatchNormStatistics (BatchNormStatistics statistics)
     installed() = std::move (statistics);
 }
 
-SyncableBatchNormImpl::SyncableBatchNormImpl (int64_t features, std::vector<int64_t> ranks) : channels (features), inputRanks (std::move (ranks))
+SyncableBatchNormImpl::SyncableBatchNormImpl (int64_t features, std::vector<int64_t> ranks)
+    : channels (features), inputRanks (std::move (ranks))
 {
     reset();
 }
@@ -40,18 +41,21 @@ void SyncableBatchNormImpl::reset()
 
 torch::Tensor SyncableBatchNormImpl::forward (const torch::Tensor& input)
 {
-    check (std::find (inputRanks.begin(), inputRanks.end(), input.dim()) != inputRanks.end() && input.size (1) == channels,
+    check (std::find (inputRanks.begin(), inputRanks.end(), input.dim()) != inputRanks.end()
+               && input.size (1) == channels,
            "BatchNorm of " + std::to_string (channels) + " channels: unexpected input " + c10::str (input.sizes()));
     if (is_training())
         num_batches_tracked += 1;
     if (is_training() && installed())
         return installed() (input, { defaultEps, defaultMomentum, weight, bias, running_mean, running_var });
-    return torch::nn::functional::detail::batch_norm (input, running_mean, running_var, weight, bias, is_training(), defaultMomentum, defaultEps);
+    return torch::nn::functional::detail::batch_norm (input, running_mean, running_var, weight, bias, is_training(),
+                                                      defaultMomentum, defaultEps);
 }
 
 void SyncableBatchNormImpl::pretty_print (std::ostream& stream) const
 {
-    stream << "ictus::SyncableBatchNorm(" << channels << ", eps=" << defaultEps << ", momentum=" << defaultMomentum << ")";
+    stream << "ictus::SyncableBatchNorm(" << channels << ", eps=" << defaultEps << ", momentum=" << defaultMomentum
+           << ")";
 }
 
 } // namespace ictus

@@ -52,9 +52,15 @@ private:
 TORCH_MODULE (SyncableBatchNorm);
 
 /** A BatchNorm1d (inputs (N, C) or (N, C, L)) that may be synchronised. */
-inline SyncableBatchNorm SyncableBatchNorm1d (int64_t features) { return SyncableBatchNorm (features, std::vector<int64_t> { 2, 3 }); }
+inline SyncableBatchNorm SyncableBatchNorm1d (int64_t features)
+{
+    return SyncableBatchNorm (features, std::vector<int64_t> { 2, 3 });
+}
 
 /** A BatchNorm2d (inputs (N, C, H, W)) that may be synchronised. */
-inline SyncableBatchNorm SyncableBatchNorm2d (int64_t features) { return SyncableBatchNorm (features, std::vector<int64_t> { 4 }); }
+inline SyncableBatchNorm SyncableBatchNorm2d (int64_t features)
+{
+    return SyncableBatchNorm (features, std::vector<int64_t> { 4 });
+}
 
 } // namespace ictus

@@ -40,13 +40,26 @@ void flatten (const PickleValue& v, const std::string& key, TorchArchive& out)
             for (size_t i = 0; i < v.items.size(); ++i)
                 flatten (*v.items[i], joined (key, std::to_string (i)), out);
             break;
-        case PickleValue::Kind::tensor: out.tensors.emplace_back (key, v.tensor); break;
-        case PickleValue::Kind::none: out.scalars.emplace_back (key, std::monostate {}); break;
-        case PickleValue::Kind::boolean: out.scalars.emplace_back (key, v.integer != 0); break;
-        case PickleValue::Kind::integer: out.scalars.emplace_back (key, v.integer); break;
-        case PickleValue::Kind::real: out.scalars.emplace_back (key, v.real); break;
-        case PickleValue::Kind::string: out.scalars.emplace_back (key, v.text); break;
-        case PickleValue::Kind::global: break;
+        case PickleValue::Kind::tensor:
+            out.tensors.emplace_back (key, v.tensor);
+            break;
+        case PickleValue::Kind::none:
+            out.scalars.emplace_back (key, std::monostate {});
+            break;
+        case PickleValue::Kind::boolean:
+            out.scalars.emplace_back (key, v.integer != 0);
+            break;
+        case PickleValue::Kind::integer:
+            out.scalars.emplace_back (key, v.integer);
+            break;
+        case PickleValue::Kind::real:
+            out.scalars.emplace_back (key, v.real);
+            break;
+        case PickleValue::Kind::string:
+            out.scalars.emplace_back (key, v.text);
+            break;
+        case PickleValue::Kind::global:
+            break;
     }
 }
 
@@ -88,19 +101,23 @@ void checkDeclaredSizes (const std::string& path)
     if (end == std::string::npos)
         return;
     const auto count = readLittleEndian (tail, end + 10, 2);
-    const auto directoryBytes = readLittleEndian (tail, end + 12, 4), directoryStart = readLittleEndian (tail, end + 16, 4);
+    const auto directoryBytes = readLittleEndian (tail, end + 12, 4),
+               directoryStart = readLittleEndian (tail, end + 16, 4);
     if (directoryStart > fileSize || directoryBytes > fileSize - directoryStart)
         return; // zip64 or broken: libtorch's reader decides
     const auto directory = readRange (in, directoryStart, directoryBytes);
     std::size_t at = 0;
-    for (std::uint64_t i = 0; i < count && directory.size() - at >= 46 && readLittleEndian (directory, at, 4) == 0x02014b50; ++i)
+    for (std::uint64_t i = 0;
+         i < count && directory.size() - at >= 46 && readLittleEndian (directory, at, 4) == 0x02014b50; ++i)
     {
         const auto method = readLittleEndian (directory, at + 10, 2);
         std::uint64_t size = readLittleEndian (directory, at + 24, 4);
-        const auto nameBytes = readLittleEndian (directory, at + 28, 2), extraBytes = readLittleEndian (directory, at + 30, 2);
+        const auto nameBytes = readLittleEndian (directory, at + 28, 2),
+                   extraBytes = readLittleEndian (directory, at + 30, 2);
         const auto commentBytes = readLittleEndian (directory, at + 32, 2);
         const auto extra = at + 46 + nameBytes;
-        if (size == 0xffffffffu && extra + extraBytes <= directory.size()) // zip64: the size is in the 0x0001 extra field
+        if (size == 0xffffffffu
+            && extra + extraBytes <= directory.size()) // zip64: the size is in the 0x0001 extra field
             for (auto e = extra; e + 4 <= extra + extraBytes; e += 4 + readLittleEndian (directory, e + 2, 2))
                 if (readLittleEndian (directory, e, 2) == 1 && e + 12 <= directory.size())
                 {
@@ -109,8 +126,8 @@ void checkDeclaredSizes (const std::string& path)
                 }
         const double most = double (fileSize) * (method == 0 ? 1.0 : 1032.0);
         if (double (size) > most)
-            throw Error (path, "not a PyTorch zip checkpoint: a record declares " + std::to_string (size) + " bytes in a file of "
-                                   + std::to_string (fileSize));
+            throw Error (path, "not a PyTorch zip checkpoint: a record declares " + std::to_string (size)
+                                   + " bytes in a file of " + std::to_string (fileSize));
         at = extra + extraBytes + commentBytes;
         if (at > directory.size())
             break;

@@ -19,9 +19,9 @@ using ArchiveScalar = std::variant<std::monostate, bool, int64_t, double, std::s
     mapped to the CPU whatever device it was tagged with; tensors sharing a storage share it here too. */
 struct TorchArchive
 {
-    std::string path;                                              ///< the file it came from
-    std::vector<std::pair<std::string, torch::Tensor>> tensors;    ///< tensor leaves, in order
-    std::vector<std::pair<std::string, ArchiveScalar>> scalars;    ///< int, float, string, bool, None leaves, in order
+    std::string path;                                           ///< the file it came from
+    std::vector<std::pair<std::string, torch::Tensor>> tensors; ///< tensor leaves, in order
+    std::vector<std::pair<std::string, ArchiveScalar>> scalars; ///< int, float, string, bool, None leaves, in order
 
     /** Whether a tensor with this key exists. */
     bool hasTensor (const std::string& key) const;

@@ -41,7 +41,9 @@ juce::File lockFor (const juce::File& captureFile)
 /** Whether an open file is still the one at a path (an eviction may have removed it while we waited for it). */
 bool isAt (int fd, const char* path)
 {
-    struct stat opened {}, named {};
+    struct stat opened
+    {
+    }, named {};
     return ::fstat (fd, &opened) == 0 && ::stat (path, &named) == 0 && opened.st_dev == named.st_dev
            && opened.st_ino == named.st_ino;
 }
@@ -88,7 +90,7 @@ void releaseLease (int fd, const juce::File& lockFile)
 
 /** Runs action while nobody holds a lease on the lock file, then removes the lock file; false (action not run)
     when a lease is held. */
-template <typename Action>
+template<typename Action>
 bool whileUnleased (const juce::File& lockFile, Action&& action)
 {
     const int fd = openLocked (lockFile, LOCK_EX | LOCK_NB, true, 1);
@@ -129,7 +131,7 @@ void releaseLease (int fd, const juce::File& lockFile)
         leaseCounts.erase (lockFile.getFullPathName());
 }
 
-template <typename Action>
+template<typename Action>
 bool whileUnleased (const juce::File& lockFile, Action&& action)
 {
     std::lock_guard<std::mutex> guard (registryLock);
@@ -161,10 +163,11 @@ std::vector<CaptureEntry> captureFiles (const juce::File& folder)
     std::vector<CaptureEntry> entries;
     for (const auto& f : folder.findChildFiles (juce::File::findFiles, false, "capture-*.bin"))
         entries.push_back ({ f, f.getSize(), f.getLastModificationTime().toMilliseconds() });
-    std::sort (entries.begin(), entries.end(), [] (const CaptureEntry& a, const CaptureEntry& b)
-    {
-        return a.modifiedMs != b.modifiedMs ? a.modifiedMs < b.modifiedMs : a.file.getFileName() < b.file.getFileName();
-    });
+    std::sort (entries.begin(), entries.end(),
+               [] (const CaptureEntry& a, const CaptureEntry& b) {
+                   return a.modifiedMs != b.modifiedMs ? a.modifiedMs < b.modifiedMs
+                                                       : a.file.getFileName() < b.file.getFileName();
+               });
     return entries;
 }
 
@@ -210,7 +213,8 @@ std::int64_t CaptureCache::parseLimit (const juce::String& text, juce::String& p
         return defaultLimitBytes;
     if (! t.containsOnly ("0123456789") || t.length() > 9) // up to 999,999,999 MiB (about 1 EB) fits in 64 bits
     {
-        problem = "ICTUS_CACHE_LIMIT_MB \"" + text + "\" is not a whole number of MB (0: no limit); the audio cache keeps to "
+        problem = "ICTUS_CACHE_LIMIT_MB \"" + text
+                  + "\" is not a whole number of MB (0: no limit); the audio cache keeps to "
                   + juce::String (defaultLimitBytes >> 20) + " MB";
         return defaultLimitBytes;
     }
@@ -260,7 +264,8 @@ CaptureCache::Lease::~Lease()
     release();
 }
 
-CaptureCache::Lease::Lease (Lease&& other) noexcept : cache (std::move (other.cache)), handle (other.handle), held (other.held)
+CaptureCache::Lease::Lease (Lease&& other) noexcept
+    : cache (std::move (other.cache)), handle (other.handle), held (other.held)
 {
     other.handle = -1;
     other.held = false;

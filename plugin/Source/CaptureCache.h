@@ -14,13 +14,15 @@ namespace ictus
 class CaptureCache
 {
 public:
-    /** 2 GiB: about 6.8 hours of captured audio (mono float at 22.05 kHz, 318 MB an hour, the most one instance keeps). */
+    /** 2 GiB: about 6.8 hours of captured audio (mono float at 22.05 kHz, 318 MB an hour, the most one instance
+        keeps). */
     static constexpr std::int64_t defaultLimitBytes = std::int64_t (2048) << 20;
 
     /** The folder: $ICTUS_CACHE_DIR, else $XDG_CACHE_HOME/ictus or ~/.cache/ictus. */
     static juce::File folder();
 
-    /** The cache file of an instance in a folder: capture-<instanceId>.bin, any character but a letter or digit as '-'. */
+    /** The cache file of an instance in a folder: capture-<instanceId>.bin, any character but a letter or digit as
+        '-'. */
     static juce::File fileFor (const juce::File& folder, const juce::String& instanceId);
 
     /** The size limit $ICTUS_CACHE_LIMIT_MB asks for (see parseLimit); problem says why a bad value was refused. */
@@ -34,7 +36,8 @@ public:
     static void touch (const juce::File& cacheFile);
 
     /** Removes the least recently used (last modified) capture files of a folder, never one whose lease is held,
-        until they fit in limitBytes (0: no limit), and the lock files nobody holds; returns the capture files removed. */
+        until they fit in limitBytes (0: no limit), and the lock files nobody holds; returns the capture files
+        removed. */
     static juce::Array<juce::File> evict (const juce::File& folder, std::int64_t limitBytes);
 
     /** Whether any instance, in this process or another, holds a lease on a cache file. */

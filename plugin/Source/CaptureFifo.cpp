@@ -15,9 +15,7 @@ static std::uint64_t powerOfTwoAtLeast (int n)
 
 CaptureFifo::CaptureFifo (int sampleCapacity, int blockCapacity)
     : samples (powerOfTwoAtLeast (std::max (sampleCapacity, 2 * maxBlockSamples))),
-      blocks (powerOfTwoAtLeast (blockCapacity)),
-      sampleMask (samples.size() - 1),
-      blockMask (blocks.size() - 1)
+      blocks (powerOfTwoAtLeast (blockCapacity)), sampleMask (samples.size() - 1), blockMask (blocks.size() - 1)
 {
 }
 

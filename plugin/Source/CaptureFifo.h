@@ -12,8 +12,8 @@ namespace ictus
 /** One captured block as it leaves the FIFO: where the host was, and how many mono samples follow. */
 struct CaptureBlock
 {
-    HostPosition position; ///< the host transport at the block's first sample
-    int numSamples = 0;    ///< mono samples at position.sampleRate
+    HostPosition position;    ///< the host transport at the block's first sample
+    int numSamples = 0;       ///< mono samples at position.sampleRate
     bool nonRealtime = false; ///< captured during an offline render
 };
 

@@ -45,7 +45,8 @@ void CaptureTimeline::file (const CaptureBlock& block, const float* samples)
     }
     appendFiltered (samples, block.numSamples);
     produceOutputs();
-    received = std::max (received, std::min<std::int64_t> (maxSamples, (std::int64_t) std::floor (segmentEndSeconds() * rate + 1.0e-6)));
+    received = std::max (
+        received, std::min<std::int64_t> (maxSamples, (std::int64_t) std::floor (segmentEndSeconds() * rate + 1.0e-6)));
 }
 
 void CaptureTimeline::startSegment (double originSeconds, double hostRate, bool positioned)
@@ -61,7 +62,9 @@ void CaptureTimeline::startSegment (double originSeconds, double hostRate, bool 
     seg.pendingStart = 0;
     const double cutoff = std::min (10000.0, 0.45 * hostRate);
     // Two Butterworth biquads delay low frequencies by 2 * sqrt(2) / (2 pi cutoff) s: read that much later.
-    seg.filterDelay = hostRate > rate * 1.05 ? 2.0 * std::sqrt (2.0) / (2.0 * juce::MathConstants<double>::pi * cutoff) * hostRate : 0.0;
+    seg.filterDelay = hostRate > rate * 1.05
+                          ? 2.0 * std::sqrt (2.0) / (2.0 * juce::MathConstants<double>::pi * cutoff) * hostRate
+                          : 0.0;
     for (auto& f : seg.lowpass)
     {
         f.setCoefficients (juce::IIRCoefficients::makeLowPass (hostRate, cutoff, 0.7071));
@@ -121,7 +124,8 @@ void CaptureTimeline::writeSample (std::int64_t k, float value)
         return;
     }
     if (std::size_t (k) >= audio.size())
-        resizeStorage (std::size_t (std::min<std::int64_t> (maxSamples, std::max<std::int64_t> (k + 1, std::int64_t (audio.size()) * 3 / 2 + rate * 10))));
+        resizeStorage (std::size_t (std::min<std::int64_t> (
+            maxSamples, std::max<std::int64_t> (k + 1, std::int64_t (audio.size()) * 3 / 2 + rate * 10))));
     const auto h = std::size_t (k / hop);
     float& slot = audio[std::size_t (k)];
     if (covered[h] && k >= seg.warmupEnd && k < furthest && std::abs (value - slot) > 0.01f + 0.05f * std::abs (slot))
@@ -153,21 +157,24 @@ void CaptureTimeline::rebuildEnvelope()
     }
 }
 
-void CaptureTimeline::overview (double fromSeconds, double toSeconds, std::vector<float>& lows, std::vector<float>& highs) const
+void CaptureTimeline::overview (double fromSeconds, double toSeconds, std::vector<float>& lows,
+                                std::vector<float>& highs) const
 {
     const auto buckets = lows.size();
     highs.assign (buckets, 0.0f);
     std::fill (lows.begin(), lows.end(), 0.0f);
     if (buckets == 0 || toSeconds <= fromSeconds)
         return;
-    const double hopsPerSecond = double (rate) / hop, perBucket = (toSeconds - fromSeconds) * hopsPerSecond / double (buckets);
+    const double hopsPerSecond = double (rate) / hop,
+                 perBucket = (toSeconds - fromSeconds) * hopsPerSecond / double (buckets);
     std::lock_guard<std::mutex> guard (lock);
     const auto hops = std::int64_t (std::min (hopLow.size(), std::size_t ((furthest + hop - 1) / hop)));
     for (std::size_t b = 0; b < buckets; ++b)
     {
         const double start = fromSeconds * hopsPerSecond + double (b) * perBucket;
         const auto first = std::max<std::int64_t> (0, (std::int64_t) std::floor (start));
-        const auto last = std::min<std::int64_t> (hops, std::max<std::int64_t> (first + 1, (std::int64_t) std::ceil (start + perBucket)));
+        const auto last = std::min<std::int64_t> (
+            hops, std::max<std::int64_t> (first + 1, (std::int64_t) std::ceil (start + perBucket)));
         for (auto h = first; h < last; ++h)
         {
             lows[b] = std::min (lows[b], hopLow[std::size_t (h)]);
@@ -268,7 +275,8 @@ bool CaptureTimeline::save (const juce::File& file) const
         const auto length = endLocked();
         const auto hops = std::size_t (length / hop + (length > 0 ? 1 : 0));
         std::vector<float> tail (std::size_t (length - furthest), 0.0f);
-        std::vector<std::uint8_t> flags (covered.begin(), covered.begin() + std::ptrdiff_t (std::min (hops, covered.size())));
+        std::vector<std::uint8_t> flags (covered.begin(),
+                                         covered.begin() + std::ptrdiff_t (std::min (hops, covered.size())));
         flags.resize (hops, 1);
         out.writeInt64 (length);
         if (furthest > 0) // an empty vector's data() may be null, which write() must not be given

@@ -18,8 +18,8 @@ namespace ictus
 class CaptureTimeline
 {
 public:
-    static constexpr int rate = 22050;                  ///< the timeline's sample rate
-    static constexpr int hop = 245;                     ///< samples per mel frame (90 Hz)
+    static constexpr int rate = 22050;                                     ///< the timeline's sample rate
+    static constexpr int hop = 245;                                        ///< samples per mel frame (90 Hz)
     static constexpr std::int64_t maxSamples = std::int64_t (rate) * 3600; ///< one hour
 
     /** Files one popped block (called by the capture writer only). */
@@ -65,11 +65,11 @@ private:
         bool positioned = false;
         double originSeconds = 0.0;
         double hostRate = 0.0;
-        double filterDelay = 0.0;        // host samples the low-pass delays low frequencies
-        std::int64_t hostCount = 0;      // host samples filed in this segment
-        std::int64_t nextOutput = 0;     // next timeline sample to produce
-        std::int64_t warmupEnd = 0;      // changes before this are ignored (filter start-up)
-        std::vector<float> pending;      // recent host samples, pending[0] is host index pendingStart
+        double filterDelay = 0.0;    // host samples the low-pass delays low frequencies
+        std::int64_t hostCount = 0;  // host samples filed in this segment
+        std::int64_t nextOutput = 0; // next timeline sample to produce
+        std::int64_t warmupEnd = 0;  // changes before this are ignored (filter start-up)
+        std::vector<float> pending;  // recent host samples, pending[0] is host index pendingStart
         std::int64_t pendingStart = 0;
         juce::IIRFilter lowpass[2];
     };
@@ -85,8 +85,8 @@ private:
 
     mutable std::mutex lock;
     std::vector<float> audio;
-    std::vector<std::uint8_t> covered;   // one flag per hop
-    std::vector<float> hopLow, hopHigh;  // per hop: the lowest and highest sample written (the envelope)
+    std::vector<std::uint8_t> covered;  // one flag per hop
+    std::vector<float> hopLow, hopHigh; // per hop: the lowest and highest sample written (the envelope)
     Segment seg;
     HostTempoMap tempo;
     std::int64_t furthest = 0, received = 0, changedFrom = -1, dropped = 0;

@@ -5,7 +5,8 @@
 namespace ictus
 {
 
-CaptureWriter::CaptureWriter (CaptureFifo& f, CaptureTimeline& t) : juce::Thread ("Ictus capture"), fifo (f), timeline (t)
+CaptureWriter::CaptureWriter (CaptureFifo& f, CaptureTimeline& t)
+    : juce::Thread ("Ictus capture"), fifo (f), timeline (t)
 {
     buffer.reserve (CaptureFifo::maxBlockSamples);
 }

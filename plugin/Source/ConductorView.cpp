@@ -20,7 +20,8 @@ void ConductorView::show (ViewFrame frame)
 
 [[maybe_unused]] static void drawFallback (juce::Image& image, const Motion& m, int f)
 {
-    static const int bones[][2] = { { 5, 6 }, { 5, 7 }, { 7, 9 }, { 6, 8 }, { 8, 10 }, { 5, 11 }, { 6, 12 }, { 11, 12 }, { 0, 5 }, { 0, 6 } };
+    static const int bones[][2] = { { 5, 6 },  { 5, 7 },  { 7, 9 },   { 6, 8 }, { 8, 10 },
+                                    { 5, 11 }, { 6, 12 }, { 11, 12 }, { 0, 5 }, { 0, 6 } };
     juce::Graphics g (image);
     g.fillAll (juce::Colours::white);
     const float size = (float) juce::jmin (image.getWidth(), image.getHeight());
@@ -47,7 +48,8 @@ void ConductorView::renderFigure (juce::Image& image, const ViewFrame& frame)
     overlay.beatFlash = frame.beatFlash;
     overlay.elapsed = frame.elapsed.toStdString();
     juce::Image::BitmapData pixels (image, juce::Image::BitmapData::readWrite);
-    ConductorPainter().paint (pixels.data, image.getWidth(), image.getHeight(), pixels.lineStride, *frame.motion, f, overlay);
+    ConductorPainter().paint (pixels.data, image.getWidth(), image.getHeight(), pixels.lineStride, *frame.motion, f,
+                              overlay);
 #else
     drawFallback (image, *frame.motion, int (f));
 #endif
@@ -57,7 +59,8 @@ void ConductorView::paint (juce::Graphics& g)
 {
     const auto area = getLocalBounds();
     const float scale = juce::jlimit (1.0f, 4.0f, g.getInternalContext().getPhysicalPixelScaleFactor());
-    const int w = juce::roundToInt ((float) area.getWidth() * scale), h = juce::roundToInt ((float) area.getHeight() * scale);
+    const int w = juce::roundToInt ((float) area.getWidth() * scale),
+              h = juce::roundToInt ((float) area.getHeight() * scale);
     if (w <= 0 || h <= 0)
         return;
     if (canvas.getWidth() != w || canvas.getHeight() != h)

@@ -13,10 +13,10 @@ namespace ictus
 struct ViewFrame
 {
     std::shared_ptr<const Motion> motion;
-    double frame = 0.0;         ///< fractional motion frame
-    double beatFlash = 0.0;     ///< 0..1
-    bool resting = false;       ///< the motion is the rest pose: nothing has been generated yet
-    juce::String elapsed;       ///< "m:ss.d" or empty
+    double frame = 0.0;     ///< fractional motion frame
+    double beatFlash = 0.0; ///< 0..1
+    bool resting = false;   ///< the motion is the rest pose: nothing has been generated yet
+    juce::String elapsed;   ///< "m:ss.d" or empty
 };
 
 /** The conductor drawn with the exporters' painter (Cairo, into the image's pixels), at the display's pixel

@@ -51,7 +51,8 @@ void IctusEditor::fileDragExit (const juce::StringArray&)
 
 void IctusEditor::chooseModel()
 {
-    chooser = std::make_unique<juce::FileChooser> ("Load an Ictus checkpoint or a Diffusion-Conductor .tar", juce::File(), "*");
+    chooser = std::make_unique<juce::FileChooser> ("Load an Ictus checkpoint or a Diffusion-Conductor .tar",
+                                                   juce::File(), "*");
     chooser->launchAsync (juce::FileBrowserComponent::openMode | juce::FileBrowserComponent::canSelectFiles,
                           [this] (const juce::FileChooser& c)
                           {
@@ -62,7 +63,8 @@ void IctusEditor::chooseModel()
 
 void IctusEditor::exportMotion (bool video)
 {
-    chooser = std::make_unique<juce::FileChooser> (video ? "Export MP4" : "Export glTF", juce::File(), video ? "*.mp4" : "*.glb;*.gltf");
+    chooser = std::make_unique<juce::FileChooser> (video ? "Export MP4" : "Export glTF", juce::File(),
+                                                   video ? "*.mp4" : "*.glb;*.gltf");
     chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
                           [this, video] (const juce::FileChooser& c)
                           {
@@ -75,7 +77,8 @@ void IctusEditor::exportMotion (bool video)
 
 void IctusEditor::chooseBeatsFile()
 {
-    chooser = std::make_unique<juce::FileChooser> ("Export beats (.beats.txt, .labels.txt, .tempo.mid)", juce::File(), "*.beats.txt");
+    chooser = std::make_unique<juce::FileChooser> ("Export beats (.beats.txt, .labels.txt, .tempo.mid)", juce::File(),
+                                                   "*.beats.txt");
     chooser->launchAsync (juce::FileBrowserComponent::saveMode | juce::FileBrowserComponent::warnAboutOverwriting,
                           [this] (const juce::FileChooser& c)
                           {
@@ -86,7 +89,8 @@ void IctusEditor::chooseBeatsFile()
 
 void IctusEditor::openAudio()
 {
-    chooser = std::make_unique<juce::FileChooser> ("Open an audio file", juce::File(), "*.wav;*.aif;*.aiff;*.flac;*.ogg");
+    chooser =
+        std::make_unique<juce::FileChooser> ("Open an audio file", juce::File(), "*.wav;*.aif;*.aiff;*.flac;*.ogg");
     chooser->launchAsync (juce::FileBrowserComponent::openMode | juce::FileBrowserComponent::canSelectFiles,
                           [this] (const juce::FileChooser& c)
                           {

@@ -18,7 +18,10 @@ static std::vector<int> fillRows (const std::vector<int>& widths, int gap, int l
     return rows;
 }
 
-static int rowCount (const std::vector<int>& rows) { return rows.empty() ? 0 : rows.back() + 1; }
+static int rowCount (const std::vector<int>& rows)
+{
+    return rows.empty() ? 0 : rows.back() + 1;
+}
 
 std::vector<juce::Rectangle<int>> flowRows (juce::Rectangle<int>& area, const std::vector<int>& widths, int rowHeight,
                                             int gap, int maxExtra)
@@ -70,7 +73,8 @@ LabelledSlider::LabelledSlider (const juce::String& name)
 int LabelledSlider::minimumWidth() const
 {
     const auto font = label.getFont();
-    const int name = juce::roundToInt (font.getStringWidthFloat (label.getText()) + 0.5f) + label.getBorderSize().getLeftAndRight() + 2;
+    const int name = juce::roundToInt (font.getStringWidthFloat (label.getText()) + 0.5f)
+                     + label.getBorderSize().getLeftAndRight() + 2;
     return name + minimumTrack + numberBoxWidth;
 }
 

@@ -15,7 +15,10 @@ namespace ictus
 class EngineGenerator : public MotionGenerator
 {
 public:
-    explicit EngineGenerator (const std::string& path) : conductor (Conductor::load (path)), session (*conductor), modelPath (path) {}
+    explicit EngineGenerator (const std::string& path)
+        : conductor (Conductor::load (path)), session (*conductor), modelPath (path)
+    {
+    }
 
     ModelInfo info() const override { return { conductor->modelId(), conductor->modelHash(), modelPath }; }
 
@@ -26,8 +29,14 @@ public:
         request.steps = settings.steps;
         request.guidance = settings.guidance;
         request.seed = std::uint64_t (settings.seed);
-        return session.extend (sofar, audio, targetFrames, request, settings.hostTempo,
-                               [&] (double p) { if (progress) progress (float (p)); }, &cancel);
+        return session.extend (
+            sofar, audio, targetFrames, request, settings.hostTempo,
+            [&] (double p)
+            {
+                if (progress)
+                    progress (float (p));
+            },
+            &cancel);
     }
 
     /** The beats the last extension followed, found in its own pass (no second run of the beat network). */
@@ -41,7 +50,8 @@ private:
 
 GeneratorFactory defaultGeneratorFactory()
 {
-    return [] (const std::string& path) -> std::unique_ptr<MotionGenerator> { return std::make_unique<EngineGenerator> (path); };
+    return [] (const std::string& path) -> std::unique_ptr<MotionGenerator>
+    { return std::make_unique<EngineGenerator> (path); };
 }
 
 #else
@@ -49,9 +59,7 @@ GeneratorFactory defaultGeneratorFactory()
 GeneratorFactory defaultGeneratorFactory()
 {
     return [] (const std::string& path) -> std::unique_ptr<MotionGenerator>
-    {
-        throw std::runtime_error (path + ": this build of Ictus has no diffusion engine, so it cannot load models");
-    };
+    { throw std::runtime_error (path + ": this build of Ictus has no diffusion engine, so it cannot load models"); };
 }
 
 #endif

@@ -32,8 +32,9 @@ juce::String ExportJob::exportBeats (const juce::File& target, const BeatGrid& b
     try
     {
         const auto stem = beatStem (target);
-        ictus::exportBeats (stem.toStdString(), beats, "# beats the model followed: seconds from the host timeline's start, "
-                                                       "place in the bar (1 = downbeat)\n");
+        ictus::exportBeats (stem.toStdString(), beats,
+                            "# beats the model followed: seconds from the host timeline's start, "
+                            "place in the bar (1 = downbeat)\n");
         return "Exported beats to " + stem + ".beats.txt, .labels.txt and .tempo.mid";
     }
     catch (const std::exception& e)

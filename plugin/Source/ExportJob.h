@@ -14,9 +14,14 @@ namespace ictus
 class ExportJob : private juce::Thread
 {
 public:
-    enum class Kind { gltf, mp4 };
+    enum class Kind
+    {
+        gltf,
+        mp4
+    };
 
-    /** What an export needs: the motion (as shown, written unchanged), the captured audio (mono 22.05 kHz) and names for the metadata. */
+    /** What an export needs: the motion (as shown, written unchanged), the captured audio (mono 22.05 kHz) and names
+     * for the metadata. */
     struct Request
     {
         Kind kind = Kind::gltf;

@@ -103,7 +103,8 @@ void GenerationWorker::setMotion (Motion m, BeatGrid followed)
 {
     auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // outside the lock
     std::lock_guard<std::mutex> guard (lock);
-    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::make_shared<const BeatGrid> (std::move (followed)));
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown),
+           std::make_shared<const BeatGrid> (std::move (followed)));
     if (settingsSource)
         settings = settingsSource(); // the motion belongs to the parameters as they are now, not as last polled
     usedSettings = settings;
@@ -221,7 +222,8 @@ void GenerationWorker::loadRequestedModel()
     }
 }
 
-int GenerationWorker::framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats, std::uint64_t& startedEpoch)
+int GenerationWorker::framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
+                                    std::uint64_t& startedEpoch)
 {
     const auto changed = timeline.takeChangedFrom();
     if (changed >= 0)
@@ -250,8 +252,9 @@ bool GenerationWorker::generateStep()
     if (generator == nullptr || target <= keep)
     {
         if (keep < have->frames)
-            publish (Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } },
-                     joinedBeats (*haveBeats, {}, keep, keep), keep, started);
+            publish (
+                Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } },
+                joinedBeats (*haveBeats, {}, keep, keep), keep, started);
         setState (WorkerStatus::State::ready, target > 0 ? "Ready" : "Listening");
         return false;
     }
@@ -275,7 +278,8 @@ bool GenerationWorker::generateStep()
             cancel = true; // a request that raced with the reset above still cancels
     }
     progress = 0.0f;
-    auto result = generator->extend (sofar, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
+    auto result = generator->extend (
+        sofar, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
     unreadChange = -1;
     progress = 1.0f;
     if (result.frames < keep || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
@@ -289,7 +293,8 @@ bool GenerationWorker::generateStep()
 
 void GenerationWorker::publish (Motion m, BeatGrid followed, int targetFrames, std::uint64_t startedEpoch)
 {
-    auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // before the lock: readers never wait for it
+    auto shown = std::make_shared<const Motion> (
+        presentMotion (m, Presentation {})); // before the lock: readers never wait for it
     auto grid = std::make_shared<const BeatGrid> (std::move (followed));
     std::lock_guard<std::mutex> guard (lock);
     if (startedEpoch != epoch)

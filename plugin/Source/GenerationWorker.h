@@ -16,13 +16,19 @@ namespace ictus
 /** What the worker is doing, for the editor's status line. */
 struct WorkerStatus
 {
-    enum class State { listening, generating, ready, error };
+    enum class State
+    {
+        listening,
+        generating,
+        ready,
+        error
+    };
     State state = State::listening;
-    std::string text;          ///< "Listening", "Generating, 3.2 s behind", "Ready", or the error
-    std::string notice;        ///< the last model message (loaded, refused with the reason), may be empty
-    float progress = 0.0f;     ///< of the current generation call, 0..1
-    double behindSeconds = 0;  ///< captured audio without motion yet
-    int motionFrames = 0;      ///< frames of motion ready
+    std::string text;         ///< "Listening", "Generating, 3.2 s behind", "Ready", or the error
+    std::string notice;       ///< the last model message (loaded, refused with the reason), may be empty
+    float progress = 0.0f;    ///< of the current generation call, 0..1
+    double behindSeconds = 0; ///< captured audio without motion yet
+    int motionFrames = 0;     ///< frames of motion ready
 };
 
 /** The background thread (below audio priority) that extends the motion as captured audio arrives, regenerates
@@ -87,7 +93,8 @@ private:
     void pollSettings();
     void applySettings (const GenerationSettings& s); // lock held
     bool generateStep();
-    int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats, std::uint64_t& startedEpoch);
+    int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
+                      std::uint64_t& startedEpoch);
     void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch);
     void store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown,
                 std::shared_ptr<const BeatGrid> followed); // lock held
@@ -102,9 +109,9 @@ private:
     std::atomic<std::int64_t> framesProduced { 0 };
     std::atomic<float> progress { 0.0f };
 
-    mutable std::mutex lock; // guards everything below
+    mutable std::mutex lock;                          // guards everything below
     std::shared_ptr<const Motion> current, presented; // presented: current smoothed and limbs held
-    std::shared_ptr<const BeatGrid> beats; // the beats current follows
+    std::shared_ptr<const BeatGrid> beats;            // the beats current follows
     std::optional<std::string> pendingModel;
     GenerationSettings settings, usedSettings;
     bool restartRequested = false;

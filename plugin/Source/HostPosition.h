@@ -2,7 +2,10 @@
 
 #include <cstdint>
 
-namespace juce { class AudioPlayHead; }
+namespace juce
+{
+class AudioPlayHead;
+}
 
 namespace ictus
 {

@@ -34,10 +34,13 @@ void HostTempoMap::add (double seconds, double duration, const HostPosition& pos
         p.numerator = position.timeSigNumerator, p.denominator = position.timeSigDenominator;
     // Bars as the host counts them; without a bar start, counted from PPQ 0 (where hosts that omit it start them).
     // Kept as the downbeats' phase, so that the next bar's start does not count as a change.
-    const double barLength = 4.0 * p.numerator / p.denominator, barStart = position.hasBarStart ? position.barStartPpq : 0.0;
+    const double barLength = 4.0 * p.numerator / p.denominator,
+                 barStart = position.hasBarStart ? position.barStartPpq : 0.0;
     p.barStartPpq = barStart - std::floor (barStart / barLength + 1.0e-9) * barLength;
-    auto first = std::lower_bound (points.begin(), points.end(), seconds, [] (const Point& q, double s) { return q.seconds < s; });
-    auto last = std::lower_bound (first, points.end(), seconds + duration, [] (const Point& q, double s) { return q.seconds < s; });
+    auto first = std::lower_bound (points.begin(), points.end(), seconds,
+                                   [] (const Point& q, double s) { return q.seconds < s; });
+    auto last = std::lower_bound (first, points.end(), seconds + duration,
+                                  [] (const Point& q, double s) { return q.seconds < s; });
     first = points.erase (first, last);
     if (first != points.begin() && follows (*(first - 1), p))
         return;
@@ -80,7 +83,8 @@ std::vector<double> HostTempoMap::serialized() const
 {
     std::vector<double> out;
     for (const auto& p : points)
-        out.insert (out.end(), { p.seconds, p.ppq, p.bpm, p.barStartPpq, double (p.numerator), double (p.denominator) });
+        out.insert (out.end(),
+                    { p.seconds, p.ppq, p.bpm, p.barStartPpq, double (p.numerator), double (p.denominator) });
     return out;
 }
 

@@ -16,11 +16,11 @@ namespace ictus
 /** The user's generation settings (the plugin's parameters). */
 struct GenerationSettings
 {
-    int steps = 50;          ///< DDIM steps
+    int steps = 50;                     ///< DDIM steps
     float guidance = suggestedGuidance; ///< classifier-free guidance scale (ignored by models not trained for it)
-    int seed = 0;            ///< sampling seed
-    bool smoothing = true;   ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
-    bool hostTempo = false;  ///< a beat-phase model follows the host's tempo and bars instead of finding the beats
+    int seed = 0;                       ///< sampling seed
+    bool smoothing = true;  ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
+    bool hostTempo = false; ///< a beat-phase model follows the host's tempo and bars instead of finding the beats
 
     /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, not here). */
     bool operator== (const GenerationSettings& o) const
@@ -32,9 +32,9 @@ struct GenerationSettings
 /** What a loaded model is, as saved in the host project. */
 struct ModelInfo
 {
-    std::string id;          ///< a readable name
-    std::string hash;        ///< content hash of the checkpoint (empty for built-in generators)
-    std::string path;        ///< where it was loaded from (empty for built-in generators)
+    std::string id;   ///< a readable name
+    std::string hash; ///< content hash of the checkpoint (empty for built-in generators)
+    std::string path; ///< where it was loaded from (empty for built-in generators)
 };
 
 /** Captured audio handed to a generator: the engine's session audio (mono 22.05 kHz from the timeline's start). */

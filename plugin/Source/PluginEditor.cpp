@@ -19,7 +19,8 @@ IctusEditor::IctusEditor (IctusProcessor& p, bool standaloneControls)
     attachParameters();
     setResizable (true, true);
     setResizeLimits (480, 380, 3840, 2160);
-    setSize (remembered.getWidth() >= 480 ? remembered.getWidth() : 720, remembered.getHeight() >= 380 ? remembered.getHeight() : 560);
+    setSize (remembered.getWidth() >= 480 ? remembered.getWidth() : 720,
+             remembered.getHeight() >= 380 ? remembered.getHeight() : 560);
     refresh();
     startTimerHz (60);
 }
@@ -31,13 +32,16 @@ IctusEditor::~IctusEditor()
 
 void IctusEditor::addControls()
 {
-    for (auto* c : std::initializer_list<juce::Component*> { &view, &timeline, &steps, &guidance, &seed, &smoothing, &hostTempo, &modelButton,
-                                                            &gltfButton, &mp4Button, &beatsButton, &cancelButton, &status, &progressBar })
+    for (auto* c : std::initializer_list<juce::Component*> { &view, &timeline, &steps, &guidance, &seed, &smoothing,
+                                                             &hostTempo, &modelButton, &gltfButton, &mp4Button,
+                                                             &beatsButton, &cancelButton, &status, &progressBar })
         addAndMakeVisible (c);
     if (standalone)
         addAndMakeVisible (openButton), addAndMakeVisible (playButton);
-    hostTempo.setTooltip ("Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
-    beatsButton.setTooltip ("Write the beats the model follows: a list for ictus generate --beats, Audacity labels and a MIDI tempo map");
+    hostTempo.setTooltip (
+        "Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
+    beatsButton.setTooltip (
+        "Write the beats the model follows: a list for ictus generate --beats, Audacity labels and a MIDI tempo map");
     modelButton.setTooltip ("Load an Ictus checkpoint or one of the authors' files (or drop one on the editor)");
     modelButton.onClick = [this] { chooseModel(); };
     gltfButton.onClick = [this] { exportMotion (false); };
@@ -97,7 +101,8 @@ std::vector<juce::Button*> IctusEditor::buttons()
     std::vector<juce::Button*> list; // in reading order: the player, the settings and the model, the exports
     if (standalone)
         list = { &openButton, &playButton };
-    list.insert (list.end(), { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton });
+    list.insert (list.end(),
+                 { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton });
     return list;
 }
 
@@ -124,7 +129,8 @@ void IctusEditor::resized()
 {
     auto area = getLocalBounds().reduced (6);
     layOutControls (area);
-    auto bottom = area.removeFromBottom (24).withTrimmedRight (resizableCorner != nullptr ? 14 : 0); // clear of the resize handle
+    auto bottom =
+        area.removeFromBottom (24).withTrimmedRight (resizableCorner != nullptr ? 14 : 0); // clear of the resize handle
     progressBar.setBounds (bottom.removeFromRight (juce::jlimit (90, 180, bottom.getWidth() / 4)));
     status.setBounds (bottom.withTrimmedRight (6));
     area = area.withTrimmedTop (4).withTrimmedBottom (4);
@@ -138,7 +144,8 @@ double IctusEditor::playheadSeconds (double motionSeconds) const
     if (standalone && ictus.player().loaded() && ! ictus.player().isPlaying())
         return ictus.player().positionSeconds(); // paused: where it would play on from (and where a click moved it)
     const auto t = ictus.transport();
-    const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (juce::Time::getMillisecondCounterHiRes() - t.stampMs) / 1000.0) : 0.0;
+    const double ahead =
+        t.playing ? juce::jlimit (0.0, 0.5, (juce::Time::getMillisecondCounterHiRes() - t.stampMs) / 1000.0) : 0.0;
     return t.seconds >= 0.0 ? t.seconds + ahead : motionSeconds;
 }
 
@@ -148,7 +155,8 @@ ViewFrame IctusEditor::currentFrame() const
     f.motion = ictus.shownMotion();
     const double seconds = playheadSeconds (f.motion->seconds());
     f.frame = juce::jmax (0.0, seconds * layout::motionFps);
-    f.elapsed = juce::String (int (seconds) / 60) + ":" + juce::String (std::fmod (juce::jmax (0.0, seconds), 60.0), 1).paddedLeft ('0', 4);
+    f.elapsed = juce::String (int (seconds) / 60) + ":"
+                + juce::String (std::fmod (juce::jmax (0.0, seconds), 60.0), 1).paddedLeft ('0', 4);
     if (f.motion->frames == 0)
     {
         f.motion = std::make_shared<const Motion> (RestPose::at (juce::Time::getMillisecondCounterHiRes() / 1000.0));
@@ -157,7 +165,8 @@ ViewFrame IctusEditor::currentFrame() const
     const auto t = ictus.transport();
     if (t.bpm > 0.0 && t.hasPpq)
     {
-        const double ahead = t.playing ? juce::jlimit (0.0, 0.5, (juce::Time::getMillisecondCounterHiRes() - t.stampMs) / 1000.0) : 0.0;
+        const double ahead =
+            t.playing ? juce::jlimit (0.0, 0.5, (juce::Time::getMillisecondCounterHiRes() - t.stampMs) / 1000.0) : 0.0;
         const double beat = t.ppq + ahead * t.bpm / 60.0;
         f.beatFlash = juce::jmax (0.0, 1.0 - (beat - std::floor (beat)) * (60.0 / t.bpm) / 0.15);
     }
@@ -170,7 +179,8 @@ TimelineState IctusEditor::timelineState (double positionSeconds) const
     s.beats = ictus.worker().followedBeats();
     s.capturedSeconds = double (ictus.timeline().end()) / CaptureTimeline::rate;
     s.generatedSeconds = ictus.worker().motion()->seconds();
-    s.spanSeconds = juce::jmax (s.capturedSeconds, s.generatedSeconds, standalone ? ictus.player().lengthSeconds() : 0.0);
+    s.spanSeconds =
+        juce::jmax (s.capturedSeconds, s.generatedSeconds, standalone ? ictus.player().lengthSeconds() : 0.0);
     s.positionSeconds = positionSeconds;
     return s;
 }

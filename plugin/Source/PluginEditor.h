@@ -96,7 +96,8 @@ private:
     juce::Label status;
     juce::ToggleButton smoothing { "Smoothing" }, hostTempo { "Host tempo" };
     juce::TextButton modelButton { "Model..." }, gltfButton { "Export glTF" }, mp4Button { "Export MP4" },
-        beatsButton { "Export beats" }, cancelButton { "Cancel" }, openButton { "Open audio..." }, playButton { "Play" };
+        beatsButton { "Export beats" }, cancelButton { "Cancel" }, openButton { "Open audio..." },
+        playButton { "Play" };
     double progressValue = 0.0;
     juce::ProgressBar progressBar { progressValue };
     std::unique_ptr<SliderAttachment> stepsAttachment, guidanceAttachment, seedAttachment;

@@ -14,14 +14,13 @@ static juce::AudioProcessorValueTreeState::ParameterLayout createLayout()
     using namespace juce;
     AudioProcessorValueTreeState::ParameterLayout layout;
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "steps", 1 }, "Steps", 1, 1000, 50));
-    layout.add (std::make_unique<AudioParameterFloat> (ParameterID { "guidance", 1 }, "Guidance",
-                                                       NormalisableRange<float> (0.0f, 10.0f, 0.1f), suggestedGuidance));
+    layout.add (std::make_unique<AudioParameterFloat> (
+        ParameterID { "guidance", 1 }, "Guidance", NormalisableRange<float> (0.0f, 10.0f, 0.1f), suggestedGuidance));
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "seed", 1 }, "Seed", 0, 9999, 0));
     layout.add (std::make_unique<AudioParameterBool> (ParameterID { "smoothing", 1 }, "Smoothing", true));
     layout.add (std::make_unique<AudioParameterBool> (ParameterID { "hostTempo", 1 }, "Host tempo", false));
     return layout;
 }
-
 
 IctusProcessor::IctusProcessor() : IctusProcessor (defaultGeneratorFactory(), std::make_unique<ProceduralGenerator>())
 {
@@ -35,8 +34,7 @@ IctusProcessor::IctusProcessor (GeneratorFactory factory, std::unique_ptr<Motion
                                 .withInput ("Input", juce::AudioChannelSet::stereo(), true)
                                 .withOutput ("Output", juce::AudioChannelSet::stereo(), true)),
       params (*this, nullptr, "Parameters", createLayout()),
-      generation (captured, std::move (factory), std::move (initial)),
-      instanceId (juce::Uuid().toString()),
+      generation (captured, std::move (factory), std::move (initial)), instanceId (juce::Uuid().toString()),
       cacheDir (CaptureCache::folder())
 {
     cacheLimit = CaptureCache::limitFromEnvironment (cacheNotice);
@@ -105,8 +103,8 @@ void IctusProcessor::publishTransport (const HostPosition& p) noexcept
 
 TransportView IctusProcessor::transport() const
 {
-    return { hostSeconds.load(), hostPlaying.load(), hostBpm.load(), hostPpq.load(), hostHasPpq.load(),
-             hostNumerator.load(), hostStampMs.load() };
+    return { hostSeconds.load(), hostPlaying.load(),   hostBpm.load(),    hostPpq.load(),
+             hostHasPpq.load(),  hostNumerator.load(), hostStampMs.load() };
 }
 
 static HostPosition advanced (HostPosition p, int offset) noexcept
@@ -131,7 +129,8 @@ bool IctusProcessor::waitForSpace (int numSamples) noexcept
     return fifo.hasSpaceFor (numSamples);
 }
 
-void IctusProcessor::capture (const juce::AudioBuffer<float>& buffer, const HostPosition& position, int numChannels) noexcept
+void IctusProcessor::capture (const juce::AudioBuffer<float>& buffer, const HostPosition& position,
+                              int numChannels) noexcept
 {
     const bool offline = isNonRealtime();
     const int n = buffer.getNumSamples();
@@ -160,19 +159,21 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
     if (video)
     {
         r.audio = captured.copy (0, std::int64_t (r.motion.frames) * samplesPerMotionFrame);
-        r.beatTimes = generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
+        r.beatTimes =
+            generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
     }
     return exportJob.start (std::move (r));
 }
 
 void IctusProcessor::openAudioFile (const juce::File& file)
 {
-    background.addJob ([this, file]
-    {
-        const auto error = filePlayer.load (file, getSampleRate());
-        std::lock_guard<std::mutex> guard (messageLock);
-        lastStateMessage = error.isEmpty() ? "Opened " + file.getFileName() : error;
-    });
+    background.addJob (
+        [this, file]
+        {
+            const auto error = filePlayer.load (file, getSampleRate());
+            std::lock_guard<std::mutex> guard (messageLock);
+            lastStateMessage = error.isEmpty() ? "Opened " + file.getFileName() : error;
+        });
 }
 
 juce::AudioProcessorEditor* IctusProcessor::createEditor()
@@ -264,7 +265,8 @@ void IctusProcessor::loadCache (const juce::File& file)
     if (captured.load (file))
         return CaptureCache::touch (file); // used now: the least recently used caches are evicted first
     std::lock_guard<std::mutex> guard (messageLock);
-    lastStateMessage = "The captured audio in " + file.getFullPathName() + " could not be read: play it again to capture it";
+    lastStateMessage =
+        "The captured audio in " + file.getFullPathName() + " could not be read: play it again to capture it";
 }
 
 void IctusProcessor::setStateInformation (const void* data, int sizeInBytes)

@@ -16,13 +16,13 @@ namespace ictus
 /** The host transport as the editor sees it: written by the audio thread with atomics, read anywhere. */
 struct TransportView
 {
-    double seconds = -1.0;   ///< host position of the last block's start, negative when the host gave none
+    double seconds = -1.0; ///< host position of the last block's start, negative when the host gave none
     bool playing = false;
-    double bpm = 0.0;        ///< 0 when unknown
+    double bpm = 0.0; ///< 0 when unknown
     double ppq = 0.0;
     bool hasPpq = false;
     int numerator = 4;
-    double stampMs = 0.0;    ///< Time::getMillisecondCounterHiRes() when the block arrived
+    double stampMs = 0.0; ///< Time::getMillisecondCounterHiRes() when the block arrived
 };
 
 /** The Ictus audio processor: passes audio through untouched, captures it with the host position into a
@@ -114,7 +114,8 @@ public:
     /** The file this instance keeps its captured audio in (in CaptureCache::folder() as it was at construction). */
     juce::File cacheFile() const;
 
-    /** The folder of capture caches: CaptureCache::folder() ($ICTUS_CACHE_DIR, else $XDG_CACHE_HOME/ictus or ~/.cache/ictus). */
+    /** The folder of capture caches: CaptureCache::folder() ($ICTUS_CACHE_DIR, else $XDG_CACHE_HOME/ictus or
+     * ~/.cache/ictus). */
     static juce::File cacheFolder() { return CaptureCache::folder(); }
 
     /** Whether this instance holds the lease that keeps its cache from being evicted. */

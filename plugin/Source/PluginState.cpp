@@ -27,14 +27,23 @@ static juce::ValueTree toTree (const PluginState& s)
     tree.setProperty ("modelPath", s.modelPath, nullptr);
     tree.setProperty ("instanceId", s.instanceId, nullptr);
     tree.setProperty ("motionFrames", s.motion.frames, nullptr);
-    tree.setProperty ("motion", juce::var (juce::MemoryBlock (s.motion.xy.data(), s.motion.xy.size() * sizeof (float))), nullptr);
+    tree.setProperty ("motion", juce::var (juce::MemoryBlock (s.motion.xy.data(), s.motion.xy.size() * sizeof (float))),
+                      nullptr);
     if (! s.beats.seconds.empty())
     {
-        tree.setProperty ("beatSeconds", juce::var (juce::MemoryBlock (s.beats.seconds.data(), s.beats.seconds.size() * sizeof (double))), nullptr);
+        tree.setProperty (
+            "beatSeconds",
+            juce::var (juce::MemoryBlock (s.beats.seconds.data(), s.beats.seconds.size() * sizeof (double))), nullptr);
         if (s.beats.hasBars())
         {
-            tree.setProperty ("beatIndexInBar", juce::var (juce::MemoryBlock (s.beats.indexInBar.data(), s.beats.indexInBar.size() * sizeof (int))), nullptr);
-            tree.setProperty ("beatsPerBar", juce::var (juce::MemoryBlock (s.beats.beatsPerBar.data(), s.beats.beatsPerBar.size() * sizeof (int))), nullptr);
+            tree.setProperty (
+                "beatIndexInBar",
+                juce::var (juce::MemoryBlock (s.beats.indexInBar.data(), s.beats.indexInBar.size() * sizeof (int))),
+                nullptr);
+            tree.setProperty (
+                "beatsPerBar",
+                juce::var (juce::MemoryBlock (s.beats.beatsPerBar.data(), s.beats.beatsPerBar.size() * sizeof (int))),
+                nullptr);
         }
     }
     if (s.parameters.isValid())
@@ -80,7 +89,7 @@ static bool readMotion (const juce::ValueTree& tree, Motion& motion, juce::Strin
 }
 
 /** One binary property as values of T: false when present but not a whole number of them. */
-template <typename T>
+template<typename T>
 static bool readValues (const juce::ValueTree& tree, const char* name, std::vector<T>& values)
 {
     values.clear();
@@ -100,14 +109,16 @@ static bool readBeats (const juce::ValueTree& tree, BeatGrid& beats, juce::Strin
         || ! readValues (tree, "beatsPerBar", beats.beatsPerBar))
         return fail (error, "the beats are not whole numbers of values");
     for (size_t i = 0; i < beats.seconds.size(); ++i)
-        if (! std::isfinite (beats.seconds[i]) || beats.seconds[i] < 0.0 || (i > 0 && beats.seconds[i] <= beats.seconds[i - 1]))
+        if (! std::isfinite (beats.seconds[i]) || beats.seconds[i] < 0.0
+            || (i > 0 && beats.seconds[i] <= beats.seconds[i - 1]))
             return fail (error, "the beat times are not ascending seconds");
     if (beats.indexInBar.empty() && beats.beatsPerBar.empty())
         return true;
     if (! beats.hasBars())
         return fail (error, "the beats' places in the bar do not match the beats");
     for (size_t i = 0; i < beats.seconds.size(); ++i)
-        if (beats.beatsPerBar[i] < 1 || beats.beatsPerBar[i] > 64 || beats.indexInBar[i] < 0 || beats.indexInBar[i] >= beats.beatsPerBar[i])
+        if (beats.beatsPerBar[i] < 1 || beats.beatsPerBar[i] > 64 || beats.indexInBar[i] < 0
+            || beats.indexInBar[i] >= beats.beatsPerBar[i])
             return fail (error, "a beat's place in the bar is out of range");
     return true;
 }
@@ -117,7 +128,10 @@ static bool readBeats (const juce::ValueTree& tree, BeatGrid& beats, juce::Strin
 static bool allTextIsValid (const juce::ValueTree& tree)
 {
     const auto valid = [] (const juce::String& text)
-    { return juce::CharPointer_UTF8::isValidString (text.getCharPointer().getAddress(), (int) std::strlen (text.toRawUTF8())); };
+    {
+        return juce::CharPointer_UTF8::isValidString (text.getCharPointer().getAddress(),
+                                                      (int) std::strlen (text.toRawUTF8()));
+    };
     if (! valid (tree.getType().toString()))
         return false;
     for (int i = 0; i < tree.getNumProperties(); ++i)
@@ -142,11 +156,13 @@ bool PluginState::read (const void* data, size_t size, PluginState& out, juce::S
         return fail (error, "not an Ictus state");
     const int version = in.readInt();
     if (version != currentVersion)
-        return fail (error, "state version " + juce::String (version) + ", this plugin reads version " + juce::String (currentVersion));
+        return fail (error, "state version " + juce::String (version) + ", this plugin reads version "
+                                + juce::String (currentVersion));
     const auto payloadSize = (juce::uint64) in.readInt64();
     const auto checksum = (juce::uint64) in.readInt64();
     if (payloadSize > size - headerBytes) // hosts and wrappers may append their own data after ours
-        return fail (error, "truncated: " + juce::String ((juce::int64) (size - headerBytes)) + " of " + juce::String ((juce::int64) payloadSize) + " bytes");
+        return fail (error, "truncated: " + juce::String ((juce::int64) (size - headerBytes)) + " of "
+                                + juce::String ((juce::int64) payloadSize) + " bytes");
     const auto* payload = static_cast<const char*> (data) + headerBytes;
     if (fnv1a (payload, payloadSize) != checksum)
         return fail (error, "checksum mismatch: the data is corrupt");

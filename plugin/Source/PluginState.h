@@ -13,13 +13,13 @@ struct PluginState
 {
     static constexpr int currentVersion = 1;
 
-    juce::ValueTree parameters;  ///< the AudioProcessorValueTreeState's tree
-    int editorWidth = 0;         ///< 0: default size
+    juce::ValueTree parameters; ///< the AudioProcessorValueTreeState's tree
+    int editorWidth = 0;        ///< 0: default size
     int editorHeight = 0;
     juce::String modelId, modelHash, modelPath;
-    juce::String instanceId;     ///< names the captured-audio cache file
-    Motion motion;               ///< the generated motion
-    BeatGrid beats;              ///< the beats and bars that motion follows (empty when unknown; absent in older states)
+    juce::String instanceId; ///< names the captured-audio cache file
+    Motion motion;           ///< the generated motion
+    BeatGrid beats;          ///< the beats and bars that motion follows (empty when unknown; absent in older states)
 
     /** Serializes as: magic, version, payload size, FNV-1a 64 checksum, then the payload (a binary ValueTree). */
     juce::MemoryBlock write() const;

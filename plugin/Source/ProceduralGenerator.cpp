@@ -8,9 +8,10 @@ namespace ictus
 
 const float* ProceduralGenerator::restPose()
 {
-    static const float pose[layout::joints * 2] = {
-        0.506f, 0.409f, 0.522f, 0.392f, 0.490f, 0.392f, 0.540f, 0.402f, 0.472f, 0.402f, 0.601f, 0.480f, 0.399f, 0.480f,
-        0.650f, 0.600f, 0.350f, 0.600f, 0.640f, 0.520f, 0.360f, 0.520f, 0.563f, 0.750f, 0.437f, 0.750f };
+    static const float pose[layout::joints * 2] = { 0.506f, 0.409f, 0.522f, 0.392f, 0.490f, 0.392f, 0.540f,
+                                                    0.402f, 0.472f, 0.402f, 0.601f, 0.480f, 0.399f, 0.480f,
+                                                    0.650f, 0.600f, 0.350f, 0.600f, 0.640f, 0.520f, 0.360f,
+                                                    0.520f, 0.563f, 0.750f, 0.437f, 0.750f };
     return pose;
 }
 

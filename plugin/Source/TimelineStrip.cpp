@@ -13,7 +13,8 @@ void TimelineStrip::update (const CaptureTimeline& audio, TimelineState state)
     const double now = juce::Time::getMillisecondCounterHiRes();
     const auto revision = audio.revision();
     const bool resized = lows.size() != std::size_t (juce::jmax (0, getWidth()));
-    const bool changed = (revision != readRevision || state.spanSeconds != readSpan) && now - readAtMs >= 100.0; // the span grows as audio comes
+    const bool changed = (revision != readRevision || state.spanSeconds != readSpan)
+                         && now - readAtMs >= 100.0; // the span grows as audio comes
     if (resized || changed)
     {
         readRevision = revision;
@@ -66,7 +67,8 @@ void TimelineStrip::paint (juce::Graphics& g)
     if (shown.positionSeconds >= 0.0 && shown.spanSeconds > 0.0)
     {
         g.setColour (juce::Colours::white);
-        g.fillRect (juce::Rectangle<float> (xOf (shown.positionSeconds, shown.spanSeconds, getWidth()) - 0.5f, 0.0f, 2.0f, (float) getHeight()));
+        g.fillRect (juce::Rectangle<float> (xOf (shown.positionSeconds, shown.spanSeconds, getWidth()) - 0.5f, 0.0f,
+                                            2.0f, (float) getHeight()));
     }
 }
 
@@ -76,7 +78,8 @@ void TimelineStrip::paintWaveform (juce::Graphics& g, juce::Rectangle<float> are
     const float centre = area.getCentreY(), half = 0.5f * area.getHeight();
     for (std::size_t x = 0; x < lows.size() && x < highs.size(); ++x)
     {
-        const float top = centre - juce::jmin (1.0f, highs[x] * gain) * half, bottom = centre - juce::jmax (-1.0f, lows[x] * gain) * half;
+        const float top = centre - juce::jmin (1.0f, highs[x] * gain) * half,
+                    bottom = centre - juce::jmax (-1.0f, lows[x] * gain) * half;
         if (bottom - top >= 0.5f)
             g.fillRect (juce::Rectangle<float> ((float) x, top, 1.0f, bottom - top));
     }

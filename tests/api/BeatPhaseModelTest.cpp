@@ -25,7 +25,8 @@ DiffusionModel beatPhaseModel()
     return m;
 }
 
-/** `seconds` (20 by default) of a 120 BPM click-like mel: a loud frame every 45 mel frames (0.5 s) over a quiet background. */
+/** `seconds` (20 by default) of a 120 BPM click-like mel: a loud frame every 45 mel frames (0.5 s) over a quiet
+ * background. */
 MelFrames clickMel (int seconds = 20)
 {
     MelFrames m;
@@ -90,7 +91,8 @@ TEST (BeatPhaseModel, GenerationConditionsEveryWindowOnThePiecesBeatPhase)
     const auto withPhase = direct (model->pieceFeatures (mel));
     const std::vector<float> generated (withPhase.data_ptr<float>(), withPhase.data_ptr<float>() + withPhase.numel());
     EXPECT_EQ (motion.xy, generated) << "the conductor passes the tracked beat phase of the whole piece";
-    EXPECT_FALSE (torch::allclose (withPhase, direct (torch::zeros ({ 600, 3 })))) << "and the phase changes the motion";
+    EXPECT_FALSE (torch::allclose (withPhase, direct (torch::zeros ({ 600, 3 }))))
+        << "and the phase changes the motion";
     EXPECT_THROW (direct (torch::zeros ({ 599, 3 })), Error) << "one row of piece features per motion frame";
     EXPECT_THROW (direct ({}), Error) << "a beat-phase model without its phase is refused, not run on 64 features";
 }
@@ -119,7 +121,7 @@ TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
     o.guidance = 1.0f; // conditional sampling, as the direct paths below
     o.steps = 3;
     o.holdFraming = false; // as LongFormOptions' default, which the direct path below uses
-    o.untilFrame = 450; // 15 s of the 20
+    o.untilFrame = 450;    // 15 s of the 20
     auto conductor = makeConductor (model, "test:beat-phase", "0");
     const auto ahead = conductor->extend (Motion(), mel, o);
     ASSERT_EQ (ahead.frames, 450);
@@ -127,8 +129,9 @@ TEST (BeatPhaseModel, GeneratingUpToAFrameUsesTheMusicBeyondItAsLookAhead)
     lf.sample.steps = 3;
     lf.window = 60;
     lf.frames = 450;
-    const auto direct = model->denormalizeMotion (generateLongForm (model->denoiser, model->diffusion, model->featurizer(),
-                                                                    tensorOf (mel), {}, lf, {}, model->pieceFeatures (mel)));
+    const auto direct =
+        model->denormalizeMotion (generateLongForm (model->denoiser, model->diffusion, model->featurizer(),
+                                                    tensorOf (mel), {}, lf, {}, model->pieceFeatures (mel)));
     EXPECT_EQ (ahead.xy, std::vector<float> (direct.data_ptr<float>(), direct.data_ptr<float>() + direct.numel()))
         << "the beats and music features of the whole mel, the motion only up to the frame";
     MelFrames cut = mel;
@@ -184,7 +187,8 @@ TEST (BeatPhaseModel, GivenBeatsAreFollowedAndTheirBarsFoundWhenNotGiven)
     EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, given), model->beatRows (given, 600)));
     BeatGrid beatsOnly { given.seconds, {}, {} };
     const auto a = model->beat_net->activations (mel.values.data(), mel.frames);
-    EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, beatsOnly), model->beatRows (decodeBars (given.seconds, a.downbeat), 600)));
+    EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, beatsOnly),
+                               model->beatRows (decodeBars (given.seconds, a.downbeat), 600)));
     Request o;
     o.guidance = 1.0f; // conditional sampling, as the direct paths below
     o.steps = 2;
@@ -209,7 +213,8 @@ TEST (BeatPhaseModel, AnExtensionFollowsGivenBeatsAsTheWholePieceDoes)
     }
     const auto whole = model->pieceFeatures (mel, 0, given), extension = model->pieceFeatures (mel, 2000, given);
     const int first = 2000 - DiffusionModelImpl::trackingContext;
-    EXPECT_TRUE (torch::allclose (extension.narrow (0, first, 2700 - first), whole.narrow (0, first, 2700 - first), 0.0, 1e-5))
+    EXPECT_TRUE (
+        torch::allclose (extension.narrow (0, first, 2700 - first), whole.narrow (0, first, 2700 - first), 0.0, 1e-5))
         << "the given beats, moved to the tracked music's start, give the same rows";
     EXPECT_EQ (extension.narrow (0, 0, first).abs().max().item<float>(), 0.0f);
 }
@@ -261,6 +266,7 @@ TEST (BeatPhaseModel, AnExtensionReportsTheBeatsOfTheMusicItTrackedFromThePieces
     ASSERT_GE (inTail.seconds.size(), 2u);
     ASSERT_EQ (tracked.seconds.size(), inTail.seconds.size());
     for (std::size_t i = 0; i < inTail.seconds.size(); ++i)
-        EXPECT_NEAR (tracked.seconds[i], inTail.seconds[i] + first / 30.0, 1e-9) << "beat " << i << ", moved to the piece's time";
+        EXPECT_NEAR (tracked.seconds[i], inTail.seconds[i] + first / 30.0, 1e-9)
+            << "beat " << i << ", moved to the piece's time";
     EXPECT_EQ (tracked.indexInBar, inTail.indexInBar);
 }

@@ -32,7 +32,8 @@ std::vector<float> clicks (double seconds, double period = 0.5, float tone = 220
     for (std::size_t i = 0; i < y.size(); ++i)
     {
         const double t = double (i) / layout::sampleRate, since = std::fmod (t, period);
-        y[i] = float (0.05 * std::sin (2 * M_PI * tone * t) + 0.6 * std::exp (-since * 40.0) * std::sin (2 * M_PI * 1000.0 * t));
+        y[i] = float (0.05 * std::sin (2 * M_PI * tone * t)
+                      + 0.6 * std::exp (-since * 40.0) * std::sin (2 * M_PI * 1000.0 * t));
     }
     return y;
 }
@@ -99,7 +100,8 @@ TEST (ConductorSession, MoreAudioExtendsTheMotionWithoutChangingItsFramesAndTheT
     EXPECT_TRUE (startsWith (more, first));
     EXPECT_EQ (session.extend (more, audioOf (y, 8 * layout::sampleRate), more.frames, quick(), false).xy, more.xy)
         << "nothing to do at the target";
-    const auto capped = ConductorSession (*conductor).extend (Motion(), audioOf (y, 8 * layout::sampleRate), 50, quick(), false);
+    const auto capped =
+        ConductorSession (*conductor).extend (Motion(), audioOf (y, 8 * layout::sampleRate), 50, quick(), false);
     EXPECT_EQ (capped.frames, 50);
 }
 
@@ -158,6 +160,9 @@ TEST (ConductorSession, AGuidanceTheModelWasNotTrainedForIsLeftOutWhereTheConduc
     EXPECT_GT (motion.frames, 0);
     auto plain = quick();
     plain.guidance = 1.0f;
-    EXPECT_EQ (ConductorSession (*conductor).extend (Motion(), audioOf (y, std::int64_t (y.size())), 1000, plain, false).xy, motion.xy);
-    EXPECT_THROW (conductor->generate (y, layout::sampleRate, r), Error) << "the one-shot path says the guidance is wrong";
+    EXPECT_EQ (
+        ConductorSession (*conductor).extend (Motion(), audioOf (y, std::int64_t (y.size())), 1000, plain, false).xy,
+        motion.xy);
+    EXPECT_THROW (conductor->generate (y, layout::sampleRate, r), Error)
+        << "the one-shot path says the guidance is wrong";
 }

@@ -84,7 +84,8 @@ TEST (Conductor, GeneratesOneMotionFramePerThreeMelFrames)
     EXPECT_EQ (m.frames, 134);
     EXPECT_EQ (m.xy.size(), size_t (134 * 26));
     EXPECT_EQ (c->info().maxWindowFrames, 60);
-    EXPECT_TRUE (c->followedBeats (mel (400), fast()).seconds.empty()) << "a model without the beat phase follows no beats";
+    EXPECT_TRUE (c->followedBeats (mel (400), fast()).seconds.empty())
+        << "a model without the beat phase follows no beats";
 }
 
 TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)
@@ -172,9 +173,20 @@ TEST (Conductor, CancelFromAnotherThreadReturnsFinishedWindows)
     std::atomic<bool> cancel { false };
     std::vector<double> progress;
     Motion m;
-    std::thread worker ([&] {
-        m = c->generate (mel (90 * 20), fast(), [&] (double p) { progress.push_back (p); if (p > 0.3) cancel = true; }, &cancel).raw;
-    });
+    std::thread worker (
+        [&]
+        {
+            m = c->generate (
+                     mel (90 * 20), fast(),
+                     [&] (double p)
+                     {
+                         progress.push_back (p);
+                         if (p > 0.3)
+                             cancel = true;
+                     },
+                     &cancel)
+                    .raw;
+        });
     worker.join();
     EXPECT_GT (m.frames, 0);
     EXPECT_LT (m.frames, 600);

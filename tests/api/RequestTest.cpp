@@ -37,7 +37,8 @@ std::vector<float> tone (double seconds, int rate)
 {
     std::vector<float> y (std::size_t (seconds * rate));
     for (std::size_t i = 0; i < y.size(); ++i)
-        y[i] = float (0.3 * std::sin (2 * M_PI * 440.0 * double (i) / rate) * (1.0 + std::sin (2 * M_PI * 2.0 * double (i) / rate)));
+        y[i] = float (0.3 * std::sin (2 * M_PI * 440.0 * double (i) / rate)
+                      * (1.0 + std::sin (2 * M_PI * 2.0 * double (i) / rate)));
     return y;
 }
 
@@ -85,7 +86,10 @@ TEST (Request, EachOptionOutOfRangeIsRefusedWithItsOwnMessage)
         { [] (Request& r) { r.windowFrames = 100000; }, "window of 100000 frames" },
         { [] (Request& r) { r.overlapFrames = -1; }, "overlap" },
         { [] (Request& r) { r.untilFrame = -5; }, "untilFrame" },
-        { [] (Request& r) { r.beats.seconds = { 2.0, 1.0 }; }, "ascending" },
+        { [] (Request& r) {
+             r.beats.seconds = { 2.0, 1.0 };
+         },
+          "ascending" },
     };
     for (const auto& [change, words] : cases)
     {
@@ -130,7 +134,8 @@ TEST (Conductor, GenerateGivesTheMotionAsPresentedAndAsMadeWithTheBeatsItFollowe
     auto unpresented = quick();
     unpresented.smooth = unpresented.holdLimbs = false;
     EXPECT_EQ (c->generate (mel (450), unpresented).motion.xy, result.raw.xy);
-    EXPECT_EQ (c->extend (Motion(), mel (450), quick()).xy, result.raw.xy) << "the streaming path's first call is the same";
+    EXPECT_EQ (c->extend (Motion(), mel (450), quick()).xy, result.raw.xy)
+        << "the streaming path's first call is the same";
 }
 
 TEST (Conductor, SamplesAtAnyRateAndAFileGiveTheMusicOfTheExcerpt)
@@ -150,7 +155,15 @@ TEST (Conductor, SamplesAtAnyRateAndAFileGiveTheMusicOfTheExcerpt)
     EXPECT_LT (largest, 0.05) << "the same music at either rate";
     r.start = 10.0;
     expectErrorMentioning ([&] { Conductor::listen (tone (5.0, 22050), 22050, r); }, "nothing to conduct");
-    expectErrorMentioning ([&] { Conductor::listen (test::repoPath ("no/such/file.wav"), quick()); }, "no/such/file.wav");
-    const auto example = Conductor::listen (test::repoPath ("resources/example/example.ogg"), r = [] { Request e; e.duration = 3.0; return e; }());
+    expectErrorMentioning ([&] { Conductor::listen (test::repoPath ("no/such/file.wav"), quick()); },
+                           "no/such/file.wav");
+    const auto example = Conductor::listen (
+        test::repoPath ("resources/example/example.ogg"), r =
+                                                              []
+                                                          {
+                                                              Request e;
+                                                              e.duration = 3.0;
+                                                              return e;
+                                                          }());
     EXPECT_EQ (example.mel.frames, 270);
 }

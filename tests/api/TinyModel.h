@@ -7,7 +7,8 @@
 namespace ictus::test
 {
 
-/** A tiny model from `c` (its sizes overwritten), denoiser weights random (seeded), so outputs are not trivially zero. */
+/** A tiny model from `c` (its sizes overwritten), denoiser weights random (seeded), so outputs are not trivially
+    zero. */
 inline DiffusionModel tinyDiffusionModel (DiffusionModelConfig c, uint64_t seed)
 {
     c.denoiser.layers = 1;

@@ -15,16 +15,26 @@ namespace ictus::test
 {
 
 /** Writes interleaved samples as a WAV file: 16-bit PCM (float32 when asFloat). */
-inline void writeWav (const std::string& path, const std::vector<float>& samples, int rate, int channels, bool asFloat = false)
+inline void writeWav (const std::string& path, const std::vector<float>& samples, int rate, int channels,
+                      bool asFloat = false)
 {
     std::ofstream f (path, std::ios::binary);
     const auto u32 = [&f] (uint32_t v) { f.write (reinterpret_cast<const char*> (&v), 4); };
     const auto u16 = [&f] (uint16_t v) { f.write (reinterpret_cast<const char*> (&v), 2); };
     const uint16_t bytes = asFloat ? 4 : 2;
     const auto dataBytes = uint32_t (samples.size() * bytes);
-    f.write ("RIFF", 4); u32 (36 + dataBytes); f.write ("WAVEfmt ", 8); u32 (16);
-    u16 (asFloat ? 3 : 1); u16 (uint16_t (channels)); u32 (uint32_t (rate)); u32 (uint32_t (rate * channels * bytes));
-    u16 (uint16_t (channels * bytes)); u16 (uint16_t (bytes * 8)); f.write ("data", 4); u32 (dataBytes);
+    f.write ("RIFF", 4);
+    u32 (36 + dataBytes);
+    f.write ("WAVEfmt ", 8);
+    u32 (16);
+    u16 (asFloat ? 3 : 1);
+    u16 (uint16_t (channels));
+    u32 (uint32_t (rate));
+    u32 (uint32_t (rate * channels * bytes));
+    u16 (uint16_t (channels * bytes));
+    u16 (uint16_t (bytes * 8));
+    f.write ("data", 4);
+    u32 (dataBytes);
     for (float s : samples)
     {
         if (asFloat)
@@ -56,7 +66,8 @@ inline bool ffmpegConvert (const std::string& in, const std::string& out, const 
 }
 
 /** The largest absolute difference over the common length. */
-inline double maxAbsDiff (const std::vector<float>& a, const std::vector<float>& b, std::size_t from = 0, std::size_t to = SIZE_MAX)
+inline double maxAbsDiff (const std::vector<float>& a, const std::vector<float>& b, std::size_t from = 0,
+                          std::size_t to = SIZE_MAX)
 {
     double worst = 0.0;
     for (std::size_t i = from; i < std::min ({ a.size(), b.size(), to }); ++i)
@@ -65,7 +76,8 @@ inline double maxAbsDiff (const std::vector<float>& a, const std::vector<float>&
 }
 
 /** The mean absolute difference over the common length. */
-inline double meanAbsDiff (const std::vector<float>& a, const std::vector<float>& b, std::size_t from = 0, std::size_t to = SIZE_MAX)
+inline double meanAbsDiff (const std::vector<float>& a, const std::vector<float>& b, std::size_t from = 0,
+                           std::size_t to = SIZE_MAX)
 {
     double sum = 0.0;
     std::size_t n = 0;
@@ -103,13 +115,16 @@ inline std::vector<float> synthMusic (double seconds, int rate)
 {
     const std::size_t n = std::size_t (seconds * rate);
     std::vector<float> y (n, 0.0f);
-    const double chords[4][3] = { { 261.63, 329.63, 392.0 }, { 220.0, 261.63, 329.63 }, { 174.61, 220.0, 261.63 }, { 196.0, 246.94, 293.66 } };
+    const double chords[4][3] = {
+        { 261.63, 329.63, 392.0 }, { 220.0, 261.63, 329.63 }, { 174.61, 220.0, 261.63 }, { 196.0, 246.94, 293.66 }
+    };
     uint32_t seed = 12345;
     for (std::size_t i = 0; i < n; ++i)
     {
         const double t = double (i) / rate, beat = std::fmod (t, 0.5), bar = std::fmod (t, 2.0);
         const auto& chord = chords[int (t / 2.0) % 4];
-        const double level = t < 2.0 ? 0.03 : 0.05 + 0.6 * std::exp (-std::pow ((t - 0.55 * seconds) / (0.2 * seconds), 2.0));
+        const double level =
+            t < 2.0 ? 0.03 : 0.05 + 0.6 * std::exp (-std::pow ((t - 0.55 * seconds) / (0.2 * seconds), 2.0));
         double v = 0.0;
         for (double f : chord)
             for (int h = 1; h <= 5; ++h)

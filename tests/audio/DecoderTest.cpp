@@ -53,13 +53,16 @@ struct Format
     double amplitudeTolerance;
 };
 
-class DecodeFormat : public ::testing::TestWithParam<Format> {};
+class DecodeFormat : public ::testing::TestWithParam<Format>
+{
+};
 } // namespace
 
 TEST_P (DecodeFormat, GivesTheChannelMeanAtTheFileRate)
 {
     const Format format = GetParam();
-    const std::string path = test::tempDir (std::string ("decoder-") + format.extension) + "/stereo." + format.extension;
+    const std::string path =
+        test::tempDir (std::string ("decoder-") + format.extension) + "/stereo." + format.extension;
     ASSERT_TRUE (std::string (format.extension) == "wav" || test::ffmpegConvert (stereoWav(), path, format.options));
     const MonoAudio mono = decodeMono (std::string (format.extension) == "wav" ? stereoWav() : path);
     EXPECT_EQ (mono.sampleRate, rate);
@@ -170,13 +173,15 @@ TEST (Decoder, GarbageFileIsUnreadable)
     const std::string message = decodeError (path);
     EXPECT_NE (message.find (path), std::string::npos) << message;
     EXPECT_TRUE (message.find ("not a readable audio file") != std::string::npos
-                 || message.find ("no audio stream") != std::string::npos) << message;
+                 || message.find ("no audio stream") != std::string::npos)
+        << message;
 }
 
 TEST (Decoder, VideoOnlyFileHasNoAudioStream)
 {
     const std::string path = test::tempDir ("decoder-picture") + "/picture.png";
-    ASSERT_TRUE (test::run ("ffmpeg -nostdin -y -loglevel error -f lavfi -i color=c=red:s=16x16 -frames:v 1 '" + path + "'"));
+    ASSERT_TRUE (
+        test::run ("ffmpeg -nostdin -y -loglevel error -f lavfi -i color=c=red:s=16x16 -frames:v 1 '" + path + "'"));
     const std::string message = decodeError (path);
     EXPECT_NE (message.find (path), std::string::npos) << message;
     EXPECT_NE (message.find ("no audio stream"), std::string::npos) << message;

@@ -30,7 +30,9 @@ double maxRelativeError (const std::vector<float>& a, const std::vector<float>& 
     return worst;
 }
 
-class MelFixture : public ::testing::TestWithParam<std::string> {};
+class MelFixture : public ::testing::TestWithParam<std::string>
+{
+};
 } // namespace
 
 TEST (Mel, FilterbankMatchesSlaneyFormula)
@@ -64,7 +66,8 @@ TEST_P (MelFixture, OutputMatchesNumpyWithin1e5)
     ASSERT_EQ (std::size_t (mel.frames) * layout::melBins, expected.size());
     EXPECT_EQ (mel.frames, melFrameCount (input.size()));
     const double worst = test::maxAbsDiff (mel.values, expected), mean = test::meanAbsDiff (mel.values, expected);
-    std::printf ("%s: %d frames, normalized mel max |diff| %.3g, mean %.3g\n", GetParam().c_str(), mel.frames, worst, mean);
+    std::printf ("%s: %d frames, normalized mel max |diff| %.3g, mean %.3g\n", GetParam().c_str(), mel.frames, worst,
+                 mean);
     EXPECT_LT (worst, 1e-5); // values in [0, 1]; 1e-5 = 0.0008 dB
 }
 
@@ -188,6 +191,7 @@ TEST (Mel, ExcerptOfAFileIsTheCutAudioResampled)
     const auto expected = resample (cut, 44100);
     ASSERT_EQ (excerpt.size(), expected.size());
     EXPECT_LT (test::maxAbsDiff (excerpt, expected), 1e-6);
-    EXPECT_EQ (loadExcerptForMel (path, 3.0, 0.0).size(), resample (std::vector<float> (y.begin() + 3 * 44100, y.end()), 44100).size());
+    EXPECT_EQ (loadExcerptForMel (path, 3.0, 0.0).size(),
+               resample (std::vector<float> (y.begin() + 3 * 44100, y.end()), 44100).size());
     EXPECT_TRUE (loadExcerptForMel (path, 5.0, 1.0).empty()) << "a start past the end leaves nothing";
 }

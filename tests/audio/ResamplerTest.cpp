@@ -11,7 +11,9 @@ using namespace ictus;
 
 namespace
 {
-class ResampleRate : public ::testing::TestWithParam<int> {};
+class ResampleRate : public ::testing::TestWithParam<int>
+{
+};
 } // namespace
 
 TEST_P (ResampleRate, SineKeepsFrequencyAmplitudeAndPhase)
@@ -113,15 +115,17 @@ TEST (Resampler, MatchesLibsoxrHqOneShot)
         const soxr_io_spec_t io = soxr_io_spec (SOXR_FLOAT32_I, SOXR_FLOAT32_I);
         const soxr_quality_spec_t quality = soxr_quality_spec (SOXR_HQ, 0);
         std::size_t done = 0;
-        ASSERT_EQ (soxr_oneshot (from, 22050, 1, input.data(), input.size(), nullptr, theirs.data(), theirs.size(), &done,
-                                 &io, &quality, nullptr), nullptr);
+        ASSERT_EQ (soxr_oneshot (from, 22050, 1, input.data(), input.size(), nullptr, theirs.data(), theirs.size(),
+                                 &done, &io, &quality, nullptr),
+                   nullptr);
         theirs.resize (ours.size(), 0.0f); // librosa's fix_length to ceil(n * ratio)
         const double diff = test::maxAbsDiff (ours, theirs);
         std::size_t worstAt = 0;
         for (std::size_t i = 0; i < ours.size(); ++i)
             if (std::abs (ours[i] - theirs[i]) >= diff)
                 worstAt = i;
-        std::printf ("%6d Hz: swr(soxr) vs soxr_oneshot(HQ): %zu vs %zu samples, max |diff| %.3g at %zu, middle %.3g (peak %.3g)\n",
+        std::printf ("%6d Hz: swr(soxr) vs soxr_oneshot(HQ): %zu vs %zu samples, max |diff| %.3g at %zu, middle %.3g "
+                     "(peak %.3g)\n",
                      from, ours.size(), done, diff, worstAt, test::maxAbsDiff (ours, theirs, 2205, ours.size() - 2205),
                      double (*std::max_element (input.begin(), input.end())));
         // measured: up to 1.4e-6 more than 0.1 s from the ends (float32 rounding); within the filter's ring-down at

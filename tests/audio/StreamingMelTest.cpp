@@ -16,7 +16,8 @@ using namespace ictus;
 namespace
 {
 /** Feeds the signal in random chunks of 1..maxChunk samples and finishes. */
-MelFrames stream (const std::vector<float>& y, const StreamingMelOptions& options, std::size_t maxChunk = 4096, unsigned seed = 3)
+MelFrames stream (const std::vector<float>& y, const StreamingMelOptions& options, std::size_t maxChunk = 4096,
+                  unsigned seed = 3)
 {
     StreamingMel mel (options);
     MelFrames out;
@@ -58,7 +59,10 @@ StreamingMelOptions fixedAt (float ref, int rate = layout::sampleRate)
     return o;
 }
 
-std::size_t bins (int frames) { return std::size_t (frames) * layout::melBins; }
+std::size_t bins (int frames)
+{
+    return std::size_t (frames) * layout::melBins;
+}
 } // namespace
 
 TEST (StreamingMel, EqualsWholeFileExactlyForTheSameReferenceAndGrid)
@@ -139,13 +143,16 @@ TEST (StreamingMel, DepartureFiguresOnSyntheticMusic)
     const float ref = melPower (y22).maxValue();
     StreamingMelOptions running;
     running.inputRate = 44100;
-    const MelFrames a = stream (y44, running), b = stream (y44, fixedAt (ref, 44100)), c = stream (y44, fixedAt (100.0f, 44100));
+    const MelFrames a = stream (y44, running), b = stream (y44, fixedAt (ref, 44100)),
+                    c = stream (y44, fixedAt (100.0f, 44100));
     std::printf ("whole-file ref (max mel power) %.4g\n", ref);
-    for (auto [name, m] : { std::pair { "running max", &a }, std::pair { "fixed = true max", &b }, std::pair { "fixed = 100", &c } })
+    for (auto [name, m] :
+         { std::pair { "running max", &a }, std::pair { "fixed = true max", &b }, std::pair { "fixed = 100", &c } })
     {
         ASSERT_EQ (m->frames, whole.frames);
-        std::printf ("%-17s mean |diff| %.4f, max %.4f, mean over the last 10 s %.4f\n", name, test::meanAbsDiff (m->values, whole.values),
-                     test::maxAbsDiff (m->values, whole.values), test::meanAbsDiff (m->values, whole.values, bins (whole.frames - 900)));
+        std::printf ("%-17s mean |diff| %.4f, max %.4f, mean over the last 10 s %.4f\n", name,
+                     test::meanAbsDiff (m->values, whole.values), test::maxAbsDiff (m->values, whole.values),
+                     test::meanAbsDiff (m->values, whole.values, bins (whole.frames - 900)));
     }
     EXPECT_LT (test::meanAbsDiff (b.values, whole.values), 0.01);
 }

@@ -56,7 +56,8 @@ TEST (BeatDecoder, FollowsATempoThatDoublesOverThePiece)
     for (double t = 0.4; t < 40.0; t += 60.0 / (70.0 + 70.0 * t / 40.0))
         beats.push_back (t);
     const auto decoded = decodeBeats (activationFor (beats, 1200));
-    EXPECT_GE (matched (beats, decoded, 0.05), int (beats.size() * 95 / 100)) << decoded.size() << " decoded of " << beats.size();
+    EXPECT_GE (matched (beats, decoded, 0.05), int (beats.size() * 95 / 100))
+        << decoded.size() << " decoded of " << beats.size();
     EXPECT_LE (decoded.size(), beats.size() + 2);
 }
 
@@ -90,7 +91,8 @@ TEST (BeatDecoder, ATempoPriorBeatsFastEvenPulsesInTwoAsAConductorWould)
     for (double t = 0.5; t < 30.0; t += 0.3)
         pulses.push_back (t);
     const auto activation = activationFor (pulses, 900, 0.3f);
-    auto medianBpm = [] (const std::vector<double>& beats) {
+    auto medianBpm = [] (const std::vector<double>& beats)
+    {
         std::vector<double> periods;
         for (std::size_t i = 1; i < beats.size(); ++i)
             periods.push_back (beats[i] - beats[i - 1]);
@@ -151,7 +153,8 @@ TEST (BarDecoder, EvenActivationsWithoutAccentsGiveThePreferredMeterNotTheLonges
     BarDecoderOptions absolute;
     absolute.relative = false;
     absolute.preference = 0.0;
-    EXPECT_EQ (decodeBars (beats, even, 30.0, absolute).beatsPerBar.front(), 6) << "the activation as it is favours the fewest downbeats";
+    EXPECT_EQ (decodeBars (beats, even, 30.0, absolute).beatsPerBar.front(), 6)
+        << "the activation as it is favours the fewest downbeats";
     BarDecoderOptions inThree;
     inThree.preferredMeter = 3;
     EXPECT_EQ (decodeBars (beats, even, 30.0, inThree).beatsPerBar.front(), 3);

@@ -18,7 +18,8 @@ float feature (const std::vector<float>& features, int frame, int k)
 
 TEST (BeatPhase, RunsFromZeroOnEachBeatThroughAHalfBetweenBeats)
 {
-    // Beats at 0.5, 1.0, 1.5 s (120 BPM), 8 frames a second: frame 5 (0.625 s) is a quarter of the way, frame 6 halfway.
+    // Beats at 0.5, 1.0, 1.5 s (120 BPM), 8 frames a second: frame 5 (0.625 s) is a quarter of the way, frame 6
+    // halfway.
     const auto f = beatPhaseFeatures ({ 0.5, 1.0, 1.5 }, 20, 8.0);
     ASSERT_EQ (f.size(), 20u * beatPhaseWidth);
     EXPECT_NEAR (feature (f, 4, 0), 0.0, 1e-6); // on the beat at 0.5 s: sin 0, cos 1
@@ -62,7 +63,8 @@ float barFeature (const std::vector<float>& features, int frame, int k)
 
 TEST (BarPhase, RunsThroughTheBarAndMarksItsMeter)
 {
-    // Beats every second, 3 to a bar, the first an upbeat (index 2): at 2.0 s the second beat of the bar, a third of it.
+    // Beats every second, 3 to a bar, the first an upbeat (index 2): at 2.0 s the second beat of the bar, a third of
+    // it.
     BeatGrid grid { { 0.0, 1.0, 2.0, 3.0, 4.0 }, { 2, 0, 1, 2, 0 }, { 3, 3, 3, 3, 3 } };
     const auto f = barPhaseFeatures (grid, 60, 10.0);
     ASSERT_EQ (f.size(), 60u * barPhaseWidth);

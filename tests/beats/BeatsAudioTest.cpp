@@ -47,7 +47,8 @@ TEST (MusicBeatsEndToEnd, ClickTrackAt120BpmGivesBeatsHalfASecondApart)
     EXPECT_LE (worstInterval, 1.0 / 30.0 + 1e-9) << "beats are 0.5 s apart within one motion frame";
     EXPECT_LE (worstOffset, 1.0 / 30.0 + 1e-9) << "beats lie within one motion frame of the clicks";
     std::printf ("[ measured ] %zu beats, tempo %.3f BPM, worst |interval - 0.5 s| = %.4f s, worst offset from the "
-                 "click = %.4f s\n", beats.seconds.size(), beats.tempo, worstInterval, worstOffset);
+                 "click = %.4f s\n",
+                 beats.seconds.size(), beats.tempo, worstInterval, worstOffset);
 }
 
 TEST (MusicBeatsEndToEnd, BeatPhaseOfAClickTrackIsZeroAtTheClicksAndHalfBetweenThem)

@@ -20,11 +20,13 @@ using test::runIctus;
 
 namespace
 {
-const char* const tinyDenoiser = " --layers 1 --positions 120 --window 2 --batch 2 --workers 1 --threads 1 --log-every 1 --val-every 2 --val-batches 1";
+const char* const tinyDenoiser = " --layers 1 --positions 120 --window 2 --batch 2 --workers 1 --threads 1 --log-every "
+                                 "1 --val-every 2 --val-batches 1";
 
 std::string trainContrastive (const std::string& data, const std::string& out)
 {
-    return "train-contrastive --data " + data + " --out " + out + " --steps 4 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1";
+    return "train-contrastive --data " + data + " --out " + out
+           + " --steps 4 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1";
 }
 
 void expectCleanError (const test::CommandResult& r, const std::string& mention)
@@ -38,7 +40,8 @@ void expectCleanError (const test::CommandResult& r, const std::string& mention)
 /** Expects two checkpoints to hold the same tensors (those whose names start with prefix; at least one), equal. */
 void expectSameTensors (const std::string& a, const std::string& b, const std::string& prefix = {})
 {
-    const auto named = [&] (const std::string& path) {
+    const auto named = [&] (const std::string& path)
+    {
         std::map<std::string, torch::Tensor> tensors;
         for (const auto& [name, value] : loadCheckpoint (path).tensors)
             if (name.rfind (prefix, 0) == 0)
@@ -59,7 +62,10 @@ std::string trainFirstDiffusion (const std::string& dir)
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
     const auto common = " --data " + dir + "/data --steps 1" + tinyDenoiser;
     if (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode != 0
-        || runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/first.ictus").exitCode != 0)
+        || runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                     + "/first.ictus")
+                   .exitCode
+               != 0)
         return {};
     return common;
 }
@@ -69,7 +75,8 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
 {
     const auto top = runIctus ("--help");
     EXPECT_EQ (top.exitCode, 0);
-    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip", "synth-data", "train-beats", "attach-beats", "beats", "launch" })
+    for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip",
+                          "synth-data", "train-beats", "attach-beats", "beats", "launch" })
     {
         EXPECT_NE (top.out.find (command), std::string::npos) << command;
         const auto help = runIctus (std::string (command) + " --help");
@@ -77,7 +84,8 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
         EXPECT_NE (help.out.find ("--"), std::string::npos) << command;
     }
     const auto contrastive = runIctus ("train-contrastive --help").out; // the defaults it shows are the ones it uses
-    for (auto shown : { "--lr FLOAT:POSITIVE=0.001 ", "--batch INT:POSITIVE=10 ", "--window FLOAT:POSITIVE=30 ", "--clip FLOAT=0 " })
+    for (auto shown :
+         { "--lr FLOAT:POSITIVE=0.001 ", "--batch INT:POSITIVE=10 ", "--window FLOAT:POSITIVE=30 ", "--clip FLOAT=0 " })
         EXPECT_NE (contrastive.find (shown), std::string::npos) << shown << "\n" << contrastive;
 }
 
@@ -87,18 +95,28 @@ TEST (Cli, BadInputGivesOneErrorLineAndNonZeroExit)
     expectCleanError (runIctus ("generate --audio " + dir + "/missing.wav --out " + dir + "/o"), "missing.wav");
     std::ofstream (dir + "/noise.wav") << "this is not audio";
     std::ofstream (dir + "/fake.ictus") << "not a checkpoint";
-    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --model " + dir + "/fake.ictus --out " + dir + "/o"), "fake.ictus");
+    expectCleanError (
+        runIctus ("generate --audio " + dir + "/noise.wav --model " + dir + "/fake.ictus --out " + dir + "/o"),
+        "fake.ictus");
     expectCleanError (runIctus ("info " + dir + "/fake.ictus"), "fake.ictus");
     fs::create_directories (dir + "/empty");
-    expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --music-encoder " + dir + "/fake.ictus"), "");
-    expectCleanError (runIctus ("train-contrastive --data " + dir + "/empty --out " + dir + "/m.ictus --device cuda"), "--device cuda");
+    expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --music-encoder "
+                                + dir + "/fake.ictus"),
+                      "");
+    expectCleanError (runIctus ("train-contrastive --data " + dir + "/empty --out " + dir + "/m.ictus --device cuda"),
+                      "--device cuda");
     expectCleanError (runIctus ("frobnicate"), "frobnicate");
     // Ranges and values as a person writes them, never the largest double in full or six zeros.
-    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --duration -1"), "--duration: must be 0 or more, got -1");
-    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --steps 0"), "--steps: must be from 1 to 1000, got 0");
-    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --eta 1.5"), "must be from 0 to 1, got 1.5");
-    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --start x"), "must be a number, got 'x'");
-    expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --lr 0"), "--lr: must be positive, got 0");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --duration -1"),
+                      "--duration: must be 0 or more, got -1");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --steps 0"),
+                      "--steps: must be from 1 to 1000, got 0");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --eta 1.5"),
+                      "must be from 0 to 1, got 1.5");
+    expectCleanError (runIctus ("generate --audio " + dir + "/noise.wav --out " + dir + "/o --start x"),
+                      "must be a number, got 'x'");
+    expectCleanError (runIctus ("train-diffusion --data " + dir + "/empty --out " + dir + "/m.ictus --lr 0"),
+                      "--lr: must be positive, got 0");
     EXPECT_FALSE (fs::exists (dir + "/o"));
     EXPECT_FALSE (fs::exists (dir + "/m.ictus"));
 }
@@ -110,20 +128,23 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto contrastive = runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus"));
     ASSERT_EQ (contrastive.exitCode, 0) << contrastive.err;
     EXPECT_NE (contrastive.out.find ("hard"), std::string::npos) << contrastive.out;
-    const auto diffusion = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
-                                     + "/dc.ictus --steps 4" + tinyDenoiser);
+    const auto diffusion = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir
+                                     + "/m2snet.ictus --out " + dir + "/dc.ictus --steps 4" + tinyDenoiser);
     ASSERT_EQ (diffusion.exitCode, 0) << diffusion.err;
     EXPECT_TRUE (fs::exists (dir + "/dc.ictus.log.jsonl"));
     const auto wrongKind = runIctus ("generate --audio x --model " + dir + "/m2snet.ictus --out " + dir + "/g");
     EXPECT_NE (wrongKind.exitCode, 0);
 
-    const auto eval = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 2 --json "
-                                + dir + "/eval.json --report " + dir + "/report.html --log " + dir + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3 --motions " + dir + "/motions");
+    const auto eval =
+        runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
+                  + "/m2snet.ictus --steps 2 --json " + dir + "/eval.json --report " + dir + "/report.html --log " + dir
+                  + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3 --motions " + dir + "/motions");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
     for (auto folder : { "0-ground-truth", "3-dc-diffusion-conductor", "4-dc-diffusion-conductor-smoothed-limbs-held" })
         for (auto clip : { "0", "1" })
             EXPECT_TRUE (fs::exists (dir + "/motions/" + folder + "/" + clip + ".npy")) << folder << " " << clip;
-    EXPECT_EQ (readNpy (dir + "/motions/0-ground-truth/1.npy", false).toFloats(), readNpy (dir + "/data/test/1/motion.npy", false).toFloats())
+    EXPECT_EQ (readNpy (dir + "/motions/0-ground-truth/1.npy", false).toFloats(),
+               readNpy (dir + "/data/test/1/motion.npy", false).toFloats())
         << "the ground truth row is the clip's own motion";
     for (auto row : { "ground truth", "mean pose", "random other clip", "dc", "dc (diffusion-conductor) smoothed" })
         EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
@@ -136,13 +157,17 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (eval.out.find ("FGD of other ground-truth clips (3 draws of 2 from 5)"), std::string::npos) << eval.out;
     ASSERT_EQ (systems.size(), 5u);
     EXPECT_EQ (systems[2]["name"], "random other clip") << "train and val hold enough clips for the 2 test clips";
-    EXPECT_EQ (systems[3]["metrics"]["guidance"].get<double>(), double (suggestedGuidance)) << "guided by default, as generate guides it";
+    EXPECT_EQ (systems[3]["metrics"]["guidance"].get<double>(), double (suggestedGuidance))
+        << "guided by default, as generate guides it";
     EXPECT_EQ (systems[4]["metrics"]["guidance"].get<double>(), double (suggestedGuidance));
-    EXPECT_GT (systems[2]["metrics"]["fgd"].get<double>(), 1e-6) << "other pieces' motions, not the test clips swapped (FGD 0)";
-    const auto sameSplit = runIctus ("evaluate --data " + dir + "/data --split train --features " + dir + "/m2snet.ictus --threads 1 --fgd-floor 3 --json " + dir + "/train.json");
+    EXPECT_GT (systems[2]["metrics"]["fgd"].get<double>(), 1e-6)
+        << "other pieces' motions, not the test clips swapped (FGD 0)";
+    const auto sameSplit = runIctus ("evaluate --data " + dir + "/data --split train --features " + dir
+                                     + "/m2snet.ictus --threads 1 --fgd-floor 3 --json " + dir + "/train.json");
     ASSERT_EQ (sameSplit.exitCode, 0) << sameSplit.err;
     const auto trainJson = nlohmann::json::parse (std::ifstream (dir + "/train.json"));
-    EXPECT_EQ (trainJson["systems"][2]["name"], "random other clip (same split)") << "val and test hold 3 clips, fewer than train's 4";
+    EXPECT_EQ (trainJson["systems"][2]["name"], "random other clip (same split)")
+        << "val and test hold 3 clips, fewer than train's 4";
     EXPECT_FALSE (trainJson.contains ("fgd_floor")) << "no floor from fewer clips than evaluated";
     EXPECT_LT (systems[4]["metrics"]["jitter"].get<double>(), 0.5 * systems[3]["metrics"]["jitter"].get<double>())
         << "the smoothed copy of a barely trained model's noisy motion";
@@ -150,48 +175,72 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const std::string html ((std::istreambuf_iterator<char> (report)), std::istreambuf_iterator<char>());
     EXPECT_NE (html.find ("<canvas"), std::string::npos) << "plots drawn by the page's script";
     EXPECT_NE (html.find ("class='sortable'"), std::string::npos);
-    const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
+    const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
+                                 + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
     EXPECT_EQ (paper.exitCode, 0) << paper.err;
-    expectCleanError (runIctus ("evaluate --data " + dir + "/data --features " + dir + "/m2snet.ictus --protocol paper --fgd-floor 2"), "--fgd-floor");
+    expectCleanError (runIctus ("evaluate --data " + dir + "/data --features " + dir
+                                + "/m2snet.ictus --protocol paper --fgd-floor 2"),
+                      "--fgd-floor");
 
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
-    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/g --steps 2 --gltf --mp4 --report --width 160 --height 120 --threads 1");
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                               + "/g --steps 2 --gltf --mp4 --report --width 160 --height 120 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     for (auto ext : { ".npy", ".json", ".glb", ".mp4", ".report.html", ".beats.svg" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
     EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
-    const auto interval = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/gi --steps 4 --guidance-interval 0 0.5 --threads 1");
+    const auto interval = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                                    + "/gi --steps 4 --guidance-interval 0 0.5 --threads 1");
     EXPECT_EQ (interval.exitCode, 0) << interval.err;
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/gb --guidance-interval 0.6 0.4"), "guidance interval");
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/go --overlap 100000"), "overlap");
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                                + "/gb --guidance-interval 0.6 0.4"),
+                      "guidance interval");
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                                + "/go --overlap 100000"),
+                      "overlap");
     char guided[32];
     std::snprintf (guided, sizeof (guided), "guidance %g,", double (suggestedGuidance));
-    EXPECT_NE (gen.out.find (guided), std::string::npos) << "a model trained for guidance is guided by default\n" << gen.out;
+    EXPECT_NE (gen.out.find (guided), std::string::npos) << "a model trained for guidance is guided by default\n"
+                                                         << gen.out;
     std::ifstream svg (dir + "/g/clicks.beats.svg");
     const std::string timeline ((std::istreambuf_iterator<char> (svg)), std::istreambuf_iterator<char>());
     EXPECT_EQ (timeline.rfind ("<svg xmlns", 0), 0u) << "a standalone SVG file";
     EXPECT_NE (timeline.find ("music beats"), std::string::npos);
-    const auto part = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/part --steps 2 --start 1 --duration 1.5 --threads 1");
+    const auto part = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                                + "/part --steps 2 --start 1 --duration 1.5 --threads 1");
     ASSERT_EQ (part.exitCode, 0) << part.err;
     EXPECT_NE (part.out.find ("(45 frames, 1.5 s)"), std::string::npos) << part.out;
     EXPECT_EQ (part.err.find ("warning"), std::string::npos) << "the excerpt lies within the audio: " << part.err;
-    const auto shortOne = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/short --steps 2 --start 1 --duration 10 --threads 1");
+    const auto shortOne = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                                    + "/short --steps 2 --start 1 --duration 10 --threads 1");
     ASSERT_EQ (shortOne.exitCode, 0) << shortOne.err;
-    EXPECT_NE (shortOne.err.find ("ends at 3 s, before the 11 s asked for: only its 2 s from --start 1 are used"), std::string::npos) << shortOne.err;
-    EXPECT_EQ (std::count (shortOne.err.begin(), shortOne.err.end(), '\n'), 1 + std::count (part.err.begin(), part.err.end(), '\n')) << "one warning line";
-    const auto raw = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/raw --steps 2 --start 1 --duration 1.5 --threads 1 --no-smooth --no-hold-limbs");
+    EXPECT_NE (shortOne.err.find ("ends at 3 s, before the 11 s asked for: only its 2 s from --start 1 are used"),
+               std::string::npos)
+        << shortOne.err;
+    EXPECT_EQ (std::count (shortOne.err.begin(), shortOne.err.end(), '\n'),
+               1 + std::count (part.err.begin(), part.err.end(), '\n'))
+        << "one warning line";
+    const auto raw = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                               + "/raw --steps 2 --start 1 --duration 1.5 --threads 1 --no-smooth --no-hold-limbs");
     ASSERT_EQ (raw.exitCode, 0) << raw.err;
     const auto shown = readNpyTensor (dir + "/part/clicks.npy"), sampled = readNpyTensor (dir + "/raw/clicks.npy");
-    EXPECT_LT (motionJitter ({ shown }), 0.5 * motionJitter ({ sampled })) << "generate smooths by default, --no-smooth keeps the raw samples";
-    auto upperArm = [] (const torch::Tensor& m) { return (m.select (1, skeleton::leftElbow) - m.select (1, skeleton::leftShoulder)).norm (2, 1); };
-    const double heldSpread = upperArm (shown).std().item<double>(), sampledSpread = upperArm (sampled).std().item<double>();
-    EXPECT_LT (heldSpread, 0.01 * sampledSpread) << "limbs held at their mean length by default; the raw samples' arm lengths vary";
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + "/late --start 5"), "nothing to conduct");
+    EXPECT_LT (motionJitter ({ shown }), 0.5 * motionJitter ({ sampled }))
+        << "generate smooths by default, --no-smooth keeps the raw samples";
+    auto upperArm = [] (const torch::Tensor& m)
+    { return (m.select (1, skeleton::leftElbow) - m.select (1, skeleton::leftShoulder)).norm (2, 1); };
+    const double heldSpread = upperArm (shown).std().item<double>(),
+                 sampledSpread = upperArm (sampled).std().item<double>();
+    EXPECT_LT (heldSpread, 0.01 * sampledSpread)
+        << "limbs held at their mean length by default; the raw samples' arm lengths vary";
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
+                                + "/late --start 5"),
+                      "nothing to conduct");
     ASSERT_EQ (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-lite.ictus").exitCode, 0);
     EXPECT_TRUE (loadCheckpoint (dir + "/dc-lite.ictus").blobs.empty());
     EXPECT_FALSE (loadCheckpoint (dir + "/dc.ictus").blobs.empty());
     expectSameTensors (dir + "/dc.ictus", dir + "/dc-lite.ictus");
-    expectCleanError (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-raw.ictus --raw-weights"), "no raw weights");
+    expectCleanError (runIctus ("strip " + dir + "/dc.ictus --out " + dir + "/dc-raw.ictus --raw-weights"),
+                      "no raw weights");
     const auto info = runIctus ("info " + dir + "/dc.ictus");
     EXPECT_EQ (info.exitCode, 0);
     EXPECT_NE (info.out.find ("diffusion-conductor"), std::string::npos);
@@ -203,7 +252,8 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
     ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
     const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --ema 0.9" + tinyDenoiser;
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/whole.ictus --steps 6 --keep-every 3").exitCode, 0);
+    ASSERT_EQ (
+        runIctus ("train-diffusion" + common + " --out " + dir + "/whole.ictus --steps 6 --keep-every 3").exitCode, 0);
     ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 3").exitCode, 0);
     const auto resumed = runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 6 --resume");
     ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
@@ -212,7 +262,8 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
 
     // --keep-every keeps complete checkpoints of its steps: one resumes to the same weights too.
     for (int step = 1; step <= 6; ++step)
-        EXPECT_EQ (fs::exists (dir + "/whole.step" + std::to_string (step) + ".ictus"), step % 3 == 0) << "step " << step;
+        EXPECT_EQ (fs::exists (dir + "/whole.step" + std::to_string (step) + ".ictus"), step % 3 == 0)
+            << "step " << step;
     EXPECT_NE (runIctus ("info " + dir + "/whole.step3.ictus").out.find ("\"step\": 3,"), std::string::npos);
     fs::copy_file (dir + "/whole.step3.ictus", dir + "/kept.ictus");
     ASSERT_EQ (runIctus ("train-diffusion" + common + " --out " + dir + "/kept.ictus --steps 6 --resume").exitCode, 0);
@@ -222,8 +273,10 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
     // The raw weights kept for --resume can replace the averaged ones in an inference copy.
     ASSERT_EQ (runIctus ("strip " + dir + "/whole.ictus --out " + dir + "/raw.ictus --raw-weights").exitCode, 0);
     const auto averaged = loadCheckpoint (dir + "/whole.ictus"), raw = loadCheckpoint (dir + "/raw.ictus");
-    EXPECT_FALSE (torch::equal (raw.tensor ("denoiser.joint_embed.weight"), averaged.tensor ("denoiser.joint_embed.weight")));
-    EXPECT_TRUE (torch::equal (raw.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight"), averaged.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight")))
+    EXPECT_FALSE (
+        torch::equal (raw.tensor ("denoiser.joint_embed.weight"), averaged.tensor ("denoiser.joint_embed.weight")));
+    EXPECT_TRUE (torch::equal (raw.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight"),
+                               averaged.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight")))
         << "the frozen encoder is not averaged";
 }
 
@@ -232,8 +285,8 @@ TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)
     const auto dir = test::tempDir ("cli-lr");
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
     ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
-    const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir + "/dc.ictus --steps 6 --lr 1e-3"
-                        + tinyDenoiser;
+    const auto common = " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                        + "/dc.ictus --steps 6 --lr 1e-3" + tinyDenoiser;
     const auto late = runIctus ("train-diffusion" + common + " --lr-decay-from 6");
     expectCleanError (late, "--lr-decay-from 6");
     ASSERT_EQ (runIctus ("train-diffusion" + common + " --lr-decay-from 2 --lr-final 2e-4").exitCode, 0);
@@ -252,10 +305,12 @@ TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)
     const auto dir = test::tempDir ("cli-reuse-encoder");
     const auto common = trainFirstDiffusion (dir);
     ASSERT_FALSE (common.empty());
-    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir + "/x.ictus --w-feat 0.5"),
+    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir
+                                + "/x.ictus --w-feat 0.5"),
                       "no motion encoder");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
-    const auto second = runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir + "/second.ictus --w-feat 0");
+    const auto second = runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --out " + dir
+                                  + "/second.ictus --w-feat 0");
     ASSERT_EQ (second.exitCode, 0) << second.err;
     expectSameTensors (dir + "/first.ictus", dir + "/second.ictus", "music_encoder.");
 }
@@ -265,9 +320,11 @@ TEST (Cli, StartsAContextModelFromAnotherModelsWeightsAndGeneratesWithIt)
     const auto dir = test::tempDir ("cli-context");
     const auto common = trainFirstDiffusion (dir);
     ASSERT_FALSE (common.empty());
-    const auto fromFirst = common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir + "/first.ictus";
+    const auto fromFirst =
+        common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir + "/first.ictus";
     // a learning rate too small to move a float32 weight: what the run saves is what it started from
-    const auto trained = runIctus ("train-diffusion" + fromFirst + " --context-frames 8 --lr 1e-30 --out " + dir + "/ctx.ictus");
+    const auto trained =
+        runIctus ("train-diffusion" + fromFirst + " --context-frames 8 --lr 1e-30 --out " + dir + "/ctx.ictus");
     ASSERT_EQ (trained.exitCode, 0) << trained.err;
     const auto first = loadCheckpoint (dir + "/first.ictus"), context = loadCheckpoint (dir + "/ctx.ictus");
     EXPECT_EQ (context.config["denoiser"]["context_frames"], 8);
@@ -278,14 +335,18 @@ TEST (Cli, StartsAContextModelFromAnotherModelsWeightsAndGeneratesWithIt)
         }
     EXPECT_LT (context.tensor ("denoiser.context_embed.weight").abs().max().item<float>(), 1e-20f) << "starts at zero";
     test::writeClickWav (dir + "/clicks.wav", 8.0, 120.0);
-    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/ctx.ictus --out " + dir + "/g --steps 2 --threads 1");
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/ctx.ictus --out " + dir
+                               + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 240);
-    expectCleanError (runIctus ("train-diffusion" + fromFirst + " --bar-phase --out " + dir + "/x.ictus"), "condition differs");
-    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir
-                                + "/ctx.ictus --out " + dir + "/x.ictus"), "context_embed");
-    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir + "/first.ictus --w-feat 0 --init " + dir
-                                + "/m2snet.ictus --out " + dir + "/x.ictus"), "m2snet");
+    expectCleanError (runIctus ("train-diffusion" + fromFirst + " --bar-phase --out " + dir + "/x.ictus"),
+                      "condition differs");
+    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir
+                                + "/first.ictus --w-feat 0 --init " + dir + "/ctx.ictus --out " + dir + "/x.ictus"),
+                      "context_embed");
+    expectCleanError (runIctus ("train-diffusion" + common + " --music-encoder " + dir
+                                + "/first.ictus --w-feat 0 --init " + dir + "/m2snet.ictus --out " + dir + "/x.ictus"),
+                      "m2snet");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus"));
 }
 
@@ -294,23 +355,28 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
     const auto dir = test::tempDir ("cli-beat-phase");
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
     ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
-    const auto trained = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out "
-                                   + dir + "/bp.ictus --steps 2 --beat-phase --guidance-dropout 0" + tinyDenoiser);
+    const auto trained =
+        runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                  + "/bp.ictus --steps 2 --beat-phase --guidance-dropout 0" + tinyDenoiser);
     ASSERT_EQ (trained.exitCode, 0) << trained.err;
     const auto info = runIctus ("info " + dir + "/bp.ictus");
     EXPECT_NE (info.out.find ("\"beat_phase\": true"), std::string::npos) << info.out;
     EXPECT_NE (info.out.find ("\"music_feats\": 67"), std::string::npos) << info.out;
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
-    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/bp.ictus --out " + dir + "/g --steps 2 --threads 1");
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/bp.ictus --out " + dir
+                               + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
-    EXPECT_NE (gen.out.find ("guidance 1,"), std::string::npos) << "trained without condition dropout: unguided\n" << gen.out;
+    EXPECT_NE (gen.out.find ("guidance 1,"), std::string::npos) << "trained without condition dropout: unguided\n"
+                                                                << gen.out;
     test::writeClickWav (dir + "/clicks8.wav", 8.0, 120.0);
-    const auto report = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/r --steps 2 --threads 1 --report");
+    const auto report = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir
+                                  + "/r --steps 2 --threads 1 --report");
     ASSERT_EQ (report.exitCode, 0) << report.err;
     EXPECT_NE (report.out.find ("beats the model followed"), std::string::npos) << report.out;
     std::ifstream svg (dir + "/r/clicks8.beats.svg");
-    EXPECT_NE (std::string (std::istreambuf_iterator<char> (svg), {}).find ("beats followed"), std::string::npos) << "the timeline's row of followed beats";
+    EXPECT_NE (std::string (std::istreambuf_iterator<char> (svg), {}).find ("beats followed"), std::string::npos)
+        << "the timeline's row of followed beats";
     const auto followed = readBeatFile (dir + "/r/clicks8.beats.txt");
     EXPECT_GT (followed.seconds.size(), 8u) << "--report writes the followed beats as a list --beats reads";
     {
@@ -318,35 +384,50 @@ TEST (Cli, TrainsABeatPhaseModelThatGenerateAndInfoRecognise)
         for (int b = 0; b < 12; ++b)
             slower << 0.25 + b * (60.0 / 90.0) << "\n";
     }
-    const auto given = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/s --steps 2 --threads 1 --report --beats " + dir + "/slower.txt"
+    const auto given = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir
+                                 + "/s --steps 2 --threads 1 --report --beats " + dir + "/slower.txt"
                                  + " --mp4 --width 160 --height 120");
     ASSERT_EQ (given.exitCode, 0) << given.err;
     EXPECT_NE (given.out.find ("following 12 beats"), std::string::npos) << given.out;
-    EXPECT_NE (given.out.find ("flashing on the 12 beats the model followed"), std::string::npos) << "the video flashes on the beats conducted\n" << given.out;
+    EXPECT_NE (given.out.find ("flashing on the 12 beats the model followed"), std::string::npos)
+        << "the video flashes on the beats conducted\n"
+        << given.out;
     EXPECT_NE (given.out.find ("to the 12 beats the model followed"), std::string::npos) << given.out;
-    EXPECT_FALSE (readNpyTensor (dir + "/s/clicks8.npy").equal (readNpyTensor (dir + "/r/clicks8.npy"))) << "the given beats steer the motion";
+    EXPECT_FALSE (readNpyTensor (dir + "/s/clicks8.npy").equal (readNpyTensor (dir + "/r/clicks8.npy")))
+        << "the given beats steer the motion";
     EXPECT_EQ (readBeatFile (dir + "/s/clicks8.beats.txt").seconds.size(), 12u);
-    const auto late = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/l --steps 2 --threads 1 --start 2 --beats " + dir + "/slower.txt");
+    const auto late = runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir
+                                + "/l --steps 2 --threads 1 --start 2 --beats " + dir + "/slower.txt");
     ASSERT_EQ (late.exitCode, 0) << late.err;
-    EXPECT_NE (late.out.find ("following 10 beats"), std::string::npos) << "beats moved to the excerpt, those a second before it kept\n" << late.out;
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir + "/x --beats " + dir + "/data/train/0/mel.npy"), "mel.npy");
-    expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
-                                + "/bad.ictus --steps 1 --beat-phase-from truth" + tinyDenoiser), "needs --beat-phase");
+    EXPECT_NE (late.out.find ("following 10 beats"), std::string::npos)
+        << "beats moved to the excerpt, those a second before it kept\n"
+        << late.out;
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks8.wav --model " + dir + "/bp.ictus --out " + dir
+                                + "/x --beats " + dir + "/data/train/0/mel.npy"),
+                      "mel.npy");
+    expectCleanError (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir
+                                + "/m2snet.ictus --out " + dir + "/bad.ictus --steps 1 --beat-phase-from truth"
+                                + tinyDenoiser),
+                      "needs --beat-phase");
 }
 
 TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
 {
     const auto dir = test::tempDir ("cli-beat-net");
     test::writeTinyDataset (dir + "/data", 3, 1, 1, 6, true);
-    const std::string tinyBeats = " --window 3 --batch 2 --channels 8 --layers 2 --workers 1 --threads 1 --val-every 2 --val-batches 1";
-    const auto beats = runIctus ("train-beats --data " + dir + "/data --out " + dir + "/beats.ictus --steps 3" + tinyBeats);
+    const std::string tinyBeats =
+        " --window 3 --batch 2 --channels 8 --layers 2 --workers 1 --threads 1 --val-every 2 --val-batches 1";
+    const auto beats =
+        runIctus ("train-beats --data " + dir + "/data --out " + dir + "/beats.ictus --steps 3" + tinyBeats);
     ASSERT_EQ (beats.exitCode, 0) << beats.err;
     EXPECT_NE (beats.out.find ("val_beat_on_beats"), std::string::npos) << beats.out;
     ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
-    const auto trained = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
-                                   + "/bar.ictus --steps 2 --bar-phase --beat-phase-from truth" + tinyDenoiser);
+    const auto trained =
+        runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                  + "/bar.ictus --steps 2 --bar-phase --beat-phase-from truth" + tinyDenoiser);
     ASSERT_EQ (trained.exitCode, 0) << trained.err;
-    const auto attached = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out " + dir + "/with.ictus");
+    const auto attached = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out "
+                                    + dir + "/with.ictus");
     ASSERT_EQ (attached.exitCode, 0) << attached.err;
     const auto info = runIctus ("info " + dir + "/with.ictus");
     EXPECT_NE (info.out.find ("\"bar_phase\": true"), std::string::npos) << info.out;
@@ -354,32 +435,48 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     EXPECT_NE (info.out.find ("\"channels\": 8"), std::string::npos) << "the beat network's config\n" << info.out;
     EXPECT_NE (info.out.find ("\"total_steps\": 3"), std::string::npos) << "and how it was trained\n" << info.out;
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
-    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/with.ictus --out " + dir + "/g --steps 2 --threads 1");
+    const auto gen = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/with.ictus --out " + dir
+                               + "/g --steps 2 --threads 1");
     ASSERT_EQ (gen.exitCode, 0) << gen.err;
     EXPECT_EQ (readNpyTensor (dir + "/g/clicks.npy").size (0), 90);
-    const auto moved = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/with.ictus --out " + dir + "/moved.ictus");
+    const auto moved = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/with.ictus --out "
+                                 + dir + "/moved.ictus");
     ASSERT_EQ (moved.exitCode, 0) << "a model's beat network can be taken from it\n" << moved.err;
-    ASSERT_EQ (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/moved.ictus --out " + dir + "/m --steps 2 --threads 1").exitCode, 0);
-    EXPECT_TRUE (readNpyTensor (dir + "/m/clicks.npy").equal (readNpyTensor (dir + "/g/clicks.npy"))) << "the same network finds the same beats";
-    EXPECT_NE (runIctus ("info " + dir + "/moved.ictus").out.find ("\"total_steps\": 3"), std::string::npos) << "its training record goes with it";
+    ASSERT_EQ (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/moved.ictus --out " + dir
+                         + "/m --steps 2 --threads 1")
+                   .exitCode,
+               0);
+    EXPECT_TRUE (readNpyTensor (dir + "/m/clicks.npy").equal (readNpyTensor (dir + "/g/clicks.npy")))
+        << "the same network finds the same beats";
+    EXPECT_NE (runIctus ("info " + dir + "/moved.ictus").out.find ("\"total_steps\": 3"), std::string::npos)
+        << "its training record goes with it";
     ASSERT_EQ (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
-                         + "/plain.ictus --steps 1" + tinyDenoiser).exitCode, 0);
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/plain.ictus --beats " + dir + "/beats.ictus --out " + dir + "/x.ictus"),
+                         + "/plain.ictus --steps 1" + tinyDenoiser)
+                   .exitCode,
+               0);
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/plain.ictus --beats " + dir + "/beats.ictus --out "
+                                + dir + "/x.ictus"),
                       "beat phase");
     {
         std::ofstream beatList (dir + "/beats.txt");
         beatList << "0.5 1\n1.0 2\n1.5 1\n";
     }
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir + "/x --beats " + dir + "/beats.txt"),
+    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir
+                                + "/x --beats " + dir + "/beats.txt"),
                       "does not follow beats");
-    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir + "/x"),
-                      "does not find beats");
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/m2snet.ictus --out " + dir + "/x.ictus"),
+    expectCleanError (
+        runIctus ("beats --audio " + dir + "/clicks.wav --model " + dir + "/plain.ictus --out " + dir + "/x"),
+        "does not find beats");
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/m2snet.ictus --out "
+                                + dir + "/x.ictus"),
                       "beatnet");
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/bar.ictus --out " + dir + "/x.ictus"),
-                      "holds no beat network");
+    expectCleanError (
+        runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/bar.ictus --out " + dir + "/x.ictus"),
+        "holds no beat network");
     test::writeTinyDataset (dir + "/untrue", 2, 1, 1, 6);
-    expectCleanError (runIctus ("train-beats --data " + dir + "/untrue --out " + dir + "/x.ictus --steps 1" + tinyBeats), "no true beats");
+    expectCleanError (
+        runIctus ("train-beats --data " + dir + "/untrue --out " + dir + "/x.ictus --steps 1" + tinyBeats),
+        "no true beats");
     EXPECT_FALSE (std::filesystem::exists (dir + "/x.ictus")) << "refusals leave nothing behind";
 }
 
@@ -387,20 +484,24 @@ TEST (Cli, BeatsWritesARecordingsBeatsAsABeatListLabelsATempoMapAndAPage)
 {
     const auto dir = test::tempDir ("cli-beats");
     test::writeClickWav (dir + "/clicks.wav", 12.0, 120.0);
-    const auto r = runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/b --report --threads 1"); // the bundled model
+    const auto r =
+        runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/b --report --threads 1"); // the bundled model
     ASSERT_EQ (r.exitCode, 0) << r.err;
     EXPECT_NE (r.out.find ("median tempo"), std::string::npos) << r.out;
     const auto grid = readBeatFile (dir + "/b/clicks.beats.txt");
     ASSERT_GE (grid.seconds.size(), 6u);
     const double period = (grid.seconds.back() - grid.seconds.front()) / double (grid.seconds.size() - 1);
-    EXPECT_TRUE (std::abs (period - 0.5) < 0.03 || std::abs (period - 1.0) < 0.05) << "clicks at 120 BPM, beats " << period << " s apart";
-    EXPECT_EQ (readBeatFile (dir + "/b/clicks.labels.txt").seconds.size(), grid.seconds.size()) << "the Audacity labels hold the same beats";
+    EXPECT_TRUE (std::abs (period - 0.5) < 0.03 || std::abs (period - 1.0) < 0.05)
+        << "clicks at 120 BPM, beats " << period << " s apart";
+    EXPECT_EQ (readBeatFile (dir + "/b/clicks.labels.txt").seconds.size(), grid.seconds.size())
+        << "the Audacity labels hold the same beats";
     std::ifstream midi (dir + "/b/clicks.tempo.mid", std::ios::binary);
     char magic[4] = {};
     midi.read (magic, 4);
     EXPECT_EQ (std::string (magic, 4), "MThd");
     EXPECT_TRUE (std::filesystem::exists (dir + "/b/clicks.beats.html"));
-    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/c --start 30"), "the audio ends before --start 30 s");
+    expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/c --start 30"),
+                      "the audio ends before --start 30 s");
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

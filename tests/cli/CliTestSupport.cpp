@@ -43,8 +43,8 @@ void writeClip (const std::string& folder, int seconds, double bpm, std::mt19937
     fs::create_directories (folder);
     const int frames = seconds * 30;
     std::vector<float> motion (std::size_t (frames) * 26), mel (std::size_t (frames) * 3 * 128);
-    const float rest[26] = { .5f, .4f, .51f, .39f, .49f, .39f, .52f, .4f, .48f, .4f, .6f, .48f, .4f, .48f, .63f, .6f, .37f, .6f,
-                             .62f, .7f, .38f, .7f, .56f, .75f, .44f, .75f };
+    const float rest[26] = { .5f,  .4f,  .51f, .39f, .49f, .39f, .52f, .4f,  .48f, .4f,  .6f,  .48f, .4f,
+                             .48f, .63f, .6f,  .37f, .6f,  .62f, .7f,  .38f, .7f,  .56f, .75f, .44f, .75f };
     std::normal_distribution<float> jitter (0.f, 0.002f);
     for (int f = 0; f < frames; ++f)
     {
@@ -77,7 +77,8 @@ CommandResult runIctusWith (const std::string& environment, const std::string& a
     const auto dir = fs::temp_directory_path() / ("ictus-cli-" + std::to_string (std::random_device {}()));
     fs::create_directories (dir);
     const auto out = (dir / "out").string(), err = (dir / "err").string();
-    const auto command = environment + " " + std::string (ICTUS_EXECUTABLE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
+    const auto command =
+        environment + " " + std::string (ICTUS_EXECUTABLE) + " " + arguments + " >" + out + " 2>" + err + " </dev/null";
     const int status = std::system (command.c_str());
     CommandResult r { WIFEXITED (status) ? WEXITSTATUS (status) : -1, slurp (out), slurp (err) };
     fs::remove_all (dir);
@@ -87,7 +88,9 @@ CommandResult runIctusWith (const std::string& environment, const std::string& a
 void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds, bool truth)
 {
     std::mt19937 rng (7);
-    const std::array<std::pair<const char*, int>, 3> splits { { { "train", train }, { "val", val }, { "test", test } } };
+    const std::array<std::pair<const char*, int>, 3> splits {
+        { { "train", train }, { "val", val }, { "test", test } }
+    };
     for (const auto& [split, count] : splits)
         for (int k = 0; k < count; ++k)
             writeClip (root + "/" + split + "/" + std::to_string (k), seconds, 80.0 + 10.0 * k, rng, truth);
@@ -100,7 +103,8 @@ void writeClickWav (const std::string& path, double seconds, double bpm, int rat
     const auto period = std::size_t (rate * 60.0 / bpm);
     for (std::size_t s = 0; s < n; ++s)
         if (s % period < 400)
-            pcm[s] = int16_t (12000 * std::sin (2 * M_PI * 1000.0 * double (s) / rate) * (1.0 - double (s % period) / 400.0));
+            pcm[s] = int16_t (12000 * std::sin (2 * M_PI * 1000.0 * double (s) / rate)
+                              * (1.0 - double (s % period) / 400.0));
     std::ofstream out (path, std::ios::binary);
     auto put32 = [&] (uint32_t v) { out.write (reinterpret_cast<const char*> (&v), 4); };
     auto put16 = [&] (uint16_t v) { out.write (reinterpret_cast<const char*> (&v), 2); };

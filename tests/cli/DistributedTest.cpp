@@ -20,7 +20,8 @@ using test::runIctusWith;
 
 namespace
 {
-const char* const tiny = " --layers 1 --positions 120 --window 2 --workers 1 --threads 1 --log-every 1 --val-every 2 --val-batches 1";
+const char* const tiny =
+    " --layers 1 --positions 120 --window 2 --workers 1 --threads 1 --log-every 1 --val-every 2 --val-batches 1";
 
 /** Float tolerance on weights after a few Adam steps: the ranks sum their halves of the batch in another order
     than one process (measured: below 1e-6). */
@@ -31,8 +32,9 @@ constexpr double weightTolerance = 1e-5;
 std::string prepare (const std::string& dir)
 {
     test::writeTinyDataset (dir + "/data", 4, 1, 0, 6);
-    const auto contrastive = runIctus ("train-contrastive --data " + dir + "/data --out " + dir
-                                       + "/m2snet.ictus --steps 2 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1");
+    const auto contrastive =
+        runIctus ("train-contrastive --data " + dir + "/data --out " + dir
+                  + "/m2snet.ictus --steps 2 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1");
     EXPECT_EQ (contrastive.exitCode, 0) << contrastive.err;
     return " --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --ema 0.9" + tiny + " --seed 3";
 }
@@ -79,7 +81,8 @@ std::string jobOf (int rank, int port)
 /** Starts `ictus <arguments>` as rank 1 of a job of two in the background (output discarded), `wrapper` before it. */
 void startRankOne (int port, const std::string& arguments, const std::string& wrapper = {})
 {
-    const auto command = "(" + jobOf (1, port) + " " + wrapper + " " + ICTUS_EXECUTABLE + " " + arguments + " >/dev/null 2>&1 &)";
+    const auto command =
+        "(" + jobOf (1, port) + " " + wrapper + " " + ICTUS_EXECUTABLE + " " + arguments + " >/dev/null 2>&1 &)";
     ASSERT_EQ (std::system (command.c_str()), 0);
 }
 
@@ -98,11 +101,14 @@ TEST (Distributed, TwoProcessesOfBatchBEndWithTheWeightsOfOneProcessOfBatch2B)
     const auto common = prepare (dir);
     const auto one = runIctus ("train-diffusion" + common + " --batch 4 --steps 6 --out " + dir + "/one.ictus");
     ASSERT_EQ (one.exitCode, 0) << one.err;
-    const auto two = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion" + common + " --batch 2 --steps 6 --out " + dir + "/two.ictus");
+    const auto two = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion" + common
+                               + " --batch 2 --steps 6 --out " + dir + "/two.ictus");
     ASSERT_EQ (two.exitCode, 0) << two.err;
     EXPECT_NE (two.out.find ("2 processes"), std::string::npos) << two.out;
     const double difference = largestDifference (dir + "/one.ictus", dir + "/two.ictus");
-    std::printf ("2 processes x batch 2 against 1 x 4 after 6 steps (EMA weights, raw weights, normalization): largest difference %.3g\n", difference);
+    std::printf ("2 processes x batch 2 against 1 x 4 after 6 steps (EMA weights, raw weights, normalization): largest "
+                 "difference %.3g\n",
+                 difference);
     EXPECT_LE (difference, weightTolerance);
     EXPECT_TRUE (fs::exists (dir + "/two.ictus.log.jsonl"));
 
@@ -118,22 +124,32 @@ TEST (Distributed, AJobResumesWithAnotherNumberOfProcessesOrAnotherGlobalBatch)
 {
     const auto dir = test::tempDir ("dist-resume");
     const auto common = prepare (dir);
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 4 --steps 6 --out " + dir + "/whole.ictus").exitCode, 0);
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 4 --steps 6 --out " + dir + "/whole.ictus").exitCode,
+               0);
     // 1 process to step 2, 2 processes to step 4, 1 process to step 6: the same global batch of 4 throughout.
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 4 --steps 2 --out " + dir + "/parts.ictus").exitCode, 0);
-    const auto middle = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion" + common + " --batch 2 --steps 4 --resume --out " + dir + "/parts.ictus");
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 4 --steps 2 --out " + dir + "/parts.ictus").exitCode,
+               0);
+    const auto middle = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion" + common
+                                  + " --batch 2 --steps 4 --resume --out " + dir + "/parts.ictus");
     ASSERT_EQ (middle.exitCode, 0) << middle.err;
     EXPECT_NE (middle.out.find ("resumed"), std::string::npos) << middle.out;
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 4 --steps 6 --resume --out " + dir + "/parts.ictus").exitCode, 0);
+    ASSERT_EQ (
+        runIctus ("train-diffusion" + common + " --batch 4 --steps 6 --resume --out " + dir + "/parts.ictus").exitCode,
+        0);
     const double difference = largestDifference (dir + "/whole.ictus", dir + "/parts.ictus");
-    std::printf ("1 -> 2 -> 1 processes, resumed, against one uninterrupted process: largest difference %.3g\n", difference);
+    std::printf ("1 -> 2 -> 1 processes, resumed, against one uninterrupted process: largest difference %.3g\n",
+                 difference);
     EXPECT_LE (difference, weightTolerance);
 
     // Another global batch: the run goes on from the batch holding the next item it had not seen.
-    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 2 --steps 3 --out " + dir + "/small.ictus").exitCode, 0);
-    const auto bigger = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion" + common + " --batch 2 --steps 5 --resume --out " + dir + "/small.ictus");
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 2 --steps 3 --out " + dir + "/small.ictus").exitCode,
+               0);
+    const auto bigger = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion" + common
+                                  + " --batch 2 --steps 5 --resume --out " + dir + "/small.ictus");
     ASSERT_EQ (bigger.exitCode, 0) << bigger.err;
-    EXPECT_NE (bigger.out.find ("resuming with a global batch of 4 instead of 2: epoch 0 from item 4"), std::string::npos) << bigger.out;
+    EXPECT_NE (bigger.out.find ("resuming with a global batch of 4 instead of 2: epoch 0 from item 4"),
+               std::string::npos)
+        << bigger.out;
 }
 
 /** The loss a training log gives for its first step. */
@@ -154,23 +170,36 @@ TEST (Distributed, TheContrastiveStageOfTwoProcessesNormalisesWithTheGlobalBatch
     const auto dir = test::tempDir ("dist-contrastive");
     test::writeTinyDataset (dir + "/data", 8, 1, 0, 12);
     const auto common = " --data " + dir + "/data --window 6 --clip-seconds 2 --workers 1 --pairs hard --log-every 1";
-    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --steps 4 --out " + dir + "/one.ictus").exitCode, 0);
-    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 2 --batch 8 --steps 4 --out " + dir + "/threads.ictus").exitCode, 0);
-    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --steps 4 --lr 1e-30 --out " + dir + "/start.ictus").exitCode, 0);
-    const auto two = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common) + " --threads 1 --batch 4 --steps 4 --out " + dir + "/two.ictus");
+    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 1 --batch 8 --steps 4 --out " + dir
+                         + "/one.ictus")
+                   .exitCode,
+               0);
+    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common) + " --threads 2 --batch 8 --steps 4 --out " + dir
+                         + "/threads.ictus")
+                   .exitCode,
+               0);
+    ASSERT_EQ (runIctus ("train-contrastive" + std::string (common)
+                         + " --threads 1 --batch 8 --steps 4 --lr 1e-30 --out " + dir + "/start.ictus")
+                   .exitCode,
+               0);
+    const auto two = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common)
+                               + " --threads 1 --batch 4 --steps 4 --out " + dir + "/two.ictus");
     ASSERT_EQ (two.exitCode, 0) << two.err;
-    const double first = firstLoss (dir + "/one.ictus.log.jsonl"), firstOfTwo = firstLoss (dir + "/two.ictus.log.jsonl");
+    const double first = firstLoss (dir + "/one.ictus.log.jsonl"),
+                 firstOfTwo = firstLoss (dir + "/two.ictus.log.jsonl");
     const double moved = distance (dir + "/start.ictus", dir + "/one.ictus", "running_");
     const double rounding = distance (dir + "/one.ictus", dir + "/threads.ictus", "running_");
     const double parted = distance (dir + "/one.ictus", dir + "/two.ictus", "running_");
-    std::printf ("contrastive, 2 x 4 against 1 x 8: first loss %.7f against %.7f; after 4 steps %.4g apart (2 threads instead of 1: %.4g; "
-                 "training moved them %.4g)\n", firstOfTwo, first, parted, rounding, moved);
+    std::printf ("contrastive, 2 x 4 against 1 x 8: first loss %.7f against %.7f; after 4 steps %.4g apart (2 threads "
+                 "instead of 1: %.4g; "
+                 "training moved them %.4g)\n",
+                 firstOfTwo, first, parted, rounding, moved);
     EXPECT_NEAR (firstOfTwo, first, 1e-4 * first);
     EXPECT_LT (parted, 4.0 * rounding + 1e-6 * moved);
 
     // A job resumes the contrastive stage too (rank 0's checkpoint has trained BatchNorm statistics the others lack).
-    const auto resumed = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common) + " --threads 1 --batch 4 --steps 6 --resume --out "
-                                   + dir + "/two.ictus");
+    const auto resumed = runIctus ("launch --nproc 2 --master-port 0 -- train-contrastive" + std::string (common)
+                                   + " --threads 1 --batch 4 --steps 6 --resume --out " + dir + "/two.ictus");
     EXPECT_EQ (resumed.exitCode, 0) << resumed.err;
     EXPECT_NE (resumed.out.find ("resumed"), std::string::npos) << resumed.out;
 }
@@ -180,12 +209,16 @@ TEST (Distributed, ARankThatDiesMakesTheOthersFailWithAClearErrorWithinTheTimeou
     const auto dir = test::tempDir ("dist-death");
     const auto common = prepare (dir);
     const int port = cli::freePort();
-    startRankOne (port, "train-diffusion" + common + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus", "timeout -s KILL 12");
+    startRankOne (port, "train-diffusion" + common + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus",
+                  "timeout -s KILL 12");
     const auto start = std::chrono::steady_clock::now();
-    const auto r = runIctusWith (jobOf (0, port), "train-diffusion" + common + " --batch 2 --steps 1000000 --dist-timeout 120 --out " + dir + "/m.ictus");
+    const auto r =
+        runIctusWith (jobOf (0, port), "train-diffusion" + common
+                                           + " --batch 2 --steps 1000000 --dist-timeout 120 --out " + dir + "/m.ictus");
     const double seconds = std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count();
     ASSERT_NE (r.err.find ("error: "), std::string::npos) << r.err;
-    expectCleanError ({ r.exitCode, r.out, r.err.substr (r.err.find ("error: ")) }, "distributed training, rank 0 of 2"); // after progress lines
+    expectCleanError ({ r.exitCode, r.out, r.err.substr (r.err.find ("error: ")) },
+                      "distributed training, rank 0 of 2"); // after progress lines
     EXPECT_NE (r.err.find ("a process of the job stopped"), std::string::npos) << r.err;
     EXPECT_LT (seconds, 60.0) << "a dead peer is noticed at once, not after the timeout";
 }
@@ -196,7 +229,8 @@ TEST (Distributed, RanksRunningDifferentCommandsAreRefusedAtStartNamingTheDiffer
     const auto common = prepare (dir);
     const int port = cli::freePort();
     startRankOne (port, "train-diffusion" + common + " --batch 2 --steps 3 --lr 1e-3 --out " + dir + "/m.ictus");
-    const auto r = runIctusWith (jobOf (0, port), "train-diffusion" + common + " --batch 2 --steps 3 --out " + dir + "/m.ictus");
+    const auto r =
+        runIctusWith (jobOf (0, port), "train-diffusion" + common + " --batch 2 --steps 3 --out " + dir + "/m.ictus");
     expectCleanError (r, "rank 1's command and data differs from rank 0's");
     EXPECT_NE (r.err.find ("lr: rank 0 0.0002, rank 1 0.001"), std::string::npos) << r.err;
     EXPECT_FALSE (fs::exists (dir + "/m.ictus"));
@@ -206,13 +240,16 @@ TEST (Distributed, ARankWaitingForAPeerThatNeverComesFailsAfterTheTimeout)
 {
     const auto dir = test::tempDir ("dist-alone");
     test::writeTinyDataset (dir + "/data", 4, 0, 0, 6);
-    const auto r = runIctusWith (jobOf (0, cli::freePort()), "train-contrastive --data " + dir + "/data --out " + dir
-                                                                 + "/m.ictus --steps 2 --batch 2 --window 6 --clip-seconds 2 --dist-timeout 2");
+    const auto r = runIctusWith (jobOf (0, cli::freePort()),
+                                 "train-contrastive --data " + dir + "/data --out " + dir
+                                     + "/m.ictus --steps 2 --batch 2 --window 6 --clip-seconds 2 --dist-timeout 2");
     expectCleanError (r, "the rendezvous at 127.0.0.1:");
     EXPECT_NE (r.err.find ("2 s passed"), std::string::npos) << r.err;
-    expectCleanError (runIctusWith ("RANK=2 WORLD_SIZE=2", "train-contrastive --data " + dir + "/data --out " + dir + "/m.ictus"),
-                      "rank 2 is not below the world size 2");
-    expectCleanError (runIctus ("train-contrastive --data " + dir + "/data --out " + dir + "/m.ictus --world-size 2 --master nowhere"),
+    expectCleanError (
+        runIctusWith ("RANK=2 WORLD_SIZE=2", "train-contrastive --data " + dir + "/data --out " + dir + "/m.ictus"),
+        "rank 2 is not below the world size 2");
+    expectCleanError (runIctus ("train-contrastive --data " + dir + "/data --out " + dir
+                                + "/m.ictus --world-size 2 --master nowhere"),
                       "--master nowhere: expected ADDRESS:PORT");
 }
 
@@ -220,7 +257,8 @@ TEST (Distributed, LaunchRefusesWhatIsNotATrainingCommandAndReportsAFailedProces
 {
     expectCleanError (runIctus ("launch --nproc 2 -- info x.ictus"), "'info' is not a training command");
     expectCleanError (runIctus ("launch --nproc 2"), "command");
-    const auto failed = runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion --data /nonexistent --out x.ictus");
+    const auto failed =
+        runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion --data /nonexistent --out x.ictus");
     EXPECT_NE (failed.exitCode, 0);
     EXPECT_NE (failed.err.find ("--data: Directory does not exist"), std::string::npos) << failed.err;
     EXPECT_NE (failed.err.find ("launch: rank "), std::string::npos) << failed.err;
@@ -230,12 +268,15 @@ TEST (Distributed, CtrlCToTheLauncherStopsEveryProcessAfterTheSameStepAndRankZer
 {
     const auto dir = test::tempDir ("dist-interrupt");
     const auto common = prepare (dir);
-    const auto script = "sh -c '" + std::string (ICTUS_EXECUTABLE) + " launch --nproc 2 --master-port 0 -- train-diffusion" + common
-                        + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus >" + dir + "/out 2>" + dir + "/err & p=$!; "
-                        + "for i in $(seq 600); do [ -s " + dir + "/m.ictus.log.jsonl ] && break; sleep 0.2; done; " // training has begun
+    const auto script = "sh -c '" + std::string (ICTUS_EXECUTABLE)
+                        + " launch --nproc 2 --master-port 0 -- train-diffusion" + common
+                        + " --batch 2 --steps 1000000 --out " + dir + "/m.ictus >" + dir + "/out 2>" + dir
+                        + "/err & p=$!; " + "for i in $(seq 600); do [ -s " + dir
+                        + "/m.ictus.log.jsonl ] && break; sleep 0.2; done; " // training has begun
                         + "sleep 1; kill -INT $p; wait $p; echo $? >" + dir + "/status'";
     ASSERT_EQ (std::system (script.c_str()), 0);
-    const auto slurp = [] (const std::string& path) {
+    const auto slurp = [] (const std::string& path)
+    {
         std::ifstream in (path);
         return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
     };

@@ -19,7 +19,10 @@ using namespace ictus::cli;
 
 namespace
 {
-int lines (const std::string& text) { return int (std::count (text.begin(), text.end(), '\n')); }
+int lines (const std::string& text)
+{
+    return int (std::count (text.begin(), text.end(), '\n'));
+}
 
 /** What the CLI prints for a decoder that says the same thing three times and warns once. */
 std::string printedFor (bool verbose)
@@ -44,7 +47,9 @@ TEST (FfmpegLog, PrintsEachKindOfMessageOnceAndCountsItsRepeats)
     const auto text = printedFor (false);
     EXPECT_EQ (lines (text), 2) << text;
     EXPECT_NE (text.find ("warning: FFmpeg (ffmpeg): Overread 8 bits\n"), std::string::npos) << text;
-    EXPECT_NE (text.find ("said the same 2 more times (all of them with --verbose): Overread 8 bits"), std::string::npos) << text;
+    EXPECT_NE (text.find ("said the same 2 more times (all of them with --verbose): Overread 8 bits"),
+               std::string::npos)
+        << text;
     EXPECT_EQ (text.find ("timestamps"), std::string::npos) << "warnings only with --verbose: " << text;
 }
 

@@ -44,8 +44,10 @@ TEST (Progress, ShowsNoEtaBeforeItCanBeEstimated)
     const auto first = test::writtenTo (file);
     EXPECT_NE (first.find ("train: 0 / 5000 steps"), std::string::npos) << first;
     EXPECT_EQ (first.find ("ETA"), std::string::npos) << "no rate is known at the start: " << first;
-    EXPECT_EQ (progress.describe (10, 0.5, {}, false).find ("ETA"), std::string::npos) << "half a second is too little to estimate from";
-    EXPECT_EQ (progress.describe (10, 30.0, {}, false).find ("ETA"), std::string::npos) << "0.2 % of the task is too little";
+    EXPECT_EQ (progress.describe (10, 0.5, {}, false).find ("ETA"), std::string::npos)
+        << "half a second is too little to estimate from";
+    EXPECT_EQ (progress.describe (10, 30.0, {}, false).find ("ETA"), std::string::npos)
+        << "0.2 % of the task is too little";
     EXPECT_NE (progress.describe (500, 30.0, {}, false).find ("ETA"), std::string::npos);
     std::fclose (file);
 }

@@ -26,7 +26,10 @@ std::string slurp (const std::string& path)
     return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
 }
 
-bool haveChromium() { return std::system ("command -v chromium >/dev/null 2>&1") == 0; }
+bool haveChromium()
+{
+    return std::system ("command -v chromium >/dev/null 2>&1") == 0;
+}
 
 /** What Chromium made of a page: its DOM after the run, its log (console messages included), a screenshot. */
 struct PageRun
@@ -41,9 +44,11 @@ struct PageRun
 PageRun loadPage (const std::string& page, const std::string& fragment, const std::string& dir)
 {
     const auto url = "'file://" + fs::absolute (page).string() + "#" + fragment + "'";
-    const auto flags = "chromium --headless --no-sandbox --disable-gpu --autoplay-policy=no-user-gesture-required --force-device-scale-factor=1"
-                       " --hide-scrollbars --mute-audio --user-data-dir=" + dir + "/profile --window-size=" + std::to_string (windowWidth) + ","
-                     + std::to_string (windowHeight) + " --virtual-time-budget=2000 --enable-logging=stderr --v=0 ";
+    const auto flags = "chromium --headless --no-sandbox --disable-gpu --autoplay-policy=no-user-gesture-required "
+                       "--force-device-scale-factor=1"
+                       " --hide-scrollbars --mute-audio --user-data-dir="
+                       + dir + "/profile --window-size=" + std::to_string (windowWidth) + ","
+                       + std::to_string (windowHeight) + " --virtual-time-budget=2000 --enable-logging=stderr --v=0 ";
     PageRun run;
     fs::remove (dir + "/shot.png");
     std::system ((flags + "--dump-dom " + url + " >" + dir + "/dom.html 2>" + dir + "/dom.log").c_str());
@@ -83,7 +88,9 @@ std::vector<std::array<int, 4>> figureBoxes (const PageRun& run)
     the conductor (the blue of its limbs, on a background that is mostly the page's white). */
 void expectPlayedAndDrawn (const PageRun& run, std::size_t figures)
 {
-    ASSERT_FALSE (run.status.empty()) << "no status line in the page's DOM\n" << run.dom.substr (0, 400) << "\n" << run.log;
+    ASSERT_FALSE (run.status.empty()) << "no status line in the page's DOM\n"
+                                      << run.dom.substr (0, 400) << "\n"
+                                      << run.log;
     EXPECT_EQ (run.status.at ("errors"), "0") << run.dom.substr (run.dom.find ("ictus-errors"), 400);
     EXPECT_EQ (run.dom.find ("<li>"), std::string::npos) << "the page listed an error";
     for (const char* marker : { "Uncaught", "SyntaxError", "TypeError", "ReferenceError" })
@@ -95,7 +102,8 @@ void expectPlayedAndDrawn (const PageRun& run, std::size_t figures)
     ASSERT_EQ (run.shot.width, windowWidth);
     for (const auto& [x, y, w, h] : boxes)
     {
-        ASSERT_TRUE (x >= 0 && y >= 0 && w > 50 && x + w <= run.shot.width && y + h <= run.shot.height) << x << "," << y << " " << w << "x" << h;
+        ASSERT_TRUE (x >= 0 && y >= 0 && w > 50 && x + w <= run.shot.width && y + h <= run.shot.height)
+            << x << "," << y << " " << w << "x" << h;
         int drawn = 0, blue = 0;
         for (int py = y + 2; py < y + h - 2; ++py)
             for (int px = x + 2; px < x + w - 2; ++px)
@@ -116,7 +124,8 @@ void expectPlayedAndDrawn (const PageRun& run, std::size_t figures)
 std::string generateReport (const std::string& dir, const std::string& options = {})
 {
     test::writeClickWav (dir + "/clicks.wav", 6.0, 120.0);
-    const auto gen = test::runIctus ("generate --audio " + dir + "/clicks.wav --out " + dir + "/g --steps 2 --threads 1 --report" + options);
+    const auto gen = test::runIctus ("generate --audio " + dir + "/clicks.wav --out " + dir
+                                     + "/g --steps 2 --threads 1 --report" + options);
     EXPECT_EQ (gen.exitCode, 0) << gen.err;
     return dir + "/g/clicks.report.html";
 }
@@ -125,7 +134,8 @@ std::string generateReport (const std::string& dir, const std::string& options =
 TEST (ReportPage, GeneratePagePlaysTheConductorWithItsMusicBesideIt)
 {
     if (! haveChromium())
-        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in a browser";
+        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in "
+                        "a browser";
     const auto dir = test::tempDir ("report-page-link");
     const auto page = generateReport (dir);
     const auto html = slurp (page);
@@ -140,10 +150,12 @@ TEST (ReportPage, GeneratePagePlaysTheConductorWithItsMusicBesideIt)
 TEST (ReportPage, GeneratePageWithEmbeddedAudioPlaysWithoutTheAudioFile)
 {
     if (! haveChromium())
-        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in a browser";
+        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in "
+                        "a browser";
     const auto dir = test::tempDir ("report-page-embed");
     const auto page = generateReport (dir, " --report-audio embed");
-    EXPECT_NE (slurp (page).find ("src='data:audio/wav;base64,UklGR"), std::string::npos) << "the WAV file inside the page";
+    EXPECT_NE (slurp (page).find ("src='data:audio/wav;base64,UklGR"), std::string::npos)
+        << "the WAV file inside the page";
     fs::remove (dir + "/clicks.wav");
     const auto run = loadPage (page, "play&clock", dir);
     expectPlayedAndDrawn (run, 1);
@@ -153,7 +165,8 @@ TEST (ReportPage, GeneratePageWithEmbeddedAudioPlaysWithoutTheAudioFile)
 TEST (ReportPage, GeneratePageSaysWhenItsMusicCannotBePlayedAndPlaysByTheClock)
 {
     if (! haveChromium())
-        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in a browser";
+        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in "
+                        "a browser";
     const auto dir = test::tempDir ("report-page-missing");
     const auto page = generateReport (dir);
     fs::remove (dir + "/clicks.wav");
@@ -167,13 +180,18 @@ TEST (ReportPage, GeneratePageSaysWhenItsMusicCannotBePlayedAndPlaysByTheClock)
 TEST (ReportPage, EvaluatePagePlaysEachSystemsConductorAndSortsItsTable)
 {
     if (! haveChromium())
-        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in a browser";
+        GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): the report pages are not checked in "
+                        "a browser";
     const auto dir = test::tempDir ("report-page-eval");
     test::writeTinyDataset (dir + "/data", 3, 1, 2, 6);
-    const auto features = test::runIctus ("train-contrastive --data " + dir + "/data --out " + dir + "/m2snet.ictus --steps 3 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1");
+    const auto features =
+        test::runIctus ("train-contrastive --data " + dir + "/data --out " + dir
+                        + "/m2snet.ictus --steps 3 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1");
     ASSERT_EQ (features.exitCode, 0) << features.err;
-    const auto eval = test::runIctus ("evaluate --data " + dir + "/data --model " + test::repoPath ("resources/models/default.ictus") + " --features "
-                                      + dir + "/m2snet.ictus --steps 2 --threads 1 --report " + dir + "/report.html --log " + dir + "/m2snet.ictus.log.jsonl");
+    const auto eval =
+        test::runIctus ("evaluate --data " + dir + "/data --model " + test::repoPath ("resources/models/default.ictus")
+                        + " --features " + dir + "/m2snet.ictus --steps 2 --threads 1 --report " + dir
+                        + "/report.html --log " + dir + "/m2snet.ictus.log.jsonl");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
     const auto html = slurp (dir + "/report.html");
     for (const char* shown : { "time (s)", "training step", "class='sortable'", "MSE (unit square&sup2;)" })

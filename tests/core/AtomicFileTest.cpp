@@ -12,10 +12,13 @@ TEST (AtomicFile, FailedWriteLeavesOldFileAndNoTemporary)
     const auto dir = test::tempDir ("atomic");
     const auto path = dir + "/f.txt";
     std::ofstream (path) << "old";
-    EXPECT_THROW (writeFileAtomically (path, [] (const std::string& temp) {
-        std::ofstream (temp) << "half";
-        throw Error ("crash while writing");
-    }), Error);
+    EXPECT_THROW (writeFileAtomically (path,
+                                       [] (const std::string& temp)
+                                       {
+                                           std::ofstream (temp) << "half";
+                                           throw Error ("crash while writing");
+                                       }),
+                  Error);
     std::string content;
     std::ifstream (path) >> content;
     EXPECT_EQ (content, "old");

@@ -61,14 +61,16 @@ TEST (Npy, Float64AndInt64RoundTrip)
     EXPECT_EQ (readNpy (dir + "/d.npy").toDoubles(), d);
     auto ia = readNpy (dir + "/i.npy");
     EXPECT_EQ (ia.type(), NpyType::int64);
-    EXPECT_EQ (std::vector<int64_t> (static_cast<const int64_t*> (ia.data()), static_cast<const int64_t*> (ia.data()) + 3), i);
+    EXPECT_EQ (
+        std::vector<int64_t> (static_cast<const int64_t*> (ia.data()), static_cast<const int64_t*> (ia.data()) + 3), i);
 }
 
 TEST (Npy, ReadsVersion2Headers)
 {
     const auto path = test::tempDir ("npyv2") + "/v2.npy";
     float v[2] = { 7.0f, 8.0f };
-    writeBytes (path, header ("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", 2) + std::string (reinterpret_cast<char*> (v), 8));
+    writeBytes (path, header ("{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }", 2)
+                          + std::string (reinterpret_cast<char*> (v), 8));
     EXPECT_EQ (readNpy (path).toFloats(), (std::vector<float> { 7.0f, 8.0f }));
 }
 
@@ -110,7 +112,8 @@ TEST (Npy, RejectsUnsupportedLittleEndianTypeAndReadsVersion3)
     writeBytes (dir + "/i4.npy", header ("{'descr': '<i4', 'fortran_order': False, 'shape': (1,), }") + "abcd");
     EXPECT_THROW (readNpy (dir + "/i4.npy"), Error);
     float v = 3.5f;
-    writeBytes (dir + "/v3.npy", header ("{'descr': '<f4', 'fortran_order': False, 'shape': (1,), }", 3) + std::string (reinterpret_cast<char*> (&v), 4));
+    writeBytes (dir + "/v3.npy", header ("{'descr': '<f4', 'fortran_order': False, 'shape': (1,), }", 3)
+                                     + std::string (reinterpret_cast<char*> (&v), 4));
     EXPECT_EQ (readNpy (dir + "/v3.npy").toFloats(), (std::vector<float> { 3.5f }));
     EXPECT_EQ (readNpyHeader (dir + "/v3.npy").shape, (std::vector<int64_t> { 1 }));
 }
@@ -123,7 +126,9 @@ TEST (Npy, RejectsMalformedShapesAndSizesThatOverflowWithPath)
     for (std::size_t i = 0; i < std::size (shapes); ++i)
     {
         const auto path = dir + "/s" + std::to_string (i) + ".npy";
-        writeBytes (path, header (std::string ("{'descr': '<f4', 'fortran_order': False, 'shape': ") + shapes[i] + ", }") + "abcd");
+        writeBytes (path,
+                    header (std::string ("{'descr': '<f4', 'fortran_order': False, 'shape': ") + shapes[i] + ", }")
+                        + "abcd");
         try
         {
             readNpy (path);

@@ -77,7 +77,8 @@ TEST (BatchLoader, MotionOnlyBatchesCarryNoMelAndTheSameMotionAndOrder)
         EXPECT_EQ (bare.windows, full.windows);
         EXPECT_TRUE (torch::equal (bare.motion, full.motion));
     }
-    EXPECT_EQ (b.position().fingerprint, a.position().fingerprint) << "a run may resume with or without cached features";
+    EXPECT_EQ (b.position().fingerprint, a.position().fingerprint)
+        << "a run may resume with or without cached features";
     std::vector<float> motion (60 * 26, -1.0f);
     data->readWindow (3, 7, 60, nullptr, motion.data());
     EXPECT_EQ (motion[26 * 5 + 9 * 2], test::motionValue (3, 12, 9, 0));
@@ -115,7 +116,8 @@ TEST (BatchLoader, EpochsAdvanceAndReshuffle)
     }
     EXPECT_NE (first, second);
     auto key = [] (const WindowRef& w) { return std::make_pair (w.clip, w.start); };
-    auto sorted = [&] (std::vector<WindowRef> v) {
+    auto sorted = [&] (std::vector<WindowRef> v)
+    {
         std::sort (v.begin(), v.end(), [&] (auto a, auto b) { return key (a) < key (b); });
         return v;
     };
@@ -150,7 +152,8 @@ TEST (BatchLoader, PositionTextRoundTripsAndRejectsGarbage)
     const LoaderPosition p { 18446744073709551615ull, 12, 3, 987654321 };
     EXPECT_EQ (LoaderPosition::fromString (p.toString()), p);
     for (const std::string bad : { "", "ictus-loader-v1", "ictus-loader-v2 seed=1 epoch=2 batch=3 fingerprint=4",
-                                   "ictus-loader-v1 seed=1 epoch=x batch=3 fingerprint=4", "ictus-loader-v1 seed=1 epoch=2 batch=3 fingerprint=4 more" })
+                                   "ictus-loader-v1 seed=1 epoch=x batch=3 fingerprint=4",
+                                   "ictus-loader-v1 seed=1 epoch=2 batch=3 fingerprint=4 more" })
         EXPECT_THROW (LoaderPosition::fromString (bad), Error) << bad;
 }
 
@@ -246,7 +249,8 @@ TEST (BatchLoader, BatchesOutliveTheLoaderAndPooledBuffersAreReused)
         for (int n = 0; n < 20; ++n) // buffers of dropped batches come back for new ones
         {
             const auto b = loader.next();
-            ASSERT_EQ (b.motion[0][0][0][0].item<float>(), test::motionValue (b.windows[0].clip, b.windows[0].start, 0, 0));
+            ASSERT_EQ (b.motion[0][0][0][0].item<float>(),
+                       test::motionValue (b.windows[0].clip, b.windows[0].start, 0, 0));
         }
     }
     const auto& w = kept[2].windows[3];

@@ -34,7 +34,8 @@ TEST (BeatFile, TimesAloneGiveBeatsWithoutBars)
 TEST (BeatFile, PositionsGiveEachBeatsPlaceAndItsBarsLength)
 {
     // a pickup of two beats into 4/4, a bar of 3/4, then an unfinished last bar, separated by tabs and commas
-    const auto grid = parseBeatList ("0.1\t3\n0.6\t4\n1.1 1\n1.6 2\n2.1 3\n2.6 4\n3.1,1\n3.6,2\n4.1,3\n4.6 1\n5.1 2\n", "beats.txt");
+    const auto grid =
+        parseBeatList ("0.1\t3\n0.6\t4\n1.1 1\n1.6 2\n2.1 3\n2.6 4\n3.1,1\n3.6,2\n4.1,3\n4.6 1\n5.1 2\n", "beats.txt");
     ASSERT_TRUE (grid.hasBars());
     EXPECT_EQ (grid.indexInBar, (std::vector<int> { 2, 3, 0, 1, 2, 3, 0, 1, 2, 0, 1 }));
     EXPECT_EQ (grid.beatsPerBar, (std::vector<int> { 4, 4, 4, 4, 4, 4, 3, 3, 3, 3, 3 }));
@@ -42,7 +43,8 @@ TEST (BeatFile, PositionsGiveEachBeatsPlaceAndItsBarsLength)
 
 TEST (BeatFile, AudacityLabelsAreReadWithTheLabelAsThePosition)
 {
-    const auto labelled = parseBeatList ("1.000000\t1.000000\t1\n1.500000\t1.500000\t2\n2.000000\t2.000000\t1\n", "labels.txt");
+    const auto labelled =
+        parseBeatList ("1.000000\t1.000000\t1\n1.500000\t1.500000\t2\n2.000000\t2.000000\t1\n", "labels.txt");
     EXPECT_EQ (labelled.seconds, (std::vector<double> { 1.0, 1.5, 2.0 }));
     EXPECT_EQ (labelled.beatsPerBar, (std::vector<int> { 2, 2, 2 }));
     const auto plain = parseBeatList ("1.000000\t1.000000\n2.000000\t2.000000\n", "labels.txt");

@@ -12,7 +12,10 @@ namespace ictus::test
 {
 
 /** The mel value the fixtures store at (clip, mel frame, bin): exact in float32 for clips < 100 and 100 s. */
-inline float melValue (int clip, int frame, int bin) { return float (clip * 10000 + frame) + float (bin) / 128.0f; }
+inline float melValue (int clip, int frame, int bin)
+{
+    return float (clip * 10000 + frame) + float (bin) / 128.0f;
+}
 
 /** The motion value the fixtures store at (clip, motion frame, joint, axis). */
 inline float motionValue (int clip, int frame, int joint, int axis)
@@ -33,7 +36,8 @@ inline void writeClip (const std::string& folder, int clip, int seconds)
     for (int f = 0; f < motionFrames; ++f)
         for (int j = 0; j < layout::joints; ++j)
             for (int a = 0; a < 2; ++a)
-                motion[(std::size_t (f) * layout::joints + std::size_t (j)) * 2 + std::size_t (a)] = motionValue (clip, f, j, a);
+                motion[(std::size_t (f) * layout::joints + std::size_t (j)) * 2 + std::size_t (a)] =
+                    motionValue (clip, f, j, a);
     writeNpy (folder + "/mel.npy", mel.data(), { melFrames, layout::melBins });
     writeNpy (folder + "/motion.npy", motion.data(), { motionFrames, layout::joints, 2 });
 }

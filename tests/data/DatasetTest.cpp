@@ -18,11 +18,20 @@ struct BadCase
     void (*spoil) (const std::string& folder);
 };
 
-void writeText (const std::string& path, const std::string& text) { std::ofstream (path, std::ios::binary) << text; }
+void writeText (const std::string& path, const std::string& text)
+{
+    std::ofstream (path, std::ios::binary) << text;
+}
 
-void truncateFile (const std::string& path, std::uintmax_t keep) { fs::resize_file (path, keep); }
+void truncateFile (const std::string& path, std::uintmax_t keep)
+{
+    fs::resize_file (path, keep);
+}
 
-std::vector<float> zeros (std::size_t n) { return std::vector<float> (n, 0.0f); }
+std::vector<float> zeros (std::size_t n)
+{
+    return std::vector<float> (n, 0.0f);
+}
 
 const std::vector<BadCase>& badCases()
 {
@@ -30,19 +39,37 @@ const std::vector<BadCase>& badCases()
         { "missing mel", "mel.npy", [] (const std::string& f) { fs::remove (f + "/mel.npy"); } },
         { "missing motion", "motion.npy", [] (const std::string& f) { fs::remove (f + "/motion.npy"); } },
         { "truncated mel data", "mel.npy", [] (const std::string& f) { truncateFile (f + "/mel.npy", 5000); } },
-        { "truncated motion header", "motion.npy", [] (const std::string& f) { truncateFile (f + "/motion.npy", 20); } },
+        { "truncated motion header", "motion.npy",
+          [] (const std::string& f) { truncateFile (f + "/motion.npy", 20); } },
         { "empty motion", "motion.npy", [] (const std::string& f) { truncateFile (f + "/motion.npy", 0); } },
-        { "text instead of npy", "mel.npy", [] (const std::string& f) { writeText (f + "/mel.npy", "this is not an npy file\n"); } },
-        { "mel with 127 bins", "mel.npy", [] (const std::string& f) { writeNpy (f + "/mel.npy", zeros (180 * 127).data(), { 180, 127 }); } },
-        { "mel one-dimensional", "mel.npy", [] (const std::string& f) { writeNpy (f + "/mel.npy", zeros (180).data(), { 180 }); } },
-        { "motion with 17 joints", "motion.npy", [] (const std::string& f) { writeNpy (f + "/motion.npy", zeros (60 * 34).data(), { 60, 17, 2 }); } },
-        { "motion not whole seconds", "motion.npy", [] (const std::string& f) { writeNpy (f + "/motion.npy", zeros (45 * 26).data(), { 45, 13, 2 }); } },
-        { "mel and motion lengths disagree", "mel.npy", [] (const std::string& f) { writeNpy (f + "/mel.npy", zeros (90 * 128).data(), { 90, 128 }); } },
-        { "int64 motion", "motion.npy", [] (const std::string& f) {
-             std::vector<int64_t> v (60 * 26, 0);
-             writeNpy (f + "/motion.npy", v.data(), { 60, 13, 2 });
-         } },
-        { "mel is a folder", "mel.npy", [] (const std::string& f) { fs::remove (f + "/mel.npy"), fs::create_directory (f + "/mel.npy"); } },
+        { "text instead of npy", "mel.npy",
+          [] (const std::string& f) { writeText (f + "/mel.npy", "this is not an npy file\n"); } },
+        { "mel with 127 bins", "mel.npy",
+          [] (const std::string& f) {
+              writeNpy (f + "/mel.npy", zeros (180 * 127).data(), { 180, 127 });
+          } },
+        { "mel one-dimensional", "mel.npy",
+          [] (const std::string& f) { writeNpy (f + "/mel.npy", zeros (180).data(), { 180 }); } },
+        { "motion with 17 joints", "motion.npy",
+          [] (const std::string& f) {
+              writeNpy (f + "/motion.npy", zeros (60 * 34).data(), { 60, 17, 2 });
+          } },
+        { "motion not whole seconds", "motion.npy",
+          [] (const std::string& f) {
+              writeNpy (f + "/motion.npy", zeros (45 * 26).data(), { 45, 13, 2 });
+          } },
+        { "mel and motion lengths disagree", "mel.npy",
+          [] (const std::string& f) {
+              writeNpy (f + "/mel.npy", zeros (90 * 128).data(), { 90, 128 });
+          } },
+        { "int64 motion", "motion.npy",
+          [] (const std::string& f)
+          {
+              std::vector<int64_t> v (60 * 26, 0);
+              writeNpy (f + "/motion.npy", v.data(), { 60, 13, 2 });
+          } },
+        { "mel is a folder", "mel.npy",
+          [] (const std::string& f) { fs::remove (f + "/mel.npy"), fs::create_directory (f + "/mel.npy"); } },
     };
     return cases;
 }

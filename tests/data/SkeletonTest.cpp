@@ -15,8 +15,9 @@ namespace
 /** A standing conductor in pixels (1920 x 1080 frame), facing the camera, with a little motion per frame. */
 Motion pixelConductor (int frames)
 {
-    const float pose[13][2] = { { 960, 300 }, { 975, 285 }, { 945, 285 }, { 995, 295 }, { 925, 295 }, { 1060, 420 }, { 860, 420 },
-                                { 1100, 560 }, { 820, 560 }, { 1120, 680 }, { 800, 680 }, { 1010, 700 }, { 910, 700 } };
+    const float pose[13][2] = { { 960, 300 },  { 975, 285 },  { 945, 285 },  { 995, 295 }, { 925, 295 },
+                                { 1060, 420 }, { 860, 420 },  { 1100, 560 }, { 820, 560 }, { 1120, 680 },
+                                { 800, 680 },  { 1010, 700 }, { 910, 700 } };
     Motion m { frames, std::vector<float> (std::size_t (frames) * 26) };
     for (int f = 0; f < frames; ++f)
         for (int j = 0; j < 13; ++j)
@@ -69,10 +70,12 @@ TEST (Skeleton, GraphDegreesAndNormalizedAdjacencyMatchSpec)
 TEST (Skeleton, DrawnLimbsAreTheRendererPairsWithBothJointsPresent)
 {
     // VC/DC vis_img's 18 pairs (spec §8); joint 17 ("neck") and the legs 13-16 are absent from the data.
-    const std::vector<JointPair> all { { 0, 1 }, { 0, 2 }, { 1, 3 }, { 2, 4 }, { 5, 6 }, { 5, 7 }, { 7, 9 }, { 6, 8 }, { 8, 10 },
-                                       { 17, 11 }, { 17, 12 }, { 11, 13 }, { 12, 14 }, { 13, 15 }, { 14, 16 }, { 11, 12 }, { 5, 11 }, { 6, 12 } };
+    const std::vector<JointPair> all { { 0, 1 },   { 0, 2 },   { 1, 3 },   { 2, 4 },   { 5, 6 },   { 5, 7 },
+                                       { 7, 9 },   { 6, 8 },   { 8, 10 },  { 17, 11 }, { 17, 12 }, { 11, 13 },
+                                       { 12, 14 }, { 13, 15 }, { 14, 16 }, { 11, 12 }, { 5, 11 },  { 6, 12 } };
     std::vector<JointPair> drawn;
-    std::copy_if (all.begin(), all.end(), std::back_inserter (drawn), [] (auto p) { return p.first < 13 && p.second < 13; });
+    std::copy_if (all.begin(), all.end(), std::back_inserter (drawn),
+                  [] (auto p) { return p.first < 13 && p.second < 13; });
     EXPECT_EQ (drawn, std::vector<JointPair> (drawnLimbs.begin(), drawnLimbs.end()));
 }
 
@@ -196,7 +199,8 @@ TEST (Skeleton, KeepLimbLengthsGivesArmsAndFaceTheirMeanLengthAlongTheirOwnDirec
         {
             EXPECT_NEAR (after[std::size_t (f) * limbs.size() + b], mean, 1e-6) << "limb " << b << " frame " << f;
             const auto [p, c] = limbs[b];
-            const double cross = (m.x (f, c) - m.x (f, p)) * (held.y (f, c) - held.y (f, p)) - (m.y (f, c) - m.y (f, p)) * (held.x (f, c) - held.x (f, p));
+            const double cross = (m.x (f, c) - m.x (f, p)) * (held.y (f, c) - held.y (f, p))
+                                 - (m.y (f, c) - m.y (f, p)) * (held.x (f, c) - held.x (f, p));
             EXPECT_NEAR (cross, 0.0, 1e-6) << "the limb keeps its direction";
         }
     }

@@ -39,8 +39,10 @@ TEST (Smoothing, CoefficientsMatchNumpyFixture)
 
 TEST (Smoothing, CoefficientsMatchTheClassicalTable)
 {
-    // Savitzky & Golay (1964) tables: window 5 order 2 = [-3 12 17 12 -3] / 35; window 11 order 3 = [-36 .. 89 ..] / 429.
-    EXPECT_LT (maxAbsDiff (savgolCoefficients (5, 2), { -3 / 35.0, 12 / 35.0, 17 / 35.0, 12 / 35.0, -3 / 35.0 }), 1e-14);
+    // Savitzky & Golay (1964) tables: window 5 order 2 = [-3 12 17 12 -3] / 35; window 11 order 3 = [-36 .. 89 ..] /
+    // 429.
+    EXPECT_LT (maxAbsDiff (savgolCoefficients (5, 2), { -3 / 35.0, 12 / 35.0, 17 / 35.0, 12 / 35.0, -3 / 35.0 }),
+               1e-14);
     const std::vector<double> t11 { -36, 9, 44, 69, 84, 89, 84, 69, 44, 9, -36 };
     std::vector<double> c11;
     for (double v : t11)
@@ -53,13 +55,16 @@ TEST (Smoothing, FilterWithInterpEdgesMatchesNumpyFixture)
     for (int n : { 19, 40, 200 })
     {
         const auto in = fixture ("savgol_input_" + std::to_string (n) + ".npy");
-        const auto diff = maxAbsDiff (savgolFilter (in, 19, 5), fixture ("savgol_output_" + std::to_string (n) + "_19_5.npy"));
+        const auto diff =
+            maxAbsDiff (savgolFilter (in, 19, 5), fixture ("savgol_output_" + std::to_string (n) + "_19_5.npy"));
         EXPECT_LT (diff, 1e-10) << "length " << n;
         std::ostringstream text;
         text << std::scientific << diff;
         RecordProperty ("max_diff_" + std::to_string (n), text.str());
     }
-    EXPECT_LT (maxAbsDiff (savgolFilter (fixture ("savgol_input_40.npy"), 11, 3), fixture ("savgol_output_40_11_3.npy")), 1e-10);
+    EXPECT_LT (
+        maxAbsDiff (savgolFilter (fixture ("savgol_input_40.npy"), 11, 3), fixture ("savgol_output_40_11_3.npy")),
+        1e-10);
 }
 
 TEST (Smoothing, KeepsPolynomialsUpToItsOrderEverywhere)
@@ -108,7 +113,8 @@ TEST (Smoothing, PresentationSmoothsThenHoldsLimbsEachWhenAsked)
     EXPECT_EQ (presentMotion (m, { false, false }).xy, m.xy);
     EXPECT_EQ (presentMotion (m, { true, false }).xy, smoothMotion (m).xy);
     EXPECT_EQ (presentMotion (m, { false, true }).xy, skeleton::keepLimbLengths (m).xy);
-    EXPECT_EQ (presentMotion (m, Presentation {}).xy, skeleton::keepLimbLengths (smoothMotion (m)).xy) << "both by default";
+    EXPECT_EQ (presentMotion (m, Presentation {}).xy, skeleton::keepLimbLengths (smoothMotion (m)).xy)
+        << "both by default";
 }
 
 TEST (Smoothing, RejectsBadWindowAndOrder)

@@ -18,7 +18,10 @@ ConductorDataset makeDataset (const std::string& name)
     return ConductorDataset (root, "train", BadFolderPolicy::fail);
 }
 
-std::vector<WindowRef> epoch (const WindowSampler& s, int64_t e) { return s.items (e, 0, s.itemsPerEpoch()); }
+std::vector<WindowRef> epoch (const WindowSampler& s, int64_t e)
+{
+    return s.items (e, 0, s.itemsPerEpoch());
+}
 } // namespace
 
 TEST (WindowSampler, AllChunksListsEveryWholeChunkInFolderOrder)
@@ -81,8 +84,10 @@ TEST (WindowSampler, ShuffleIsAPermutationFixedBySeedAndEpoch)
     WindowSampler a (d, { 5.0, SamplingScheme::allChunks, true, 7 });
     WindowSampler b (d, { 5.0, SamplingScheme::allChunks, true, 7 });
     WindowSampler c (d, { 5.0, SamplingScheme::allChunks, true, 8 });
-    auto sorted = [] (std::vector<WindowRef> v) {
-        std::sort (v.begin(), v.end(), [] (auto x, auto y) { return std::make_pair (x.clip, x.start) < std::make_pair (y.clip, y.start); });
+    auto sorted = [] (std::vector<WindowRef> v)
+    {
+        std::sort (v.begin(), v.end(),
+                   [] (auto x, auto y) { return std::make_pair (x.clip, x.start) < std::make_pair (y.clip, y.start); });
         return v;
     };
     EXPECT_EQ (sorted (epoch (a, 0)), epoch (plain, 0));

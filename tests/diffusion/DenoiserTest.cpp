@@ -41,12 +41,12 @@ TEST (Denoiser, ParameterNamesAreTheReferenceKeys)
 {
     Denoiser d (smallConfig());
     auto params = d->named_parameters();
-    for (const auto* key : { "sequence_embedding", "joint_embed.weight", "time_embed.0.weight", "time_embed.2.bias",
-                             "proj.weight", "linear.bias", "out.weight",
-                             "temporal_decoder_blocks.0.sa_block.proj_out.emb_layers.1.weight",
-                             "temporal_decoder_blocks.1.ca_block.text_norm.weight",
-                             "temporal_decoder_blocks.1.ca_block.proj_out.out_layers.2.bias",
-                             "temporal_decoder_blocks.0.ffn.linear2.weight" })
+    for (const auto* key :
+         { "sequence_embedding", "joint_embed.weight", "time_embed.0.weight", "time_embed.2.bias", "proj.weight",
+           "linear.bias", "out.weight", "temporal_decoder_blocks.0.sa_block.proj_out.emb_layers.1.weight",
+           "temporal_decoder_blocks.1.ca_block.text_norm.weight",
+           "temporal_decoder_blocks.1.ca_block.proj_out.out_layers.2.bias",
+           "temporal_decoder_blocks.0.ffn.linear2.weight" })
         EXPECT_TRUE (params.contains (key)) << key;
     EXPECT_EQ (params.size(), size_t (13 + 2 * (14 + 16 + 10))); // top level 13; per layer sa 14, ca 16, ffn 10
 }
@@ -94,7 +94,9 @@ TEST (Denoiser, Bfloat16StylizationIsGrantedOnlyWhereNativeAndStaysCloseToFloat3
     if (nativeBfloat16())
     {
         EXPECT_GT (diff, 0.0f) << "the bfloat16 products were not used";
-        EXPECT_LT (diff, 1e-2f * scale); // bfloat16 keeps 8 bits of mantissa in (scale, shift); the paper preset measured 1.4e-3
+        EXPECT_LT (
+            diff,
+            1e-2f * scale); // bfloat16 keeps 8 bits of mantissa in (scale, shift); the paper preset measured 1.4e-3
     }
     else
         EXPECT_EQ (diff, 0.0f) << "no native bfloat16 here: float32 throughout";
@@ -235,7 +237,8 @@ TEST (Denoiser, AContextModelStartsAsTheModelWithoutContextAndThenReadsTheGivenF
     EXPECT_TRUE (torch::allclose (context->forward (x, t, cond), context->forward (x, t, cond, {}, givenPrefix ({}, x)),
                                   1e-5, 1e-6))
         << "nothing given reads as an all-zero given input";
-    EXPECT_THROW (context->forward (x, t, cond, {}, torch::zeros ({ 2, 20, 26 })), Error) << "the flag column is missing";
+    EXPECT_THROW (context->forward (x, t, cond, {}, torch::zeros ({ 2, 20, 26 })), Error)
+        << "the flag column is missing";
 }
 
 TEST (Denoiser, GivenPrefixHoldsTheKnownFramesAndAFlagAndRefusesAMisfit)

@@ -57,7 +57,9 @@ TEST (MusicFeatureCache, WindowsAreTheWholeClipFeaturesAtTheirFrames)
 TEST (MotionStatistics, AreTheMeanPoseAndTheRmsDeviationOverEveryFrame)
 {
     const ConductorDataset data (writeSplit(), "train");
-    const auto all = torch::cat ({ readNpyTensor (data.clip (0).motionPath), readNpyTensor (data.clip (1).motionPath) }).reshape ({ -1, 26 }).to (torch::kFloat64);
+    const auto all = torch::cat ({ readNpyTensor (data.clip (0).motionPath), readNpyTensor (data.clip (1).motionPath) })
+                         .reshape ({ -1, 26 })
+                         .to (torch::kFloat64);
     const auto [mean, scale] = motionStatistics (data);
     ASSERT_EQ (mean.size(), 26u);
     const auto expectedMean = all.mean (0);
@@ -82,7 +84,8 @@ TEST (MotionStatistics, NormalizationRoundTripsAndIsStoredInTheConfig)
     auto bad = config.toJson();
     bad["motion_mean"] = std::vector<float> (3, 0.0f);
     EXPECT_THROW (DiffusionModelConfig::fromJson (bad), Error);
-    EXPECT_TRUE (torch::equal (DiffusionModel (DiffusionModelConfig())->normalizeMotion (x), x)) << "no statistics: raw";
+    EXPECT_TRUE (torch::equal (DiffusionModel (DiffusionModelConfig())->normalizeMotion (x), x))
+        << "no statistics: raw";
 }
 
 TEST (MusicFeatureCache, RefusesAWindowThatLeavesItsClip)
@@ -117,13 +120,17 @@ TEST (MusicFeatureCache, ABeatPhaseModelTakesThePhaseOfTheTrueBeatsWhereAClipHas
     DiffusionModel model (c);
     model->eval();
     MusicFeatureCache tracked (model, data), truth (model, data, BeatSource::truthWhereKnown);
-    const auto phaseOf = [] (const MusicFeatureCache& cache, int clip, int frames)
-    { return cache.batch ({ { clip, 0 } }, frames)[0].narrow (1, musicFeatureWidth, beatPhaseWidth); };
+    const auto phaseOf = [] (const MusicFeatureCache& cache, int clip, int frames) {
+        return cache.batch ({ { clip, 0 } }, frames)[0].narrow (1, musicFeatureWidth, beatPhaseWidth);
+    };
     const auto expected = beatPhaseFeatures ({ 0.5, 1.0, 1.5, 2.0, 2.5 }, 120, layout::motionFps);
-    EXPECT_TRUE (torch::equal (phaseOf (truth, 0, 120), torch::from_blob (const_cast<float*> (expected.data()), { 120, 3 })));
+    EXPECT_TRUE (
+        torch::equal (phaseOf (truth, 0, 120), torch::from_blob (const_cast<float*> (expected.data()), { 120, 3 })));
     EXPECT_FALSE (torch::equal (phaseOf (truth, 0, 120), phaseOf (tracked, 0, 120)));
-    EXPECT_TRUE (torch::equal (phaseOf (truth, 1, 180), phaseOf (tracked, 1, 180))) << "no truth.json: the tracked beats";
-    EXPECT_TRUE (torch::equal (truth.batch ({ { 0, 0 } }, 120).narrow (2, 0, 64), tracked.batch ({ { 0, 0 } }, 120).narrow (2, 0, 64)));
+    EXPECT_TRUE (torch::equal (phaseOf (truth, 1, 180), phaseOf (tracked, 1, 180)))
+        << "no truth.json: the tracked beats";
+    EXPECT_TRUE (torch::equal (truth.batch ({ { 0, 0 } }, 120).narrow (2, 0, 64),
+                               tracked.batch ({ { 0, 0 } }, 120).narrow (2, 0, 64)));
 }
 
 TEST (TruthBeats, AreReadFromASyntheticClipsTruthJsonAndEmptyWithoutOne)
@@ -141,7 +148,8 @@ TEST (DiffusionConfig, AWrongTypeAFractionOrANumberTooLargeIsAClearError)
     // Found by tests/fuzz (ModelConfigFuzzer): a float too large for an int was undefined behaviour in the JSON
     // library's conversion, and a string where a number belongs escaped as the library's own exception.
     auto json = DiffusionModelConfig().toJson();
-    for (const nlohmann::json& bad : { nlohmann::json (1.8e25), nlohmann::json ("eight"), nlohmann::json (2.5), nlohmann::json::array() })
+    for (const nlohmann::json& bad :
+         { nlohmann::json (1.8e25), nlohmann::json ("eight"), nlohmann::json (2.5), nlohmann::json::array() })
     {
         json["denoiser"]["num_layers"] = bad;
         EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error) << bad.dump();

@@ -21,7 +21,8 @@ torch::Tensor torsoCentre (const torch::Tensor& m)
 {
     using namespace skeleton;
     auto j = m.view ({ m.size (0), m.size (1), numJoints, 2 });
-    return j.index_select (2, torch::tensor ({ leftShoulder, rightShoulder, leftHip, rightHip }, torch::kInt64)).mean ({ 1, 2 });
+    return j.index_select (2, torch::tensor ({ leftShoulder, rightShoulder, leftHip, rightHip }, torch::kInt64))
+        .mean ({ 1, 2 });
 }
 } // namespace
 
@@ -31,13 +32,16 @@ TEST (Framing, TorsoSizeIsTheRootMeanSquareWidthAndHeightOfShouldersAndHipsAbout
     // distances from (0, -0.13)
     auto m = torch::zeros ({ 1, 3, 26 });
     const std::vector<std::pair<int, std::pair<float, float>>> at { { skeleton::leftShoulder, { 0.6f, 0.49f } },
-        { skeleton::rightShoulder, { 0.4f, 0.49f } }, { skeleton::leftHip, { 0.56f, 0.75f } }, { skeleton::rightHip, { 0.44f, 0.75f } } };
+                                                                    { skeleton::rightShoulder, { 0.4f, 0.49f } },
+                                                                    { skeleton::leftHip, { 0.56f, 0.75f } },
+                                                                    { skeleton::rightHip, { 0.44f, 0.75f } } };
     for (const auto& [joint, xy] : at)
     {
         m.select (2, joint * 2).fill_ (xy.first);
         m.select (2, joint * 2 + 1).fill_ (xy.second);
     }
-    const auto expected = torch::tensor ({ { std::sqrt ((2 * 0.1 * 0.1 + 2 * 0.06 * 0.06) / 4), 0.13 } }, torch::kFloat32);
+    const auto expected =
+        torch::tensor ({ { std::sqrt ((2 * 0.1 * 0.1 + 2 * 0.06 * 0.06) / 4), 0.13 } }, torch::kFloat32);
     EXPECT_TRUE (torch::allclose (torsoSize (m, {}), expected, 0.0, 1e-6)) << torsoSize (m, {});
     // in model space (the picture less an offset) the same body has the same size
     std::vector<float> offset (26);
@@ -59,7 +63,8 @@ TEST (Framing, HoldScalesTheWholeBodyAboutItsTorsoCentreToTheGivenWidthAndHeight
     EXPECT_TRUE (torch::allclose (before, after, 1e-5, 1e-6));
     for (int b = 0; b < 2; ++b)
     {
-        const auto rel0 = (picture[b].view ({ 40, 13, 2 }) - before[b]), rel1 = ((held[b] + 0.45).view ({ 40, 13, 2 }) - before[b]);
+        const auto rel0 = (picture[b].view ({ 40, 13, 2 }) - before[b]),
+                   rel1 = ((held[b] + 0.45).view ({ 40, 13, 2 }) - before[b]);
         const auto factor = size[b] / torsoSize (x0.narrow (0, b, 1), offset)[0];
         EXPECT_TRUE (torch::allclose (rel1, rel0 * factor, 1e-4, 1e-5)) << "sample " << b;
     }

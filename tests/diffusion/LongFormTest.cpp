@@ -38,7 +38,8 @@ Trained& trained()
         auto* r = new Trained();
         auto gen = seededGenerator (21);
         torch::optim::Adam adam (r->den->parameters(), torch::optim::AdamOptions (2e-3));
-        auto features = test::cheapFeaturizer() (test::syntheticMel (3 * window).unsqueeze (0)).expand ({ 16, window, 64 });
+        auto features =
+            test::cheapFeaturizer() (test::syntheticMel (3 * window).unsqueeze (0)).expand ({ 16, window, 64 });
         TrainingStepOptions o;
         float last = 0;
         for (int step = 0; step < 300; ++step)
@@ -75,7 +76,8 @@ std::pair<float, float> boundaryAndInnerSteps (const torch::Tensor& x, const std
     for (const auto& w : plan)
         if (w.known > 0)
             isBoundary[w.start + w.known - 1] = true;
-    return { steps.masked_select (isBoundary).max().item<float>(), steps.masked_select (~isBoundary).max().item<float>() };
+    return { steps.masked_select (isBoundary).max().item<float>(),
+             steps.masked_select (~isBoundary).max().item<float>() };
 }
 
 /** Bytes of heap in use now (small blocks and mmapped ones: libtorch's CPU tensors are malloc'd). */
@@ -85,7 +87,8 @@ double heapInUse()
     return double (m.uordblks + m.hblkhd);
 }
 
-/** The most heap in use during a generation (sampled at every denoising step) beyond what was in use before it, less its output. */
+/** The most heap in use during a generation (sampled at every denoising step) beyond what was in use before it, less
+ * its output. */
 double generationPeakBytes (int seconds)
 {
     auto& t = trained();
@@ -101,7 +104,8 @@ double generationPeakBytes (int seconds)
 TEST (LongForm, MemoryDoesNotGrowWithTheLengthOfThePiece)
 {
     const double twoMinutes = generationPeakBytes (120), tenMinutes = generationPeakBytes (600);
-    std::printf ("[long-form] peak heap beyond the output: 2 min %.2f MB, 10 min %.2f MB\n", twoMinutes / 1e6, tenMinutes / 1e6);
+    std::printf ("[long-form] peak heap beyond the output: 2 min %.2f MB, 10 min %.2f MB\n", twoMinutes / 1e6,
+                 tenMinutes / 1e6);
     EXPECT_LT (tenMinutes, twoMinutes + 1.0e6) << "more than 1 MB more for 5 times the length";
 }
 
@@ -112,7 +116,11 @@ TEST (LongForm, TenMinutesGive18000FramesWithoutSeams)
     auto o = options();
     double lastProgress = -1;
     bool monotonic = true;
-    LongFormControl control { [&] (double p) { monotonic = monotonic && p >= lastProgress; lastProgress = p; } };
+    LongFormControl control { [&] (double p)
+                              {
+                                  monotonic = monotonic && p >= lastProgress;
+                                  lastProgress = p;
+                              } };
     auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, {}, o, control);
     ASSERT_EQ (x.sizes(), (std::vector<int64_t> { 18000, 26 }));
     EXPECT_TRUE (torch::isfinite (x).all().item<bool>());
@@ -128,13 +136,14 @@ TEST (LongForm, TenMinutesGive18000FramesWithoutSeams)
 TEST (LongForm, APieceInEqualShorterWindowsJoinsWithoutSeams)
 {
     auto& t = trained();
-    auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (30 * 90), {}, options());
+    auto x =
+        generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (30 * 90), {}, options());
     auto plan = planWindows (0, 900, window, overlap);
     ASSERT_EQ (plan.size(), 10u);
     ASSERT_LT (plan[0].end - plan[0].start, window) << "30 s would need 10 windows of 117 frames, not whole ones";
     auto [boundary, inner] = boundaryAndInnerSteps (x, plan);
-    std::printf ("[long-form] 30 s in %zu windows of %d: largest step at joins %.4g, inside windows %.4g\n", plan.size(),
-                 plan[0].end - plan[0].start, boundary, inner);
+    std::printf ("[long-form] 30 s in %zu windows of %d: largest step at joins %.4g, inside windows %.4g\n",
+                 plan.size(), plan[0].end - plan[0].start, boundary, inner);
     EXPECT_LE (boundary, joinTolerance * inner);
 }
 
@@ -149,17 +158,20 @@ TEST (LongForm, HeldFramingContinuesAPastAtItsOwnWidthAndHeightWhereFreeFramingR
     auto past = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 4 * 90), {}, o);
     const auto modelSize = torsoSize (past.unsqueeze (0), {});
     past = holdFraming (past.unsqueeze (0), modelSize * torch::tensor ({ { 1.3f, 1.15f } }), {})[0];
-    auto sizeAfterPast = [&] (bool hold) {
+    auto sizeAfterPast = [&] (bool hold)
+    {
         o.holdFraming = hold;
         const auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, past, o);
         return torsoSize (x.narrow (0, past.size (0), x.size (0) - past.size (0)).unsqueeze (0), {})[0] / modelSize[0];
     };
     const auto held = sizeAfterPast (true), free = sizeAfterPast (false);
-    std::printf ("[long-form] torso width, height after a past zoomed to 1.3, 1.15: held %.3f, %.3f, free %.3f, %.3f (of the model's)\n",
+    std::printf ("[long-form] torso width, height after a past zoomed to 1.3, 1.15: held %.3f, %.3f, free %.3f, %.3f "
+                 "(of the model's)\n",
                  held[0].item<double>(), held[1].item<double>(), free[0].item<double>(), free[1].item<double>());
     EXPECT_NEAR (held[0].item<double>(), 1.3, 0.01);
     EXPECT_NEAR (held[1].item<double>(), 1.15, 0.01);
-    EXPECT_LT (free[0].item<double>(), 1.2) << "the tiny model kept the past's size by itself: the test cannot tell held from free";
+    EXPECT_LT (free[0].item<double>(), 1.2)
+        << "the tiny model kept the past's size by itself: the test cannot tell held from free";
 }
 
 TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
@@ -195,9 +207,11 @@ TEST (LongForm, AFrameLimitLeavesTheMelBeyondItAsLookAheadAndExtendsLater)
     o.frames = 300; // 10 s of the 12 the mel covers
     const auto ahead = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, {}, o);
     ASSERT_EQ (ahead.size (0), 300);
-    const auto cut = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 900), {}, options());
+    const auto cut =
+        generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 900), {}, options());
     ASSERT_EQ (cut.size (0), 300);
-    EXPECT_TRUE (torch::equal (ahead, cut)) << "with a featurizer of no context, the limit is the same as cutting the mel";
+    EXPECT_TRUE (torch::equal (ahead, cut))
+        << "with a featurizer of no context, the limit is the same as cutting the mel";
     o.frames = 100; // fewer than exist: nothing is taken back
     EXPECT_TRUE (torch::equal (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, ahead, o), ahead));
     o.frames = 0;
@@ -213,9 +227,16 @@ TEST (LongForm, CancelReturnsOnlyFinishedWindows)
     auto& t = trained();
     std::atomic<bool> cancel { false };
     int windowsSeen = 0;
-    LongFormControl control { [&] (double p) { if (p >= 2.0 / 10.0) cancel = true; ++windowsSeen; }, &cancel };
+    LongFormControl control { [&] (double p)
+                              {
+                                  if (p >= 2.0 / 10.0)
+                                      cancel = true;
+                                  ++windowsSeen;
+                              },
+                              &cancel };
     auto o = options();
-    auto x = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (90 * 30), {}, o, control);
+    auto x =
+        generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (90 * 30), {}, o, control);
     EXPECT_LT (x.size (0), 900);
     EXPECT_GE (x.size (0), window);
     const auto plan = planWindows (0, 900, window, overlap);
@@ -228,10 +249,12 @@ TEST (LongForm, RefusesWindowsLongerThanThePositionTable)
     auto& t = trained();
     auto o = options();
     o.window = window + 1;
-    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (900), {}, o), Error);
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (900), {}, o),
+                  Error);
     o.window = window;
     o.overlap = window;
-    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (900), {}, o), Error);
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (900), {}, o),
+                  Error);
     o.overlap = overlap;
     EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), test::syntheticMel (90),
                                     torch::zeros ({ 31, 26 }), o),

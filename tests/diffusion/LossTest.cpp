@@ -111,7 +111,8 @@ TEST (Losses, GivenFramesAreLeadingRunsDrawnAtTheDropoutRate)
     const int batch = 4000;
     auto given = drawGivenFrames (batch, 10, 4, 0.25, gen);
     ASSERT_EQ (given.sizes(), at::IntArrayRef ({ batch, 10 }));
-    EXPECT_TRUE (torch::equal (given.narrow (1, 1, 9) - given.narrow (1, 0, 9) <= 0, torch::ones ({ batch, 9 }, torch::kBool)))
+    EXPECT_TRUE (
+        torch::equal (given.narrow (1, 1, 9) - given.narrow (1, 0, 9) <= 0, torch::ones ({ batch, 9 }, torch::kBool)))
         << "each sample is given a leading run of frames, nothing after a gap";
     auto counts = given.sum (1);
     for (int k = 0; k <= 4; ++k)
@@ -120,7 +121,8 @@ TEST (Losses, GivenFramesAreLeadingRunsDrawnAtTheDropoutRate)
         EXPECT_NEAR (share, k == 0 ? 0.25 : 0.75 / 4, 0.03) << k << " frames given";
     }
     EXPECT_EQ (counts.max().item<float>(), 4.0f);
-    EXPECT_EQ (drawGivenFrames (100, 5, 90, 0.0, gen).sum (1).max().item<float>(), 4.0f) << "at least one frame is left to learn";
+    EXPECT_EQ (drawGivenFrames (100, 5, 90, 0.0, gen).sum (1).max().item<float>(), 4.0f)
+        << "at least one frame is left to learn";
 }
 
 TEST (Losses, AContextModelIsNotScoredOnTheFramesItIsGiven)
@@ -142,7 +144,8 @@ TEST (Losses, AContextModelIsNotScoredOnTheFramesItIsGiven)
     auto gen = seededGenerator (1);
     EXPECT_FLOAT_EQ (value (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen).reconstruction), 1.0f);
     o.contextDropout = 1.0; // never given: both frames are scored
-    EXPECT_FLOAT_EQ (value (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen).reconstruction), (10000.0f + 1.0f) / 2.0f);
+    EXPECT_FLOAT_EQ (value (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen).reconstruction),
+                     (10000.0f + 1.0f) / 2.0f);
     o.switches.faithfulMask60 = true;
     EXPECT_THROW (trainingStep (den, d, x0, torch::zeros ({ 1, 2, 64 }), o, gen), Error);
 }
@@ -154,7 +157,8 @@ TEST (SampleDraws, ASamplesDrawsDependOnItsKeyNotOnTheBatchItIsIn)
     {
         const auto whole = four.randn ({ 5, 2 });
         EXPECT_EQ (whole.sizes(), (std::vector<int64_t> { 4, 5, 2 }));
-        EXPECT_TRUE (torch::equal (whole, torch::cat ({ front.randn ({ 5, 2 }), back.randn ({ 5, 2 }) }))) << "call " << call;
+        EXPECT_TRUE (torch::equal (whole, torch::cat ({ front.randn ({ 5, 2 }), back.randn ({ 5, 2 }) })))
+            << "call " << call;
     }
     const auto t = four.randint (0, 1000);
     EXPECT_EQ (t.sizes(), (std::vector<int64_t> { 4 }));
@@ -175,7 +179,8 @@ TEST (SampleDraws, ATrainingStepWithKeysGivesEachSampleTheSameLossInAnyBatch)
     GaussianDiffusion d (100, Prediction::epsilon); // the zero-initialised output scores each sample's own noise
     const auto x0 = torch::randn ({ 4, 8, 26 }), music = torch::randn ({ 4, 8, 64 });
     TrainingStepOptions o;
-    o.weights.velocity = o.weights.elbow = o.weights.head = 0.0; // per-sample means: the batch's is the mean of its halves'
+    o.weights.velocity = o.weights.elbow = o.weights.head =
+        0.0; // per-sample means: the batch's is the mean of its halves'
     auto gen = seededGenerator (1);
     o.sampleKeys = { 7, 8, 9, 10 };
     const auto whole = value (trainingStep (den, d, x0, music, o, gen).reconstruction);

@@ -77,12 +77,14 @@ TEST (Overfit, AContextModelLearnsToContinueTheFramesItIsGiven)
     auto x0 = torch::randn ({ 16, 1, 26 }, gen).expand ({ 16, 24, 26 });
     auto t = torch::full ({ 16 }, 999, torch::kInt64);
     auto xt = d.qSample (x0, t, torch::randn (x0.sizes(), gen));
-    const auto error = [&] (const torch::Tensor& given) {
+    const auto error = [&] (const torch::Tensor& given)
+    {
         auto pred = den->forward (xt, t, den->encode (music), {}, givenPrefix (given, xt));
         return (pred - x0).narrow (1, 6, 18).pow (2).mean().item<float>();
     };
     const float blind = error ({}), told = error (x0.narrow (1, 0, 6));
-    std::printf ("[context] x0 error of the frames after the 6 given: %.3g given, %.3g not (pose variance 1)\n", told, blind);
+    std::printf ("[context] x0 error of the frames after the 6 given: %.3g given, %.3g not (pose variance 1)\n", told,
+                 blind);
     EXPECT_LT (told, 0.5f * blind) << "300 steps of a one-layer model: about a third of the blind error";
     EXPECT_GT (blind, 0.5f) << "without the given frames the pose cannot be known";
 }

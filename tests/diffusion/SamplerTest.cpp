@@ -25,7 +25,8 @@ struct Fixture
         xT = torch::randn ({ 1, 40, 26 });
     }
 
-    torch::Tensor sample (double guidance, int steps = 10, uint64_t seed = 1, double eta = 0.0, double low = 0.0, double high = 1.0)
+    torch::Tensor sample (double guidance, int steps = 10, uint64_t seed = 1, double eta = 0.0, double low = 0.0,
+                          double high = 1.0)
     {
         SampleOptions o;
         o.steps = steps;
@@ -72,7 +73,8 @@ TEST (Sampler, GuidanceIntervalGuidesOnlyTheStepsInsideIt)
 {
     Fixture f;
     const auto guided = f.sample (2.0), plain = f.sample (1.0);
-    EXPECT_TRUE (torch::equal (f.sample (2.0, 10, 1, 0.0, 0.05, 0.06), plain)) << "an interval holding no step's t (0, 111, 222, ...) is plain sampling";
+    EXPECT_TRUE (torch::equal (f.sample (2.0, 10, 1, 0.0, 0.05, 0.06), plain))
+        << "an interval holding no step's t (0, 111, 222, ...) is plain sampling";
     EXPECT_TRUE (torch::equal (f.sample (2.0, 10, 1, 0.0, 0.0, 1.0), guided)) << "the whole range is ordinary guidance";
     const auto early = f.sample (2.0, 10, 1, 0.0, 0.5, 1.0), late = f.sample (2.0, 10, 1, 0.0, 0.0, 0.5);
     for (const auto& partial : { early, late })
@@ -131,7 +133,8 @@ TEST (Sampler, AContextModelIsGivenTheKnownFramesClean)
     SampleOptions o;
     o.steps = 5;
     o.guidance = 2.0;
-    const auto sample = [&] (Denoiser& den) {
+    const auto sample = [&] (Denoiser& den)
+    {
         auto gen = seededGenerator (0);
         return ddimSample (den, f.diffusion, f.cond, &f.uncond, f.xT, o, gen, known);
     };
@@ -140,7 +143,8 @@ TEST (Sampler, AContextModelIsGivenTheKnownFramesClean)
     context->context_embed->weight.normal_ (0.0, 0.2);
     const auto read = sample (context);
     EXPECT_TRUE (torch::equal (read.narrow (1, 0, 12), known));
-    EXPECT_GT ((read - plain).narrow (1, 12, 28).abs().max().item<float>(), 1e-3f) << "the known frames reach the network";
+    EXPECT_GT ((read - plain).narrow (1, 12, 28).abs().max().item<float>(), 1e-3f)
+        << "the known frames reach the network";
     // a model trained with 8 context frames is given only the first 8 of the 12 known ones (the rest is inpainted)
     context->config.contextFrames = 8;
     const auto eight = sample (context);
@@ -154,7 +158,12 @@ TEST (Sampler, CallbackCancelsBeforeAStep)
     SampleOptions o;
     int calls = 0;
     auto gen = seededGenerator (0);
-    auto x = ddimSample (f.den, f.diffusion, f.cond, nullptr, f.xT, o, gen, {}, [&] (int i, int) { ++calls; return i < 3; });
+    auto x = ddimSample (f.den, f.diffusion, f.cond, nullptr, f.xT, o, gen, {},
+                         [&] (int i, int)
+                         {
+                             ++calls;
+                             return i < 3;
+                         });
     EXPECT_FALSE (x.defined());
     EXPECT_EQ (calls, 4);
 }
@@ -195,7 +204,8 @@ TEST (Sampler, WindowPlanCoversThePieceWithTheFewestEqualOverlappingWindows)
     for (const auto& w : planWindows (0, 18000, 120, 30))
     {
         EXPECT_LE (w.end - w.start, 120);
-        EXPECT_EQ (w.start + w.known, covered) << "each window starts where the motion so far ends, less its known frames";
+        EXPECT_EQ (w.start + w.known, covered)
+            << "each window starts where the motion so far ends, less its known frames";
         covered = w.end;
     }
     EXPECT_EQ (covered, 18000);

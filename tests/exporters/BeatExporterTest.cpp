@@ -20,8 +20,8 @@ namespace
 struct TempoMap
 {
     int division = 0, format = -1, tracks = 0;
-    std::map<uint32_t, uint32_t> tempo;     ///< tick -> microseconds per quarter
-    std::map<uint32_t, int> timeSignature;  ///< tick -> numerator (quarters: denominator 2^2)
+    std::map<uint32_t, uint32_t> tempo;    ///< tick -> microseconds per quarter
+    std::map<uint32_t, int> timeSignature; ///< tick -> numerator (quarters: denominator 2^2)
     uint32_t end = 0;
 
     /** The time in seconds of a tick, by the tempo events before it. */
@@ -42,7 +42,13 @@ struct TempoMap
 
 TempoMap readMidi (const std::vector<uint8_t>& b)
 {
-    auto u = [&] (std::size_t at, int n) { uint32_t v = 0; for (int i = 0; i < n; ++i) v = (v << 8) | b.at (at + std::size_t (i)); return v; };
+    auto u = [&] (std::size_t at, int n)
+    {
+        uint32_t v = 0;
+        for (int i = 0; i < n; ++i)
+            v = (v << 8) | b.at (at + std::size_t (i));
+        return v;
+    };
     TempoMap m;
     EXPECT_EQ (std::string (b.begin(), b.begin() + 4), "MThd");
     EXPECT_EQ (u (4, 4), 6u);
@@ -52,7 +58,17 @@ TempoMap readMidi (const std::vector<uint8_t>& b)
     EXPECT_EQ (endAt, b.size()) << "the track's length is the rest of the file";
     std::size_t at = 22;
     uint32_t tick = 0;
-    auto vlq = [&] { uint32_t v = 0; uint8_t c; do { c = b.at (at++); v = (v << 7) | (c & 0x7F); } while (c & 0x80); return v; };
+    auto vlq = [&]
+    {
+        uint32_t v = 0;
+        uint8_t c;
+        do
+        {
+            c = b.at (at++);
+            v = (v << 7) | (c & 0x7F);
+        } while (c & 0x80);
+        return v;
+    };
     while (at < endAt)
     {
         tick += vlq();
@@ -78,7 +94,14 @@ BeatGrid pieceWithPickupAndMeterChange()
 {
     BeatGrid g;
     double t = 0.73, period = 0.5;
-    auto add = [&] (int index, int perBar) { g.seconds.push_back (t); g.indexInBar.push_back (index); g.beatsPerBar.push_back (perBar); t += period; period *= 1.02; };
+    auto add = [&] (int index, int perBar)
+    {
+        g.seconds.push_back (t);
+        g.indexInBar.push_back (index);
+        g.beatsPerBar.push_back (perBar);
+        t += period;
+        period *= 1.02;
+    };
     add (2, 3);
     for (int bar = 0; bar < 2; ++bar)
         for (int i = 0; i < 3; ++i)

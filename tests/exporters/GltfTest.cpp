@@ -33,7 +33,8 @@ const float* floatsOf (const tinygltf::Model& model, int accessor)
 {
     const auto& a = model.accessors[std::size_t (accessor)];
     const auto& view = model.bufferViews[std::size_t (a.bufferView)];
-    return reinterpret_cast<const float*> (model.buffers[std::size_t (view.buffer)].data.data() + view.byteOffset + a.byteOffset);
+    return reinterpret_cast<const float*> (model.buffers[std::size_t (view.buffer)].data.data() + view.byteOffset
+                                           + a.byteOffset);
 }
 
 int nodeNamed (const tinygltf::Model& model, const std::string& name)
@@ -73,7 +74,8 @@ std::vector<glm::dvec3> globalPositions (const tinygltf::Model& model, int k)
             r[node] = glm::dquat (out[4 * k + 3], out[4 * k], out[4 * k + 1], out[4 * k + 2]);
     }
     std::vector<glm::dmat4> global (n);
-    std::function<glm::dmat4 (std::size_t)> matrixOf = [&] (std::size_t i) {
+    std::function<glm::dmat4 (std::size_t)> matrixOf = [&] (std::size_t i)
+    {
         const glm::dmat4 local = glm::translate (glm::dmat4 (1), t[i]) * glm::mat4_cast (r[i]);
         return parent[i] < 0 ? local : matrixOf (std::size_t (parent[i])) * local;
     };
@@ -84,7 +86,8 @@ std::vector<glm::dvec3> globalPositions (const tinygltf::Model& model, int k)
 }
 
 /** The largest distance, over the given frames and the 13 keypoints, between a named node and the keypoint. */
-double worstError (const tinygltf::Model& model, const Motion& motion, const std::vector<int>& frames, const std::string& prefix)
+double worstError (const tinygltf::Model& model, const Motion& motion, const std::vector<int>& frames,
+                   const std::string& prefix)
 {
     double worst = 0;
     for (int k : frames)
@@ -94,7 +97,8 @@ double worstError (const tinygltf::Model& model, const Motion& motion, const std
         {
             double x, y;
             gltfPosition ({}, motion.x (k, j), motion.y (k, j), x, y);
-            const glm::dvec3 p = positions[std::size_t (nodeNamed (model, prefix + skeleton::jointNames[std::size_t (j)]))];
+            const glm::dvec3 p =
+                positions[std::size_t (nodeNamed (model, prefix + skeleton::jointNames[std::size_t (j)]))];
             worst = std::max (worst, glm::length (p - glm::dvec3 (x, y, 0)));
         }
     }
@@ -106,7 +110,8 @@ Motion jitteredMotion (int frames)
     Motion motion = test::conductingMotion (frames);
     for (int f = 0; f < frames; ++f)
         for (int c = 0; c < 2; ++c)
-            motion.xy[(std::size_t (f) * layout::joints + skeleton::leftWrist) * 2 + std::size_t (c)] += 0.004f * float (std::sin (1.7 * f + c));
+            motion.xy[(std::size_t (f) * layout::joints + skeleton::leftWrist) * 2 + std::size_t (c)] +=
+                0.004f * float (std::sin (1.7 * f + c));
     return motion;
 }
 } // namespace
@@ -140,7 +145,8 @@ TEST (Gltf, BoneLengthsAreHeldAtTheMedianWhenKeypointsJitter)
         maxLength = std::max (maxLength, length);
         double x, y;
         gltfPosition ({}, motion.x (k, skeleton::rightWrist), motion.y (k, skeleton::rightWrist), x, y);
-        worstOther = std::max (worstOther, glm::length (p[std::size_t (nodeNamed (model, "right_wrist"))] - glm::dvec3 (x, y, 0)));
+        worstOther = std::max (worstOther,
+                               glm::length (p[std::size_t (nodeNamed (model, "right_wrist"))] - glm::dvec3 (x, y, 0)));
     }
     EXPECT_LT (maxLength - minLength, 1e-5) << "the forearm's length is constant in the rig";
     EXPECT_LT (worstOther, 2e-5) << "joints whose bones do not jitter still land on their keypoints";
@@ -185,7 +191,8 @@ TEST (Gltf, FileHoldsAnArmatureSkinMeshAndOneLinearAnimationInSeconds)
             rest += glm::dvec3 (node.translation[0], node.translation[1], node.translation[2]);
         }
         for (int c = 0; c < 3; ++c)
-            EXPECT_NEAR (inverseBind[16 * j + 12 + std::size_t (c)], -rest[c], 1e-6) << "inverse bind = inverse rest transform";
+            EXPECT_NEAR (inverseBind[16 * j + 12 + std::size_t (c)], -rest[c], 1e-6)
+                << "inverse bind = inverse rest transform";
     }
     EXPECT_EQ (model.asset.extras.Get ("model_id").Get<std::string>(), "ictus-default-1");
     EXPECT_EQ (model.asset.extras.Get ("source_audio").Get<std::string>(), "symphony.wav");

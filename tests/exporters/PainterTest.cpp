@@ -79,8 +79,10 @@ TEST (Painter, DrawsThePapersColoursWhereThePoseSaysAt600Pixels)
     const Rgb torso = rgbAt (image, 0.5 * (sx + hx), 0.5 * (sy + hy));
     EXPECT_TRUE (near (torso, blue, 12)) << "torso side midpoint " << describe (torso);
     const auto [wx, wy] = at (skeleton::rightWrist);
-    EXPECT_TRUE (near (rgbAt (image, wx + 6, wy), white, 12)) << "white marker disc " << describe (rgbAt (image, wx + 6, wy));
-    EXPECT_TRUE (near (rgbAt (image, wx + 10, wy), red, 20)) << "red ring at radius 10 " << describe (rgbAt (image, wx + 10, wy));
+    EXPECT_TRUE (near (rgbAt (image, wx + 6, wy), white, 12))
+        << "white marker disc " << describe (rgbAt (image, wx + 6, wy));
+    EXPECT_TRUE (near (rgbAt (image, wx + 10, wy), red, 20))
+        << "red ring at radius 10 " << describe (rgbAt (image, wx + 10, wy));
     EXPECT_TRUE (near (rgbAt (image, 3, 3), white, 0)) << "white background";
     const Rgb anti = rgbAt (image, 0.5 * (sx + hx) + 3.0, 0.5 * (sy + hy));
     (void) anti;

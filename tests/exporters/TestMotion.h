@@ -19,9 +19,8 @@ inline Motion conductingMotion (int frames)
         const double t = f / 30.0;
         float* p = motion.xy.data() + std::size_t (f) * layout::joints * 2;
         auto set = [p] (int j, double x, double y) { p[2 * j] = float (x), p[2 * j + 1] = float (y); };
-        auto polar = [] (double cx, double cy, double length, double angle, double& x, double& y) {
-            x = cx + length * std::cos (angle), y = cy + length * std::sin (angle);
-        };
+        auto polar = [] (double cx, double cy, double length, double angle, double& x, double& y)
+        { x = cx + length * std::cos (angle), y = cy + length * std::sin (angle); };
         const double hx = 0.5 + 0.02 * std::sin (0.7 * t), hy = 0.75 + 0.01 * std::cos (0.5 * t);
         const double hipTilt = 0.05 * std::sin (0.9 * t);
         set (11, hx + 0.063 * std::cos (hipTilt), hy + 0.063 * std::sin (hipTilt));

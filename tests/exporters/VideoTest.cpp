@@ -170,7 +170,8 @@ TEST (Video, AClickInTheMusicIsHeardAtItsTimeInTheVideo)
     const std::string path = test::tempDir ("video-click") + "/conductor.mp4";
     std::vector<float> music (std::size_t (3 * 48000) * 2, 0.0f);
     for (int i = 0; i < 480; ++i) // a 10 ms burst at 1 kHz starting at exactly 1 s
-        music[std::size_t (48000 + i) * 2] = music[std::size_t (48000 + i) * 2 + 1] = 0.8f * float (std::sin (2 * M_PI * i / 48.0));
+        music[std::size_t (48000 + i) * 2] = music[std::size_t (48000 + i) * 2 + 1] =
+            0.8f * float (std::sin (2 * M_PI * i / 48.0));
     exportVideo (path, test::conductingMotion (90), { music.data(), music.size() / 2, 2, 48000 }, smallVideo());
     const double heard = firstLoudAudioSecond (path, 0.3f);
     std::printf ("click at 1.000 s is heard at %.4f s\n", heard);
@@ -182,16 +183,20 @@ TEST (Video, MusicReadFromAFileFromAStartTimeIsHeardAtItsTimeInTheExcerpt)
     const std::string dir = test::tempDir ("video-file-start");
     std::vector<float> music (std::size_t (4 * 44100) * 2, 0.0f);
     for (int i = 0; i < 441; ++i) // a 10 ms burst at 1 kHz at 2.5 s into the file
-        music[std::size_t (110250 + i) * 2] = music[std::size_t (110250 + i) * 2 + 1] = 0.8f * float (std::sin (2 * M_PI * i / 44.1));
+        music[std::size_t (110250 + i) * 2] = music[std::size_t (110250 + i) * 2 + 1] =
+            0.8f * float (std::sin (2 * M_PI * i / 44.1));
     test::writeWav (dir + "/../music.wav", music, 44100, 2, true);
-    exportVideoWithAudioFile (dir + "/excerpt.mp4", test::conductingMotion (45), dir + "/../music.wav", smallVideo(), {}, 1.5);
+    exportVideoWithAudioFile (dir + "/excerpt.mp4", test::conductingMotion (45), dir + "/../music.wav", smallVideo(),
+                              {}, 1.5);
     const double heard = firstLoudAudioSecond (dir + "/excerpt.mp4", 0.3f);
     std::printf ("click at 2.5 s in the file, 1.0 s into the excerpt: heard at %.4f s\n", heard);
     EXPECT_NEAR (heard, 1.0, 0.005);
     const auto streams = probe (dir + "/excerpt.mp4");
     ASSERT_EQ (streams.size(), 2u);
     EXPECT_NEAR (streams[1].end, 1.5, 1024.0 / 44100) << "the music cut to the video's 45 frames";
-    EXPECT_THROW (exportVideoWithAudioFile (dir + "/late.mp4", test::conductingMotion (45), dir + "/../music.wav", smallVideo(), {}, 5.0), Error);
+    EXPECT_THROW (exportVideoWithAudioFile (dir + "/late.mp4", test::conductingMotion (45), dir + "/../music.wav",
+                                            smallVideo(), {}, 5.0),
+                  Error);
     EXPECT_FALSE (test::exists (dir + "/late.mp4")) << "a start past the music's end writes nothing";
 }
 
@@ -229,7 +234,8 @@ TEST (Video, BadInputThrowsAClearErrorAndLeavesNoFile)
     const Motion good = test::conductingMotion (10);
     Motion nan = good;
     nan.xy[100] = std::nanf ("");
-    auto message = [] (const std::function<void()>& f) {
+    auto message = [] (const std::function<void()>& f)
+    {
         try
         {
             f();
@@ -246,17 +252,26 @@ TEST (Video, BadInputThrowsAClearErrorAndLeavesNoFile)
     odd.width = 321;
     EXPECT_NE (message ([&] { exportVideo (dir + "/a.mp4", good, {}, odd); }).find ("size"), std::string::npos);
     std::vector<float> sound (100, 0.0f);
-    EXPECT_NE (message ([&] { exportVideo (dir + "/a.mp4", good, { sound.data(), 100, 1, 100 }); }).find ("rate"), std::string::npos);
-    EXPECT_NE (message ([&] { exportVideo ("/nonexistent-folder/a.mp4", good); }).find ("/nonexistent-folder/a.mp4"), std::string::npos);
+    EXPECT_NE (message (
+                   [&] {
+                       exportVideo (dir + "/a.mp4", good, { sound.data(), 100, 1, 100 });
+                   })
+                   .find ("rate"),
+               std::string::npos);
+    EXPECT_NE (message ([&] { exportVideo ("/nonexistent-folder/a.mp4", good); }).find ("/nonexistent-folder/a.mp4"),
+               std::string::npos);
     {
         std::ofstream notAudio (dir + "/../not-audio.wav");
         notAudio << "this is not audio";
     }
-    EXPECT_NE (message ([&] { exportVideoWithAudioFile (dir + "/a.mp4", good, dir + "/../not-audio.wav"); }).find ("not-audio.wav"), std::string::npos);
+    EXPECT_NE (message ([&] { exportVideoWithAudioFile (dir + "/a.mp4", good, dir + "/../not-audio.wav"); })
+                   .find ("not-audio.wav"),
+               std::string::npos);
     std::atomic<bool> stop { true };
     ExportControl control;
     control.cancel = &stop;
-    EXPECT_NE (message ([&] { exportVideo (dir + "/a.mp4", good, {}, smallVideo(), control); }).find ("cancelled"), std::string::npos);
+    EXPECT_NE (message ([&] { exportVideo (dir + "/a.mp4", good, {}, smallVideo(), control); }).find ("cancelled"),
+               std::string::npos);
     EXPECT_EQ (test::entriesIn (dir), 0);
 }
 

@@ -21,11 +21,13 @@ static void checkGrid (const ictus::BeatGrid& grid)
 extern "C" int LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t size)
 {
     const std::string text (reinterpret_cast<const char*> (data), size);
-    ictus::fuzz::expectSuccessOrRefusal ([&]
-    {
-        const auto grid = ictus::parseBeatList (text, "fuzz.beats");
-        checkGrid (grid);
-        ictus::fuzz::expectSuccessOrRefusal ([&] { (void) ictus::parseBeatList (ictus::formatBeatList (grid), "fuzz.beats (formatted)"); });
-    });
+    ictus::fuzz::expectSuccessOrRefusal (
+        [&]
+        {
+            const auto grid = ictus::parseBeatList (text, "fuzz.beats");
+            checkGrid (grid);
+            ictus::fuzz::expectSuccessOrRefusal (
+                [&] { (void) ictus::parseBeatList (ictus::formatBeatList (grid), "fuzz.beats (formatted)"); });
+        });
     return 0;
 }

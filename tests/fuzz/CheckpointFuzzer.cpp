@@ -42,11 +42,12 @@ extern "C" int LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t siz
     if (size > 0 && (data[0] & 1) != 0)
         bytes = withValidHash (bytes.substr (1));
     const auto path = ictus::fuzz::writeScratch (bytes.data(), bytes.size(), ".ictus");
-    ictus::fuzz::expectSuccessOrRefusal ([&]
-    {
-        const auto conductor = ictus::Conductor::load (path);
-        (void) conductor->info();
-    });
+    ictus::fuzz::expectSuccessOrRefusal (
+        [&]
+        {
+            const auto conductor = ictus::Conductor::load (path);
+            (void) conductor->info();
+        });
     ictus::fuzz::expectSuccessOrRefusal ([&] { (void) ictus::loadCheckpoint (path); });
     return 0;
 }

@@ -35,7 +35,8 @@ struct ScratchFiles
 inline std::string scratchPath (const std::string& suffix)
 {
     static ScratchFiles files;
-    const char* dir = access ("/dev/shm", W_OK) == 0 ? "/dev/shm" : (std::getenv ("TMPDIR") ? std::getenv ("TMPDIR") : "/tmp");
+    const char* dir =
+        access ("/dev/shm", W_OK) == 0 ? "/dev/shm" : (std::getenv ("TMPDIR") ? std::getenv ("TMPDIR") : "/tmp");
     auto path = std::string (dir) + "/ictus-fuzz-" + std::to_string (getpid()) + suffix;
     files.paths.insert (path);
     return path;
@@ -58,7 +59,7 @@ inline std::string writeScratch (const void* data, std::size_t size, const std::
 }
 
 /** Runs f: success, or an ictus::Error with a message (a clean refusal), pass; anything else fails the run. */
-template <typename F>
+template<typename F>
 void expectSuccessOrRefusal (F&& f)
 {
     try

@@ -63,8 +63,8 @@ void checkpointSeeds (const std::string& name, ictus::Checkpoint c)
     std::remove (temp.c_str());
     writeBytes ("checkpoint/" + name + ".ictus", file);
     const auto headerBytes = std::size_t (std::uint8_t (file[12])) | std::size_t (std::uint8_t (file[13])) << 8;
-    writeBytes ("checkpoint/" + name + ".body", std::string (1, '\1') + file.substr (20, headerBytes) + std::string (1, '\0')
-                                                     + file.substr (20 + headerBytes));
+    writeBytes ("checkpoint/" + name + ".body", std::string (1, '\1') + file.substr (20, headerBytes)
+                                                    + std::string (1, '\0') + file.substr (20 + headerBytes));
 }
 
 void checkpointSeeds()

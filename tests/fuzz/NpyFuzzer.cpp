@@ -8,14 +8,16 @@ extern "C" int LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t siz
 {
     const auto path = ictus::fuzz::writeScratch (data, size, ".npy");
     for (bool memoryMap : { true, false })
-        ictus::fuzz::expectSuccessOrRefusal ([&]
-        {
-            const auto array = ictus::readNpy (path, memoryMap);
-            const auto floats = array.toFloats();
-            if (std::int64_t (floats.size()) != array.numElements())
-                ictus::fuzz::fail ("toFloats gave " + std::to_string (floats.size()) + " values for " + array.shapeText());
-            (void) array.toDoubles();
-        });
+        ictus::fuzz::expectSuccessOrRefusal (
+            [&]
+            {
+                const auto array = ictus::readNpy (path, memoryMap);
+                const auto floats = array.toFloats();
+                if (std::int64_t (floats.size()) != array.numElements())
+                    ictus::fuzz::fail ("toFloats gave " + std::to_string (floats.size()) + " values for "
+                                       + array.shapeText());
+                (void) array.toDoubles();
+            });
     ictus::fuzz::expectSuccessOrRefusal ([&] { (void) ictus::readNpyHeader (path); });
     return 0;
 }

@@ -31,7 +31,8 @@ juce::MemoryBlock withValidHeader (const std::uint8_t* payload, std::size_t size
     return out.getMemoryBlock();
 }
 
-juce::ScopedJuceInitialiser_GUI* juceRuntime = nullptr; // never destroyed: JUCE's shutdown at exit ran after its own statics
+juce::ScopedJuceInitialiser_GUI* juceRuntime =
+    nullptr; // never destroyed: JUCE's shutdown at exit ran after its own statics
 std::unique_ptr<ictus::IctusProcessor> processor;
 
 } // namespace
@@ -45,7 +46,8 @@ extern "C" int LLVMFuzzerInitialize (int*, char***)
     setenv ("ICTUS_DEFAULT_MODEL", "/nonexistent/ictus-fuzz.ictus", 1); // the procedural conductor: no model to load
     // One processor, as a host calls setStateInformation on a live one. A model path in a state gets the procedural
     // conductor instead of a model load (CheckpointFuzzer fuzzes model files; here a mutated path could name anything).
-    processor = std::make_unique<ictus::IctusProcessor> ([] (const std::string&) { return std::make_unique<ictus::ProceduralGenerator>(); },
+    processor = std::make_unique<ictus::IctusProcessor> ([] (const std::string&)
+                                                         { return std::make_unique<ictus::ProceduralGenerator>(); },
                                                          std::make_unique<ictus::ProceduralGenerator>());
     std::atexit ([] { processor.reset(); });
     return 0;
@@ -53,11 +55,13 @@ extern "C" int LLVMFuzzerInitialize (int*, char***)
 
 extern "C" int LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t size)
 {
-    const auto state = size > 0 && (data[0] & 1) != 0 ? withValidHeader (data + 1, size - 1) : juce::MemoryBlock (data, size);
+    const auto state =
+        size > 0 && (data[0] & 1) != 0 ? withValidHeader (data + 1, size - 1) : juce::MemoryBlock (data, size);
     processor->setStateInformation (state.getData(), int (state.getSize()));
     const auto cache = processor->cacheFile();
     if (cache.getParentDirectory() != ictus::IctusProcessor::cacheFolder())
-        ictus::fuzz::fail ("a restored state put the capture cache outside the cache folder: " + cache.getFullPathName().toStdString());
+        ictus::fuzz::fail ("a restored state put the capture cache outside the cache folder: "
+                           + cache.getFullPathName().toStdString());
     juce::MemoryBlock saved;
     processor->getStateInformation (saved);
     ictus::PluginState again;

@@ -8,12 +8,13 @@
 extern "C" int LLVMFuzzerTestOneInput (const std::uint8_t* data, std::size_t size)
 {
     const auto path = ictus::fuzz::writeScratch (data, size, ".pt");
-    ictus::fuzz::expectSuccessOrRefusal ([&]
-    {
-        const auto archive = ictus::readTorchArchive (path);
-        for (const auto& [key, tensor] : archive.tensors)
-            if (tensor.defined() && tensor.numel() > 0)
-                (void) tensor.sum().item<double>(); // touches every element of every tensor it made
-    });
+    ictus::fuzz::expectSuccessOrRefusal (
+        [&]
+        {
+            const auto archive = ictus::readTorchArchive (path);
+            for (const auto& [key, tensor] : archive.tensors)
+                if (tensor.defined() && tensor.numel() > 0)
+                    (void) tensor.sum().item<double>(); // touches every element of every tensor it made
+        });
     return 0;
 }

@@ -38,7 +38,8 @@ TEST (BeatConsistencyPaper, NoMotionBeatsScoresZeroAndNoMusicBeatsIsUndefined)
 
 TEST (BeatConsistencyCorrected, SameInstantsInSecondsAlignPerfectlyBothWays)
 {
-    const auto bc = ictus::beatConsistencyCorrected ({ 90 / 90.0, 180 / 90.0, 270 / 90.0 }, { 30 / 30.0, 60 / 30.0, 90 / 30.0 });
+    const auto bc =
+        ictus::beatConsistencyCorrected ({ 90 / 90.0, 180 / 90.0, 270 / 90.0 }, { 30 / 30.0, 60 / 30.0, 90 / 30.0 });
     EXPECT_NEAR (bc.musicToMotion.score, 1.0, 1e-15);
     EXPECT_NEAR (bc.motionToMusic.score, 1.0, 1e-15);
 }
@@ -62,9 +63,9 @@ TEST (BeatConsistencyCorrected, SigmaIsThreeMotionFrames)
 
 TEST (BeatConsistency, MeanLeavesUndefinedClipsOut)
 {
-    const auto mean = ictus::meanBeatScore ({ ictus::beatConsistencyPaper ({ 10 }, { 10 }),
-                                              ictus::beatConsistencyPaper ({}, { 10 }),
-                                              ictus::beatConsistencyPaper ({ 10 }, {}) });
+    const auto mean =
+        ictus::meanBeatScore ({ ictus::beatConsistencyPaper ({ 10 }, { 10 }), ictus::beatConsistencyPaper ({}, { 10 }),
+                                ictus::beatConsistencyPaper ({ 10 }, {}) });
     EXPECT_DOUBLE_EQ (mean.mean, 0.5);
     EXPECT_EQ (mean.defined, 2u);
     EXPECT_EQ (mean.skipped, 1u);

@@ -53,8 +53,10 @@ TEST (Reconstruction, SeIsL1AndLatentMseIsSquared)
 
 TEST (Reconstruction, JitterIsTheMeanAbsoluteSecondDifferencePerClip)
 {
-    // clip 1: x = 0, 1, 4, 9 (second differences 2, 2), y constant: mean 1; clip 2: a straight line: 0; clip 3: too short: 0
-    const ictus::ClipTensors clips { tensor ({ 0, 5, 1, 5, 4, 5, 9, 5 }, { 4, 1, 2 }), tensor ({ 0, 1, 2, 3, 4, 5 }, { 3, 1, 2 }),
+    // clip 1: x = 0, 1, 4, 9 (second differences 2, 2), y constant: mean 1; clip 2: a straight line: 0; clip 3: too
+    // short: 0
+    const ictus::ClipTensors clips { tensor ({ 0, 5, 1, 5, 4, 5, 9, 5 }, { 4, 1, 2 }),
+                                     tensor ({ 0, 1, 2, 3, 4, 5 }, { 3, 1, 2 }),
                                      torch::zeros ({ 2, 1, 2 }, torch::kFloat64) };
     EXPECT_DOUBLE_EQ (ictus::motionJitter (clips), (1.0 + 0.0 + 0.0) / 3.0);
     EXPECT_THROW (ictus::motionJitter ({}), ictus::Error);
@@ -114,7 +116,8 @@ TEST (Frechet, NonCommutingCovariancesMatchTheTwoByTwoClosedForm)
 TEST (Frechet, ImaginaryRootAboveToleranceFallsBackToTenToTheTen)
 {
     const auto mu = torch::zeros ({ 2 }, torch::kFloat64);
-    const auto fd = ictus::frechetDistance ({ mu, torch::eye (2, torch::kFloat64) }, { mu, -torch::eye (2, torch::kFloat64) });
+    const auto fd =
+        ictus::frechetDistance ({ mu, torch::eye (2, torch::kFloat64) }, { mu, -torch::eye (2, torch::kFloat64) });
     EXPECT_TRUE (fd.fellBack);
     EXPECT_EQ (fd.distance, 1e10);
     EXPECT_NEAR (fd.maxImaginary, 1.0, 1e-12);
@@ -194,7 +197,8 @@ TEST (DiversityPaper, SeededPermutationIsAPermutationAndRepeatable)
 
 TEST (DiversityCorrected, GivenPairsByHandAndSelfPairsRejected)
 {
-    const ictus::ClipTensors clips { tensor ({ 0, 0 }, { 1, 2 }), tensor ({ 1, 2 }, { 1, 2 }), tensor ({ 4, 4 }, { 1, 2 }) };
+    const ictus::ClipTensors clips { tensor ({ 0, 0 }, { 1, 2 }), tensor ({ 1, 2 }, { 1, 2 }),
+                                     tensor ({ 4, 4 }, { 1, 2 }) };
     // (0,1): 3; (1,2): 3 + 2 = 5; (2,0): 8 -> mean 16 / 3.
     EXPECT_DOUBLE_EQ (ictus::diversityOfPairs (clips, { { 0, 1 }, { 1, 2 }, { 2, 0 } }), 16.0 / 3.0);
     EXPECT_THROW (ictus::diversityOfPairs (clips, { { 1, 1 } }), ictus::Error);

@@ -47,4 +47,3 @@ TEST (MotionBeats, SinusoidalSwingGivesMinimaAtTurningPoints)
         EXPECT_NEAR (beats.seconds[i] - beats.seconds[i - 1], 0.5, 1.0 / 30.0 + 1e-9);
     EXPECT_DOUBLE_EQ (beats.seconds[0], beats.frames[0] / 30.0);
 }
-

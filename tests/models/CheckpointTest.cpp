@@ -148,10 +148,11 @@ TEST (Checkpoint, ShapeOrKeyMismatchAgainstAModuleIsAClearError)
     }
     catch (const Error& e)
     {
-        EXPECT_NE (std::string (e.what()).find ("fuse_layer.0.weight [64, 130, 1] vs [64, 128, 1]"), std::string::npos) << e.what();
+        EXPECT_NE (std::string (e.what()).find ("fuse_layer.0.weight [64, 130, 1] vs [64, 128, 1]"), std::string::npos)
+            << e.what();
     }
     MusicEncoder encoder;
-    EXPECT_THROW (loadModule (*encoder, loadCheckpoint (path)), Error);        // unexpected keys
+    EXPECT_THROW (loadModule (*encoder, loadCheckpoint (path)), Error); // unexpected keys
     EXPECT_NO_THROW (loadModule (*encoder, loadCheckpoint (path), "music_encoder."));
 }
 
@@ -188,7 +189,9 @@ TEST (Checkpoint, AuthorsFilesConvertToOurFormatAndBackWithoutChange)
     }
     M2SGanGenerator generator;
     loadModule (*generator, loadCheckpoint (dir + "/M2SGAN_official_pretrained.pt.ictus", "m2sgan"));
-    EXPECT_THROW (convertReferenceCheckpoint (test::referencePath ("golden/dc_denoiser_2layer_T300.tar"), dir + "/dc.ictus"), Error);
+    EXPECT_THROW (
+        convertReferenceCheckpoint (test::referencePath ("golden/dc_denoiser_2layer_T300.tar"), dir + "/dc.ictus"),
+        Error);
     EXPECT_THROW (importM2SGan (test::referencePath ("public-weights/M2SNet_test_official_pretrained.pt")), Error);
 }
 
@@ -197,13 +200,20 @@ TEST (Checkpoint, AShapeLargerThanTheFileIsRefusedBeforeAnythingIsAllocated)
     // Found by tests/fuzz (CheckpointFuzzer): the tensor was allocated from its header's shape (a terabyte, or a
     // negative dimension) before its size was compared with the data section, and failed with libtorch's error.
     const auto dir = test::tempDir ("ckpt-shape");
-    for (const auto& shape : { std::vector<int64_t> { 1 << 20, 1 << 20, 1 << 20 }, std::vector<int64_t> { 4, -1 }, std::vector<int64_t> { 3 } })
+    for (const auto& shape : { std::vector<int64_t> { 1 << 20, 1 << 20, 1 << 20 }, std::vector<int64_t> { 4, -1 },
+                               std::vector<int64_t> { 3 } })
     {
         const std::string data (16, '\0');
-        nlohmann::json header { { "format_version", 1 }, { "kind", "test" }, { "config", nlohmann::json::object() },
-                                { "metadata", nlohmann::json::object() }, { "blobs", nlohmann::json::array() },
-                                { "tensors", { { { "name", "w" }, { "dtype", "float32" }, { "shape", shape }, { "offset", 0 }, { "bytes", 16 } } } },
-                                { "data_bytes", data.size() } };
+        nlohmann::json header {
+            { "format_version", 1 },
+            { "kind", "test" },
+            { "config", nlohmann::json::object() },
+            { "metadata", nlohmann::json::object() },
+            { "blobs", nlohmann::json::array() },
+            { "tensors",
+              { { { "name", "w" }, { "dtype", "float32" }, { "shape", shape }, { "offset", 0 }, { "bytes", 16 } } } },
+            { "data_bytes", data.size() }
+        };
         header["sha256"] = sha256Hex (header.dump() + data);
         const auto text = header.dump();
         std::string file ("ICTUSCKP\1\0\0\0", 12);

@@ -11,7 +11,8 @@ TEST (ConfigJson, WholeNumbersOfEveryJsonKindAreReadWhenTheTypeHoldsThem)
 {
     EXPECT_EQ (wholeNumber<int> (json (-7), "x"), -7);
     EXPECT_EQ (wholeNumber<int> (json (12.0), "x"), 12);
-    EXPECT_EQ (wholeNumber<std::uint64_t> (json (std::uint64_t (18446744073709551615ull)), "x"), 18446744073709551615ull);
+    EXPECT_EQ (wholeNumber<std::uint64_t> (json (std::uint64_t (18446744073709551615ull)), "x"),
+               18446744073709551615ull);
     EXPECT_EQ (wholeNumber<std::int64_t> (json (-9007199254740992.0), "x"), -9007199254740992LL);
     EXPECT_EQ (wholeNumber<std::size_t> (json (3), "x"), 3u);
     EXPECT_EQ (wholeNumber<int> (json (2147483647), "x"), 2147483647);
@@ -21,9 +22,10 @@ TEST (ConfigJson, ValuesOutsideTheTypeFractionsAndNonNumbersAreRefusedWithTheirN
 {
     // Each of these was undefined behaviour through nlohmann's own conversion (the float ones) or wrapped silently.
     // (value, whether int refuses it too: -1 is an int but no uint64)
-    const std::vector<std::pair<json, bool>> bad { { json (-39.98), true }, { json (-1), false }, { json (1.5), true },
-                                                   { json (1.8e25), true }, { json ("3"), true },
-                                                   { json (nullptr), true }, { json::array ({ 1 }), true } };
+    const std::vector<std::pair<json, bool>> bad { { json (-39.98), true },      { json (-1), false },
+                                                   { json (1.5), true },         { json (1.8e25), true },
+                                                   { json ("3"), true },         { json (nullptr), true },
+                                                   { json::array ({ 1 }), true } };
     for (const auto& [value, intRefusesToo] : bad)
     {
         EXPECT_THROW ((void) wholeNumber<std::uint64_t> (value, "seed"), Error) << value.dump();

@@ -68,7 +68,8 @@ TEST (Contrastive, PairBuildersFollowTheReferenceOffsetRules)
             EXPECT_EQ (p->motion2.size (1), 300);
         }
         // Same sample for hard pairs: clip 2 is the sample's own later music.
-        EXPECT_TRUE (torch::equal (hard.motion2, motion.slice (1, int64_t (30 * hard.start2), int64_t (30 * hard.start2) + 300)));
+        EXPECT_TRUE (torch::equal (hard.motion2,
+                                   motion.slice (1, int64_t (30 * hard.start2), int64_t (30 * hard.start2) + 300)));
     }
 }
 
@@ -87,8 +88,9 @@ TEST (Contrastive, ObjectiveIsTheFourTermBceAndAccuracyCountsFrames)
     const auto out = contrastiveEvaluate (net, pairs);
     torch::NoGradGuard noGrad;
     auto m = [&] (const torch::Tensor& a, const torch::Tensor& b) { return net->forward (a, b).mean (1); };
-    const auto expected = -(torch::log (m (pairs.mel1, pairs.motion1)).mean() + torch::log (1 - m (pairs.mel1, pairs.motion2)).mean()
-                            + torch::log (m (pairs.mel2, pairs.motion2)).mean() + torch::log (1 - m (pairs.mel2, pairs.motion1)).mean());
+    const auto expected =
+        -(torch::log (m (pairs.mel1, pairs.motion1)).mean() + torch::log (1 - m (pairs.mel1, pairs.motion2)).mean()
+          + torch::log (m (pairs.mel2, pairs.motion2)).mean() + torch::log (1 - m (pairs.mel2, pairs.motion1)).mean());
     EXPECT_NEAR (out.loss.item<double>(), expected.item<double>(), 1e-5);
 }
 
@@ -107,7 +109,8 @@ TEST (Contrastive, ShortRunOnSyntheticPairsRaisesAccuracyAboveChance)
     double first = 0.0, last = 0.0;
     for (int step = 0; step < 30; ++step)
     {
-        const auto out = contrastiveTrainStep (net, *adam, buildPairs (mel, motion, PairMode::easy, recipe.clipSeconds, rng));
+        const auto out =
+            contrastiveTrainStep (net, *adam, buildPairs (mel, motion, PairMode::easy, recipe.clipSeconds, rng));
         first = step == 0 ? out.accuracy : first;
         last = step >= 25 ? last + out.accuracy / 5.0 : last;
     }

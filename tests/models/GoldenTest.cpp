@@ -53,8 +53,14 @@ double relativeError (const torch::Tensor& actual, const torch::Tensor& expected
     return maxAbs / (1e-3 + scale);
 }
 
-std::string m2snetPath() { return test::referencePath ("public-weights/M2SNet_test_official_pretrained.pt"); }
-std::string m2sganPath() { return test::referencePath ("public-weights/M2SGAN_official_pretrained.pt"); }
+std::string m2snetPath()
+{
+    return test::referencePath ("public-weights/M2SNet_test_official_pretrained.pt");
+}
+std::string m2sganPath()
+{
+    return test::referencePath ("public-weights/M2SGAN_official_pretrained.pt");
+}
 } // namespace
 
 TEST (Golden, M2SNetMusicFeaturesMatchReference)
@@ -110,5 +116,6 @@ TEST (Golden, ImportedParameterCountsEqualReference)
     auto net = importM2SNet (m2snetPath());
     EXPECT_EQ (parameterCount (*net), 162287);
     auto generator = importM2SGan (m2sganPath());
-    EXPECT_EQ (parameterCount (*generator), 381146 - 12 * 64); // spec 9.4 counts weight_g + weight_v; folding drops the 12 weight_g (64)
+    EXPECT_EQ (parameterCount (*generator),
+               381146 - 12 * 64); // spec 9.4 counts weight_g + weight_v; folding drops the 12 weight_g (64)
 }

@@ -24,10 +24,12 @@ TEST (M2SNet, NamesFollowReferenceKeys)
     M2SNet net;
     const auto params = net->named_parameters();
     const auto buffers = net->named_buffers();
-    for (const char* key : { "music_encoder.conv4.1.weight", "motion_encoder.st_gcn.data_bn.weight",
-                             "motion_encoder.st_gcn.st_gcn_networks.9.gcn.conv.weight", "motion_encoder.st_gcn.st_gcn_networks.0.tcn.2.weight",
-                             "motion_encoder.st_gcn.st_gcn_networks.3.tcn.3.bias", "motion_encoder.st_gcn.edge_importance.9",
-                             "motion_encoder.st_gcn.fcn.weight", "motion_encoder.fc.0.weight", "fuse_layer.4.bias" })
+    for (const char* key :
+         { "music_encoder.conv4.1.weight", "motion_encoder.st_gcn.data_bn.weight",
+           "motion_encoder.st_gcn.st_gcn_networks.9.gcn.conv.weight",
+           "motion_encoder.st_gcn.st_gcn_networks.0.tcn.2.weight", "motion_encoder.st_gcn.st_gcn_networks.3.tcn.3.bias",
+           "motion_encoder.st_gcn.edge_importance.9", "motion_encoder.st_gcn.fcn.weight", "motion_encoder.fc.0.weight",
+           "fuse_layer.4.bias" })
         EXPECT_NE (params.find (key), nullptr) << key;
     EXPECT_NE (buffers.find ("motion_encoder.st_gcn.A"), nullptr);
     EXPECT_EQ (params.size() + buffers.size(), 234u); // the reference file's entry count
@@ -52,7 +54,8 @@ TEST (MotionEncoder, ShapesForOddLengthsAndFeatureList)
     encoder->eval();
     torch::NoGradGuard noGrad;
     for (int64_t frames : { 1, 2, 29, 31, 301 })
-        EXPECT_EQ (encoder->forward (torch::rand ({ 3, frames, 13, 2 })).sizes(), (std::vector<int64_t> { 3, frames, 64 }));
+        EXPECT_EQ (encoder->forward (torch::rand ({ 3, frames, 13, 2 })).sizes(),
+                   (std::vector<int64_t> { 3, frames, 64 }));
     const auto maps = encoder->features (torch::rand ({ 2, 31, 13, 2 }));
     ASSERT_EQ (maps.size(), 12u);
     EXPECT_EQ (maps.front().sizes(), (std::vector<int64_t> { 2, 26, 31 }));

@@ -18,10 +18,12 @@ TEST (MusicEncoder, ParameterNamesEqualReferenceKeys)
     MusicEncoder encoder;
     const auto params = encoder->named_parameters();
     const auto buffers = encoder->named_buffers();
-    for (const char* key : { "conv1.0.conv2d_layer.0.weight", "conv1.2.conv2d_layer.1.bias", "conv2.0.residual.0.weight",
-                             "conv2.0.residual.1.weight", "conv3.1.conv2d_layer.0.bias", "conv4.0.weight", "conv4.1.bias" })
+    for (const char* key :
+         { "conv1.0.conv2d_layer.0.weight", "conv1.2.conv2d_layer.1.bias", "conv2.0.residual.0.weight",
+           "conv2.0.residual.1.weight", "conv3.1.conv2d_layer.0.bias", "conv4.0.weight", "conv4.1.bias" })
         EXPECT_NE (params.find (key), nullptr) << key;
-    for (const char* key : { "conv1.0.conv2d_layer.1.running_mean", "conv2.0.residual.1.running_var", "conv4.1.num_batches_tracked" })
+    for (const char* key :
+         { "conv1.0.conv2d_layer.1.running_mean", "conv2.0.residual.1.running_var", "conv4.1.num_batches_tracked" })
         EXPECT_NE (buffers.find (key), nullptr) << key;
     EXPECT_EQ (params.size(), 36u);
     EXPECT_EQ (buffers.size(), 27u);
@@ -90,8 +92,10 @@ TEST (MusicEncoder, ConvolutionPadsByReflectionAtShortInputs)
 
     auto* conv = layer->modules (false)[0]->as<torch::nn::Sequential>();
     ASSERT_NE (conv, nullptr);
-    const auto manual = torch::nn::functional::conv2d (torch::nn::functional::pad (x, torch::nn::functional::PadFuncOptions ({ 1, 1, 1, 1 }).mode (torch::kReflect)),
-                                                       (*conv)[0]->named_parameters()["weight"], torch::nn::functional::Conv2dFuncOptions().bias ((*conv)[0]->named_parameters()["bias"]));
+    const auto manual = torch::nn::functional::conv2d (
+        torch::nn::functional::pad (x, torch::nn::functional::PadFuncOptions ({ 1, 1, 1, 1 }).mode (torch::kReflect)),
+        (*conv)[0]->named_parameters()["weight"],
+        torch::nn::functional::Conv2dFuncOptions().bias ((*conv)[0]->named_parameters()["bias"]));
     auto* batchNorm = (*conv)[1]->as<SyncableBatchNorm>();
     ASSERT_NE (batchNorm, nullptr);
     const auto bnReLU = (*conv)[2]->as<torch::nn::ReLU>()->forward (batchNorm->forward (manual));
@@ -142,6 +146,8 @@ TEST (MusicEncoder, ItsBatchNormsComputeWhatTorchsDoInBothModes)
         names.push_back (p.key());
     for (const auto& b : ours->named_buffers())
         names.push_back (b.key());
-    EXPECT_EQ (names, (std::vector<std::string> { "weight", "bias", "running_mean", "running_var", "num_batches_tracked" })) << "checkpoints keep their names";
+    EXPECT_EQ (names,
+               (std::vector<std::string> { "weight", "bias", "running_mean", "running_var", "num_batches_tracked" }))
+        << "checkpoints keep their names";
     EXPECT_THROW (SyncableBatchNorm1d (3)->forward (torch::zeros ({ 2, 3, 4, 5 })), Error);
 }

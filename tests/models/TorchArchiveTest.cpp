@@ -70,7 +70,8 @@ TEST (TorchArchive, TheArchivesTheFuzzerCrashedOnAreRefusedWithAClearError)
 {
     // tests/fuzz/corpus/*/regression-*: a tensor view whose sizes and strides differ in length (read past the end of
     // the strides) and one beyond an empty storage. Under scripts/test.sh --sanitize the old reads fail this test.
-    for (const auto* name : { "torch_archive/regression-empty-shape-stride.pt", "checkpoint/regression-empty-shape-stride.tar" })
+    for (const auto* name :
+         { "torch_archive/regression-empty-shape-stride.pt", "checkpoint/regression-empty-shape-stride.tar" })
     {
         const auto path = std::string (ICTUS_SOURCE_DIR) + "/tests/fuzz/corpus/" + name;
         ASSERT_TRUE (std::ifstream (path).good()) << path;

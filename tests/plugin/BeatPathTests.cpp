@@ -81,7 +81,8 @@ AudioSpan spanOf (const std::vector<float>& y, const HostTempoMap* map)
 
 /** The plugin's path: the engine generator extends as the worker does (the frames the capture holds, in one
     chunk), once while the audio is fresh, then again after the host stopped; returns the motion. */
-Motion pluginMotion (const std::vector<float>& y, const HostTempoMap* map, bool hostTempo, BeatGrid* lastFollowed = nullptr)
+Motion pluginMotion (const std::vector<float>& y, const HostTempoMap* map, bool hostTempo,
+                     BeatGrid* lastFollowed = nullptr)
 {
     auto generator = defaultGeneratorFactory() (bundledModel());
     GenerationSettings settings;
@@ -153,9 +154,9 @@ std::pair<double, double> difference (const Motion& a, const Motion& b)
     return { largest, sum / double (std::max<std::size_t> (1, a.xy.size())) };
 }
 
-#define ICTUS_REQUIRE_BUNDLED_MODEL()                                                                              \
-    if (! std::filesystem::exists (bundledModel()))                                                                \
-        GTEST_SKIP() << "no bundled model at " << bundledModel();
+ #define ICTUS_REQUIRE_BUNDLED_MODEL()            \
+  if (! std::filesystem::exists (bundledModel())) \
+   GTEST_SKIP() << "no bundled model at " << bundledModel();
 } // namespace
 
 TEST (BeatPaths, HostTempoGivesTheMotionABeatFileOfTheSameGridGives)
@@ -176,7 +177,8 @@ TEST (BeatPaths, HostTempoGivesTheMotionABeatFileOfTheSameGridGives)
     EXPECT_EQ (host.xy, file.xy) << "bit-identical: the same beats reach the same model calls";
     EXPECT_EQ (followed.seconds, grid.seconds) << "and the generator reports the host's beats as the ones followed";
     EXPECT_EQ (followed.indexInBar, grid.indexInBar);
-    EXPECT_NE (host.xy, pluginMotion (y, &map, false).xy) << "the host's 80 BPM steers the motion away from the clicks' 120";
+    EXPECT_NE (host.xy, pluginMotion (y, &map, false).xy)
+        << "the host's 80 BPM steers the motion away from the clicks' 120";
 
     // What `ictus generate --beats` itself makes (one call on the whole file's mel), against the plugin's motion.
     const auto oneShot = conductor->generate (streamedMel (y).second, optionsFor (*conductor, fromFile)).raw;
@@ -201,12 +203,15 @@ TEST (BeatPaths, GivingTheModelTheBeatsItFindsChangesNothing)
     const auto withFound = conductor->generate (mel, none).raw;
     EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, found)).raw.xy, withFound.xy)
         << "bit-identical: given beats and bars are followed as they are, found ones are followed as found";
-    EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, BeatGrid { found.seconds, {}, {} })).raw.xy, withFound.xy)
+    EXPECT_EQ (conductor->generate (mel, optionsFor (*conductor, BeatGrid { found.seconds, {}, {} })).raw.xy,
+               withFound.xy)
         << "given the beats alone, the model finds the same bars for them";
 
     // The beat file keeps milliseconds: the found beats written and read back are up to 0.5 ms off.
-    const auto [fileMax, fileMean] = difference (conductor->generate (mel, optionsFor (*conductor, throughBeatFile (found, "found.beats.txt"))).raw, withFound);
-    std::printf ("[ measured ] the found beats through a beat file (ms) vs found: max %.5f mean %.6f\n", fileMax, fileMean);
+    const auto [fileMax, fileMean] = difference (
+        conductor->generate (mel, optionsFor (*conductor, throughBeatFile (found, "found.beats.txt"))).raw, withFound);
+    std::printf ("[ measured ] the found beats through a beat file (ms) vs found: max %.5f mean %.6f\n", fileMax,
+                 fileMean);
 }
 
 TEST (BeatPaths, TheEngineGeneratorReportsTheBeatsItsModelFound)
@@ -218,7 +223,8 @@ TEST (BeatPaths, TheEngineGeneratorReportsTheBeatsItsModelFound)
     auto conductor = Conductor::load (bundledModel());
     const auto expected = conductor->followedBeats (streamedMel (y).second, optionsFor (*conductor));
     ASSERT_GE (expected.seconds.size(), 8u);
-    EXPECT_EQ (followed.seconds, expected.seconds) << "the beats of the finished mel, found once in the generating pass";
+    EXPECT_EQ (followed.seconds, expected.seconds)
+        << "the beats of the finished mel, found once in the generating pass";
     EXPECT_EQ (followed.indexInBar, expected.indexInBar);
 }
 

@@ -151,18 +151,24 @@ TEST (FollowedBeats, ARecapturedSectionTakesItsNewGenerationsBeatsAndKeepsTheOne
         const auto calls = g->made();
         return calls.size() > callsBefore && calls.back().first < 90 && calls.back().end == 120;
     };
-    ASSERT_TRUE (waitFor ([&] { return regenerated() && p->worker().motion()->frames == 120 && publishedAsCalled (*p, *g); }));
+    ASSERT_TRUE (
+        waitFor ([&] { return regenerated() && p->worker().motion()->frames == 120 && publishedAsCalled (*p, *g); }));
     const auto after = *p->worker().followedBeats();
     const auto calls = g->made();
     const std::vector<BeatReportingGenerator::Call> again (calls.begin() + std::ptrdiff_t (callsBefore), calls.end());
-    const double cut = std::min_element (again.begin(), again.end(), [] (auto& a, auto& b) { return a.first < b.first; })->first / 30.0;
+    const double cut =
+        std::min_element (again.begin(), again.end(), [] (auto& a, auto& b) { return a.first < b.first; })->first
+        / 30.0;
     auto fromAgain = [&] (double t)
     {
-        return std::any_of (again.begin(), again.end(), [t] (auto& c) { return std::count (c.grid.seconds.begin(), c.grid.seconds.end(), t) > 0; });
+        return std::any_of (again.begin(), again.end(),
+                            [t] (auto& c) { return std::count (c.grid.seconds.begin(), c.grid.seconds.end(), t) > 0; });
     };
     std::vector<double> kept, keptAfter;
-    std::copy_if (before.seconds.begin(), before.seconds.end(), std::back_inserter (kept), [&] (double t) { return t < cut; });
-    std::copy_if (after.seconds.begin(), after.seconds.end(), std::back_inserter (keptAfter), [&] (double t) { return t < cut; });
+    std::copy_if (before.seconds.begin(), before.seconds.end(), std::back_inserter (kept),
+                  [&] (double t) { return t < cut; });
+    std::copy_if (after.seconds.begin(), after.seconds.end(), std::back_inserter (keptAfter),
+                  [&] (double t) { return t < cut; });
     EXPECT_EQ (keptAfter, kept) << "the beats before the re-captured frames stay";
     ASSERT_GT (after.seconds.size(), kept.size());
     for (auto t = after.seconds.begin() + std::ptrdiff_t (kept.size()); t != after.seconds.end(); ++t)
@@ -176,7 +182,8 @@ TEST (FollowedBeats, AMotionGivenWithoutBeatsHasNoKnownBeats)
     BeatReportingGenerator* g = nullptr;
     auto p = beatProcessor (head, g);
     play (*p, &head, 44100, 512, 0, 2.0, 440.0);
-    ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 60 && ! p->worker().followedBeats()->seconds.empty(); }));
+    ASSERT_TRUE (
+        waitFor ([&] { return p->worker().motion()->frames == 60 && ! p->worker().followedBeats()->seconds.empty(); }));
     p->worker().setMotion (*p->worker().motion());
     EXPECT_TRUE (p->worker().followedBeats()->seconds.empty()) << "the beats of motion made elsewhere are not known";
     p->setPlayHead (nullptr);
@@ -206,7 +213,8 @@ TEST (FollowedBeats, AReopenedProjectShowsAndExportsTheBeatsItsMotionFollows)
     editor.refresh();
     auto* exportBeats = buttonNamed (editor, "Export beats");
     ASSERT_NE (exportBeats, nullptr);
-    EXPECT_EQ (exportBeats->isEnabled(), ExportJob::available()) << "the reopened project's beats can be exported at once";
+    EXPECT_EQ (exportBeats->isEnabled(), ExportJob::available())
+        << "the reopened project's beats can be exported at once";
 }
 
 TEST (FollowedBeats, ExportBeatsWritesTheListTheLabelsAndTheTempoMapOfTheFollowedBeats)

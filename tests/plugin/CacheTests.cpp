@@ -79,7 +79,8 @@ TEST (CaptureCache, AnInstanceIdFromAProjectNamesAFileInTheFolderNeverAPath)
     EXPECT_EQ (CaptureCache::fileFor (dir, "0a1b-C2"), dir.getChildFile ("capture-0a1b-C2.bin"));
     for (const char* id : { "../../evil", "/etc/passwd", "a\\..\\b", "x_temp1", "" })
         EXPECT_EQ (CaptureCache::fileFor (dir, id).getParentDirectory(), dir) << id;
-    EXPECT_EQ (CaptureCache::fileFor (dir, "x_temp1").getFileName(), "capture-x-temp1.bin") << "never read as a save in progress";
+    EXPECT_EQ (CaptureCache::fileFor (dir, "x_temp1").getFileName(), "capture-x-temp1.bin")
+        << "never read as a save in progress";
 }
 
 TEST (CaptureCache, EvictionRemovesTheLeastRecentlyUsedFirstUntilTheFolderFits)
@@ -115,7 +116,8 @@ TEST (CaptureCache, NeverRemovesACacheWhoseLeaseIsHeldNorItsSaveInProgress)
         EXPECT_EQ (namesIn (dir), juce::StringArray ({ "capture-a.bin", "capture-a.lock", "capture-a_temp12ab.bin" }));
     }
     EXPECT_FALSE (CaptureCache::isLeased (a));
-    EXPECT_EQ (namesIn (dir), juce::StringArray ({ "capture-a.bin", "capture-a_temp12ab.bin" })) << "its lock file goes with it";
+    EXPECT_EQ (namesIn (dir), juce::StringArray ({ "capture-a.bin", "capture-a_temp12ab.bin" }))
+        << "its lock file goes with it";
     EXPECT_EQ (CaptureCache::evict (dir, 1).size(), 2) << "given back, it goes like any other";
     EXPECT_EQ (namesIn (dir), juce::StringArray());
 }
@@ -180,7 +182,9 @@ TEST (CaptureCache, ABadLimitFallsBackToTheDefaultWithAMessage)
     for (const char* bad : { "abc", "-5", "1.5", "12abc", "2GB", "99999999999999999999" })
     {
         EXPECT_EQ (CaptureCache::parseLimit (bad, problem), CaptureCache::defaultLimitBytes) << bad;
-        EXPECT_TRUE (problem.contains ("ICTUS_CACHE_LIMIT_MB") && problem.contains (bad) && problem.contains ("2048 MB")) << problem;
+        EXPECT_TRUE (problem.contains ("ICTUS_CACHE_LIMIT_MB") && problem.contains (bad)
+                     && problem.contains ("2048 MB"))
+            << problem;
     }
     ScopedEnvironment limit ("ICTUS_CACHE_LIMIT_MB", "lots");
     auto p = makeProcessor(); // says so in its status line and runs as usual

@@ -109,12 +109,14 @@ void expectLaidOut (IctusEditor& editor, const std::string& where)
         const auto name = where + ": " + c->getName().toStdString() + " " + c->getBounds().toString().toStdString();
         EXPECT_TRUE (editor.getLocalBounds().contains (c->getBounds())) << name << " outside the editor";
         for (size_t j = i + 1; j < children.size(); ++j)
-            EXPECT_FALSE (c->getBounds().intersects (children[j]->getBounds())) << name << " overlaps " << children[j]->getBounds().toString();
+            EXPECT_FALSE (c->getBounds().intersects (children[j]->getBounds()))
+                << name << " overlaps " << children[j]->getBounds().toString();
         if (dynamic_cast<juce::ResizableCornerComponent*> (c) != nullptr)
             continue; // the resize handle: only overlapping nothing (checked with the others)
         if (auto* b = dynamic_cast<juce::Button*> (c))
         {
-            EXPECT_GE (b->getWidth(), IctusEditor::widthToFit (*b, b->getHeight())) << name << " " << b->getButtonText();
+            EXPECT_GE (b->getWidth(), IctusEditor::widthToFit (*b, b->getHeight()))
+                << name << " " << b->getButtonText();
             ++buttonsPerRow[b->getY()];
         }
         else if (auto* s = dynamic_cast<LabelledSlider*> (c))
@@ -144,12 +146,13 @@ TEST (Editor, ControlsGetTheWidthTheyNeedAndNeverOverlapFromTheSmallestToALargeS
         IctusEditor editor (*p, standalone);
         auto* constrainer = editor.getConstrainer();
         ASSERT_NE (constrainer, nullptr);
-        for (const auto size : { juce::Point<int> (constrainer->getMinimumWidth(), constrainer->getMinimumHeight()), juce::Point<int> (720, 480),
-                                 juce::Point<int> (1600, 1000) })
+        for (const auto size : { juce::Point<int> (constrainer->getMinimumWidth(), constrainer->getMinimumHeight()),
+                                 juce::Point<int> (720, 480), juce::Point<int> (1600, 1000) })
         {
             editor.setSize (size.x, size.y);
             ASSERT_EQ (editor.getWidth(), size.x);
-            const auto where = std::string (standalone ? "Standalone" : "plugin") + " at " + std::to_string (size.x) + " x " + std::to_string (size.y);
+            const auto where = std::string (standalone ? "Standalone" : "plugin") + " at " + std::to_string (size.x)
+                               + " x " + std::to_string (size.y);
             expectLaidOut (editor, where);
             ASSERT_NE (viewOf (editor), nullptr);
             EXPECT_GE (viewOf (editor)->getHeight(), 120) << where << ": room for the conductor";
@@ -169,7 +172,8 @@ TEST (Editor, ScalesWithTheHostsScaleFactorAndDrawsTheConductorAtItsPixelDensity
     ASSERT_NE (view, nullptr);
     const auto image = editor.createComponentSnapshot (editor.getLocalBounds(), true, 2.0f);
     EXPECT_EQ (image.getWidth(), 1440);
-    EXPECT_EQ (view->renderedSize(), juce::Point<int> (view->getWidth() * 2, view->getHeight() * 2)) << "the figure rendered at 2 pixels a point, not enlarged";
+    EXPECT_EQ (view->renderedSize(), juce::Point<int> (view->getWidth() * 2, view->getHeight() * 2))
+        << "the figure rendered at 2 pixels a point, not enlarged";
     expectLaidOut (editor, "at scale 2");
 }
 
@@ -203,7 +207,12 @@ TEST (Editor, OpeningAndClosingWhileAudioRunsIsSafe)
     p->setRateAndBufferSizeDetails (44100, 64);
     p->prepareToPlay (44100, 64);
     std::atomic<bool> done { false };
-    std::thread audio ([&] { play (*p, &head, 44100, 64, 0, 3.0, 440.0); done = true; });
+    std::thread audio (
+        [&]
+        {
+            play (*p, &head, 44100, 64, 0, 3.0, 440.0);
+            done = true;
+        });
     while (! done)
     {
         auto editor = std::unique_ptr<juce::AudioProcessorEditor> (p->createEditor());
@@ -248,14 +257,22 @@ TEST (Editor, ADroppedModelFileIsLoadedAndADroppedAudioFileOpensInTheStandalone)
     auto p = makeProcessor();
     IctusEditor plugin (*p, false), standalone (*p, true);
     const auto dir = juce::File (tempDir ("editor-drop"));
-    const auto model = dir.getChildFile ("other.ictus"), audio = dir.getChildFile ("piece.wav"), text = dir.getChildFile ("notes.txt");
+    const auto model = dir.getChildFile ("other.ictus"), audio = dir.getChildFile ("piece.wav"),
+               text = dir.getChildFile ("notes.txt");
     writeTestWav (audio, 1.0);
     EXPECT_TRUE (plugin.isInterestedInFileDrag ({ model.getFullPathName() }));
-    EXPECT_FALSE (plugin.isInterestedInFileDrag ({ audio.getFullPathName() })) << "a plugin's audio comes from the host";
+    EXPECT_FALSE (plugin.isInterestedInFileDrag ({ audio.getFullPathName() }))
+        << "a plugin's audio comes from the host";
     EXPECT_FALSE (plugin.isInterestedInFileDrag ({ text.getFullPathName() }));
     EXPECT_TRUE (standalone.isInterestedInFileDrag ({ text.getFullPathName(), audio.getFullPathName() }));
     plugin.filesDropped ({ model.getFullPathName() }, 10, 10);
-    EXPECT_TRUE (waitFor ([&] { plugin.refresh(); return plugin.statusText().contains ("other.ictus: not a model (test loader)"); })) << plugin.statusText();
+    EXPECT_TRUE (waitFor (
+        [&]
+        {
+            plugin.refresh();
+            return plugin.statusText().contains ("other.ictus: not a model (test loader)");
+        }))
+        << plugin.statusText();
     standalone.filesDropped ({ text.getFullPathName(), audio.getFullPathName() }, 10, 10);
     EXPECT_TRUE (waitFor ([&] { return p->player().loaded(); })) << "the Standalone's player opened the dropped file";
     EXPECT_NEAR (p->player().lengthSeconds(), 1.0, 0.01);
@@ -282,12 +299,13 @@ int occurrences (const juce::String& text, const juce::String& fact)
 
 TEST (Editor, TheStatusLineSaysEachFactOnce)
 {
-    auto p = makeProcessor ([] (const std::string& path) -> std::unique_ptr<MotionGenerator>
-    {
-        if (juce::File (path).hasFileExtension ("ictus"))
-            return std::make_unique<NamedGenerator>();
-        throw std::runtime_error ("not a checkpoint");
-    });
+    auto p = makeProcessor (
+        [] (const std::string& path) -> std::unique_ptr<MotionGenerator>
+        {
+            if (juce::File (path).hasFileExtension ("ictus"))
+                return std::make_unique<NamedGenerator>();
+            throw std::runtime_error ("not a checkpoint");
+        });
     IctusEditor editor (*p);
     p->loadModel ("/models/test.ictus");
     ASSERT_TRUE (waitFor ([&] { return p->worker().model().id == "diffusion-conductor:test.ictus"; }));
@@ -295,7 +313,12 @@ TEST (Editor, TheStatusLineSaysEachFactOnce)
     EXPECT_EQ (occurrences (editor.statusText(), "diffusion-conductor:test.ictus"), 1) << editor.statusText();
     EXPECT_EQ (occurrences (editor.statusText(), "Listening"), 1) << editor.statusText();
     p->loadModel ("/models/notes.txt");
-    ASSERT_TRUE (waitFor ([&] { editor.refresh(); return editor.statusText().contains ("Model refused"); }));
+    ASSERT_TRUE (waitFor (
+        [&]
+        {
+            editor.refresh();
+            return editor.statusText().contains ("Model refused");
+        }));
     EXPECT_EQ (occurrences (editor.statusText(), "diffusion-conductor:test.ictus"), 1) << editor.statusText();
     EXPECT_TRUE (editor.statusText().contains ("not a checkpoint")) << editor.statusText();
 }

@@ -27,8 +27,8 @@ HostPosition transport (double ppq, double bpm, int numerator = 4, int denominat
 
 /** Files blocks of 512 samples at 48 kHz over [from, to) seconds at a steady tempo, starting at ppq `atFrom`;
     the bar start is given when barStart is not negative. */
-void fileSteady (HostTempoMap& map, double from, double to, double atFrom, double bpm, int numerator = 4, int denominator = 4,
-                 double barStart = -1.0)
+void fileSteady (HostTempoMap& map, double from, double to, double atFrom, double bpm, int numerator = 4,
+                 int denominator = 4, double barStart = -1.0)
 {
     const double block = 512.0 / 48000.0;
     for (double t = from; t < to - 1.0e-9; t += block)
@@ -60,8 +60,9 @@ TEST (HostTempoMap, ASteadyTempoIsOnePointWhoseBeatsCountTheBar)
 TEST (HostTempoMap, TempoAndMetreChangesStartNewPoints)
 {
     HostTempoMap map;
-    fileSteady (map, 0.0, 2.0, 0.0, 120.0);          // two bars of 4/4: PPQ 0..4
-    fileSteady (map, 2.0, 5.0, 4.0, 60.0, 6, 8, 4.0); // then 6/8 from PPQ 4 at 60 quarters a minute: eighths every 0.5 s
+    fileSteady (map, 0.0, 2.0, 0.0, 120.0); // two bars of 4/4: PPQ 0..4
+    fileSteady (map, 2.0, 5.0, 4.0, 60.0, 6, 8,
+                4.0); // then 6/8 from PPQ 4 at 60 quarters a minute: eighths every 0.5 s
     EXPECT_EQ (map.size(), 2);
     const auto grid = map.beats (1.0, 4.0);
     const std::vector<double> expected { 1.0, 1.5, 2.0, 2.5, 3.0, 3.5 };
@@ -209,7 +210,8 @@ TEST (HostTempoMap, RestoreRefusesNumbersThatAreNoTempoMap)
     HostTempoMap copy;
     EXPECT_TRUE (copy.restore (numbers));
     EXPECT_EQ (copy.beats (0.0, 4.0).seconds, map.beats (0.0, 4.0).seconds);
-    for (const auto& [index, bad] : std::vector<std::pair<int, double>> { { 2, 0.0 }, { 4, 2.5 }, { 5, NAN }, { 6, -1.0 } })
+    for (const auto& [index, bad] :
+         std::vector<std::pair<int, double>> { { 2, 0.0 }, { 4, 2.5 }, { 5, NAN }, { 6, -1.0 } })
     {
         auto broken = numbers;
         broken[std::size_t (index)] = bad; // no tempo, a fractional metre, NaN, a point before the one before

@@ -23,7 +23,12 @@ TEST_P (RateBlock, PassesThroughCapturesEveryBlockAndGenerates)
     p->prepareToPlay (rate, block);
     // The test feeds faster than real time; in realtime mode it drains now and then, as real time would allow.
     int blocks = 0;
-    EXPECT_TRUE (play (*p, &head, rate, block, 0, 2.0, 440.0, 2, [&] { if (! offline && ++blocks % 4096 == 0) p->writer().drain(); }));
+    EXPECT_TRUE (play (*p, &head, rate, block, 0, 2.0, 440.0, 2,
+                       [&]
+                       {
+                           if (! offline && ++blocks % 4096 == 0)
+                               p->writer().drain();
+                       }));
     p->writer().drain();
     EXPECT_EQ (p->droppedBlocks(), 0);
     EXPECT_NEAR (double (p->timeline().end()) / CaptureTimeline::rate, 2.0, 0.001);
@@ -32,5 +37,5 @@ TEST_P (RateBlock, PassesThroughCapturesEveryBlockAndGenerates)
 }
 
 INSTANTIATE_TEST_SUITE_P (Processor, RateBlock,
-                          ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0), ::testing::Values (1, 64, 512, 4096),
-                                              ::testing::Bool()));
+                          ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0),
+                                              ::testing::Values (1, 64, 512, 4096), ::testing::Bool()));

@@ -43,7 +43,10 @@ private:
 class FakePlayHead : public juce::AudioPlayHead
 {
 public:
-    juce::Optional<PositionInfo> getPosition() const override { return present ? juce::Optional<PositionInfo> (info) : juce::nullopt; }
+    juce::Optional<PositionInfo> getPosition() const override
+    {
+        return present ? juce::Optional<PositionInfo> (info) : juce::nullopt;
+    }
 
     PositionInfo info;
     bool present = true;
@@ -61,12 +64,15 @@ public:
 };
 
 /** A test signal: a sine whose frequency identifies the take, at an absolute time in seconds. */
-inline float tone (double seconds, double frequency) { return 0.5f * float (std::sin (2.0 * juce::MathConstants<double>::pi * frequency * seconds)); }
+inline float tone (double seconds, double frequency)
+{
+    return 0.5f * float (std::sin (2.0 * juce::MathConstants<double>::pi * frequency * seconds));
+}
 
 /** Plays `seconds` of a tone through the processor from host sample `startSample`, in blocks; the play head
     (may be null) follows along; returns false if any output sample differed from its input. */
-inline bool play (IctusProcessor& p, FakePlayHead* head, double rate, int block, juce::int64 startSample, double seconds,
-                  double frequency, int channels = 2, const std::function<void()>& everyBlock = {})
+inline bool play (IctusProcessor& p, FakePlayHead* head, double rate, int block, juce::int64 startSample,
+                  double seconds, double frequency, int channels = 2, const std::function<void()>& everyBlock = {})
 {
     juce::AudioBuffer<float> buffer (channels, block);
     juce::MidiBuffer midi;
@@ -78,13 +84,15 @@ inline bool play (IctusProcessor& p, FakePlayHead* head, double rate, int block,
         buffer.setSize (channels, n, false, false, true);
         for (int c = 0; c < channels; ++c)
             for (int i = 0; i < n; ++i)
-                buffer.setSample (c, i, tone (double (startSample + done + i) / rate, frequency) * (c == 0 ? 1.0f : 0.9f));
+                buffer.setSample (c, i,
+                                  tone (double (startSample + done + i) / rate, frequency) * (c == 0 ? 1.0f : 0.9f));
         if (head != nullptr)
             head->playAt (startSample + done, rate);
         p.processBlock (buffer, midi);
         for (int c = 0; c < channels && unchanged; ++c)
             for (int i = 0; i < n && unchanged; ++i)
-                unchanged = buffer.getSample (c, i) == tone (double (startSample + done + i) / rate, frequency) * (c == 0 ? 1.0f : 0.9f);
+                unchanged = buffer.getSample (c, i)
+                            == tone (double (startSample + done + i) / rate, frequency) * (c == 0 ? 1.0f : 0.9f);
         if (everyBlock)
             everyBlock();
     }
@@ -111,7 +119,8 @@ inline void writeTestWav (const juce::File& file, double seconds)
     for (int i = 0; i < audio.getNumSamples(); ++i)
         audio.setSample (0, i, tone (i / 44100.0, 440.0)), audio.setSample (1, i, tone (i / 44100.0, 440.0));
     file.deleteFile();
-    std::unique_ptr<juce::AudioFormatWriter> writer (juce::WavAudioFormat().createWriterFor (new juce::FileOutputStream (file), 44100.0, 2, 16, {}, 0));
+    std::unique_ptr<juce::AudioFormatWriter> writer (
+        juce::WavAudioFormat().createWriterFor (new juce::FileOutputStream (file), 44100.0, 2, 16, {}, 0));
     writer->writeFromAudioSampleBuffer (audio, 0, audio.getNumSamples());
 }
 
@@ -119,7 +128,8 @@ inline void writeTestWav (const juce::File& file, double seconds)
 inline std::unique_ptr<IctusProcessor> makeProcessor (GeneratorFactory factory = {})
 {
     if (! factory)
-        factory = [] (const std::string& path) -> std::unique_ptr<MotionGenerator> { throw std::runtime_error (path + ": not a model (test loader)"); };
+        factory = [] (const std::string& path) -> std::unique_ptr<MotionGenerator>
+        { throw std::runtime_error (path + ": not a model (test loader)"); };
     return std::make_unique<IctusProcessor> (std::move (factory), std::make_unique<ProceduralGenerator>());
 }
 

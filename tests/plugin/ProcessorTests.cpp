@@ -101,7 +101,8 @@ TEST (Processor, FilesAudioAtItsTimelinePosition)
     EXPECT_NEAR (double (p->timeline().end()) / CaptureTimeline::rate, 3.0, 0.001);
     EXPECT_LT (toneError (p->timeline(), 0.0, 0.99, 0.0), 1.0e-6) << "nothing before the first block";
     const double error = toneError (p->timeline(), 1.05, 2.95, 440.0);
-    std::printf ("[ measured ] 48 kHz -> 22.05 kHz capture of a 440 Hz tone: RMS error %.2e (amplitude 0.475)\n", error);
+    std::printf ("[ measured ] 48 kHz -> 22.05 kHz capture of a 440 Hz tone: RMS error %.2e (amplitude 0.475)\n",
+                 error);
     EXPECT_LT (error, 0.01);
 }
 
@@ -262,7 +263,8 @@ TEST (Processor, ABadModelFileIsRefusedWithItsReasonAndThePreviousModelStays)
     const auto before = p->worker().model().id;
     p->loadModel ("/nonexistent/model.ictus");
     ASSERT_TRUE (waitFor ([&] { return p->worker().status().notice.find ("refused") != std::string::npos; }));
-    EXPECT_NE (p->worker().status().notice.find ("not a model (test loader)"), std::string::npos) << p->worker().status().notice;
+    EXPECT_NE (p->worker().status().notice.find ("not a model (test loader)"), std::string::npos)
+        << p->worker().status().notice;
     EXPECT_EQ (p->worker().model().id, before);
 }
 
@@ -276,9 +278,10 @@ TEST (Processor, ReCapturedSectionsAreRegenerated)
     ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 120; }));
     const auto produced = p->worker().generatedFrames();
     play (*p, &head, 44100, 512, 44100 * 2, 1.0, 1000.0); // 2 s .. 3 s again, other music
-    ASSERT_TRUE (waitFor ([&] { return p->worker().generatedFrames() >= produced + 60 && p->worker().motion()->frames == 120; }))
-        << "produced " << produced << " now " << p->worker().generatedFrames() << " frames " << p->worker().motion()->frames
-        << " changed " << p->timeline().takeChangedFrom();
+    ASSERT_TRUE (
+        waitFor ([&] { return p->worker().generatedFrames() >= produced + 60 && p->worker().motion()->frames == 120; }))
+        << "produced " << produced << " now " << p->worker().generatedFrames() << " frames "
+        << p->worker().motion()->frames << " changed " << p->timeline().takeChangedFrom();
     EXPECT_GE (p->worker().generatedFrames() - produced, 60) << "at least frames 60..119 again";
 }
 

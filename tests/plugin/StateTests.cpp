@@ -92,21 +92,21 @@ TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
     a->getStateInformation (good);
 
     std::vector<juce::MemoryBlock> bad;
-    bad.emplace_back (good.getData(), good.getSize() / 2);                  // truncated
-    bad.emplace_back (good.getData(), size_t (5));                          // a few bytes
-    bad.emplace_back();                                                     // nothing
+    bad.emplace_back (good.getData(), good.getSize() / 2); // truncated
+    bad.emplace_back (good.getData(), size_t (5));         // a few bytes
+    bad.emplace_back();                                    // nothing
     auto flipped = good;
-    static_cast<char*> (flipped.getData())[good.getSize() - 10] ^= 0x5a;    // one corrupt byte
+    static_cast<char*> (flipped.getData())[good.getSize() - 10] ^= 0x5a; // one corrupt byte
     bad.push_back (flipped);
     auto version = good;
-    static_cast<char*> (version.getData())[4] = 9;                          // a future version
+    static_cast<char*> (version.getData())[4] = 9; // a future version
     bad.push_back (version);
     juce::Random random (42);
     juce::MemoryBlock noise (4096);
     random.fillBitsRandomly (noise.getData(), noise.getSize());
     bad.push_back (noise);
     juce::AudioProcessor::copyXmlToBinary (juce::XmlElement ("OtherPlugin"), good);
-    bad.push_back (good);                                                   // a plain JUCE XML state
+    bad.push_back (good); // a plain JUCE XML state
 
     for (size_t i = 0; i < bad.size(); ++i)
     {
@@ -164,13 +164,15 @@ TEST (State, TheBeatsTheMotionFollowsComeBackAndInconsistentOnesAreRefused)
     unbarred.beats.indexInBar.clear();
     unbarred.beats.beatsPerBar.clear();
     const auto plain = unbarred.write();
-    ASSERT_TRUE (PluginState::read (plain.getData(), plain.getSize(), back, error)) << "beats without bars are kept: " << error;
+    ASSERT_TRUE (PluginState::read (plain.getData(), plain.getSize(), back, error))
+        << "beats without bars are kept: " << error;
     EXPECT_EQ (back.beats.seconds, s.beats.seconds);
     EXPECT_FALSE (back.beats.hasBars());
 
-    for (auto breakIt : std::vector<std::function<void (BeatGrid&)>> { [] (BeatGrid& b) { b.seconds[2] = 0.5; },            // not ascending
-                                                                       [] (BeatGrid& b) { b.indexInBar[1] = 2; },          // beyond its bar
-                                                                       [] (BeatGrid& b) { b.beatsPerBar[0] = 0; } })       // a bar of none
+    for (auto breakIt :
+         std::vector<std::function<void (BeatGrid&)>> { [] (BeatGrid& b) { b.seconds[2] = 0.5; },     // not ascending
+                                                        [] (BeatGrid& b) { b.indexInBar[1] = 2; },    // beyond its bar
+                                                        [] (BeatGrid& b) { b.beatsPerBar[0] = 0; } }) // a bar of none
     {
         auto bad = s;
         breakIt (bad.beats);

@@ -36,7 +36,8 @@ void playSilence (IctusProcessor& p, FakePlayHead& head, double from, double sec
 /** The lowest and highest captured sample in [from, to) seconds, read sample by sample. */
 std::pair<float, float> range (const CaptureTimeline& t, double from, double to)
 {
-    const auto samples = t.copy (std::int64_t (from * CaptureTimeline::rate), std::int64_t ((to - from) * CaptureTimeline::rate));
+    const auto samples =
+        t.copy (std::int64_t (from * CaptureTimeline::rate), std::int64_t ((to - from) * CaptureTimeline::rate));
     const auto [low, high] = std::minmax_element (samples.begin(), samples.end());
     return { std::min (0.0f, *low), std::max (0.0f, *high) };
 }
@@ -45,8 +46,8 @@ std::pair<float, float> range (const CaptureTimeline& t, double from, double to)
 juce::MouseEvent clickAt (juce::Component& c, float x)
 {
     const juce::Point<float> at (x, 0.5f * (float) c.getHeight());
-    return juce::MouseEvent (juce::Desktop::getInstance().getMainMouseSource(), at, {}, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f, &c, &c,
-                             juce::Time::getCurrentTime(), at, juce::Time::getCurrentTime(), 1, false);
+    return juce::MouseEvent (juce::Desktop::getInstance().getMainMouseSource(), at, {}, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f,
+                             &c, &c, juce::Time::getCurrentTime(), at, juce::Time::getCurrentTime(), 1, false);
 }
 } // namespace
 
@@ -65,9 +66,12 @@ TEST (Timeline, DrawsTheBeatsDownbeatsTallWhatIsGeneratedWhatIsPendingAndThePlay
     EXPECT_EQ (image.getPixelAt (up, 0), background) << "another beat is shorter";
     EXPECT_EQ (image.getPixelAt (up, 20), juce::Colours::lightgrey);
     EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (2.0, 8.0, 200)), 2), juce::Colours::white) << "the playhead";
-    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (3.5, 8.0, 200)), bar), TimelineStrip::generatedColour()) << "generated up to 4 s";
-    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (5.5, 8.0, 200)), bar), TimelineStrip::pendingColour()) << "pending from 4 s to 6 s";
-    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (6.5, 8.0, 200)), bar), background) << "nothing captured after 6 s";
+    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (3.5, 8.0, 200)), bar), TimelineStrip::generatedColour())
+        << "generated up to 4 s";
+    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (5.5, 8.0, 200)), bar), TimelineStrip::pendingColour())
+        << "pending from 4 s to 6 s";
+    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (6.5, 8.0, 200)), bar), background)
+        << "nothing captured after 6 s";
 }
 
 TEST (Timeline, TheWaveformOverviewIsTheCapturedAudiosEnvelopeAndFollowsARecapture)
@@ -125,9 +129,11 @@ TEST (Timeline, ClickingItSeeksTheStandalonesPlayerAndTheViewShowsThatMoment)
     strip.mouseDown (clickAt (strip, 0.25f * (float) strip.getWidth()));
     const double secondsPerPixel = 4.0 / strip.getWidth();
     EXPECT_NEAR (p->player().positionSeconds(), 1.0, secondsPerPixel);
-    EXPECT_NEAR (editor.currentFrame().frame, 30.0 * p->player().positionSeconds(), 1.0e-6) << "paused: the view shows where it will play on from";
+    EXPECT_NEAR (editor.currentFrame().frame, 30.0 * p->player().positionSeconds(), 1.0e-6)
+        << "paused: the view shows where it will play on from";
     IctusEditor plugin (*p, false);
     plugin.refresh();
-    plugin.timelineStrip().mouseDown (clickAt (plugin.timelineStrip(), 0.75f * (float) plugin.timelineStrip().getWidth()));
+    plugin.timelineStrip().mouseDown (
+        clickAt (plugin.timelineStrip(), 0.75f * (float) plugin.timelineStrip().getWidth()));
     EXPECT_NEAR (p->player().positionSeconds(), 1.0, secondsPerPixel) << "in a host the host's transport decides";
 }

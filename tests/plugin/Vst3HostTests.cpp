@@ -64,7 +64,10 @@ public:
 };
 
 /** The bundle, found through the build (ICTUS_VST3_BUNDLE). */
-juce::File bundle() { return juce::File (ICTUS_VST3_BUNDLE); }
+juce::File bundle()
+{
+    return juce::File (ICTUS_VST3_BUNDLE);
+}
 
 /** Loads the plugin; fails the test with the host's message when it cannot. */
 std::unique_ptr<juce::AudioPluginInstance> load (double rate, int block)
@@ -86,14 +89,15 @@ std::unique_ptr<juce::AudioPluginInstance> load (double rate, int block)
 float music (juce::int64 sample, double rate)
 {
     const double t = double (sample) / rate;
-    const double click = std::fmod (t, 0.5) < 0.01 ? (std::fmod (t, 2.0) < 0.01 ? 0.8 : 0.4) : 0.0; // 4/4: the downbeat louder
+    const double click =
+        std::fmod (t, 0.5) < 0.01 ? (std::fmod (t, 2.0) < 0.01 ? 0.8 : 0.4) : 0.0; // 4/4: the downbeat louder
     return float (0.3 * std::sin (2.0 * juce::MathConstants<double>::pi * 440.0 * t) + click);
 }
 
 /** Plays seconds of music through the instance, the play head following, paced at real time unless offline;
     false if any output changed. */
-bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds, bool paced = false,
-              double beatOffset = 0.0)
+bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, int block, double seconds,
+              bool paced = false, double beatOffset = 0.0)
 {
     const double startMs = juce::Time::getMillisecondCounterHiRes();
     juce::AudioBuffer<float> buffer (2, block);
@@ -112,8 +116,10 @@ bool process (juce::AudioPluginInstance& plugin, PlayHead& head, double rate, in
         head.info.setPpqPosition ((double (done) / rate - beatOffset) * 2.0);
         plugin.processBlock (buffer, midi);
         for (int i = 0; i < block && unchanged; ++i)
-            unchanged = buffer.getSample (0, i) == music (done + i, rate) && buffer.getSample (1, i) == music (done + i, rate);
-        const double aheadMs = double (done + block) / rate * 1000.0 - (juce::Time::getMillisecondCounterHiRes() - startMs);
+            unchanged =
+                buffer.getSample (0, i) == music (done + i, rate) && buffer.getSample (1, i) == music (done + i, rate);
+        const double aheadMs =
+            double (done + block) / rate * 1000.0 - (juce::Time::getMillisecondCounterHiRes() - startMs);
         if (paced && aheadMs > 2.0)
             juce::Thread::sleep (int (aheadMs));
     }
@@ -144,8 +150,9 @@ int waitForMotion (juce::AudioPluginInstance& plugin, int frames, int timeoutMs 
     return have;
 }
 /** Loads the plugin at 48 kHz / 512, plays whole seconds of music through it and waits for their motion. */
-std::unique_ptr<juce::AudioPluginInstance> playedFor (PlayHead& head, int seconds, const std::function<void (juce::AudioPluginInstance&)>& setUp = {},
-                                                     double beatOffset = 0.0, bool paced = false)
+std::unique_ptr<juce::AudioPluginInstance>
+playedFor (PlayHead& head, int seconds, const std::function<void (juce::AudioPluginInstance&)>& setUp = {},
+           double beatOffset = 0.0, bool paced = false)
 {
     auto plugin = load (48000, 512);
     if (plugin == nullptr)
@@ -216,13 +223,15 @@ TEST_P (Vst3RateBlock, ProcessesRealtimeAndOfflineAndGeneratesMotion)
 }
 
 INSTANTIATE_TEST_SUITE_P (Vst3, Vst3RateBlock,
-                          ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0), ::testing::Values (1, 64, 512, 4096)));
+                          ::testing::Combine (::testing::Values (44100.0, 48000.0, 96000.0),
+                                              ::testing::Values (1, 64, 512, 4096)));
 
 namespace
 {
 /** The beat consistency of the shown motion's beats (smoothed, limbs held, as the editor shows it) to the 120 bpm
     grid that starts at `first` seconds, and to the same grid a quarter second later (between its beats). */
-std::pair<ictus::BeatConsistencyBoth, ictus::BeatConsistencyBoth> gridScores (juce::AudioPluginInstance& plugin, double first, const char* label)
+std::pair<ictus::BeatConsistencyBoth, ictus::BeatConsistencyBoth> gridScores (juce::AudioPluginInstance& plugin,
+                                                                              double first, const char* label)
 {
     const auto raw = stateOf (plugin).motion;
     EXPECT_EQ (raw.frames, 600);
@@ -233,9 +242,11 @@ std::pair<ictus::BeatConsistencyBoth, ictus::BeatConsistencyBoth> gridScores (ju
         grid.push_back (t);
         between.push_back (t + 0.25);
     }
-    const auto on = ictus::beatConsistencyCorrected (grid, beats.seconds), off = ictus::beatConsistencyCorrected (between, beats.seconds);
-    std::printf ("%s: %zu motion beats: BC music->motion %.3f, motion->music %.3f; a quarter second later %.3f, %.3f\n", label,
-                 beats.seconds.size(), on.musicToMotion.score, on.motionToMusic.score, off.musicToMotion.score, off.motionToMusic.score);
+    const auto on = ictus::beatConsistencyCorrected (grid, beats.seconds),
+               off = ictus::beatConsistencyCorrected (between, beats.seconds);
+    std::printf ("%s: %zu motion beats: BC music->motion %.3f, motion->music %.3f; a quarter second later %.3f, %.3f\n",
+                 label, beats.seconds.size(), on.musicToMotion.score, on.motionToMusic.score, off.musicToMotion.score,
+                 off.motionToMusic.score);
     return { on, off };
 }
 } // namespace
@@ -252,8 +263,10 @@ TEST (Vst3, TheMotionsBeatsFallOnTheMusicsBeats)
     auto plugin = playedFor (head, 20);
     ASSERT_TRUE (plugin != nullptr);
     const auto [onClicks, onOffBeats] = gridScores (*plugin, 0.5, "clicks");
-    EXPECT_GT (onClicks.motionToMusic.score, onOffBeats.motionToMusic.score + 0.15) << "motion beats fall on clicks, not between";
-    EXPECT_GT (onClicks.musicToMotion.score, onOffBeats.musicToMotion.score + 0.1) << "clicks have motion beats, off-beats fewer";
+    EXPECT_GT (onClicks.motionToMusic.score, onOffBeats.motionToMusic.score + 0.15)
+        << "motion beats fall on clicks, not between";
+    EXPECT_GT (onClicks.musicToMotion.score, onOffBeats.musicToMotion.score + 0.1)
+        << "clicks have motion beats, off-beats fewer";
     plugin->setPlayHead (nullptr);
 }
 
@@ -262,16 +275,21 @@ TEST (Vst3, WithHostTempoOnTheMotionFollowsTheHostsBeatsNotTheMusics)
     // The same 120 bpm clicks, but the host's beats a quarter of a second later, between the clicks (music not
     // played to the grid): with "Host tempo" on, the motion's beats fall on the host's beats.
     PlayHead head;
-    auto plugin = playedFor (head, 20, [] (juce::AudioPluginInstance& p)
-    {
-        for (auto* parameter : p.getParameters())
-            if (parameter->getName (32) == "Host tempo")
-                parameter->setValueNotifyingHost (1.0f);
-    }, 0.25);
+    auto plugin = playedFor (
+        head, 20,
+        [] (juce::AudioPluginInstance& p)
+        {
+            for (auto* parameter : p.getParameters())
+                if (parameter->getName (32) == "Host tempo")
+                    parameter->setValueNotifyingHost (1.0f);
+        },
+        0.25);
     ASSERT_TRUE (plugin != nullptr);
     const auto [onHost, onClicks] = gridScores (*plugin, 0.75, "host's beats");
-    EXPECT_GT (onHost.motionToMusic.score, onClicks.motionToMusic.score + 0.15) << "motion beats fall on the host's beats";
-    EXPECT_GT (onHost.musicToMotion.score, onClicks.musicToMotion.score + 0.1) << "the host's beats have motion beats, the clicks fewer";
+    EXPECT_GT (onHost.motionToMusic.score, onClicks.motionToMusic.score + 0.15)
+        << "motion beats fall on the host's beats";
+    EXPECT_GT (onHost.musicToMotion.score, onClicks.musicToMotion.score + 0.1)
+        << "the host's beats have motion beats, the clicks fewer";
     plugin->setPlayHead (nullptr);
 }
 
@@ -313,7 +331,9 @@ juce::Image grabScreen (juce::Rectangle<int> area)
             for (int px = 0; px < area.getWidth(); ++px)
             {
                 const auto v = XGetPixel (x, px, py);
-                image.setPixelAt (px, py, juce::Colour (juce::uint8 ((v >> 16) & 0xff), juce::uint8 ((v >> 8) & 0xff), juce::uint8 (v & 0xff)));
+                image.setPixelAt (px, py,
+                                  juce::Colour (juce::uint8 ((v >> 16) & 0xff), juce::uint8 ((v >> 8) & 0xff),
+                                                juce::uint8 (v & 0xff)));
             }
         XDestroyImage (x);
     }
@@ -339,7 +359,12 @@ TEST (Vst3, TheEditorOpensUnderXvfbAndIsSnapshot)
     editor->addToDesktop (0);
     editor->setVisible (true);
     std::atomic<bool> stop { false };
-    std::thread audio ([&] { while (! stop) process (*plugin, head, 44100, 512, 0.05); }); // audio keeps running
+    std::thread audio (
+        [&]
+        {
+            while (! stop)
+                process (*plugin, head, 44100, 512, 0.05);
+        }); // audio keeps running
     juce::MessageManager::getInstance()->runDispatchLoopUntil (2000);
     const auto shot = grabScreen (editor->getScreenBounds());
     const auto file = juce::File::getCurrentWorkingDirectory().getChildFile ("plugin-editor-vst3.png");

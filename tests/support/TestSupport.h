@@ -23,9 +23,9 @@ std::string writtenTo (std::FILE* file);
 } // namespace ictus::test
 
 /** Skips the current test with a message when ../shared/reference is absent (a user's fresh clone). */
-#define ICTUS_REQUIRE_REFERENCE()                                                                              \
-    do                                                                                                         \
-    {                                                                                                          \
-        if (ictus::test::referencePath().empty())                                                              \
-            GTEST_SKIP() << "../shared/reference is absent: the authors' reference files are not here";      \
-    } while (false)
+#define ICTUS_REQUIRE_REFERENCE()                                                              \
+ do                                                                                            \
+ {                                                                                             \
+  if (ictus::test::referencePath().empty())                                                    \
+   GTEST_SKIP() << "../shared/reference is absent: the authors' reference files are not here"; \
+ } while (false)

@@ -70,7 +70,8 @@ TEST (SynthCodec, RoundTripKeepsLengthAndAlignmentAndIsLossy)
             lossyRoundTrip (audio, codec, kbps);
             ASSERT_EQ (audio.left.size(), input.left.size());
             ASSERT_EQ (audio.right.size(), input.right.size());
-            EXPECT_EQ (bestLag (input.left, audio.left, 1500), 0) << codecName (codec) << " " << kbps << ": the priming is removed";
+            EXPECT_EQ (bestLag (input.left, audio.left, 1500), 0)
+                << codecName (codec) << " " << kbps << ": the priming is removed";
             EXPECT_EQ (bestLag (input.right, audio.right, 1500), 0) << codecName (codec) << " " << kbps;
             const double snr = snrDb (input.left, audio.left);
             EXPECT_GT (snr, 8.0) << codecName (codec) << " " << kbps << ": still the same music";
@@ -89,14 +90,16 @@ TEST (SynthCodec, RoundTripKeepsLengthAndAlignmentAndIsLossy)
 
 TEST (SynthCodec, EveryRenderRateRoundTripsAligned)
 {
-    // MP3 at 22.05 kHz (MPEG-2, its bit rate held to 160), 30 kHz (no codec has it: through 48 kHz), 96 kHz (AAC has it)
+    // MP3 at 22.05 kHz (MPEG-2, its bit rate held to 160), 30 kHz (no codec has it: through 48 kHz), 96 kHz (AAC has
+    // it)
     for (int r : { 22050, 30000, 96000 })
         for (LossyCodec codec : { LossyCodec::mp3, LossyCodec::aac })
         {
             StereoAudio input;
             input.sampleRate = r;
             for (int i = 0; i < 2 * r; ++i)
-                input.left.push_back (float (0.3 * std::sin (2 * M_PI * 440.0 * i / r) * std::exp (-3.0 * std::fmod (double (i) / r, 0.5))));
+                input.left.push_back (float (0.3 * std::sin (2 * M_PI * 440.0 * i / r)
+                                             * std::exp (-3.0 * std::fmod (double (i) / r, 0.5))));
             input.right = input.left;
             StereoAudio audio = input;
             lossyRoundTrip (audio, codec, 256);

@@ -37,9 +37,10 @@ double beatScore (uint64_t seed)
 
 /** ConductorMotion100's per-keypoint statistics (Chen et al. 2021, VirtualConductor): mean pose and, per keypoint
     group, the mean of its keypoints' standard deviations of x and y over the whole dataset (issue 27's table). */
-constexpr double cm100Mean[13][2] { { 0.506, 0.409 }, { 0.527, 0.387 }, { 0.487, 0.385 }, { 0.554, 0.383 }, { 0.452, 0.378 },
-                                    { 0.601, 0.479 }, { 0.399, 0.483 }, { 0.652, 0.596 }, { 0.344, 0.612 }, { 0.625, 0.603 },
-                                    { 0.344, 0.632 }, { 0.563, 0.751 }, { 0.437, 0.750 } };
+constexpr double cm100Mean[13][2] { { 0.506, 0.409 }, { 0.527, 0.387 }, { 0.487, 0.385 }, { 0.554, 0.383 },
+                                    { 0.452, 0.378 }, { 0.601, 0.479 }, { 0.399, 0.483 }, { 0.652, 0.596 },
+                                    { 0.344, 0.612 }, { 0.625, 0.603 }, { 0.344, 0.632 }, { 0.563, 0.751 },
+                                    { 0.437, 0.750 } };
 
 struct Group
 {
@@ -48,9 +49,11 @@ struct Group
     double std[2];
 };
 
-const std::vector<Group> cm100Groups { { "head", { 0, 1, 2, 3, 4 }, { 0.077, 0.058 } }, { "shoulders", { 5, 6 }, { 0.057, 0.034 } },
-                                       { "elbows", { 7, 8 }, { 0.064, 0.062 } }, { "left wrist", { 9 }, { 0.111, 0.135 } },
-                                       { "right wrist", { 10 }, { 0.098, 0.112 } }, { "hips", { 11, 12 }, { 0.042, 0.010 } } };
+const std::vector<Group> cm100Groups {
+    { "head", { 0, 1, 2, 3, 4 }, { 0.077, 0.058 } }, { "shoulders", { 5, 6 }, { 0.057, 0.034 } },
+    { "elbows", { 7, 8 }, { 0.064, 0.062 } },        { "left wrist", { 9 }, { 0.111, 0.135 } },
+    { "right wrist", { 10 }, { 0.098, 0.112 } },     { "hips", { 11, 12 }, { 0.042, 0.010 } }
+};
 
 /** Mean and standard deviation of one coordinate of one joint over frames of several motions. */
 struct Moments
@@ -86,10 +89,12 @@ std::pair<double, double> groupSpread (const std::vector<Motion>& motions, const
 /** Two hours of the generator's conductors, one 60 s clip per dataset seed as synth-data draws them. */
 const std::vector<Motion>& twoHours()
 {
-    static const std::vector<Motion> motions = [] {
+    static const std::vector<Motion> motions = []
+    {
         std::vector<Motion> out;
         for (uint64_t clip = 0; clip < 120; ++clip)
-            out.push_back (conductScore (composeScore (mixSeed (clip + 1)), drawConductorStyle (mixSeed (clip + 3)), mixSeed (clip + 4)));
+            out.push_back (conductScore (composeScore (mixSeed (clip + 1)), drawConductorStyle (mixSeed (clip + 3)),
+                                         mixSeed (clip + 4)));
         return out;
     }();
     return motions;
@@ -105,10 +110,12 @@ TEST (SynthConductor, SpreadOfEveryKeypointGroupMatchesConductorMotion100)
         for (int c : { 0, 1 })
         {
             const auto [pooled, within] = groupSpread (twoHours(), g, c);
-            std::printf ("%-12s %c: pooled %.4f (CM100 %.3f, ratio %.2f), within a clip %.4f\n", g.name, "xy"[c], pooled, g.std[c],
-                         pooled / g.std[c], within);
-            EXPECT_GT (pooled, 0.8 * g.std[c]) << g.name << " " << "xy"[c];
-            EXPECT_LT (pooled, 1.25 * g.std[c]) << g.name << " " << "xy"[c];
+            std::printf ("%-12s %c: pooled %.4f (CM100 %.3f, ratio %.2f), within a clip %.4f\n", g.name, "xy"[c],
+                         pooled, g.std[c], pooled / g.std[c], within);
+            EXPECT_GT (pooled, 0.8 * g.std[c]) << g.name << " "
+                                               << "xy"[c];
+            EXPECT_LT (pooled, 1.25 * g.std[c]) << g.name << " "
+                                                << "xy"[c];
         }
 }
 
@@ -120,10 +127,12 @@ TEST (SynthConductor, NothingIsRigidWithinAClip)
     for (const Group& g : cm100Groups)
         for (int c : { 0, 1 })
         {
-            const bool body = g.name == std::string ("head") || g.name == std::string ("shoulders") || (g.name == std::string ("hips") && c == 0);
+            const bool body = g.name == std::string ("head") || g.name == std::string ("shoulders")
+                              || (g.name == std::string ("hips") && c == 0);
             if (body)
             {
-                EXPECT_GT (groupSpread (twoHours(), g, c).second, 0.4 * g.std[c]) << g.name << " " << "xy"[c];
+                EXPECT_GT (groupSpread (twoHours(), g, c).second, 0.4 * g.std[c]) << g.name << " "
+                                                                                  << "xy"[c];
             }
         }
     EXPECT_GT (groupSpread (twoHours(), cm100Groups[4], 1).second, 0.075) << "the beat hand's vertical stroke";
@@ -137,14 +146,17 @@ TEST (SynthConductor, MeanPoseIsConductorMotion100s)
         for (const Motion& m : twoHours())
             for (int f = 0; f < m.frames; ++f)
                 x.add (m.x (f, j)), y.add (m.y (f, j));
-        std::printf ("joint %2d mean (%.3f, %.3f), CM100 (%.3f, %.3f)\n", j, x.mean(), y.mean(), cm100Mean[j][0], cm100Mean[j][1]);
-        EXPECT_LT (std::hypot (x.mean() - cm100Mean[j][0], y.mean() - cm100Mean[j][1]), 0.025) << skeleton::jointNames[std::size_t (j)];
+        std::printf ("joint %2d mean (%.3f, %.3f), CM100 (%.3f, %.3f)\n", j, x.mean(), y.mean(), cm100Mean[j][0],
+                     cm100Mean[j][1]);
+        EXPECT_LT (std::hypot (x.mean() - cm100Mean[j][0], y.mean() - cm100Mean[j][1]), 0.025)
+            << skeleton::jointNames[std::size_t (j)];
     }
 }
 
 TEST (SynthConductor, MotionBeatsFallOnTrueBeats)
 {
-    // The generator's ceiling: about 0.81 over 200 clips (docs/synth/README.md); beats shifted by half a beat score far lower.
+    // The generator's ceiling: about 0.81 over 200 clips (docs/synth/README.md); beats shifted by half a beat score far
+    // lower.
     std::vector<double> scores;
     for (uint64_t seed = 0; seed < 40; ++seed)
         scores.push_back (beatScore (seed));
@@ -197,8 +209,13 @@ TEST (SynthConductor, BoneLengthsStayWithinAFewPercent)
                 // the camera's shear
                 const bool face = a <= 4, torso = (a == 5 || a == 6) && b >= 11, arm = b >= 7 && b <= 10;
                 if (! noisy)
-                    EXPECT_LT (dev.back(), face ? 0.15 : arm ? 0.4 : torso ? 0.08 : 0.05) << "clean limb " << l << " seed " << seed;
-                else // jitter moves short head bones by more; 90% of frames within 10% for every limb but the arms (30%)
+                    EXPECT_LT (dev.back(), face    ? 0.15
+                                           : arm   ? 0.4
+                                           : torso ? 0.08
+                                                   : 0.05)
+                        << "clean limb " << l << " seed " << seed;
+                else // jitter moves short head bones by more; 90% of frames within 10% for every limb but the arms
+                     // (30%)
                     EXPECT_LT (dev[dev.size() * 9 / 10], arm ? 0.3 : 0.10) << "noisy limb " << l << " seed " << seed;
             }
         }
@@ -226,7 +243,8 @@ TEST (SynthConductor, NormalizedLikeConductorMotion100ThenFramedByItsCamera)
     ConductorStyle style = drawConductorStyle (3 * 7 + 1);
     style.framing = {};
     const Motion m = conductScore (composeScore (3), style, 3 * 13 + 5, false);
-    const auto hipsAndShoulders = [] (const Motion& m) {
+    const auto hipsAndShoulders = [] (const Motion& m)
+    {
         double shoulders = 0, hipX = 0, hipY = 0;
         for (int f = 0; f < m.frames; ++f)
         {

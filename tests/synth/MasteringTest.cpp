@@ -14,7 +14,10 @@ namespace
 
 constexpr int rate = 44100;
 
-double db (double x) { return 20 * std::log10 (x); }
+double db (double x)
+{
+    return 20 * std::log10 (x);
+}
 
 /** A 1 kHz sine (the same in both channels) of a peak amplitude per stretch: {seconds, amplitude}... */
 StereoAudio sineStretches (const std::vector<std::pair<double, double>>& stretches, double hz = 1000)
@@ -81,7 +84,8 @@ TEST (SynthMastering, CompressorLowersALoudBurstByItsRatioAboveThreshold)
             compress (audio, c, threshold);
             auto level = rms ? rmsOf : peakOf;
             const double in = db (level (input.left, 1.0, 1.5)), out = db (level (audio.left, 1.0, 1.5));
-            EXPECT_NEAR (out - threshold, (in - threshold) / ratio, 0.5) << (rms ? "rms" : "peak") << " ratio " << ratio;
+            EXPECT_NEAR (out - threshold, (in - threshold) / ratio, 0.5)
+                << (rms ? "rms" : "peak") << " ratio " << ratio;
             EXPECT_NEAR (db (rmsOf (audio.left, 2.2, 2.5)), db (rmsOf (input.left, 2.2, 2.5)), 0.1);
             EXPECT_EQ (audio.left, audio.right);
         }
@@ -102,7 +106,8 @@ TEST (SynthMastering, LimiterKeepsEverySampleUnderTheCeilingAndLeavesQuietPartsA
         // where the input was last and will next be over the ceiling
         const std::size_t n = audio.left.size();
         std::vector<long> lastLoud (n), nextLoud (n);
-        auto loud = [&] (std::size_t i) { return std::max (std::fabs (input.left[i]), std::fabs (input.right[i])) > ceiling; };
+        auto loud = [&] (std::size_t i)
+        { return std::max (std::fabs (input.left[i]), std::fabs (input.right[i])) > ceiling; };
         for (std::size_t i = 0; i < n; ++i)
             lastLoud[i] = loud (i) ? long (i) : (i > 0 ? lastLoud[i - 1] : -long (n));
         for (std::size_t i = n; i-- > 0;)
@@ -112,7 +117,8 @@ TEST (SynthMastering, LimiterKeepsEverySampleUnderTheCeilingAndLeavesQuietPartsA
         {
             ASSERT_LE (std::fabs (audio.left[i]), ceiling) << i;
             ASSERT_LE (std::fabs (audio.right[i]), ceiling) << i;
-            // quiet: 0.5 s (10 release time constants) after anything over the ceiling and beyond the look-ahead of the next
+            // quiet: 0.5 s (10 release time constants) after anything over the ceiling and beyond the look-ahead of the
+            // next
             if (long (i) - lastLoud[i] >= rate / 2 && nextLoud[i] - long (i) > rate / 100)
             {
                 ++quiet;
@@ -145,7 +151,8 @@ TEST (SynthMastering, LoudnessNormalisationHitsItsTarget)
         normaliseLoudness (audio, target);
         EXPECT_NEAR (integratedLoudness (audio), target, 0.5);
     }
-    // The whole mastering with a limiter (and a compressor in half of them): the target within 0.5 dB, under the ceiling.
+    // The whole mastering with a limiter (and a compressor in half of them): the target within 0.5 dB, under the
+    // ceiling.
     int checked = 0;
     for (uint64_t seed = 0; checked < 6; ++seed)
     {
@@ -170,7 +177,8 @@ TEST (SynthMastering, MasteredAudioStaysFiniteAndWithinFullScale)
         const Mastering m = drawMastering (mixSeed (seed + 1000));
         StereoAudio audio = bursts (seed, 4);
         levelled += master (audio, m) ? 1 : 0;
-        EXPECT_EQ (master (audio, Mastering {}), false) << "all off: nothing to do, the chain's peak level sets the level";
+        EXPECT_EQ (master (audio, Mastering {}), false)
+            << "all off: nothing to do, the chain's peak level sets the level";
         for (const auto* ch : { &audio.left, &audio.right })
             for (float v : *ch)
                 ASSERT_TRUE (std::isfinite (v) && std::fabs (v) <= 1.0f) << "seed " << seed;

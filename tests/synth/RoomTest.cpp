@@ -93,8 +93,13 @@ TEST (SynthRoom, ImpulseResponseDecaysWithItsDrawnRt60InEveryBand)
         std::printf ("room (pre-delay %4.1f ms): RT60 drawn / measured", room.preDelayMs);
         for (int b = 0; b < 3; ++b)
         {
-            const double measured = measureRt60 ({ response.centred (0), response.centred (1) }, measureBands[b][0], measureBands[b][1], from);
-            std::printf ("  %s %.3f / %.3f s", b == 0 ? "low" : b == 1 ? "mid" : "high", room.rt60[std::size_t (b)], measured);
+            const double measured = measureRt60 ({ response.centred (0), response.centred (1) }, measureBands[b][0],
+                                                 measureBands[b][1], from);
+            std::printf ("  %s %.3f / %.3f s",
+                         b == 0   ? "low"
+                         : b == 1 ? "mid"
+                                  : "high",
+                         room.rt60[std::size_t (b)], measured);
             EXPECT_NEAR (measured / room.rt60[std::size_t (b)], 1.0, b == 0 ? 0.15 : 0.1) << "band " << b;
         }
         std::printf ("\n");
@@ -111,7 +116,8 @@ TEST (SynthRoom, SomeClipsAreDryAndADryRoomLeavesTheAudioUntouched)
     EXPECT_GT (dry, 40);
     EXPECT_LT (dry, 130);
     const RoomResponse response = roomResponse (dryRoom, rate);
-    EXPECT_TRUE (response.own[0].empty() && response.own[1].empty() && response.cross[0].empty() && response.cross[1].empty());
+    EXPECT_TRUE (response.own[0].empty() && response.own[1].empty() && response.cross[0].empty()
+                 && response.cross[1].empty());
     Random rng (3);
     std::vector<float> left (5000), right (5000);
     for (std::size_t i = 0; i < left.size(); ++i)
@@ -207,8 +213,12 @@ TEST (SynthRoom, ApplyingTheRoomToImpulsesGivesItsResponse)
         right[at] = side >= 0 ? 1.0f : 0.0f;
         applyRoom (left, right, room, rate);
         ASSERT_EQ (left.size(), length);
-        const std::vector<float> wantLeft = side == 0 ? response.centred (0) : side < 0 ? response.own[0] : response.cross[0];
-        const std::vector<float> wantRight = side == 0 ? response.centred (1) : side > 0 ? response.own[1] : response.cross[1];
+        const std::vector<float> wantLeft = side == 0  ? response.centred (0)
+                                            : side < 0 ? response.own[0]
+                                                       : response.cross[0];
+        const std::vector<float> wantRight = side == 0  ? response.centred (1)
+                                             : side > 0 ? response.own[1]
+                                                        : response.cross[1];
         for (std::size_t i = 0; i < length; ++i)
         {
             ASSERT_NEAR (left[i], i >= at ? wantLeft[i - at] : 0.0f, 2e-5f) << side << " " << i;

@@ -27,7 +27,11 @@ TEST (SynthScore, BeatsAreOrderedAndTempoSpans40To200Bpm)
             ASSERT_GT (s.beats[i].time, s.beats[i - 1].time) << "seed " << seed;
         for (const Beat& b : s.beats)
         {
-            if (b.hold > 0) { ++held; continue; }
+            if (b.hold > 0)
+            {
+                ++held;
+                continue;
+            }
             const double bpm = 60.0 / b.duration;
             EXPECT_GE (bpm, 40.0 - 1e-9) << "seed " << seed;
             EXPECT_LE (bpm, 200.0 + 1e-9) << "seed " << seed;

@@ -76,7 +76,11 @@ TEST (SynthData, WritesConductorMotion100LayoutWithTruth)
     options.seed = 5;
     options.keepAudio = true;
     int calls = 0;
-    options.progress = [&] (const SynthProgress& p) { ++calls; EXPECT_EQ (p.total, 3); };
+    options.progress = [&] (const SynthProgress& p)
+    {
+        ++calls;
+        EXPECT_EQ (p.total, 3);
+    };
     const SynthSummary summary = generateDataset (options);
     EXPECT_EQ (calls, 3);
     EXPECT_EQ (summary.train + summary.val + summary.test, 3);
@@ -98,7 +102,8 @@ TEST (SynthData, WritesConductorMotion100LayoutWithTruth)
         EXPECT_FALSE (truth["dynamics"].empty());
         EXPECT_TRUE (std::filesystem::exists (folder + "/audio.wav"));
         const std::string font = truth["render"]["soundFont"];
-        EXPECT_NE (std::find (options.soundFonts.begin(), options.soundFonts.end(), font), options.soundFonts.end()) << font;
+        EXPECT_NE (std::find (options.soundFonts.begin(), options.soundFonts.end(), font), options.soundFonts.end())
+            << font;
         EXPECT_TRUE (truth["render"].contains ("room") && truth["render"].contains ("mastering"));
     }
     const auto manifest = nlohmann::json::parse (std::ifstream (dir + "/synth.json"));
@@ -267,7 +272,8 @@ TEST (SynthRender, AudioStaysFiniteAndWithinFullScaleThroughRoomsAndMastering)
             }
         EXPECT_GT (peak, 1e-3f) << "seed " << seed;
         const bool limitedToCeiling = chain.mastering.loudness && chain.mastering.limiter.active;
-        EXPECT_TRUE (! limitedToCeiling || peak <= float (std::pow (10.0, chain.mastering.limiter.ceilingDb / 20))) << "seed " << seed;
+        EXPECT_TRUE (! limitedToCeiling || peak <= float (std::pow (10.0, chain.mastering.limiter.ceilingDb / 20)))
+            << "seed " << seed;
     }
     EXPECT_GT (rooms, 0);
     EXPECT_GT (loudness, 0);

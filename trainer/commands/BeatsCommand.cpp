@@ -64,25 +64,30 @@ void runBeats (const BeatsArgs& args)
     setThreadCount (args.threads);
     auto conductor = Conductor::load (args.model);
     if (! conductor->info().followsBeats)
-        throw Error (args.model.empty() ? defaultModelPath() : args.model, "this model does not find beats", "a model with a beat network (as the bundled one)", conductor->modelId());
+        throw Error (args.model.empty() ? defaultModelPath() : args.model, "this model does not find beats",
+                     "a model with a beat network (as the bundled one)", conductor->modelId());
     const auto samples = loadExcerptForMel (args.audio, args.start, args.duration);
     if (melFrameCount (samples.size()) < 1)
         throw Error (args.audio, "no beats to find: the audio ends before --start " + formatNumber (args.start) + " s");
     warnIfAudioEndsEarly (args.audio, args.start, args.duration, samples.size() / double (layout::sampleRate));
     const auto grid = shiftedBeats (conductor->followedBeats (melSpectrogram (samples), Request {}), args.start, 0.0);
     if (grid.seconds.size() < 2)
-        throw Error (args.audio, "fewer than two beats found", "music with a beat", std::to_string (grid.seconds.size()) + " beats");
+        throw Error (args.audio, "fewer than two beats found", "music with a beat",
+                     std::to_string (grid.seconds.size()) + " beats");
     fs::create_directories (args.out);
     const auto stem = (fs::path (args.out) / fs::path (args.audio).stem()).string();
-    const auto paths = exportBeats (stem, grid, "# beats of " + fs::path (args.audio).filename().string() + " found by " + conductor->modelId()
-                                                    + ": seconds from the audio's start, place in the bar (1 = downbeat)\n");
-    std::printf ("%zu beats from %.2f s to %.2f s, median tempo %.1f BPM, %s\n", grid.seconds.size(), grid.seconds.front(),
-                 grid.seconds.back(), medianTempo (grid), meters (grid).c_str());
+    const auto paths =
+        exportBeats (stem, grid,
+                     "# beats of " + fs::path (args.audio).filename().string() + " found by " + conductor->modelId()
+                         + ": seconds from the audio's start, place in the bar (1 = downbeat)\n");
+    std::printf ("%zu beats from %.2f s to %.2f s, median tempo %.1f BPM, %s\n", grid.seconds.size(),
+                 grid.seconds.front(), grid.seconds.back(), medianTempo (grid), meters (grid).c_str());
     for (const auto& p : paths)
         std::printf ("wrote %s\n", p.c_str());
     if (args.report)
     {
-        writeBeatsPage (stem + ".beats.html", fs::path (args.audio).filename().string(), samples, layout::sampleRate, args.start, grid);
+        writeBeatsPage (stem + ".beats.html", fs::path (args.audio).filename().string(), samples, layout::sampleRate,
+                        args.start, grid);
         std::printf ("wrote %s.beats.html\n", stem.c_str());
     }
 }
@@ -90,15 +95,22 @@ void runBeats (const BeatsArgs& args)
 
 void addBeatsCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("beats", "Find the beats and bars of a recording as the model conducts them: a beat list, Audacity labels and a MIDI tempo map for a DAW");
+    auto* command = app.add_subcommand ("beats", "Find the beats and bars of a recording as the model conducts them: a "
+                                                 "beat list, Audacity labels and a MIDI tempo map for a DAW");
     auto args = std::make_shared<BeatsArgs>();
     command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
-    command->add_option ("--out", args->out, "Folder to write NAME.beats.txt, NAME.labels.txt and NAME.tempo.mid to")->required();
+    command->add_option ("--out", args->out, "Folder to write NAME.beats.txt, NAME.labels.txt and NAME.tempo.mid to")
+        ->required();
     command->add_option ("--model", args->model, "A model with a beat network (default: the bundled model)");
-    command->add_option ("--start", args->start, "Start of the excerpt in seconds (the files keep the audio's own times)")->check (nonNegative());
-    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")->check (nonNegative());
-    command->add_flag ("--report", args->report, "Also write NAME.beats.html: the beats and the tempo over the waveform");
-    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
+    command
+        ->add_option ("--start", args->start, "Start of the excerpt in seconds (the files keep the audio's own times)")
+        ->check (nonNegative());
+    command->add_option ("--duration", args->duration, "Length of the excerpt in seconds (0 = to the end)")
+        ->check (nonNegative());
+    command->add_flag ("--report", args->report,
+                       "Also write NAME.beats.html: the beats and the tempo over the waveform");
+    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")
+        ->check (nonNegative());
     command->callback ([args] { runBeats (*args); });
 }
 

@@ -20,7 +20,8 @@ void addImportCommand (CLI::App& app);
 /** `ictus generate --audio FILE --model CKPT --out DIR`: conducts a piece of music. */
 void addGenerateCommand (CLI::App& app);
 
-/** `ictus beats --audio FILE --out DIR`: a recording's beats and bars as a beat list, Audacity labels and a MIDI tempo map. */
+/** `ictus beats --audio FILE --out DIR`: a recording's beats and bars as a beat list, Audacity labels and a MIDI tempo
+ * map. */
 void addBeatsCommand (CLI::App& app);
 
 /** `ictus train-diffusion --data DIR --music-encoder CKPT --out CKPT`: the diffusion stage. */
@@ -32,7 +33,8 @@ void addTrainContrastiveCommand (CLI::App& app);
 /** `ictus train-beats --data DIR --out CKPT`: the beat network of beat-phase models. */
 void addTrainBeatsCommand (CLI::App& app);
 
-/** `ictus attach-beats --model CKPT --beats CKPT --out CKPT`: a diffusion model finding its beats with a beat network. */
+/** `ictus attach-beats --model CKPT --beats CKPT --out CKPT`: a diffusion model finding its beats with a beat
+    network. */
 void addAttachBeatsCommand (CLI::App& app);
 
 /** `ictus launch --nproc N -- train-diffusion ...`: one data-parallel training job of N local processes. */

@@ -44,7 +44,8 @@ void writeMotions (const Evaluation& e, const std::string& dir)
         for (std::size_t clip = 0; clip < e.clipNames.size(); ++clip)
             exportNpy ((folder / (e.clipNames[clip] + ".npy")).string(), e.systems[row].motions[clip]);
     }
-    std::printf ("wrote the motions of %zu systems x %zu clips to %s\n", e.systems.size(), e.clipNames.size(), dir.c_str());
+    std::printf ("wrote the motions of %zu systems x %zu clips to %s\n", e.systems.size(), e.clipNames.size(),
+                 dir.c_str());
 }
 
 void runEvaluate (const EvaluateArgs& args)
@@ -68,31 +69,64 @@ void runEvaluate (const EvaluateArgs& args)
 
 void addEvaluateCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("evaluate", "Evaluate a model with MSE, FGD, Beat Consistency, Diversity and SE");
+    auto* command =
+        app.add_subcommand ("evaluate", "Evaluate a model with MSE, FGD, Beat Consistency, Diversity and SE");
     auto args = std::make_shared<EvaluateArgs>();
     auto& s = args->settings;
-    command->add_option ("--data", s.data, "Dataset root in ConductorMotion100 layout")->required()->check (CLI::ExistingDirectory);
+    command->add_option ("--data", s.data, "Dataset root in ConductorMotion100 layout")
+        ->required()
+        ->check (CLI::ExistingDirectory);
     command->add_option ("--split", s.split, "Split to evaluate")->capture_default_str();
     command->add_option ("--model", s.model, "The diffusion checkpoint to evaluate")->check (CLI::ExistingFile);
-    command->add_option ("--baseline", s.baselines, "More systems (diffusion or M2S-GAN checkpoints); repeatable")->check (CLI::ExistingFile);
-    command->add_option ("--features", s.features, "The ST-GCN feature extractor (an m2snet checkpoint)")->required()->check (CLI::ExistingFile);
-    command->add_option ("--protocol", s.protocol, "paper (the reference's evaluation, quirks included) or corrected")->check (CLI::IsMember ({ "paper", "corrected" }))->capture_default_str();
-    command->add_option ("--steps", s.steps, "DDIM steps (the paper protocol's reference uses 1000)")->check (between (1, 1000))->capture_default_str();
-    command->add_option ("--guidance", s.guidance, "Guidance scale (default: as generate, 2 for a model trained for guidance such as the bundled one, else 1; 1 under --protocol paper)")->check (between (0.0f, 20.0f));
-    command->add_option ("--guidance-interval", s.guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all)")->check (between (0.0f, 1.0f));
-    command->add_flag ("!--float32", s.bfloat16, "Generate in float32 throughout, as the reference (default: bfloat16 stylization products where the CPU has them)");
+    command->add_option ("--baseline", s.baselines, "More systems (diffusion or M2S-GAN checkpoints); repeatable")
+        ->check (CLI::ExistingFile);
+    command->add_option ("--features", s.features, "The ST-GCN feature extractor (an m2snet checkpoint)")
+        ->required()
+        ->check (CLI::ExistingFile);
+    command->add_option ("--protocol", s.protocol, "paper (the reference's evaluation, quirks included) or corrected")
+        ->check (CLI::IsMember ({ "paper", "corrected" }))
+        ->capture_default_str();
+    command->add_option ("--steps", s.steps, "DDIM steps (the paper protocol's reference uses 1000)")
+        ->check (between (1, 1000))
+        ->capture_default_str();
+    command
+        ->add_option ("--guidance", s.guidance,
+                      "Guidance scale (default: as generate, 2 for a model trained for guidance such as the bundled "
+                      "one, else 1; 1 under --protocol paper)")
+        ->check (between (0.0f, 20.0f));
+    command
+        ->add_option ("--guidance-interval", s.guidanceInterval,
+                      "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all)")
+        ->check (between (0.0f, 1.0f));
+    command->add_flag ("!--float32", s.bfloat16,
+                       "Generate in float32 throughout, as the reference (default: bfloat16 stylization products where "
+                       "the CPU has them)");
     command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
-    command->add_option ("--overlap", s.overlap, "Motion frames each window shares with the one before (0 = a quarter of the window)")->check (nonNegative());
-    command->add_option ("--fgd-floor", s.fgdFloorDraws, "Also score this many random draws of as many ground-truth clips from the other splits: the FGD of the data's own motion at this number of clips (its noise floor)")->check (nonNegative());
+    command
+        ->add_option ("--overlap", s.overlap,
+                      "Motion frames each window shares with the one before (0 = a quarter of the window)")
+        ->check (nonNegative());
+    command
+        ->add_option ("--fgd-floor", s.fgdFloorDraws,
+                      "Also score this many random draws of as many ground-truth clips from the other splits: the FGD "
+                      "of the data's own motion at this number of clips (its noise floor)")
+        ->check (nonNegative());
     command->add_option ("--clips", s.clips, "Evaluate only the first N clips (0 = all)")->check (nonNegative());
-    command->add_flag ("!--estimated-beats", s.trueBeats, "Corrected protocol: always track the music's beats, even where truth.json has them");
-    command->add_flag ("--condition-on-true-beats", s.conditionOnTruth, "Beat-phase models follow each clip's truth.json beats instead of finding them: what a perfect beat source would reach");
-    command->add_flag ("--smooth", s.presented, "Also score each generated system as generate presents it: smoothed (Savitzky-Golay 19/5) and limbs held");
+    command->add_flag ("!--estimated-beats", s.trueBeats,
+                       "Corrected protocol: always track the music's beats, even where truth.json has them");
+    command->add_flag ("--condition-on-true-beats", s.conditionOnTruth,
+                       "Beat-phase models follow each clip's truth.json beats instead of finding them: what a perfect "
+                       "beat source would reach");
+    command->add_flag (
+        "--smooth", s.presented,
+        "Also score each generated system as generate presents it: smoothed (Savitzky-Golay 19/5) and limbs held");
     command->add_flag ("!--no-hold-limbs", s.presentation.holdLimbs, "With --smooth: smoothing only, limbs not held");
     command->add_option ("--json", args->json, "Write the results as JSON");
-    command->add_option ("--motions", args->motions, "Also write every system's motion of every clip as DIR/<row>-<system>/<clip>.npy");
+    command->add_option ("--motions", args->motions,
+                         "Also write every system's motion of every clip as DIR/<row>-<system>/<clip>.npy");
     command->add_option ("--report", args->report, "Write a self-contained HTML report");
-    command->add_option ("--log", args->log, "A training log (.log.jsonl) whose loss curves go into the report")->check (CLI::ExistingFile);
+    command->add_option ("--log", args->log, "A training log (.log.jsonl) whose loss curves go into the report")
+        ->check (CLI::ExistingFile);
     command->add_option ("--threads", s.threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
     command->callback ([args] { runEvaluate (*args); });
 }

@@ -30,7 +30,7 @@ struct GenerateArgs
     bool gltf = false, mp4 = false, beatFlash = true, report = false;
     std::string reportAudio = "link"; ///< --report-audio: link (a path relative to the report) or embed
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< --guidance-interval LOW HIGH
-    float guidance = 1.0f; ///< --guidance, when given (else the model's default)
+    float guidance = 1.0f;                                   ///< --guidance, when given (else the model's default)
     int width = 1280, height = 720, threads = 0;
 };
 
@@ -38,14 +38,19 @@ void writeReport (const std::string& stem, const Music& music, const Result& res
 {
     const auto& followed = result.beats.seconds;
     if (! followed.empty())
-        writeTextAtomically (stem + ".beats.txt", "# beats the model followed: seconds from the audio's start, place in the bar (1 = downbeat)\n"
-                                                  + formatBeatList (shiftedBeats (result.beats, music.start, 0.0)));
+        writeTextAtomically (stem + ".beats.txt", "# beats the model followed: seconds from the audio's start, place "
+                                                  "in the bar (1 = downbeat)\n"
+                                                      + formatBeatList (shiftedBeats (result.beats, music.start, 0.0)));
     const ReportMusic audio { args.audio, music.start, args.reportAudio == "embed" };
-    const auto bc = writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(), music.mel, result.motion, followed, audio);
-    std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
+    const auto bc =
+        writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(),
+                         music.mel, result.motion, followed, audio);
+    std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to "
+                 "the beat tracker's beats",
                  stem.c_str(), stem.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
     if (! followed.empty())
-        std::printf ("; %.3f / %.3f to the %zu beats the model followed, written to %s.beats.txt for --beats", bc.followed.musicToMotion.score, bc.followed.motionToMusic.score, followed.size(), stem.c_str());
+        std::printf ("; %.3f / %.3f to the %zu beats the model followed, written to %s.beats.txt for --beats",
+                     bc.followed.musicToMotion.score, bc.followed.motionToMusic.score, followed.size(), stem.c_str());
     std::printf (")\n");
 }
 
@@ -61,11 +66,13 @@ void writeVideo (const std::string& stem, const Music& music, const Result& resu
     Progress progress ("video", double (motion.frames), { "frames" });
     ExportControl control;
     control.progress = [&] (double f) { progress.update (f * motion.frames); };
-    exportVideoWithAudioFile (stem + ".mp4", motion, args.audio, options, control, music.start); // the music re-read as encoded
+    exportVideoWithAudioFile (stem + ".mp4", motion, args.audio, options, control,
+                              music.start); // the music re-read as encoded
     progress.finish();
     std::printf ("wrote %s.mp4", stem.c_str());
     if (args.beatFlash)
-        std::printf (" (flashing on the %zu beats %s)", options.beatTimes.size(), result.beats.seconds.empty() ? "of the beat tracker" : "the model followed");
+        std::printf (" (flashing on the %zu beats %s)", options.beatTimes.size(),
+                     result.beats.seconds.empty() ? "of the beat tracker" : "the model followed");
     std::printf ("\n");
 }
 
@@ -76,7 +83,8 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
     const auto stem = (fs::path (args.out) / fs::path (args.audio).stem()).string();
     exportNpy (stem + ".npy", motion);
     exportJson (stem + ".json", motion);
-    std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames, motion.seconds());
+    std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames,
+                 motion.seconds());
     if (args.report)
         writeReport (stem, music, result, args);
     if (args.gltf)
@@ -102,8 +110,9 @@ void runGenerate (GenerateArgs& args)
     const auto music = Conductor::listen (args.audio, request);
     warnIfAudioEndsEarly (args.audio, request.start, request.duration, music.seconds);
     std::printf ("model %s, guidance %g, %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
-                 double (conductor->guidanceFor (request)), request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32",
-                 music.mel.frames, music.mel.frames / 90.0);
+                 double (conductor->guidanceFor (request)),
+                 request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32", music.mel.frames,
+                 music.mel.frames / 90.0);
     const double seconds = music.mel.frames / double (layout::melFps);
     Progress progress ("generating", seconds, { "s of music", 1 });
     const auto result = conductor->generate (music, request, [&] (double f) { progress.update (f * seconds); });
@@ -117,38 +126,77 @@ void runGenerate (GenerateArgs& args)
 
 void addGenerateCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("generate", "Conduct a piece of music: motion as .npy and .json, and optionally .glb and .mp4");
+    auto* command = app.add_subcommand (
+        "generate", "Conduct a piece of music: motion as .npy and .json, and optionally .glb and .mp4");
     auto args = std::make_shared<GenerateArgs>();
     command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
     command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
     command->add_option ("--out", args->out, "Folder to write the results to")->required();
-    command->add_option ("--steps", args->request.steps, "DDIM steps (1..1000)")->check (between (1, 1000))->capture_default_str();
-    command->add_option ("--guidance-interval", args->guidanceInterval, "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")->check (between (0.0f, 1.0f));
-    command->add_option ("--guidance", args->guidance, "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the bundled one, else 1)");
-    command->add_option ("--eta", args->request.eta, "DDIM eta (0 = deterministic)")->check (between (0.0, 1.0))->capture_default_str();
+    command->add_option ("--steps", args->request.steps, "DDIM steps (1..1000)")
+        ->check (between (1, 1000))
+        ->capture_default_str();
+    command
+        ->add_option ("--guidance-interval", args->guidanceInterval,
+                      "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly "
+                      "all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")
+        ->check (between (0.0f, 1.0f));
+    command->add_option ("--guidance", args->guidance,
+                         "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the "
+                         "bundled one, else 1)");
+    command->add_option ("--eta", args->request.eta, "DDIM eta (0 = deterministic)")
+        ->check (between (0.0, 1.0))
+        ->capture_default_str();
     command->add_option ("--seed", args->request.seed, "Random seed")->capture_default_str();
-    command->add_option ("--overlap", args->request.overlapFrames, "Motion frames each window shares with the one before (0 = a quarter of the window)")->check (nonNegative());
-    command->add_flag ("!--free-framing", args->request.holdFraming, "Frame each window as the model draws it (default: one camera across the piece, each window's body at the size of all the motion before it)");
-    command->add_flag ("!--float32", args->request.bfloat16, "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 where the CPU does them natively, ~20 % faster)");
-    command->add_option ("--beats", args->beats, "Follow these beats instead of finding them: one per line, seconds from the audio's start and optionally the beat's place in its bar (\"12.48 1\": a downbeat); Audacity label exports too")->check (CLI::ExistingFile);
+    command
+        ->add_option ("--overlap", args->request.overlapFrames,
+                      "Motion frames each window shares with the one before (0 = a quarter of the window)")
+        ->check (nonNegative());
+    command->add_flag ("!--free-framing", args->request.holdFraming,
+                       "Frame each window as the model draws it (default: one camera across the piece, each window's "
+                       "body at the size of all the motion before it)");
+    command->add_flag ("!--float32", args->request.bfloat16,
+                       "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 "
+                       "where the CPU does them natively, ~20 % faster)");
+    command
+        ->add_option ("--beats", args->beats,
+                      "Follow these beats instead of finding them: one per line, seconds from the audio's start and "
+                      "optionally the beat's place in its bar (\"12.48 1\": a downbeat); Audacity label exports too")
+        ->check (CLI::ExistingFile);
     command->add_option ("--start", args->request.start, "Start of the excerpt in seconds")->check (nonNegative());
-    command->add_option ("--duration", args->request.duration, "Length of the excerpt in seconds (0 = to the end)")->check (nonNegative());
-    command->add_flag ("--smooth,!--no-smooth", args->request.smooth, "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and the plugin shows it (on by default)");
-    command->add_flag ("--hold-limbs,!--no-hold-limbs", args->request.holdLimbs, "Arms and face at their mean lengths in every frame (after smoothing), as the glTF's rigid rig shows them (on by default)");
+    command->add_option ("--duration", args->request.duration, "Length of the excerpt in seconds (0 = to the end)")
+        ->check (nonNegative());
+    command->add_flag ("--smooth,!--no-smooth", args->request.smooth,
+                       "Savitzky-Golay smoothing (window 19, order 5) of the motion, as the reference renders it and "
+                       "the plugin shows it (on by default)");
+    command->add_flag ("--hold-limbs,!--no-hold-limbs", args->request.holdLimbs,
+                       "Arms and face at their mean lengths in every frame (after smoothing), as the glTF's rigid rig "
+                       "shows them (on by default)");
     command->add_flag ("--gltf", args->gltf, "Also write a glTF 2.0 animation (.glb)");
     command->add_flag ("--mp4", args->mp4, "Also write an MP4 video with the music");
-    command->add_flag ("--report", args->report, "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML page to watch (.report.html, works offline): the conductor with the music, the beats with a playhead, the wrists' trajectories and both beat consistencies");
-    command->add_option ("--report-audio", args->reportAudio, "How the report plays the music: link (the audio file by its path relative to the report) or embed (the whole file inside the page, 4/3 its size)")->check (CLI::IsMember ({ "link", "embed" }))->capture_default_str();
-    command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video (the beats the model follows, given or found; the beat tracker's for a model without beat phase)");
+    command->add_flag ("--report", args->report,
+                       "Also write the music-beat versus motion-beat timeline (.beats.svg) and an HTML page to watch "
+                       "(.report.html, works offline): the conductor with the music, the beats with a playhead, the "
+                       "wrists' trajectories and both beat consistencies");
+    command
+        ->add_option ("--report-audio", args->reportAudio,
+                      "How the report plays the music: link (the audio file by its path relative to the report) or "
+                      "embed (the whole file inside the page, 4/3 its size)")
+        ->check (CLI::IsMember ({ "link", "embed" }))
+        ->capture_default_str();
+    command->add_flag ("!--no-beat-flash", args->beatFlash,
+                       "No flash on the beats in the video (the beats the model follows, given or found; the beat "
+                       "tracker's for a model without beat phase)");
     command->add_option ("--width", args->width, "Video width")->check (between (16, 7680));
     command->add_option ("--height", args->height, "Video height")->check (between (16, 4320));
-    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")->check (nonNegative());
-    command->callback ([args, command]
-    {
-        if (command->count ("--guidance") > 0)
-            args->request.guidance = args->guidance;
-        runGenerate (*args);
-    });
+    command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")
+        ->check (nonNegative());
+    command->callback (
+        [args, command]
+        {
+            if (command->count ("--guidance") > 0)
+                args->request.guidance = args->guidance;
+            runGenerate (*args);
+        });
 }
 
 } // namespace ictus::cli

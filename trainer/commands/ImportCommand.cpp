@@ -14,7 +14,8 @@ void runImport (const std::string& input, const std::string& output)
 {
     const auto kind = detectReferenceKind (readTorchArchive (input));
     if (kind == ReferenceKind::unknown)
-        throw Error (input, "not one of the authors' checkpoints", "M2S-Net, M2S-GAN or Diffusion-Conductor keys", "other keys");
+        throw Error (input, "not one of the authors' checkpoints", "M2S-Net, M2S-GAN or Diffusion-Conductor keys",
+                     "other keys");
     if (kind == ReferenceKind::diffusionConductor)
         convertReferenceDiffusion (input, output);
     else
@@ -27,7 +28,8 @@ void runImport (const std::string& input, const std::string& output)
 
 void addImportCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("import", "Convert the authors' PyTorch checkpoints (M2S-Net, M2S-GAN, Diffusion-Conductor) to Ictus checkpoints");
+    auto* command = app.add_subcommand ("import", "Convert the authors' PyTorch checkpoints (M2S-Net, M2S-GAN, "
+                                                  "Diffusion-Conductor) to Ictus checkpoints");
     auto input = std::make_shared<std::string>();
     auto output = std::make_shared<std::string>();
     command->add_option ("file", *input, "The authors' .pt or .tar file")->required()->check (CLI::ExistingFile);

@@ -15,8 +15,11 @@ namespace
 void printInfo (const std::string& path, bool json)
 {
     const auto checkpoint = loadCheckpoint (path);
-    nlohmann::json out = { { "path", path }, { "kind", checkpoint.kind }, { "sha256", checkpoint.contentHash },
-                           { "config", checkpoint.config }, { "metadata", checkpoint.metadata } };
+    nlohmann::json out = { { "path", path },
+                           { "kind", checkpoint.kind },
+                           { "sha256", checkpoint.contentHash },
+                           { "config", checkpoint.config },
+                           { "metadata", checkpoint.metadata } };
     int64_t parameters = 0;
     for (const auto& [name, tensor] : checkpoint.tensors)
         parameters += tensor.numel();
@@ -34,11 +37,13 @@ void useRawWeights (Checkpoint& checkpoint)
 {
     const auto raw = readTrainingState (checkpoint).rawWeights;
     if (raw.empty())
-        throw Error (checkpoint.path, "no raw weights to take", "a checkpoint of a run with --ema", "no raw-weights blob");
+        throw Error (checkpoint.path, "no raw weights to take", "a checkpoint of a run with --ema",
+                     "no raw-weights blob");
     for (const auto& entry : raw) // not a structured binding: C++17 lambdas cannot capture one (clang refuses)
     {
         const auto& name = entry.first;
-        auto it = std::find_if (checkpoint.tensors.begin(), checkpoint.tensors.end(), [&] (const auto& t) { return t.first == name; });
+        auto it = std::find_if (checkpoint.tensors.begin(), checkpoint.tensors.end(),
+                                [&] (const auto& t) { return t.first == name; });
         if (it == checkpoint.tensors.end())
             throw Error (checkpoint.path, "raw weight '" + name + "' has no tensor of that name");
         it->second = entry.second;
@@ -54,19 +59,22 @@ void stripCheckpoint (const std::string& path, const std::string& out, bool raw)
     const auto before = checkpoint.blobs.size();
     checkpoint.blobs.clear();
     saveCheckpoint (out, checkpoint);
-    std::printf ("wrote %s: %s without its %zu training blob(s) (sha256 %s)\n", out.c_str(), path.c_str(), before, checkpoint.contentHash.c_str());
+    std::printf ("wrote %s: %s without its %zu training blob(s) (sha256 %s)\n", out.c_str(), path.c_str(), before,
+                 checkpoint.contentHash.c_str());
 }
 } // namespace
 
 void addStripCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("strip", "Write an inference-only copy of a checkpoint (without optimizer and training state)");
+    auto* command = app.add_subcommand (
+        "strip", "Write an inference-only copy of a checkpoint (without optimizer and training state)");
     auto path = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto raw = std::make_shared<bool> (false);
     command->add_option ("checkpoint", *path, "An Ictus checkpoint")->required()->check (CLI::ExistingFile);
     command->add_option ("--out", *out, "The copy to write")->required();
-    command->add_flag ("--raw-weights", *raw, "Keep the run's raw weights instead of their moving average (runs with --ema)");
+    command->add_flag ("--raw-weights", *raw,
+                       "Keep the run's raw weights instead of their moving average (runs with --ema)");
     command->callback ([=] { stripCheckpoint (*path, *out, *raw); });
 }
 

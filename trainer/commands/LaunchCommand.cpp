@@ -22,20 +22,33 @@ std::string thisExecutable()
 
 void addLaunchCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("launch", "Run a training command as N data-parallel processes (torchrun's variables; --batch is per process)");
+    auto* command = app.add_subcommand (
+        "launch", "Run a training command as N data-parallel processes (torchrun's variables; --batch is per process)");
     auto options = std::make_shared<LaunchOptions>();
-    command->add_option ("--nproc", options->processes, "Processes on this machine")->check (positive())->capture_default_str();
-    command->add_option ("--nnodes", options->nodes, "Machines in the job, each started with its --node-rank")->check (positive())->capture_default_str();
-    command->add_option ("--node-rank", options->nodeRank, "Which machine this is (0 runs rank 0)")->check (nonNegative())->capture_default_str();
-    command->add_option ("--master-addr", options->masterAddress, "Address of the machine of rank 0")->capture_default_str();
-    command->add_option ("--master-port", options->masterPort, "Port of rank 0's store (0: any free one, one machine only)")
-        ->check (CLI::Range (0, 65535))->capture_default_str();
+    command->add_option ("--nproc", options->processes, "Processes on this machine")
+        ->check (positive())
+        ->capture_default_str();
+    command->add_option ("--nnodes", options->nodes, "Machines in the job, each started with its --node-rank")
+        ->check (positive())
+        ->capture_default_str();
+    command->add_option ("--node-rank", options->nodeRank, "Which machine this is (0 runs rank 0)")
+        ->check (nonNegative())
+        ->capture_default_str();
+    command->add_option ("--master-addr", options->masterAddress, "Address of the machine of rank 0")
+        ->capture_default_str();
+    command
+        ->add_option ("--master-port", options->masterPort,
+                      "Port of rank 0's store (0: any free one, one machine only)")
+        ->check (CLI::Range (0, 65535))
+        ->capture_default_str();
     command->add_option ("command", options->command, "The training command and its options, after --")->required();
-    command->callback ([options] {
-        options->executable = thisExecutable();
-        if (const int code = launch (*options); code != 0)
-            throw CLI::RuntimeError (code);
-    });
+    command->callback (
+        [options]
+        {
+            options->executable = thisExecutable();
+            if (const int code = launch (*options); code != 0)
+                throw CLI::RuntimeError (code);
+        });
 }
 
 } // namespace ictus::cli

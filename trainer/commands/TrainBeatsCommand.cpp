@@ -31,7 +31,8 @@ std::vector<torch::Tensor> targetsOf (const ConductorDataset& data)
     {
         const auto grid = readTruthGrid (data.clip (i).folder);
         if (grid.seconds.size() < 2)
-            throw Error (data.clip (i).folder, "has no true beats", "a truth.json with beats (ictus synth-data writes one)", "none");
+            throw Error (data.clip (i).folder, "has no true beats",
+                         "a truth.json with beats (ictus synth-data writes one)", "none");
         std::vector<double> downbeats;
         for (std::size_t b = 0; b < grid.seconds.size(); ++b)
             if (grid.indexInBar[b] == 0)
@@ -49,7 +50,10 @@ public:
     std::vector<torch::Tensor> trainableParameters() override { return net->parameters(); }
     torch::nn::Module& module() override { return *net; }
     std::string kind() const override { return beatNetKind; }
-    Checkpoint checkpoint (const nlohmann::json& metadata) override { return makeCheckpoint (beatNetKind, *net, net->config.toJson(), metadata); }
+    Checkpoint checkpoint (const nlohmann::json& metadata) override
+    {
+        return makeCheckpoint (beatNetKind, *net, net->config.toJson(), metadata);
+    }
     void load (const Checkpoint& c) override { loadModule (*net, c); }
 
     void attachData (const ConductorDataset& train, const ConductorDataset* val) override
@@ -73,7 +77,8 @@ public:
         if (training)
             loss.backward();
         const auto p = torch::sigmoid (logits.detach()).select (2, 0), t = targets.select (2, 0);
-        return { { "loss", loss.item<double>() }, { "beat_on_beats", p.masked_select (t > 0.75).mean().template item<double>() },
+        return { { "loss", loss.item<double>() },
+                 { "beat_on_beats", p.masked_select (t > 0.75).mean().template item<double>() },
                  { "beat_elsewhere", p.masked_select (t == 0).mean().template item<double>() } };
     }
 
@@ -85,13 +90,15 @@ private:
 void runTrainBeats (BeatArgs& args)
 {
     BeatNetConfig::fromJson (args.net.toJson()); // validates
-    args.run.recipe = { { "beat_net", args.net.toJson() }, { "targets", "truth.json beats and downbeats, +-1 frame at 0.5" } };
+    args.run.recipe = { { "beat_net", args.net.toJson() },
+                        { "targets", "truth.json beats and downbeats, +-1 frame at 0.5" } };
     torch::manual_seed (args.run.seed);
     BeatTask task (args.net);
     runTraining (task, args.run);
 }
 
-/** A trained beat network: from a train-beats checkpoint, or the one inside a diffusion model (attach-beats' output). */
+/** A trained beat network: from a train-beats checkpoint, or the one inside a diffusion model (attach-beats'
+    output). */
 struct BeatSource
 {
     BeatNetConfig config;
@@ -102,15 +109,18 @@ struct BeatSource
 BeatSource beatSourceOf (const std::string& path)
 {
     const auto checkpoint = loadCheckpoint (path);
-    auto from = nlohmann::json { { "from", path.substr (path.find_last_of ('/') + 1) }, { "sha256", checkpoint.contentHash } };
+    auto from =
+        nlohmann::json { { "from", path.substr (path.find_last_of ('/') + 1) }, { "sha256", checkpoint.contentHash } };
     if (checkpoint.kind == beatNetKind)
     {
         from["training"] = checkpoint.metadata.value ("training", nlohmann::json());
         return { BeatNetConfig::fromJson (checkpoint.config), checkpoint.tensors, from };
     }
-    const auto config = checkpoint.kind == diffusionKind ? DiffusionModelConfig::fromJson (checkpoint.config).beatNet : std::nullopt;
+    const auto config =
+        checkpoint.kind == diffusionKind ? DiffusionModelConfig::fromJson (checkpoint.config).beatNet : std::nullopt;
     if (! config)
-        throw Error (path, "holds no beat network", "kind beatnet (from train-beats) or a diffusion model with one (from attach-beats)",
+        throw Error (path, "holds no beat network",
+                     "kind beatnet (from train-beats) or a diffusion model with one (from attach-beats)",
                      "kind " + checkpoint.kind);
     BeatSource source { *config, {}, checkpoint.metadata.value ("beat_net", nlohmann::json::object()) };
     for (const auto& [name, value] : checkpoint.tensors)
@@ -140,14 +150,15 @@ void attachBeats (const std::string& modelPath, const std::string& beatsPath, co
     model.metadata["beat_net"] = beats.metadata;
     diffusionModelFrom (model); // refuses a mismatch before anything is written
     saveCheckpoint (out, model);
-    std::printf ("wrote %s: %s finding its beats with %s's beat network (sha256 %s)\n", out.c_str(), modelPath.c_str(), beatsPath.c_str(),
-                 model.contentHash.c_str());
+    std::printf ("wrote %s: %s finding its beats with %s's beat network (sha256 %s)\n", out.c_str(), modelPath.c_str(),
+                 beatsPath.c_str(), model.contentHash.c_str());
 }
 } // namespace
 
 void addTrainBeatsCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("train-beats", "Train the beat network that finds a beat-phase model's beats and bars (on data with truth.json)");
+    auto* command = app.add_subcommand ("train-beats", "Train the beat network that finds a beat-phase model's beats "
+                                                       "and bars (on data with truth.json)");
     auto args = std::make_shared<BeatArgs>();
     args->run.windowSeconds = 20;
     args->run.batch = 16;
@@ -155,7 +166,8 @@ void addTrainBeatsCommand (CLI::App& app)
     args->run.clip = 1.0;
     addTrainingOptions (*command, args->run);
     command->add_option ("--channels", args->net.channels, "Width of the temporal layers")->capture_default_str();
-    command->add_option ("--layers", args->net.layers, "Dilated layers (each doubles the context)")->capture_default_str();
+    command->add_option ("--layers", args->net.layers, "Dilated layers (each doubles the context)")
+        ->capture_default_str();
     command->add_option ("--kernel", args->net.kernel, "Temporal kernel (odd)")->capture_default_str();
     command->add_option ("--dropout", args->net.dropout, "Dropout while training")->capture_default_str();
     command->callback ([args] { runTrainBeats (*args); });
@@ -163,10 +175,16 @@ void addTrainBeatsCommand (CLI::App& app)
 
 void addAttachBeatsCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("attach-beats", "Write a copy of a beat-phase diffusion model that finds its beats with a trained beat network");
-    auto model = std::make_shared<std::string>(), beats = std::make_shared<std::string>(), out = std::make_shared<std::string>();
-    command->add_option ("--model", *model, "A diffusion checkpoint trained with --beat-phase")->required()->check (CLI::ExistingFile);
-    command->add_option ("--beats", *beats, "A train-beats checkpoint, or a diffusion model whose beat network to take")->required()->check (CLI::ExistingFile);
+    auto* command = app.add_subcommand ("attach-beats", "Write a copy of a beat-phase diffusion model that finds its "
+                                                        "beats with a trained beat network");
+    auto model = std::make_shared<std::string>(), beats = std::make_shared<std::string>(),
+         out = std::make_shared<std::string>();
+    command->add_option ("--model", *model, "A diffusion checkpoint trained with --beat-phase")
+        ->required()
+        ->check (CLI::ExistingFile);
+    command->add_option ("--beats", *beats, "A train-beats checkpoint, or a diffusion model whose beat network to take")
+        ->required()
+        ->check (CLI::ExistingFile);
     command->add_option ("--out", *out, "The copy to write")->required();
     command->callback ([=] { attachBeats (*model, *beats, *out); });
 }

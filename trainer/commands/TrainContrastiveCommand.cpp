@@ -26,7 +26,10 @@ public:
     std::vector<torch::Tensor> trainableParameters() override { return net->parameters(); }
     torch::nn::Module& module() override { return *net; }
     std::string kind() const override { return "m2snet"; }
-    Checkpoint checkpoint (const nlohmann::json& metadata) override { return makeCheckpoint ("m2snet", *net, {}, metadata); }
+    Checkpoint checkpoint (const nlohmann::json& metadata) override
+    {
+        return makeCheckpoint ("m2snet", *net, {}, metadata);
+    }
     void load (const Checkpoint& c) override { loadModule (*net, c); }
 
     std::map<std::string, double> step (const Batch& batch, torch::Generator&, bool training) override
@@ -37,17 +40,24 @@ public:
             return evaluate (batch, rng);
         net->train();
         const auto mode = modeFor (batch.epoch);
-        auto outcome = contrastiveObjective (net, buildPairs (batch.mel, batch.motion, mode, args.recipe.clipSeconds, rng));
+        auto outcome =
+            contrastiveObjective (net, buildPairs (batch.mel, batch.motion, mode, args.recipe.clipSeconds, rng));
         outcome.loss.backward();
-        return { { "loss", outcome.loss.item<double>() }, { "acc", outcome.accuracy }, { "sync", outcome.syncMean }, { "non_sync", outcome.nonSyncMean } };
+        return { { "loss", outcome.loss.item<double>() },
+                 { "acc", outcome.accuracy },
+                 { "sync", outcome.syncMean },
+                 { "non_sync", outcome.nonSyncMean } };
     }
 
 private:
     PairMode modeFor (int64_t epoch) const
     {
-        if (args.pairs == "easy") return PairMode::easy;
-        if (args.pairs == "hard") return PairMode::hard;
-        if (args.pairs == "super-hard") return PairMode::superHard;
+        if (args.pairs == "easy")
+            return PairMode::easy;
+        if (args.pairs == "hard")
+            return PairMode::hard;
+        if (args.pairs == "super-hard")
+            return PairMode::superHard;
         return pairModeForEpoch (int (epoch));
     }
 
@@ -56,7 +66,8 @@ private:
         std::map<std::string, double> out;
         for (auto mode : { PairMode::easy, PairMode::hard, PairMode::superHard })
         {
-            const auto outcome = contrastiveEvaluate (net, buildPairs (batch.mel, batch.motion, mode, args.recipe.clipSeconds, rng));
+            const auto outcome =
+                contrastiveEvaluate (net, buildPairs (batch.mel, batch.motion, mode, args.recipe.clipSeconds, rng));
             out["acc_" + pairModeName (mode)] = outcome.accuracy;
             if (mode == PairMode::hard)
                 out["loss"] = outcome.loss.item<double>();
@@ -71,7 +82,8 @@ private:
 void runTrainContrastive (ContrastiveArgs& args, CLI::App& command)
 {
     auto& run = args.run;
-    if (command.count ("--steps") == 0 && command.count ("--epochs") == 0) run.epochs = args.recipe.epochs;
+    if (command.count ("--steps") == 0 && command.count ("--epochs") == 0)
+        run.epochs = args.recipe.epochs;
     args.recipe.batchSize = run.batch;
     args.recipe.learningRate = run.lr;
     args.recipe.sampleSeconds = run.windowSeconds;
@@ -88,7 +100,8 @@ void runTrainContrastive (ContrastiveArgs& args, CLI::App& command)
 
 void addTrainContrastiveCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("train-contrastive", "Train M2S-Net: the music encoder and ST-GCN motion encoder, contrastively (stage 1)");
+    auto* command = app.add_subcommand (
+        "train-contrastive", "Train M2S-Net: the music encoder and ST-GCN motion encoder, contrastively (stage 1)");
     auto args = std::make_shared<ContrastiveArgs>();
     args->run.windowSeconds = args->recipe.sampleSeconds; // the paper recipe's values, so that --help shows them
     args->run.batch = args->recipe.batchSize;
@@ -96,9 +109,11 @@ void addTrainContrastiveCommand (CLI::App& app)
     args->run.seed = args->recipe.seed;
     args->run.clip = 0.0; // the reference does not clip gradients in this stage
     addTrainingOptions (*command, args->run);
-    command->add_option ("--clip-seconds", args->recipe.clipSeconds, "Length of each clip of a pair (<= window / 3)")->capture_default_str();
+    command->add_option ("--clip-seconds", args->recipe.clipSeconds, "Length of each clip of a pair (<= window / 3)")
+        ->capture_default_str();
     command->add_option ("--pairs", args->pairs, "schedule (easy in epoch 0, then hard), easy, hard or super-hard")
-        ->check (CLI::IsMember ({ "schedule", "easy", "hard", "super-hard" }))->capture_default_str();
+        ->check (CLI::IsMember ({ "schedule", "easy", "hard", "super-hard" }))
+        ->capture_default_str();
     command->add_flag ("--shuffle", args->recipe.shuffle, "Shuffle the samples (the reference does not)");
     command->callback ([args, command] { runTrainContrastive (*args, *command); });
 }

@@ -25,14 +25,15 @@ struct DiffusionArgs
 {
     TrainingArgs run;
     std::string musicEncoder, preset = "default";
-    std::string init;                              ///< --init: a diffusion model whose denoiser the run starts from
+    std::string init; ///< --init: a diffusion model whose denoiser the run starts from
     DenoiserConfig denoiser;
     TrainingStepOptions step;
-    bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false, noFeatureCache = false;
-    bool rawMotion = false;                        ///< diffuse the raw coordinates, as the reference does
-    bool beatPhase = false;                        ///< condition on the tracked beat phase too
-    bool barPhase = false;                         ///< and on the bar phase and meter (implies beatPhase)
-    std::string beatsFrom = "tracker";             ///< --beat-phase-from: tracker, or truth where truth.json has beats
+    bool b1 = false, b4 = false, b10 = false, faithful = false, paperElbow = false, epsilon = false,
+         noFeatureCache = false;
+    bool rawMotion = false;            ///< diffuse the raw coordinates, as the reference does
+    bool beatPhase = false;            ///< condition on the tracked beat phase too
+    bool barPhase = false;             ///< and on the bar phase and meter (implies beatPhase)
+    std::string beatsFrom = "tracker"; ///< --beat-phase-from: tracker, or truth where truth.json has beats
     std::pair<std::vector<float>, double> motionStats; ///< the train split's mean and scale (empty mean: raw)
 };
 
@@ -41,8 +42,10 @@ void applyPreset (DiffusionArgs& a, CLI::App& command)
     if (a.preset == "paper")
     {
         // The reference recipe: batch 64 (2 GPUs x 32), lr 2e-4, 30 s windows, one random chunk per folder, every bug.
-        if (command.count ("--batch") == 0) a.run.batch = 64;
-        if (command.count ("--window") == 0) a.run.windowSeconds = 30;
+        if (command.count ("--batch") == 0)
+            a.run.batch = 64;
+        if (command.count ("--window") == 0)
+            a.run.windowSeconds = 30;
         a.run.scheme = SamplingScheme::randomChunk;
         if (command.count ("--fixed") == 0)
             a.faithful = true;
@@ -69,21 +72,23 @@ DiffusionModelConfig modelConfig (const DiffusionArgs& a)
     config.motionMean = a.motionStats.first;
     config.motionScale = a.motionStats.second;
     check (config.trainedFrames <= config.denoiser.numFrames,
-           "--window " + std::to_string (a.run.windowSeconds) + " s is longer than the position table (" + std::to_string (config.denoiser.numFrames) + " frames)");
+           "--window " + std::to_string (a.run.windowSeconds) + " s is longer than the position table ("
+               + std::to_string (config.denoiser.numFrames) + " frames)");
     return config;
 }
 
-/** Loads the music encoder into the model from a contrastive-stage checkpoint (with the motion encoder, returned for the
-    feature loss) or from a diffusion model (no motion encoder: the feature loss must be off). */
+/** Loads the music encoder into the model from a contrastive-stage checkpoint (with the motion encoder, returned for
+   the feature loss) or from a diffusion model (no motion encoder: the feature loss must be off). */
 MotionEncoder loadEncoders (DiffusionModel& model, const std::string& path, bool featureLoss)
 {
     const auto checkpoint = loadCheckpoint (path);
     const bool diffusion = checkpoint.kind == diffusionKind;
     if (diffusion && featureLoss)
-        throw Error (path, "is a diffusion model: it has no motion encoder for the feature loss", "--w-feat 0, or a contrastive-stage checkpoint",
-                     "a feature loss weight above 0");
+        throw Error (path, "is a diffusion model: it has no motion encoder for the feature loss",
+                     "--w-feat 0, or a contrastive-stage checkpoint", "a feature loss weight above 0");
     if (checkpoint.kind != "m2snet" && ! diffusion)
-        throw Error (path, "not a contrastive-stage checkpoint", "kind m2snet (from train-contrastive or import), or a diffusion model with --w-feat 0",
+        throw Error (path, "not a contrastive-stage checkpoint",
+                     "kind m2snet (from train-contrastive or import), or a diffusion model with --w-feat 0",
                      "kind " + checkpoint.kind);
     loadModule (*model->music_encoder, checkpoint, "music_encoder.");
     if (diffusion)
@@ -103,11 +108,13 @@ void adoptInitConfig (DiffusionArgs& a, const Checkpoint& init)
     const auto c = DiffusionModelConfig::fromJson (init.config);
     const bool beat = a.beatPhase || a.barPhase;
     if (c.beatPhase != beat || c.barPhase != a.barPhase)
-        throw Error (init.path, "--init: the model's condition differs from this run's",
-                     std::string ("beat phase ") + (c.beatPhase ? "on" : "off") + ", bar phase " + (c.barPhase ? "on" : "off"),
-                     std::string ("beat phase ") + (beat ? "on" : "off") + ", bar phase " + (a.barPhase ? "on" : "off"));
+        throw Error (
+            init.path, "--init: the model's condition differs from this run's",
+            std::string ("beat phase ") + (c.beatPhase ? "on" : "off") + ", bar phase " + (c.barPhase ? "on" : "off"),
+            std::string ("beat phase ") + (beat ? "on" : "off") + ", bar phase " + (a.barPhase ? "on" : "off"));
     if (c.prediction != (a.epsilon ? Prediction::epsilon : Prediction::x0))
-        throw Error (init.path, "--init: the model predicts the other target", a.epsilon ? "epsilon" : "x0", a.epsilon ? "x0" : "epsilon");
+        throw Error (init.path, "--init: the model predicts the other target", a.epsilon ? "epsilon" : "x0",
+                     a.epsilon ? "x0" : "epsilon");
     const int context = a.denoiser.contextFrames;
     a.denoiser = c.denoiser;
     a.denoiser.contextFrames = context;
@@ -169,17 +176,23 @@ public:
         const auto x0 = batch.motion.view ({ batch.motion.size (0), batch.motion.size (1), 26 });
         const auto& features = training ? trainFeatures : valFeatures;
         auto options = args.step;
-        options.sampleKeys = batch.keys; // each window's noise, time step and masks its own: the same in any batch or process
-        auto terms = features.empty() ? trainingStep (model, batch.mel, x0, options, gen)
-                                      : trainingStepFromFeatures (model, features.batch (batch.windows, int (x0.size (1))), x0, options, gen);
+        options.sampleKeys =
+            batch.keys; // each window's noise, time step and masks its own: the same in any batch or process
+        auto terms =
+            features.empty()
+                ? trainingStep (model, batch.mel, x0, options, gen)
+                : trainingStepFromFeatures (model, features.batch (batch.windows, int (x0.size (1))), x0, options, gen);
         if (training)
             terms.total.backward();
-        return { { "loss", terms.total.item<double>() }, { "rec", terms.reconstruction.item<double>() },
+        return { { "loss", terms.total.item<double>() },   { "rec", terms.reconstruction.item<double>() },
                  { "vel", terms.velocity.item<double>() }, { "elbow", terms.elbow.item<double>() },
-                 { "head", terms.head.item<double>() }, { "feat", terms.feature.item<double>() } };
+                 { "head", terms.head.item<double>() },    { "feat", terms.feature.item<double>() } };
     }
 
-    Checkpoint checkpoint (const nlohmann::json& metadata) override { return makeDiffusionCheckpoint (model, metadata); }
+    Checkpoint checkpoint (const nlohmann::json& metadata) override
+    {
+        return makeDiffusionCheckpoint (model, metadata);
+    }
     void load (const Checkpoint& c) override { loadModule (*model, c); }
     std::string kind() const override { return diffusionKind; }
 
@@ -187,9 +200,11 @@ private:
     MusicFeatureCache cache (const ConductorDataset& data)
     {
         const auto start = std::chrono::steady_clock::now();
-        MusicFeatureCache c (model, data, args.beatsFrom == "truth" ? BeatSource::truthWhereKnown : BeatSource::tracked);
+        MusicFeatureCache c (model, data,
+                             args.beatsFrom == "truth" ? BeatSource::truthWhereKnown : BeatSource::tracked);
         std::printf ("music features of %s cached: %d clips, %.1f MB in %.1f s\n", data.folder().c_str(), data.size(),
-                     double (c.bytes()) / 1e6, std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count());
+                     double (c.bytes()) / 1e6,
+                     std::chrono::duration<double> (std::chrono::steady_clock::now() - start).count());
         return c;
     }
 
@@ -203,9 +218,11 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
 {
     applyPreset (args, command);
     if (args.beatsFrom == "truth" && (! (args.beatPhase || args.barPhase) || args.b10 || args.noFeatureCache))
-        throw Error ("--beat-phase-from truth needs --beat-phase and the feature cache (not --faithful-b10 or --no-feature-cache)");
+        throw Error ("--beat-phase-from truth needs --beat-phase and the feature cache (not --faithful-b10 or "
+                     "--no-feature-cache)");
     if (args.musicEncoder.empty())
-        throw Error ("--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
+        throw Error (
+            "--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
     std::optional<Checkpoint> init;
     if (! args.init.empty())
     {
@@ -223,45 +240,103 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     if (args.denoiser.contextFrames > 0 && args.b1)
         throw Error ("--context-frames cannot train under --faithful-b1 (the 60-frame mask)");
     DiffusionTask task (args, init ? &*init : nullptr);
-    args.run.recipe = { { "stage", "diffusion" }, { "preset", args.preset }, { "music_encoder", fs::path (args.musicEncoder).filename().string() },
-                        { "b1", args.b1 }, { "b4", args.b4 }, { "b10", args.b10 }, { "normalized_motion", ! args.rawMotion }, { "beat_phase", args.beatPhase || args.barPhase }, { "bar_phase", args.barPhase }, { "beat_phase_from", args.beatsFrom }, { "condition_dropout", args.step.switches.conditionDropout },
-                        { "init", args.init.empty() ? "" : fs::path (args.init).filename().string() }, { "context_dropout", args.step.contextDropout },
-                        { "weights", { { "rec", args.step.weights.reconstruction }, { "feat", args.step.weights.feature },
-                                       { "vel", args.step.weights.velocity }, { "elbow", args.step.weights.elbow },
-                                       { "head", args.step.weights.head }, { "paper_elbow_sign", args.paperElbow } } } };
+    args.run.recipe = { { "stage", "diffusion" },
+                        { "preset", args.preset },
+                        { "music_encoder", fs::path (args.musicEncoder).filename().string() },
+                        { "b1", args.b1 },
+                        { "b4", args.b4 },
+                        { "b10", args.b10 },
+                        { "normalized_motion", ! args.rawMotion },
+                        { "beat_phase", args.beatPhase || args.barPhase },
+                        { "bar_phase", args.barPhase },
+                        { "beat_phase_from", args.beatsFrom },
+                        { "condition_dropout", args.step.switches.conditionDropout },
+                        { "init", args.init.empty() ? "" : fs::path (args.init).filename().string() },
+                        { "context_dropout", args.step.contextDropout },
+                        { "weights",
+                          { { "rec", args.step.weights.reconstruction },
+                            { "feat", args.step.weights.feature },
+                            { "vel", args.step.weights.velocity },
+                            { "elbow", args.step.weights.elbow },
+                            { "head", args.step.weights.head },
+                            { "paper_elbow_sign", args.paperElbow } } } };
     runTraining (task, args.run);
 }
 } // namespace
 
 void addTrainDiffusionCommand (CLI::App& app)
 {
-    auto* command = app.add_subcommand ("train-diffusion", "Train the diffusion stage (denoiser conditioned on the frozen music encoder)");
+    auto* command = app.add_subcommand ("train-diffusion",
+                                        "Train the diffusion stage (denoiser conditioned on the frozen music encoder)");
     auto args = std::make_shared<DiffusionArgs>();
     addTrainingOptions (*command, args->run);
-    command->add_option ("--music-encoder", args->musicEncoder, "The contrastive stage's checkpoint (music encoder + ST-GCN for the feature loss), or a diffusion model whose music encoder to reuse (with --w-feat 0)")->check (CLI::ExistingFile);
-    command->add_option ("--preset", args->preset, "default (our fixed recipe) or paper (the reference's recipe and bugs)")->check (CLI::IsMember ({ "default", "paper" }))->capture_default_str();
+    command
+        ->add_option ("--music-encoder", args->musicEncoder,
+                      "The contrastive stage's checkpoint (music encoder + ST-GCN for the feature loss), or a "
+                      "diffusion model whose music encoder to reuse (with --w-feat 0)")
+        ->check (CLI::ExistingFile);
+    command
+        ->add_option ("--preset", args->preset, "default (our fixed recipe) or paper (the reference's recipe and bugs)")
+        ->check (CLI::IsMember ({ "default", "paper" }))
+        ->capture_default_str();
     command->add_option ("--layers", args->denoiser.layers, "Denoiser layers")->capture_default_str();
     command->add_option ("--latent", args->denoiser.latent, "Denoiser width")->capture_default_str();
     command->add_option ("--ffn", args->denoiser.ffn, "FFN width")->capture_default_str();
     command->add_option ("--heads", args->denoiser.heads, "Attention heads")->capture_default_str();
-    command->add_option ("--positions", args->denoiser.numFrames, "Rows of the position table (longest window)")->capture_default_str();
-    command->add_option ("--local-kernel", args->denoiser.localKernel, "Frames of a temporal convolution after each layer (odd; 0 = none, as the reference)")->capture_default_str();
-    command->add_option ("--context-frames", args->denoiser.contextFrames, "Train with up to this many leading frames of each window given clean (not in the reference): long pieces then continue each window from the last (0 = none)")->check (nonNegative())->capture_default_str();
-    command->add_option ("--context-dropout", args->step.contextDropout, "With --context-frames: the share of windows trained with none given (a piece's first)")->check (between (0.0, 1.0))->capture_default_str();
-    command->add_option ("--init", args->init, "Start the denoiser from this diffusion model's weights, sizes, condition and motion normalization (new context weights start at zero)")->check (CLI::ExistingFile);
-    command->add_option ("--guidance-dropout", args->step.switches.conditionDropout, "Rate of condition dropout (whole samples; per frame under B4)")->capture_default_str();
+    command->add_option ("--positions", args->denoiser.numFrames, "Rows of the position table (longest window)")
+        ->capture_default_str();
+    command
+        ->add_option ("--local-kernel", args->denoiser.localKernel,
+                      "Frames of a temporal convolution after each layer (odd; 0 = none, as the reference)")
+        ->capture_default_str();
+    command
+        ->add_option ("--context-frames", args->denoiser.contextFrames,
+                      "Train with up to this many leading frames of each window given clean (not in the reference): "
+                      "long pieces then continue each window from the last (0 = none)")
+        ->check (nonNegative())
+        ->capture_default_str();
+    command
+        ->add_option ("--context-dropout", args->step.contextDropout,
+                      "With --context-frames: the share of windows trained with none given (a piece's first)")
+        ->check (between (0.0, 1.0))
+        ->capture_default_str();
+    command
+        ->add_option ("--init", args->init,
+                      "Start the denoiser from this diffusion model's weights, sizes, condition and motion "
+                      "normalization (new context weights start at zero)")
+        ->check (CLI::ExistingFile);
+    command
+        ->add_option ("--guidance-dropout", args->step.switches.conditionDropout,
+                      "Rate of condition dropout (whole samples; per frame under B4)")
+        ->capture_default_str();
     command->add_option ("--w-rec", args->step.weights.reconstruction, "Weight of the x0 MSE")->capture_default_str();
-    command->add_option ("--w-feat", args->step.weights.feature, "Weight of the ST-GCN feature L1")->capture_default_str();
+    command->add_option ("--w-feat", args->step.weights.feature, "Weight of the ST-GCN feature L1")
+        ->capture_default_str();
     command->add_option ("--w-vel", args->step.weights.velocity, "Weight of the velocity loss")->capture_default_str();
-    command->add_option ("--w-elbow", args->step.weights.elbow, "Weight of the elbow/wrist term")->capture_default_str();
-    command->add_option ("--w-head", args->step.weights.head, "Weight of the head-velocity term")->capture_default_str();
-    command->add_flag ("--paper-elbow-sign", args->paperElbow, "The elbow term as a penalty (the paper's sign) instead of the code's reward");
-    command->add_flag ("--raw-motion", args->rawMotion, "Diffuse the raw coordinates (the reference; --preset paper) instead of the train split's motion normalized to unit scale");
-    command->add_flag ("--no-feature-cache", args->noFeatureCache, "Run the music encoder on every window instead of caching each clip's features once (memory: 0.46 MB per minute of data)");
-    command->add_flag ("--beat-phase", args->beatPhase, "Condition on the music's tracked beat phase as well as the music encoder's features (not in the paper: its encoder sees +-0.2 s, too little to know where the beat is)");
-    command->add_flag ("--bar-phase", args->barPhase, "Condition on the bar phase and meter too (implies --beat-phase): which way each beat goes; the bars come from truth.json (--beat-phase-from truth) or a beat network (attach-beats)");
-    command->add_option ("--beat-phase-from", args->beatsFrom, "With --beat-phase: the beats training takes the phase from, tracker (as generation) or truth (a synthetic clip's truth.json beats, tracked elsewhere)")
-        ->check (CLI::IsMember ({ "tracker", "truth" }))->capture_default_str();
+    command->add_option ("--w-elbow", args->step.weights.elbow, "Weight of the elbow/wrist term")
+        ->capture_default_str();
+    command->add_option ("--w-head", args->step.weights.head, "Weight of the head-velocity term")
+        ->capture_default_str();
+    command->add_flag ("--paper-elbow-sign", args->paperElbow,
+                       "The elbow term as a penalty (the paper's sign) instead of the code's reward");
+    command->add_flag ("--raw-motion", args->rawMotion,
+                       "Diffuse the raw coordinates (the reference; --preset paper) instead of the train split's "
+                       "motion normalized to unit scale");
+    command->add_flag ("--no-feature-cache", args->noFeatureCache,
+                       "Run the music encoder on every window instead of caching each clip's features once (memory: "
+                       "0.46 MB per minute of data)");
+    command->add_flag ("--beat-phase", args->beatPhase,
+                       "Condition on the music's tracked beat phase as well as the music encoder's features (not in "
+                       "the paper: its encoder sees +-0.2 s, too little to know where the beat is)");
+    command->add_flag ("--bar-phase", args->barPhase,
+                       "Condition on the bar phase and meter too (implies --beat-phase): which way each beat goes; the "
+                       "bars come from truth.json (--beat-phase-from truth) or a beat network (attach-beats)");
+    command
+        ->add_option ("--beat-phase-from", args->beatsFrom,
+                      "With --beat-phase: the beats training takes the phase from, tracker (as generation) or truth (a "
+                      "synthetic clip's truth.json beats, tracked elsewhere)")
+        ->check (CLI::IsMember ({ "tracker", "truth" }))
+        ->capture_default_str();
     command->add_flag ("--epsilon", args->epsilon, "Predict the noise instead of x0 (the paper's ablation)");
     command->add_flag ("--faithful", args->faithful, "All faithful switches (B1, B4, B10) on");
     command->add_flag ("--fixed", "With --preset paper: keep the paper's recipe but the fixed behaviour");

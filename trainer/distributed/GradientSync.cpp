@@ -12,8 +12,10 @@ GradientSync::GradientSync (World& worldIn, std::vector<torch::Tensor> parameter
         return;
     int64_t elements = 0;
     Bucket current;
-    const auto close = [&] {
-        current.flat = torch::zeros ({ elements }, params.front().options().dtype (torch::kFloat32)); // on the model's device
+    const auto close = [&]
+    {
+        current.flat =
+            torch::zeros ({ elements }, params.front().options().dtype (torch::kFloat32)); // on the model's device
         buckets.push_back (std::move (current));
         current = {};
         elements = 0;

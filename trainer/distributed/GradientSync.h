@@ -37,7 +37,8 @@ private:
     struct Bucket
     {
         std::vector<int> members; ///< parameter indices
-        torch::Tensor flat;       ///< their gradients end to end (the last bucket also: a had-a-gradient flag per parameter, the stop flag)
+        torch::Tensor flat; ///< their gradients end to end (the last bucket also: a had-a-gradient flag per parameter,
+                            ///< the stop flag)
     };
 
     void writeFlags (torch::Tensor flags, bool stopRequested) const;

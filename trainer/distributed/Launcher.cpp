@@ -38,7 +38,7 @@ struct Child
 
 [[noreturn]] void execChild (const LaunchOptions& o, int localRank)
 {
-    ::setpgid (0, 0);                  // Ctrl-C reaches the launcher alone, which forwards it once
+    ::setpgid (0, 0);                    // Ctrl-C reaches the launcher alone, which forwards it once
     ::prctl (PR_SET_PDEATHSIG, SIGTERM); // and a launcher that dies takes its processes with it
     const auto set = [] (const char* name, const std::string& value) { ::setenv (name, value.c_str(), 1); };
     set ("RANK", std::to_string (o.nodeRank * o.processes + localRank));
@@ -65,7 +65,8 @@ int statusCode (int status)
 std::string describeStatus (int status)
 {
     return WIFEXITED (status) ? "exited with status " + std::to_string (WEXITSTATUS (status))
-                              : "was ended by signal " + std::to_string (WTERMSIG (status)) + " (" + strsignal (WTERMSIG (status)) + ")";
+                              : "was ended by signal " + std::to_string (WTERMSIG (status)) + " ("
+                                    + strsignal (WTERMSIG (status)) + ")";
 }
 
 void signalAll (std::vector<Child>& children, int signal)
@@ -82,7 +83,8 @@ void check (const LaunchOptions& o)
     if (o.command.empty())
         throw Error ("launch: no command to run (ictus launch --nproc 2 -- train-diffusion ...)");
     if (o.command.front().rfind ("train-", 0) != 0)
-        throw Error ("launch: '" + o.command.front() + "' is not a training command (train-contrastive, train-diffusion, train-beats)");
+        throw Error ("launch: '" + o.command.front()
+                     + "' is not a training command (train-contrastive, train-diffusion, train-beats)");
     if (o.masterPort == 0 && o.nodes > 1)
         throw Error ("launch: a job of several machines needs an agreed --master-port");
 }
@@ -152,8 +154,8 @@ int launch (LaunchOptions o)
                 if (statusCode (status) != 0 && result == 0)
                 {
                     result = statusCode (status);
-                    std::fprintf (stderr, "launch: rank %d %s; stopping the other %d process%s\n", c.rank, describeStatus (status).c_str(), left,
-                                  left == 1 ? "" : "es");
+                    std::fprintf (stderr, "launch: rank %d %s; stopping the other %d process%s\n", c.rank,
+                                  describeStatus (status).c_str(), left, left == 1 ? "" : "es");
                     signalAll (children, SIGTERM);
                     failedAt = std::chrono::steady_clock::now();
                 }

@@ -13,13 +13,13 @@ namespace ictus::cli
 /** What to start. */
 struct LaunchOptions
 {
-    int processes = 1;                    ///< on this machine
-    int nodes = 1, nodeRank = 0;          ///< machines in the job, and which one this is
+    int processes = 1;           ///< on this machine
+    int nodes = 1, nodeRank = 0; ///< machines in the job, and which one this is
     std::string masterAddress = "127.0.0.1";
-    int masterPort = 29500;               ///< 0: a free port of this machine (one machine only)
-    std::string executable;               ///< the ictus to run (this one)
-    std::vector<std::string> command;     ///< its arguments, e.g. train-diffusion --data ...
-    double graceSeconds = 30.0;           ///< after a failure, how long the others have before they are killed
+    int masterPort = 29500;           ///< 0: a free port of this machine (one machine only)
+    std::string executable;           ///< the ictus to run (this one)
+    std::vector<std::string> command; ///< its arguments, e.g. train-diffusion --data ...
+    double graceSeconds = 30.0;       ///< after a failure, how long the others have before they are killed
 };
 
 /** Runs the processes to the end; returns 0 when all succeeded, else the first failure's exit status (128 + signal

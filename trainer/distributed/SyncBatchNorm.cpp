@@ -19,7 +19,8 @@ struct AllReduceSum : public torch::autograd::Function<AllReduceSum>
         return sums[0];
     }
 
-    static torch::autograd::variable_list backward (torch::autograd::AutogradContext* ctx, torch::autograd::variable_list grads)
+    static torch::autograd::variable_list backward (torch::autograd::AutogradContext* ctx,
+                                                    torch::autograd::variable_list grads)
     {
         std::vector<torch::Tensor> sums { grads[0].contiguous().clone() };
         reinterpret_cast<World*> (ctx->saved_data["world"].toInt())->sum (sums, "the BatchNorm gradients");
@@ -40,16 +41,19 @@ torch::Tensor normaliseOverTheJob (World& world, const torch::Tensor& x, const B
     const auto total = AllReduceSum::apply (local, reinterpret_cast<int64_t> (&world));
     const auto n = total[2 * channels].item<double>();
     const auto mean64 = total.narrow (0, 0, channels) / n;
-    const auto variance = (total.narrow (0, channels, channels) / n - mean64 * mean64).clamp_min (0.0).to (x.scalar_type());
+    const auto variance =
+        (total.narrow (0, channels, channels) / n - mean64 * mean64).clamp_min (0.0).to (x.scalar_type());
     const auto mean = mean64.to (x.scalar_type());
     {
         torch::NoGradGuard noGrad; // as torch's batch_norm: the running variance is the unbiased one
         layer.runningMean.mul_ (1.0 - layer.momentum).add_ (mean.detach() * layer.momentum);
-        layer.runningVar.mul_ (1.0 - layer.momentum).add_ (variance.detach() * (layer.momentum * n / std::max (1.0, n - 1.0)));
+        layer.runningVar.mul_ (1.0 - layer.momentum)
+            .add_ (variance.detach() * (layer.momentum * n / std::max (1.0, n - 1.0)));
     }
     std::vector<int64_t> shape (std::size_t (x.dim()), 1);
     shape[1] = channels;
-    return (x - mean.view (shape)) * torch::rsqrt (variance.view (shape) + layer.eps) * layer.weight.view (shape) + layer.bias.view (shape);
+    return (x - mean.view (shape)) * torch::rsqrt (variance.view (shape) + layer.eps) * layer.weight.view (shape)
+           + layer.bias.view (shape);
 }
 } // namespace
 
@@ -57,7 +61,8 @@ SyncBatchNormScope::SyncBatchNormScope (World& world)
 {
     if (! world.options().distributed())
         return;
-    setBatchNormStatistics ([&world] (const torch::Tensor& x, const BatchNormLayer& layer) { return normaliseOverTheJob (world, x, layer); });
+    setBatchNormStatistics ([&world] (const torch::Tensor& x, const BatchNormLayer& layer)
+                            { return normaliseOverTheJob (world, x, layer); });
     installed = true;
 }
 

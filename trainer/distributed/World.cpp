@@ -27,7 +27,8 @@ int parseNumber (const std::string& text, const std::string& name, int low, int 
     catch (const std::exception&)
     {
     }
-    throw Error (name + ": not a whole number in [" + std::to_string (low) + ", " + std::to_string (high) + "]: '" + text + "'");
+    throw Error (name + ": not a whole number in [" + std::to_string (low) + ", " + std::to_string (high) + "]: '"
+                 + text + "'");
 }
 
 /** An environment variable's number, or fallback when it is unset or empty. */
@@ -62,8 +63,8 @@ std::string differences (const std::string& mine, const std::string& theirs, int
     {
         const nlohmann::json::json_pointer path (change.at ("path").get<std::string>());
         const auto field = path.to_string().substr (1);
-        text += (text.empty() ? "" : "; ") + field + ": rank 0 " + (a.contains (path) ? a.at (path).dump() : "(none)") + ", " + other
-                + (b.contains (path) ? b.at (path).dump() : "(none)");
+        text += (text.empty() ? "" : "; ") + field + ": rank 0 " + (a.contains (path) ? a.at (path).dump() : "(none)")
+                + ", " + other + (b.contains (path) ? b.at (path).dump() : "(none)");
     }
     return text;
 }
@@ -125,9 +126,10 @@ void guarded (const World& world, const std::string& what, const std::function<v
     }
     catch (const std::exception& e)
     {
-        throw Error ("distributed training, rank " + std::to_string (world.rank()) + " of " + std::to_string (world.size()) + ": " + what
-                     + " failed (a process of the job stopped, the network failed or " + std::to_string (int (world.options().timeoutSeconds))
-                     + " s passed; --dist-timeout): " + describe (e));
+        throw Error (
+            "distributed training, rank " + std::to_string (world.rank()) + " of " + std::to_string (world.size())
+            + ": " + what + " failed (a process of the job stopped, the network failed or "
+            + std::to_string (int (world.options().timeoutSeconds)) + " s passed; --dist-timeout): " + describe (e));
     }
 }
 
@@ -142,7 +144,8 @@ std::shared_ptr<::gloo::transport::Device> glooDevice (const WorldOptions& o)
     if (! interface.empty())
         return c10d::ProcessGroupGloo::createDeviceForInterface (interface);
     if (o.masterAddress == "127.0.0.1" || o.masterAddress == "localhost")
-        return c10d::ProcessGroupGloo::createDeviceForHostname ("127.0.0.1"); // one machine: loopback, whatever the hostname says
+        return c10d::ProcessGroupGloo::createDeviceForHostname (
+            "127.0.0.1"); // one machine: loopback, whatever the hostname says
     return c10d::ProcessGroupGloo::createDefaultDevice();
 }
 } // namespace
@@ -151,18 +154,21 @@ World::World (const WorldOptions& options) : opts (options), group (std::make_un
 {
     if (! opts.distributed())
         return;
-    guarded (*this, "the rendezvous at " + opts.masterAddress + ":" + std::to_string (opts.masterPort), [this] {
-        c10d::TCPStoreOptions storeOptions;
-        storeOptions.port = uint16_t (opts.masterPort);
-        storeOptions.isServer = opts.rank == 0;
-        storeOptions.numWorkers = std::size_t (opts.size);
-        storeOptions.waitWorkers = true;
-        storeOptions.timeout = millisecondsOf (opts.timeoutSeconds);
-        group->store = c10::make_intrusive<c10d::TCPStore> (opts.masterAddress, storeOptions);
-        auto glooOptions = c10d::ProcessGroupGloo::Options::create (millisecondsOf (opts.timeoutSeconds));
-        glooOptions->devices.push_back (glooDevice (opts));
-        group->gloo = c10::make_intrusive<c10d::ProcessGroupGloo> (group->store, opts.rank, opts.size, glooOptions);
-    });
+    guarded (*this, "the rendezvous at " + opts.masterAddress + ":" + std::to_string (opts.masterPort),
+             [this]
+             {
+                 c10d::TCPStoreOptions storeOptions;
+                 storeOptions.port = uint16_t (opts.masterPort);
+                 storeOptions.isServer = opts.rank == 0;
+                 storeOptions.numWorkers = std::size_t (opts.size);
+                 storeOptions.waitWorkers = true;
+                 storeOptions.timeout = millisecondsOf (opts.timeoutSeconds);
+                 group->store = c10::make_intrusive<c10d::TCPStore> (opts.masterAddress, storeOptions);
+                 auto glooOptions = c10d::ProcessGroupGloo::Options::create (millisecondsOf (opts.timeoutSeconds));
+                 glooOptions->devices.push_back (glooDevice (opts));
+                 group->gloo =
+                     c10::make_intrusive<c10d::ProcessGroupGloo> (group->store, opts.rank, opts.size, glooOptions);
+             });
 }
 
 World::~World() = default;
@@ -171,32 +177,36 @@ void World::sum (std::vector<torch::Tensor>& tensors, const std::string& what)
 {
     if (! opts.distributed() || tensors.empty())
         return;
-    guarded (*this, "the all-reduce of " + what, [&] {
-        std::vector<c10::intrusive_ptr<c10d::Work>> pending;
-        for (auto& t : tensors)
-        {
-            std::vector<at::Tensor> one { t };
-            pending.push_back (group->gloo->allreduce (one));
-        }
-        for (auto& work : pending)
-            work->wait();
-    });
+    guarded (*this, "the all-reduce of " + what,
+             [&]
+             {
+                 std::vector<c10::intrusive_ptr<c10d::Work>> pending;
+                 for (auto& t : tensors)
+                 {
+                     std::vector<at::Tensor> one { t };
+                     pending.push_back (group->gloo->allreduce (one));
+                 }
+                 for (auto& work : pending)
+                     work->wait();
+             });
 }
 
 void World::broadcast (std::vector<torch::Tensor>& tensors, const std::string& what)
 {
     if (! opts.distributed())
         return;
-    guarded (*this, "the broadcast of " + what, [&] {
-        for (auto& t : tensors)
-        {
-            auto flat = t.contiguous();
-            std::vector<at::Tensor> one { flat };
-            group->gloo->broadcast (one)->wait();
-            if (! flat.is_same (t))
-                t.copy_ (flat);
-        }
-    });
+    guarded (*this, "the broadcast of " + what,
+             [&]
+             {
+                 for (auto& t : tensors)
+                 {
+                     auto flat = t.contiguous();
+                     std::vector<at::Tensor> one { flat };
+                     group->gloo->broadcast (one)->wait();
+                     if (! flat.is_same (t))
+                         t.copy_ (flat);
+                 }
+             });
 }
 
 std::string World::broadcastText (const std::string& text, const std::string& what)
@@ -221,11 +231,14 @@ void World::requireSame (const std::string& what, const std::string& value)
         return;
     const auto key = "same/" + std::to_string (group->keys++) + "/";
     std::string mainValue;
-    guarded (*this, "the comparison of " + what, [&] {
-        group->store->set (key + std::to_string (opts.rank), std::vector<uint8_t> (value.begin(), value.end()));
-        const auto bytes = group->store->get (key + "0");
-        mainValue.assign (bytes.begin(), bytes.end());
-    });
+    guarded (*this, "the comparison of " + what,
+             [&]
+             {
+                 group->store->set (key + std::to_string (opts.rank),
+                                    std::vector<uint8_t> (value.begin(), value.end()));
+                 const auto bytes = group->store->get (key + "0");
+                 mainValue.assign (bytes.begin(), bytes.end());
+             });
     std::vector<torch::Tensor> differs { torch::zeros ({ opts.size }, torch::kFloat32) };
     differs[0][opts.rank] = mainValue == value ? 0.0f : 1.0f;
     sum (differs, "the comparison of " + what);
@@ -233,11 +246,14 @@ void World::requireSame (const std::string& what, const std::string& value)
         if (differs[0][r].item<float>() > 0.0f)
         {
             std::string theirs;
-            guarded (*this, "the comparison of " + what, [&] {
-                const auto bytes = group->store->get (key + std::to_string (r));
-                theirs.assign (bytes.begin(), bytes.end());
-            });
-            throw Error ("distributed training: rank " + std::to_string (r) + "'s " + what + " differs from rank 0's (every process must run the same command on the same data): "
+            guarded (*this, "the comparison of " + what,
+                     [&]
+                     {
+                         const auto bytes = group->store->get (key + std::to_string (r));
+                         theirs.assign (bytes.begin(), bytes.end());
+                     });
+            throw Error ("distributed training: rank " + std::to_string (r) + "'s " + what
+                         + " differs from rank 0's (every process must run the same command on the same data): "
                          + differences (mainValue, theirs, r));
         }
 }
@@ -251,8 +267,8 @@ void World::requireClose (const std::string& what, double value, double toleranc
     sum (values, "the comparison of " + what);
     const auto lowest = values[0].min().item<double>(), highest = values[0].max().item<double>();
     if (highest - lowest > tolerance * std::max (1.0, std::abs (highest)))
-        throw Error ("distributed training: the ranks' " + what + " disagree (" + std::to_string (lowest) + " to " + std::to_string (highest)
-                     + "): the processes have diverged");
+        throw Error ("distributed training: the ranks' " + what + " disagree (" + std::to_string (lowest) + " to "
+                     + std::to_string (highest) + "): the processes have diverged");
 }
 
 } // namespace ictus::cli

@@ -18,10 +18,10 @@ namespace ictus::cli
 struct WorldOptions
 {
     int rank = 0, size = 1;
-    int localRank = 0, localSize = 1;  ///< this machine's processes (for the thread count)
+    int localRank = 0, localSize = 1; ///< this machine's processes (for the thread count)
     std::string masterAddress = "127.0.0.1";
     int masterPort = 29500;
-    double timeoutSeconds = 300.0;     ///< how long a collective or the rendezvous waits for a silent peer
+    double timeoutSeconds = 300.0; ///< how long a collective or the rendezvous waits for a silent peer
 
     /** Whether more than one process takes part. */
     bool distributed() const { return size > 1; }
@@ -31,7 +31,7 @@ struct WorldOptions
 struct WorldFlags
 {
     int rank = -1, size = -1;
-    std::string master;               ///< ADDR:PORT
+    std::string master; ///< ADDR:PORT
     double timeoutSeconds = 300.0;
 };
 
@@ -71,10 +71,12 @@ public:
     /** Rank 0's text on every rank. */
     std::string broadcastText (const std::string& text, const std::string& what);
 
-    /** Refuses to go on (on every rank, with the same message) when this rank's value of `what` differs from rank 0's. */
+    /** Refuses to go on (on every rank, with the same message) when this rank's value of `what` differs from rank
+        0's. */
     void requireSame (const std::string& what, const std::string& value);
 
-    /** Refuses to go on when the ranks' numbers differ by more than tolerance (relative): a check that weights agree. */
+    /** Refuses to go on when the ranks' numbers differ by more than tolerance (relative): a check that weights
+        agree. */
     void requireClose (const std::string& what, double value, double tolerance);
 
 private:

@@ -34,7 +34,8 @@ std::string envelope (const std::vector<float>& samples, int sampleRate, double 
         top << x << ',' << 0.5 * waveHeight - h << ' ';
     }
     for (int c = columns - 1; c >= 0; --c)
-        top << left + (start * pixelsPerSecond) + c << ',' << 0.5 * waveHeight + 0.5 * waveHeight * peak[std::size_t (c)] << ' ';
+        top << left + (start * pixelsPerSecond) + c << ','
+            << 0.5 * waveHeight + 0.5 * waveHeight * peak[std::size_t (c)] << ' ';
     return "<polygon fill=\"#9ab\" points=\"" + top.str() + "\"/>";
 }
 
@@ -53,17 +54,20 @@ std::string beats (const BeatGrid& g)
         if (down)
             svg << "<text x=\"" << x + 2 << "\" y=\"11\" font-size=\"10\">" << bar << "</text>";
     }
-    auto y = [] (double bpm) { return waveHeight + 10 + tempoHeight * (1 - (std::clamp (bpm, 40.0, 220.0) - 40) / 180); };
+    auto y = [] (double bpm)
+    { return waveHeight + 10 + tempoHeight * (1 - (std::clamp (bpm, 40.0, 220.0) - 40) / 180); };
     svg << "<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.5\" points=\"";
     for (std::size_t i = 0; i + 1 < g.seconds.size(); ++i)
     {
         const double bpm = 60 / (g.seconds[i + 1] - g.seconds[i]);
-        svg << left + g.seconds[i] * pixelsPerSecond << ',' << y (bpm) << ' ' << left + g.seconds[i + 1] * pixelsPerSecond << ',' << y (bpm) << ' ';
+        svg << left + g.seconds[i] * pixelsPerSecond << ',' << y (bpm) << ' '
+            << left + g.seconds[i + 1] * pixelsPerSecond << ',' << y (bpm) << ' ';
     }
     svg << "\"/>";
     for (double bpm : { 60.0, 120.0, 180.0 })
         svg << "<text x=\"4\" y=\"" << y (bpm) + 4 << "\" font-size=\"10\" fill=\"#1f77b4\">" << bpm << "</text>"
-            << "<line x1=\"" << left << "\" x2=\"100000\" y1=\"" << y (bpm) << "\" y2=\"" << y (bpm) << "\" stroke=\"#ddd\"/>";
+            << "<line x1=\"" << left << "\" x2=\"100000\" y1=\"" << y (bpm) << "\" y2=\"" << y (bpm)
+            << "\" stroke=\"#ddd\"/>";
     return svg.str();
 }
 } // namespace
@@ -78,12 +82,16 @@ void writeBeatsPage (const std::string& path, const std::string& title, const st
       << "<style>body{font-family:sans-serif;margin:1em}div{overflow-x:auto}</style>"
       << "<h1>Beats of " << escapeHtml (title) << "</h1><p>" << grid.seconds.size() << " beats";
     if (grid.hasBars())
-        h << " in " << std::count (grid.indexInBar.begin(), grid.indexInBar.end(), 0) << " bars (dark lines: downbeats, numbered)";
-    h << "; below, the tempo between beats (beats per minute). The same beats are in the .beats.txt, .labels.txt (Audacity)"
-      << " and .tempo.mid (a tempo map for a DAW) beside this page.</p><div><svg xmlns=\"http://www.w3.org/2000/svg\" width=\""
+        h << " in " << std::count (grid.indexInBar.begin(), grid.indexInBar.end(), 0)
+          << " bars (dark lines: downbeats, numbered)";
+    h << "; below, the tempo between beats (beats per minute). The same beats are in the .beats.txt, .labels.txt "
+         "(Audacity)"
+      << " and .tempo.mid (a tempo map for a DAW) beside this page.</p><div><svg xmlns=\"http://www.w3.org/2000/svg\" "
+         "width=\""
       << width << "\" height=\"" << height << "\">" << envelope (samples, sampleRate, seconds, start) << beats (grid);
     for (int s = int (std::ceil (start)); s <= int (start + seconds); s += 5)
-        h << "<text x=\"" << left + s * pixelsPerSecond << "\" y=\"" << height - 4 << "\" font-size=\"10\">" << s << " s</text>";
+        h << "<text x=\"" << left + s * pixelsPerSecond << "\" y=\"" << height - 4 << "\" font-size=\"10\">" << s
+          << " s</text>";
     h << "</svg></div>";
     writeTextAtomically (path, h.str());
 }

@@ -31,7 +31,10 @@ namespace ictus::cli
 
 namespace
 {
-torch::Tensor toTensor (const Motion& m) { return torch::from_blob (const_cast<float*> (m.xy.data()), { m.frames, 13, 2 }).clone(); }
+torch::Tensor toTensor (const Motion& m)
+{
+    return torch::from_blob (const_cast<float*> (m.xy.data()), { m.frames, 13, 2 }).clone();
+}
 
 Motion fromTensor (const torch::Tensor& t)
 {
@@ -166,7 +169,8 @@ MotionEncoder featureExtractor (const std::string& path)
 {
     const auto checkpoint = loadCheckpoint (path);
     if (checkpoint.kind != "m2snet")
-        throw Error (path, "not a feature extractor", "kind m2snet (an ST-GCN from train-contrastive or import)", "kind " + checkpoint.kind);
+        throw Error (path, "not a feature extractor", "kind m2snet (an ST-GCN from train-contrastive or import)",
+                     "kind " + checkpoint.kind);
     MotionEncoder encoder;
     loadModule (*encoder, checkpoint, "motion_encoder.");
     encoder->eval();
@@ -182,8 +186,8 @@ ClipTensors featuresOf (MotionEncoder& encoder, const std::vector<Motion>& motio
     return features;
 }
 
-void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truthMotion, const ClipTensors& truthFeatures,
-                  const ClipTensors& features)
+void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truthMotion,
+                  const ClipTensors& truthFeatures, const ClipTensors& features)
 {
     const bool paper = e.settings.protocol == "paper";
     ClipTensors motion;
@@ -196,7 +200,8 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
     out["latent_mse"] = featureMse (features, truthFeatures);
     out["fgd"] = (paper ? fgdPaper (truthFeatures, features) : fgdCorrected (truthFeatures, features)).distance;
     if (features.size() >= 2)
-        out["diversity"] = paper ? diversityPaper (features, e.settings.seed) : diversityCorrected (features, e.settings.seed);
+        out["diversity"] =
+            paper ? diversityPaper (features, e.settings.seed) : diversityCorrected (features, e.settings.seed);
     std::vector<BeatScore> forward, backward;
     for (std::size_t i = 0; i < r.motions.size(); ++i)
     {
@@ -230,9 +235,11 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
 Evaluation evaluate (const EvaluationSettings& settings)
 {
     check (settings.protocol == "paper" || settings.protocol == "corrected", "--protocol must be paper or corrected");
-    check (settings.fgdFloorDraws == 0 || settings.protocol == "corrected", "--fgd-floor: only the corrected protocol's FGD has a floor here");
+    check (settings.fgdFloorDraws == 0 || settings.protocol == "corrected",
+           "--fgd-floor: only the corrected protocol's FGD has a floor here");
     if (settings.features.empty())
-        throw Error ("--features CKPT is required: the ST-GCN feature extractor for FGD, Diversity and SE (a train-contrastive checkpoint)");
+        throw Error ("--features CKPT is required: the ST-GCN feature extractor for FGD, Diversity and SE (a "
+                     "train-contrastive checkpoint)");
     setThreadCount (settings.threads);
     Evaluation e;
     e.settings = settings;
@@ -257,7 +264,8 @@ Evaluation evaluate (const EvaluationSettings& settings)
         e.systems.push_back (generated (settings.model, e, truth));
     for (const auto& baseline : settings.baselines)
         e.systems.push_back (generated (baseline, e, truth));
-    for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.presented && i < generatedCount; ++i)
+    for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.presented && i < generatedCount;
+         ++i)
         e.systems.push_back (presentedCopy (e.systems[i], settings.presentation));
     auto encoder = featureExtractor (settings.features);
     const auto truthFeatures = featuresOf (encoder, truth);
@@ -276,31 +284,45 @@ std::string metricTable (const Evaluation& e)
     const bool paper = e.settings.protocol == "paper";
     std::ostringstream out;
     char line[256];
-    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s %8s %8s %8s\n", "system", "MSE", "FGD", "BC", paper ? "" : "BC m->M",
-                   "Diversity", "SE", "jitter", "outside", ">10%");
+    std::snprintf (line, sizeof line, "%-34s %10s %12s %8s %8s %12s %10s %8s %8s %8s\n", "system", "MSE", "FGD", "BC",
+                   paper ? "" : "BC m->M", "Diversity", "SE", "jitter", "outside", ">10%");
     out << line;
     for (const auto& s : e.systems)
     {
         const auto& m = s.metrics;
-        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8.5f %8d %7.1f%%\n", s.name.c_str(), m.value ("mse", NAN),
-                       m.value ("fgd", NAN), m.value ("bc", NAN),
+        std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8.5f %8d %7.1f%%\n",
+                       s.name.c_str(), m.value ("mse", NAN), m.value ("fgd", NAN), m.value ("bc", NAN),
                        paper ? "" : std::to_string (m.value ("bc_motion_to_music", NAN)).substr (0, 6).c_str(),
-                       m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("jitter", NAN), m.value ("frames_outside", 0),
+                       m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("jitter", NAN),
+                       m.value ("frames_outside", 0),
                        100.0 * m.value ("frames_stretched_10pc", 0.0) / std::max (1.0, m.value ("frames", 1.0)));
         out << line;
     }
     if (! e.fgdFloor.is_null())
-        out << "FGD of other ground-truth clips (" << e.fgdFloor["draws"] << " draws of " << e.fgdFloor["clips"] << " from "
-            << e.fgdFloor["pool"] << "): mean " << e.fgdFloor["mean"].get<double>() << ", 5-95 % " << e.fgdFloor["p05"].get<double>()
-            << " - " << e.fgdFloor["p95"].get<double>() << ", min " << e.fgdFloor["min"].get<double>() << "\n";
+        out << "FGD of other ground-truth clips (" << e.fgdFloor["draws"] << " draws of " << e.fgdFloor["clips"]
+            << " from " << e.fgdFloor["pool"] << "): mean " << e.fgdFloor["mean"].get<double>() << ", 5-95 % "
+            << e.fgdFloor["p05"].get<double>() << " - " << e.fgdFloor["p95"].get<double>() << ", min "
+            << e.fgdFloor["min"].get<double>() << "\n";
     return out.str();
 }
 
 nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
-    nlohmann::json out = { { "data", s.data }, { "split", s.split }, { "protocol", s.protocol }, { "clips", e.clipNames.size() },
-                           { "features", s.features }, { "steps", s.steps }, { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance) : nlohmann::json ("each model's default") }, { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } }, { "bfloat16", s.bfloat16 && nativeBfloat16() }, { "seed", s.seed }, { "overlap", s.overlap }, { "presented", s.presented }, { "limbs_held", s.presentation.holdLimbs } };
+    nlohmann::json out = { { "data", s.data },
+                           { "split", s.split },
+                           { "protocol", s.protocol },
+                           { "clips", e.clipNames.size() },
+                           { "features", s.features },
+                           { "steps", s.steps },
+                           { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance)
+                                                            : nlohmann::json ("each model's default") },
+                           { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } },
+                           { "bfloat16", s.bfloat16 && nativeBfloat16() },
+                           { "seed", s.seed },
+                           { "overlap", s.overlap },
+                           { "presented", s.presented },
+                           { "limbs_held", s.presentation.holdLimbs } };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     if (! e.fgdFloor.is_null())

@@ -21,17 +21,18 @@ struct EvaluationSettings
     std::string data, split = "test", model, features, protocol = "corrected";
     std::vector<std::string> baselines;
     int steps = 50, clips = 0, threads = 0;
-    int fgdFloorDraws = 0; ///< corrected protocol: random draws of other ground-truth clips whose FGD is reported (0 = none)
+    int fgdFloorDraws =
+        0; ///< corrected protocol: random draws of other ground-truth clips whose FGD is reported (0 = none)
     float guidance = -1.0f; ///< < 0: each model's default, as generate gives it (suggestedGuidance for a model trained
                             ///< for guidance, else 1; 1 under the paper protocol)
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< t / 1000 range of the guided steps (Request)
     uint64_t seed = 0;
-    int overlap = 0;           ///< motion frames each long-form window shares with the one before (Request)
-    bool trueBeats = true; ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
-    bool bfloat16 = true;      ///< generation's bfloat16 stylization where the CPU has it (Request::bfloat16)
+    int overlap = 0;               ///< motion frames each long-form window shares with the one before (Request)
+    bool trueBeats = true;         ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)
+    bool bfloat16 = true;          ///< generation's bfloat16 stylization where the CPU has it (Request::bfloat16)
     bool conditionOnTruth = false; ///< beat-phase models follow truth.json's beats (a perfect beat source's bound)
-    bool presented = false;    ///< also score each generated system as `presentation` shows it
-    Presentation presentation; ///< generate's default: smoothed, limbs held
+    bool presented = false;        ///< also score each generated system as `presentation` shows it
+    Presentation presentation;     ///< generate's default: smoothed, limbs held
 };
 
 /** One system's motion for every clip, and its metric values. */

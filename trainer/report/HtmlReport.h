@@ -16,7 +16,8 @@ std::string escapeHtml (const std::string& text);
     sortable; for each of the first `clips` clips the systems' conductors played side by side, the music- versus
     motion-beat timeline and the right wrist's trajectory, with axes, units and legends; and the loss curves of a
     training log (JSON lines) when one is given. Atomic. */
-void writeHtmlReport (const std::string& path, const Evaluation& evaluation, const std::string& trainingLog, int clips = 3);
+void writeHtmlReport (const std::string& path, const Evaluation& evaluation, const std::string& trainingLog,
+                      int clips = 3);
 
 /** The beat consistencies a beat report shows: to the tracker's beats and to the beats the model followed. */
 struct BeatReportScores

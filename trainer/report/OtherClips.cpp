@@ -21,7 +21,9 @@ OtherClips::OtherClips (const std::string& root, const std::string& evaluatedSpl
                 for (int i = 0; i < splits.back().size(); ++i)
                     pool.emplace_back (splits.size() - 1, i);
             }
-            catch (const Error&) {} // an empty or unreadable split adds nothing
+            catch (const Error&)
+            {
+            } // an empty or unreadable split adds nothing
 }
 
 Motion OtherClips::motion (int index) const
@@ -48,8 +50,8 @@ double percentile (const std::vector<double>& sorted, double q)
 }
 } // namespace
 
-nlohmann::json fgdFloor (const OtherClips& others, const std::vector<torch::Tensor>& truthFeatures, const ClipFeature& feature,
-                         int draws, uint64_t seed)
+nlohmann::json fgdFloor (const OtherClips& others, const std::vector<torch::Tensor>& truthFeatures,
+                         const ClipFeature& feature, int draws, uint64_t seed)
 {
     const int n = int (truthFeatures.size());
     if (draws <= 0 || others.size() < n || n < 2)
@@ -69,8 +71,14 @@ nlohmann::json fgdFloor (const OtherClips& others, const std::vector<torch::Tens
         fgd.push_back (fgdCorrected (truthFeatures, pick).distance);
     }
     std::sort (fgd.begin(), fgd.end());
-    return { { "draws", draws }, { "clips", n }, { "pool", others.size() }, { "mean", std::accumulate (fgd.begin(), fgd.end(), 0.0) / draws },
-             { "median", percentile (fgd, 0.5) }, { "p05", percentile (fgd, 0.05) }, { "p95", percentile (fgd, 0.95) }, { "min", fgd.front() } };
+    return { { "draws", draws },
+             { "clips", n },
+             { "pool", others.size() },
+             { "mean", std::accumulate (fgd.begin(), fgd.end(), 0.0) / draws },
+             { "median", percentile (fgd, 0.5) },
+             { "p05", percentile (fgd, 0.05) },
+             { "p95", percentile (fgd, 0.95) },
+             { "min", fgd.front() } };
 }
 
 } // namespace ictus::cli

@@ -44,7 +44,7 @@ using ClipFeature = std::function<torch::Tensor (const Motion&)>;
 
 /** The corrected FGD against `truthFeatures` of `draws` random draws of as many clips from `others`: mean, median,
     5th and 95th percentiles and minimum (JSON), or null when `others` holds fewer clips than the truth. */
-nlohmann::json fgdFloor (const OtherClips& others, const std::vector<torch::Tensor>& truthFeatures, const ClipFeature& feature,
-                         int draws, uint64_t seed);
+nlohmann::json fgdFloor (const OtherClips& others, const std::vector<torch::Tensor>& truthFeatures,
+                         const ClipFeature& feature, int draws, uint64_t seed);
 
 } // namespace ictus::cli

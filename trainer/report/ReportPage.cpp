@@ -23,7 +23,8 @@ std::string base64 (const std::string& bytes)
     out.reserve ((bytes.size() + 2) / 3 * 4);
     for (std::size_t i = 0; i < bytes.size(); i += 3)
     {
-        const auto b = [&] (std::size_t k) { return i + k < bytes.size() ? unsigned (static_cast<unsigned char> (bytes[i + k])) : 0u; };
+        const auto b = [&] (std::size_t k)
+        { return i + k < bytes.size() ? unsigned (static_cast<unsigned char> (bytes[i + k])) : 0u; };
         const unsigned v = b (0) << 16 | b (1) << 8 | b (2);
         out += alphabet[v >> 18 & 63];
         out += alphabet[v >> 12 & 63];
@@ -37,12 +38,18 @@ std::string mimeType (const fs::path& file)
 {
     auto ext = file.extension().string();
     std::transform (ext.begin(), ext.end(), ext.begin(), [] (unsigned char c) { return char (std::tolower (c)); });
-    if (ext == ".ogg" || ext == ".oga" || ext == ".opus") return "audio/ogg";
-    if (ext == ".mp3") return "audio/mpeg";
-    if (ext == ".wav") return "audio/wav";
-    if (ext == ".flac") return "audio/flac";
-    if (ext == ".m4a" || ext == ".mp4" || ext == ".aac") return "audio/mp4";
-    if (ext == ".webm") return "audio/webm";
+    if (ext == ".ogg" || ext == ".oga" || ext == ".opus")
+        return "audio/ogg";
+    if (ext == ".mp3")
+        return "audio/mpeg";
+    if (ext == ".wav")
+        return "audio/wav";
+    if (ext == ".flac")
+        return "audio/flac";
+    if (ext == ".m4a" || ext == ".mp4" || ext == ".aac")
+        return "audio/mp4";
+    if (ext == ".webm")
+        return "audio/webm";
     return "application/octet-stream";
 }
 
@@ -61,8 +68,10 @@ std::string urlPath (const std::string& path)
 
 std::string pageStart (const std::string& title)
 {
-    return "<!doctype html><html lang='en'><head><meta charset='utf-8'><meta name='viewport' content='width=device-width'><title>"
-         + escapeHtml (title) + "</title><style>" + reportStyle() + "</style><script>" + reportScript() + "</script></head><body>";
+    return "<!doctype html><html lang='en'><head><meta charset='utf-8'><meta name='viewport' "
+           "content='width=device-width'><title>"
+           + escapeHtml (title) + "</title><style>" + reportStyle() + "</style><script>" + reportScript()
+           + "</script></head><body>";
 }
 
 std::string pageEnd (const nlohmann::json& data)
@@ -70,14 +79,16 @@ std::string pageEnd (const nlohmann::json& data)
     auto json = data.dump();
     for (std::size_t at = json.find ("</"); at != std::string::npos; at = json.find ("</", at + 3))
         json.replace (at, 2, "<\\/");
-    return "<ol id='ictus-errors' hidden></ol><pre id='ictus-status' hidden>errors=0</pre><script type='application/json' id='ictus-data'>"
-         + json + "</script></body></html>\n";
+    return "<ol id='ictus-errors' hidden></ol><pre id='ictus-status' hidden>errors=0</pre><script "
+           "type='application/json' id='ictus-data'>"
+           + json + "</script></body></html>\n";
 }
 
 nlohmann::json motionData (const Motion& motion)
 {
     std::vector<int> xy (motion.xy.size());
-    std::transform (motion.xy.begin(), motion.xy.end(), xy.begin(), [] (float v) { return int (std::lround (double (v) * 1e4)); });
+    std::transform (motion.xy.begin(), motion.xy.end(), xy.begin(),
+                    [] (float v) { return int (std::lround (double (v) * 1e4)); });
     return { { "fps", layout::motionFps }, { "frames", motion.frames }, { "xy", xy } };
 }
 
@@ -102,12 +113,14 @@ std::string audioSource (const std::string& audioFile, const std::string& pagePa
     const auto page = fs::absolute (pagePath).parent_path(), audio = fs::absolute (audioFile);
     std::error_code error;
     const auto relative = fs::relative (audio, page, error);
-    return error || relative.empty() ? "file://" + urlPath (audio.generic_string()) : urlPath (relative.generic_string());
+    return error || relative.empty() ? "file://" + urlPath (audio.generic_string())
+                                     : urlPath (relative.generic_string());
 }
 
 std::string transportControls (const std::string& id, const std::string& audioSrc)
 {
-    std::string h = "<div class='transport'><button id='" + id + "-play' type='button'>Play</button><span class='time' id='" + id + "-time'></span>";
+    std::string h = "<div class='transport'><button id='" + id
+                    + "-play' type='button'>Play</button><span class='time' id='" + id + "-time'></span>";
     if (! audioSrc.empty())
         h += "<audio id='" + id + "-audio' controls preload='auto' src='" + escapeHtml (audioSrc) + "'></audio>";
     return h + "<span class='note' id='" + id + "-note'></span></div>";
@@ -115,8 +128,13 @@ std::string transportControls (const std::string& id, const std::string& audioSr
 
 nlohmann::json transportData (const std::string& id, double duration, bool audio, double offset, bool primary)
 {
-    nlohmann::json t = { { "button", id + "-play" }, { "time", id + "-time" }, { "note", id + "-note" }, { "duration", duration },
-                         { "offset", offset }, { "primary", primary }, { "views", nlohmann::json::array() } };
+    nlohmann::json t = { { "button", id + "-play" },
+                         { "time", id + "-time" },
+                         { "note", id + "-note" },
+                         { "duration", duration },
+                         { "offset", offset },
+                         { "primary", primary },
+                         { "views", nlohmann::json::array() } };
     if (audio)
         t["audio"] = id + "-audio";
     return t;

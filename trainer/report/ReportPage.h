@@ -16,7 +16,8 @@ namespace ictus::cli
 /** The pages' style sheet (CSS). */
 const char* reportStyle();
 
-/** The pages' script: the transport, the conductor canvas, timelines, plots and sortable tables, built from the data. */
+/** The pages' script: the transport, the conductor canvas, timelines, plots and sortable tables, built from the
+    data. */
 const char* reportScript();
 
 /** The start of a page up to and including <body>: title, style and script. */
@@ -40,7 +41,8 @@ std::string audioSource (const std::string& audioFile, const std::string& pagePa
     when audioSrc is not empty, the <audio> element "<id>-audio" with its controls. */
 std::string transportControls (const std::string& id, const std::string& audioSrc = {});
 
-/** The transport the script builds for those controls: its duration, the music's start in the audio file and its views. */
+/** The transport the script builds for those controls: its duration, the music's start in the audio file and its
+    views. */
 nlohmann::json transportData (const std::string& id, double duration, bool audio, double offset, bool primary);
 
 /** A number for a table cell: `digits` significant digits, an en dash when not finite. */

@@ -27,7 +27,8 @@ bool parseNumber (const std::string& text, double& value)
 CLI::Validator numberCheck (std::string description, std::function<std::string (double, const std::string&)> judge)
 {
     return CLI::Validator (
-        [judge] (std::string& text) -> std::string {
+        [judge] (std::string& text) -> std::string
+        {
             double value = 0;
             if (! parseNumber (text, value))
                 return "must be a number, got '" + text + "'";
@@ -39,20 +40,22 @@ CLI::Validator numberCheck (std::string description, std::function<std::string (
 
 CLI::Validator positive()
 {
-    return numberCheck ("POSITIVE", [] (double v, const std::string& text) { return v > 0 ? std::string() : "must be positive, got " + text; });
+    return numberCheck ("POSITIVE", [] (double v, const std::string& text)
+                        { return v > 0 ? std::string() : "must be positive, got " + text; });
 }
 
 CLI::Validator nonNegative()
 {
-    return numberCheck ("NONNEGATIVE", [] (double v, const std::string& text) { return v >= 0 ? std::string() : "must be 0 or more, got " + text; });
+    return numberCheck ("NONNEGATIVE", [] (double v, const std::string& text)
+                        { return v >= 0 ? std::string() : "must be 0 or more, got " + text; });
 }
 
 CLI::Validator between (double low, double high)
 {
     const auto lo = formatNumber (low, 6), hi = formatNumber (high, 6);
-    return numberCheck ("[" + lo + " - " + hi + "]", [=] (double v, const std::string& text) {
-        return v >= low && v <= high ? std::string() : "must be from " + lo + " to " + hi + ", got " + text;
-    });
+    return numberCheck (
+        "[" + lo + " - " + hi + "]", [=] (double v, const std::string& text)
+        { return v >= low && v <= high ? std::string() : "must be from " + lo + " to " + hi + ", got " + text; });
 }
 
 } // namespace ictus::cli

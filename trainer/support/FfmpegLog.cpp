@@ -73,8 +73,9 @@ void printFfmpegLogSummary()
     const bool verbose = verboseFlag != nullptr && *verboseFlag;
     for (const auto& [key, entry] : seen)
         if (entry.repeats > 0 && ! verbose)
-            std::fprintf (output, "warning: FFmpeg (%s) said the same %ld more time%s (all of them with --verbose): %s\n", key.first.c_str(),
-                          entry.repeats, entry.repeats == 1 ? "" : "s", entry.firstText.c_str());
+            std::fprintf (output,
+                          "warning: FFmpeg (%s) said the same %ld more time%s (all of them with --verbose): %s\n",
+                          key.first.c_str(), entry.repeats, entry.repeats == 1 ? "" : "s", entry.firstText.c_str());
     seen.clear();
     std::fflush (output);
 }

@@ -22,13 +22,18 @@ extern "C" void onSignal (int signal)
 
 void installInterruptHandlers()
 {
-    struct sigaction action {};
+    struct sigaction action
+    {
+    };
     action.sa_handler = onSignal;
     sigemptyset (&action.sa_mask);
     ::sigaction (SIGINT, &action, nullptr);
     ::sigaction (SIGTERM, &action, nullptr);
 }
 
-bool interruptRequested() { return requested.load(); }
+bool interruptRequested()
+{
+    return requested.load();
+}
 
 } // namespace ictus::cli

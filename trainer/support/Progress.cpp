@@ -48,7 +48,8 @@ std::string Progress::describe (double done, double elapsed, const std::string& 
     if (elapsed > 0 && worked > 0)
     {
         char text[64];
-        std::snprintf (text, sizeof text, ", %.*f %s/s", std::max (unit.decimals, rate < 10 ? 1 : 0), rate, unit.name.c_str());
+        std::snprintf (text, sizeof text, ", %.*f %s/s", std::max (unit.decimals, rate < 10 ? 1 : 0), rate,
+                       unit.name.c_str());
         line += text;
     }
     if (! final && rate > 0 && elapsed >= etaMinSeconds && total > 0 && worked >= etaMinFraction * total)

@@ -11,8 +11,8 @@ namespace ictus::cli
 /** The units a task is counted in: "s of music" with one decimal, "steps", "clips". */
 struct ProgressUnit
 {
-    std::string name;  ///< after the amounts: "12.0 / 60.0 s of music", "120 / 5000 steps"
-    int decimals = 0;  ///< decimals of the amounts and of the rate
+    std::string name; ///< after the amounts: "12.0 / 60.0 s of music", "120 / 5000 steps"
+    int decimals = 0; ///< decimals of the amounts and of the rate
 };
 
 /** Shows a long task's progress in the units of the work: elapsed time, a rate and, once it can be estimated, an

@@ -94,7 +94,8 @@ bool isKeptStep (const TrainingArgs& args, int64_t step)
 std::string keptPath (const std::string& out, int64_t step)
 {
     auto path = std::filesystem::path (out);
-    return path.replace_filename (path.stem().string() + ".step" + std::to_string (step) + path.extension().string()).string();
+    return path.replace_filename (path.stem().string() + ".step" + std::to_string (step) + path.extension().string())
+        .string();
 }
 
 /** A sum of every tensor of the module in double: equal on ranks whose weights are equal. */
@@ -119,11 +120,19 @@ void save (Run& run, bool final)
     state.rngState = run.gen.get_state();
     state.optimizer = optimizerBlob (*run.optimizer);
     state.recipe = run.args.recipe;
-    nlohmann::json metadata = { { "training", { { "step", run.step }, { "total_steps", run.total }, { "recipe", run.args.recipe },
-                                                { "batch", run.args.batch }, { "lr", run.args.lr }, { "lr_decay_from", run.args.lrDecayFrom },
-                                                { "lr_final", run.args.lrFinal }, { "window_seconds", run.args.windowSeconds },
-                                                { "ema", run.args.ema }, { "seed", run.args.seed }, { "final", final },
-                                                { "world_size", run.world->size() } } } };
+    nlohmann::json metadata = { { "training",
+                                  { { "step", run.step },
+                                    { "total_steps", run.total },
+                                    { "recipe", run.args.recipe },
+                                    { "batch", run.args.batch },
+                                    { "lr", run.args.lr },
+                                    { "lr_decay_from", run.args.lrDecayFrom },
+                                    { "lr_final", run.args.lrFinal },
+                                    { "window_seconds", run.args.windowSeconds },
+                                    { "ema", run.args.ema },
+                                    { "seed", run.args.seed },
+                                    { "final", final },
+                                    { "world_size", run.world->size() } } } };
     if (run.ema->enabled())
         for (const auto& [name, value] : trainableNamed (run.task.module()))
             state.rawWeights.emplace_back (name, value.detach().clone());
@@ -146,8 +155,9 @@ LoaderPosition positionForThisRun (const Run& run, const Checkpoint& checkpoint,
     if (savedGlobal == run.globalBatch() || run.loader->fingerprintFor (savedGlobal) != saved.fingerprint)
         return saved;
     const auto moved = run.loader->positionOfItem (saved.epoch, saved.batch * savedGlobal);
-    std::printf ("resuming with a global batch of %lld instead of %lld: epoch %lld from item %lld\n", (long long) run.globalBatch(),
-                 (long long) savedGlobal, (long long) moved.epoch, (long long) (moved.batch * run.globalBatch()));
+    std::printf ("resuming with a global batch of %lld instead of %lld: epoch %lld from item %lld\n",
+                 (long long) run.globalBatch(), (long long) savedGlobal, (long long) moved.epoch,
+                 (long long) (moved.batch * run.globalBatch()));
     return moved;
 }
 
@@ -164,7 +174,8 @@ void resume (Run& run)
     const auto checkpoint = loadCheckpoint (run.args.out, run.task.kind());
     const auto state = readTrainingState (checkpoint);
     if (state.recipe != run.args.recipe)
-        std::fprintf (stderr, "warning: resuming with options that differ from the run's: %s\n", state.recipe.dump().c_str());
+        std::fprintf (stderr, "warning: resuming with options that differ from the run's: %s\n",
+                      state.recipe.dump().c_str());
     run.task.load (checkpoint);
     if (! state.rawWeights.empty())
     {
@@ -207,7 +218,8 @@ void logValidation (Run& run)
     run.log->write (val);
 }
 
-// The rate of optimizer step number `step` (1 = the first) of a run of `total` steps (setUp checked lrDecayFrom < total).
+// The rate of optimizer step number `step` (1 = the first) of a run of `total` steps (setUp checked lrDecayFrom <
+// total).
 double learningRateAt (const TrainingArgs& args, int64_t step, int64_t total)
 {
     if (args.lrDecayFrom < 0 || step <= args.lrDecayFrom)
@@ -246,8 +258,11 @@ std::map<std::string, double> averageTerms (Run& run, std::map<std::string, doub
 void logStep (Run& run, const std::map<std::string, double>& terms, double seconds, Progress& progress)
 {
     const auto wait = run.loader->waitStats();
-    nlohmann::json record = { { "step", run.step }, { "lr", currentLearningRate (*run.optimizer) }, { "data_wait", wait.waitFraction() },
-                              { "samples_per_s", seconds > 0 ? double (run.globalBatch() * run.args.logEvery) / seconds : 0.0 } };
+    nlohmann::json record = { { "step", run.step },
+                              { "lr", currentLearningRate (*run.optimizer) },
+                              { "data_wait", wait.waitFraction() },
+                              { "samples_per_s",
+                                seconds > 0 ? double (run.globalBatch() * run.args.logEvery) / seconds : 0.0 } };
     if (run.world->options().distributed())
         record["allreduce_s"] = run.sync->lastSeconds();
     for (const auto& [name, value] : terms)
@@ -263,9 +278,18 @@ void logStep (Run& run, const std::map<std::string, double>& terms, double secon
 std::string runDescription (const Run& run)
 {
     const auto& a = run.args;
-    return nlohmann::json ({ { "recipe", a.recipe }, { "kind", run.task.kind() }, { "batch", a.batch }, { "lr", a.lr }, { "lr_final", a.lrFinal },
-                             { "lr_decay_from", a.lrDecayFrom }, { "clip", a.clip }, { "ema", a.ema }, { "seed", a.seed }, { "steps", run.total },
-                             { "window", a.windowSeconds }, { "data", std::to_string (run.loader->fingerprint()) } })
+    return nlohmann::json ({ { "recipe", a.recipe },
+                             { "kind", run.task.kind() },
+                             { "batch", a.batch },
+                             { "lr", a.lr },
+                             { "lr_final", a.lrFinal },
+                             { "lr_decay_from", a.lrDecayFrom },
+                             { "clip", a.clip },
+                             { "ema", a.ema },
+                             { "seed", a.seed },
+                             { "steps", run.total },
+                             { "window", a.windowSeconds },
+                             { "data", std::to_string (run.loader->fingerprint()) } })
         .dump();
 }
 
@@ -292,7 +316,8 @@ void shareStart (Run& run, bool resuming)
     if (! resuming)
         return;
     run.step = std::stoll (world.broadcastText (std::to_string (run.step), "the step"));
-    const auto position = LoaderPosition::fromString (world.broadcastText (run.loader->position().toString(), "the data position"));
+    const auto position =
+        LoaderPosition::fromString (world.broadcastText (run.loader->position().toString(), "the data position"));
     const auto optimizer = world.broadcastText (optimizerBlob (*run.optimizer), "the optimizer state");
     if (! world.isMain())
     {
@@ -306,9 +331,10 @@ void setUp (Run& run)
     auto& args = run.args;
     check (! args.data.empty() && ! args.out.empty(), "--data and --out are required");
     if (args.device != "cpu") // refused rather than silently trained on the CPU
-        throw Error ("--device " + args.device + (torch::cuda::is_available()
-                                                      ? ": the trainer runs on the CPU only so far (use --device cpu)"
-                                                      : ": this libtorch build has no CUDA device (Debian's libtorch is CPU-only)"));
+        throw Error ("--device " + args.device
+                     + (torch::cuda::is_available()
+                            ? ": the trainer runs on the CPU only so far (use --device cpu)"
+                            : ": this libtorch build has no CUDA device (Debian's libtorch is CPU-only)"));
     run.world = std::make_unique<World> (resolveWorld (args.world));
     const auto& place = run.world->options();
     const int threads = args.threads > 0 ? args.threads : std::max (1, hardwareThreads() / place.localSize);
@@ -321,12 +347,15 @@ void setUp (Run& run)
     run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, run.task, false, *run.world));
     run.total = args.steps > 0 ? args.steps : std::max<int64_t> (1, args.epochs) * run.loader->batchesPerEpoch();
     if (args.lrDecayFrom >= run.total)
-        throw Error ("--lr-decay-from " + std::to_string (args.lrDecayFrom) + ": the decay must start before the run's last step, "
-                     + std::to_string (run.total));
-    run.optimizer = std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));
+        throw Error ("--lr-decay-from " + std::to_string (args.lrDecayFrom)
+                     + ": the decay must start before the run's last step, " + std::to_string (run.total));
+    run.optimizer =
+        std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));
     run.ema = std::make_unique<WeightAverage> (valuesOf (trainableNamed (run.task.module())), args.ema);
     run.gen.set_current_seed (args.seed);
-    const bool resuming = run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume") == "resume";
+    const bool resuming =
+        run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume")
+        == "resume";
     if (place.distributed())
         checkJob (run);
     if (resuming && run.isMain())
@@ -335,8 +364,10 @@ void setUp (Run& run)
         shareStart (run, resuming);
     run.sync = std::make_unique<GradientSync> (*run.world, run.task.trainableParameters());
     if (place.distributed())
-        std::printf ("data parallel: %d processes, global batch %lld, gradients of %.2f M parameters in %d all-reduce%s per step\n", place.size,
-                     (long long) run.globalBatch(), double (run.sync->parameterCount()) / 1e6, run.sync->bucketCount(), run.sync->bucketCount() == 1 ? "" : "s");
+        std::printf ("data parallel: %d processes, global batch %lld, gradients of %.2f M parameters in %d "
+                     "all-reduce%s per step\n",
+                     place.size, (long long) run.globalBatch(), double (run.sync->parameterCount()) / 1e6,
+                     run.sync->bucketCount(), run.sync->bucketCount() == 1 ? "" : "s");
     if (run.isMain())
         run.log = std::make_unique<JsonLog> (args.out + ".log.jsonl", resuming);
 }

@@ -34,7 +34,9 @@ NamedTensors tensorsFromBlob (const std::string& blob, const std::vector<std::st
 
 void storeTrainingState (Checkpoint& checkpoint, const TrainingState& state)
 {
-    nlohmann::json training = { { "step", state.step }, { "loader", state.loader.toString() }, { "recipe", state.recipe } };
+    nlohmann::json training = { { "step", state.step },
+                                { "loader", state.loader.toString() },
+                                { "recipe", state.recipe } };
     std::vector<std::string> rawNames;
     for (const auto& entry : state.rawWeights)
         rawNames.push_back (entry.first);
@@ -49,7 +51,8 @@ void storeTrainingState (Checkpoint& checkpoint, const TrainingState& state)
 TrainingState readTrainingState (const Checkpoint& checkpoint)
 {
     if (! checkpoint.hasBlob ("training") || ! checkpoint.hasBlob ("optimizer") || ! checkpoint.hasBlob ("rng"))
-        throw Error (checkpoint.path, "cannot resume from this checkpoint", "a checkpoint written during training", "no training state");
+        throw Error (checkpoint.path, "cannot resume from this checkpoint", "a checkpoint written during training",
+                     "no training state");
     const auto training = nlohmann::json::parse (checkpoint.blob ("training"));
     TrainingState state;
     state.step = wholeNumber<int64_t> (training.at ("step"), checkpoint.path + ": the training step");
@@ -77,7 +80,8 @@ void restoreOptimizer (torch::optim::Optimizer& optimizer, const std::string& bl
     optimizer.load (archive);
 }
 
-WeightAverage::WeightAverage (const std::vector<torch::Tensor>& params, double decayIn) : parameters (params), decay (decayIn)
+WeightAverage::WeightAverage (const std::vector<torch::Tensor>& params, double decayIn)
+    : parameters (params), decay (decayIn)
 {
     if (enabled())
         for (const auto& p : parameters)

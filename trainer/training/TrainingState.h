@@ -18,10 +18,10 @@ struct TrainingState
 {
     int64_t step = 0;
     LoaderPosition loader;
-    torch::Tensor rngState;                 ///< torch::Generator::get_state()
-    std::string optimizer;                  ///< archiveToBlob of the optimizer
-    NamedTensors rawWeights;                ///< with EMA: the un-averaged trainable weights (else empty)
-    nlohmann::json recipe;                  ///< the options of the run (checked on resume)
+    torch::Tensor rngState;  ///< torch::Generator::get_state()
+    std::string optimizer;   ///< archiveToBlob of the optimizer
+    NamedTensors rawWeights; ///< with EMA: the un-averaged trainable weights (else empty)
+    nlohmann::json recipe;   ///< the options of the run (checked on resume)
 };
 
 /** Adds the state to a checkpoint (blobs "training", "optimizer", "rng", "raw-weights"). */

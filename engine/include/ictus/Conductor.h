@@ -38,26 +38,26 @@ struct Request
                                    ///< suggestedGuidance for a model trained for guidance, else 1
     float guidanceLow = 0.0f, guidanceHigh = 1.0f; ///< guidance only where t / 1000 lies in [low, high] (a limited
                                                    ///< interval); conditional sampling at the other steps
-    float eta = 0.0f;       ///< DDIM eta in [0, 1]: 0 = deterministic given the seed, 1 = DDPM-like noise
-    uint64_t seed = 0;      ///< the same seed, music and options give the same motion on the same machine
-    bool bfloat16 = true;   ///< the denoiser's stylization products in bfloat16 where the CPU multiplies it natively
-                            ///< (nativeBfloat16): a conditional call ~20 % faster, the motion within ~1e-3 of
-                            ///< float32's; false (or any other CPU): float32 throughout, as the reference
+    float eta = 0.0f;        ///< DDIM eta in [0, 1]: 0 = deterministic given the seed, 1 = DDPM-like noise
+    uint64_t seed = 0;       ///< the same seed, music and options give the same motion on the same machine
+    bool bfloat16 = true;    ///< the denoiser's stylization products in bfloat16 where the CPU multiplies it natively
+                             ///< (nativeBfloat16): a conditional call ~20 % faster, the motion within ~1e-3 of
+                             ///< float32's; false (or any other CPU): float32 throughout, as the reference
     bool holdFraming = true; ///< one camera across the piece: each window's body kept at the width and height of all
                              ///< the motion before it (false: each window framed as the model draws it)
-    int overlapFrames = 0;  ///< frames each long-form window shares with the previous one; 0 = a quarter of the window
+    int overlapFrames = 0;   ///< frames each long-form window shares with the previous one; 0 = a quarter of the window
 
     // How the motion is presented (Result::motion)
     bool smooth = true;    ///< Savitzky-Golay smoothing, window 19, order 5 (the reference renderer's)
     bool holdLimbs = true; ///< then arms and face at their mean lengths, as a rigid rig shows them
 
     // Rarely changed
-    bool trailing = false;  ///< respacing: false = evenly spaced steps including t = 0, true = trailing (from 999)
-    int windowFrames = 0;   ///< long-form window in motion frames; 0 = the model's trained window
+    bool trailing = false; ///< respacing: false = evenly spaced steps including t = 0, true = trailing (from 999)
+    int windowFrames = 0;  ///< long-form window in motion frames; 0 = the model's trained window
     bool faithfulPositions = false; ///< B2 faithful: windows up to the whole position table (the reference samples
                                     ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
-    int untilFrame = 0;     ///< generate motion only up to this frame (0 = as far as the music goes); the music beyond
-                            ///< it is look-ahead: the beats there are found and the music features see it
+    int untilFrame = 0; ///< generate motion only up to this frame (0 = as far as the music goes); the music beyond
+                        ///< it is look-ahead: the beats there are found and the music features see it
 };
 
 /** Called from the generating thread with the fraction done, 0..1 (monotonic, at least once per window). */
@@ -66,9 +66,9 @@ using GenerateProgress = std::function<void (double)>;
 /** Music ready to conduct: the mel of an excerpt and where the excerpt lies in its audio. */
 struct Music
 {
-    MelFrames mel;          ///< 90 Hz, 128 bins, from the excerpt's start
-    double start = 0.0;     ///< the excerpt's start in the audio, seconds
-    double seconds = 0.0;   ///< the excerpt's length as read (less than asked when the audio ends early)
+    MelFrames mel;        ///< 90 Hz, 128 bins, from the excerpt's start
+    double start = 0.0;   ///< the excerpt's start in the audio, seconds
+    double seconds = 0.0; ///< the excerpt's length as read (less than asked when the audio ends early)
 };
 
 /** What a generation made. */
@@ -84,11 +84,11 @@ struct Result
 /** What a loaded model is: its identity and the limits of generation. */
 struct ConductorInfo
 {
-    std::string modelId;        ///< a readable id: kind and name from the checkpoint (or the imported file's name)
-    std::string modelHash;      ///< hex SHA-256 of the checkpoint file's bytes
-    int maxWindowFrames = 0;    ///< the longest window generated at once (trained window, <= position table)
+    std::string modelId;           ///< a readable id: kind and name from the checkpoint (or the imported file's name)
+    std::string modelHash;         ///< hex SHA-256 of the checkpoint file's bytes
+    int maxWindowFrames = 0;       ///< the longest window generated at once (trained window, <= position table)
     bool supportsGuidance = false; ///< trained with whole-sample condition dropout (otherwise guidance != 1 is refused)
-    bool followsBeats = false;  ///< conditioned on the beat phase, so Request::beats steers it
+    bool followsBeats = false;     ///< conditioned on the beat phase, so Request::beats steers it
 };
 
 /** The bundled default model: $ICTUS_DEFAULT_MODEL, else default.ictus where the program or plugin that holds the

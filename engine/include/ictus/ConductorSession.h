@@ -53,8 +53,9 @@ public:
         are; returns what it has (at least sofar) when cancel becomes true. `followHostBeats`: a model that follows
         beats takes the host's (when it gives at least two) instead of finding them. A guidance the model was not
         trained for is left out (a plugin's knob applies to the models that have it). progress gets 0..1. */
-    Motion extend (const Motion& sofar, const SessionAudio& audio, int targetFrames, const Request& request, bool followHostBeats,
-                   const GenerateProgress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+    Motion extend (const Motion& sofar, const SessionAudio& audio, int targetFrames, const Request& request,
+                   bool followHostBeats, const GenerateProgress& progress = {},
+                   const std::atomic<bool>* cancel = nullptr);
 
     /** The beats and bars (seconds from the timeline's start) the frames of the last extend call follow. */
     BeatGrid followedBeats() const;

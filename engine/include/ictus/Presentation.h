@@ -9,8 +9,9 @@ namespace ictus
 /** What presentMotion does. */
 struct Presentation
 {
-    bool smooth = true;     ///< Savitzky-Golay smoothing, window 19, order 5 (the reference renderer's, §8)
-    bool holdLimbs = true;  ///< then arms and face at their mean lengths (skeleton::keepLimbLengths), as a rigid rig shows them
+    bool smooth = true; ///< Savitzky-Golay smoothing, window 19, order 5 (the reference renderer's, §8)
+    bool holdLimbs =
+        true; ///< then arms and face at their mean lengths (skeleton::keepLimbLengths), as a rigid rig shows them
 };
 
 /** The motion as presented: smoothed, then limbs held, each when asked. */

@@ -9,13 +9,13 @@ namespace ictus
 /** Rates and sizes fixed by ConductorMotion100 (spec §1, §2). */
 namespace layout
 {
-constexpr int joints = 13;          ///< the first 13 COCO keypoints
-constexpr int coords = 2;           ///< x, y (image convention: y down)
-constexpr int motionFps = 30;       ///< motion frames per second
-constexpr int melFps = 90;          ///< mel frames per second (3 per motion frame)
-constexpr int melBins = 128;        ///< mel bands (row 0 = highest band after the flip)
+constexpr int joints = 13;    ///< the first 13 COCO keypoints
+constexpr int coords = 2;     ///< x, y (image convention: y down)
+constexpr int motionFps = 30; ///< motion frames per second
+constexpr int melFps = 90;    ///< mel frames per second (3 per motion frame)
+constexpr int melBins = 128;  ///< mel bands (row 0 = highest band after the flip)
 constexpr int melPerMotion = melFps / motionFps;
-constexpr int sampleRate = 22050;   ///< the rate audio is resampled to before the mel
+constexpr int sampleRate = 22050; ///< the rate audio is resampled to before the mel
 } // namespace layout
 
 /** A mel spectrogram as ConductorMotion100 stores it: frames x 128 values in [0, 1] at 90 Hz, row-major. */
@@ -35,10 +35,16 @@ struct Motion
     std::vector<float> xy; ///< frames * layout::joints * layout::coords
 
     /** The x coordinate of a joint in a frame. */
-    float x (int frame, int joint) const { return xy[(std::size_t (frame) * layout::joints + std::size_t (joint)) * 2]; }
+    float x (int frame, int joint) const
+    {
+        return xy[(std::size_t (frame) * layout::joints + std::size_t (joint)) * 2];
+    }
 
     /** The y coordinate of a joint in a frame. */
-    float y (int frame, int joint) const { return xy[(std::size_t (frame) * layout::joints + std::size_t (joint)) * 2 + 1]; }
+    float y (int frame, int joint) const
+    {
+        return xy[(std::size_t (frame) * layout::joints + std::size_t (joint)) * 2 + 1];
+    }
 
     /** The duration in seconds. */
     double seconds() const { return frames / double (layout::motionFps); }
@@ -52,7 +58,10 @@ struct BeatGrid
     std::vector<int> beatsPerBar; ///< per beat, the conducted beats of its bar; empty when unknown
 
     /** Whether every beat has its place in the bar. */
-    bool hasBars() const { return ! seconds.empty() && indexInBar.size() == seconds.size() && beatsPerBar.size() == seconds.size(); }
+    bool hasBars() const
+    {
+        return ! seconds.empty() && indexInBar.size() == seconds.size() && beatsPerBar.size() == seconds.size();
+    }
 };
 
 } // namespace ictus
