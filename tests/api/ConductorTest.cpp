@@ -33,11 +33,7 @@ std::unique_ptr<Conductor> tinyConductor (bool guidanceTrained = true)
 
 MelFrames mel (int frames)
 {
-    MelFrames m;
-    m.frames = frames;
-    for (int i = 0; i < frames * 128; ++i)
-        m.values.push_back (0.5f + 0.4f * std::sin (0.01f * i));
-    return m;
+    return test::sineMel (frames);
 }
 
 Request fast()

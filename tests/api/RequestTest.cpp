@@ -26,11 +26,7 @@ std::unique_ptr<Conductor> tinyConductor (bool guidanceTrained, bool beatPhase =
 
 MelFrames mel (int frames)
 {
-    MelFrames m;
-    m.frames = frames;
-    for (int i = 0; i < frames * 128; ++i)
-        m.values.push_back (0.5f + 0.4f * std::sin (0.013f * i));
-    return m;
+    return test::sineMel (frames, 0.013f);
 }
 
 std::vector<float> tone (double seconds, int rate)

@@ -4,6 +4,8 @@
 
 #include "diffusion/DiffusionModel.h"
 
+#include <cmath>
+
 namespace ictus::test
 {
 
@@ -22,6 +24,16 @@ inline DiffusionModel tinyDiffusionModel (DiffusionModelConfig c, uint64_t seed)
     torch::NoGradGuard noGrad;
     for (auto& p : m->denoiser->parameters())
         p.copy_ (torch::randn_like (p) * 0.2);
+    return m;
+}
+
+/** A smooth mel of `frames` frames that is not constant: 0.5 + 0.4 sin(step i) over its values. */
+inline MelFrames sineMel (int frames, float step = 0.01f)
+{
+    MelFrames m;
+    m.frames = frames;
+    for (int i = 0; i < frames * 128; ++i)
+        m.values.push_back (0.5f + 0.4f * std::sin (step * float (i)));
     return m;
 }
 
