@@ -1,6 +1,7 @@
 // Conductor::listen: the music of a request's excerpt, from a file or from samples in memory.
 #include "ictus/Conductor.h"
 
+#include "api/RequestRules.h"
 #include "audio/MelSpectrogram.h"
 #include "audio/Resampler.h"
 #include "core/Format.h"
@@ -21,24 +22,17 @@ Music musicOf (const std::vector<float>& y22k, double start, const std::string& 
                      "nothing to conduct: the audio ends before the excerpt's start, " + formatNumber (start) + " s");
     return { melSpectrogram (y22k), start, y22k.size() / double (layout::sampleRate) };
 }
-
-void checkExcerpt (const Request& r)
-{
-    check (std::isfinite (r.start) && r.start >= 0.0 && std::isfinite (r.duration) && r.duration >= 0.0,
-           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and "
-               + formatNumber (r.duration));
-}
 } // namespace
 
 Music Conductor::listen (const std::string& audioPath, const Request& request)
 {
-    checkExcerpt (request);
+    validateExcerpt (request);
     return musicOf (loadExcerptForMel (audioPath, request.start, request.duration), request.start, audioPath);
 }
 
 Music Conductor::listen (const std::vector<float>& samples, double sampleRate, const Request& request)
 {
-    checkExcerpt (request);
+    validateExcerpt (request);
     const int rate = int (std::lround (sampleRate));
     check (rate > 0 && std::abs (sampleRate - rate) < 1e-9,
            "generate: the sample rate must be a positive whole number of Hz, got " + formatNumber (sampleRate));

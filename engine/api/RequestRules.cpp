@@ -29,7 +29,14 @@ void validateBeats (const BeatGrid& beats)
 }
 } // namespace
 
-void validateRequest (const Request& r, const DiffusionModelConfig& config)
+void validateExcerpt (const Request& r)
+{
+    check (std::isfinite (r.start) && r.start >= 0.0 && std::isfinite (r.duration) && r.duration >= 0.0,
+           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and "
+               + formatNumber (r.duration));
+}
+
+float validateRequest (const Request& r, const DiffusionModelConfig& config)
 {
     const int T = config.diffusionSteps;
     check (r.steps >= 1 && r.steps <= T,
@@ -48,20 +55,19 @@ void validateRequest (const Request& r, const DiffusionModelConfig& config)
                + (r.faithfulPositions ? "position table" : "trained window") + " of " + std::to_string (longest));
     check (r.overlapFrames >= 0, "generate: overlap must be >= 0 frames, got " + std::to_string (r.overlapFrames));
     check (r.untilFrame >= 0, "generate: untilFrame must be >= 0, got " + std::to_string (r.untilFrame));
-    check (std::isfinite (r.start) && r.start >= 0.0 && std::isfinite (r.duration) && r.duration >= 0.0,
-           "generate: the excerpt's start and duration must be >= 0 s, got " + formatNumber (r.start) + " and "
-               + formatNumber (r.duration));
+    validateExcerpt (r);
     validateBeats (r.beats);
+    return g;
 }
 
 LongFormOptions longFormOptions (const Request& r, const DiffusionModelConfig& config)
 {
-    validateRequest (r, config);
+    const float guidance = validateRequest (r, config);
     LongFormOptions o;
     o.sample.steps = r.steps;
     o.sample.spacing = r.trailing ? Spacing::trailing : Spacing::evenly;
     o.sample.eta = r.eta;
-    o.sample.guidance = resolvedGuidance (r, config);
+    o.sample.guidance = guidance;
     o.sample.guidanceLow = r.guidanceLow;
     o.sample.guidanceHigh = r.guidanceHigh;
     o.holdFraming = r.holdFraming;

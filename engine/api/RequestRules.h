@@ -14,8 +14,11 @@ namespace ictus
 float resolvedGuidance (const Request& request, const DiffusionModelConfig& config);
 
 /** Throws ictus::Error for the first option out of range (steps, guidance and its interval, eta, window, overlap,
-    excerpt, beats), each with its own message. */
-void validateRequest (const Request& request, const DiffusionModelConfig& config);
+    excerpt, beats), each with its own message; returns the resolved guidance. */
+float validateRequest (const Request& request, const DiffusionModelConfig& config);
+
+/** Throws ictus::Error unless the excerpt's start and duration are finite and >= 0 (what listen needs of a request). */
+void validateExcerpt (const Request& request);
 
 /** The long-form options of a valid request. */
 LongFormOptions longFormOptions (const Request& request, const DiffusionModelConfig& config);

@@ -140,6 +140,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
             request.guidance = 1.0f; // as generate, unless faithful
         request.bfloat16 = s.bfloat16;
         request.overlapFrames = s.overlap;
+        request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
         std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
         r.metrics["guidance"] = conductor->guidanceFor (request);
         const bool followsBeats = conductor->info().followsBeats;
