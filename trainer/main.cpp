@@ -26,6 +26,7 @@ int main (int argc, char** argv)
     ictus::cli::addTrainContrastiveCommand (app);
     ictus::cli::addTrainDiffusionCommand (app);
     ictus::cli::addTrainBeatsCommand (app);
+    ictus::cli::addDistillCommand (app);
     ictus::cli::addAttachBeatsCommand (app);
     ictus::cli::addEvaluateCommand (app);
     ictus::cli::addLaunchCommand (app);

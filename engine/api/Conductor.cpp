@@ -101,8 +101,9 @@ std::string Conductor::modelHash() const
 
 ConductorInfo Conductor::info() const
 {
-    return { impl->id, impl->hash, impl->model->config.maxWindow(), impl->model->config.guidanceTrained,
-             impl->model->config.beatPhase };
+    const auto& c = impl->model->config;
+    return { impl->id, impl->hash, c.maxWindow(), c.guidanceTrained, c.beatPhase,
+             c.distilled ? int (c.distilled->timesteps.size()) : 0 };
 }
 
 int Conductor::motionFramesFor (int melFrames)
@@ -115,11 +116,17 @@ float Conductor::guidanceFor (const Request& request) const
     return resolvedGuidance (request, impl->model->config);
 }
 
+int Conductor::stepsFor (const Request& request) const
+{
+    return resolvedSteps (request, impl->model->config);
+}
+
 Result Conductor::generate (const Music& music, const Request& request, const GenerateProgress& progress,
                             const std::atomic<bool>* cancel)
 {
     Result r;
     r.guidance = guidanceFor (request);
+    r.steps = stepsFor (request);
     auto resolved = request;
     resolved.guidance = r.guidance;
     resolved.beats = beatsForExcerpt (request, music.start, impl->model->config);

@@ -18,6 +18,11 @@ float resolvedGuidance (const Request& request, const DiffusionModelConfig& conf
     return g;
 }
 
+int resolvedSteps (const Request& request, const DiffusionModelConfig& config)
+{
+    return request.steps.value_or (config.distilled ? int (config.distilled->timesteps.size()) : defaultSteps);
+}
+
 namespace
 {
 void validateBeats (const BeatGrid& beats)
@@ -38,9 +43,9 @@ void validateExcerpt (const Request& r)
 
 float validateRequest (const Request& r, const DiffusionModelConfig& config)
 {
-    const int T = config.diffusionSteps;
-    check (r.steps >= 1 && r.steps <= T,
-           "generate: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (r.steps));
+    const int T = config.diffusionSteps, steps = resolvedSteps (r, config);
+    check (steps >= 1 && steps <= T,
+           "generate: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
     const float g = resolvedGuidance (r, config);
     check (std::isfinite (g) && g >= 0.0f && g <= 20.0f,
            "generate: guidance must be in [0, 20], got " + formatNumber (g, 6));
@@ -64,8 +69,10 @@ LongFormOptions longFormOptions (const Request& r, const DiffusionModelConfig& c
 {
     const float guidance = validateRequest (r, config);
     LongFormOptions o;
-    o.sample.steps = r.steps;
+    o.sample.steps = resolvedSteps (r, config);
     o.sample.spacing = r.trailing ? Spacing::trailing : Spacing::evenly;
+    if (config.distilled && o.sample.steps == int (config.distilled->timesteps.size()))
+        o.sample.timesteps = config.distilled->timesteps; // the schedule it was distilled for, not a respaced one
     o.sample.eta = r.eta;
     o.sample.guidance = guidance;
     o.sample.guidanceLow = r.guidanceLow;

@@ -13,6 +13,10 @@ namespace ictus
     guidance and 1 for the others; ictus::Error when the model was not trained for the guidance asked. */
 float resolvedGuidance (const Request& request, const DiffusionModelConfig& config);
 
+/** The steps a request gets with a model of this config: its own, else a distilled model's own count, else
+    defaultSteps. */
+int resolvedSteps (const Request& request, const DiffusionModelConfig& config);
+
 /** Throws ictus::Error for the first option out of range (steps, guidance and its interval, eta, window, overlap,
     excerpt, beats), each with its own message; returns the resolved guidance. */
 float validateRequest (const Request& request, const DiffusionModelConfig& config);

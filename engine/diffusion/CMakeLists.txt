@@ -6,5 +6,5 @@ ictus_engine_module(diffusion TORCH
 # diffusion_training: the losses, the per-sample draws, the training step and the music-feature cache, which only
 # the trainer (and its tests and benchmarks) link.
 ictus_engine_module(diffusion_training TORCH
-  SOURCES Losses.cpp SampleDraws.cpp DiffusionTraining.cpp FeatureCache.cpp
+  SOURCES Losses.cpp SampleDraws.cpp DiffusionTraining.cpp FeatureCache.cpp Distillation.cpp
   DEPS ictus_diffusion ictus_data)

@@ -16,9 +16,38 @@
 namespace ictus
 {
 
+nlohmann::json DistilledSampling::toJson() const
+{
+    return { { "timesteps", timesteps },
+             { "guidance", guidance },
+             { "teacher", teacher },
+             { "teacher_sha256", teacherSha256 } };
+}
+
+DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diffusionSteps)
+{
+    DistilledSampling d;
+    check (j.is_object() && j.contains ("timesteps") && j["timesteps"].is_array(),
+           "diffusion config: distilled needs its timesteps");
+    for (const auto& t : j["timesteps"])
+    {
+        const auto step = wholeNumber<int64_t> (t, "diffusion config: distilled.timesteps");
+        check (step >= 0 && step < diffusionSteps && (d.timesteps.empty() || step < d.timesteps.back()),
+               "diffusion config: distilled.timesteps must descend within 0.." + std::to_string (diffusionSteps - 1));
+        d.timesteps.push_back (step);
+    }
+    check (! d.timesteps.empty(), "diffusion config: distilled.timesteps is empty");
+    d.guidance = j.value ("guidance", d.guidance);
+    check (std::isfinite (d.guidance) && d.guidance >= 0.0f && d.guidance <= 20.0f,
+           "diffusion config: distilled.guidance must be in [0, 20]");
+    d.teacher = j.value ("teacher", d.teacher);
+    d.teacherSha256 = j.value ("teacher_sha256", d.teacherSha256);
+    return d;
+}
+
 nlohmann::json DiffusionModelConfig::toJson() const
 {
-    return { { "denoiser", denoiser.toJson() },
+    auto j = nlohmann::json { { "denoiser", denoiser.toJson() },
              { "diffusion_steps", diffusionSteps },
              { "prediction", prediction == Prediction::x0 ? "x0" : "epsilon" },
              { "trained_frames", trainedFrames },
@@ -28,6 +57,9 @@ nlohmann::json DiffusionModelConfig::toJson() const
              { "beat_net", beatNet ? beatNet->toJson() : nlohmann::json() },
              { "motion_mean", motionMean },
              { "motion_scale", motionScale } };
+    if (distilled) // absent otherwise: every other model's config reads as before
+        j["distilled"] = distilled->toJson();
+    return j;
 }
 
 DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
@@ -48,6 +80,8 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
             c.beatNet = BeatNetConfig::fromJson (j["beat_net"]);
         c.motionMean = j.value ("motion_mean", c.motionMean);
         c.motionScale = j.value ("motion_scale", c.motionScale);
+        if (j.contains ("distilled") && ! j["distilled"].is_null())
+            c.distilled = DistilledSampling::fromJson (j["distilled"], c.diffusionSteps);
     }
     catch (const nlohmann::json::exception& e)
     {

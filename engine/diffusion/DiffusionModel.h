@@ -24,6 +24,19 @@ namespace ictus
 /** The music encoder's feature width (spec §3.1). */
 constexpr int musicFeatureWidth = 64;
 
+/** What a distilled model (ictus distill) was trained to do: take exactly these steps, with its teacher's guidance
+    folded in. */
+struct DistilledSampling
+{
+    std::vector<int64_t> timesteps; ///< the student's schedule, descending in [0, diffusionSteps)
+    float guidance = 1.0f;          ///< the teacher's guidance scale it reproduces without guidance
+    std::string teacher;            ///< the teacher checkpoint's file name
+    std::string teacherSha256;      ///< and its hex SHA-256
+
+    nlohmann::json toJson() const;
+    static DistilledSampling fromJson (const nlohmann::json& json, int diffusionSteps);
+};
+
 /** Everything that defines a diffusion model besides its weights. */
 struct DiffusionModelConfig
 {
@@ -35,6 +48,7 @@ struct DiffusionModelConfig
     bool beatPhase = false;       ///< the condition also holds the beat phase (beatPhaseFeatures): 64 + 3 features
     bool barPhase = false;        ///< and the bar phase and meter (barPhaseFeatures): 6 more
     std::optional<BeatNetConfig> beatNet; ///< finds the beats (and bars) of the condition; without it librosa's tracker
+    std::optional<DistilledSampling> distilled; ///< a few-step student's own schedule (none: any respaced schedule)
 
     /** Motion normalization: the diffusion runs on (x - motionMean) / motionScale. Empty mean = none (the
         reference's raw coordinates, whose deviations from the mean pose are ~0.05, far below the unit noise). */

@@ -17,6 +17,9 @@ void SampleOptions::validate (int T) const
 {
     check (steps >= 1 && steps <= T,
            "sampler: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
+    for (std::size_t i = 0; i < timesteps.size(); ++i)
+        check (timesteps[i] >= 0 && timesteps[i] < T && (i == 0 || timesteps[i] < timesteps[i - 1]),
+               "sampler: the timesteps must descend within 0.." + std::to_string (T - 1));
     check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0,
            "sampler: eta must be in [0, 1], got " + formatNumber (eta, 6));
     check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
@@ -24,6 +27,11 @@ void SampleOptions::validate (int T) const
     check (guidanceLow >= 0.0 && guidanceLow <= guidanceHigh && guidanceHigh <= 1.0,
            "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + formatNumber (guidanceLow, 6)
                + ", " + formatNumber (guidanceHigh, 6) + "]");
+}
+
+std::vector<int64_t> SampleOptions::schedule (int T) const
+{
+    return timesteps.empty() ? respacedTimesteps (T, steps, spacing) : timesteps;
 }
 
 torch::Generator seededGenerator (uint64_t seed)
@@ -79,7 +87,7 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
                + " does not fit x_T " + c10::str (xT.sizes()));
     torch::NoGradGuard noGrad;
     ScopedBlasThreading blasFirst;
-    const auto ts = respacedTimesteps (d.steps(), o.steps, o.spacing);
+    const auto ts = o.schedule (d.steps());
     auto x = xT;
     // a context model also sees the known frames clean, the music-free guidance branch too, but no more than it was
     // trained to be given (the rest of a longer known part is only inpainted)

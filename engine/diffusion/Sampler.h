@@ -17,6 +17,8 @@ struct SampleOptions
 {
     int steps = 50; ///< 1..T
     Spacing spacing = Spacing::evenly;
+    std::vector<int64_t> timesteps; ///< when not empty, these (descending in 0..T-1) instead of `steps` respaced:
+                                    ///< a distilled model's own schedule
     double eta = 0.0;
     double guidance = 1.0;          ///< x0 = x0(uncond) + s (x0(cond) - x0(uncond)); 1 = conditional only
     double guidanceLow = 0.0;       ///< guidance only at steps whose t / T lies in [guidanceLow, guidanceHigh]
@@ -27,6 +29,9 @@ struct SampleOptions
 
     /** Throws ictus::Error when out of range for a T-step diffusion. */
     void validate (int T) const;
+
+    /** The timesteps sampled, in order: `timesteps`, else `steps` respaced over T. */
+    std::vector<int64_t> schedule (int T) const;
 };
 
 /** Called before each step with (step index, number of steps); returning false cancels the sampling. */

@@ -27,6 +27,9 @@ void addBeatsCommand (CLI::App& app);
 /** `ictus train-diffusion --data DIR --music-encoder CKPT --out CKPT`: the diffusion stage. */
 void addTrainDiffusionCommand (CLI::App& app);
 
+/** `ictus distill --model CKPT --data DIR --out CKPT`: a few-step student of a diffusion model. */
+void addDistillCommand (CLI::App& app);
+
 /** `ictus train-contrastive --data DIR --out CKPT`: the M2S-Net stage. */
 void addTrainContrastiveCommand (CLI::App& app);
 

@@ -86,9 +86,10 @@ void addEvaluateCommand (CLI::App& app)
     command->add_option ("--protocol", s.protocol, "paper (the reference's evaluation, quirks included) or corrected")
         ->check (CLI::IsMember ({ "paper", "corrected" }))
         ->capture_default_str();
-    command->add_option ("--steps", s.steps, "DDIM steps (the paper protocol's reference uses 1000)")
-        ->check (between (1, 1000))
-        ->capture_default_str();
+    command
+        ->add_option ("--steps", s.steps,
+                      "DDIM steps (default 50, or a distilled model's own; the paper protocol's reference uses 1000)")
+        ->check (between (1, 1000));
     command
         ->add_option ("--guidance", s.guidance,
                       "Guidance scale (default: as generate, 2 for a model trained for guidance such as the bundled "

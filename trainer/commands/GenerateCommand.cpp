@@ -31,6 +31,7 @@ struct GenerateArgs
     std::string reportAudio = "link"; ///< --report-audio: link (a path relative to the report) or embed
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< --guidance-interval LOW HIGH
     float guidance = 1.0f;                                   ///< --guidance, when given (else the model's default)
+    int steps = defaultSteps;                                ///< --steps, when given (else the model's default)
     int width = 1280, height = 720, threads = 0;
 };
 
@@ -109,8 +110,8 @@ void runGenerate (GenerateArgs& args)
         request.beats = readBeatFile (args.beats);
     const auto music = Conductor::listen (args.audio, request);
     warnIfAudioEndsEarly (args.audio, request.start, request.duration, music.seconds);
-    std::printf ("model %s, guidance %g, %s; %d mel frames (%.1f s of music)\n", conductor->modelId().c_str(),
-                 double (conductor->guidanceFor (request)),
+    std::printf ("model %s, %d steps, guidance %g, %s; %d mel frames (%.1f s of music)\n",
+                 conductor->modelId().c_str(), conductor->stepsFor (request), double (conductor->guidanceFor (request)),
                  request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32", music.mel.frames,
                  music.mel.frames / 90.0);
     const double seconds = music.mel.frames / double (layout::melFps);
@@ -132,9 +133,10 @@ void addGenerateCommand (CLI::App& app)
     command->add_option ("--audio", args->audio, "Any audio file FFmpeg reads")->required()->check (CLI::ExistingFile);
     command->add_option ("--model", args->model, "An Ictus diffusion checkpoint (default: the bundled model)");
     command->add_option ("--out", args->out, "Folder to write the results to")->required();
-    command->add_option ("--steps", args->request.steps, "DDIM steps (1..1000)")
-        ->check (between (1, 1000))
-        ->capture_default_str();
+    command
+        ->add_option ("--steps", args->steps,
+                      "DDIM steps (1..1000; default 50, or a distilled model's own: the schedule it was distilled for)")
+        ->check (between (1, 1000));
     command
         ->add_option ("--guidance-interval", args->guidanceInterval,
                       "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly "
@@ -195,6 +197,8 @@ void addGenerateCommand (CLI::App& app)
         {
             if (command->count ("--guidance") > 0)
                 args->request.guidance = args->guidance;
+            if (command->count ("--steps") > 0)
+                args->request.steps = args->steps;
             runGenerate (*args);
         });
 }

@@ -133,7 +133,8 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
     {
         auto conductor = Conductor::load (path);
         Request request;
-        request.steps = s.steps;
+        if (s.steps > 0)
+            request.steps = s.steps;
         if (s.guidance >= 0.0f)
             request.guidance = s.guidance;
         else if (s.protocol == "paper")
@@ -143,6 +144,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
         std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
         r.metrics["guidance"] = conductor->guidanceFor (request);
+        r.metrics["steps"] = conductor->stepsFor (request);
         const bool followsBeats = conductor->info().followsBeats;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (double (i)))
         {
@@ -159,8 +161,9 @@ SystemResult presentedCopy (const SystemResult& system, const Presentation& how)
 {
     SystemResult r;
     r.name = system.name + (how.holdLimbs ? " smoothed, limbs held" : " smoothed");
-    if (system.metrics.contains ("guidance"))
-        r.metrics["guidance"] = system.metrics["guidance"];
+    for (const char* setting : { "guidance", "steps" })
+        if (system.metrics.contains (setting))
+            r.metrics[setting] = system.metrics[setting];
     for (const auto& m : system.motions)
         r.motions.push_back (presentMotion (m, how));
     return r;
@@ -315,7 +318,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
                            { "protocol", s.protocol },
                            { "clips", e.clipNames.size() },
                            { "features", s.features },
-                           { "steps", s.steps },
+                           { "steps", s.steps > 0 ? nlohmann::json (s.steps) : nlohmann::json ("each model's default") },
                            { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance)
                                                             : nlohmann::json ("each model's default") },
                            { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } },

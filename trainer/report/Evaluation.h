@@ -20,7 +20,7 @@ struct EvaluationSettings
 {
     std::string data, split = "test", model, features, protocol = "corrected";
     std::vector<std::string> baselines;
-    int steps = 50, clips = 0, threads = 0;
+    int steps = 0, clips = 0, threads = 0; ///< steps 0: each model's default (50, a distilled model its own)
     int fgdFloorDraws =
         0; ///< corrected protocol: random draws of other ground-truth clips whose FGD is reported (0 = none)
     float guidance = -1.0f; ///< < 0: each model's default, as generate gives it (suggestedGuidance for a model trained

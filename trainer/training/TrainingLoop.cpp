@@ -90,13 +90,17 @@ bool isKeptStep (const TrainingArgs& args, int64_t step)
     return args.keepEvery > 0 && step % args.keepEvery == 0;
 }
 
-/** run.ictus -> run.step4000.ictus: where --keep-every keeps the checkpoint of a step. */
+} // namespace
+
 std::string keptPath (const std::string& out, int64_t step)
 {
     auto path = std::filesystem::path (out);
     return path.replace_filename (path.stem().string() + ".step" + std::to_string (step) + path.extension().string())
         .string();
 }
+
+namespace
+{
 
 /** A sum of every tensor of the module in double: equal on ranks whose weights are equal. */
 double moduleDigest (torch::nn::Module& module, bool trainable)
@@ -389,6 +393,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
         const auto batch = run.loader->next();
         run.optimizer->zero_grad();
         setLearningRate (*run.optimizer, learningRateAt (args, run.step + 1, run.total));
+        task.beforeStep (run.step);
         auto terms = task.step (batch, run.gen, true);
         stop = run.sync->average (interruptRequested()); // every rank stops after the same step
         if (args.clip > 0)

@@ -65,7 +65,13 @@ public:
 
     /** Whether the step needs the batches' mel (false where the task has the music features of that split cached). */
     virtual bool needsMel (bool /*validation*/) const { return true; }
+
+    /** Called before each training step with the number of steps done (also the first after a resume). */
+    virtual void beforeStep (int64_t /*stepsDone*/) {}
 };
+
+/** Where --keep-every keeps the checkpoint of a step: run.ictus -> run.step4000.ictus. */
+std::string keptPath (const std::string& out, int64_t step);
 
 /** Registers the shared options (--data, --out, --batch, --lr, --steps, --epochs, --window, --resume, ...). */
 void addTrainingOptions (CLI::App& command, TrainingArgs& args);

@@ -22,6 +22,9 @@ namespace ictus
     Diversity 98 % of the ground truth's (105 % at 2.5). */
 constexpr float suggestedGuidance = 2.0f;
 
+/** The DDIM steps of a request that names none, with a model that is not distilled. */
+constexpr int defaultSteps = 50;
+
 /** What to conduct and how: every option of generation with its default, validated by the Conductor in one place. */
 struct Request
 {
@@ -33,7 +36,8 @@ struct Request
                     ///< that follows beats: ConductorInfo::followsBeats)
 
     // Sampling
-    int steps = 50;                ///< DDIM steps on the respaced schedule, 1..1000 (the reference uses 1000)
+    std::optional<int> steps; ///< DDIM steps on the respaced schedule, 1..1000 (the reference uses 1000); none: a
+                              ///< distilled model's own schedule, else defaultSteps
     std::optional<float> guidance; ///< classifier-free guidance scale in [0, 20] (1 = none: one call per step); none:
                                    ///< suggestedGuidance for a model trained for guidance, else 1
     float guidanceLow = 0.0f, guidanceHigh = 1.0f; ///< guidance only where t / 1000 lies in [low, high] (a limited
@@ -76,6 +80,7 @@ struct Result
 {
     Motion motion;  ///< as presented (Request::smooth, holdLimbs): what `ictus generate` writes and the plugin shows
     Motion raw;     ///< as the model made it
+    int steps = 0;  ///< the denoising steps taken per window
     BeatGrid beats; ///< the beats and bars the motion follows, seconds from the excerpt's start as the motion's frames
                     ///< (add Music::start for the audio's time); none for a model without the beat phase
     float guidance = 1.0f; ///< the guidance scale used
@@ -89,6 +94,7 @@ struct ConductorInfo
     int maxWindowFrames = 0;       ///< the longest window generated at once (trained window, <= position table)
     bool supportsGuidance = false; ///< trained with whole-sample condition dropout (otherwise guidance != 1 is refused)
     bool followsBeats = false;     ///< conditioned on the beat phase, so Request::beats steers it
+    int ownSteps = 0; ///< a distilled model's number of steps, taken when a request names none (0: not distilled)
 };
 
 /** The bundled default model: $ICTUS_DEFAULT_MODEL, else default.ictus where the program or plugin that holds the
@@ -131,6 +137,10 @@ public:
     /** The guidance a request gets with this model (its own, else the model's default); ictus::Error when the model
         was not trained for the guidance asked. */
     float guidanceFor (const Request& request) const;
+
+    /** The denoising steps a request gets with this model: its own, else the model's (ConductorInfo::ownSteps) or
+        defaultSteps. */
+    int stepsFor (const Request& request) const;
 
     /** The music of request's excerpt of an audio file FFmpeg reads (decoded block by block: only the excerpt is
         held); ictus::Error when the audio ends before the excerpt's start. */

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Distils the bundled default model into a few-step student (issue 29): progressive distillation with its guidance
+# (2, generate's default for it) folded in, 64 -> 32 -> 16 -> 8 -> 4 steps, each round's student kept
+# (fast.stepN.ictus, a normal model with its own schedule) and teaching the next. The data is the bundled model's
+# recipe (synth-data --hours 5 --seed 2026); the run resumes where it stopped when run again.
+# Then the students are evaluated beside the teacher on unseen clips of another seed (synth-data --hours 2
+# --seed 99, its train folders as the test split, as the model card does).
+# Usage: scripts/distill-default-model.sh [work-dir]     (ROUND_STEPS, STUDENT_STEPS, ROUNDS to change the recipe)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work=${1:-/tmp/ictus-distill}
+ictus=${ICTUS:-./build/trainer/ictus}
+teacher=${TEACHER:-resources/models/default.ictus}
+ROUND_STEPS=${ROUND_STEPS:-1200}
+STUDENT_STEPS=${STUDENT_STEPS:-4}
+ROUNDS=${ROUNDS:-4}
+SEED=${SEED:-2026}
+mkdir -p "$work"
+[ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours 5 --seed "$SEED"
+$ictus distill --model "$teacher" --data "$work/data" --out "$work/fast.ictus" --resume --student-steps "$STUDENT_STEPS" \
+  --rounds "$ROUNDS" --round-steps "$ROUND_STEPS" --batch 16 --lr 1e-4 --seed "$SEED" --checkpoint-every 200 \
+  --val-every 400 --log-every 50
+[ "${EVALUATE:-1}" = 1 ] || exit 0
+# Held-out clips of another seed, and an independent ST-GCN for FGD (never used by the distillation).
+[ -d "$work/eval99/train" ] || $ictus synth-data --out "$work/eval99" --hours 2 --seed 99
+mkdir -p "$work/unseen"
+[ -e "$work/unseen/test" ] || ln -s ../eval99/train "$work/unseen/test"
+[ -f "$work/features.ictus" ] || $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --steps 100 \
+  --batch 8 --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25
+students=()
+for r in $(seq 1 "$ROUNDS"); do students+=("$work/fast.step$((r * ROUND_STEPS)).ictus"); done
+# The teacher as generate runs it (50 steps, guidance 2), each round's student at its own steps, unguided.
+$ictus evaluate --data "$work/unseen" --split test --model "$teacher" --baseline "${students[@]}" \
+  --features "$work/features.ictus" --smooth --json "$work/eval-unseen.json"

@@ -1,0 +1,214 @@
+// `ictus distill`: progressive distillation (Salimans and Ho 2022) of a diffusion model into a few-step student
+// with the teacher's guidance folded in (diffusion/Distillation.h). Round r's student takes half the steps of its
+// teacher; the student kept at the end of each round (OUT.stepN.ictus) teaches the next. Every kept checkpoint is a
+// normal Ictus model that generates with its own schedule.
+#include "commands/Commands.h"
+#include "core/Sha256.h"
+#include "diffusion/DiffusionCheckpoint.h"
+#include "diffusion/Distillation.h"
+#include "diffusion/FeatureCache.h"
+#include "ictus/Conductor.h"
+#include "ictus/Error.h"
+#include "support/Checks.h"
+#include "training/TrainingLoop.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+namespace
+{
+struct DistillArgs
+{
+    TrainingArgs run;
+    std::string model;             ///< the teacher
+    int studentSteps = 8;          ///< the last round's student
+    int rounds = 3;                ///< the first teacher takes studentSteps x 2^rounds steps
+    int64_t roundSteps = 1000;     ///< optimizer steps per round
+    std::optional<float> guidance; ///< the first teacher's (default: generate's for that model)
+    float guidanceGiven = 1.0f;    ///< --guidance, when given
+    std::string beatsFrom = "truth";
+};
+
+class DistillTask : public TrainingTask
+{
+public:
+    explicit DistillTask (const DistillArgs& a) : args (a)
+    {
+        const auto checkpoint = loadCheckpoint (args.model, diffusionKind);
+        teacherModel = diffusionModelFrom (checkpoint);
+        const auto& config = teacherModel->config;
+        check (! config.distilled, args.model + " is itself distilled: distil its teacher with more rounds");
+        guidance = args.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
+        check (guidance == 1.0f || config.guidanceTrained,
+               "--guidance: " + args.model + " was not trained with condition dropout, so its guidance must be 1");
+        schedules = distillationSchedules (respacedTimesteps (config.diffusionSteps, args.studentSteps,
+                                                              Spacing::trailing),
+                                           args.rounds);
+        teacherModel->eval();
+        for (auto& p : teacherModel->parameters())
+            p.set_requires_grad (false);
+        student = diffusionModelFrom (checkpoint); // starts as its teacher
+        student->config.guidanceTrained = false;   // one call a step: the guidance is in its weights
+        distilled.guidance = guidance;
+        distilled.teacher = fs::path (args.model).filename().string();
+        distilled.teacherSha256 = fileSha256 (args.model);
+        roundTeacher = Denoiser (config.denoiser);
+        roundTeacher->eval();
+        for (auto& p : roundTeacher->parameters())
+            p.set_requires_grad (false);
+    }
+
+    void attachData (const ConductorDataset& train, const ConductorDataset* val) override
+    {
+        const auto source = args.beatsFrom == "truth" ? BeatSource::truthWhereKnown : BeatSource::tracked;
+        trainFeatures = MusicFeatureCache (teacherModel, train, source);
+        if (val != nullptr)
+            valFeatures = MusicFeatureCache (teacherModel, *val, source);
+        std::printf ("music features cached: %.1f MB\n", double (trainFeatures.bytes() + valFeatures.bytes()) / 1e6);
+    }
+
+    /** The length of the teacher's training windows. */
+    double trainedSeconds() const { return double (teacherModel->config.trainedFrames) / double (layout::motionFps); }
+
+    bool needsMel (bool) const override { return false; }
+    std::vector<torch::Tensor> trainableParameters() override { return student->trainableParameters(); }
+    torch::nn::Module& module() override { return *student; }
+    std::string kind() const override { return diffusionKind; }
+    void load (const Checkpoint& c) override { loadModule (*student, c); }
+
+    void beforeStep (int64_t done) override
+    {
+        const int r = int (std::min<int64_t> (done / args.roundSteps, args.rounds - 1));
+        if (r == round)
+            return;
+        round = r;
+        if (r > 0) // the student kept at the end of the last round
+            loadModule (*roundTeacher, loadCheckpoint (keptPath (args.run.out, r * args.roundSteps), diffusionKind),
+                        "denoiser.");
+        std::printf ("round %d of %d: %zu steps from a teacher of %zu (%s)\n", r + 1, args.rounds,
+                     schedules[std::size_t (r) + 1].size(), schedules[std::size_t (r)].size(),
+                     r == 0 ? ("guidance " + std::to_string (guidance)).c_str() : "last round's student");
+    }
+
+    std::map<std::string, double> step (const Batch& batch, torch::Generator&, bool training) override
+    {
+        const auto frames = batch.motion.size (1);
+        const auto x0 = student->normalizeMotion (batch.motion.view ({ batch.motion.size (0), frames, 26 }));
+        const auto features = (training ? trainFeatures : valFeatures).batch (batch.windows, int (frames));
+        DistillationTeacher teacher;
+        teacher.denoiser = round == 0 ? &teacherModel->denoiser : &roundTeacher;
+        teacher.guidance = round == 0 ? guidance : 1.0;
+        teacher.timesteps = schedules[std::size_t (round)];
+        SampleDraws draws (batch.keys);
+        auto terms = distillationStep (student->denoiser, student->diffusion, x0, features,
+                                       schedules[std::size_t (round) + 1], teacher, draws);
+        if (training)
+            terms.total.backward();
+        return { { "loss", terms.total.item<double>() },
+                 { "mse", terms.mse.item<double>() },
+                 { "round", double (round + 1) } };
+    }
+
+    Checkpoint checkpoint (const nlohmann::json& metadata) override
+    {
+        distilled.timesteps = schedules[std::size_t (std::max (round, 0)) + 1];
+        student->config.distilled = distilled;
+        auto m = metadata;
+        m["distillation"] = { { "teacher", distilled.teacher },
+                              { "teacher_sha256", distilled.teacherSha256 },
+                              { "guidance", guidance },
+                              { "round", std::max (round, 0) + 1 },
+                              { "rounds", args.rounds },
+                              { "steps", distilled.timesteps.size() },
+                              { "teacher_steps", schedules.front().size() } };
+        return makeDiffusionCheckpoint (student, m);
+    }
+
+private:
+    const DistillArgs& args;
+    DiffusionModel teacherModel { nullptr }, student { nullptr };
+    Denoiser roundTeacher { nullptr };
+    float guidance = 1.0f;
+    std::vector<std::vector<int64_t>> schedules;
+    DistilledSampling distilled;
+    MusicFeatureCache trainFeatures, valFeatures;
+    int round = -1;
+};
+
+void runDistill (DistillArgs& a, CLI::App& command)
+{
+    check (command.count ("--steps") == 0 && command.count ("--epochs") == 0,
+           "distill: the run's length is --rounds x --round-steps (not --steps or --epochs)");
+    check (a.run.ema == 0.0, "distill: no moving average (each round's student teaches the next as trained)");
+    check (a.run.keepEvery == 0 || a.roundSteps % a.run.keepEvery == 0,
+           "distill: --keep-every must divide --round-steps (the end of each round is kept to teach the next)");
+    a.run.steps = a.rounds * a.roundSteps;
+    if (a.run.keepEvery == 0)
+        a.run.keepEvery = a.roundSteps;
+    torch::manual_seed (a.run.seed);
+    DistillTask task (a);
+    if (command.count ("--window") == 0)
+        a.run.windowSeconds = task.trainedSeconds(); // the teacher's window: the position table it learned
+    a.run.recipe = { { "stage", "distill" },
+                     { "teacher", fs::path (a.model).filename().string() },
+                     { "student_steps", a.studentSteps },
+                     { "rounds", a.rounds },
+                     { "round_steps", a.roundSteps },
+                     { "guidance", a.guidance ? nlohmann::json (*a.guidance) : nlohmann::json ("the model's default") },
+                     { "beat_phase_from", a.beatsFrom },
+                     { "spacing", "trailing" },
+                     { "weighting", "truncated SNR" } };
+    runTraining (task, a.run);
+}
+} // namespace
+
+void addDistillCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand (
+        "distill", "Distil a diffusion model into a few-step student (progressive distillation, guidance folded in)");
+    auto args = std::make_shared<DistillArgs>();
+    addTrainingOptions (*command, args->run);
+    args->run.lr = 1e-4;
+    args->run.batch = 16;
+    command->get_option ("--lr")->default_str ("0.0001");
+    command->get_option ("--batch")->default_str ("16");
+    command->add_option ("--model", args->model, "The teacher: an Ictus diffusion model")
+        ->required()
+        ->check (CLI::ExistingFile);
+    command
+        ->add_option ("--student-steps", args->studentSteps,
+                      "The steps of the last round's student (trailing schedule from t = 999)")
+        ->check (between (1, 500))
+        ->capture_default_str();
+    command
+        ->add_option ("--rounds", args->rounds,
+                      "Rounds of halving: the first teacher takes student-steps x 2^rounds steps")
+        ->check (between (1, 8))
+        ->capture_default_str();
+    command->add_option ("--round-steps", args->roundSteps, "Optimizer steps per round")
+        ->check (positive())
+        ->capture_default_str();
+    command->add_option ("--guidance", args->guidanceGiven,
+                         "The first teacher's guidance scale, folded into the student (default: as generate, 2 for a "
+                         "model trained for guidance)");
+    command
+        ->add_option ("--beat-phase-from", args->beatsFrom,
+                      "A beat-phase model's condition from truth (truth.json where a clip has it) or tracker")
+        ->check (CLI::IsMember ({ "truth", "tracker" }))
+        ->capture_default_str();
+    command->callback (
+        [args, command]
+        {
+            if (command->count ("--guidance") > 0)
+                args->guidance = args->guidanceGiven;
+            runDistill (*args, *command);
+        });
+}
+
+} // namespace ictus::cli
