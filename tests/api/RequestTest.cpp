@@ -1,6 +1,7 @@
 // The front door's Request and Result: defaults decided in one place (guidance by the model's training), one clear
 // error per option, the excerpt and its beats, the motion as presented and raw, audio from a file or from samples.
 #include "api/ConductorImpl.h"
+#include "api/RequestRules.h"
 #include "ictus/Error.h"
 #include "ictus/Presentation.h"
 #include "TestSupport.h"
@@ -69,6 +70,25 @@ TEST (Request, GuidanceIsTheModelsDefaultUnlessGivenAndRefusedWhereTheModelWasNo
     EXPECT_EQ (trained->guidanceFor (r), 3.5f);
     expectErrorMentioning ([&] { plain->guidanceFor (r); }, "guidance must be 1");
     EXPECT_EQ (trained->generate (mel (300), quick()).guidance, suggestedGuidance) << "the result says what was used";
+}
+
+TEST (Request, StepsAreDefaultStepsOrADistilledModelsOwnScheduleUnlessGiven)
+{
+    DiffusionModelConfig c;
+    EXPECT_EQ (resolvedSteps (Request {}, c), defaultSteps);
+    EXPECT_TRUE (longFormOptions (Request {}, c).sample.timesteps.empty()) << "respaced: no schedule of its own";
+    c.distilled = DistilledSampling { { 999, 749, 499, 249 }, 2.0f, "teacher.ictus", "" };
+    EXPECT_EQ (resolvedSteps (Request {}, c), 4);
+    EXPECT_EQ (longFormOptions (Request {}, c).sample.timesteps, c.distilled->timesteps);
+    auto r = quick();
+    r.steps = 4; // its own count: its own schedule
+    EXPECT_EQ (longFormOptions (r, c).sample.timesteps, c.distilled->timesteps);
+    r.steps = 10; // more steps when asked: respaced as for any model
+    EXPECT_EQ (resolvedSteps (r, c), 10);
+    EXPECT_TRUE (longFormOptions (r, c).sample.timesteps.empty());
+    const auto conductor = tinyConductor (false);
+    EXPECT_EQ (conductor->info().ownSteps, 0);
+    EXPECT_EQ (conductor->generate (mel (300), quick()).steps, 2) << "the result says what was used";
 }
 
 TEST (Request, EachOptionOutOfRangeIsRefusedWithItsOwnMessage)

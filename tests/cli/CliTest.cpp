@@ -76,7 +76,7 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
     const auto top = runIctus ("--help");
     EXPECT_EQ (top.exitCode, 0);
     for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip",
-                          "synth-data", "train-beats", "attach-beats", "beats", "launch" })
+                          "synth-data", "train-beats", "attach-beats", "beats", "launch", "distill" })
     {
         EXPECT_NE (top.out.find (command), std::string::npos) << command;
         const auto help = runIctus (std::string (command) + " --help");
@@ -278,6 +278,50 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
     EXPECT_TRUE (torch::equal (raw.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight"),
                                averaged.tensor ("music_encoder.conv1.0.conv2d_layer.0.weight")))
         << "the frozen encoder is not averaged";
+}
+
+TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndResume)
+{
+    const auto dir = test::tempDir ("cli-distill");
+    const auto common = trainFirstDiffusion (dir);
+    ASSERT_FALSE (common.empty());
+    const auto distill = "distill --data " + dir + "/data --model " + dir
+                         + "/first.ictus --rounds 2 --round-steps 2 --student-steps 2 --batch 2 --workers 1 --threads 1 "
+                           "--log-every 1 --val-every 2 --val-batches 1 --out ";
+    const auto run = runIctus (distill + dir + "/fast.ictus");
+    ASSERT_EQ (run.exitCode, 0) << run.err;
+    EXPECT_NE (run.out.find ("round 2 of 2: 2 steps from a teacher of 4"), std::string::npos) << run.out;
+    // each round's student is kept, a model with its own schedule, guidance folded in, its teacher named
+    for (const auto& [file, steps] : std::map<std::string, std::size_t> { { "fast.step2", 4 }, { "fast", 2 } })
+    {
+        const auto config = loadCheckpoint (dir + "/" + file + ".ictus").config;
+        ASSERT_TRUE (config.contains ("distilled")) << file;
+        EXPECT_EQ (config["distilled"]["timesteps"].size(), steps) << file;
+        EXPECT_EQ (config["distilled"]["teacher"], "first.ictus");
+        EXPECT_FALSE (config["guidance_trained"].get<bool>()) << "one call a step";
+    }
+    test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
+    const auto generate = "generate --audio " + dir + "/clicks.wav --model " + dir + "/fast.ictus --out " + dir + "/g";
+    const auto own = runIctus (generate);
+    ASSERT_EQ (own.exitCode, 0) << own.err;
+    EXPECT_NE (own.out.find ("2 steps, guidance 1"), std::string::npos) << own.out;
+    EXPECT_NE (runIctus (generate + " --steps 5").out.find ("5 steps"), std::string::npos);
+    EXPECT_NE (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/first.ictus --out " + dir + "/g")
+                   .out.find ("50 steps, guidance 2"),
+               std::string::npos)
+        << "a model that is not distilled: as before";
+
+    // resumed at a round's end, the next round is taught by the student kept there: the same weights
+    fs::copy_file (dir + "/fast.step2.ictus", dir + "/parts.ictus");
+    fs::copy_file (dir + "/fast.step2.ictus", dir + "/parts.step2.ictus");
+    const auto resumed = runIctus (distill + dir + "/parts.ictus --resume");
+    ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
+    expectSameTensors (dir + "/fast.ictus", dir + "/parts.ictus", "denoiser.");
+
+    expectCleanError (runIctus (distill + dir + "/x.ictus --steps 3"), "--rounds x --round-steps");
+    expectCleanError (runIctus (distill + dir + "/x.ictus --ema 0.9"), "moving average");
+    expectCleanError (runIctus ("distill --data " + dir + "/data --model " + dir + "/fast.ictus --out " + dir + "/x.ictus"),
+                      "itself distilled");
 }
 
 TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)

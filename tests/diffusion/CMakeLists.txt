@@ -5,5 +5,5 @@ ictus_add_test(test_diffusion_golden TORCH
   SOURCES GoldenTest.cpp
   LIBS ictus_diffusion)
 ictus_add_test(test_diffusion_training TORCH
-  SOURCES OverfitTest.cpp LongFormTest.cpp
+  SOURCES OverfitTest.cpp LongFormTest.cpp DistillationTest.cpp
   LIBS ictus_diffusion_training)

@@ -1,0 +1,160 @@
+// Progressive distillation: the teacher's schedules, the target that makes one step reach two, the loss, and a
+// small student that learns to take its teacher's two steps in one.
+#include "TestModels.h"
+#include "diffusion/DiffusionModel.h"
+#include "diffusion/Distillation.h"
+#include "diffusion/Sampler.h"
+#include "ictus/Error.h"
+
+#include <gtest/gtest.h>
+
+using namespace ictus;
+
+TEST (Distillation, TheTeacherTakesEachStudentStepInTwoThroughItsMidpoint)
+{
+    const std::vector<int64_t> student { 999, 749, 499, 249 };
+    EXPECT_EQ (teacherTimesteps (student), (std::vector<int64_t> { 999, 874, 749, 624, 499, 374, 249, 124 }));
+    // no whole step between 1 and 0, nor between 0 and the end: each taken once
+    EXPECT_EQ (teacherTimesteps ({ 2, 1, 0 }), (std::vector<int64_t> { 2, 1, 0 }));
+    EXPECT_EQ (teacherTimesteps ({ 3 }), (std::vector<int64_t> { 3, 1 }));
+    EXPECT_THROW (teacherTimesteps ({ 5, 7 }), Error);
+}
+
+TEST (Distillation, EachRoundsStudentIsEveryOtherStepOfItsTeacher)
+{
+    const auto last = respacedTimesteps (1000, 4, Spacing::trailing);
+    const auto schedules = distillationSchedules (last, 4);
+    ASSERT_EQ (schedules.size(), 5u);
+    EXPECT_EQ (schedules.back(), last);
+    EXPECT_EQ (schedules.front().size(), 64u);
+    for (std::size_t r = 0; r + 1 < schedules.size(); ++r)
+    {
+        EXPECT_EQ (schedules[r].size(), 2 * schedules[r + 1].size());
+        for (std::size_t i = 0; i < schedules[r + 1].size(); ++i)
+            EXPECT_EQ (schedules[r][2 * i], schedules[r + 1][i]);
+    }
+}
+
+TEST (Distillation, TheTargetX0MakesOneDdimStepLandOnTheTeachersResult)
+{
+    GaussianDiffusion d;
+    torch::manual_seed (3);
+    const auto xt = torch::randn ({ 3, 10, 26 }), target = torch::randn ({ 3, 10, 26 });
+    const auto t = torch::tensor ({ int64_t (999), int64_t (500), int64_t (124) });
+    const auto next = torch::tensor ({ int64_t (749), int64_t (250), int64_t (-1) });
+    const auto x0 = x0Reaching (d, xt, t, next, target);
+    EXPECT_TRUE (torch::allclose (ddimStepPerSample (d, xt, t, next, x0), target, 1e-4, 1e-4));
+    EXPECT_TRUE (torch::allclose (x0[2], target[2])); // the last step's x0 is the result itself
+    // the per-sample step is the sampler's DDIM step (eta 0)
+    const auto one = d.ddimStep (xt.narrow (0, 1, 1), x0.narrow (0, 1, 1), 500, 250, 0.0, {});
+    EXPECT_TRUE (torch::allclose (ddimStepPerSample (d, xt.narrow (0, 1, 1), t.narrow (0, 1, 1),
+                                                     next.narrow (0, 1, 1), x0.narrow (0, 1, 1)),
+                                  one, 1e-5, 1e-5));
+}
+
+namespace
+{
+struct Pair
+{
+    Denoiser teacher { nullptr }, student { nullptr };
+};
+
+Pair twins (uint64_t seed)
+{
+    Pair p { Denoiser (test::smallDenoiser (24, 1, 16)), Denoiser (test::smallDenoiser (24, 1, 16)) };
+    test::randomizeParameters (*p.teacher, seed);
+    torch::NoGradGuard noGrad;
+    auto from = p.teacher->named_parameters();
+    for (auto& q : p.student->named_parameters())
+        q.value().copy_ (from[q.key()]);
+    return p;
+}
+} // namespace
+
+TEST (Distillation, AStudentEqualToATeacherThatTakesItsStepsOnceHasNothingToLearn)
+{
+    GaussianDiffusion d;
+    auto p = twins (5);
+    torch::manual_seed (1);
+    const auto x0 = torch::randn ({ 2, 24, 26 }), features = torch::randn ({ 2, 24, 64 });
+    // the teacher's schedule without midpoints: one step each, as the student's (the fused no-grad products of the
+    // teacher and the student's with grad differ by rounding only)
+    DistillationTeacher teacher { &p.teacher, 1.0, { 999, 500, 100 } };
+    SampleDraws draws (std::vector<uint64_t> { 1, 2 });
+    const auto terms = distillationStep (p.student, d, x0, features, { 999, 500, 100 }, teacher, draws);
+    EXPECT_LT (terms.total.item<double>(), 1e-8);
+    // with midpoints the teacher's two steps are not the student's one
+    SampleDraws again (std::vector<uint64_t> { 1, 2 });
+    teacher.timesteps = teacherTimesteps ({ 999, 499 });
+    EXPECT_GT (distillationStep (p.student, d, x0, features, { 999, 499 }, teacher, again).total.item<double>(), 1e-6);
+}
+
+TEST (Distillation, AStudentLearnsToTakeInOneStepWhatItsGuidedTeacherTakesInTwo)
+{
+    GaussianDiffusion d;
+    auto p = twins (7);
+    torch::manual_seed (2);
+    const auto x0 = torch::randn ({ 4, 24, 26 }) * 0.5, features = torch::randn ({ 4, 24, 64 });
+    const std::vector<int64_t> student { 999, 499 };
+    DistillationTeacher teacher { &p.teacher, 2.0, teacherTimesteps (student) };
+    const std::vector<uint64_t> keys { 11, 12, 13, 14 };
+    const auto loss = [&]
+    {
+        SampleDraws draws (keys);
+        return distillationStep (p.student, d, x0, features, student, teacher, draws);
+    };
+    const double before = loss().mse.item<double>();
+    torch::optim::Adam adam (p.student->parameters(), torch::optim::AdamOptions (3e-3));
+    for (int i = 0; i < 150; ++i)
+    {
+        adam.zero_grad();
+        loss().total.backward();
+        adam.step();
+    }
+    const double after = loss().mse.item<double>();
+    EXPECT_LT (after, 0.2 * before) << before << " -> " << after;
+    for (const auto& q : p.teacher->parameters())
+        EXPECT_FALSE (q.grad().defined()); // the teacher only teaches
+}
+
+TEST (Distillation, ADistilledModelsScheduleIsReadBackAndABadOneIsRefused)
+{
+    DiffusionModelConfig c;
+    c.distilled = DistilledSampling { { 999, 749, 499, 249 }, 2.0f, "default.ictus", "ab12" };
+    const auto back = DiffusionModelConfig::fromJson (c.toJson());
+    ASSERT_TRUE (back.distilled.has_value());
+    EXPECT_EQ (back.distilled->timesteps, c.distilled->timesteps);
+    EXPECT_EQ (back.distilled->guidance, 2.0f);
+    EXPECT_EQ (back.distilled->teacher, "default.ictus");
+    EXPECT_EQ (back.distilled->teacherSha256, "ab12");
+    EXPECT_FALSE (DiffusionModelConfig::fromJson (DiffusionModelConfig().toJson()).distilled.has_value());
+    EXPECT_FALSE (DiffusionModelConfig().toJson().contains ("distilled")); // other models' configs read as before
+    for (auto bad : { R"([249, 499])", R"([1000])", R"([-1])", R"([])", R"([999.5])" })
+    {
+        auto j = c.toJson();
+        j["distilled"]["timesteps"] = nlohmann::json::parse (bad);
+        EXPECT_THROW (DiffusionModelConfig::fromJson (j), Error) << bad;
+    }
+}
+
+TEST (Distillation, TheSamplerTakesTheGivenTimestepsInsteadOfARespacedSchedule)
+{
+    Denoiser den (test::smallDenoiser (16));
+    test::randomizeParameters (*den, 9);
+    GaussianDiffusion d;
+    const auto cond = den->encode (torch::randn ({ 1, 16, 64 }));
+    SampleOptions o;
+    o.timesteps = { 999, 600, 10 };
+    EXPECT_EQ (o.schedule (1000), o.timesteps);
+    std::vector<int> seen;
+    auto gen = seededGenerator (1);
+    ddimSample (den, d, cond, nullptr, torch::randn ({ 1, 16, 26 }), o, gen, {},
+                [&] (int i, int n)
+                {
+                    seen.push_back (n);
+                    return i >= 0;
+                });
+    EXPECT_EQ (seen, (std::vector<int> { 3, 3, 3 }));
+    o.timesteps = { 10, 600 };
+    EXPECT_THROW (o.validate (1000), Error);
+}
