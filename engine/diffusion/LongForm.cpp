@@ -2,6 +2,7 @@
 
 #include "diffusion/Framing.h"
 
+#include "core/Threads.h"
 #include "ictus/Error.h"
 
 #include <algorithm>
@@ -69,25 +70,43 @@ uint64_t windowSeed (uint64_t seed, int start)
     return z ^ (z >> 31);
 }
 
-/** The music features of motion frames [start, end), computed from the mel with a margin of context, then the
-    piece's own features of those frames when there are any. */
-torch::Tensor windowFeatures (const MusicFeaturizer& music, const torch::Tensor& mel, const WindowPlan& w, int margin,
-                              const torch::Tensor& piece)
+/** The music features of the motion frames [first, end) the plan covers, in one pass of the featurizer over their
+    mel with `margin` motion frames of context on each side (the encoder sees +-18 mel frames, so each frame's
+    features are those a pass over its own window with the margin gives, without encoding the overlaps twice). */
+struct PlanFeatures
 {
-    const int64_t from = std::max (0, w.start - margin);
-    const int64_t melFrom = 3 * from, melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (w.end + margin));
-    auto f = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
-    check (f.dim() == 3 && f.size (1) >= w.end - from, "long-form: the music featurizer returned "
-                                                           + c10::str (f.sizes()) + " for "
-                                                           + std::to_string (melTo - melFrom) + " mel frames");
-    f = f.narrow (1, w.start - from, w.end - w.start);
+    torch::Tensor features; ///< (1, frames from `first`, F)
+    int first = 0;
+};
+
+PlanFeatures planFeatures (const MusicFeaturizer& music, const torch::Tensor& mel, const std::vector<WindowPlan>& plan,
+                           int margin)
+{
+    PlanFeatures p;
+    if (plan.empty())
+        return p;
+    p.first = std::max (0, plan.front().start - margin);
+    const int64_t melFrom = 3 * int64_t (p.first),
+                  melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (plan.back().end + margin));
+    p.features = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
+    check (p.features.dim() == 3 && p.features.size (1) >= plan.back().end - p.first,
+           "long-form: the music featurizer returned " + c10::str (p.features.sizes()) + " for "
+               + std::to_string (melTo - melFrom) + " mel frames");
+    return p;
+}
+
+/** A window's condition: its frames of the plan's music features, then the piece's own features of those frames
+    when there are any. */
+torch::Tensor windowFeatures (const PlanFeatures& music, const WindowPlan& w, const torch::Tensor& piece)
+{
+    auto f = music.features.narrow (1, w.start - music.first, w.end - w.start);
     if (! piece.defined())
         return f;
     return torch::cat ({ f, piece.narrow (0, w.start, w.end - w.start).unsqueeze (0).to (f.dtype()) }, 2);
 }
 } // namespace
 
-torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusion, const MusicFeaturizer& music,
+torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusion, const MusicFeaturizer& musicFeaturizer,
                                 const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& o,
                                 const LongFormControl& control, const torch::Tensor& pieceFeatures)
 {
@@ -109,11 +128,14 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
         out.narrow (0, 0, done).copy_ (sofar);
     const auto plan = planWindows (done, total, o.window, o.overlapFrames());
     auto uncond = o.sample.guidance != 1.0 ? den->unconditional (1) : MusicCondition();
+    const auto music = planFeatures (musicFeaturizer, mel, plan, o.melMargin);
+    ScopedBlasThreading blasFirst; // for the whole loop: each window's condition too (at libtorch's 2 threads after
+                                   // the encoder's convolutions, its small products took 0.44 s of 0.83)
     int finished = done;
     for (size_t w = 0; w < plan.size(); ++w)
     {
         const auto& p = plan[w];
-        auto cond = den->encode (windowFeatures (music, mel, p, o.melMargin, pieceFeatures));
+        auto cond = den->encode (windowFeatures (music, p, pieceFeatures));
         auto gen = seededGenerator (windowSeed (o.seed, p.start));
         auto xT = torch::randn ({ 1, p.end - p.start, den->config.inputFeats }, gen);
         auto known = p.known > 0 ? out.narrow (0, p.start, p.known).unsqueeze (0) : torch::Tensor();

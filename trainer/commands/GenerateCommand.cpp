@@ -102,14 +102,17 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
 
 void runGenerate (GenerateArgs& args)
 {
+    StageTimes times;
     setThreadCount (args.threads);
     auto conductor = Conductor::load (args.model);
+    times.mark ("model");
     auto& request = args.request;
     std::tie (request.guidanceLow, request.guidanceHigh) = args.guidanceInterval;
     if (! args.beats.empty())
         request.beats = readBeatFile (args.beats);
     const auto music = Conductor::listen (args.audio, request);
     warnIfAudioEndsEarly (args.audio, request.start, request.duration, music.seconds);
+    times.mark ("music");
     std::printf ("model %s, %d steps, guidance %g, %s; %d mel frames (%.1f s of music)\n",
                  conductor->modelId().c_str(), conductor->stepsFor (request), double (conductor->guidanceFor (request)),
                  request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32", music.mel.frames,
@@ -118,10 +121,13 @@ void runGenerate (GenerateArgs& args)
     Progress progress ("generating", seconds, { "s of music", 1 });
     const auto result = conductor->generate (music, request, [&] (double f) { progress.update (f * seconds); });
     progress.finish();
+    times.mark ("conducting");
     if (! args.beats.empty()) // the given beats from the excerpt's start on (those a second before it kept)
         std::printf ("following %zu beats of %s%s\n", result.beats.seconds.size(), args.beats.c_str(),
                      request.beats.hasBars() ? " and their bars" : " (the bars found by the model)");
     writeOutputs (music, result, *conductor, args);
+    times.mark ("writing");
+    std::printf ("%s\n", times.line().c_str());
 }
 } // namespace
 

@@ -1,6 +1,8 @@
 #include "support/Progress.h"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 namespace ictus::cli
@@ -95,6 +97,57 @@ void Progress::draw (double done, const std::string& status, bool final)
     else
         std::fprintf (out, "%s\n", line.c_str());
     std::fflush (out);
+}
+
+} // namespace ictus::cli
+
+namespace ictus::cli
+{
+
+double secondsSinceProcessStart()
+{
+    std::ifstream stat ("/proc/self/stat"), uptime ("/proc/uptime");
+    std::string text;
+    std::getline (stat, text);
+    const auto close = text.rfind (')'); // the command name may hold spaces; the fields after it do not
+    double up = 0.0;
+    if (close == std::string::npos || ! (uptime >> up))
+        return -1.0;
+    std::istringstream fields (text.substr (close + 2));
+    std::string field;
+    for (int i = 3; i <= 22 && fields >> field; ++i) // field 22: the start time in clock ticks after boot
+        if (i == 22)
+            return up - std::stod (field) / double (sysconf (_SC_CLK_TCK));
+    return -1.0;
+}
+
+StageTimes::StageTimes()
+{
+    if (const double startUp = secondsSinceProcessStart(); startUp >= 0.0)
+    {
+        char text[48];
+        std::snprintf (text, sizeof (text), "start-up %.2f s", startUp);
+        stages = text;
+    }
+}
+
+void StageTimes::mark (const std::string& stage)
+{
+    const auto now = std::chrono::steady_clock::now();
+    char text[64];
+    std::snprintf (text, sizeof (text), "%s%s %.2f s", stages.empty() ? "" : ", ", stage.c_str(),
+                   std::chrono::duration<double> (now - last).count());
+    stages += text;
+    last = now;
+}
+
+std::string StageTimes::line() const
+{
+    const double whole = secondsSinceProcessStart();
+    char text[96] = "";
+    if (whole >= 0.0)
+        std::snprintf (text, sizeof (text), "; %.2f s since the process started", whole);
+    return "time: " + stages + text;
 }
 
 } // namespace ictus::cli

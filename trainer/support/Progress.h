@@ -59,3 +59,31 @@ private:
 std::string formatDuration (double seconds);
 
 } // namespace ictus::cli
+
+namespace ictus::cli
+{
+
+/** Seconds since this process started (its exec, dynamic linking included), from /proc/self/stat to the clock tick;
+    a negative number where the system does not say. */
+double secondsSinceProcessStart();
+
+/** The time each stage of a command took, printed as one line at the end ("time: model 0.16 s, ...; 2.31 s since
+    the process started"). */
+class StageTimes
+{
+public:
+    /** Starts timing; the first stage, "start-up", is the time from the process's start until now (when known). */
+    StageTimes();
+
+    /** Ends the stage running since the last mark (or since construction) under this name. */
+    void mark (const std::string& stage);
+
+    /** The line: each stage, then the whole time since the process started (when known). */
+    std::string line() const;
+
+private:
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    std::string stages;
+};
+
+} // namespace ictus::cli
