@@ -26,7 +26,8 @@ public:
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
         Request request;
-        request.steps = settings.steps;
+        if (settings.steps > 0)
+            request.steps = settings.steps;
         request.guidance = settings.guidance;
         request.seed = std::uint64_t (settings.seed);
         return session.extend (

@@ -16,7 +16,7 @@ namespace ictus
 /** The user's generation settings (the plugin's parameters). */
 struct GenerationSettings
 {
-    int steps = 50;                     ///< DDIM steps
+    int steps = 0;                      ///< DDIM steps; 0: the model's own (Request::steps unset)
     float guidance = suggestedGuidance; ///< classifier-free guidance scale (ignored by models not trained for it)
     int seed = 0;                       ///< sampling seed
     bool smoothing = true;  ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)

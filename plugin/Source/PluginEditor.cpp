@@ -69,7 +69,7 @@ void IctusEditor::attachParameters()
     stepsAttachment = std::make_unique<SliderAttachment> (params, "steps", steps.slider);
     guidanceAttachment = std::make_unique<SliderAttachment> (params, "guidance", guidance.slider);
     seedAttachment = std::make_unique<SliderAttachment> (params, "seed", seed.slider);
-    steps.slider.setSkewFactorFromMidPoint (100.0); // 1..1000: the usual 20..100 steps get most of the track
+    steps.slider.setSkewFactorFromMidPoint (100.0); // 0 (Auto)..1000: the usual 4..100 steps get most of the track
     smoothingAttachment = std::make_unique<ButtonAttachment> (params, "smoothing", smoothing);
     hostTempoAttachment = std::make_unique<ButtonAttachment> (params, "hostTempo", hostTempo);
 }

@@ -13,7 +13,10 @@ static juce::AudioProcessorValueTreeState::ParameterLayout createLayout()
 {
     using namespace juce;
     AudioProcessorValueTreeState::ParameterLayout layout;
-    layout.add (std::make_unique<AudioParameterInt> (ParameterID { "steps", 1 }, "Steps", 1, 1000, 50));
+    // 0, the default, is the model's own: 50, or the schedule a distilled model was trained for
+    layout.add (std::make_unique<AudioParameterInt> (
+        ParameterID { "steps", 1 }, "Steps", 0, 1000, 0, AudioParameterIntAttributes().withStringFromValueFunction (
+                                                             [] (int v, int) { return v == 0 ? String ("Auto") : String (v); })));
     layout.add (std::make_unique<AudioParameterFloat> (
         ParameterID { "guidance", 1 }, "Guidance", NormalisableRange<float> (0.0f, 10.0f, 0.1f), suggestedGuidance));
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "seed", 1 }, "Seed", 0, 9999, 0));

@@ -114,7 +114,7 @@ TEST (State, CorruptTruncatedOrOtherVersionStateResetsWithAMessage)
         setParameter (*b, "steps", 99);
         b->setStateInformation (bad[i].getData(), int (bad[i].getSize()));
         EXPECT_FALSE (b->stateMessage().isEmpty()) << "case " << i;
-        EXPECT_EQ (parameter (*b, "steps"), 50.0f) << "case " << i << ": parameters reset to their defaults";
+        EXPECT_EQ (parameter (*b, "steps"), 0.0f) << "case " << i << ": parameters reset to their defaults";
         EXPECT_EQ (b->worker().motion()->frames, 0) << "case " << i;
         std::printf ("[ message  ] case %zu: %s\n", i, b->stateMessage().toRawUTF8());
     }
