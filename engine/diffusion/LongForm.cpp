@@ -70,34 +70,42 @@ uint64_t windowSeed (uint64_t seed, int start)
     return z ^ (z >> 31);
 }
 
-/** The music features of the motion frames [first, end) the plan covers, in one pass of the featurizer over their
-    mel with `margin` motion frames of context on each side (the encoder sees +-18 mel frames, so each frame's
-    features are those a pass over its own window with the margin gives, without encoding the overlaps twice). */
-struct PlanFeatures
+/** Motion frames of music encoded in one pass at most (60 s: 0.46 MB of features), so that memory stays bounded by
+    a group of windows however long the piece. */
+constexpr int encodedSpan = 1800;
+
+/** The music features of motion frames [first, first + frames) for windows [begin, end) of a plan, in one pass of
+    the featurizer over their mel with `margin` motion frames of context on each side (the encoder sees +-18 mel
+    frames, so each frame's features are those a pass over its own window with the margin gives, without encoding
+    the overlaps twice). */
+struct GroupFeatures
 {
-    torch::Tensor features; ///< (1, frames from `first`, F)
+    torch::Tensor features; ///< (1, frames, F)
     int first = 0;
+    std::size_t end = 0; ///< the first window after the group
 };
 
-PlanFeatures planFeatures (const MusicFeaturizer& music, const torch::Tensor& mel, const std::vector<WindowPlan>& plan,
-                           int margin)
+/** The features of the windows from `begin` on that lie within encodedSpan frames of its start (at least one). */
+GroupFeatures groupFeatures (const MusicFeaturizer& music, const torch::Tensor& mel,
+                             const std::vector<WindowPlan>& plan, std::size_t begin, int margin)
 {
-    PlanFeatures p;
-    if (plan.empty())
-        return p;
-    p.first = std::max (0, plan.front().start - margin);
-    const int64_t melFrom = 3 * int64_t (p.first),
-                  melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (plan.back().end + margin));
-    p.features = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
-    check (p.features.dim() == 3 && p.features.size (1) >= plan.back().end - p.first,
-           "long-form: the music featurizer returned " + c10::str (p.features.sizes()) + " for "
+    GroupFeatures g;
+    g.end = begin + 1;
+    while (g.end < plan.size() && plan[g.end].end - plan[begin].start <= encodedSpan)
+        ++g.end;
+    const int last = plan[g.end - 1].end;
+    g.first = std::max (0, plan[begin].start - margin);
+    const int64_t melFrom = 3 * int64_t (g.first), melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (last + margin));
+    g.features = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
+    check (g.features.dim() == 3 && g.features.size (1) >= last - g.first,
+           "long-form: the music featurizer returned " + c10::str (g.features.sizes()) + " for "
                + std::to_string (melTo - melFrom) + " mel frames");
-    return p;
+    return g;
 }
 
 /** A window's condition: its frames of the plan's music features, then the piece's own features of those frames
     when there are any. */
-torch::Tensor windowFeatures (const PlanFeatures& music, const WindowPlan& w, const torch::Tensor& piece)
+torch::Tensor windowFeatures (const GroupFeatures& music, const WindowPlan& w, const torch::Tensor& piece)
 {
     auto f = music.features.narrow (1, w.start - music.first, w.end - w.start);
     if (! piece.defined())
@@ -128,11 +136,8 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
         out.narrow (0, 0, done).copy_ (sofar);
     const auto plan = planWindows (done, total, o.window, o.overlapFrames());
     auto uncond = o.sample.guidance != 1.0 ? den->unconditional (1) : MusicCondition();
-    const auto music = planFeatures (musicFeaturizer, mel, plan, o.melMargin);
-    ScopedBlasThreading blasFirst; // for the whole loop: each window's condition too (at libtorch's 2 threads after
-                                   // the encoder's convolutions, its small products took 0.44 s of 0.83)
     int finished = done;
-    for (size_t w = 0; w < plan.size(); ++w)
+    const auto sampleWindow = [&] (std::size_t w, const GroupFeatures& music)
     {
         const auto& p = plan[w];
         auto cond = den->encode (windowFeatures (music, p, pieceFeatures));
@@ -151,10 +156,20 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
         auto x = ddimSample (den, diffusion, cond, o.sample.guidance != 1.0 ? &uncond : nullptr, xT, sample, gen, known,
                              onStep);
         if (! x.defined())
-            break;
+            return false;
         out.narrow (0, p.start + p.known, p.end - p.start - p.known)
             .copy_ (x[0].narrow (0, p.known, p.end - p.start - p.known));
         finished = p.end;
+        return true;
+    };
+    bool cancelled = false;
+    for (std::size_t begin = 0; begin < plan.size() && ! cancelled;)
+    {
+        const auto music = groupFeatures (musicFeaturizer, mel, plan, begin, o.melMargin); // libtorch's pool for it
+        ScopedBlasThreading blasFirst; // then one thread for the windows (each window's condition too: its small
+                                       // products at 2 threads after the convolutions took 0.44 s of 0.83)
+        for (; begin < music.end && ! cancelled; ++begin)
+            cancelled = ! sampleWindow (begin, music);
     }
     if (control.progress && finished == total)
         control.progress (1.0);

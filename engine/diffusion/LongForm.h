@@ -1,8 +1,9 @@
 #pragma once
 
 // Motion of any length: overlapping windows no longer than the trained window, each window's overlap inpainted
-// to the previous window's result at every denoising step (as EDGE does), generated one after another so memory
-// is bounded by one window. The same machinery continues a piece as more mel frames arrive.
+// to the previous window's result at every denoising step (as EDGE does), generated one after another; the music of
+// the windows in each minute is encoded in one pass, so memory is bounded by a minute of music features and a window.
+// The same machinery continues a piece as more mel frames arrive.
 
 #include "diffusion/Sampler.h"
 

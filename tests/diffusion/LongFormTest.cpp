@@ -260,3 +260,35 @@ TEST (LongForm, RefusesWindowsLongerThanThePositionTable)
                                     torch::zeros ({ 31, 26 }), o),
                   Error);
 }
+
+TEST (LongForm, TheMusicOfEachMinuteOfWindowsIsEncodedInOnePassWithItsMargins)
+{
+    auto& t = trained();
+    const auto mel = test::syntheticMel (150 * 90); // 150 s: 4500 frames in windows of 120
+    std::vector<std::pair<float, int64_t>> calls;   // each pass: its first mel value, its length
+    const auto cheap = test::cheapFeaturizer();
+    const MusicFeaturizer counting = [&] (const torch::Tensor& m)
+    {
+        calls.emplace_back (m[0][0][0].item<float>(), m.size (1));
+        return cheap (m);
+    };
+    auto o = options();
+    o.sample.steps = 1;
+    EXPECT_EQ (generateLongForm (t.den, t.diffusion, counting, mel, {}, o).size (0), 4500);
+    const auto plan = planWindows (0, 4500, window, overlap);
+    ASSERT_EQ (calls.size(), 3u) << plan.size() << " windows: a pass a minute";
+    int64_t covered = 0;
+    for (std::size_t i = 0, first = 0; i < calls.size(); ++i)
+    {
+        std::size_t end = first + 1;
+        while (end < plan.size() && plan[end].end - plan[first].start <= 1800)
+            ++end;
+        const int64_t from = 3 * std::max (0, plan[first].start - o.melMargin),
+                      to = std::min<int64_t> (4500 * 3, 3 * (plan[end - 1].end + o.melMargin));
+        EXPECT_EQ (calls[i].first, mel[from][0].item<float>()) << "pass " << i << " starts a margin before its windows";
+        EXPECT_EQ (calls[i].second, to - from) << "pass " << i;
+        covered = plan[end - 1].end;
+        first = end;
+    }
+    EXPECT_EQ (covered, 4500);
+}
