@@ -252,3 +252,23 @@ TEST (Conductor, FaithfulPositionsAllowWindowsUpToThePositionTable)
     o.windowFrames = 91;
     expectErrorMentioning ([&] { c->generate (mel (300), o).raw; }, "position table");
 }
+
+TEST (Conductor, TheShippedFastModelTakesItsOwnEightStepsUnguidedAndFollowsTheBeat)
+{
+    const auto path = test::repoPath ("resources/models/fast.ictus");
+    auto conductor = Conductor::load (path);
+    const auto info = conductor->info();
+    EXPECT_EQ (info.ownSteps, 8);
+    EXPECT_FALSE (info.supportsGuidance) << "its teacher's guidance is in its weights";
+    EXPECT_TRUE (info.followsBeats);
+    Request request;
+    request.duration = 8.0;
+    const auto result = conductor->generate (test::repoPath ("resources/example/example.ogg"), request);
+    EXPECT_EQ (result.steps, 8);
+    EXPECT_EQ (result.guidance, 1.0f);
+    EXPECT_EQ (result.motion.frames, 240);
+    EXPECT_GE (result.beats.seconds.size(), 8u) << "the example's beats over 8 s";
+    Request more = request;
+    more.steps = 20; // more steps when asked, on a respaced schedule
+    EXPECT_EQ (conductor->generate (test::repoPath ("resources/example/example.ogg"), more).steps, 20);
+}
