@@ -91,9 +91,12 @@ public:
         if (r > 0) // the student kept at the end of the last round
             loadModule (*roundTeacher, loadCheckpoint (keptPath (args.run.out, r * args.roundSteps), diffusionKind),
                         "denoiser.");
-        std::printf ("round %d of %d: %zu steps from a teacher of %zu (%s)\n", r + 1, args.rounds,
-                     schedules[std::size_t (r) + 1].size(), schedules[std::size_t (r)].size(),
-                     r == 0 ? ("guidance " + std::to_string (guidance)).c_str() : "last round's student");
+        if (r == 0)
+            std::printf ("round 1 of %d: %zu steps from a teacher of %zu (guidance %g)\n", args.rounds,
+                         schedules[1].size(), schedules[0].size(), double (guidance));
+        else
+            std::printf ("round %d of %d: %zu steps from a teacher of %zu (the last round's student)\n", r + 1,
+                         args.rounds, schedules[std::size_t (r) + 1].size(), schedules[std::size_t (r)].size());
     }
 
     std::map<std::string, double> step (const Batch& batch, torch::Generator&, bool training) override
