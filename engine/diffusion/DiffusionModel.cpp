@@ -37,9 +37,10 @@ DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diff
         d.timesteps.push_back (step);
     }
     check (! d.timesteps.empty(), "diffusion config: distilled.timesteps is empty");
-    d.guidance = j.value ("guidance", d.guidance);
-    check (std::isfinite (d.guidance) && d.guidance >= 0.0f && d.guidance <= 20.0f,
+    const double guidance = j.value ("guidance", double (d.guidance)); // as a double: a huge one cast to float is UB
+    check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
            "diffusion config: distilled.guidance must be in [0, 20]");
+    d.guidance = float (guidance);
     d.teacher = j.value ("teacher", d.teacher);
     d.teacherSha256 = j.value ("teacher_sha256", d.teacherSha256);
     return d;

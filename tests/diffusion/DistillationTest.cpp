@@ -135,6 +135,12 @@ TEST (Distillation, ADistilledModelsScheduleIsReadBackAndABadOneIsRefused)
         j["distilled"]["timesteps"] = nlohmann::json::parse (bad);
         EXPECT_THROW (DiffusionModelConfig::fromJson (j), Error) << bad;
     }
+    for (auto bad : { R"(1e300)", R"(-1)", R"("two")" })
+    {
+        auto j = c.toJson();
+        j["distilled"]["guidance"] = nlohmann::json::parse (bad);
+        EXPECT_THROW (DiffusionModelConfig::fromJson (j), Error) << bad;
+    }
 }
 
 TEST (Distillation, TheSamplerTakesTheGivenTimestepsInsteadOfARespacedSchedule)
