@@ -30,13 +30,8 @@ DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diff
     check (j.is_object() && j.contains ("timesteps") && j["timesteps"].is_array(),
            "diffusion config: distilled needs its timesteps");
     for (const auto& t : j["timesteps"])
-    {
-        const auto step = wholeNumber<int64_t> (t, "diffusion config: distilled.timesteps");
-        check (step >= 0 && step < diffusionSteps && (d.timesteps.empty() || step < d.timesteps.back()),
-               "diffusion config: distilled.timesteps must descend within 0.." + std::to_string (diffusionSteps - 1));
-        d.timesteps.push_back (step);
-    }
-    check (! d.timesteps.empty(), "diffusion config: distilled.timesteps is empty");
+        d.timesteps.push_back (wholeNumber<int64_t> (t, "diffusion config: distilled.timesteps"));
+    checkTimesteps (d.timesteps, diffusionSteps, "diffusion config: distilled");
     const double guidance = j.value ("guidance", double (d.guidance)); // as a double: a huge one cast to float is UB
     check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,
            "diffusion config: distilled.guidance must be in [0, 20]");
@@ -49,15 +44,15 @@ DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diff
 nlohmann::json DiffusionModelConfig::toJson() const
 {
     auto j = nlohmann::json { { "denoiser", denoiser.toJson() },
-             { "diffusion_steps", diffusionSteps },
-             { "prediction", prediction == Prediction::x0 ? "x0" : "epsilon" },
-             { "trained_frames", trainedFrames },
-             { "guidance_trained", guidanceTrained },
-             { "beat_phase", beatPhase },
-             { "bar_phase", barPhase },
-             { "beat_net", beatNet ? beatNet->toJson() : nlohmann::json() },
-             { "motion_mean", motionMean },
-             { "motion_scale", motionScale } };
+                              { "diffusion_steps", diffusionSteps },
+                              { "prediction", prediction == Prediction::x0 ? "x0" : "epsilon" },
+                              { "trained_frames", trainedFrames },
+                              { "guidance_trained", guidanceTrained },
+                              { "beat_phase", beatPhase },
+                              { "bar_phase", barPhase },
+                              { "beat_net", beatNet ? beatNet->toJson() : nlohmann::json() },
+                              { "motion_mean", motionMean },
+                              { "motion_scale", motionScale } };
     if (distilled) // absent otherwise: every other model's config reads as before
         j["distilled"] = distilled->toJson();
     return j;

@@ -81,8 +81,7 @@ DistillationTerms distillationStep (Denoiser& student, const GaussianDiffusion& 
                                     const torch::Tensor& features, const std::vector<int64_t>& studentTimesteps,
                                     const DistillationTeacher& teacher, SampleDraws& draws)
 {
-    check (x0.dim() == 3 && features.dim() == 3 && x0.size (0) == features.size (0)
-               && x0.size (1) == features.size (1),
+    check (x0.dim() == 3 && features.dim() == 3 && x0.size (0) == features.size (0) && x0.size (1) == features.size (1),
            "distillation: motion " + c10::str (x0.sizes()) + " and condition " + c10::str (features.sizes())
                + " must be (B, T, 26) and (B, T, F)");
     check (teacher.denoiser != nullptr && ! studentTimesteps.empty(), "distillation: a teacher and a schedule");
@@ -101,11 +100,11 @@ DistillationTerms distillationStep (Denoiser& student, const GaussianDiffusion& 
         t[b] = S[i];
         next[b] = i + 1 < S.size() ? S[i + 1] : -1;
         const auto at = std::find (teacherSteps.begin(), teacherSteps.end(), t[b]);
-        check (at != teacherSteps.end(), "distillation: the teacher's schedule lacks the student's step "
-                                             + std::to_string (t[b]));
+        check (at != teacherSteps.end(),
+               "distillation: the teacher's schedule lacks the student's step " + std::to_string (t[b]));
         const int64_t after = at + 1 != teacherSteps.end() ? *(at + 1) : -1;
-        check (after >= next[b], "distillation: the teacher's schedule skips the student's step "
-                                     + std::to_string (next[b]));
+        check (after >= next[b],
+               "distillation: the teacher's schedule skips the student's step " + std::to_string (next[b]));
         hasMid[b] = after > next[b] ? 1.0f : 0.0f;
         mid[b] = after;
     }

@@ -42,9 +42,9 @@ struct DistillationTeacher
 /** The loss of one distillation step and what it is made of. */
 struct DistillationTerms
 {
-    torch::Tensor total;  ///< the weighted mean squared error of the student's x0 against the target
-    torch::Tensor mse;    ///< unweighted
-    double meanStep = 0;  ///< the mean index of the student's steps drawn (0 = the first, noisiest)
+    torch::Tensor total; ///< the weighted mean squared error of the student's x0 against the target
+    torch::Tensor mse;   ///< unweighted
+    double meanStep = 0; ///< the mean index of the student's steps drawn (0 = the first, noisiest)
 };
 
 /**

@@ -22,6 +22,14 @@ std::vector<int64_t> respacedTimesteps (int T, int steps, Spacing spacing)
     return ts;
 }
 
+void checkTimesteps (const std::vector<int64_t>& ts, int T, const std::string& what)
+{
+    check (! ts.empty(), what + ": no timesteps");
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        check (ts[i] >= 0 && ts[i] < T && (i == 0 || ts[i] < ts[i - 1]),
+               what + ": the timesteps must descend within 0.." + std::to_string (T - 1));
+}
+
 GaussianDiffusion::GaussianDiffusion (int T, Prediction prediction) : mean (prediction)
 {
     check (T >= 1, "diffusion: at least one step");

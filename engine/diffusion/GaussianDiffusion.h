@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include <string>
 #include <vector>
 
 namespace ictus
@@ -26,6 +27,9 @@ enum class Spacing
 
 /** The timesteps of an N-step schedule over T, in sampling order (descending). Throws for N outside 1..T. */
 std::vector<int64_t> respacedTimesteps (int T, int steps, Spacing spacing);
+
+/** Throws ictus::Error (`what` first) unless the timesteps are not empty and descend within 0..T-1. */
+void checkTimesteps (const std::vector<int64_t>& timesteps, int T, const std::string& what);
 
 /** The process: betas linspace(1e-4, 0.02, T) (scaled by 1000/T), cumulative products in float64. */
 class GaussianDiffusion

@@ -95,7 +95,8 @@ GroupFeatures groupFeatures (const MusicFeaturizer& music, const torch::Tensor& 
         ++g.end;
     const int last = plan[g.end - 1].end;
     g.first = std::max (0, plan[begin].start - margin);
-    const int64_t melFrom = 3 * int64_t (g.first), melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (last + margin));
+    const int64_t melFrom = 3 * int64_t (g.first),
+                  melTo = std::min<int64_t> (mel.size (0), 3 * int64_t (last + margin));
     g.features = music (mel.narrow (0, melFrom, melTo - melFrom).unsqueeze (0));
     check (g.features.dim() == 3 && g.features.size (1) >= last - g.first,
            "long-form: the music featurizer returned " + c10::str (g.features.sizes()) + " for "
@@ -114,9 +115,10 @@ torch::Tensor windowFeatures (const GroupFeatures& music, const WindowPlan& w, c
 }
 } // namespace
 
-torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusion, const MusicFeaturizer& musicFeaturizer,
-                                const torch::Tensor& mel, const torch::Tensor& sofar, const LongFormOptions& o,
-                                const LongFormControl& control, const torch::Tensor& pieceFeatures)
+torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusion,
+                                const MusicFeaturizer& musicFeaturizer, const torch::Tensor& mel,
+                                const torch::Tensor& sofar, const LongFormOptions& o, const LongFormControl& control,
+                                const torch::Tensor& pieceFeatures)
 {
     o.validate (den->config.numFrames);
     o.sample.validate (diffusion.steps());

@@ -17,9 +17,8 @@ void SampleOptions::validate (int T) const
 {
     check (steps >= 1 && steps <= T,
            "sampler: steps must be in 1.." + std::to_string (T) + ", got " + std::to_string (steps));
-    for (std::size_t i = 0; i < timesteps.size(); ++i)
-        check (timesteps[i] >= 0 && timesteps[i] < T && (i == 0 || timesteps[i] < timesteps[i - 1]),
-               "sampler: the timesteps must descend within 0.." + std::to_string (T - 1));
+    if (! timesteps.empty())
+        checkTimesteps (timesteps, T, "sampler");
     check (std::isfinite (eta) && eta >= 0.0 && eta <= 1.0,
            "sampler: eta must be in [0, 1], got " + formatNumber (eta, 6));
     check (std::isfinite (guidance) && guidance >= 0.0 && guidance <= 20.0,

@@ -47,9 +47,9 @@ TEST (Distillation, TheTargetX0MakesOneDdimStepLandOnTheTeachersResult)
     EXPECT_TRUE (torch::allclose (x0[2], target[2])); // the last step's x0 is the result itself
     // the per-sample step is the sampler's DDIM step (eta 0)
     const auto one = d.ddimStep (xt.narrow (0, 1, 1), x0.narrow (0, 1, 1), 500, 250, 0.0, {});
-    EXPECT_TRUE (torch::allclose (ddimStepPerSample (d, xt.narrow (0, 1, 1), t.narrow (0, 1, 1),
-                                                     next.narrow (0, 1, 1), x0.narrow (0, 1, 1)),
-                                  one, 1e-5, 1e-5));
+    EXPECT_TRUE (torch::allclose (
+        ddimStepPerSample (d, xt.narrow (0, 1, 1), t.narrow (0, 1, 1), next.narrow (0, 1, 1), x0.narrow (0, 1, 1)), one,
+        1e-5, 1e-5));
 }
 
 namespace

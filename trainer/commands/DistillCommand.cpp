@@ -47,9 +47,8 @@ public:
         guidance = args.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
         check (guidance == 1.0f || config.guidanceTrained,
                "--guidance: " + args.model + " was not trained with condition dropout, so its guidance must be 1");
-        schedules = distillationSchedules (respacedTimesteps (config.diffusionSteps, args.studentSteps,
-                                                              Spacing::trailing),
-                                           args.rounds);
+        schedules = distillationSchedules (
+            respacedTimesteps (config.diffusionSteps, args.studentSteps, Spacing::trailing), args.rounds);
         teacherModel->eval();
         for (auto& p : teacherModel->parameters())
             p.set_requires_grad (false);

@@ -313,20 +313,21 @@ std::string metricTable (const Evaluation& e)
 nlohmann::json evaluationJson (const Evaluation& e)
 {
     const auto& s = e.settings;
-    nlohmann::json out = { { "data", s.data },
-                           { "split", s.split },
-                           { "protocol", s.protocol },
-                           { "clips", e.clipNames.size() },
-                           { "features", s.features },
-                           { "steps", s.steps > 0 ? nlohmann::json (s.steps) : nlohmann::json ("each model's default") },
-                           { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance)
-                                                            : nlohmann::json ("each model's default") },
-                           { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } },
-                           { "bfloat16", s.bfloat16 && nativeBfloat16() },
-                           { "seed", s.seed },
-                           { "overlap", s.overlap },
-                           { "presented", s.presented },
-                           { "limbs_held", s.presentation.holdLimbs } };
+    nlohmann::json out = {
+        { "data", s.data },
+        { "split", s.split },
+        { "protocol", s.protocol },
+        { "clips", e.clipNames.size() },
+        { "features", s.features },
+        { "steps", s.steps > 0 ? nlohmann::json (s.steps) : nlohmann::json ("each model's default") },
+        { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance) : nlohmann::json ("each model's default") },
+        { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } },
+        { "bfloat16", s.bfloat16 && nativeBfloat16() },
+        { "seed", s.seed },
+        { "overlap", s.overlap },
+        { "presented", s.presented },
+        { "limbs_held", s.presentation.holdLimbs }
+    };
     for (const auto& system : e.systems)
         out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
     if (! e.fgdFloor.is_null())

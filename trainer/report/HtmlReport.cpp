@@ -301,7 +301,8 @@ void writeHtmlReport (const std::string& path, const Evaluation& e, const std::s
     h << pageStart ("Ictus evaluation") << "<h1>Ictus evaluation</h1><p>" << escapeHtml (e.settings.data) << " / "
       << escapeHtml (e.settings.split) << ", " << e.clipNames.size() << " clips, protocol <b>"
       << escapeHtml (e.settings.protocol) << "</b>, features " << escapeHtml (e.settings.features) << ", "
-      << (e.settings.steps > 0 ? std::to_string (e.settings.steps) : std::string ("each model's default")) << " DDIM steps, guidance ";
+      << (e.settings.steps > 0 ? std::to_string (e.settings.steps) : std::string ("each model's default"))
+      << " DDIM steps, guidance ";
     if (e.settings.guidance >= 0.0f)
         h << e.settings.guidance;
     else

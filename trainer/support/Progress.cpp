@@ -99,11 +99,6 @@ void Progress::draw (double done, const std::string& status, bool final)
     std::fflush (out);
 }
 
-} // namespace ictus::cli
-
-namespace ictus::cli
-{
-
 double secondsSinceProcessStart()
 {
     std::ifstream stat ("/proc/self/stat"), uptime ("/proc/uptime");

@@ -58,11 +58,6 @@ private:
 /** Formats seconds as "1h02m", "3m05s" or "12.3s". */
 std::string formatDuration (double seconds);
 
-} // namespace ictus::cli
-
-namespace ictus::cli
-{
-
 /** Seconds since this process started (its exec, dynamic linking included), from /proc/self/stat to the clock tick;
     a negative number where the system does not say. */
 double secondsSinceProcessStart();
