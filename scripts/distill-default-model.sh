@@ -5,7 +5,8 @@
 # recipe (synth-data --hours 5 --seed 2026); the run resumes where it stopped when run again.
 # Then the students (inference copies) are evaluated beside the teacher on unseen clips of another seed (synth-data --hours 2
 # --seed 99, its train folders as the test split, as the model card does).
-# Usage: scripts/distill-default-model.sh [work-dir]     (ROUND_STEPS, STUDENT_STEPS, ROUNDS to change the recipe)
+# Usage: scripts/distill-default-model.sh [work-dir]     (ROUND_STEPS, STUDENT_STEPS, ROUNDS to change the recipe;
+# ROUND_STEPS is one count for every round or one for each, as distill's --round-steps: 2400,1200,1200)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-/tmp/ictus-distill}
@@ -22,9 +23,12 @@ $ictus distill --model "$teacher" --data "$work/data" --out "$work/fast.ictus" -
   --val-every 400 --log-every 50
 # Inference copies of each round's student (no optimizer state: loads in 0.14 s instead of 0.5 s), named by steps.
 students=()
+IFS=, read -ra per_round <<< "$ROUND_STEPS"
+end=0
 for r in $(seq 1 "$ROUNDS"); do
+  end=$((end + ${per_round[r - 1]:-${per_round[0]}}))
   steps=$((STUDENT_STEPS << (ROUNDS - r)))
-  $ictus strip "$work/fast.step$((r * ROUND_STEPS)).ictus" --out "$work/fast-$steps-steps.ictus"
+  $ictus strip "$work/fast.step$end.ictus" --out "$work/fast-$steps-steps.ictus"
   students+=("$work/fast-$steps-steps.ictus")
 done
 [ "${EVALUATE:-1}" = 1 ] || exit 0

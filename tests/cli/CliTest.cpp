@@ -286,12 +286,15 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     const auto common = trainFirstDiffusion (dir);
     ASSERT_FALSE (common.empty());
     const auto distill = "distill --data " + dir + "/data --model " + dir
-                         + "/first.ictus --rounds 2 --round-steps 2 --student-steps 2 --batch 2 --workers 1 --threads 1 "
+                         + "/first.ictus --rounds 2 --round-steps 2,1 --student-steps 2 --batch 2 --workers 1 --threads 1 "
                            "--log-every 1 --val-every 2 --val-batches 1 --out ";
     const auto run = runIctus (distill + dir + "/fast.ictus");
     ASSERT_EQ (run.exitCode, 0) << run.err;
     EXPECT_NE (run.out.find ("round 2 of 2: 2 steps from a teacher of 4"), std::string::npos) << run.out;
-    // each round's student is kept, a model with its own schedule, guidance folded in, its teacher named
+    // each round's student is kept (rounds of 2 and 1 steps: at steps 2 and 3), a model with its own schedule,
+    // guidance folded in, its teacher named
+    EXPECT_TRUE (fs::exists (dir + "/fast.step3.ictus"));
+    EXPECT_FALSE (fs::exists (dir + "/fast.step1.ictus"));
     for (const auto& [file, steps] : std::map<std::string, std::size_t> { { "fast.step2", 4 }, { "fast", 2 } })
     {
         const auto config = loadCheckpoint (dir + "/" + file + ".ictus").config;
@@ -320,6 +323,7 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
 
     expectCleanError (runIctus (distill + dir + "/x.ictus --steps 3"), "--rounds x --round-steps");
     expectCleanError (runIctus (distill + dir + "/x.ictus --ema 0.9"), "moving average");
+    expectCleanError (runIctus (distill + dir + "/x.ictus --round-steps 1,1,1"), "one for each of the 2 rounds");
     expectCleanError (runIctus ("distill --data " + dir + "/data --model " + dir + "/fast.ictus --out " + dir + "/x.ictus"),
                       "itself distilled");
 }

@@ -29,7 +29,16 @@ struct DistillArgs
     std::string model;             ///< the teacher
     int studentSteps = 8;          ///< the last round's student
     int rounds = 3;                ///< the first teacher takes studentSteps x 2^rounds steps
-    int64_t roundSteps = 1000;     ///< optimizer steps per round
+    std::vector<int64_t> roundSteps { 1000 }; ///< optimizer steps per round: one for all, or one for each
+
+    /** The step at which round r (0-based) ends. */
+    int64_t roundEnd (int r) const
+    {
+        int64_t end = 0;
+        for (int i = 0; i <= r; ++i)
+            end += roundSteps.size() == 1 ? roundSteps[0] : roundSteps[std::size_t (i)];
+        return end;
+    }
     std::optional<float> guidance; ///< the first teacher's (default: generate's for that model)
     float guidanceGiven = 1.0f;    ///< --guidance, when given
     std::string beatsFrom = "truth";
@@ -83,12 +92,14 @@ public:
 
     void beforeStep (int64_t done) override
     {
-        const int r = int (std::min<int64_t> (done / args.roundSteps, args.rounds - 1));
+        int r = 0;
+        while (r + 1 < args.rounds && done >= args.roundEnd (r))
+            ++r;
         if (r == round)
             return;
         round = r;
         if (r > 0) // the student kept at the end of the last round
-            loadModule (*roundTeacher, loadCheckpoint (keptPath (args.run.out, r * args.roundSteps), diffusionKind),
+            loadModule (*roundTeacher, loadCheckpoint (keptPath (args.run.out, args.roundEnd (r - 1)), diffusionKind),
                         "denoiser.");
         if (r == 0)
             std::printf ("round 1 of %d: %zu steps from a teacher of %zu (guidance %g)\n", args.rounds,
@@ -148,11 +159,12 @@ void runDistill (DistillArgs& a, CLI::App& command)
     check (command.count ("--steps") == 0 && command.count ("--epochs") == 0,
            "distill: the run's length is --rounds x --round-steps (not --steps or --epochs)");
     check (a.run.ema == 0.0, "distill: no moving average (each round's student teaches the next as trained)");
-    check (a.run.keepEvery == 0 || a.roundSteps % a.run.keepEvery == 0,
-           "distill: --keep-every must divide --round-steps (the end of each round is kept to teach the next)");
-    a.run.steps = a.rounds * a.roundSteps;
-    if (a.run.keepEvery == 0)
-        a.run.keepEvery = a.roundSteps;
+    check (a.roundSteps.size() == 1 || int (a.roundSteps.size()) == a.rounds,
+           "distill: --round-steps takes one count for every round or one for each of the " + std::to_string (a.rounds)
+               + " rounds, got " + std::to_string (a.roundSteps.size()));
+    a.run.steps = a.roundEnd (a.rounds - 1);
+    for (int r = 0; r < a.rounds; ++r)
+        a.run.keepAt.push_back (a.roundEnd (r)); // each round's student is kept: it teaches the next
     torch::manual_seed (a.run.seed);
     DistillTask task (a);
     if (command.count ("--window") == 0)
@@ -161,7 +173,8 @@ void runDistill (DistillArgs& a, CLI::App& command)
                      { "teacher", fs::path (a.model).filename().string() },
                      { "student_steps", a.studentSteps },
                      { "rounds", a.rounds },
-                     { "round_steps", a.roundSteps },
+                     { "round_steps", a.roundSteps.size() == 1 ? nlohmann::json (a.roundSteps[0])
+                                                               : nlohmann::json (a.roundSteps) },
                      { "guidance", a.guidance ? nlohmann::json (*a.guidance) : nlohmann::json ("the model's default") },
                      { "beat_phase_from", a.beatsFrom },
                      { "spacing", "trailing" },
@@ -193,7 +206,10 @@ void addDistillCommand (CLI::App& app)
                       "Rounds of halving: the first teacher takes student-steps x 2^rounds steps")
         ->check (between (1, 8))
         ->capture_default_str();
-    command->add_option ("--round-steps", args->roundSteps, "Optimizer steps per round")
+    command
+        ->add_option ("--round-steps", args->roundSteps,
+                      "Optimizer steps per round: one count for every round, or one for each (3000,1200,1200)")
+        ->delimiter (',')
         ->check (positive())
         ->capture_default_str();
     command->add_option ("--guidance", args->guidanceGiven,

@@ -10,6 +10,7 @@
 #include "support/JsonLog.h"
 #include "support/Progress.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -87,7 +88,8 @@ std::vector<torch::Tensor> valuesOf (const std::vector<std::pair<std::string, to
 
 bool isKeptStep (const TrainingArgs& args, int64_t step)
 {
-    return args.keepEvery > 0 && step % args.keepEvery == 0;
+    return (args.keepEvery > 0 && step % args.keepEvery == 0)
+           || std::find (args.keepAt.begin(), args.keepAt.end(), step) != args.keepAt.end();
 }
 
 } // namespace

@@ -26,6 +26,7 @@ struct TrainingArgs
     double lr = 2e-4, lrFinal = 0.0, clip = 0.5, ema = 0.0, windowSeconds = 10.0;
     int64_t steps = 0, epochs = 0, checkpointEvery = 200, valEvery = 200, logEvery = 10;
     int64_t keepEvery = 0; ///< also keep a copy of the checkpoint at every multiple of this step (0: none)
+    std::vector<int64_t> keepAt; ///< and at these steps (a stage's own, such as distillation's round ends)
     int64_t lrDecayFrom =
         -1; ///< the step after which the rate falls linearly to lrFinal at the last step (-1: constant)
     uint64_t seed = 0;
