@@ -15,6 +15,7 @@ void musicEncoder60s (benchmark::State& state)
     torch::manual_seed (1);
     MusicEncoder encoder;
     encoder->eval();
+    encoder->useChannelsLast (state.range (1) != 0); // 0: the reference's layout; 1: generate's default
     c10::InferenceMode inference;
     const auto mel = torch::rand ({ 1, 5400, 128 });
     for (auto _ : state)
@@ -40,6 +41,6 @@ void motionEncoder1800 (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (musicEncoder60s)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (2.0);
+BENCHMARK (musicEncoder60s)->ArgsProduct ({ { 2 }, { 0, 1 } })->ArgNames ({ "threads", "channels_last" })->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (2.0);
 BENCHMARK (motionEncoder1800)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (1.0);
 BENCHMARK_MAIN();

@@ -163,6 +163,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     const auto o = longFormOptions (request, impl->model->config);
     impl->model->denoiser->useBfloat16Stylization (request.bfloat16);
+    impl->model->music_encoder->useChannelsLast (request.bfloat16); // the fast arithmetic, or the reference's
     auto xy = generateLongForm (
         impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o, { progress, cancel },
         impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed));

@@ -21,26 +21,56 @@ torch::nn::MaxPool2d maxPool (int64_t kernel, int64_t strideH, int64_t strideW)
 }
 
 using Residual = Conv2dResLayerImpl::Residual;
+
+/** x with one row and one column reflected on each side (PyTorch's reflect padding of 1), built from slices so that
+    it keeps x's memory layout (torch's reflection pad returns the default layout, at 10x the time here). */
+torch::Tensor reflectOne (const torch::Tensor& x)
+{
+    const auto H = x.size (2), W = x.size (3);
+    const auto rows = torch::cat ({ x.slice (2, 1, 2), x, x.slice (2, H - 2, H - 1) }, 2);
+    return torch::cat ({ rows.slice (3, 1, 2), rows, rows.slice (3, W - 2, W - 1) }, 3);
+}
+
+/** conv (no padding of its own) of x, reflect-padded by one first where `reflect`, its weight taken in channels-last
+    layout: oneDNN then computes in that layout, which BatchNorm, ReLU, the sums and max pooling keep, and which is
+    much faster here than the default (max pooling above all: 8x). The values are the same up to float rounding. */
+torch::Tensor convolve (const torch::nn::Conv2dImpl& conv, const torch::Tensor& x, bool reflect)
+{
+    return torch::conv2d (reflect ? reflectOne (x) : x, conv.weight.contiguous (at::MemoryFormat::ChannelsLast),
+                          conv.bias);
+}
 } // namespace
 
 Conv2dResLayerImpl::Conv2dResLayerImpl (int64_t cin, int64_t cout, Residual residualKind) : kind (residualKind)
 {
-    conv2d_layer = register_module (
-        "conv2d_layer", torch::nn::Sequential (conv3x3 (cin, cout), SyncableBatchNorm2d (cout), torch::nn::ReLU()));
+    conv = conv3x3 (cin, cout);
+    norm = SyncableBatchNorm2d (cout);
+    conv2d_layer = register_module ("conv2d_layer", torch::nn::Sequential (conv, norm, torch::nn::ReLU()));
     if (kind == Residual::projection)
-        residual = register_module ("residual",
-                                    torch::nn::Sequential (torch::nn::Conv2d (torch::nn::Conv2dOptions (cin, cout, 1)),
-                                                           SyncableBatchNorm2d (cout)));
+    {
+        projection = torch::nn::Conv2d (torch::nn::Conv2dOptions (cin, cout, 1));
+        projectionNorm = SyncableBatchNorm2d (cout);
+        residual = register_module ("residual", torch::nn::Sequential (projection, projectionNorm));
+    }
     check (kind != Residual::identity || cin == cout, "Conv2dResLayer: an identity residual needs cin == cout");
 }
 
 torch::Tensor Conv2dResLayerImpl::forward (const torch::Tensor& x)
 {
-    auto y = conv2d_layer->forward (x);
+    if (! channelsLast)
+    {
+        auto y = conv2d_layer->forward (x);
+        if (kind == Residual::identity)
+            return y + x;
+        if (kind == Residual::projection)
+            return y + residual->forward (x);
+        return y;
+    }
+    auto y = torch::relu (norm->forward (convolve (*conv, x, true)));
     if (kind == Residual::identity)
         return y + x;
     if (kind == Residual::projection)
-        return y + residual->forward (x);
+        return y + projectionNorm->forward (convolve (*projection, x, false));
     return y;
 }
 
@@ -85,6 +115,13 @@ torch::Tensor MusicEncoderImpl::forward (const torch::Tensor& mel)
         pieces.push_back (features.slice (1, first, first + count));
     }
     return torch::cat (pieces, 1);
+}
+
+void MusicEncoderImpl::useChannelsLast (bool on)
+{
+    for (const auto& m : modules (false))
+        if (auto* layer = m->as<Conv2dResLayerImpl>())
+            layer->channelsLast = on;
 }
 
 torch::Tensor MusicEncoderImpl::forwardWhole (const torch::Tensor& mel)

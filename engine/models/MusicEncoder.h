@@ -1,5 +1,7 @@
 #pragma once
 
+#include "models/SyncableBatchNorm.h"
+
 #include <torch/torch.h>
 
 namespace ictus
@@ -24,10 +26,15 @@ public:
     /** (B, cin, H, W) -> (B, cout, H, W); H and W must be at least 2 (reflect padding). */
     torch::Tensor forward (const torch::Tensor& x);
 
+    /** Convolutions in channels-last layout (MusicEncoderImpl::useChannelsLast); false: the reference's own ops. */
+    bool channelsLast = false;
+
 private:
     Residual kind;
-    torch::nn::Sequential conv2d_layer { nullptr };
-    torch::nn::Sequential residual { nullptr };
+    torch::nn::Sequential conv2d_layer { nullptr }; ///< conv, norm, ReLU (forward calls them itself)
+    torch::nn::Sequential residual { nullptr };     ///< projection, projectionNorm
+    torch::nn::Conv2d conv { nullptr }, projection { nullptr };
+    SyncableBatchNorm norm { nullptr }, projectionNorm { nullptr };
 };
 TORCH_MODULE (Conv2dResLayer);
 
@@ -51,6 +58,11 @@ public:
         inputs longer than chunkFrames are encoded piecewise with chunkHalo context (same result, bounded memory);
         in train mode always whole (BatchNorm batch statistics). */
     torch::Tensor forward (const torch::Tensor& mel);
+
+    /** Computes in channels-last layout (on), about twice as fast on a CPU (a minute of mel 0.17 s instead of 0.35 s
+        on two cores), the features within float rounding (~1e-6) of the reference's; off (the default): the
+        reference's ops in its layout, bit-exact. Either way the same parameters, training and checkpoints. */
+    void useChannelsLast (bool on);
 
     /** The same as forward, always in one pass over the whole input. */
     torch::Tensor forwardWhole (const torch::Tensor& mel);

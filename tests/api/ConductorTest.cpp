@@ -96,7 +96,7 @@ TEST (Conductor, SameSeedSameMotionAndExtendKeepsThePast)
     EXPECT_TRUE (std::equal (a.xy.begin(), a.xy.end(), more.xy.begin()));
 }
 
-TEST (Conductor, Float32OptionTurnsTheBfloat16ProductsOffAndBfloat16StaysClose)
+TEST (Conductor, Float32OptionTurnsTheFastArithmeticOffAndTheFastStaysClose)
 {
     auto c = tinyConductor();
     auto o = fast();
@@ -116,8 +116,8 @@ TEST (Conductor, Float32OptionTurnsTheBfloat16ProductsOffAndBfloat16StaysClose)
         EXPECT_GT (diff, 0.0f) << "the bfloat16 products were not used";
         EXPECT_LT (diff, 2e-2f * scale);
     }
-    else
-        EXPECT_EQ (diff, 0.0f) << "no native bfloat16 here: float32 throughout";
+    else // float32 throughout; only the music encoder's layout differs
+        EXPECT_LT (diff, 1e-4f * scale) << "no native bfloat16 here: float32 throughout";
 }
 
 TEST (Conductor, NormalizedModelsGenerateInDataCoordinatesAndKeepThePastExactly)

@@ -69,6 +69,37 @@ TEST (MusicEncoder, PiecewiseEvalEncodingEqualsOneWholePass)
     }
 }
 
+TEST (MusicEncoder, ChannelsLastLayoutGivesTheReferenceLayoutsFeaturesWithinFloatRounding)
+{
+    torch::manual_seed (12);
+    MusicEncoder encoder;
+    encoder->eval();
+    {
+        torch::NoGradGuard noGrad; // running statistics of their own, so that every BatchNorm changes its input
+        for (auto& b : encoder->named_buffers())
+            if (b.key().find ("running_var") != std::string::npos)
+                b.value().uniform_ (0.5, 2.0);
+            else if (b.key().find ("running_mean") != std::string::npos)
+                b.value().uniform_ (-0.5, 0.5);
+    }
+    c10::InferenceMode inference;
+    for (int64_t frames : { 4, 5, 91, 1800 + 97 }) // the shortest input reflects rows of two
+    {
+        const auto mel = torch::rand ({ 2, frames, 128 });
+        const auto reference = encoder->forward (mel);
+        encoder->useChannelsLast (true);
+        const auto fast = encoder->forward (mel);
+        encoder->useChannelsLast (false);
+        ASSERT_EQ (fast.sizes(), reference.sizes());
+        const auto error = (fast - reference).abs().max().item<float>();
+        const auto scale = reference.abs().max().item<float>();
+        std::printf ("%lld frames: channels-last vs reference layout max abs difference %.3g (scale %.3g)\n",
+                     (long long) frames, error, scale);
+        EXPECT_LT (error, 1e-5f * scale) << frames;
+        EXPECT_TRUE (torch::equal (encoder->forward (mel), reference)) << "switched back: the reference's ops";
+    }
+}
+
 TEST (MusicEncoder, TooShortMelIsAClearError)
 {
     MusicEncoder encoder;

@@ -100,8 +100,8 @@ void addEvaluateCommand (CLI::App& app)
                       "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all)")
         ->check (between (0.0f, 1.0f));
     command->add_flag ("!--float32", s.bfloat16,
-                       "Generate in float32 throughout, as the reference (default: bfloat16 stylization products where "
-                       "the CPU has them)");
+                       "Generate as the reference computes: float32 throughout, in its layout (default: bfloat16 "
+                       "stylization products where the CPU has them, the music encoder in channels-last layout)");
     command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
     command
         ->add_option ("--overlap", s.overlap,

@@ -163,8 +163,9 @@ void addGenerateCommand (CLI::App& app)
                        "Frame each window as the model draws it (default: one camera across the piece, each window's "
                        "body at the size of all the motion before it)");
     command->add_flag ("!--float32", args->request.bfloat16,
-                       "Float32 throughout, as the reference (default: the denoiser's largest products in bfloat16 "
-                       "where the CPU does them natively, ~20 % faster)");
+                       "Compute as the reference: float32 throughout, in its layout (default: the denoiser's largest "
+                       "products in bfloat16 where the CPU does them natively, ~20 % faster, and the music encoder in "
+                       "channels-last layout, twice as fast)");
     command
         ->add_option ("--beats", args->beats,
                       "Follow these beats instead of finding them: one per line, seconds from the audio's start and "

@@ -44,9 +44,11 @@ struct Request
                                                    ///< interval); conditional sampling at the other steps
     float eta = 0.0f;        ///< DDIM eta in [0, 1]: 0 = deterministic given the seed, 1 = DDPM-like noise
     uint64_t seed = 0;       ///< the same seed, music and options give the same motion on the same machine
-    bool bfloat16 = true;    ///< the denoiser's stylization products in bfloat16 where the CPU multiplies it natively
-                             ///< (nativeBfloat16): a conditional call ~20 % faster, the motion within ~1e-3 of
-                             ///< float32's; false (or any other CPU): float32 throughout, as the reference
+    bool bfloat16 = true;    ///< the fast arithmetic: the denoiser's stylization products in bfloat16 where the CPU
+                             ///< multiplies it natively (nativeBfloat16): a conditional call ~20 % faster, the motion
+                             ///< within ~1e-3 of float32's; and the music encoder in channels-last layout (twice as
+                             ///< fast, within float rounding); false: float32 throughout in the reference's layout,
+                             ///< as the reference computes
     bool holdFraming = true; ///< one camera across the piece: each window's body kept at the width and height of all
                              ///< the motion before it (false: each window framed as the model draws it)
     int overlapFrames = 0;   ///< frames each long-form window shares with the previous one; 0 = a quarter of the window
