@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Distils the bundled default model into a few-step student (issue 29): progressive distillation with its guidance
-# (2, generate's default for it) folded in, 64 -> 32 -> 16 -> 8 -> 4 steps, each round's student kept
+# Distils the 50-step model (resources/models/full.ictus) into the bundled default, its 16-step student
+# (resources/models/default.ictus), and the 8-step resources/models/fast.ictus (issue 29, session 27): progressive
+# distillation with its guidance (2, generate's default for it) folded in, 64 -> 32 -> 16 -> 8 steps in rounds of
+# 2400, 1200 and 1200 optimizer steps (the first, which folds the guidance in, is the hard one), each round's student kept
 # (fast.stepN.ictus, a normal model with its own schedule) and teaching the next. The data is the bundled model's
 # recipe (synth-data --hours 5 --seed 2026); the run resumes where it stopped when run again.
 # Then the students (inference copies) are evaluated beside the teacher on unseen clips of another seed (synth-data --hours 2
@@ -11,10 +13,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-/tmp/ictus-distill}
 ictus=${ICTUS:-./build/trainer/ictus}
-teacher=${TEACHER:-resources/models/default.ictus}
-ROUND_STEPS=${ROUND_STEPS:-1200}
-STUDENT_STEPS=${STUDENT_STEPS:-4}
-ROUNDS=${ROUNDS:-4}
+teacher=${TEACHER:-resources/models/full.ictus}
+ROUND_STEPS=${ROUND_STEPS:-2400,1200,1200}
+STUDENT_STEPS=${STUDENT_STEPS:-8}
+ROUNDS=${ROUNDS:-3}
 SEED=${SEED:-2026}
 mkdir -p "$work"
 [ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours 5 --seed "$SEED"
@@ -50,3 +52,4 @@ if [ -d /usr/share/games/wesnoth/1.16/data/core/music ]; then
     ICTUS=$ictus docs/default-model/real-recordings.sh "$m" "$work/real-$(basename "$m" .ictus)"
   done
 fi
+echo "bundled: $work/fast-16-steps.ictus -> resources/models/default.ictus, $work/fast-8-steps.ictus -> resources/models/fast.ictus"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Reproduces the bundled default model (resources/models/default.ictus) from nothing but this repository:
+# Reproduces the 50-step model (resources/models/full.ictus) that the bundled default (resources/models/default.ictus)
+# is distilled from (scripts/distill-default-model.sh), from nothing but this repository:
 # synthetic data -> contrastive stage -> diffusion stage -> inference copy -> evaluation under the corrected protocol
 # -> the real-recording check. The sizes below are the ones of the bundled model (resources/models/README.md has
 # the figures and wall times); every stage resumes where it stopped when run again.
@@ -57,4 +58,4 @@ real=/usr/share/games/wesnoth/1.16/data/core/music/the_dangerous_symphony.ogg
 [ -f "$real" ] && $ictus generate --audio "$real" --model "$work/default-inference.ictus" --out "$work/real" --duration 60 --report
 # The bundled example piece: 45 s of a test-split folder's rendered music (never trained on), as Ogg Vorbis.
 [ -f "$work/example.ogg" ] || ffmpeg -loglevel error -y -i "$work/data/test/0/audio.wav" -t 45 -c:a libvorbis -q:a 4 "$work/example.ogg"
-echo "model: $work/default-inference.ictus, example: $work/example.ogg (copy to resources/models/default.ictus, resources/example/example.ogg)"
+echo "model: $work/default-inference.ictus, example: $work/example.ogg (copy to resources/models/full.ictus, resources/example/example.ogg; then scripts/distill-default-model.sh)"

@@ -253,22 +253,33 @@ TEST (Conductor, FaithfulPositionsAllowWindowsUpToThePositionTable)
     expectErrorMentioning ([&] { c->generate (mel (300), o).raw; }, "position table");
 }
 
-TEST (Conductor, TheShippedFastModelTakesItsOwnEightStepsUnguidedAndFollowsTheBeat)
+TEST (Conductor, TheShippedModelsTakeTheirOwnStepsAndFollowTheBeat)
 {
-    const auto path = test::repoPath ("resources/models/fast.ictus");
-    auto conductor = Conductor::load (path);
-    const auto info = conductor->info();
-    EXPECT_EQ (info.ownSteps, 8);
-    EXPECT_FALSE (info.supportsGuidance) << "its teacher's guidance is in its weights";
-    EXPECT_TRUE (info.followsBeats);
-    Request request;
-    request.duration = 8.0;
-    const auto result = conductor->generate (test::repoPath ("resources/example/example.ogg"), request);
-    EXPECT_EQ (result.steps, 8);
-    EXPECT_EQ (result.guidance, 1.0f);
-    EXPECT_EQ (result.motion.frames, 240);
-    EXPECT_GE (result.beats.seconds.size(), 8u) << "the example's beats over 8 s";
-    Request more = request;
+    struct Shipped
+    {
+        const char* file;
+        int steps;   ///< its own (distilled) or generate's default
+        bool guided; ///< trained for guidance: two calls a step at guidance 2
+    };
+    for (const auto& m : { Shipped { "default", 16, false }, Shipped { "fast", 8, false }, Shipped { "full", 50, true } })
+    {
+        auto conductor = Conductor::load (test::repoPath ("resources/models/" + std::string (m.file) + ".ictus"));
+        const auto info = conductor->info();
+        EXPECT_EQ (info.ownSteps, m.guided ? 0 : m.steps) << m.file;
+        EXPECT_EQ (info.supportsGuidance, m.guided) << m.file << ": a student's guidance is in its weights";
+        EXPECT_TRUE (info.followsBeats) << m.file;
+        Request request;
+        request.duration = 8.0;
+        request.steps = m.guided ? std::optional<int> (8) : std::nullopt; // the teacher at fewer steps: a quick check
+        const auto result = conductor->generate (test::repoPath ("resources/example/example.ogg"), request);
+        EXPECT_EQ (result.steps, m.guided ? 8 : m.steps) << m.file;
+        EXPECT_EQ (result.guidance, m.guided ? 2.0f : 1.0f) << m.file;
+        EXPECT_EQ (result.motion.frames, 240) << m.file;
+        EXPECT_GE (result.beats.seconds.size(), 8u) << m.file << ": the example's beats over 8 s";
+    }
+    auto fast = Conductor::load (test::repoPath ("resources/models/fast.ictus"));
+    Request more;
+    more.duration = 8.0;
     more.steps = 20; // more steps when asked, on a respaced schedule
-    EXPECT_EQ (conductor->generate (test::repoPath ("resources/example/example.ogg"), more).steps, 20);
+    EXPECT_EQ (fast->generate (test::repoPath ("resources/example/example.ogg"), more).steps, 20);
 }
