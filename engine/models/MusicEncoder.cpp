@@ -57,20 +57,11 @@ Conv2dResLayerImpl::Conv2dResLayerImpl (int64_t cin, int64_t cout, Residual resi
 
 torch::Tensor Conv2dResLayerImpl::forward (const torch::Tensor& x)
 {
-    if (! channelsLast)
-    {
-        auto y = conv2d_layer->forward (x);
-        if (kind == Residual::identity)
-            return y + x;
-        if (kind == Residual::projection)
-            return y + residual->forward (x);
-        return y;
-    }
-    auto y = torch::relu (norm->forward (convolve (*conv, x, true)));
+    auto y = channelsLast ? torch::relu (norm->forward (convolve (*conv, x, true))) : conv2d_layer->forward (x);
     if (kind == Residual::identity)
         return y + x;
     if (kind == Residual::projection)
-        return y + projectionNorm->forward (convolve (*projection, x, false));
+        return y + (channelsLast ? projectionNorm->forward (convolve (*projection, x, false)) : residual->forward (x));
     return y;
 }
 

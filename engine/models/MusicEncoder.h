@@ -31,7 +31,7 @@ public:
 
 private:
     Residual kind;
-    torch::nn::Sequential conv2d_layer { nullptr }; ///< conv, norm, ReLU (forward calls them itself)
+    torch::nn::Sequential conv2d_layer { nullptr }; ///< conv, norm, ReLU (channels-last: called one by one)
     torch::nn::Sequential residual { nullptr };     ///< projection, projectionNorm
     torch::nn::Conv2d conv { nullptr }, projection { nullptr };
     SyncableBatchNorm norm { nullptr }, projectionNorm { nullptr };
