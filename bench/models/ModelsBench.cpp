@@ -41,6 +41,11 @@ void motionEncoder1800 (benchmark::State& state)
 }
 } // namespace
 
-BENCHMARK (musicEncoder60s)->ArgsProduct ({ { 2 }, { 0, 1 } })->ArgNames ({ "threads", "channels_last" })->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (2.0);
+BENCHMARK (musicEncoder60s)
+    ->ArgsProduct ({ { 2 }, { 0, 1 } })
+    ->ArgNames ({ "threads", "channels_last" })
+    ->Unit (benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime (2.0);
 BENCHMARK (motionEncoder1800)->Arg (2)->Unit (benchmark::kMillisecond)->UseRealTime()->MinTime (1.0);
 BENCHMARK_MAIN();

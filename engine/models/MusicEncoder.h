@@ -59,8 +59,8 @@ public:
         in train mode always whole (BatchNorm batch statistics). */
     torch::Tensor forward (const torch::Tensor& mel);
 
-    /** Computes in channels-last layout (on), about twice as fast on a CPU (a minute of mel 0.17 s instead of 0.35 s
-        on two cores), the features within float rounding (~1e-6) of the reference's; off (the default): the
+    /** Computes in channels-last layout (on), about twice as fast on a CPU (a minute of mel 0.18 s instead of 0.32-0.43 s
+        on two cores, bench_models), the features within float rounding (~1e-6) of the reference's; off (the default): the
         reference's ops in its layout, bit-exact. Either way the same parameters, training and checkpoints. */
     void useChannelsLast (bool on);
 

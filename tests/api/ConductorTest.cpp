@@ -261,7 +261,8 @@ TEST (Conductor, TheShippedModelsTakeTheirOwnStepsAndFollowTheBeat)
         int steps;   ///< its own (distilled) or generate's default
         bool guided; ///< trained for guidance: two calls a step at guidance 2
     };
-    for (const auto& m : { Shipped { "default", 16, false }, Shipped { "fast", 8, false }, Shipped { "full", 50, true } })
+    for (const auto& m :
+         { Shipped { "default", 16, false }, Shipped { "fast", 8, false }, Shipped { "full", 50, true } })
     {
         auto conductor = Conductor::load (test::repoPath ("resources/models/" + std::string (m.file) + ".ictus"));
         const auto info = conductor->info();

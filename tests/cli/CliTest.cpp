@@ -285,9 +285,10 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     const auto dir = test::tempDir ("cli-distill");
     const auto common = trainFirstDiffusion (dir);
     ASSERT_FALSE (common.empty());
-    const auto distill = "distill --data " + dir + "/data --model " + dir
-                         + "/first.ictus --rounds 2 --round-steps 2,1 --student-steps 2 --batch 2 --workers 1 --threads 1 "
-                           "--log-every 1 --val-every 2 --val-batches 1 --out ";
+    const auto distill =
+        "distill --data " + dir + "/data --model " + dir
+        + "/first.ictus --rounds 2 --round-steps 2,1 --student-steps 2 --batch 2 --workers 1 --threads 1 "
+          "--log-every 1 --val-every 2 --val-batches 1 --out ";
     const auto run = runIctus (distill + dir + "/fast.ictus");
     ASSERT_EQ (run.exitCode, 0) << run.err;
     EXPECT_NE (run.out.find ("round 2 of 2: 2 steps from a teacher of 4"), std::string::npos) << run.out;

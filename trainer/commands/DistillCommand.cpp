@@ -173,8 +173,8 @@ void runDistill (DistillArgs& a, CLI::App& command)
                      { "teacher", fs::path (a.model).filename().string() },
                      { "student_steps", a.studentSteps },
                      { "rounds", a.rounds },
-                     { "round_steps", a.roundSteps.size() == 1 ? nlohmann::json (a.roundSteps[0])
-                                                               : nlohmann::json (a.roundSteps) },
+                     { "round_steps",
+                       a.roundSteps.size() == 1 ? nlohmann::json (a.roundSteps[0]) : nlohmann::json (a.roundSteps) },
                      { "guidance", a.guidance ? nlohmann::json (*a.guidance) : nlohmann::json ("the model's default") },
                      { "beat_phase_from", a.beatsFrom },
                      { "spacing", "trailing" },
