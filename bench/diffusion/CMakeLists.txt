@@ -2,6 +2,7 @@ add_executable(bench_diffusion DiffusionBench.cpp)
 target_link_libraries(bench_diffusion PRIVATE ictus_diffusion benchmark::benchmark)
 ictus_link_torch(bench_diffusion PRIVATE)
 ictus_warnings(bench_diffusion)
+target_compile_definitions(bench_diffusion PRIVATE ICTUS_BUNDLED_MODEL="${PROJECT_SOURCE_DIR}/resources/models/default.ictus")
 
 add_executable(bench_beat_source BeatSourceBench.cpp)
 target_link_libraries(bench_beat_source PRIVATE ictus_diffusion benchmark::benchmark)

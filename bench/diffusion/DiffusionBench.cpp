@@ -8,10 +8,13 @@
 // reuse its output); unconditionalCall is a call whose stylization is one row (the unconditional condition has no
 // frames), so together they split a conditional call's time.
 #include "core/Threads.h"
+#include "diffusion/DiffusionCheckpoint.h"
 #include "diffusion/DiffusionModel.h"
 #include "diffusion/LongForm.h"
 
 #include <benchmark/benchmark.h>
+
+#include <cstdlib>
 
 using namespace ictus;
 
@@ -125,6 +128,30 @@ void stylizationGemm (benchmark::State& state)
         benchmark::Counter (flops, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 
+/** One call of the bundled default model (ICTUS_BENCH_MODEL: another) on its own window, as the sampler makes it:
+    conditional (range 0 = 1) or with the unconditional condition, whose stylization is one row; their difference is
+    what the per-frame stylization costs a call. */
+void bundledCall (benchmark::State& state)
+{
+    setThreadCount();
+    const char* path = std::getenv ("ICTUS_BENCH_MODEL");
+    static auto model = loadDiffusionModel (path != nullptr ? path : ICTUS_BUNDLED_MODEL);
+    model->eval();
+    torch::NoGradGuard noGrad;
+    const int T = model->config.maxWindow();
+    auto cond = state.range (0) != 0 ? model->denoiser->encode (torch::randn ({ 1, T, model->config.conditionWidth() }))
+                                     : model->denoiser->unconditional (1);
+    auto x = torch::randn ({ 1, T, 26 });
+    auto t = torch::tensor ({ int64_t (500) });
+    state.counters["bf16"] = model->denoiser->useBfloat16Stylization (true);
+    state.counters["frames"] = T;
+    state.counters["layers"] = model->config.denoiser.layers;
+    ScopedBlasThreading blasFirst;
+    model->denoiser->forward (x, t, cond);
+    for (auto _ : state)
+        benchmark::DoNotOptimize (model->denoiser->forward (x, t, cond));
+}
+
 void musicEncoder60s (benchmark::State& state)
 {
     setThreadCount();
@@ -148,6 +175,7 @@ BENCHMARK (stylizationGemm)
     ->Unit (benchmark::kMillisecond)
     ->MinTime (2.0)
     ->UseRealTime();
+BENCHMARK (bundledCall)->Arg (1)->Arg (0)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (unconditionalCall)->Unit (benchmark::kMillisecond)->MinTime (2.0)->UseRealTime();
 BENCHMARK (musicEncoder60s)->Unit (benchmark::kMillisecond)->Iterations (3)->UseRealTime();
 BENCHMARK (generate60s)

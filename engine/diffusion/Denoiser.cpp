@@ -81,7 +81,8 @@ nlohmann::json DenoiserConfig::toJson() const
              { "num_heads", heads },
              { "music_feats", musicFeats },
              { "local_kernel", localKernel },
-             { "context_frames", contextFrames } };
+             { "context_frames", contextFrames },
+             { "stylization", splitStylization ? "split" : "per_frame" } };
 }
 
 DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
@@ -98,6 +99,10 @@ DenoiserConfig DenoiserConfig::fromJson (const nlohmann::json& j)
         c.musicFeats = configInt (j, "music_feats", c.musicFeats, "denoiser config");
         c.localKernel = configInt (j, "local_kernel", c.localKernel, "denoiser config");
         c.contextFrames = configInt (j, "context_frames", c.contextFrames, "denoiser config");
+        const auto stylization = j.value ("stylization", std::string ("per_frame"));
+        check (stylization == "per_frame" || stylization == "split",
+               "denoiser config: stylization must be per_frame or split, got " + stylization);
+        c.splitStylization = stylization == "split";
     }
     catch (const nlohmann::json::exception& e)
     {
@@ -134,11 +139,16 @@ torch::Tensor timestepEmbedding (const torch::Tensor& t, int dim)
     return torch::cat ({ torch::cos (args), torch::sin (args) }, -1);
 }
 
-StylizationBlockImpl::StylizationBlockImpl (int latent, int timeEmbed)
+StylizationBlockImpl::StylizationBlockImpl (int latent, int timeEmbed, bool split)
 {
     embLinear = nn::Linear (timeEmbed, 2 * latent);
     outLinear = zeroLinear (latent, latent);
     emb_layers = register_module ("emb_layers", nn::Sequential (nn::SiLU(), embLinear));
+    if (split)
+    {
+        musicLinear = nn::Linear (timeEmbed, 2 * latent);
+        music_emb_layers = register_module ("music_emb_layers", nn::Sequential (nn::SiLU(), musicLinear));
+    }
     norm = register_module ("norm", layerNorm (latent));
     out_layers = register_module ("out_layers", nn::Sequential (nn::SiLU(), nn::Dropout (0.0), outLinear));
 }
@@ -150,13 +160,13 @@ torch::Tensor StylizationBlockImpl::forward (const torch::Tensor& y, const torch
     return outLinear (torch::silu (z));
 }
 
-SelfAttentionImpl::SelfAttentionImpl (int latent, int heads_, int timeEmbed) : heads (heads_)
+SelfAttentionImpl::SelfAttentionImpl (int latent, int heads_, int timeEmbed, bool split) : heads (heads_)
 {
     norm = register_module ("norm", layerNorm (latent));
     query = register_module ("query", nn::Linear (latent, latent));
     key = register_module ("key", nn::Linear (latent, latent));
     value = register_module ("value", nn::Linear (latent, latent));
-    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed));
+    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed, split));
 }
 
 torch::Tensor SelfAttentionImpl::forward (const torch::Tensor& h, const torch::Tensor& scaleShift,
@@ -174,14 +184,14 @@ torch::Tensor SelfAttentionImpl::forward (const torch::Tensor& h, const torch::T
     return h + proj_out (y, scaleShift);
 }
 
-CrossAttentionImpl::CrossAttentionImpl (int latent, int heads_, int timeEmbed) : heads (heads_)
+CrossAttentionImpl::CrossAttentionImpl (int latent, int heads_, int timeEmbed, bool split) : heads (heads_)
 {
     norm = register_module ("norm", layerNorm (latent));
     text_norm = register_module ("text_norm", layerNorm (timeEmbed));
     query = register_module ("query", nn::Linear (latent, latent));
     key = register_module ("key", nn::Linear (timeEmbed, latent));
     value = register_module ("value", nn::Linear (timeEmbed, latent));
-    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed));
+    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed, split));
 }
 
 torch::Tensor CrossAttentionImpl::context (const torch::Tensor& xf)
@@ -196,11 +206,11 @@ torch::Tensor CrossAttentionImpl::forward (const torch::Tensor& h, const torch::
     return h + proj_out (attend (query (norm (h)), ctx, heads), scaleShift);
 }
 
-FeedForwardImpl::FeedForwardImpl (int latent, int ffnWidth, int timeEmbed)
+FeedForwardImpl::FeedForwardImpl (int latent, int ffnWidth, int timeEmbed, bool split)
 {
     linear1 = register_module ("linear1", nn::Linear (latent, ffnWidth));
     linear2 = register_module ("linear2", zeroLinear (ffnWidth, latent));
-    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed));
+    proj_out = register_module ("proj_out", StylizationBlock (latent, timeEmbed, split));
 }
 
 torch::Tensor FeedForwardImpl::forward (const torch::Tensor& h, const torch::Tensor& scaleShift)
@@ -226,9 +236,10 @@ torch::Tensor LocalMixImpl::forward (const torch::Tensor& h, const torch::Tensor
 
 DecoderLayerImpl::DecoderLayerImpl (const DenoiserConfig& c)
 {
-    sa_block = register_module ("sa_block", SelfAttention (c.latent, c.heads, c.timeEmbed()));
-    ca_block = register_module ("ca_block", CrossAttention (c.latent, c.heads, c.timeEmbed()));
-    ffn = register_module ("ffn", FeedForward (c.latent, c.ffn, c.timeEmbed()));
+    const bool split = c.splitStylization;
+    sa_block = register_module ("sa_block", SelfAttention (c.latent, c.heads, c.timeEmbed(), split));
+    ca_block = register_module ("ca_block", CrossAttention (c.latent, c.heads, c.timeEmbed(), split));
+    ffn = register_module ("ffn", FeedForward (c.latent, c.ffn, c.timeEmbed(), split));
     if (c.localKernel > 0)
         local_mix = register_module ("local_mix", LocalMix (c.latent, c.localKernel));
 }
@@ -261,6 +272,12 @@ MusicCondition DenoiserImpl::conditionFrom (const torch::Tensor& m)
     auto xf = linear (m);
     for (auto& layer : layers)
         c.crossContext.push_back (layer->ca_block->context (xf));
+    if (! config.splitStylization)
+        return c;
+    const bool fused = prepareFusedEmb();
+    const auto act = torch::silu (c.emb);
+    for (size_t i = 0; i < layers.size(); ++i)
+        c.style.push_back (torch::cat (stylizationParams (act, {}, i, fused, true), -1));
     return c;
 }
 
@@ -279,9 +296,12 @@ MusicCondition DenoiserImpl::unconditional (int64_t batch)
     return c;
 }
 
-std::vector<nn::Linear> DenoiserImpl::embLinears (size_t layer) const
+std::vector<nn::Linear> DenoiserImpl::embLinears (size_t layer, bool music) const
 {
     const auto& l = layers[layer];
+    if (music)
+        return { l->sa_block->proj_out->musicLinear, l->ca_block->proj_out->musicLinear,
+                 l->ffn->proj_out->musicLinear };
     return { l->sa_block->proj_out->embLinear, l->ca_block->proj_out->embLinear, l->ffn->proj_out->embLinear };
 }
 
@@ -289,8 +309,10 @@ int64_t DenoiserImpl::embWeightsVersion() const
 {
     int64_t v = 0;
     for (size_t i = 0; i < layers.size(); ++i)
-        for (const auto& l : embLinears (i))
-            v += static_cast<int64_t> (l->weight._version() + l->bias._version());
+        for (const bool music : { false, true })
+            if (music <= config.splitStylization)
+                for (const auto& l : embLinears (i, music))
+                    v += static_cast<int64_t> (l->weight._version() + l->bias._version());
     return v;
 }
 
@@ -300,18 +322,27 @@ void DenoiserImpl::fuseEmbWeights()
     fusedEmbBiases.clear();
     fusedEmbWeights16.clear();
     fusedEmbBiases16.clear();
-    for (size_t i = 0; i < layers.size(); ++i)
+    fusedMusicWeights.clear();
+    fusedMusicBiases.clear();
+    const auto fuse = [] (const std::vector<nn::Linear>& linears, std::vector<torch::Tensor>& weights,
+                          std::vector<torch::Tensor>& biases)
     {
         std::vector<torch::Tensor> w, b;
-        for (const auto& l : embLinears (i))
+        for (const auto& l : linears)
         {
             w.push_back (l->weight);
             b.push_back (l->bias);
         }
-        fusedEmbWeights.push_back (torch::cat (w, 0).t().contiguous());
-        fusedEmbBiases.push_back (torch::cat (b, 0));
+        weights.push_back (torch::cat (w, 0).t().contiguous());
+        biases.push_back (torch::cat (b, 0));
+    };
+    for (size_t i = 0; i < layers.size(); ++i)
+    {
+        fuse (embLinears (i), fusedEmbWeights, fusedEmbBiases);
         fusedEmbWeights16.push_back (fusedEmbWeights.back().to (torch::kBFloat16));
         fusedEmbBiases16.push_back (fusedEmbBiases.back().to (torch::kBFloat16));
+        if (config.splitStylization)
+            fuse (embLinears (i, true), fusedMusicWeights, fusedMusicBiases);
     }
     fusedVersion = embWeightsVersion();
 }
@@ -326,9 +357,13 @@ bool DenoiserImpl::prepareFusedEmb()
 }
 
 std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor& act, const torch::Tensor& act16,
-                                                            size_t layer, bool fused)
+                                                            size_t layer, bool fused, bool music)
 {
     const auto rows = [&] (const torch::Tensor& a) { return a.reshape ({ -1, a.size (-1) }); };
+    if (fused && music)
+        return torch::addmm (fusedMusicBiases[layer], rows (act), fusedMusicWeights[layer])
+            .view ({ act.size (0), act.size (1), -1 })
+            .chunk (3, -1);
     if (fused && act16.defined())
         return torch::addmm (fusedEmbBiases16[layer], rows (act16), fusedEmbWeights16[layer])
             .to (torch::kFloat32)
@@ -339,7 +374,7 @@ std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor&
             .view ({ act.size (0), act.size (1), -1 })
             .chunk (3, -1);
     std::vector<torch::Tensor> params;
-    for (auto& l : embLinears (layer))
+    for (auto& l : embLinears (layer, music))
         params.push_back (l (act));
     return params;
 }
@@ -356,7 +391,11 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
            "denoiser: condition has " + std::to_string (cond.emb.size (1)) + " frames, motion has "
                + std::to_string (frames));
     check (t.dim() == 1 && t.size (0) == x.size (0), "denoiser: t must be (B)");
-    auto act = torch::silu (time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1) + cond.emb);
+    const bool split = config.splitStylization;
+    check (cond.style.size() == (split ? layers.size() : 0),
+           "denoiser: the condition was not made by a denoiser of this stylization");
+    const auto timeEmb = time_embed->forward (timestepEmbedding (t, config.latent)).unsqueeze (1);
+    auto act = torch::silu (split ? timeEmb : timeEmb + cond.emb); // split: (B, 1, 512), the music's part is in cond
     auto h = joint_embed (x) + sequence_embedding.narrow (0, 0, frames).unsqueeze (0);
     if (context_embed)
     {
@@ -373,6 +412,12 @@ torch::Tensor DenoiserImpl::forward (const torch::Tensor& x, const torch::Tensor
     {
         auto styl = stylizationParams (act, act16, i,
                                        fused); // per layer: its (T, 6 D) product stays small and reused by malloc
+        if (split)
+        {
+            const auto music = cond.style[i].chunk (3, -1);
+            for (size_t k = 0; k < styl.size(); ++k)
+                styl[k] = styl[k] + music[k];
+        }
         h = layers[i]->sa_block (h, styl[0], m);
         h = layers[i]->ca_block (h, styl[1], cond.crossContext[i]);
         h = layers[i]->ffn (h, styl[2]);

@@ -26,6 +26,9 @@ struct DenoiserConfig
         0; ///< odd width of a per-channel temporal convolution after each layer (0 = none, as the reference)
     int contextFrames =
         0; ///< the most leading frames trained as given clean motion (givenPrefix); 0 = none, as the reference
+    bool splitStylization = false; ///< each stylization's scale and shift as a part from the timestep plus a part
+                                   ///< from the music, which a MusicCondition holds (not in the reference: there
+                                   ///< they come from the sum of the two, so every step recomputes them per frame)
 
     /** The time-embedding (and music) width, 4 x latent = 512 in the paper preset. */
     int timeEmbed() const { return 4 * latent; }
@@ -45,22 +48,25 @@ struct MusicCondition
 {
     torch::Tensor emb;                       ///< linear(proj(m)): (B, T, 512), or (B, 1, 512) when constant
     std::vector<torch::Tensor> crossContext; ///< per layer: softmax_T(K)^T V per head, (B, H, d, d)
+    std::vector<torch::Tensor> style; ///< split stylization only, per layer: the music's part of the scale and shift
+                                      ///< of its 3 blocks, (B, T|1, 3 x 2D)
     int frames = 0;                          ///< T of the music features it came from
 
     /** The batch size. */
     int64_t batch() const { return emb.size (0); }
 };
 
-/** StylizationBlock: LN(Y)(1 + scale) + shift from the embedding, then SiLU and a zero-initialised Linear. */
+/** StylizationBlock: LN(Y)(1 + scale) + shift from the embedding, then SiLU and a zero-initialised Linear. Split:
+    (scale, shift) = emb_layers(time embedding) + music_emb_layers(music embedding). */
 struct StylizationBlockImpl : torch::nn::Module
 {
-    StylizationBlockImpl (int latent, int timeEmbed);
+    StylizationBlockImpl (int latent, int timeEmbed, bool split = false);
 
     /** Applies the block given its (scale, shift) parameters, (B, T|1, 2D). */
     torch::Tensor forward (const torch::Tensor& y, const torch::Tensor& scaleShift);
 
-    torch::nn::Linear embLinear { nullptr }, outLinear { nullptr };
-    torch::nn::Sequential emb_layers { nullptr }, out_layers { nullptr };
+    torch::nn::Linear embLinear { nullptr }, outLinear { nullptr }, musicLinear { nullptr };
+    torch::nn::Sequential emb_layers { nullptr }, out_layers { nullptr }, music_emb_layers { nullptr };
     torch::nn::LayerNorm norm { nullptr };
 };
 TORCH_MODULE (StylizationBlock);
@@ -68,7 +74,7 @@ TORCH_MODULE (StylizationBlock);
 /** Linear self-attention over time with a key/value mask (spec §4.4). */
 struct SelfAttentionImpl : torch::nn::Module
 {
-    SelfAttentionImpl (int latent, int heads, int timeEmbed);
+    SelfAttentionImpl (int latent, int heads, int timeEmbed, bool split);
 
     /** h + Styl(Y); mask (B, T, 1) of 0/1 or undefined for all frames valid. */
     torch::Tensor forward (const torch::Tensor& h, const torch::Tensor& scaleShift, const torch::Tensor& mask);
@@ -83,7 +89,7 @@ TORCH_MODULE (SelfAttention);
 /** Linear cross-attention over the music features; its context depends only on the music. */
 struct CrossAttentionImpl : torch::nn::Module
 {
-    CrossAttentionImpl (int latent, int heads, int timeEmbed);
+    CrossAttentionImpl (int latent, int heads, int timeEmbed, bool split);
 
     /** The per-head context softmax_N(K)^T V from the 512-wide music stream xf (B, N, 512): (B, H, d, d). */
     torch::Tensor context (const torch::Tensor& xf);
@@ -101,7 +107,7 @@ TORCH_MODULE (CrossAttention);
 /** The FFN without pre-norm: h + Styl(W2 GELU(W1 h)). */
 struct FeedForwardImpl : torch::nn::Module
 {
-    FeedForwardImpl (int latent, int ffn, int timeEmbed);
+    FeedForwardImpl (int latent, int ffn, int timeEmbed, bool split);
 
     torch::Tensor forward (const torch::Tensor& h, const torch::Tensor& scaleShift);
 
@@ -171,14 +177,15 @@ struct DenoiserImpl : torch::nn::Module
 private:
     bool prepareFusedEmb(); ///< outside grad mode: (re)fuses the emb weights if stale and returns true
     std::vector<torch::Tensor> stylizationParams (const torch::Tensor& act, const torch::Tensor& act16, size_t layer,
-                                                  bool fused);
+                                                  bool fused, bool music = false);
     MusicCondition conditionFrom (const torch::Tensor& m);
-    std::vector<torch::nn::Linear> embLinears (size_t layer) const;
+    std::vector<torch::nn::Linear> embLinears (size_t layer, bool music = false) const;
     int64_t embWeightsVersion() const;
     void fuseEmbWeights();
     std::vector<torch::Tensor> fusedEmbWeights,
         fusedEmbBiases; ///< per layer, its 3 stylization emb Linears as one GEMM (inference only)
     std::vector<torch::Tensor> fusedEmbWeights16, fusedEmbBiases16; ///< the same in bfloat16
+    std::vector<torch::Tensor> fusedMusicWeights, fusedMusicBiases; ///< split: the music Linears, fused the same way
     bool bfloat16Stylization = false;
     int64_t fusedVersion = -1; ///< the weights' version counters when fused (refused when stale)
 };

@@ -77,6 +77,29 @@ torch::Tensor x0Reaching (const GaussianDiffusion& d, const torch::Tensor& xt, c
     return (target - ratio * xt) / (abNext.sqrt() - ratio * ab.sqrt());
 }
 
+DiffusionModel splitStylizationCopy (const DiffusionModel& perFrame)
+{
+    check (! perFrame->config.denoiser.splitStylization, "distillation: the model's stylization is already split");
+    auto config = perFrame->config;
+    config.denoiser.splitStylization = true;
+    DiffusionModel copy (config);
+    torch::NoGradGuard noGrad;
+    auto to = copy->named_parameters (true);
+    auto toBuffers = copy->named_buffers (true);
+    for (const auto& item : perFrame->named_parameters (true))
+        to[item.key()].copy_ (item.value());
+    for (const auto& item : perFrame->named_buffers (true))
+        toBuffers[item.key()].copy_ (item.value());
+    for (auto& layer : copy->denoiser->layers)
+        for (auto* block : { layer->sa_block->proj_out.get(), layer->ca_block->proj_out.get(), layer->ffn->proj_out.get() })
+        {
+            block->musicLinear->weight.copy_ (block->embLinear->weight);
+            block->musicLinear->bias.zero_();
+        }
+    copy->train (perFrame->is_training());
+    return copy;
+}
+
 DistillationTerms distillationStep (Denoiser& student, const GaussianDiffusion& d, const torch::Tensor& x0,
                                     const torch::Tensor& features, const std::vector<int64_t>& studentTimesteps,
                                     const DistillationTeacher& teacher, SampleDraws& draws)
@@ -119,10 +142,15 @@ DistillationTerms distillationStep (Denoiser& student, const GaussianDiffusion& 
         const auto uncond = teacher.guidance != 1.0 ? den->unconditional (B) : MusicCondition();
         const auto* u = teacher.guidance != 1.0 ? &uncond : nullptr;
         auto xMid = ddimStepPerSample (d, xt, tt, tMid, teacherX0 (teacher, d, cond, u, xt, tt));
-        const auto second = tMid.clamp_min (0); // a sample without a midpoint is already at its next step
-        auto xNext = ddimStepPerSample (d, xMid, second, tNext, teacherX0 (teacher, d, cond, u, xMid, second));
-        const auto twice = torch::tensor (hasMid).view ({ -1, 1, 1 });
-        target = x0Reaching (d, xt, tt, tNext, twice * xNext + (1.0 - twice) * xMid);
+        if (std::find (hasMid.begin(), hasMid.end(), 1.0f) == hasMid.end())
+            target = x0Reaching (d, xt, tt, tNext, xMid); // every sample's step taken once (a same-steps teacher)
+        else
+        {
+            const auto second = tMid.clamp_min (0); // a sample without a midpoint is already at its next step
+            auto xNext = ddimStepPerSample (d, xMid, second, tNext, teacherX0 (teacher, d, cond, u, xMid, second));
+            const auto twice = torch::tensor (hasMid).view ({ -1, 1, 1 });
+            target = x0Reaching (d, xt, tt, tNext, twice * xNext + (1.0 - twice) * xMid);
+        }
     }
     const auto pred = d.predictX0 (student->forward (xt, tt, student->encode (features)), xt, tt);
     const auto ab = alphaBarOf (d, tt).view ({ -1 });

@@ -31,6 +31,11 @@ torch::Tensor x0Reaching (const GaussianDiffusion& diffusion, const torch::Tenso
 torch::Tensor ddimStepPerSample (const GaussianDiffusion& diffusion, const torch::Tensor& xt, const torch::Tensor& t,
                                  const torch::Tensor& next, const torch::Tensor& x0);
 
+/** A copy of a per-frame-stylization model in the split stylization (DenoiserConfig::splitStylization), to distil it
+    into: every tensor as the original's, and each block's music Linear a copy of its emb Linear with a zero bias, so
+    that the copy starts from emb(silu(time)) + emb(silu(music)) where the original has emb(silu(time + music)). */
+DiffusionModel splitStylizationCopy (const DiffusionModel& perFrame);
+
 /** The teacher of a round: a denoiser, its guidance (1 = one call a step) and the schedule it takes. */
 struct DistillationTeacher
 {

@@ -42,31 +42,40 @@ struct DistillArgs
     std::optional<float> guidance; ///< the first teacher's (default: generate's for that model)
     float guidanceGiven = 1.0f;    ///< --guidance, when given
     std::string beatsFrom = "truth";
+    bool splitStylization = false; ///< the student in the split stylization (DenoiserConfig::splitStylization)
+    bool stepsGiven = false;       ///< --rounds or --student-steps given
 };
 
 class DistillTask : public TrainingTask
 {
 public:
-    explicit DistillTask (const DistillArgs& a) : args (a)
+    /** Loads the teacher; a distilled one is converted (args.rounds becomes 1: its own steps, taken once). */
+    explicit DistillTask (DistillArgs& a) : args (a)
     {
         const auto checkpoint = loadCheckpoint (args.model, diffusionKind);
         teacherModel = diffusionModelFrom (checkpoint);
         const auto& config = teacherModel->config;
-        check (! config.distilled, args.model + " is itself distilled: distil its teacher with more rounds");
-        guidance = args.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
-        check (guidance == 1.0f || config.guidanceTrained,
-               "--guidance: " + args.model + " was not trained with condition dropout, so its guidance must be 1");
-        schedules = distillationSchedules (
-            respacedTimesteps (config.diffusionSteps, args.studentSteps, Spacing::trailing), args.rounds);
+        if (config.distilled)
+            prepareConversion (*config.distilled);
+        else
+        {
+            guidance = args.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
+            check (guidance == 1.0f || config.guidanceTrained,
+                   "--guidance: " + args.model + " was not trained with condition dropout, so its guidance must be 1");
+            schedules = distillationSchedules (
+                respacedTimesteps (config.diffusionSteps, args.studentSteps, Spacing::trailing), args.rounds);
+            distilled.guidance = guidance;
+        }
         teacherModel->eval();
         for (auto& p : teacherModel->parameters())
             p.set_requires_grad (false);
         student = diffusionModelFrom (checkpoint); // starts as its teacher
-        student->config.guidanceTrained = false;   // one call a step: the guidance is in its weights
-        distilled.guidance = guidance;
+        if (args.splitStylization)
+            student = splitStylizationCopy (student);
+        student->config.guidanceTrained = false; // one call a step: the guidance is in its weights
         distilled.teacher = fs::path (args.model).filename().string();
         distilled.teacherSha256 = fileSha256 (args.model);
-        roundTeacher = Denoiser (config.denoiser);
+        roundTeacher = Denoiser (student->config.denoiser); // from round 2 the last round's student teaches
         roundTeacher->eval();
         for (auto& p : roundTeacher->parameters())
             p.set_requires_grad (false);
@@ -101,7 +110,10 @@ public:
         if (r > 0) // the student kept at the end of the last round
             loadModule (*roundTeacher, loadCheckpoint (keptPath (args.run.out, args.roundEnd (r - 1)), diffusionKind),
                         "denoiser.");
-        if (r == 0)
+        if (r == 0 && converting)
+            std::printf ("one round: the split stylization learns the %zu steps of %s\n", schedules[1].size(),
+                         args.model.c_str());
+        else if (r == 0)
             std::printf ("round 1 of %d: %zu steps from a teacher of %zu (guidance %g)\n", args.rounds,
                          schedules[1].size(), schedules[0].size(), double (guidance));
         else
@@ -134,8 +146,9 @@ public:
         student->config.distilled = distilled;
         auto m = metadata;
         m["distillation"] = { { "teacher", distilled.teacher },
+                              { "converted", converting },
                               { "teacher_sha256", distilled.teacherSha256 },
-                              { "guidance", guidance },
+                              { "guidance", distilled.guidance },
                               { "round", std::max (round, 0) + 1 },
                               { "rounds", args.rounds },
                               { "steps", distilled.timesteps.size() },
@@ -144,7 +157,25 @@ public:
     }
 
 private:
-    const DistillArgs& args;
+    /** A distilled teacher is only converted: the student takes its steps, unguided, in the split stylization. */
+    void prepareConversion (const DistilledSampling& teacherSampling)
+    {
+        check (args.splitStylization && ! teacherModel->config.denoiser.splitStylization,
+               args.model + " is itself distilled: distil its teacher with more rounds, or give --split-stylization to "
+                            "convert it (one round at its own steps)");
+        check (! args.stepsGiven && ! args.guidance,
+               "distill: converting " + args.model + " keeps its own steps and guidance (no --rounds, --student-steps "
+                                                     "or --guidance)");
+        converting = true;
+        args.rounds = 1;
+        args.studentSteps = static_cast<int> (teacherSampling.timesteps.size());
+        guidance = 1.0f; // the teacher's guidance is already in its weights
+        schedules = { teacherSampling.timesteps, teacherSampling.timesteps };
+        distilled.guidance = teacherSampling.guidance;
+    }
+
+    DistillArgs& args;
+    bool converting = false;
     DiffusionModel teacherModel { nullptr }, student { nullptr };
     Denoiser roundTeacher { nullptr };
     float guidance = 1.0f;
@@ -159,19 +190,21 @@ void runDistill (DistillArgs& a, CLI::App& command)
     check (command.count ("--steps") == 0 && command.count ("--epochs") == 0,
            "distill: the run's length is --rounds x --round-steps (not --steps or --epochs)");
     check (a.run.ema == 0.0, "distill: no moving average (each round's student teaches the next as trained)");
+    a.stepsGiven = command.count ("--rounds") > 0 || command.count ("--student-steps") > 0;
+    torch::manual_seed (a.run.seed);
+    DistillTask task (a); // a distilled teacher makes it one round
     check (a.roundSteps.size() == 1 || int (a.roundSteps.size()) == a.rounds,
            "distill: --round-steps takes one count for every round or one for each of the " + std::to_string (a.rounds)
                + " rounds, got " + std::to_string (a.roundSteps.size()));
     a.run.steps = a.roundEnd (a.rounds - 1);
     for (int r = 0; r < a.rounds; ++r)
         a.run.keepAt.push_back (a.roundEnd (r)); // each round's student is kept: it teaches the next
-    torch::manual_seed (a.run.seed);
-    DistillTask task (a);
     if (command.count ("--window") == 0)
         a.run.windowSeconds = task.trainedSeconds(); // the teacher's window: the position table it learned
     a.run.recipe = { { "stage", "distill" },
                      { "teacher", fs::path (a.model).filename().string() },
                      { "student_steps", a.studentSteps },
+                     { "split_stylization", a.splitStylization },
                      { "rounds", a.rounds },
                      { "round_steps",
                        a.roundSteps.size() == 1 ? nlohmann::json (a.roundSteps[0]) : nlohmann::json (a.roundSteps) },
@@ -215,6 +248,9 @@ void addDistillCommand (CLI::App& app)
     command->add_option ("--guidance", args->guidanceGiven,
                          "The first teacher's guidance scale, folded into the student (default: as generate, 2 for a "
                          "model trained for guidance)");
+    command->add_flag ("--split-stylization", args->splitStylization,
+                       "The student in the split stylization: the music's part of each scale and shift computed once "
+                       "per window, not at every step. A distilled --model is converted at its own steps in one round");
     command
         ->add_option ("--beat-phase-from", args->beatsFrom,
                       "A beat-phase model's condition from truth (truth.json where a clip has it) or tracker")

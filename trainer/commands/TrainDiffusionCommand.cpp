@@ -289,6 +289,9 @@ void addTrainDiffusionCommand (CLI::App& app)
         ->add_option ("--local-kernel", args->denoiser.localKernel,
                       "Frames of a temporal convolution after each layer (odd; 0 = none, as the reference)")
         ->capture_default_str();
+    command->add_flag ("--split-stylization", args->denoiser.splitStylization,
+                       "Each stylization's scale and shift from the timestep and the music apart, the music's part "
+                       "computed once per window (not in the reference, whose per-frame product runs every step)");
     command
         ->add_option ("--context-frames", args->denoiser.contextFrames,
                       "Train with up to this many leading frames of each window given clean (not in the reference): "
