@@ -327,6 +327,27 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     expectCleanError (runIctus (distill + dir + "/x.ictus --round-steps 1,1,1"), "one for each of the 2 rounds");
     expectCleanError (runIctus ("distill --data " + dir + "/data --model " + dir + "/fast.ictus --out " + dir + "/x.ictus"),
                       "itself distilled");
+
+    // a distilled model is converted into the split stylization in one round at its own steps and guidance
+    const auto convert = "distill --data " + dir + "/data --split-stylization --round-steps 2 --batch 2 --workers 1 "
+                         "--threads 1 --log-every 1 --val-every 2 --val-batches 1 --model "
+                         + dir;
+    const auto converted = runIctus (convert + "/fast.ictus --out " + dir + "/split.ictus");
+    ASSERT_EQ (converted.exitCode, 0) << converted.err;
+    EXPECT_NE (converted.out.find ("one round: the split stylization learns the 2 steps"), std::string::npos)
+        << converted.out;
+    const auto split = loadCheckpoint (dir + "/split.ictus").config, fast = loadCheckpoint (dir + "/fast.ictus").config;
+    EXPECT_EQ (split["denoiser"]["stylization"], "split");
+    EXPECT_EQ (fast["denoiser"]["stylization"], "per_frame");
+    EXPECT_EQ (split["distilled"]["timesteps"], fast["distilled"]["timesteps"]);
+    EXPECT_EQ (split["distilled"]["guidance"], fast["distilled"]["guidance"]);
+    EXPECT_EQ (split["distilled"]["teacher"], "fast.ictus");
+    const auto splitRun = runIctus (generate.substr (0, generate.find (" --model ")) + " --model " + dir
+                                    + "/split.ictus --out " + dir + "/g");
+    ASSERT_EQ (splitRun.exitCode, 0) << splitRun.err;
+    EXPECT_NE (splitRun.out.find ("2 steps, guidance 1"), std::string::npos) << splitRun.out;
+    expectCleanError (runIctus (convert + "/fast.ictus --out " + dir + "/x.ictus --rounds 2"), "keeps its own steps");
+    expectCleanError (runIctus (convert + "/split.ictus --out " + dir + "/x.ictus"), "split stylization already");
 }
 
 TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)

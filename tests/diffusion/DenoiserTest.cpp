@@ -213,6 +213,57 @@ TEST (Denoiser, ConfigRoundTripsThroughJson)
     EXPECT_THROW (bad.validate(), Error);
 }
 
+TEST (Denoiser, SplitStylizationIsReadBackAndAnUnknownOneIsRefused)
+{
+    auto c = smallConfig();
+    EXPECT_FALSE (DenoiserConfig::fromJson (c.toJson()).splitStylization);
+    auto old = c.toJson();
+    old.erase ("stylization"); // a model saved before the key existed
+    EXPECT_FALSE (DenoiserConfig::fromJson (old).splitStylization);
+    c.splitStylization = true;
+    EXPECT_TRUE (DenoiserConfig::fromJson (c.toJson()).splitStylization);
+    auto bad = c.toJson();
+    bad["stylization"] = "per_step";
+    EXPECT_THROW (DenoiserConfig::fromJson (bad), Error);
+    bad["stylization"] = 1;
+    EXPECT_THROW (DenoiserConfig::fromJson (bad), Error);
+}
+
+TEST (Denoiser, SplitStylizationTakesTheMusicPartFromTheConditionAndTheTimePartAtEachStep)
+{
+    auto c = smallConfig();
+    c.splitStylization = true;
+    Denoiser d (c);
+    randomize (*d, 4);
+    auto params = d->named_parameters();
+    EXPECT_TRUE (params.contains ("temporal_decoder_blocks.1.ffn.proj_out.music_emb_layers.1.weight"));
+    EXPECT_EQ (params.size(), size_t (13 + 2 * (14 + 16 + 10 + 3 * 2))); // a weight and a bias more per block
+    const auto x = torch::randn ({ 2, 40, 26 }), f = torch::randn ({ 2, 40, 64 });
+    const auto t = torch::tensor ({ 10, 700 }, torch::kInt64);
+    const auto train = d->forward (x, t, d->encode (f)); // the modules' own path, in grad mode
+    torch::NoGradGuard noGrad;
+    const auto cond = d->encode (f);
+    ASSERT_EQ (cond.style.size(), 2u);
+    EXPECT_EQ (cond.style[0].sizes(), (std::vector<int64_t> { 2, 40, 3 * 2 * 32 }));
+    // the music's part is each block's music Linear of silu(linear(proj(m))), nothing of t
+    auto sa = d->layers[1]->sa_block->proj_out;
+    const auto byHand = sa->musicLinear (torch::silu (d->linear (d->proj (f))));
+    EXPECT_LT ((cond.style[1].narrow (-1, 0, 2 * 32) - byHand).abs().max().item<float>(), 1e-5f);
+    const auto infer = d->forward (x, t, cond); // fused products, the music part reused
+    const float scale = train.abs().max().item<float>();
+    EXPECT_GT (scale, 1e-2f);
+    EXPECT_LT ((train - infer).abs().max().item<float>(), 1e-5f * scale);
+    // the music part is what the condition holds: without it the result changes
+    auto noMusic = cond;
+    for (auto& s : noMusic.style)
+        s = torch::zeros_like (s);
+    EXPECT_GT ((d->forward (x, t, noMusic) - infer).abs().max().item<float>(), 1e-3f * scale);
+    // a condition of the other stylization is refused
+    Denoiser perFrame (smallConfig());
+    EXPECT_THROW (d->forward (x, t, perFrame->encode (f)), Error);
+    EXPECT_THROW (perFrame->forward (x, t, cond), Error);
+}
+
 TEST (Denoiser, AContextModelStartsAsTheModelWithoutContextAndThenReadsTheGivenFrames)
 {
     auto c = smallConfig();

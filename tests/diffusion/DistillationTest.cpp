@@ -164,3 +164,37 @@ TEST (Distillation, TheSamplerTakesTheGivenTimestepsInsteadOfARespacedSchedule)
     o.timesteps = { 10, 600 };
     EXPECT_THROW (o.validate (1000), Error);
 }
+
+TEST (Distillation, ASplitCopyHoldsTheOriginalsWeightsAndStartsWhereItsMusicEmbeddingIsZeroAsTheOriginal)
+{
+    DiffusionModelConfig config;
+    config.denoiser = test::smallDenoiser (24, 2, 16);
+    DiffusionModel original (config);
+    test::randomizeParameters (*original->denoiser, 8);
+    auto copy = splitStylizationCopy (original);
+    EXPECT_TRUE (copy->config.denoiser.splitStylization);
+    auto copied = copy->named_parameters();
+    for (const auto& item : original->named_parameters())
+        EXPECT_TRUE (torch::equal (copied[item.key()], item.value())) << item.key();
+    const auto& block = copy->denoiser->layers[1]->ca_block->proj_out;
+    EXPECT_TRUE (torch::equal (block->musicLinear->weight, block->embLinear->weight));
+    EXPECT_EQ (block->musicLinear->bias.abs().max().item<float>(), 0.0f);
+    EXPECT_THROW (splitStylizationCopy (copy), Error);
+    // where the music embedding linear(proj(m)) is zero, silu(time + 0) = silu(time) + silu(0) exactly
+    {
+        torch::NoGradGuard noGrad;
+        for (auto* m : { &original, &copy })
+        {
+            (*m)->denoiser->linear->weight.zero_();
+            (*m)->denoiser->linear->bias.zero_();
+        }
+    }
+    const auto x = torch::randn ({ 2, 24, 26 }), f = torch::randn ({ 2, 24, 64 });
+    const auto t = torch::tensor ({ 20, 900 }, torch::kInt64);
+    torch::NoGradGuard noGrad;
+    const auto want = original->denoiser->forward (x, t, original->denoiser->encode (f));
+    const auto got = copy->denoiser->forward (x, t, copy->denoiser->encode (f));
+    const float scale = want.abs().max().item<float>();
+    EXPECT_GT (scale, 1e-2f);
+    EXPECT_LT ((want - got).abs().max().item<float>(), 1e-5f * scale);
+}

@@ -160,9 +160,11 @@ private:
     /** A distilled teacher is only converted: the student takes its steps, unguided, in the split stylization. */
     void prepareConversion (const DistilledSampling& teacherSampling)
     {
-        check (args.splitStylization && ! teacherModel->config.denoiser.splitStylization,
+        check (args.splitStylization,
                args.model + " is itself distilled: distil its teacher with more rounds, or give --split-stylization to "
                             "convert it (one round at its own steps)");
+        check (! teacherModel->config.denoiser.splitStylization,
+               args.model + " is distilled and in the split stylization already: nothing to convert");
         check (! args.stepsGiven && ! args.guidance,
                "distill: converting " + args.model + " keeps its own steps and guidance (no --rounds, --student-steps "
                                                      "or --guidance)");
