@@ -20,7 +20,10 @@ public:
     {
     }
 
-    ModelInfo info() const override { return { conductor->modelId(), conductor->modelHash(), modelPath }; }
+    ModelInfo info() const override
+    {
+        return { conductor->modelId(), conductor->modelHash(), modelPath, conductor->info().supportsGuidance };
+    }
 
     Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override

@@ -91,9 +91,13 @@ void GenerationWorker::pollSettings()
 
 void GenerationWorker::applySettings (const GenerationSettings& s)
 {
-    if (s == settings)
-        return;
+    auto asUsed = s;
+    if (! modelInfo.usesGuidance)
+        asUsed.guidance = settings.guidance; // a knob the model does not read changes no motion
+    const bool same = asUsed == settings;
     settings = s;
+    if (same)
+        return;
     restartRequested = true;
     cancel = true;
     notify();

@@ -17,7 +17,8 @@ namespace ictus
 struct GenerationSettings
 {
     int steps = 0;                      ///< DDIM steps; 0: the model's own (Request::steps unset)
-    float guidance = suggestedGuidance; ///< classifier-free guidance scale (ignored by models not trained for it)
+    float guidance = suggestedGuidance; ///< classifier-free guidance scale (ignored by models not trained for it:
+                                        ///< ModelInfo::usesGuidance)
     int seed = 0;                       ///< sampling seed
     bool smoothing = true;  ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
     bool hostTempo = false; ///< a beat-phase model follows the host's tempo and bars instead of finding the beats
@@ -35,6 +36,8 @@ struct ModelInfo
     std::string id;   ///< a readable name
     std::string hash; ///< content hash of the checkpoint (empty for built-in generators)
     std::string path; ///< where it was loaded from (empty for built-in generators)
+    bool usesGuidance = false; ///< the Guidance setting changes its motion (trained for guidance; a distilled
+                               ///< model has its guidance in its weights)
 };
 
 /** Captured audio handed to a generator: the engine's session audio (mono 22.05 kHz from the timeline's start). */

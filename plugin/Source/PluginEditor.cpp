@@ -234,7 +234,20 @@ void IctusEditor::refresh()
     status.setTooltip (status.getText());
     updateProgress (w);
     beatsButton.setEnabled (ExportJob::available() && state.beats->seconds.size() >= 2);
+    showGuidanceFor (ictus.worker().model());
     playButton.setButtonText (ictus.player().isPlaying() ? "Stop" : "Play");
+}
+
+void IctusEditor::showGuidanceFor (const ModelInfo& model)
+{
+    if (guidance.isEnabled() == model.usesGuidance && guidance.slider.getTooltip().isNotEmpty())
+        return;
+    guidance.setEnabled (model.usesGuidance);
+    guidance.slider.setTooltip (model.usesGuidance
+                                    ? "Classifier-free guidance: how strongly the motion follows the music (1 = none)"
+                                    : "This model does not read Guidance: a distilled model has its guidance in its "
+                                      "weights (the knob applies to models trained for guidance)");
+    guidance.label.setTooltip (guidance.slider.getTooltip());
 }
 
 void IctusEditor::exportBeatsTo (const juce::File& target)

@@ -36,6 +36,9 @@ public:
     /** The status line's text now. */
     juce::String statusText() const { return status.getText(); }
 
+    /** Whether the Guidance knob is active: the loaded model reads it. */
+    bool guidanceActive() const { return guidance.isEnabled(); }
+
     /** Updates the view, the timeline and the status (the timer's work; public for tests). */
     void refresh();
 
@@ -81,6 +84,7 @@ private:
     void openAudio();
     void updateProgress (const WorkerStatus& w);
     juce::String composeStatus (const WorkerStatus& w) const;
+    void showGuidanceFor (const ModelInfo& model);
 
     using SliderAttachment = juce::AudioProcessorValueTreeState::SliderAttachment;
     using ButtonAttachment = juce::AudioProcessorValueTreeState::ButtonAttachment;

@@ -280,13 +280,6 @@ TEST (Editor, ADroppedModelFileIsLoadedAndADroppedAudioFileOpensInTheStandalone)
 
 namespace
 {
-/** A procedural generator under another name (a stand-in for a loaded checkpoint). */
-class NamedGenerator : public ProceduralGenerator
-{
-public:
-    ModelInfo info() const override { return { "diffusion-conductor:test.ictus", "abc", "/models/test.ictus" }; }
-};
-
 /** How many times `fact` is in `text`. */
 int occurrences (const juce::String& text, const juce::String& fact)
 {
@@ -299,13 +292,7 @@ int occurrences (const juce::String& text, const juce::String& fact)
 
 TEST (Editor, TheStatusLineSaysEachFactOnce)
 {
-    auto p = makeProcessor (
-        [] (const std::string& path) -> std::unique_ptr<MotionGenerator>
-        {
-            if (juce::File (path).hasFileExtension ("ictus"))
-                return std::make_unique<NamedGenerator>();
-            throw std::runtime_error ("not a checkpoint");
-        });
+    auto p = makeProcessor (namedGenerators());
     IctusEditor editor (*p);
     p->loadModel ("/models/test.ictus");
     ASSERT_TRUE (waitFor ([&] { return p->worker().model().id == "diffusion-conductor:test.ictus"; }));
@@ -321,4 +308,26 @@ TEST (Editor, TheStatusLineSaysEachFactOnce)
         }));
     EXPECT_EQ (occurrences (editor.statusText(), "diffusion-conductor:test.ictus"), 1) << editor.statusText();
     EXPECT_TRUE (editor.statusText().contains ("not a checkpoint")) << editor.statusText();
+}
+
+TEST (Editor, TheGuidanceKnobIsActiveOnlyWhileTheModelReadsIt)
+{
+    auto p = makeProcessor (namedGenerators());
+    IctusEditor editor (*p);
+    editor.refresh();
+    EXPECT_FALSE (editor.guidanceActive()) << "the procedural stand-in reads no guidance";
+    p->loadModel ("/models/guided.ictus");
+    EXPECT_TRUE (waitFor (
+        [&]
+        {
+            editor.refresh();
+            return editor.guidanceActive();
+        }));
+    p->loadModel ("/models/test.ictus"); // a distilled model, say: its guidance is in its weights
+    EXPECT_TRUE (waitFor (
+        [&]
+        {
+            editor.refresh();
+            return ! editor.guidanceActive();
+        }));
 }

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace ictus::test
@@ -122,6 +124,39 @@ inline void writeTestWav (const juce::File& file, double seconds)
     std::unique_ptr<juce::AudioFormatWriter> writer (
         juce::WavAudioFormat().createWriterFor (new juce::FileOutputStream (file), 44100.0, 2, 16, {}, 0));
     writer->writeFromAudioSampleBuffer (audio, 0, audio.getNumSamples());
+}
+
+/** Sets a parameter to a plain value as a host would. */
+inline void setParameter (IctusProcessor& p, const char* id, float plainValue)
+{
+    auto* parameter = p.parameters().getParameter (id);
+    parameter->setValueNotifyingHost (parameter->convertTo0to1 (plainValue));
+}
+
+/** The procedural stand-in under a checkpoint's name, reading Guidance or not (ModelInfo::usesGuidance). */
+class NamedGenerator : public ProceduralGenerator
+{
+public:
+    explicit NamedGenerator (bool readsGuidance = false) : guided (readsGuidance) {}
+    ModelInfo info() const override
+    {
+        return { guided ? "diffusion-conductor:guided.ictus" : "diffusion-conductor:test.ictus", "abc",
+                 guided ? "/models/guided.ictus" : "/models/test.ictus", guided };
+    }
+
+private:
+    bool guided;
+};
+
+/** A loader of NamedGenerators: guided.ictus reads Guidance, any other .ictus does not, anything else is refused. */
+inline GeneratorFactory namedGenerators()
+{
+    return [] (const std::string& path) -> std::unique_ptr<MotionGenerator>
+    {
+        if (! juce::File (path).hasFileExtension ("ictus"))
+            throw std::runtime_error ("not a checkpoint");
+        return std::make_unique<NamedGenerator> (juce::File (path).getFileName() == "guided.ictus");
+    };
 }
 
 /** A processor with the procedural generator and a loader that refuses everything. */

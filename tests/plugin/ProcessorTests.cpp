@@ -325,3 +325,26 @@ TEST (Processor, TheGeneratorIsToldOnceWhereTheAudioChanged)
     ASSERT_TRUE (waitFor ([&] { return p.worker().motion()->frames == 150; }));
     EXPECT_EQ (noted->told.load(), told) << "a change is told once, to the next call only";
 }
+
+TEST (Processor, TurningGuidanceRemakesTheMotionOnlyWithAModelThatReadsIt)
+{
+    auto p = makeProcessor (namedGenerators());
+    FakePlayHead head;
+    p->setPlayHead (&head);
+    prepare (*p, 44100, 512);
+    play (*p, &head, 44100, 512, 0, 4.0, 440.0);
+    ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 120; }));
+    auto produced = p->worker().generatedFrames();
+    setParameter (*p, "guidance", 5.0f); // polled by the worker before or with the next second
+    play (*p, &head, 44100, 512, 44100 * 4, 1.0, 440.0);
+    ASSERT_TRUE (waitFor ([&] { return p->worker().motion()->frames == 150; }));
+    EXPECT_EQ (p->worker().generatedFrames(), produced + 30) << "the stand-in reads no guidance: only the new second";
+
+    p->loadModel ("/models/guided.ictus"); // a new model remakes everything
+    ASSERT_TRUE (waitFor ([&] { return p->worker().generatedFrames() >= produced + 30 + 150; }));
+    ASSERT_TRUE (waitFor ([&] { return p->worker().status().state == WorkerStatus::State::ready; }));
+    produced = p->worker().generatedFrames();
+    setParameter (*p, "guidance", 3.0f);
+    EXPECT_TRUE (waitFor ([&] { return p->worker().generatedFrames() >= produced + 150; }))
+        << "a model that reads guidance is remade with it";
+}

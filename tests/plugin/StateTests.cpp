@@ -13,12 +13,6 @@ using namespace ictus::test;
 
 namespace
 {
-void setParameter (IctusProcessor& p, const char* id, float plainValue)
-{
-    auto* parameter = p.parameters().getParameter (id);
-    parameter->setValueNotifyingHost (parameter->convertTo0to1 (plainValue));
-}
-
 float parameter (IctusProcessor& p, const char* id)
 {
     return p.parameters().getRawParameterValue (id)->load();
