@@ -145,7 +145,9 @@ BeatGrid DiffusionModelImpl::findBeats (const float* mel, int frames, BeatGrid g
     if (! beat_net)
         return BeatGrid { conditionBeats (mel, frames), {}, {} };
     const auto a = beat_net->activations (mel, frames);
-    auto beats = given.seconds.empty() ? decodeBeats (a.beat) : given.seconds;
+    BeatDecoderOptions decoding;
+    decoding.preferredBpm = beat_net->config.decoderPreferredBpm; // where this network's activations put the level
+    auto beats = given.seconds.empty() ? decodeBeats (a.beat, decoding) : given.seconds;
     return needBars ? decodeBars (std::move (beats), a.downbeat) : BeatGrid { std::move (beats), {}, {} };
 }
 

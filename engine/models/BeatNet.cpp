@@ -30,7 +30,11 @@ torch::Tensor frontEnd (const torch::Tensor& mel)
 
 nlohmann::json BeatNetConfig::toJson() const
 {
-    return { { "channels", channels }, { "layers", layers }, { "kernel", kernel }, { "dropout", dropout } };
+    return { { "channels", channels },
+             { "layers", layers },
+             { "kernel", kernel },
+             { "dropout", dropout },
+             { "decoder_preferred_bpm", decoderPreferredBpm } };
 }
 
 BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
@@ -42,6 +46,7 @@ BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
         c.layers = configInt (j, "layers", c.layers, "beat net config");
         c.kernel = configInt (j, "kernel", c.kernel, "beat net config");
         c.dropout = j.value ("dropout", c.dropout);
+        c.decoderPreferredBpm = j.value ("decoder_preferred_bpm", c.decoderPreferredBpm);
     }
     catch (const nlohmann::json::exception& e)
     {
@@ -50,6 +55,8 @@ BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
     check (c.channels > 0 && c.channels <= 4096 && c.layers > 0 && c.layers <= 16 && c.kernel > 0 && c.kernel <= 63
                && c.kernel % 2 == 1,
            "beat net: channels (1..4096), layers (1..16) and an odd kernel (1..63), got " + c.toJson().dump());
+    check (c.decoderPreferredBpm >= 30.0 && c.decoderPreferredBpm <= 300.0,
+           "beat net: decoder_preferred_bpm must be in 30..300, got " + c.toJson().dump());
     return c;
 }
 

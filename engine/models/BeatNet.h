@@ -20,6 +20,8 @@ struct BeatNetConfig
     int layers = 7;       ///< residual dilated layers, dilations 1, 2, 4, ...: 7 layers of kernel 5 see +-8.5 s
     int kernel = 5;       ///< temporal kernel (odd)
     double dropout = 0.1; ///< dropout after every layer while training
+    double decoderPreferredBpm = 100.0; ///< the centre of the tempo prior its beats are decoded with
+                                        ///< (BeatDecoderOptions::preferredBpm): where its activations put the level
 
     nlohmann::json toJson() const;
     static BeatNetConfig fromJson (const nlohmann::json& json);

@@ -520,6 +520,29 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
         << "the same network finds the same beats";
     EXPECT_NE (runIctus ("info " + dir + "/moved.ictus").out.find ("\"total_steps\": 3"), std::string::npos)
         << "its training record goes with it";
+    // the decoder's tempo prior goes with the network: around 200 BPM it finds more beats than around 40
+    std::map<std::string, std::size_t> found;
+    for (const std::string bpm : { "40", "200" })
+    {
+        const auto prior = runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out "
+                                     + dir + "/prior" + bpm + ".ictus --preferred-bpm " + bpm);
+        ASSERT_EQ (prior.exitCode, 0) << prior.err;
+        EXPECT_NE (prior.out.find ("decoded around " + bpm + " BPM"), std::string::npos) << prior.out;
+        EXPECT_NE (runIctus ("info " + dir + "/prior" + bpm + ".ictus").out.find ("\"decoder_preferred_bpm\": " + bpm),
+                   std::string::npos);
+        ASSERT_EQ (runIctus ("beats --audio " + dir + "/clicks.wav --model " + dir + "/prior" + bpm + ".ictus --out "
+                             + dir + "/b" + bpm)
+                       .exitCode,
+                   0);
+        std::ifstream list (dir + "/b" + bpm + "/clicks.beats.txt");
+        std::string line;
+        while (std::getline (list, line))
+            found[bpm] += line.empty() || line[0] == '#' ? 0 : 1;
+    }
+    EXPECT_GT (found["200"], found["40"]) << found["40"] << " beats around 40 BPM, " << found["200"] << " around 200";
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out " + dir
+                                + "/x.ictus --preferred-bpm 10"),
+                      "--preferred-bpm");
     ASSERT_EQ (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                          + "/plain.ictus --steps 1" + tinyDenoiser)
                    .exitCode,

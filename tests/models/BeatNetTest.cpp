@@ -40,6 +40,22 @@ TEST (BeatNet, GivesTwoLogitsPerMotionFrameAndRefusesBadShapes)
     EXPECT_THROW (net->forward (torch::rand ({ 100, 128 })), Error);
 }
 
+TEST (BeatNet, ItsDecodersTempoPriorIsReadBackAndOneOutOfRangeIsRefused)
+{
+    auto c = small();
+    EXPECT_EQ (BeatNetConfig::fromJson (c.toJson()).decoderPreferredBpm, BeatDecoderOptions().preferredBpm);
+    auto old = c.toJson();
+    old.erase ("decoder_preferred_bpm"); // a network saved before the key existed: the decoder's own default
+    EXPECT_EQ (BeatNetConfig::fromJson (old).decoderPreferredBpm, BeatDecoderOptions().preferredBpm);
+    c.decoderPreferredBpm = 72.5;
+    EXPECT_EQ (BeatNetConfig::fromJson (c.toJson()).decoderPreferredBpm, 72.5);
+    auto bad = c.toJson();
+    bad["decoder_preferred_bpm"] = 10.0;
+    EXPECT_THROW (BeatNetConfig::fromJson (bad), Error);
+    bad["decoder_preferred_bpm"] = "fast";
+    EXPECT_THROW (BeatNetConfig::fromJson (bad), Error);
+}
+
 TEST (BeatNet, ActivationsOfALongPieceInChunksEqualOnePass)
 {
     torch::manual_seed (3);

@@ -130,10 +130,13 @@ BeatSource beatSourceOf (const std::string& path)
     return source;
 }
 
-void attachBeats (const std::string& modelPath, const std::string& beatsPath, const std::string& out)
+void attachBeats (const std::string& modelPath, const std::string& beatsPath, const std::string& out,
+                  std::optional<double> preferredBpm)
 {
     auto model = loadCheckpoint (modelPath, diffusionKind);
-    const auto beats = beatSourceOf (beatsPath);
+    auto beats = beatSourceOf (beatsPath);
+    if (preferredBpm)
+        beats.config.decoderPreferredBpm = *preferredBpm;
     auto config = DiffusionModelConfig::fromJson (model.config);
     if (! config.beatPhase)
         throw Error (modelPath, "does not condition on the beat phase, so a beat network would change nothing",
@@ -150,8 +153,9 @@ void attachBeats (const std::string& modelPath, const std::string& beatsPath, co
     model.metadata["beat_net"] = beats.metadata;
     diffusionModelFrom (model); // refuses a mismatch before anything is written
     saveCheckpoint (out, model);
-    std::printf ("wrote %s: %s finding its beats with %s's beat network (sha256 %s)\n", out.c_str(), modelPath.c_str(),
-                 beatsPath.c_str(), model.contentHash.c_str());
+    std::printf ("wrote %s: %s finding its beats with %s's beat network (decoded around %g BPM; sha256 %s)\n",
+                 out.c_str(), modelPath.c_str(), beatsPath.c_str(), beats.config.decoderPreferredBpm,
+                 model.contentHash.c_str());
 }
 } // namespace
 
@@ -186,7 +190,18 @@ void addAttachBeatsCommand (CLI::App& app)
         ->required()
         ->check (CLI::ExistingFile);
     command->add_option ("--out", *out, "The copy to write")->required();
-    command->callback ([=] { attachBeats (*model, *beats, *out); });
+    auto preferred = std::make_shared<double> (0.0);
+    command
+        ->add_option ("--preferred-bpm", *preferred,
+                      "The centre of the tempo prior its beats are decoded with, where a conductor beats (default: the "
+                      "beat network's own, 100 unless set before)")
+        ->check (CLI::Range (30.0, 300.0));
+    command->callback (
+        [=]
+        {
+            attachBeats (*model, *beats, *out,
+                         command->count ("--preferred-bpm") > 0 ? std::optional<double> (*preferred) : std::nullopt);
+        });
 }
 
 } // namespace ictus::cli
