@@ -1,7 +1,8 @@
 // The paper preset on this machine, batch 1: one denoiser call on 1800 frames (conditional, as in the sampler's
 // inner loop) with GFLOP/s, and a whole 50-step guided generation of 60 s of music (music encoder included), in
 // fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
-// The second argument asks for the stylization products in bfloat16 (what ictus generate and the plugin use where
+// A third argument of denoiserCall, 1, is the split stylization (the music's part of each scale and shift computed
+// once per condition, not in the call). The second argument asks for the stylization products in bfloat16 (what ictus generate and the plugin use where
 // the CPU multiplies bfloat16 natively; counter bf16 says whether it was granted).
 // Calls run as the sampler runs them (ScopedBlasThreading: libtorch's pool at one thread, OpenBLAS at all cores).
 // stylizationGemm is the call's largest matrix products alone (one per layer, each small enough for malloc to
@@ -24,32 +25,38 @@ namespace
 double denoiserFlops (const DenoiserConfig& c, double T)
 {
     const double D = c.latent, E = c.timeEmbed(), F = c.ffn, d = double (c.latent) / c.heads, L = c.layers;
-    const double styl = T * E * 2 * D * 2 * 3 * L + 3 * L * T * D * D * 2;
+    const double embRows = c.splitStylization ? 1.0 : T; // split: the music's part is the condition's, not the call's
+    const double styl = embRows * E * 2 * D * 2 * 3 * L + 3 * L * T * D * D * 2;
     const double sa = 3 * T * D * D * 2 + 2 * T * D * d * 2;
     const double ca = T * D * D * 2 + T * D * d * 2;
     const double ffn = 2 * T * D * F * 2;
     return styl + L * (sa + ca + ffn) + T * 26 * D * 2 * 2;
 }
 
-DiffusionModel& paperModel()
+/** The paper preset with random weights, or its split-stylization variant (DenoiserConfig::splitStylization). */
+DiffusionModel& paperModel (bool split = false)
 {
-    static DiffusionModel* m = []
+    const auto make = [] (bool splitStylization)
     {
-        auto* r = new DiffusionModel (DiffusionModelConfig());
+        DiffusionModelConfig config;
+        config.denoiser.splitStylization = splitStylization;
+        auto* r = new DiffusionModel (config);
         torch::manual_seed (1);
         torch::NoGradGuard noGrad;
         for (auto& p : (*r)->denoiser->parameters())
             p.copy_ (torch::randn_like (p) * 0.05);
         (*r)->eval();
         return r;
-    }();
-    return *m;
+    };
+    static DiffusionModel* perFrame = make (false);
+    static DiffusionModel* splitModel = make (true);
+    return split ? *splitModel : *perFrame;
 }
 
 void denoiserCall (benchmark::State& state)
 {
     setThreadCount();
-    auto& m = paperModel();
+    auto& m = paperModel (state.range (2) != 0);
     const int T = static_cast<int> (state.range (0));
     torch::NoGradGuard noGrad;
     auto cond = m->denoiser->encode (torch::randn ({ 1, T, 64 }));
@@ -66,6 +73,7 @@ void denoiserCall (benchmark::State& state)
                                                     benchmark::Counter::kIs1000); // per wall second (UseRealTime)
     state.counters["intra_op"] = torch::get_num_threads(); // libtorch's pool; OpenBLAS keeps its own threads
     state.counters["bf16"] = bfloat16; // the stylization products in bfloat16 (granted on native-bfloat16 CPUs only)
+    state.counters["split"] = double (state.range (2)); // the music's part of the stylization computed once (encode)
     m->denoiser->useBfloat16Stylization (false);
 }
 
@@ -163,9 +171,10 @@ void musicEncoder60s (benchmark::State& state)
 } // namespace
 
 BENCHMARK (denoiserCall)
-    ->Args ({ 1800, 0 })
-    ->Args ({ 1800, 1 })
-    ->Args ({ 900, 0 })
+    ->Args ({ 1800, 0, 0 })
+    ->Args ({ 1800, 1, 0 })
+    ->Args ({ 1800, 1, 1 })
+    ->Args ({ 900, 0, 0 })
     ->Unit (benchmark::kMillisecond)
     ->MinTime (3.0)
     ->UseRealTime();
