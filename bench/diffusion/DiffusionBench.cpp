@@ -2,8 +2,8 @@
 // inner loop) with GFLOP/s, and a whole 50-step guided generation of 60 s of music (music encoder included), in
 // fixed-mode windows of 900 trained frames and in one faithful-B2 window of 1800. Random weights (timing only).
 // A third argument of denoiserCall, 1, is the split stylization (the music's part of each scale and shift computed
-// once per condition, not in the call). The second argument asks for the stylization products in bfloat16 (what ictus generate and the plugin use where
-// the CPU multiplies bfloat16 natively; counter bf16 says whether it was granted).
+// once per condition, not in the call). The second argument asks for the stylization products in bfloat16 (what ictus
+// generate and the plugin use where the CPU multiplies bfloat16 natively; counter bf16 says whether it was granted).
 // Calls run as the sampler runs them (ScopedBlasThreading: libtorch's pool at one thread, OpenBLAS at all cores).
 // stylizationGemm is the call's largest matrix products alone (one per layer, each small enough for malloc to
 // reuse its output); unconditionalCall is a call whose stylization is one row (the unconditional condition has no

@@ -91,7 +91,8 @@ DiffusionModel splitStylizationCopy (const DiffusionModel& perFrame)
     for (const auto& item : perFrame->named_buffers (true))
         toBuffers[item.key()].copy_ (item.value());
     for (auto& layer : copy->denoiser->layers)
-        for (auto* block : { layer->sa_block->proj_out.get(), layer->ca_block->proj_out.get(), layer->ffn->proj_out.get() })
+        for (auto* block :
+             { layer->sa_block->proj_out.get(), layer->ca_block->proj_out.get(), layer->ffn->proj_out.get() })
         {
             block->musicLinear->weight.copy_ (block->embLinear->weight);
             block->musicLinear->bias.zero_();

@@ -329,8 +329,9 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
                       "itself distilled");
 
     // a distilled model is converted into the split stylization in one round at its own steps and guidance
-    const auto convert = "distill --data " + dir + "/data --split-stylization --round-steps 2 --batch 2 --workers 1 "
-                         "--threads 1 --log-every 1 --val-every 2 --val-batches 1 --model "
+    const auto convert = "distill --data " + dir
+                         + "/data --split-stylization --round-steps 2 --batch 2 --workers 1 "
+                           "--threads 1 --log-every 1 --val-every 2 --val-batches 1 --model "
                          + dir;
     const auto converted = runIctus (convert + "/fast.ictus --out " + dir + "/split.ictus");
     ASSERT_EQ (converted.exitCode, 0) << converted.err;
@@ -540,8 +541,8 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
             found[bpm] += line.empty() || line[0] == '#' ? 0 : 1;
     }
     EXPECT_GT (found["200"], found["40"]) << found["40"] << " beats around 40 BPM, " << found["200"] << " around 200";
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out " + dir
-                                + "/x.ictus --preferred-bpm 10"),
+    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/beats.ictus --out "
+                                + dir + "/x.ictus --preferred-bpm 10"),
                       "--preferred-bpm");
     ASSERT_EQ (runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
                          + "/plain.ictus --steps 1" + tinyDenoiser)

@@ -161,13 +161,15 @@ private:
     void prepareConversion (const DistilledSampling& teacherSampling)
     {
         check (args.splitStylization,
-               args.model + " is itself distilled: distil its teacher with more rounds, or give --split-stylization to "
-                            "convert it (one round at its own steps)");
+               args.model
+                   + " is itself distilled: distil its teacher with more rounds, or give --split-stylization to "
+                     "convert it (one round at its own steps)");
         check (! teacherModel->config.denoiser.splitStylization,
                args.model + " is distilled and in the split stylization already: nothing to convert");
         check (! args.stepsGiven && ! args.guidance,
-               "distill: converting " + args.model + " keeps its own steps and guidance (no --rounds, --student-steps "
-                                                     "or --guidance)");
+               "distill: converting " + args.model
+                   + " keeps its own steps and guidance (no --rounds, --student-steps "
+                     "or --guidance)");
         converting = true;
         args.rounds = 1;
         args.studentSteps = static_cast<int> (teacherSampling.timesteps.size());
