@@ -96,6 +96,9 @@ void configSeeds()
     writeBytes ("model_config/diffusion-beats.json", config.toJson().dump());
     config.distilled = ictus::DistilledSampling { { 999, 749, 499, 249 }, 2.0f, "default.ictus", "1ae0c866" };
     writeBytes ("model_config/diffusion-distilled.json", config.toJson().dump());
+    config.denoiser.splitStylization = true;
+    config.beatNet->decoderPreferredBpm = 80.0;
+    writeBytes ("model_config/diffusion-split.json", config.toJson().dump());
     writeBytes ("model_config/beat-net.json", ictus::BeatNetConfig().toJson().dump());
     writeBytes ("model_config/contrastive.json", ictus::ContrastiveRecipe().toJson().dump());
 }
