@@ -34,22 +34,7 @@ for r in $(seq 1 "$ROUNDS"); do
   students+=("$work/fast-$steps-steps.ictus")
 done
 [ "${EVALUATE:-1}" = 1 ] || exit 0
-# Held-out clips of another seed, and an independent ST-GCN for FGD (never used by the distillation).
-[ -d "$work/eval99/train" ] || $ictus synth-data --out "$work/eval99" --hours 2 --seed 99
-mkdir -p "$work/unseen"
-[ -e "$work/unseen/test" ] || ln -s ../eval99/train "$work/unseen/test"   # the FGD floor draws from train and val
-[ -e "$work/unseen/train" ] || ln -s ../data/train "$work/unseen/train"
-[ -e "$work/unseen/val" ] || ln -s ../data/val "$work/unseen/val"
-[ -f "$work/features.ictus" ] || $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --steps 100 \
-  --batch 8 --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25 \
-  --threads 1
-# The teacher as generate runs it (50 steps, guidance 2), each round's student at its own steps, unguided.
-$ictus evaluate --data "$work/unseen" --split test --model "$teacher" --baseline "${students[@]}" \
-  --features "$work/features.ictus" --smooth --fgd-floor 200 --json "$work/eval-unseen.json"
-# The real-recording check of the model card (apt-get install wesnoth-1.16-music), teacher and students.
-if [ -d /usr/share/games/wesnoth/1.16/data/core/music ]; then
-  for m in "$teacher" "${students[@]}"; do
-    ICTUS=$ictus docs/default-model/real-recordings.sh "$m" "$work/real-$(basename "$m" .ictus)"
-  done
-fi
+# The teacher as generate runs it (50 steps, guidance 2) and each round's student at its own steps, unguided, on
+# held-out clips of another seed and on the real recordings (wesnoth-1.16-music).
+ICTUS=$ictus SEED=$SEED scripts/measure-models.sh "$work" "$teacher" "${students[@]}"
 echo "bundled: $work/fast-16-steps.ictus -> resources/models/default.ictus, $work/fast-8-steps.ictus -> resources/models/fast.ictus"

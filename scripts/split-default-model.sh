@@ -22,19 +22,5 @@ $ictus distill --model "$model" --split-stylization --data "$work/data" --out "$
   --val-every 400 --log-every 50
 $ictus strip "$work/split.ictus" --out "$work/split-inference.ictus"
 [ "${EVALUATE:-1}" = 1 ] || exit 0
-[ -d "$work/eval99/train" ] || $ictus synth-data --out "$work/eval99" --hours 2 --seed 99
-mkdir -p "$work/unseen"
-[ -e "$work/unseen/test" ] || ln -s ../eval99/train "$work/unseen/test"
-[ -e "$work/unseen/train" ] || ln -s ../data/train "$work/unseen/train"
-[ -e "$work/unseen/val" ] || ln -s ../data/val "$work/unseen/val"
-[ -f "$work/features.ictus" ] || $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --steps 100 \
-  --batch 8 --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25 \
-  --threads 1
-$ictus evaluate --data "$work/unseen" --split test --model "$work/split-inference.ictus" --baseline "$model" \
-  --features "$work/features.ictus" --smooth --fgd-floor 200 --json "$work/eval-unseen.json"
-if [ -d /usr/share/games/wesnoth/1.16/data/core/music ]; then
-  for m in "$model" "$work/split-inference.ictus"; do
-    ICTUS=$ictus docs/default-model/real-recordings.sh "$m" "$work/real-$(basename "$m" .ictus)"
-  done
-fi
-echo "bundled: $work/split-inference.ictus -> resources/models/default.ictus"
+ICTUS=$ictus SEED=$SEED scripts/measure-models.sh "$work" "$work/split-inference.ictus" "$model"
+echo "measured: $work/eval-unseen.json (session 28 kept the per-frame default: see the model card)"
