@@ -276,8 +276,11 @@ MusicCondition DenoiserImpl::conditionFrom (const torch::Tensor& m)
         return c;
     const bool fused = prepareFusedEmb();
     const auto act = torch::silu (c.emb);
-    for (size_t i = 0; i < layers.size(); ++i)
-        c.style.push_back (torch::cat (stylizationParams (act, {}, i, fused, true), -1));
+    for (size_t i = 0; i < layers.size(); ++i) // fused: the layer's 3 music Linears as one product, kept whole
+        c.style.push_back (fused ? torch::addmm (fusedMusicBiases[i], act.reshape ({ -1, act.size (-1) }),
+                                                 fusedMusicWeights[i])
+                                       .view ({ act.size (0), act.size (1), -1 })
+                                 : torch::cat (stylizationParams (act, {}, i, false, true), -1));
     return c;
 }
 
@@ -360,10 +363,6 @@ std::vector<torch::Tensor> DenoiserImpl::stylizationParams (const torch::Tensor&
                                                             size_t layer, bool fused, bool music)
 {
     const auto rows = [&] (const torch::Tensor& a) { return a.reshape ({ -1, a.size (-1) }); };
-    if (fused && music)
-        return torch::addmm (fusedMusicBiases[layer], rows (act), fusedMusicWeights[layer])
-            .view ({ act.size (0), act.size (1), -1 })
-            .chunk (3, -1);
     if (fused && act16.defined())
         return torch::addmm (fusedEmbBiases16[layer], rows (act16), fusedEmbWeights16[layer])
             .to (torch::kFloat32)

@@ -195,9 +195,9 @@ static void addFact (juce::StringArray& facts, const juce::String& fact)
         facts.add (fact);
 }
 
-juce::String IctusEditor::composeStatus (const WorkerStatus& w) const
+juce::String IctusEditor::composeStatus (const WorkerStatus& w, const ModelInfo& loaded) const
 {
-    const juce::String model (ictus.worker().model().id), notice (w.notice);
+    const juce::String model (loaded.id), notice (w.notice);
     juce::StringArray facts;
     const bool noticeNamesModelOnly = notice == "Loaded model " + model; // says what "model: ..." says
     addFact (facts, juce::String (w.text));
@@ -230,11 +230,12 @@ void IctusEditor::refresh()
     timeline.update (ictus.timeline(), state);
     view.show (std::move (frame));
     const auto w = ictus.worker().status();
-    status.setText (composeStatus (w), juce::dontSendNotification);
+    const auto model = ictus.worker().model(); // one read a frame (it locks and copies)
+    status.setText (composeStatus (w, model), juce::dontSendNotification);
     status.setTooltip (status.getText());
     updateProgress (w);
     beatsButton.setEnabled (ExportJob::available() && state.beats->seconds.size() >= 2);
-    showGuidanceFor (ictus.worker().model());
+    showGuidanceFor (model);
     playButton.setButtonText (ictus.player().isPlaying() ? "Stop" : "Play");
 }
 

@@ -83,7 +83,7 @@ private:
     TimelineState timelineState (double positionSeconds) const;
     void openAudio();
     void updateProgress (const WorkerStatus& w);
-    juce::String composeStatus (const WorkerStatus& w) const;
+    juce::String composeStatus (const WorkerStatus& w, const ModelInfo& model) const;
     void showGuidanceFor (const ModelInfo& model);
 
     using SliderAttachment = juce::AudioProcessorValueTreeState::SliderAttachment;
