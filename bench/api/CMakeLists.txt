@@ -5,3 +5,9 @@ target_compile_definitions(bench_generate PRIVATE ICTUS_BUNDLED_MODEL="${PROJECT
   ICTUS_EXAMPLE_AUDIO="${PROJECT_SOURCE_DIR}/resources/example/example.ogg" ICTUS_CLI="$<TARGET_FILE:ictus>")
 add_dependencies(bench_generate ictus)
 ictus_warnings(bench_generate)
+
+# bench_lookahead: Beat Consistency of streamed conducting (as the plugin feeds a session) per look-ahead, beside
+# one-shot generation; the measurement behind ConductorSession::defaultLookaheadFrames.
+add_executable(bench_lookahead LookaheadBench.cpp)
+target_link_libraries(bench_lookahead PRIVATE ictus_api ictus_audio ictus_data ictus_beats ictus_beat_consistency)
+ictus_warnings(bench_lookahead)

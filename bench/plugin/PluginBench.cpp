@@ -2,9 +2,10 @@
 //   BM_ProcessBlock       : one processBlock of 512 stereo samples with a play head (target < 5 us).
 //   BM_PaintFigure        : the conductor drawn into the editor's image (painter), per frame.
 //   BM_EditorFrame        : the whole editor rendered (figure, beat strip, controls), per frame.
-//   BM_CaptureToMotion    : real-time play; seconds from capture until the motion covers it, with the bundled
-//                           default model (or ICTUS_BENCH_MODEL=a checkpoint; =procedural for the stand-in, which
-//                           measures only the plumbing).
+//   BM_CaptureToMotion/S  : S seconds of real-time play (10, 60: after a minute the beats are found in 36 s of
+//                           music a call); seconds from each second's capture until the motion covers it, with the
+//                           bundled default model (or ICTUS_BENCH_MODEL=a checkpoint; =procedural for the stand-in,
+//                           which measures only the plumbing).
 
 #include "EngineGenerator.h"
 #include "PluginEditor.h"
@@ -137,21 +138,22 @@ static void BM_CaptureToMotion (benchmark::State& state)
     p->prepareToPlay (44100, 512);
     juce::AudioBuffer<float> buffer (2, 512);
     juce::MidiBuffer midi;
+    const auto seconds = juce::int64 (state.range (0));
     double worst = 0.0, sum = 0.0;
     int measured = 0;
     for (auto _ : state)
     {
-        // Play 10 s in real time; after each second, note how long until the motion covers it.
+        // Play in real time; after each second, note how long until the motion covers it.
         const auto start = juce::Time::getMillisecondCounterHiRes();
         std::vector<double> capturedAt;
         juce::int64 position = 0;
         int nextSecond = 1;
-        while (position < 44100 * 10
-               || (! capturedAt.empty() && p->worker().motion()->frames < 300
-                   && juce::Time::getMillisecondCounterHiRes() - start < 120000))
+        while (position < 44100 * seconds
+               || (! capturedAt.empty() && p->worker().motion()->frames < 30 * seconds
+                   && juce::Time::getMillisecondCounterHiRes() - start < 1000.0 * (seconds + 110)))
         {
             const double now = juce::Time::getMillisecondCounterHiRes();
-            if (position < 44100 * 10 && now - start >= double (position) / 44.1)
+            if (position < 44100 * seconds && now - start >= double (position) / 44.1)
             {
                 fill (buffer, position, 44100);
                 head.info.setTimeInSamples (position);
@@ -176,7 +178,7 @@ static void BM_CaptureToMotion (benchmark::State& state)
     state.SetLabel (model.isNotEmpty() ? p->worker().model().id : "procedural stand-in");
     p->setPlayHead (nullptr);
 }
-BENCHMARK (BM_CaptureToMotion)->Iterations (1)->Unit (benchmark::kSecond);
+BENCHMARK (BM_CaptureToMotion)->Arg (10)->Arg (60)->Iterations (1)->Unit (benchmark::kSecond);
 
 int main (int argc, char** argv)
 {

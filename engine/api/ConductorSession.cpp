@@ -1,9 +1,11 @@
 #include "ictus/ConductorSession.h"
 
 #include "audio/StreamingMel.h"
+#include "ictus/Error.h"
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 
 namespace ictus
 {
@@ -23,7 +25,7 @@ struct ConductorSession::State
 
     /** Feeds the streaming mel the audio it has not had; starts it again when audio it had changed (told by the
         caller, or implied by motion cut back beyond the look-ahead) or when audio comes after it was finished. */
-    void update (std::int64_t unchangedSamples, const SessionAudio& audio)
+    void update (std::int64_t unchangedSamples, const SessionAudio& audio, int lookaheadFrames)
     {
         const auto slack = std::int64_t (streaming.latencySamples()) + (3 + lookaheadFrames) * samplesPerMotionFrame;
         const bool changed = (audio.changedFrom >= 0 && audio.changedFrom < fed) || fed > unchangedSamples + slack;
@@ -48,7 +50,13 @@ struct ConductorSession::State
     }
 };
 
-ConductorSession::ConductorSession (Conductor& c) : conductor (c), state (std::make_unique<State>()) {}
+ConductorSession::ConductorSession (Conductor& c, int lookaheadFrames)
+    : conductor (c), lookahead (lookaheadFrames), state (std::make_unique<State>())
+{
+    check (lookaheadFrames >= 0 && lookaheadFrames <= 3 * layout::motionFps,
+           "conductor session: look-ahead must be 0.." + std::to_string (3 * layout::motionFps) + " frames, got "
+               + std::to_string (lookaheadFrames));
+}
 
 ConductorSession::~ConductorSession() = default;
 
@@ -70,13 +78,12 @@ Motion ConductorSession::extend (const Motion& sofar, const SessionAudio& audio,
 {
     auto& s = *state;
     s.followed = {};
-    s.update (std::int64_t (sofar.frames) * samplesPerMotionFrame, audio);
+    s.update (std::int64_t (sofar.frames) * samplesPerMotionFrame, audio, lookahead);
     s.finishWhenIdle();
-    const int until =
-        std::min (targetFrames, Conductor::motionFramesFor (s.mel.frames) - (s.finished ? 0 : lookaheadFrames));
+    const int until = std::min (targetFrames, Conductor::motionFramesFor (s.mel.frames) - (s.finished ? 0 : lookahead));
     if (until <= sofar.frames)
         return sofar;
-    const int melFrames = std::min (s.mel.frames, (until + lookaheadFrames) * layout::melPerMotion);
+    const int melFrames = std::min (s.mel.frames, (until + lookahead) * layout::melPerMotion);
     MelFrames prefix; // a copy only when catching up in chunks; while playing the whole mel is the input
     if (melFrames < s.mel.frames)
         prefix = { melFrames,

@@ -73,19 +73,33 @@ bool startsWith (const Motion& whole, const Motion& prefix)
 }
 } // namespace
 
-TEST (ConductorSession, WhileAudioKeepsComingTheNewestSecondIsOnlyLookAheadAndTheRestComesWhenItStops)
+TEST (ConductorSession, WhileAudioKeepsComingTheNewestHalfSecondIsOnlyLookAheadAndTheRestComesWhenItStops)
 {
     auto conductor = tinyConductor (false);
     ConductorSession session (*conductor);
     const auto y = clicks (6.0);
     const int all = 6 * layout::motionFps;
     const auto playing = session.extend (Motion(), audioOf (y, std::int64_t (y.size())), all, quick(), false);
-    EXPECT_LE (playing.frames, all - ConductorSession::lookaheadFrames);
-    EXPECT_GE (playing.frames, all - ConductorSession::lookaheadFrames - 3) << "only the STFT's latency more";
+    EXPECT_LE (playing.frames, all - session.lookaheadFrames());
+    EXPECT_GE (playing.frames, all - session.lookaheadFrames() - 3) << "only the STFT's latency more";
     waitForTheHostToStop();
     const auto stopped = session.extend (playing, audioOf (y, std::int64_t (y.size())), all, quick(), false);
     EXPECT_EQ (stopped.frames, all);
     EXPECT_TRUE (startsWith (stopped, playing)) << "the frames already made stay as they were";
+}
+
+TEST (ConductorSession, AShorterLookAheadHoldsBackFewerFramesAndOneOutOfRangeIsRefused)
+{
+    auto conductor = tinyConductor (false);
+    const auto y = clicks (6.0);
+    const int all = 6 * layout::motionFps;
+    ConductorSession session (*conductor, 12);
+    EXPECT_EQ (session.lookaheadFrames(), 12);
+    const auto playing = session.extend (Motion(), audioOf (y, std::int64_t (y.size())), all, quick(), false);
+    EXPECT_LE (playing.frames, all - 12);
+    EXPECT_GE (playing.frames, all - 12 - 3) << "only the STFT's latency more";
+    EXPECT_THROW (ConductorSession (*conductor, -1), Error);
+    EXPECT_THROW (ConductorSession (*conductor, 3 * layout::motionFps + 1), Error);
 }
 
 TEST (ConductorSession, MoreAudioExtendsTheMotionWithoutChangingItsFramesAndTheTargetIsKept)

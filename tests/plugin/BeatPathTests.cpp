@@ -3,9 +3,9 @@
 // 12.3 s of 120 BPM clicks, the host at 80 BPM 4/4 (beats every 0.75 s: exact in binary and in a beat file's
 // milliseconds), 4 guided steps.
 //
-// The plugin conducts the capture in two calls by design: while audio comes, the newest second is look-ahead only
-// (EngineGenerator::lookaheadFrames), and the rest is made once the host stopped, from its streaming mel. So the
-// host-tempo path is compared, bit for bit, with the same two Conductor calls on the same mel given the beat file;
+// The plugin conducts the capture in two calls by design: while audio comes, the newest half second is look-ahead only
+// (ConductorSession::defaultLookaheadFrames), and the rest is made once the host stopped, from its streaming mel. So
+// the host-tempo path is compared, bit for bit, with the same two Conductor calls on the same mel given the beat file;
 // `ictus generate --beats` itself (one call on the whole file's mel) is printed beside it as a measured difference.
 
 #include "EngineGenerator.h"
@@ -92,7 +92,7 @@ Motion pluginMotion (const std::vector<float>& y, const HostTempoMap* map, bool 
     const int target = int (span.end / samplesPerMotionFrame);
     std::atomic<bool> cancel { false };
     auto motion = generator->extend (Motion(), span, target, settings, {}, cancel);
-    EXPECT_LT (motion.frames, target) << "the newest second is look-ahead while audio comes";
+    EXPECT_LT (motion.frames, target) << "the newest half second is look-ahead while audio comes";
     std::this_thread::sleep_for (std::chrono::milliseconds (350)); // the host stopped
     motion = generator->extend (motion, span, target, settings, {}, cancel);
     EXPECT_EQ (motion.frames, target);
@@ -122,13 +122,14 @@ Request optionsFor (const Conductor& conductor, const BeatGrid& beats = {})
     return o;
 }
 
-/** The same two calls through the Conductor: to a second before the fresh mel's end, then the rest. */
+/** The same two calls through the Conductor: to the look-ahead before the fresh mel's end, then the rest. */
 Motion twoCalls (Conductor& conductor, const std::vector<float>& y, const BeatGrid& beats)
 {
     const auto [fresh, finished] = streamedMel (y);
     auto o = optionsFor (conductor, beats);
     const int target = int (y.size() / samplesPerMotionFrame);
-    o.untilFrame = std::min (target, Conductor::motionFramesFor (fresh.frames) - layout::motionFps);
+    o.untilFrame =
+        std::min (target, Conductor::motionFramesFor (fresh.frames) - ConductorSession::defaultLookaheadFrames);
     const auto first = conductor.extend (Motion(), fresh, o);
     o.untilFrame = std::min (target, Conductor::motionFramesFor (finished.frames));
     return conductor.extend (first, finished, o);

@@ -1,7 +1,7 @@
 #pragma once
 
 // Conducting music that arrives over time (a plugin capturing its host's audio): the session keeps the streaming mel
-// of the timeline, holds the newest second back as look-ahead while audio keeps coming, follows the host's beats
+// of the timeline, holds the newest half second back as look-ahead while audio keeps coming, follows the host's beats
 // when asked and extends the motion so far without a seam. Torch-free, JUCE-free; tested without a host.
 
 #include "ictus/Conductor.h"
@@ -38,14 +38,15 @@ struct SessionAudio
 class ConductorSession
 {
 public:
-    /** While audio keeps coming, the newest second of it is only context (its beats, the music features), not yet
-        conducted. Extensions every second over 27 synthetic clips (guidance 2, 20 steps, shown): BC 0.716 / 0.653
-        with it, 0.697 / 0.642 without, one-shot generation 0.724 / 0.668; capture-to-motion latency (bench_plugin)
-        1.82 s mean against 0.88 s. When no audio came for 300 ms (the host stopped), the rest is made. */
-    static constexpr int lookaheadFrames = layout::motionFps;
+    /** While audio keeps coming, the newest half second of it is only context (its beats, the music features), not
+        yet conducted. bench_lookahead, 48 synthetic clips of 20 s extended every 0.25 s as the plugin's worker does,
+        the bundled model, BC to the true beats: 0.603 / 0.533 with half a second, 0.582 / 0.527 with a second (the
+        default until session 29), 0.569 / 0.524 with none (-0.035 +- 0.018 against half a second); conducted in one
+        shot 0.636 / 0.556. When no audio came for 300 ms (the host stopped), the rest is made. */
+    static constexpr int defaultLookaheadFrames = layout::motionFps / 2;
 
-    /** A session on a loaded model (which must outlive it). */
-    explicit ConductorSession (Conductor& conductor);
+    /** A session on a loaded model (which must outlive it), holding lookaheadFrames (0..90) back while audio comes. */
+    explicit ConductorSession (Conductor& conductor, int lookaheadFrames = defaultLookaheadFrames);
 
     ~ConductorSession();
 
@@ -60,9 +61,13 @@ public:
     /** The beats and bars (seconds from the timeline's start) the frames of the last extend call follow. */
     BeatGrid followedBeats() const;
 
+    /** The motion frames held back as look-ahead while audio keeps coming. */
+    int lookaheadFrames() const { return lookahead; }
+
 private:
     struct State;
     Conductor& conductor;
+    int lookahead;
     std::unique_ptr<State> state;
 };
 
