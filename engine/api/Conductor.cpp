@@ -2,7 +2,6 @@
 
 #include "api/DefaultModel.h"
 #include "api/RequestRules.h"
-#include "core/Sha256.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "ictus/Error.h"
 #include "ictus/Presentation.h"
@@ -82,7 +81,7 @@ std::unique_ptr<Conductor> Conductor::load (const std::string& given)
     if (! std::filesystem::is_regular_file (path, ec))
         throw Error (path, "model not found");
     auto loaded = loadDiffusionModelWithId (path);
-    return makeConductor (std::move (loaded.model), loaded.id, fileSha256 (path));
+    return makeConductor (std::move (loaded.model), loaded.id, loaded.fileSha256);
 }
 
 Conductor::Conductor (std::unique_ptr<Impl> i) : impl (std::move (i)) {}

@@ -1,5 +1,6 @@
 #include "diffusion/DiffusionCheckpoint.h"
 
+#include "core/Sha256.h"
 #include "ictus/Error.h"
 
 #include <fstream>
@@ -46,13 +47,14 @@ LoadedDiffusionModel loadDiffusionModelWithId (const std::string& path)
 {
     const auto name = path.substr (path.find_last_of ('/') + 1);
     if (isZipFile (path))
-        return { importReferenceDiffusion (path), std::string (diffusionKind) + ":" + name };
+        return { importReferenceDiffusion (path), std::string (diffusionKind) + ":" + name, fileSha256 (path) };
     const auto checkpoint = loadCheckpoint (path, diffusionKind);
     const auto id = checkpoint.metadata.is_object() && checkpoint.metadata.contains ("name")
                             && checkpoint.metadata["name"].is_string()
                         ? checkpoint.metadata["name"].get<std::string>()
                         : std::string();
-    return { diffusionModelFrom (checkpoint), id.empty() ? std::string (diffusionKind) + ":" + name : id };
+    return { diffusionModelFrom (checkpoint), id.empty() ? std::string (diffusionKind) + ":" + name : id,
+             checkpoint.fileSha256 };
 }
 
 DiffusionModel loadDiffusionModel (const std::string& path)

@@ -26,6 +26,7 @@ struct LoadedDiffusionModel
 {
     DiffusionModel model { nullptr };
     std::string id;
+    std::string fileSha256; ///< the SHA-256 of the file's bytes, hex, from the same read
 };
 
 /** Loads an Ictus diffusion checkpoint or, recognised by its zip magic, imports an authors' .tar. */

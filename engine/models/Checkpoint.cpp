@@ -243,6 +243,7 @@ Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedK
     auto header = parseHeader (file, path);
     Checkpoint c;
     c.path = path;
+    c.fileSha256 = sha256Hex (file);
     try
     {
         const auto dataStart = prologueBytes + readLittleEndian (file, 12, 8);

@@ -33,8 +33,9 @@ struct Checkpoint
     nlohmann::json metadata = nlohmann::json::object();     ///< mel parameters, fps, keypoint layout, recipe, step, ...
     NamedTensors tensors;                                   ///< weights and buffers (CPU; any dtype below)
     std::vector<std::pair<std::string, std::string>> blobs; ///< opaque bytes: optimizer state, RNG states, ...
-    std::string contentHash;                                ///< filled by load and save: the file's SHA-256, hex
+    std::string contentHash; ///< filled by load and save: the header and data SHA-256, hex
     std::string path;                                       ///< filled by load: the file it came from
+    std::string fileSha256; ///< filled by load: the SHA-256 of the file's bytes, hex (its identity; one read)
 
     /** The tensor with this name; throws ictus::Error when absent. */
     const torch::Tensor& tensor (const std::string& name) const;
