@@ -4,8 +4,9 @@
 // clip's true beats (a synthetic clip's truth.json beside the audio) or else the beat tracker's, over the frames every
 // run made. Prints one row per recording and the means, each look-ahead paired against the first one given.
 // Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1] [given=1] AUDIO...
-// given=1: the streamed runs follow the beats the one-shot run found over the whole clip (what finding them as the
-// audio arrives costs).
+// given=1: the streamed runs follow the beats and bars the one-shot run found over the whole clip (what finding them
+// as the audio arrives costs); given=2: its beats only. Each cell also gives the F-measure (+-70 ms) of the beats the
+// run's frames followed against the reference beats.
 // Not part of Ictus: a measurement for ConductorSession::defaultLookaheadFrames.
 #include "audio/MelSpectrogram.h"
 #include "beats/Beats.h"
@@ -21,7 +22,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
