@@ -17,6 +17,66 @@ static juce::uint64 fnv1a (const void* data, size_t size)
     return h;
 }
 
+/** Whether the var juce::var::readFromStream would read next claims no more than the bytes left: JUCE allocates what
+    a size or count says before reading it (found by tests/fuzz: a child count near 2^31 overflowed its array's
+    growth). Reads the var as JUCE does. */
+static bool plausibleVar (juce::MemoryInputStream& in, int depth)
+{
+    const int numBytes = in.readCompressedInt();
+    if (numBytes < 0 || numBytes > in.getNumBytesRemaining() || depth > 32)
+        return false;
+    if (numBytes == 0)
+        return true;
+    switch (in.readByte())
+    {
+        case 1:
+            in.skipNextBytes (4);
+            return true; // int
+        case 2:
+        case 3:
+            return true; // bools
+        case 4:
+        case 6:
+            in.skipNextBytes (8);
+            return true; // double, int64
+        case 7:          // array
+        {
+            const int count = in.readCompressedInt();
+            if (count < 0 || count > in.getNumBytesRemaining())
+                return false;
+            for (int i = 0; i < count; ++i)
+                if (! plausibleVar (in, depth + 1))
+                    return false;
+            return true;
+        }
+        default:
+            in.skipNextBytes (numBytes - 1);
+            return true; // string, binary, other
+    }
+}
+
+/** Whether the tree juce::ValueTree::readFromStream would read next has plausible counts and sizes throughout. */
+static bool plausibleTree (juce::MemoryInputStream& in, int depth)
+{
+    if (depth > 32)
+        return false;
+    if (in.readString().isEmpty())
+        return true; // JUCE reads no further (an invalid tree; at the top the caller refuses it)
+    const int numProps = in.readCompressedInt();
+    if (numProps < 0 || numProps > in.getNumBytesRemaining())
+        return false;
+    for (int i = 0; i < numProps; ++i)
+        if (in.readString().isEmpty() || ! plausibleVar (in, depth))
+            return false;
+    const int numChildren = in.readCompressedInt();
+    if (numChildren < 0 || numChildren > in.getNumBytesRemaining())
+        return false;
+    for (int i = 0; i < numChildren; ++i)
+        if (! plausibleTree (in, depth + 1))
+            return false;
+    return true;
+}
+
 static juce::ValueTree toTree (const PluginState& s)
 {
     juce::ValueTree tree ("IctusState");
@@ -166,6 +226,9 @@ bool PluginState::read (const void* data, size_t size, PluginState& out, juce::S
     const auto* payload = static_cast<const char*> (data) + headerBytes;
     if (fnv1a (payload, payloadSize) != checksum)
         return fail (error, "checksum mismatch: the data is corrupt");
+    juce::MemoryInputStream treeBytes (payload, (size_t) payloadSize, false);
+    if (! plausibleTree (treeBytes, 0))
+        return fail (error, "its tree claims more data than it holds");
     auto tree = juce::ValueTree::readFromData (payload, payloadSize);
     if (! tree.hasType ("IctusState"))
         return fail (error, "no IctusState tree");

@@ -139,6 +139,42 @@ TEST (State, AStateWithTextThatIsNotUtf8IsRefusedWithAMessage)
     EXPECT_TRUE (b->stateMessage().contains ("UTF-8")) << b->stateMessage();
 }
 
+TEST (State, AStateWhoseTreeClaimsMoreChildrenOrBytesThanItHoldsIsRefusedWithAMessage)
+{
+    // Found by tests/fuzz (PluginStateFuzzer, session 29): JUCE's ValueTree reader allocates a child array of the
+    // count it reads before reading the children, and a count near 2^31 overflowed its growth (UBSan).
+    const auto wrapped = [] (const juce::MemoryBlock& payload)
+    {
+        juce::MemoryOutputStream out;
+        out.writeInt (0x53544349), out.writeInt (PluginState::currentVersion);
+        out.writeInt64 ((juce::int64) payload.getSize());
+        juce::uint64 h = 14695981039346656037ull;
+        for (size_t i = 0; i < payload.getSize(); ++i)
+            h = (h ^ static_cast<const juce::uint8*> (payload.getData())[i]) * 1099511628211ull;
+        out.writeInt64 ((juce::int64) h);
+        out.write (payload.getData(), payload.getSize());
+        return out.getMemoryBlock();
+    };
+    juce::MemoryOutputStream children, bytes;
+    children.writeString ("IctusState"), children.writeCompressedInt (0), children.writeCompressedInt (1868784979);
+    bytes.writeString ("IctusState"), bytes.writeCompressedInt (1), bytes.writeString ("motion");
+    bytes.writeCompressedInt (2000000000), bytes.writeByte (8); // a binary var of 2 GB in a few bytes
+    for (const auto& payload : { children.getMemoryBlock(), bytes.getMemoryBlock() })
+    {
+        const auto block = wrapped (payload);
+        PluginState out;
+        juce::String error;
+        EXPECT_FALSE (PluginState::read (block.getData(), block.getSize(), out, error));
+        EXPECT_TRUE (error.contains ("more data than it holds")) << error;
+    }
+    PluginState s; // and a real state still reads
+    s.motion = someMotion (30);
+    const auto good = s.write();
+    PluginState back;
+    juce::String error;
+    EXPECT_TRUE (PluginState::read (good.getData(), good.getSize(), back, error)) << error;
+}
+
 TEST (State, TheBeatsTheMotionFollowsComeBackAndInconsistentOnesAreRefused)
 {
     PluginState s;
