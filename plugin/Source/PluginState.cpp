@@ -17,13 +17,19 @@ static juce::uint64 fnv1a (const void* data, size_t size)
     return h;
 }
 
+/** Whether a count or size JUCE is about to allocate for is no larger than the bytes left to read. */
+static bool fitsIn (int count, juce::MemoryInputStream& in)
+{
+    return count >= 0 && count <= in.getNumBytesRemaining();
+}
+
 /** Whether the var juce::var::readFromStream would read next claims no more than the bytes left: JUCE allocates what
     a size or count says before reading it (found by tests/fuzz: a child count near 2^31 overflowed its array's
     growth). Reads the var as JUCE does. */
 static bool plausibleVar (juce::MemoryInputStream& in, int depth)
 {
     const int numBytes = in.readCompressedInt();
-    if (numBytes < 0 || numBytes > in.getNumBytesRemaining() || depth > 32)
+    if (! fitsIn (numBytes, in) || depth > 32)
         return false;
     if (numBytes == 0)
         return true;
@@ -42,7 +48,7 @@ static bool plausibleVar (juce::MemoryInputStream& in, int depth)
         case 7:          // array
         {
             const int count = in.readCompressedInt();
-            if (count < 0 || count > in.getNumBytesRemaining())
+            if (! fitsIn (count, in))
                 return false;
             for (int i = 0; i < count; ++i)
                 if (! plausibleVar (in, depth + 1))
@@ -63,13 +69,13 @@ static bool plausibleTree (juce::MemoryInputStream& in, int depth)
     if (in.readString().isEmpty())
         return true; // JUCE reads no further (an invalid tree; at the top the caller refuses it)
     const int numProps = in.readCompressedInt();
-    if (numProps < 0 || numProps > in.getNumBytesRemaining())
+    if (! fitsIn (numProps, in))
         return false;
     for (int i = 0; i < numProps; ++i)
         if (in.readString().isEmpty() || ! plausibleVar (in, depth))
             return false;
     const int numChildren = in.readCompressedInt();
-    if (numChildren < 0 || numChildren > in.getNumBytesRemaining())
+    if (! fitsIn (numChildren, in))
         return false;
     for (int i = 0; i < numChildren; ++i)
         if (! plausibleTree (in, depth + 1))
