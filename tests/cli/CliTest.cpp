@@ -579,6 +579,11 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     const auto both = runIctus ("info " + dir + "/streaming.ictus").out;
     EXPECT_NE (both.find ("\"streaming_beat_net\""), std::string::npos) << both;
     EXPECT_NE (both.find ("\"lookahead\": 2"), std::string::npos) << both;
+    const auto atPrior = runIctus ("attach-beats --model " + dir + "/prior40.ictus --beats " + dir
+                                   + "/online.ictus --out " + dir + "/streaming40.ictus --streaming");
+    EXPECT_NE (atPrior.out.find ("decoded around 40 BPM"), std::string::npos)
+        << "the streaming network's tempo prior is the whole-piece one's\n"
+        << atPrior.out;
     ASSERT_EQ (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/streaming.ictus --out " + dir
                          + "/s --steps 2 --threads 1")
                    .exitCode,

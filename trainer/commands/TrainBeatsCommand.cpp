@@ -160,6 +160,8 @@ void attachBeats (const std::string& modelPath, const std::string& beatsPath, co
     if (streaming && ! config.beatNet)
         throw Error (modelPath, "has no beat network for whole pieces yet",
                      "a model with one (attach-beats without --streaming first)", "none");
+    if (streaming && ! preferredBpm) // the level the model conducts at when it hears the whole piece
+        beats.config.decoderPreferredBpm = config.beatNet->decoderPreferredBpm;
     (streaming ? config.streamingBeatNet : config.beatNet) = beats.config;
     const auto prefix = beatNetSlot (streaming) + ".";
     NamedTensors tensors;
@@ -220,7 +222,7 @@ void addAttachBeatsCommand (CLI::App& app)
     command
         ->add_option ("--preferred-bpm", *preferred,
                       "The centre of the tempo prior its beats are decoded with, where a conductor beats (default: the "
-                      "beat network's own, 100 unless set before)")
+                      "beat network's own, 100 unless set before; with --streaming, the model's whole-piece one's)")
         ->check (CLI::Range (30.0, 300.0));
     auto streaming = std::make_shared<bool> (false);
     command->add_flag ("--streaming", *streaming,
