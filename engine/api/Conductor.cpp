@@ -165,7 +165,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
     impl->model->music_encoder->useChannelsLast (request.bfloat16); // the fast arithmetic, or the reference's
     auto xy = generateLongForm (
         impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o, { progress, cancel },
-        impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed, request.streaming));
+        impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed));
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
     return out;
@@ -177,7 +177,7 @@ BeatGrid Conductor::followedBeats (const MelFrames& mel, const Request& request)
     if (! impl->model->config.beatPhase)
         return {};
     checkMel (mel);
-    return impl->model->findBeats (mel.values.data(), mel.frames, request.beats, request.streaming);
+    return impl->model->findBeats (mel.values.data(), mel.frames, request.beats);
 }
 
 } // namespace ictus

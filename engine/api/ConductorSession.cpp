@@ -92,7 +92,6 @@ Motion ConductorSession::extend (const Motion& sofar, const SessionAudio& audio,
     const auto info = conductor.info();
     auto r = request;
     r.untilFrame = until;
-    r.streaming = true;
     if (! info.supportsGuidance)
         r.guidance.reset();
     r.beats = followHostBeats && info.followsBeats ? hostBeatsOf (audio, input.frames) : BeatGrid {};

@@ -55,8 +55,6 @@ nlohmann::json DiffusionModelConfig::toJson() const
                               { "motion_scale", motionScale } };
     if (distilled) // absent otherwise: every other model's config reads as before
         j["distilled"] = distilled->toJson();
-    if (streamingBeatNet) // likewise
-        j["streaming_beat_net"] = streamingBeatNet->toJson();
     return j;
 }
 
@@ -76,8 +74,6 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
         c.barPhase = j.value ("bar_phase", c.barPhase);
         if (j.contains ("beat_net") && j["beat_net"].is_object())
             c.beatNet = BeatNetConfig::fromJson (j["beat_net"]);
-        if (j.contains ("streaming_beat_net") && j["streaming_beat_net"].is_object())
-            c.streamingBeatNet = BeatNetConfig::fromJson (j["streaming_beat_net"]);
         c.motionMean = j.value ("motion_mean", c.motionMean);
         c.motionScale = j.value ("motion_scale", c.motionScale);
         if (j.contains ("distilled") && ! j["distilled"].is_null())
@@ -88,9 +84,6 @@ DiffusionModelConfig DiffusionModelConfig::fromJson (const nlohmann::json& j)
         throw Error (std::string ("diffusion config: ") + e.what());
     }
     check (c.beatPhase || ! c.barPhase, "diffusion config: bar_phase needs beat_phase");
-    check (! c.beatNet || ! c.beatNet->online(), "diffusion config: beat_net must be centred (lookahead -1)");
-    check (! c.streamingBeatNet || (c.beatNet && c.streamingBeatNet->online()),
-           "diffusion config: streaming_beat_net needs a beat_net and a lookahead >= 0");
     check (c.denoiser.musicFeats == c.conditionWidth(),
            "diffusion config: music_feats must be " + std::to_string (c.conditionWidth()) + " (beat_phase "
                + (c.beatPhase ? "on" : "off") + ", bar_phase " + (c.barPhase ? "on" : "off") + "), got "
@@ -111,8 +104,6 @@ DiffusionModelImpl::DiffusionModelImpl (const DiffusionModelConfig& c)
     denoiser = register_module ("denoiser", Denoiser (c.denoiser));
     if (c.beatNet)
         beat_net = register_module ("beat_net", BeatNet (*c.beatNet));
-    if (c.streamingBeatNet)
-        streaming_beat_net = register_module ("streaming_beat_net", BeatNet (*c.streamingBeatNet));
     for (auto& p : music_encoder->parameters())
         p.set_requires_grad (false);
 }
@@ -146,17 +137,16 @@ MusicFeaturizer DiffusionModelImpl::featurizer()
     return [this] (const torch::Tensor& mel) { return encoderFeatures (mel, false); };
 }
 
-BeatGrid DiffusionModelImpl::findBeats (const float* mel, int frames, BeatGrid given, bool streaming)
+BeatGrid DiffusionModelImpl::findBeats (const float* mel, int frames, BeatGrid given)
 {
     const bool needBars = config.barPhase && ! given.hasBars();
     if (! given.seconds.empty() && (! needBars || ! beat_net))
         return given;
     if (! beat_net)
         return BeatGrid { conditionBeats (mel, frames), {}, {} };
-    auto& net = streaming && streaming_beat_net ? streaming_beat_net : beat_net;
-    const auto a = net->activations (mel, frames);
+    const auto a = beat_net->activations (mel, frames);
     BeatDecoderOptions decoding;
-    decoding.preferredBpm = net->config.decoderPreferredBpm; // where this network's activations put the level
+    decoding.preferredBpm = beat_net->config.decoderPreferredBpm; // where this network's activations put the level
     auto beats = given.seconds.empty() ? decodeBeats (a.beat, decoding) : given.seconds;
     return needBars ? decodeBars (std::move (beats), a.downbeat) : BeatGrid { std::move (beats), {}, {} };
 }
@@ -172,7 +162,7 @@ torch::Tensor DiffusionModelImpl::beatRows (const BeatGrid& grid, int frames) co
 }
 
 torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromFrame, const BeatGrid& given,
-                                                 BeatGrid* followed, bool streaming)
+                                                 BeatGrid* followed)
 {
     if (followed != nullptr)
         *followed = {};
@@ -183,7 +173,7 @@ torch::Tensor DiffusionModelImpl::pieceFeatures (const MelFrames& mel, int fromF
            "beat phase: the given beats are not in ascending order");
     const double offset = first / double (layout::motionFps);
     const auto grid = findBeats (mel.values.data() + std::ptrdiff_t (first) * 3 * layout::melBins,
-                                 mel.frames - 3 * first, shiftedBeats (given, -offset, -1.0), streaming);
+                                 mel.frames - 3 * first, shiftedBeats (given, -offset, -1.0));
     if (followed != nullptr)
         *followed = first == 0 ? grid : shiftedBeats (grid, offset, -std::numeric_limits<double>::infinity());
     auto out = torch::zeros ({ total, beatPhaseWidth + (config.barPhase ? barPhaseWidth : 0) });

@@ -48,8 +48,6 @@ struct DiffusionModelConfig
     bool beatPhase = false;       ///< the condition also holds the beat phase (beatPhaseFeatures): 64 + 3 features
     bool barPhase = false;        ///< and the bar phase and meter (barPhaseFeatures): 6 more
     std::optional<BeatNetConfig> beatNet; ///< finds the beats (and bars) of the condition; without it librosa's tracker
-    std::optional<BeatNetConfig> streamingBeatNet; ///< an online one (BeatNetConfig::lookahead) for music that ends
-                                                   ///< where it has been heard so far (a live stream); none: beatNet's
     std::optional<DistilledSampling> distilled; ///< a few-step student's own schedule (none: any respaced schedule)
 
     /** Motion normalization: the diffusion runs on (x - motionMean) / motionScale. Empty mean = none (the
@@ -89,14 +87,13 @@ struct DiffusionModelImpl : torch::nn::Module
         Given beats (from the piece's start: a DAW's tempo map, a beat file) are followed instead of found (those
         more than 1 s before the tracked music are dropped); their bars, when not given, come from the beat network.
         `followed`, when not null, gets the grid the rows follow, in seconds from the mel's start (none without beat
-       phase). `streaming`: the mel ends where the music has been heard so far (findBeats). */
+       phase). */
     torch::Tensor pieceFeatures (const MelFrames& mel, int fromFrame = 0, const BeatGrid& given = {},
-                                 BeatGrid* followed = nullptr, bool streaming = false);
+                                 BeatGrid* followed = nullptr);
 
     /** The beats (and, with a beat network and bar phase, bars) of `frames` mel rows: the beat network decoded when
-        the model has one (its streaming one when `streaming` and it has one), else librosa's tracker
-        (conditionTracker); `given` beats are kept. */
-    BeatGrid findBeats (const float* mel, int frames, BeatGrid given = {}, bool streaming = false);
+        the model has one, else librosa's tracker (conditionTracker); `given` beats are kept. */
+    BeatGrid findBeats (const float* mel, int frames, BeatGrid given = {});
 
     /** (frames, 3 or 9): the condition rows of a grid at the motion rate. */
     torch::Tensor beatRows (const BeatGrid& grid, int frames) const;
@@ -120,7 +117,7 @@ struct DiffusionModelImpl : torch::nn::Module
     GaussianDiffusion diffusion;
     MusicEncoder music_encoder { nullptr };
     Denoiser denoiser { nullptr };
-    BeatNet beat_net { nullptr }, streaming_beat_net { nullptr };
+    BeatNet beat_net { nullptr };
 };
 TORCH_MODULE (DiffusionModel);
 

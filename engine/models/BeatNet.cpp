@@ -4,7 +4,6 @@
 #include "ictus/Types.h"
 #include "models/ConfigJson.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace ictus
@@ -31,14 +30,11 @@ torch::Tensor frontEnd (const torch::Tensor& mel)
 
 nlohmann::json BeatNetConfig::toJson() const
 {
-    nlohmann::json j { { "channels", channels },
-                       { "layers", layers },
-                       { "kernel", kernel },
-                       { "dropout", dropout },
-                       { "decoder_preferred_bpm", decoderPreferredBpm } };
-    if (online())
-        j["lookahead"] = lookahead; // absent: centred, as every network saved before the key existed
-    return j;
+    return { { "channels", channels },
+             { "layers", layers },
+             { "kernel", kernel },
+             { "dropout", dropout },
+             { "decoder_preferred_bpm", decoderPreferredBpm } };
 }
 
 BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
@@ -51,7 +47,6 @@ BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
         c.kernel = configInt (j, "kernel", c.kernel, "beat net config");
         c.dropout = j.value ("dropout", c.dropout);
         c.decoderPreferredBpm = j.value ("decoder_preferred_bpm", c.decoderPreferredBpm);
-        c.lookahead = configInt (j, "lookahead", c.lookahead, "beat net config");
     }
     catch (const nlohmann::json::exception& e)
     {
@@ -62,8 +57,6 @@ BeatNetConfig BeatNetConfig::fromJson (const nlohmann::json& j)
            "beat net: channels (1..4096), layers (1..16) and an odd kernel (1..63), got " + c.toJson().dump());
     check (c.decoderPreferredBpm >= 30.0 && c.decoderPreferredBpm <= 300.0,
            "beat net: decoder_preferred_bpm must be in 30..300, got " + c.toJson().dump());
-    check (c.lookahead >= -1 && c.lookahead <= 300,
-           "beat net: lookahead must be -1 (centred) or 0..300 motion frames, got " + c.toJson().dump());
     return c;
 }
 
@@ -77,7 +70,7 @@ BeatNetImpl::BeatNetImpl (const BeatNetConfig& c) : config (c)
         const int dilation = 1 << i;
         layers->push_back (torch::nn::Conv1d (torch::nn::Conv1dOptions (c.channels, c.channels, c.kernel)
                                                   .dilation (dilation)
-                                                  .padding (c.online() ? 0 : dilation * (c.kernel - 1) / 2)));
+                                                  .padding (dilation * (c.kernel - 1) / 2)));
     }
     output = register_module ("output", torch::nn::Conv1d (torch::nn::Conv1dOptions (c.channels, 2, 1)));
 }
@@ -86,20 +79,10 @@ torch::Tensor BeatNetImpl::forward (const torch::Tensor& mel)
 {
     check (mel.dim() == 3 && mel.size (2) == melBins && mel.size (1) > 0,
            "beat net: mel must be (batch, frames > 0, 128), got " + std::string (c10::str (mel.sizes())));
-    namespace F = torch::nn::functional;
     auto x = torch::elu (input (frontEnd (mel)));
-    const auto frames = x.size (2);
-    if (config.online()) // the lookahead frames after the end hear nothing, as the newest frames of a stream
-        x = F::pad (x, F::PadFuncOptions ({ 0, config.lookahead }));
     for (const auto& layer : *layers)
-    {
-        auto* conv = layer->as<torch::nn::Conv1d>();
-        const auto behind = conv->options.dilation()->front() * (config.kernel - 1);
-        const auto in = config.online() ? F::pad (x, F::PadFuncOptions ({ behind, 0 })) : x;
-        x = x + torch::dropout (torch::elu (conv->forward (in)), config.dropout, is_training());
-    }
-    if (config.online())
-        x = x.narrow (2, x.size (2) - frames, frames);
+        x = x
+            + torch::dropout (torch::elu (layer->as<torch::nn::Conv1d>()->forward (x)), config.dropout, is_training());
     return output (x).transpose (1, 2);
 }
 
@@ -131,8 +114,7 @@ BeatActivations BeatNetImpl::activations (const float* mel, int frames)
 
 int BeatNetImpl::receptiveRadius() const
 {
-    const int centred = ((1 << config.layers) - 1) * (config.kernel - 1) / 2;
-    return config.online() ? std::max (2 * centred, config.lookahead) : centred;
+    return ((1 << config.layers) - 1) * (config.kernel - 1) / 2;
 }
 
 torch::Tensor beatTargets (const std::vector<double>& beatSeconds, const std::vector<double>& downbeatSeconds,

@@ -22,12 +22,6 @@ struct BeatNetConfig
     double dropout = 0.1; ///< dropout after every layer while training
     double decoderPreferredBpm = 100.0; ///< the centre of the tempo prior its beats are decoded with
                                         ///< (BeatDecoderOptions::preferredBpm): where its activations put the level
-    int lookahead = -1; ///< -1: every layer centred (sees as far ahead as behind, an offline tracker); >= 0: every
-                        ///< layer causal and the output this many motion frames ahead of the input it ends on, so a
-                        ///< frame's activation needs the music only up to lookahead frames after it (a streaming one)
-
-    /** True when the network hears at most `lookahead` frames ahead (a streaming tracker). */
-    bool online() const { return lookahead >= 0; }
 
     nlohmann::json toJson() const;
     static BeatNetConfig fromJson (const nlohmann::json& json);
@@ -53,8 +47,7 @@ public:
         gradient (the module's mode is restored after); in chunks of chunkFrames. */
     BeatActivations activations (const float* mel, int frames);
 
-    /** Frames of context on the wider side that reach one output frame (centred: 254 for the default size, the same
-        on each side; online: the frames behind, the lookahead ahead). */
+    /** Frames of context on each side that reach one output frame (254 for the default size). */
     int receptiveRadius() const;
 
     /** Motion frames per pass of activations (long pieces go in pieces with receptiveRadius + 1 context: the same

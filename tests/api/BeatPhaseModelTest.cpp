@@ -179,33 +179,6 @@ TEST (BeatPhaseModel, ABeatNetworkFindsTheBeatsAndBarsOfTheConditionAndTravelsIn
     EXPECT_TRUE (torch::equal (loaded->pieceFeatures (mel), rows)) << "the beat network's weights are in the file";
 }
 
-TEST (BeatPhaseModel, AStreamingBeatNetworkFindsTheBeatsOfAStreamAndTravelsInTheCheckpoint)
-{
-    DiffusionModelConfig c = barPhaseModel()->config;
-    c.streamingBeatNet = BeatNetConfig { 8, 3, 5, 0.0 };
-    c.streamingBeatNet->lookahead = 3;
-    auto model = test::tinyDiffusionModel (c, 7);
-    model->eval();
-    const auto mel = clickMel();
-    const auto a = model->streaming_beat_net->activations (mel.values.data(), mel.frames);
-    const auto expected = model->beatRows (decodeBars (decodeBeats (a.beat), a.downbeat), 600);
-    EXPECT_TRUE (torch::equal (model->pieceFeatures (mel, 0, {}, nullptr, true), expected));
-    EXPECT_FALSE (torch::equal (model->pieceFeatures (mel), expected)) << "a whole piece: the centred network";
-    const auto path = test::tempDir ("streaming-beats-ckpt") + "/streaming.ictus";
-    auto checkpoint = makeDiffusionCheckpoint (model, {});
-    saveCheckpoint (path, checkpoint);
-    auto loaded = diffusionModelFrom (loadCheckpoint (path, diffusionKind));
-    ASSERT_TRUE (loaded->config.streamingBeatNet.has_value());
-    EXPECT_EQ (loaded->config.streamingBeatNet->lookahead, 3);
-    EXPECT_TRUE (torch::equal (loaded->pieceFeatures (mel, 0, {}, nullptr, true), expected));
-    auto json = c.toJson();
-    json["streaming_beat_net"].erase ("lookahead");
-    EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error) << "a centred network in the streaming slot";
-    json = c.toJson();
-    json["beat_net"]["lookahead"] = 3;
-    EXPECT_THROW (DiffusionModelConfig::fromJson (json), Error) << "an online network in the whole-piece slot";
-}
-
 TEST (BeatPhaseModel, GivenBeatsAreFollowedAndTheirBarsFoundWhenNotGiven)
 {
     auto model = barPhaseModel();

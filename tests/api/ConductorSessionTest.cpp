@@ -163,33 +163,6 @@ TEST (ConductorSession, HostBeatsAreFollowedWhenAskedByAModelThatFollowsBeats)
     EXPECT_TRUE (plain.followedBeats().seconds.empty()) << "a model without the beat phase follows none";
 }
 
-TEST (ConductorSession, FindsTheBeatsOfWhatItHeardWithTheModelsStreamingBeatNetwork)
-{
-    DiffusionModelConfig c;
-    c.beatPhase = true;
-    c.beatNet = BeatNetConfig { 8, 3, 5, 0.0 };
-    c.denoiser.musicFeats = c.conditionWidth();
-    c.guidanceTrained = true;
-    const auto whole = makeConductor (test::tinyDiffusionModel (c, 7), "test:whole", "0");
-    c.streamingBeatNet = BeatNetConfig { 8, 3, 5, 0.0 };
-    c.streamingBeatNet->lookahead = 3;
-    const auto both = makeConductor (test::tinyDiffusionModel (c, 7), "test:both", "0"); // the same beat_net
-    const auto y = clicks (8.0);
-    ConductorSession onWhole (*whole), onBoth (*both);
-    onWhole.extend (Motion(), audioOf (y, std::int64_t (y.size())), 1000, quick(), false);
-    onBoth.extend (Motion(), audioOf (y, std::int64_t (y.size())), 1000, quick(), false);
-    ASSERT_FALSE (onBoth.followedBeats().seconds.empty());
-    EXPECT_NE (onBoth.followedBeats().seconds, onWhole.followedBeats().seconds) << "the streaming network's beats";
-    MelFrames mel { 600, std::vector<float> (600 * 128, 0.2f) };
-    for (int f = 10; f < mel.frames; f += 45)
-        std::fill_n (mel.values.begin() + f * 128, 128, 0.9f);
-    auto r = quick();
-    EXPECT_EQ (both->followedBeats (mel, r).seconds, whole->followedBeats (mel, r).seconds)
-        << "a whole piece: the whole-piece network";
-    r.streaming = true;
-    EXPECT_NE (both->followedBeats (mel, r).seconds, whole->followedBeats (mel, r).seconds);
-}
-
 TEST (ConductorSession, AGuidanceTheModelWasNotTrainedForIsLeftOutWhereTheConductorRefusesIt)
 {
     auto conductor = tinyConductor (false, false);

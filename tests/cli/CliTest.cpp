@@ -567,38 +567,6 @@ TEST (Cli, TrainsABeatNetworkAndAttachesItToABarPhaseModel)
     expectCleanError (
         runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/bar.ictus --out " + dir + "/x.ictus"),
         "holds no beat network");
-    // a streaming (online) beat network goes beside the whole-piece one, never in its place
-    ASSERT_EQ (runIctus ("train-beats --data " + dir + "/data --out " + dir + "/online.ictus --steps 1 --lookahead 2"
-                         + tinyBeats)
-                   .exitCode,
-               0);
-    const auto streaming = runIctus ("attach-beats --model " + dir + "/with.ictus --beats " + dir
-                                     + "/online.ictus --out " + dir + "/streaming.ictus --streaming");
-    ASSERT_EQ (streaming.exitCode, 0) << streaming.err;
-    EXPECT_NE (streaming.out.find ("while streaming"), std::string::npos) << streaming.out;
-    const auto both = runIctus ("info " + dir + "/streaming.ictus").out;
-    EXPECT_NE (both.find ("\"streaming_beat_net\""), std::string::npos) << both;
-    EXPECT_NE (both.find ("\"lookahead\": 2"), std::string::npos) << both;
-    const auto atPrior = runIctus ("attach-beats --model " + dir + "/prior40.ictus --beats " + dir
-                                   + "/online.ictus --out " + dir + "/streaming40.ictus --streaming");
-    EXPECT_NE (atPrior.out.find ("decoded around 40 BPM"), std::string::npos)
-        << "the streaming network's tempo prior is the whole-piece one's\n"
-        << atPrior.out;
-    ASSERT_EQ (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/streaming.ictus --out " + dir
-                         + "/s --steps 2 --threads 1")
-                   .exitCode,
-               0);
-    EXPECT_TRUE (readNpyTensor (dir + "/s/clicks.npy").equal (readNpyTensor (dir + "/g/clicks.npy")))
-        << "a whole piece is still conducted to the whole-piece network's beats";
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/online.ictus --out "
-                                + dir + "/x.ictus"),
-                      "is a streaming beat network");
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/with.ictus --beats " + dir + "/beats.ictus --out "
-                                + dir + "/x.ictus --streaming"),
-                      "is not a streaming beat network");
-    expectCleanError (runIctus ("attach-beats --model " + dir + "/bar.ictus --beats " + dir + "/online.ictus --out "
-                                + dir + "/x.ictus --streaming"),
-                      "no beat network for whole pieces");
     test::writeTinyDataset (dir + "/untrue", 2, 1, 1, 6);
     expectCleanError (
         runIctus ("train-beats --data " + dir + "/untrue --out " + dir + "/x.ictus --steps 1" + tinyBeats),

@@ -73,53 +73,6 @@ TEST (BeatNet, ActivationsOfALongPieceInChunksEqualOnePass)
     EXPECT_LT (worst, 1e-5) << "chunks with receptiveRadius context see what one pass sees";
 }
 
-TEST (BeatNet, AnOnlineNetworksActivationHearsNoFurtherAheadThanItsLookahead)
-{
-    torch::manual_seed (5);
-    auto c = small();
-    c.lookahead = 4;
-    BeatNet net (c);
-    net->eval();
-    torch::NoGradGuard noGrad;
-    const auto mel = torch::rand ({ 1, 300, 128 });
-    auto changed = mel.clone();
-    changed.narrow (1, 150, 150).uniform_(); // motion frames 50 on differ
-    const auto a = torch::sigmoid (net->forward (mel)[0]), b = torch::sigmoid (net->forward (changed)[0]);
-    const auto differs = [&] (int frame) { return (a[frame] - b[frame]).abs().max().item<double>() > 1e-7; };
-    for (int frame = 0; frame < 46; ++frame)
-        EXPECT_FALSE (differs (frame)) << "frame " << frame << " heard music more than 4 frames after it";
-    EXPECT_TRUE (differs (46)) << "frame 46 hears frame 50, 4 ahead";
-    EXPECT_EQ (net->receptiveRadius(), 28) << "(2^3 - 1) x (5 - 1) frames behind";
-}
-
-TEST (BeatNet, AnOnlineNetworksLookaheadIsReadBackAndACentredOneSavesNoKey)
-{
-    auto c = small();
-    EXPECT_FALSE (c.toJson().contains ("lookahead")) << "files saved before online networks stay byte for byte";
-    EXPECT_FALSE (BeatNetConfig::fromJson (c.toJson()).online());
-    c.lookahead = 15;
-    EXPECT_EQ (BeatNetConfig::fromJson (c.toJson()).lookahead, 15);
-    auto bad = c.toJson();
-    bad["lookahead"] = -2;
-    EXPECT_THROW (BeatNetConfig::fromJson (bad), Error);
-}
-
-TEST (BeatNet, AnOnlineNetworksActivationsInChunksEqualOnePass)
-{
-    torch::manual_seed (4);
-    auto c = small();
-    c.lookahead = 6;
-    BeatNet net (c);
-    net->eval();
-    const int frames = (BeatNetImpl::chunkFrames + 300) * 3 + 1;
-    const auto mel = torch::rand ({ 1, frames, 128 });
-    const auto a = net->activations (mel.data_ptr<float>(), frames);
-    torch::NoGradGuard noGrad;
-    const auto whole = torch::sigmoid (net->forward (mel)[0]).select (1, 0).contiguous();
-    ASSERT_EQ (a.beat.size(), std::size_t (whole.size (0)));
-    EXPECT_LT ((torch::tensor (a.beat) - whole).abs().max().item<double>(), 1e-5);
-}
-
 TEST (BeatNet, TargetsMarkTheNearestFrameAndHalfItsNeighbours)
 {
     const auto t = beatTargets ({ 1.0, 2.02 }, { 1.0 }, 90);

@@ -97,14 +97,8 @@ void runTrainBeats (BeatArgs& args)
     runTraining (task, args.run);
 }
 
-/** Where a diffusion model keeps its beat network: its tensors' prefix and its metadata's key. */
-std::string beatNetSlot (bool streaming)
-{
-    return streaming ? "streaming_beat_net" : "beat_net";
-}
-
 /** A trained beat network: from a train-beats checkpoint, or the one inside a diffusion model (attach-beats'
-    output; its streaming one when `streaming`). */
+    output). */
 struct BeatSource
 {
     BeatNetConfig config;
@@ -112,7 +106,7 @@ struct BeatSource
     nlohmann::json metadata;
 };
 
-BeatSource beatSourceOf (const std::string& path, bool streaming)
+BeatSource beatSourceOf (const std::string& path)
 {
     const auto checkpoint = loadCheckpoint (path);
     auto from =
@@ -122,62 +116,46 @@ BeatSource beatSourceOf (const std::string& path, bool streaming)
         from["training"] = checkpoint.metadata.value ("training", nlohmann::json());
         return { BeatNetConfig::fromJson (checkpoint.config), checkpoint.tensors, from };
     }
-    std::optional<BeatNetConfig> config;
-    if (checkpoint.kind == diffusionKind)
-    {
-        const auto model = DiffusionModelConfig::fromJson (checkpoint.config);
-        config = streaming ? model.streamingBeatNet : model.beatNet;
-    }
+    const auto config =
+        checkpoint.kind == diffusionKind ? DiffusionModelConfig::fromJson (checkpoint.config).beatNet : std::nullopt;
     if (! config)
-        throw Error (path, streaming ? "holds no streaming beat network" : "holds no beat network",
+        throw Error (path, "holds no beat network",
                      "kind beatnet (from train-beats) or a diffusion model with one (from attach-beats)",
                      "kind " + checkpoint.kind);
-    const auto prefix = beatNetSlot (streaming) + ".";
-    BeatSource source { *config, {}, checkpoint.metadata.value (beatNetSlot (streaming), nlohmann::json::object()) };
+    BeatSource source { *config, {}, checkpoint.metadata.value ("beat_net", nlohmann::json::object()) };
     for (const auto& [name, value] : checkpoint.tensors)
-        if (name.rfind (prefix, 0) == 0)
-            source.tensors.push_back ({ name.substr (prefix.size()), value });
+        if (name.rfind ("beat_net.", 0) == 0)
+            source.tensors.push_back ({ name.substr (9), value });
     source.metadata["via"] = from;
     return source;
 }
 
 void attachBeats (const std::string& modelPath, const std::string& beatsPath, const std::string& out,
-                  std::optional<double> preferredBpm, bool streaming)
+                  std::optional<double> preferredBpm)
 {
     auto model = loadCheckpoint (modelPath, diffusionKind);
-    auto beats = beatSourceOf (beatsPath, streaming);
+    auto beats = beatSourceOf (beatsPath);
     if (preferredBpm)
         beats.config.decoderPreferredBpm = *preferredBpm;
     auto config = DiffusionModelConfig::fromJson (model.config);
     if (! config.beatPhase)
         throw Error (modelPath, "does not condition on the beat phase, so a beat network would change nothing",
                      "a model trained with --beat-phase or --bar-phase", "beat_phase off");
-    if (beats.config.online() != streaming)
-        throw Error (beatsPath, streaming ? "is not a streaming beat network" : "is a streaming beat network",
-                     streaming ? "one trained with train-beats --lookahead 0..300"
-                               : "a centred one (train-beats without --lookahead), or attach-beats --streaming",
-                     "lookahead " + std::to_string (beats.config.lookahead));
-    if (streaming && ! config.beatNet)
-        throw Error (modelPath, "has no beat network for whole pieces yet",
-                     "a model with one (attach-beats without --streaming first)", "none");
-    if (streaming && ! preferredBpm) // the level the model conducts at when it hears the whole piece
-        beats.config.decoderPreferredBpm = config.beatNet->decoderPreferredBpm;
-    (streaming ? config.streamingBeatNet : config.beatNet) = beats.config;
-    const auto prefix = beatNetSlot (streaming) + ".";
+    config.beatNet = beats.config;
     NamedTensors tensors;
     for (auto& named : model.tensors)
-        if (named.first.rfind (prefix, 0) != 0)
+        if (named.first.rfind ("beat_net.", 0) != 0)
             tensors.push_back (named);
     for (const auto& [name, value] : beats.tensors)
-        tensors.push_back ({ prefix + name, value });
+        tensors.push_back ({ "beat_net." + name, value });
     model.tensors = std::move (tensors);
     model.config = config.toJson();
-    model.metadata[beatNetSlot (streaming)] = beats.metadata;
+    model.metadata["beat_net"] = beats.metadata;
     diffusionModelFrom (model); // refuses a mismatch before anything is written
     saveCheckpoint (out, model);
-    std::printf ("wrote %s: %s finding its beats%s with %s's beat network (decoded around %g BPM; sha256 %s)\n",
-                 out.c_str(), modelPath.c_str(), streaming ? " while streaming" : "", beatsPath.c_str(),
-                 beats.config.decoderPreferredBpm, model.contentHash.c_str());
+    std::printf ("wrote %s: %s finding its beats with %s's beat network (decoded around %g BPM; sha256 %s)\n",
+                 out.c_str(), modelPath.c_str(), beatsPath.c_str(), beats.config.decoderPreferredBpm,
+                 model.contentHash.c_str());
 }
 } // namespace
 
@@ -196,12 +174,6 @@ void addTrainBeatsCommand (CLI::App& app)
         ->capture_default_str();
     command->add_option ("--kernel", args->net.kernel, "Temporal kernel (odd)")->capture_default_str();
     command->add_option ("--dropout", args->net.dropout, "Dropout while training")->capture_default_str();
-    command
-        ->add_option ("--lookahead", args->net.lookahead,
-                      "-1: centred layers (an offline tracker, as bundled for whole pieces); 0..300: causal layers "
-                      "hearing this many motion frames ahead (a streaming tracker for the plugin)")
-        ->capture_default_str()
-        ->check (CLI::Range (-1, 300));
     command->callback ([args] { runTrainBeats (*args); });
 }
 
@@ -222,18 +194,13 @@ void addAttachBeatsCommand (CLI::App& app)
     command
         ->add_option ("--preferred-bpm", *preferred,
                       "The centre of the tempo prior its beats are decoded with, where a conductor beats (default: the "
-                      "beat network's own, 100 unless set before; with --streaming, the model's whole-piece one's)")
+                      "beat network's own, 100 unless set before)")
         ->check (CLI::Range (30.0, 300.0));
-    auto streaming = std::make_shared<bool> (false);
-    command->add_flag ("--streaming", *streaming,
-                       "Attach it as the streaming beat network (one trained with --lookahead), which the plugin "
-                       "and ConductorSession use on music heard so far; the whole-piece one stays");
     command->callback (
         [=]
         {
             attachBeats (*model, *beats, *out,
-                         command->count ("--preferred-bpm") > 0 ? std::optional<double> (*preferred) : std::nullopt,
-                         *streaming);
+                         command->count ("--preferred-bpm") > 0 ? std::optional<double> (*preferred) : std::nullopt);
         });
 }
 

@@ -64,9 +64,6 @@ struct Request
                                     ///< 60 s = 1800 frames at once, rows 900+ untrained); fixed: the trained window
     int untilFrame = 0; ///< generate motion only up to this frame (0 = as far as the music goes); the music beyond
                         ///< it is look-ahead: the beats there are found and the music features see it
-    bool streaming = false; ///< the music ends where it has been heard so far (ConductorSession sets it): its beats
-                            ///< are found by the model's streaming beat network when it has one, which needs no
-                            ///< music beyond its look-ahead (a whole piece's network guesses at the unheard end)
 };
 
 /** Called from the generating thread with the fraction done, 0..1 (monotonic, at least once per window). */
