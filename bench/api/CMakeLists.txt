@@ -9,5 +9,5 @@ ictus_warnings(bench_generate)
 # bench_lookahead: Beat Consistency of streamed conducting (as the plugin feeds a session) per look-ahead, beside
 # one-shot generation; the measurement behind ConductorSession::defaultLookaheadFrames.
 add_executable(bench_lookahead LookaheadBench.cpp)
-target_link_libraries(bench_lookahead PRIVATE ictus_api ictus_audio ictus_data ictus_beats ictus_beat_consistency)
+target_link_libraries(bench_lookahead PRIVATE ictus_api ictus_audio ictus_data ictus_beats ictus_beat_consistency ictus_exporters)
 ictus_warnings(bench_lookahead)

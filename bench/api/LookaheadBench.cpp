@@ -3,14 +3,16 @@
 // conducted whole (Conductor::generate, one shot); the motion as shown is scored by Beat Consistency against the
 // clip's true beats (a synthetic clip's truth.json beside the audio) or else the beat tracker's, over the frames every
 // run made. Prints one row per recording and the means, each look-ahead paired against the first one given.
-// Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1] [given=1] AUDIO...
+// Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1] [given=1] [out=DIR] AUDIO...
 // given=1: the streamed runs follow the beats and bars the one-shot run found over the whole clip (what finding them
 // as the audio arrives costs); given=2: its beats only. Each cell also gives the F-measure (+-70 ms) of the beats the
-// run's frames followed against the reference beats.
+// run's frames followed against the reference beats and the mean offset of the matched ones (+: later). out=DIR
+// writes each run's motion as shown (NAME.lookaheadL.npy, NAME.one-shot.npy) for plots (wrist-paths.py).
 // Not part of Ictus: a measurement for ConductorSession::defaultLookaheadFrames.
 #include "audio/MelSpectrogram.h"
 #include "beats/Beats.h"
 #include "data/Dataset.h"
+#include "exporters/RawExporter.h"
 #include "ictus/ConductorSession.h"
 #include "ictus/Error.h"
 #include "ictus/Presentation.h"
@@ -39,6 +41,7 @@ struct Options
     std::uint64_t seed = 1;
     bool givenBeats = false; ///< the streamed runs follow the beats the one-shot run found (over the whole clip)
     bool givenBars = false;  ///< and its bars (given=1; given=2: the beats only, bars found as the audio arrives)
+    std::string out;         ///< where to write the motions as shown (none: not written)
     std::vector<std::string> audio;
 };
 
@@ -58,6 +61,8 @@ Options parse (int argc, char** argv)
             o.duration = std::stod (value);
         else if (key == "seed")
             o.seed = std::stoull (value);
+        else if (key == "out")
+            o.out = value;
         else if (key == "given")
             o.givenBeats = value == "1" || value == "2", o.givenBars = value == "1";
         else if (key == "lookahead")
@@ -72,7 +77,7 @@ Options parse (int argc, char** argv)
     }
     check (! o.audio.empty() && ! o.lookaheads.empty() && o.step > 0.0,
            "usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1] [given=1] "
-           "AUDIO...");
+           "[out=DIR] AUDIO...");
     return o;
 }
 
@@ -128,11 +133,17 @@ Run streamed (Conductor& conductor, const std::vector<float>& y, int lookahead, 
     return run;
 }
 
+/** The first `frames` of a motion as shown. */
+Motion shownFrames (const Motion& raw, int frames)
+{
+    const auto shown = presentMotion (raw, Presentation {});
+    return { frames, { shown.xy.begin(), shown.xy.begin() + std::ptrdiff_t (frames) * layout::joints * 2 } };
+}
+
 /** Beat Consistency (both directions) of the first `frames` of a motion as shown, against beats before its end. */
 BeatConsistencyBoth scored (const Motion& raw, int frames, const std::vector<double>& beats)
 {
-    const auto shown = presentMotion (raw, Presentation {});
-    const Motion cut { frames, { shown.xy.begin(), shown.xy.begin() + std::ptrdiff_t (frames) * layout::joints * 2 } };
+    const auto cut = shownFrames (raw, frames);
     const double end = double (frames) / layout::motionFps;
     std::vector<double> music;
     for (double b : beats)
@@ -141,8 +152,13 @@ BeatConsistencyBoth scored (const Motion& raw, int frames, const std::vector<dou
     return beatConsistencyCorrected (music, motionBeats (cut).seconds);
 }
 
-/** F-measure of beats against reference beats within +-70 ms, over [0, end). */
-double fMeasure (const std::vector<double>& found, const std::vector<double>& truth, double end)
+/** How beats match reference beats within +-70 ms over [0, end): the F-measure and the mean offset of the matches. */
+struct BeatMatch
+{
+    double f = 0.0, offset = 0.0; ///< offset: seconds, positive when the beats come after the reference's
+};
+
+BeatMatch matchBeats (const std::vector<double>& found, const std::vector<double>& truth, double end)
 {
     std::vector<double> f, t;
     for (double b : found)
@@ -153,14 +169,17 @@ double fMeasure (const std::vector<double>& found, const std::vector<double>& tr
             t.push_back (b);
     std::vector<bool> used (t.size(), false);
     int hits = 0;
+    double offsets = 0.0;
     for (double b : f)
         for (std::size_t i = 0; i < t.size(); ++i)
             if (! used[i] && std::abs (t[i] - b) <= 0.07)
             {
-                used[i] = true, ++hits;
+                used[i] = true, ++hits, offsets += b - t[i];
                 break;
             }
-    return f.empty() || t.empty() ? 0.0 : 2.0 * hits / double (f.size() + t.size());
+    if (f.empty() || t.empty())
+        return {};
+    return { 2.0 * hits / double (f.size() + t.size()), hits > 0 ? offsets / hits : 0.0 };
 }
 
 struct Column
@@ -190,6 +209,16 @@ std::pair<double, double> paired (const std::vector<double>& a, const std::vecto
     for (double x : d)
         ss += (x - m) * (x - m);
     return { m, d.size() > 1 ? std::sqrt (ss / double (d.size() - 1) / double (d.size())) : 0.0 };
+}
+
+/** A column's name as a file name part: "lookahead 15" -> "lookahead15", "one shot" -> "one-shot". */
+std::string columnFile (const std::string& name)
+{
+    auto file = name;
+    if (file.rfind ("lookahead ", 0) == 0)
+        file.erase (9, 1);
+    std::replace (file.begin(), file.end(), ' ', '-');
+    return file;
 }
 
 void printSummary (const std::vector<Column>& columns)
@@ -248,8 +277,17 @@ int main (int argc, char** argv)
                 columns[i].m2m.push_back (bc.musicToMotion.score);
                 columns[i].m2mu.push_back (bc.motionToMusic.score);
                 columns[i].seconds += runs[i].seconds, columns[i].calls += runs[i].calls;
-                std::printf (" %.3f/%.3f F %.2f", bc.musicToMotion.score, bc.motionToMusic.score,
-                             fMeasure (runs[i].beats, beats, double (frames) / layout::motionFps));
+                const auto match = matchBeats (runs[i].beats, beats, double (frames) / layout::motionFps);
+                std::printf (" %.3f/%.3f F %.2f %+.0fms", bc.musicToMotion.score, bc.motionToMusic.score, match.f,
+                             1000.0 * match.offset);
+                if (! o.out.empty())
+                {
+                    auto file = name;
+                    std::replace (file.begin(), file.end(), '/', '-');
+                    fs::create_directories (o.out);
+                    exportNpy ((fs::path (o.out) / (file + "." + columnFile (columns[i].name) + ".npy")).string(),
+                               shownFrames (runs[i].raw, frames));
+                }
             }
             std::printf ("  (%d frames)\n", frames);
             std::fflush (stdout);
