@@ -48,13 +48,14 @@ LoadedDiffusionModel loadDiffusionModelWithId (const std::string& path)
     const auto name = path.substr (path.find_last_of ('/') + 1);
     if (isZipFile (path))
         return { importReferenceDiffusion (path), std::string (diffusionKind) + ":" + name, fileSha256 (path) };
-    const auto checkpoint = loadCheckpoint (path, diffusionKind);
+    const auto file = readCheckpointFile (path); // read once: its hash is the model's identity
+    const auto checkpoint = checkpointFromBytes (file, path, diffusionKind);
     const auto id = checkpoint.metadata.is_object() && checkpoint.metadata.contains ("name")
                             && checkpoint.metadata["name"].is_string()
                         ? checkpoint.metadata["name"].get<std::string>()
                         : std::string();
     return { diffusionModelFrom (checkpoint), id.empty() ? std::string (diffusionKind) + ":" + name : id,
-             checkpoint.fileSha256 };
+             sha256Hex (file) };
 }
 
 DiffusionModel loadDiffusionModel (const std::string& path)

@@ -58,7 +58,9 @@ std::string hashOf (const nlohmann::json& header, const std::string& data)
     return sha256Hex (header.dump() + data);
 }
 
-std::string readWholeFile (const std::string& path)
+} // namespace
+
+std::string readCheckpointFile (const std::string& path)
 {
     std::ifstream in (path, std::ios::binary);
     if (! in)
@@ -68,6 +70,8 @@ std::string readWholeFile (const std::string& path)
     return s.str();
 }
 
+namespace
+{
 nlohmann::json parseHeader (const std::string& file, const std::string& path)
 {
     if (file.size() < prologueBytes || std::memcmp (file.data(), magic, sizeof (magic)) != 0)
@@ -239,11 +243,14 @@ void saveCheckpoint (const std::string& path, Checkpoint& checkpoint)
 
 Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedKind)
 {
-    const auto file = readWholeFile (path);
+    return checkpointFromBytes (readCheckpointFile (path), path, expectedKind);
+}
+
+Checkpoint checkpointFromBytes (const std::string& file, const std::string& path, const std::string& expectedKind)
+{
     auto header = parseHeader (file, path);
     Checkpoint c;
     c.path = path;
-    c.fileSha256 = sha256Hex (file);
     try
     {
         const auto dataStart = prologueBytes + readLittleEndian (file, 12, 8);

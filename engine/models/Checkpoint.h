@@ -34,8 +34,7 @@ struct Checkpoint
     NamedTensors tensors;                                   ///< weights and buffers (CPU; any dtype below)
     std::vector<std::pair<std::string, std::string>> blobs; ///< opaque bytes: optimizer state, RNG states, ...
     std::string contentHash; ///< filled by load and save: the header and data SHA-256, hex
-    std::string path;                                       ///< filled by load: the file it came from
-    std::string fileSha256; ///< filled by load: the SHA-256 of the file's bytes, hex (its identity; one read)
+    std::string path;        ///< filled by load: the file it came from
 
     /** The tensor with this name; throws ictus::Error when absent. */
     const torch::Tensor& tensor (const std::string& name) const;
@@ -67,6 +66,12 @@ void saveCheckpoint (const std::string& path, Checkpoint& checkpoint);
 /** Reads and validates a checkpoint: magic, format version (newer: error), sizes (truncation), tensor index,
     content hash, and (when expectedKind is not empty) the kind. Every failure is an ictus::Error naming the file. */
 Checkpoint loadCheckpoint (const std::string& path, const std::string& expectedKind = {});
+
+/** A checkpoint file's bytes, read whole; ictus::Error when it cannot be opened. */
+std::string readCheckpointFile (const std::string& path);
+
+/** loadCheckpoint of a file already read (`path` names it in messages): for a caller that also needs its bytes. */
+Checkpoint checkpointFromBytes (const std::string& file, const std::string& path, const std::string& expectedKind = {});
 
 /** Copies the checkpoint's tensors under prefix into a module, strictly (shape or key mismatch: ictus::Error). */
 void loadModule (torch::nn::Module& module, const Checkpoint& checkpoint, const std::string& prefix = {});
