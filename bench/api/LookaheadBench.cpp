@@ -240,6 +240,8 @@ int main (int argc, char** argv)
     try
     {
         const auto o = parse (argc, argv);
+        if (! o.out.empty())
+            fs::create_directories (o.out);
         auto conductor = Conductor::load (o.model);
         Request r;
         r.seed = o.seed;
@@ -284,7 +286,6 @@ int main (int argc, char** argv)
                 {
                     auto file = name;
                     std::replace (file.begin(), file.end(), '/', '-');
-                    fs::create_directories (o.out);
                     exportNpy ((fs::path (o.out) / (file + "." + columnFile (columns[i].name) + ".npy")).string(),
                                shownFrames (runs[i].raw, frames));
                 }
