@@ -3,11 +3,14 @@
 // conducted whole (Conductor::generate, one shot); the motion as shown is scored by Beat Consistency against the
 // clip's true beats (a synthetic clip's truth.json beside the audio) or else the beat tracker's, over the frames every
 // run made. Prints one row per recording and the means, each look-ahead paired against the first one given.
-// Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1] [given=1] [out=DIR] AUDIO...
+// Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1|each] [given=1]
+//        [out=DIR] AUDIO...
 // given=1: the streamed runs follow the beats and bars the one-shot run found over the whole clip (what finding them
 // as the audio arrives costs); given=2: its beats only. Each cell also gives the F-measure (+-70 ms) of the beats the
 // run's frames followed against the reference beats and the mean offset of the matched ones (+: later). out=DIR
-// writes each run's motion as shown (NAME.lookaheadL.npy, NAME.one-shot.npy) for plots (wrist-paths.py).
+// writes each run's motion as shown (NAME.lookaheadL.npy, NAME.one-shot.npy) for plots (wrist-paths.py). seed=each:
+// the i-th recording at seed i (each window's noise comes from the seed and its start only, so at one seed every
+// recording is drawn from the same noise and their means do not average it out).
 // Not part of Ictus: a measurement for ConductorSession::defaultLookaheadFrames.
 #include "audio/MelSpectrogram.h"
 #include "beats/Beats.h"
@@ -39,6 +42,7 @@ struct Options
     std::vector<int> lookaheads { 30, 15 };
     double step = 0.25, duration = 20.0; ///< the worker extends about every 0.15-0.25 s on 2 cores
     std::uint64_t seed = 1;
+    bool seedEach = false;   ///< seed=each: the i-th recording (from 1) conducted at seed i
     bool givenBeats = false; ///< the streamed runs follow the beats the one-shot run found (over the whole clip)
     bool givenBars = false;  ///< and its bars (given=1; given=2: the beats only, bars found as the audio arrives)
     std::string out;         ///< where to write the motions as shown (none: not written)
@@ -59,6 +63,8 @@ Options parse (int argc, char** argv)
             o.step = std::stod (value);
         else if (key == "duration")
             o.duration = std::stod (value);
+        else if (key == "seed" && value == "each")
+            o.seedEach = true;
         else if (key == "seed")
             o.seed = std::stoull (value);
         else if (key == "out")
@@ -76,7 +82,7 @@ Options parse (int argc, char** argv)
             o.audio.push_back (a);
     }
     check (! o.audio.empty() && ! o.lookaheads.empty() && o.step > 0.0,
-           "usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1] [given=1] "
+           "usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1|each] [given=1] "
            "[out=DIR] AUDIO...");
     return o;
 }
@@ -253,6 +259,8 @@ int main (int argc, char** argv)
                      "look-ahead frames as given");
         for (const auto& path : o.audio)
         {
+            if (o.seedEach)
+                r.seed = std::uint64_t (&path - o.audio.data()) + 1;
             const auto y = loadExcerptForMel (path, 0.0, o.duration);
             const auto mel = melSpectrogram (y);
             const auto folder = fs::path (path).parent_path().string();

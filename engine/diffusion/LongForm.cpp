@@ -18,6 +18,9 @@ void LongFormOptions::validate (int positionTable) const
                                                          + " must be smaller than the window "
                                                          + std::to_string (window));
     check (melMargin >= 0, "long-form: negative mel margin");
+    check (extensionContext >= 0 && extensionContextFrames() < window,
+           "long-form: an extension's context of " + std::to_string (extensionContextFrames())
+               + " frames must be smaller than the window " + std::to_string (window));
     check (frames >= 0, "long-form: negative frame count " + std::to_string (frames));
 }
 
@@ -25,9 +28,13 @@ namespace
 {
 /** An extension (done > 0): whole windows, each after the first starting `overlap` before the motion so far ends and
     the last moved back to end the piece (more known frames). Measured with the long-form tests' model, extensions in
-    equal shorter windows joined 3 times worse (largest join 1.05 x the largest step inside windows, against 0.33). */
-std::vector<WindowPlan> planExtension (int done, int total, int window, int overlap)
+    equal shorter windows joined 3 times worse (largest join 1.05 x the largest step inside windows, against 0.33).
+    An extension of fewer new frames than the overlap (a live stream's) with a `context`: one window of the last
+    `context` frames and the new ones (LongFormOptions::extensionContext has the measurement). */
+std::vector<WindowPlan> planExtension (int done, int total, int window, int overlap, int context)
 {
+    if (context > 0 && done < total && total - done < overlap)
+        return { { std::max (0, done - context), total, std::min (done, context) } };
     std::vector<WindowPlan> plan;
     while (done < total)
     {
@@ -40,10 +47,10 @@ std::vector<WindowPlan> planExtension (int done, int total, int window, int over
 }
 } // namespace
 
-std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap)
+std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap, int context)
 {
     if (done > 0)
-        return planExtension (done, total, window, overlap);
+        return planExtension (done, total, window, overlap, context);
     // A whole piece: the fewest windows of at most `window` frames that cover it with `overlap` frames between
     // neighbours, all of one length. Every join has `overlap` known frames, as all but the last of whole windows
     // would, with less to denoise (60 s in 900-frame windows: 3 x 750 frames, not 3 x 900).
@@ -136,7 +143,7 @@ torch::Tensor generateLongForm (Denoiser& den, const GaussianDiffusion& diffusio
     auto out = torch::zeros ({ total, den->config.inputFeats });
     if (done > 0)
         out.narrow (0, 0, done).copy_ (sofar);
-    const auto plan = planWindows (done, total, o.window, o.overlapFrames());
+    const auto plan = planWindows (done, total, o.window, o.overlapFrames(), o.extensionContextFrames());
     auto uncond = o.sample.guidance != 1.0 ? den->unconditional (1) : MusicCondition();
     int finished = done;
     const auto sampleWindow = [&] (std::size_t w, const GroupFeatures& music)

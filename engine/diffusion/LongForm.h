@@ -27,12 +27,22 @@ struct LongFormOptions
     uint64_t seed = 0;  ///< each window's noise comes from (seed, window start): reproducible per window
     bool holdFraming =
         false; ///< each window after the first at the torso width and height of all motion before it (Framing.h)
+    /** An extension of fewer new frames than the overlap (a live stream's few frames at a time) is drawn in one window
+        of this many frames of the motion so far and the new ones; 0 = half the window. After a whole window (170-odd
+        known frames, until session 31) a stream's arms moved far less than one shot's; after half a window,
+        bench_lookahead (31 real recordings, 30 s, a seed each): the left hand's vertical spread 0.055 against 0.041
+        (one shot 0.095), BC 0.410 / 0.575 against 0.398 / 0.561, 0.091 s per extension against 0.124; on synthetic
+        clips' true beats 0.013-0.018 lower (resources/models/README.md, "Issue 29, session 31"). */
+    int extensionContext = 0;
 
     /** Throws ictus::Error when the windowing is impossible. */
     void validate (int positionTable) const;
 
     /** The overlap in use. */
     int overlapFrames() const { return overlap > 0 ? overlap : window / 4; }
+
+    /** The context of a short extension in use. */
+    int extensionContextFrames() const { return extensionContext > 0 ? extensionContext : window / 2; }
 };
 
 /** One window of the plan: motion frames [start, end), of which [start, start + known) already exist. */
@@ -42,8 +52,9 @@ struct WindowPlan
 };
 
 /** The windows that take a piece from `done` existing frames to `total` frames, each sharing at least `overlap` frames
-    with the motion before it: a whole piece in the fewest windows of equal length, an extension in whole windows. */
-std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap);
+    with the motion before it: a whole piece in the fewest windows of equal length, an extension in whole windows, or,
+    with a `context` and fewer new frames than the overlap, in one window of the last `context` frames and the new. */
+std::vector<WindowPlan> planWindows (int done, int total, int window, int overlap, int context = 0);
 
 /** Progress (0..1) and cancellation for a long generation. */
 struct LongFormControl

@@ -199,6 +199,33 @@ TEST (LongForm, ExtendKeepsThePastAndContinuesSeamlessly)
     EXPECT_LE (boundary, joinTolerance * inner);
 }
 
+TEST (LongForm, ExtendingAFewFramesAtATimeDrawsThemAfterHalfAWindowWithoutSeams)
+{
+    auto& t = trained();
+    auto mel = test::syntheticMel (90 * 8);
+    auto o = options();
+    ASSERT_EQ (o.extensionContextFrames(), window / 2);
+    auto sofar = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel.narrow (0, 0, 90 * 4), {}, o);
+    std::vector<WindowPlan> plan;
+    for (int frames = 128; frames <= 240; frames += 8) // a stream's few frames (fewer than the overlap) at a time
+    {
+        auto more = planWindows (int (sofar.size (0)), frames, window, overlap, o.extensionContextFrames());
+        ASSERT_EQ (more.size(), 1u);
+        EXPECT_EQ (more[0].known, window / 2);
+        plan.push_back (more[0]);
+        o.frames = frames;
+        auto next = generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, sofar, o);
+        ASSERT_EQ (next.size (0), frames);
+        ASSERT_TRUE (torch::equal (next.narrow (0, 0, sofar.size (0)), sofar)) << "the past was regenerated";
+        sofar = next;
+    }
+    auto [boundary, inner] = boundaryAndInnerSteps (sofar, plan);
+    std::printf ("[long-form] a few frames at a time: largest step at joins %.4g, elsewhere %.4g\n", boundary, inner);
+    EXPECT_LE (boundary, joinTolerance * inner);
+    o.extensionContext = window; // as long as the window: no room for new frames
+    EXPECT_THROW (generateLongForm (t.den, t.diffusion, test::cheapFeaturizer(), mel, sofar, o), Error);
+}
+
 TEST (LongForm, AFrameLimitLeavesTheMelBeyondItAsLookAheadAndExtendsLater)
 {
     auto& t = trained();

@@ -225,3 +225,21 @@ TEST (Sampler, WindowPlanExtendsWithAWholeWindowOfWhichTheExistingPartIsKnown)
     EXPECT_EQ (plan[0].start, 0);
     EXPECT_EQ (plan[0].known, 20);
 }
+
+TEST (Sampler, WindowPlanDrawsAFewNewFramesAfterOnlyTheContextGiven)
+{
+    auto plan = planWindows (1170, 1200, 180, 45, 90); // a second more: fewer new frames than the overlap
+    ASSERT_EQ (plan.size(), 1u);
+    EXPECT_EQ (plan[0].start, 1080);
+    EXPECT_EQ (plan[0].end, 1200);
+    EXPECT_EQ (plan[0].known, 90);
+    plan = planWindows (50, 58, 180, 45, 90); // less motion so far than the context
+    ASSERT_EQ (plan.size(), 1u);
+    EXPECT_EQ (plan[0].start, 0);
+    EXPECT_EQ (plan[0].known, 50);
+    plan = planWindows (1150, 1200, 180, 45, 90); // as many new frames as the overlap or more: whole windows
+    ASSERT_EQ (plan.size(), 1u);
+    EXPECT_EQ (plan[0].start, 1020);
+    EXPECT_EQ (plan[0].known, 130);
+    EXPECT_TRUE (planWindows (50, 50, 180, 45, 90).empty());
+}
