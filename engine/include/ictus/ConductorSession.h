@@ -39,10 +39,11 @@ class ConductorSession
 {
 public:
     /** While audio keeps coming, the newest half second of it is only context (its beats, the music features), not
-        yet conducted. bench_lookahead, 48 synthetic clips of 20 s extended every 0.25 s as the plugin's worker does,
-        the bundled model, BC to the true beats: 0.603 / 0.533 with half a second, 0.582 / 0.527 with a second (the
-        default until session 29), 0.569 / 0.524 with none (-0.035 +- 0.018 against half a second); conducted in one
-        shot 0.636 / 0.556. When no audio came for 300 ms (the host stopped), the rest is made. */
+        yet conducted. bench_lookahead (session 29, extensions in whole windows), 48 synthetic clips of 20 s extended
+        every 0.25 s as the plugin's worker does, the bundled model, BC to the true beats: 0.603 / 0.533 with half a
+        second, 0.582 / 0.527 with a second (the default until session 29), 0.569 / 0.524 with none (-0.035 +- 0.018
+        against half a second); conducted in one shot 0.636 / 0.556. When no audio came for 300 ms (the host
+        stopped), the rest is made. */
     static constexpr int defaultLookaheadFrames = layout::motionFps / 2;
 
     /** A session on a loaded model (which must outlive it), holding lookaheadFrames (0..90) back while audio comes. */
