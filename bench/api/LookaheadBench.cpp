@@ -257,10 +257,10 @@ int main (int argc, char** argv)
         columns.push_back ({ "one shot", {}, {}, 0.0, 0 });
         std::printf ("%-28s %6s  music->motion / motion->music per run (%s, then one shot)\n", "recording", "beats",
                      "look-ahead frames as given");
-        for (const auto& path : o.audio)
+        for (std::size_t index = 0; index < o.audio.size(); ++index)
         {
-            if (o.seedEach)
-                r.seed = std::uint64_t (&path - o.audio.data()) + 1;
+            const auto& path = o.audio[index];
+            r.seed = o.seedEach ? index + 1 : o.seed;
             const auto y = loadExcerptForMel (path, 0.0, o.duration);
             const auto mel = melSpectrogram (y);
             const auto folder = fs::path (path).parent_path().string();
