@@ -10,7 +10,7 @@ ictus_warnings(ictus_painter)
 
 add_library(ictus_exporters STATIC
   GltfRig.cpp GltfMesh.cpp GltfBinary.cpp GltfExporter.cpp TinyGltf.cpp
-  VideoExporter.cpp MusicFeed.cpp VideoEncoder.cpp RawExporter.cpp BeatExporter.cpp)
+  VideoExporter.cpp MusicFeed.cpp VideoEncoder.cpp RawExporter.cpp MotionReader.cpp BeatExporter.cpp)
 target_link_libraries(ictus_exporters PUBLIC ictus_painter ictus_audio ictus_data PkgConfig::FFMPEG nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(ictus_exporters PUBLIC TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 ictus_warnings(ictus_exporters)

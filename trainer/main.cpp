@@ -18,6 +18,7 @@ int main (int argc, char** argv)
                   "with a count)");
     ictus::cli::installFfmpegLog (&verbose);
     ictus::cli::addGenerateCommand (app);
+    ictus::cli::addRenderCommand (app);
     ictus::cli::addBeatsCommand (app);
     ictus::cli::addImportCommand (app);
     ictus::cli::addInfoCommand (app);

@@ -1,33 +1,18 @@
 // Writes the exporters' outputs for a motion, so anyone can try them in other tools (scripts/npm/check-viewers.sh):
-//   exporters_demo <out-folder> [motion.npy (frames, 13, 2)] [audio file]
+//   exporters_demo <out-folder> [motion .npy (frames, 13, 2), .json or .csv] [audio file]
 // Without a motion file it uses a synthetic conductor (10 s). Writes conductor.glb, conductor.gltf (+ .bin),
 // conductor.mp4, conductor.csv, conductor.json, conductor.npy and frame.png.
 #include "ConductorPainter.h"
 #include "GltfExporter.h"
+#include "MotionReader.h"
 #include "RawExporter.h"
 #include "TestMotion.h"
 #include "VideoExporter.h"
 #include "ictus/Error.h"
-#include "core/Npy.h"
 
 #include <cstdio>
 
 using namespace ictus;
-
-namespace
-{
-Motion loadMotion (const std::string& path)
-{
-    const NpyArray array = readNpy (path);
-    const auto& shape = array.shape();
-    if (shape.size() != 3 || shape[1] != layout::joints || shape[2] != layout::coords)
-        throw Error (path, "not a motion array", "(frames, 13, 2)", array.shapeText());
-    Motion motion;
-    motion.frames = int (shape[0]);
-    motion.xy = array.toFloats();
-    return motion;
-}
-} // namespace
 
 int main (int argc, char** argv)
 {
@@ -40,7 +25,7 @@ int main (int argc, char** argv)
     {
         const std::string out = argv[1];
         const Motion motion =
-            argc > 2 && std::string (argv[2]) != "-" ? loadMotion (argv[2]) : test::conductingMotion (300);
+            argc > 2 && std::string (argv[2]) != "-" ? readMotionFile (argv[2]) : test::conductingMotion (300);
         GltfOptions gltf;
         gltf.modelId = "demo";
         gltf.sourceAudio = argc > 3 ? argv[3] : "";

@@ -1,5 +1,5 @@
 # End-to-end tests of the `ictus` command on small datasets made in the tests.
-ictus_add_test(test_cli SOURCES CliTest.cpp CliTestSupport.cpp LIBS ictus_models ictus_metrics ictus_data nlohmann_json::nlohmann_json)
+ictus_add_test(test_cli SOURCES CliTest.cpp RenderCommandTest.cpp CliTestSupport.cpp LIBS ictus_models ictus_metrics ictus_data nlohmann_json::nlohmann_json)
 ictus_link_torch(test_cli PRIVATE)
 target_compile_definitions(test_cli PRIVATE ICTUS_EXECUTABLE="$<TARGET_FILE:ictus>")
 add_dependencies(test_cli ictus)

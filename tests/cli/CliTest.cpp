@@ -16,6 +16,7 @@
 
 namespace fs = std::filesystem;
 using namespace ictus;
+using test::expectCleanError;
 using test::runIctus;
 
 namespace
@@ -27,14 +28,6 @@ std::string trainContrastive (const std::string& data, const std::string& out)
 {
     return "train-contrastive --data " + data + " --out " + out
            + " --steps 4 --batch 2 --window 6 --clip-seconds 2 --threads 1 --workers 1";
-}
-
-void expectCleanError (const test::CommandResult& r, const std::string& mention)
-{
-    EXPECT_NE (r.exitCode, 0);
-    EXPECT_EQ (r.err.rfind ("error: ", 0), 0u) << r.err;
-    EXPECT_NE (r.err.find (mention), std::string::npos) << r.err;
-    EXPECT_LE (std::count (r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 /** Expects two checkpoints to hold the same tensors (those whose names start with prefix; at least one), equal. */
@@ -76,7 +69,7 @@ TEST (Cli, HelpListsEverySubcommandAndEachHasHelp)
     const auto top = runIctus ("--help");
     EXPECT_EQ (top.exitCode, 0);
     for (auto command : { "train-contrastive", "train-diffusion", "evaluate", "generate", "import", "info", "strip",
-                          "synth-data", "train-beats", "attach-beats", "beats", "launch", "distill" })
+                          "synth-data", "train-beats", "attach-beats", "beats", "launch", "distill", "render" })
     {
         EXPECT_NE (top.out.find (command), std::string::npos) << command;
         const auto help = runIctus (std::string (command) + " --help");

@@ -1,6 +1,9 @@
 #include "CliTestSupport.h"
 #include "core/Npy.h"
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +69,14 @@ void writeClip (const std::string& folder, int seconds, double bpm, std::mt19937
         writeTruth (folder, seconds, bpm);
 }
 } // namespace
+
+void expectCleanError (const CommandResult& r, const std::string& mention)
+{
+    EXPECT_NE (r.exitCode, 0);
+    EXPECT_EQ (r.err.rfind ("error: ", 0), 0u) << r.err;
+    EXPECT_NE (r.err.find (mention), std::string::npos) << r.err;
+    EXPECT_LE (std::count (r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
 
 CommandResult runIctus (const std::string& arguments)
 {

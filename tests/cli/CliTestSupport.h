@@ -18,6 +18,9 @@ CommandResult runIctus (const std::string& arguments);
 /** Runs `<environment> ictus <arguments>`, the environment's NAME=value words set for this run only. */
 CommandResult runIctusWith (const std::string& environment, const std::string& arguments);
 
+/** Expects a failed run that printed one line, "error: ..." mentioning `mention`, and exited non-zero. */
+void expectCleanError (const CommandResult& r, const std::string& mention);
+
 /** Writes a small dataset in ConductorMotion100 layout: clips of `seconds` whose motion follows a beat in the mel;
     with `truth`, each folder has a truth.json with those beats, four to the bar. */
 void writeTinyDataset (const std::string& root, int train, int val, int test, int seconds, bool truth = false);

@@ -86,14 +86,9 @@ void startRankOne (int port, const std::string& arguments, const std::string& wr
     ASSERT_EQ (std::system (command.c_str()), 0);
 }
 
-void expectCleanError (const test::CommandResult& r, const std::string& mention)
-{
-    EXPECT_NE (r.exitCode, 0);
-    EXPECT_EQ (r.err.rfind ("error: ", 0), 0u) << r.err;
-    EXPECT_NE (r.err.find (mention), std::string::npos) << r.err;
-    EXPECT_LE (std::count (r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-}
 } // namespace
+
+using test::expectCleanError;
 
 TEST (Distributed, TwoProcessesOfBatchBEndWithTheWeightsOfOneProcessOfBatch2B)
 {

@@ -20,6 +20,9 @@ void addImportCommand (CLI::App& app);
 /** `ictus generate --audio FILE --model CKPT --out DIR`: conducts a piece of music. */
 void addGenerateCommand (CLI::App& app);
 
+/** `ictus render --motion FILE --out FILE...`: existing motion as video, glTF, a report page or another layout. */
+void addRenderCommand (CLI::App& app);
+
 /** `ictus beats --audio FILE --out DIR`: a recording's beats and bars as a beat list, Audacity labels and a MIDI tempo
  * map. */
 void addBeatsCommand (CLI::App& app);

@@ -1,0 +1,181 @@
+// `ictus render`: motion that already exists (generate's .npy or .json, a ConductorMotion100 clip's motion.npy, the
+// plugin's export, another model's output) written as video, glTF, a report page or another raw layout.
+#include "commands/Commands.h"
+#include "report/HtmlReport.h"
+#include "beats/Beats.h"
+#include "data/BeatFile.h"
+#include "ictus/Conductor.h"
+#include "ictus/Error.h"
+#include "ictus/Presentation.h"
+#include "ExportControl.h"
+#include "GltfExporter.h"
+#include "MotionReader.h"
+#include "RawExporter.h"
+#include "VideoExporter.h"
+#include "support/Checks.h"
+#include "support/Progress.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace ictus::cli
+{
+
+namespace
+{
+struct RenderArgs
+{
+    std::string motion, audio, beats, title;
+    std::vector<std::string> outs;
+    double start = 0.0;
+    bool smooth = false, beatFlash = true;
+    int width = 1280, height = 720;
+};
+
+/** Checks every output's type before anything is read or written, so a typo costs nothing. */
+void checkOutputs (const RenderArgs& args)
+{
+    for (const auto& out : args.outs)
+    {
+        const auto ext = lowerExtension (out);
+        if (ext != ".mp4" && ext != ".html" && ext != ".glb" && ext != ".gltf" && ext != ".npy" && ext != ".json"
+            && ext != ".csv")
+            throw Error (out, "unknown output type", ".mp4, .html, .glb, .gltf, .npy, .json or .csv",
+                         ext.empty() ? "no extension" : ext);
+        if (ext == ".html" && args.audio.empty())
+            throw Error (out, "a report page needs the music", "--audio", "none");
+    }
+}
+
+/** The music under the motion: its mel from --start for the motion's length (empty without --audio). */
+Music listenUnder (const RenderArgs& args, const Motion& motion)
+{
+    if (args.audio.empty())
+        return {};
+    Request request;
+    request.start = args.start;
+    request.duration = motion.seconds();
+    auto music = Conductor::listen (args.audio, request);
+    warnIfAudioEndsEarly (args.audio, args.start, request.duration, music.seconds);
+    return music;
+}
+
+/** The beats to flash, in seconds from the motion's first frame: --beats, else the beat tracker's of the music. */
+std::vector<double> flashedBeats (const RenderArgs& args, const Music& music)
+{
+    if (! args.beatFlash)
+        return {};
+    if (! args.beats.empty())
+        return shiftedBeats (readBeatFile (args.beats), -args.start, 0.0).seconds;
+    return music.mel.frames > 0 ? musicBeats (music.mel).seconds : std::vector<double> {};
+}
+
+void writeVideo (const std::string& path, const Motion& motion, const std::vector<double>& beats,
+                 const RenderArgs& args)
+{
+    VideoOptions options;
+    options.width = args.width;
+    options.height = args.height;
+    options.title = args.title.empty() ? fs::path (args.motion).filename().string() : args.title;
+    options.beatTimes = beats;
+    Progress progress ("video", double (motion.frames), { "frames" });
+    ExportControl control;
+    control.progress = [&] (double f) { progress.update (f * motion.frames); };
+    if (args.audio.empty())
+        exportVideo (path, motion, {}, options, control);
+    else
+        exportVideoWithAudioFile (path, motion, args.audio, options, control, args.start);
+    progress.finish();
+    std::printf ("wrote %s (%d frames%s, %zu beats flashing)\n", path.c_str(), motion.frames,
+                 args.audio.empty() ? ", no sound" : ", with the music", beats.size());
+}
+
+void writeOne (const std::string& path, const Motion& motion, const Music& music, const std::vector<double>& beats,
+               const RenderArgs& args)
+{
+    const auto ext = lowerExtension (path);
+    if (! fs::path (path).parent_path().empty())
+        fs::create_directories (fs::path (path).parent_path());
+    if (ext == ".mp4")
+        return writeVideo (path, motion, beats, args);
+    if (ext == ".html")
+    {
+        const auto svg = (fs::path (path).parent_path() / fs::path (path).stem()).string() + ".beats.svg";
+        const auto bc = writeBeatReport (path, svg, fs::path (args.audio).filename().string(), music.mel, motion,
+                                         args.beats.empty() ? std::vector<double> {} : beats,
+                                         ReportMusic { args.audio, args.start, false });
+        std::printf ("wrote %s and %s (beat consistency to the beat tracker's beats: music->motion %.3f, "
+                     "motion->music %.3f)\n",
+                     path.c_str(), svg.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
+        return;
+    }
+    if (ext == ".glb" || ext == ".gltf")
+    {
+        GltfOptions options;
+        options.sourceAudio = args.audio.empty() ? std::string() : fs::path (args.audio).filename().string();
+        exportGltf (path, motion, options);
+    }
+    else
+        exportMotion (path, motion);
+    std::printf ("wrote %s\n", path.c_str());
+}
+
+void runRender (const RenderArgs& args)
+{
+    checkOutputs (args);
+    auto motion = readMotionFile (args.motion);
+    if (args.smooth)
+        motion = presentMotion (motion, Presentation {});
+    std::printf ("%s: %d frames (%.1f s at 30 fps)%s\n", args.motion.c_str(), motion.frames, motion.seconds(),
+                 args.smooth ? ", smoothed and limbs held as generate presents motion" : "");
+    const auto music = listenUnder (args, motion);
+    const auto beats = flashedBeats (args, music);
+    for (const auto& out : args.outs)
+        writeOne (out, motion, music, beats, args);
+}
+} // namespace
+
+void addRenderCommand (CLI::App& app)
+{
+    auto* command = app.add_subcommand (
+        "render", "Write existing motion (.npy, .json, .csv) as an MP4 video, glTF, a report page or another layout");
+    auto args = std::make_shared<RenderArgs>();
+    command
+        ->add_option ("--motion", args->motion,
+                      "The motion: generate's .npy or .json, a ConductorMotion100 clip's motion.npy, a .csv of "
+                      "the exporters' layout; (frames, 13, 2) at 30 fps")
+        ->required()
+        ->check (CLI::ExistingFile);
+    command
+        ->add_option ("--out", args->outs,
+                      "A file to write, its type by its extension: .mp4, .html (the report page, needs --audio), .glb, "
+                      ".gltf, .npy, .json, .csv; give --out once for each")
+        ->required();
+    command
+        ->add_option ("--audio", args->audio,
+                      "The music under the motion (any file FFmpeg reads): the video's "
+                      "sound, the beats that flash and the report page's music")
+        ->check (CLI::ExistingFile);
+    command
+        ->add_option ("--start", args->start,
+                      "Where in the audio the motion's first frame lies, in seconds "
+                      "(generate's --start)")
+        ->check (nonNegative());
+    command
+        ->add_option ("--beats", args->beats,
+                      "Flash these beats (seconds from the audio's start, as generate's --beats and .beats.txt) "
+                      "instead of the beat tracker's of the music")
+        ->check (CLI::ExistingFile);
+    command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video");
+    command->add_flag ("--smooth", args->smooth,
+                       "Present the motion as generate does (Savitzky-Golay smoothing, limbs held at their mean "
+                       "lengths) before writing it; off by default: the motion as the file holds it");
+    command->add_option ("--title", args->title, "The video's title (default: the motion file's name)");
+    command->add_option ("--width", args->width, "Video width")->check (between (16, 7680));
+    command->add_option ("--height", args->height, "Video height")->check (between (16, 4320));
+    command->callback ([args] { runRender (*args); });
+}
+
+} // namespace ictus::cli
