@@ -4,13 +4,15 @@
 // clip's true beats (a synthetic clip's truth.json beside the audio) or else the beat tracker's, over the frames every
 // run made. Prints one row per recording and the means, each look-ahead paired against the first one given.
 // Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1|each] [given=1]
-//        [out=DIR] AUDIO...
+//        [refine=SECONDS] [out=DIR] AUDIO...
 // given=1: the streamed runs follow the beats and bars the one-shot run found over the whole clip (what finding them
 // as the audio arrives costs); given=2: its beats only. Each cell also gives the F-measure (+-70 ms) of the beats the
 // run's frames followed against the reference beats and the mean offset of the matched ones (+: later). out=DIR
 // writes each run's motion as shown (NAME.lookaheadL.npy, NAME.one-shot.npy) for plots (wrist-paths.py). seed=each:
 // the i-th recording at seed i (each window's noise comes from the seed and its start only, so at one seed every
-// recording is drawn from the same noise and their means do not average it out).
+// recording is drawn from the same noise and their means do not average it out). refine=S: after the first
+// look-ahead's stream, its session conducts the whole recording again in extensions of S seconds, as the plugin's
+// worker refines a streamed take once the host has stopped (a column "refined").
 // Not part of Ictus: a measurement for ConductorSession::defaultLookaheadFrames.
 #include "audio/MelSpectrogram.h"
 #include "beats/Beats.h"
@@ -29,6 +31,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace ictus;
@@ -45,6 +48,7 @@ struct Options
     bool seedEach = false;   ///< seed=each: the i-th recording (from 1) conducted at seed i
     bool givenBeats = false; ///< the streamed runs follow the beats the one-shot run found (over the whole clip)
     bool givenBars = false;  ///< and its bars (given=1; given=2: the beats only, bars found as the audio arrives)
+    double refine = 0.0;     ///< refine=S: the first stream conducted again in S-second extensions (0: not)
     std::string out;         ///< where to write the motions as shown (none: not written)
     std::vector<std::string> audio;
 };
@@ -69,6 +73,8 @@ Options parse (int argc, char** argv)
             o.seed = std::stoull (value);
         else if (key == "out")
             o.out = value;
+        else if (key == "refine")
+            o.refine = std::stod (value);
         else if (key == "given")
             o.givenBeats = value == "1" || value == "2", o.givenBars = value == "1";
         else if (key == "lookahead")
@@ -83,7 +89,7 @@ Options parse (int argc, char** argv)
     }
     check (! o.audio.empty() && ! o.lookaheads.empty() && o.step > 0.0,
            "usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1|each] [given=1] "
-           "[out=DIR] AUDIO...");
+           "[refine=SECONDS] [out=DIR] AUDIO...");
     return o;
 }
 
@@ -96,9 +102,39 @@ struct Run
     int calls = 0;
 };
 
-/** The recording fed to a session `step` seconds at a time, an extension after each, as the plugin's worker does. */
+/** The whole audio so far conducted again on the session in extensions of `seconds`, from the first frame, as the
+    plugin's worker refines a streamed take when the host has stopped (an extension that waits for the session to
+    see the stream end is tried again after 0.35 s). */
+Run refined (ConductorSession& session, const SessionAudio& audio, double seconds, const Request& r, bool hostBeats)
+{
+    Run run;
+    const int total = int (audio.end / samplesPerMotionFrame), chunk = int (std::lround (seconds * layout::motionFps));
+    for (int waits = 0; run.raw.frames < total && waits < 10;)
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        const double before = double (run.raw.frames) / layout::motionFps;
+        auto next = session.extend (run.raw, audio, std::min (total, run.raw.frames + chunk), r, hostBeats);
+        run.seconds += std::chrono::duration<double> (std::chrono::steady_clock::now() - t0).count();
+        ++run.calls;
+        if (next.frames == run.raw.frames)
+        {
+            ++waits;
+            std::this_thread::sleep_for (std::chrono::milliseconds (350));
+            continue;
+        }
+        const double after = double (next.frames) / layout::motionFps;
+        for (double b : session.followedBeats().seconds)
+            if (b >= before && b < after)
+                run.beats.push_back (b);
+        run.raw = std::move (next);
+    }
+    return run;
+}
+
+/** The recording fed to a session `step` seconds at a time, an extension after each, as the plugin's worker does;
+    with `refinedRun`, the session then refines the take (o.refine seconds an extension) into it. */
 Run streamed (Conductor& conductor, const std::vector<float>& y, int lookahead, const Options& o, const Request& r,
-              const BeatGrid& given)
+              const BeatGrid& given, Run* refinedRun = nullptr)
 {
     ConductorSession session (conductor, lookahead);
     SessionAudio audio;
@@ -136,6 +172,8 @@ Run streamed (Conductor& conductor, const std::vector<float>& y, int lookahead, 
         run.seconds += std::chrono::duration<double> (std::chrono::steady_clock::now() - t0).count();
         ++run.calls;
     }
+    if (refinedRun != nullptr)
+        *refinedRun = refined (session, audio, o.refine, r, ! given.seconds.empty());
     return run;
 }
 
@@ -254,6 +292,8 @@ int main (int argc, char** argv)
         std::vector<Column> columns;
         for (int l : o.lookaheads)
             columns.push_back ({ "lookahead " + std::to_string (l), {}, {}, 0.0, 0 });
+        if (o.refine > 0.0)
+            columns.push_back ({ "refined", {}, {}, 0.0, 0 });
         columns.push_back ({ "one shot", {}, {}, 0.0, 0 });
         std::printf ("%-28s %6s  music->motion / motion->music per run (%s, then one shot)\n", "recording", "beats",
                      "look-ahead frames as given");
@@ -271,8 +311,12 @@ int main (int argc, char** argv)
             const Music music { mel, 0.0, double (y.size()) / layout::sampleRate };
             const auto once = conductor->generate (music, r);
             std::vector<Run> runs;
+            Run refinedRun;
             for (int l : o.lookaheads)
-                runs.push_back (streamed (*conductor, y, l, o, r, o.givenBeats ? once.beats : BeatGrid {}));
+                runs.push_back (streamed (*conductor, y, l, o, r, o.givenBeats ? once.beats : BeatGrid {},
+                                          o.refine > 0.0 && runs.empty() ? &refinedRun : nullptr));
+            if (o.refine > 0.0)
+                runs.push_back (std::move (refinedRun));
             runs.push_back ({ once.raw, once.beats.seconds, 0.0, 0 });
             int frames = runs.front().raw.frames;
             for (const auto& run : runs)

@@ -6,6 +6,8 @@
 //                           music a call); seconds from each second's capture until the motion covers it, with the
 //                           bundled default model (or ICTUS_BENCH_MODEL=a checkpoint; =procedural for the stand-in,
 //                           which measures only the plumbing).
+//   BM_PlayDuringRefinement/S : S seconds played, the host stopped, play resumed while the streamed take is being
+//                           refined: the capture to motion after the resumed play and the refinement's time.
 
 #include "EngineGenerator.h"
 #include "PluginEditor.h"
@@ -117,68 +119,131 @@ static void BM_EditorFrame (benchmark::State& state)
 }
 BENCHMARK (BM_EditorFrame)->Unit (benchmark::kMillisecond);
 
-static void BM_CaptureToMotion (benchmark::State& state)
+namespace
 {
-    auto model = juce::SystemStats::getEnvironmentVariable ("ICTUS_BENCH_MODEL", ICTUS_BUNDLED_MODEL);
+/** The bundled default model (or ICTUS_BENCH_MODEL=a checkpoint; =procedural for the stand-in) in a processor. */
+std::unique_ptr<IctusProcessor> benchProcessor (juce::String& model)
+{
+    model = juce::SystemStats::getEnvironmentVariable ("ICTUS_BENCH_MODEL", ICTUS_BUNDLED_MODEL);
     if (model == "procedural" || ! juce::File (model).existsAsFile())
         model = {};
-    std::unique_ptr<IctusProcessor> p;
-    if (model.isNotEmpty())
-    {
-        p = std::make_unique<IctusProcessor> (defaultGeneratorFactory(), std::make_unique<ProceduralGenerator>());
-        p->loadModel (model);
-        for (int waited = 0; p->worker().model().path.empty() && waited < 30000; waited += 10)
-            juce::Thread::sleep (10); // measured from a loaded model, as when the host plays
-    }
-    else
-        p = makeProcessor();
-    PlayHead head;
-    p->setPlayHead (&head);
-    p->setRateAndBufferSizeDetails (44100, 512);
-    p->prepareToPlay (44100, 512);
+    if (model.isEmpty())
+        return makeProcessor();
+    auto p = std::make_unique<IctusProcessor> (defaultGeneratorFactory(), std::make_unique<ProceduralGenerator>());
+    p->loadModel (model);
+    for (int waited = 0; p->worker().model().path.empty() && waited < 30000; waited += 10)
+        juce::Thread::sleep (10); // measured from a loaded model, as when the host plays
+    return p;
+}
+
+/** Seconds from each second's capture until the motion covers it. */
+struct Latency
+{
+    double first = -1.0, worst = 0.0, sum = 0.0;
+    int measured = 0;
+};
+
+/** Plays [from, from + seconds) s of a tone in real time, noting when the motion covers each second. */
+Latency playInRealTime (IctusProcessor& p, PlayHead& head, int from, int seconds)
+{
     juce::AudioBuffer<float> buffer (2, 512);
     juce::MidiBuffer midi;
-    const auto seconds = juce::int64 (state.range (0));
-    double worst = 0.0, sum = 0.0;
-    int measured = 0;
-    for (auto _ : state)
+    Latency l;
+    const auto start = juce::Time::getMillisecondCounterHiRes();
+    std::vector<double> capturedAt;
+    const auto begin = juce::int64 (from) * 44100, end = juce::int64 (from + seconds) * 44100;
+    juce::int64 position = begin;
+    int nextSecond = from + 1;
+    while (position < end
+           || (! capturedAt.empty() && p.worker().motion()->frames < 30 * (from + seconds)
+               && juce::Time::getMillisecondCounterHiRes() - start < 1000.0 * (seconds + 110)))
     {
-        // Play in real time; after each second, note how long until the motion covers it.
-        const auto start = juce::Time::getMillisecondCounterHiRes();
-        std::vector<double> capturedAt;
-        juce::int64 position = 0;
-        int nextSecond = 1;
-        while (position < 44100 * seconds
-               || (! capturedAt.empty() && p->worker().motion()->frames < 30 * seconds
-                   && juce::Time::getMillisecondCounterHiRes() - start < 1000.0 * (seconds + 110)))
+        const double now = juce::Time::getMillisecondCounterHiRes();
+        if (position < end && now - start >= double (position - begin) / 44.1)
         {
-            const double now = juce::Time::getMillisecondCounterHiRes();
-            if (position < 44100 * seconds && now - start >= double (position) / 44.1)
-            {
-                fill (buffer, position, 44100);
-                head.info.setTimeInSamples (position);
-                head.info.setIsPlaying (true);
-                p->processBlock (buffer, midi);
-                position += 512;
-                if (position >= juce::int64 (nextSecond) * 44100)
-                    capturedAt.push_back (now), ++nextSecond;
-            }
-            const int frames = p->worker().motion()->frames;
-            while (measured < int (capturedAt.size()) && frames >= (measured + 1) * 30)
-            {
-                const double delay = (now - capturedAt[size_t (measured)]) / 1000.0;
-                worst = std::max (worst, delay), sum += delay, ++measured;
-            }
-            juce::Thread::sleep (1);
+            fill (buffer, position, 44100);
+            head.info.setTimeInSamples (position);
+            head.info.setIsPlaying (true);
+            p.processBlock (buffer, midi);
+            position += 512;
+            if (position >= juce::int64 (nextSecond) * 44100)
+                capturedAt.push_back (now), ++nextSecond;
         }
+        const int frames = p.worker().motion()->frames;
+        while (l.measured < int (capturedAt.size()) && frames >= (from + l.measured + 1) * 30)
+        {
+            const double delay = (now - capturedAt[size_t (l.measured)]) / 1000.0;
+            if (l.measured == 0)
+                l.first = delay;
+            l.worst = std::max (l.worst, delay), l.sum += delay, ++l.measured;
+        }
+        juce::Thread::sleep (1);
     }
-    state.counters["mean_s"] = measured > 0 ? sum / measured : -1.0;
-    state.counters["worst_s"] = worst;
-    state.counters["seconds_measured"] = measured;
+    return l;
+}
+
+void prepare (IctusProcessor& p, PlayHead& head)
+{
+    p.setPlayHead (&head);
+    p.setRateAndBufferSizeDetails (44100, 512);
+    p.prepareToPlay (44100, 512);
+}
+} // namespace
+
+static void BM_CaptureToMotion (benchmark::State& state)
+{
+    juce::String model;
+    auto p = benchProcessor (model);
+    PlayHead head;
+    prepare (*p, head);
+    Latency l;
+    for (auto _ : state)
+        l = playInRealTime (*p, head, 0, int (state.range (0)));
+    state.counters["mean_s"] = l.measured > 0 ? l.sum / l.measured : -1.0;
+    state.counters["worst_s"] = l.worst;
+    state.counters["seconds_measured"] = l.measured;
     state.SetLabel (model.isNotEmpty() ? p->worker().model().id : "procedural stand-in");
     p->setPlayHead (nullptr);
 }
 BENCHMARK (BM_CaptureToMotion)->Arg (10)->Arg (60)->Iterations (1)->Unit (benchmark::kSecond);
+
+/** S seconds played in real time, the host stopped; once the worker refines the streamed take, play resumes for
+    10 s, then stops. resumed_first_s / resumed_mean_s: capture to motion after the resumed play (a refining
+    extension in progress is finished first); streamed_mean_s: before the first stop; refine_s: from the second stop
+    until the whole take (S + 10 s) is refined (the worker waits GenerationWorker::refineAfterSeconds first). */
+static void BM_PlayDuringRefinement (benchmark::State& state)
+{
+    juce::String model;
+    auto p = benchProcessor (model);
+    PlayHead head;
+    prepare (*p, head);
+    const int seconds = int (state.range (0));
+    Latency streamed, resumed;
+    double refine = -1.0;
+    for (auto _ : state)
+    {
+        streamed = playInRealTime (*p, head, 0, seconds);
+        head.info.setIsPlaying (false);
+        const double stopped = juce::Time::getMillisecondCounterHiRes();
+        auto& worker = p->worker();
+        while (worker.status().text.rfind ("Refining", 0) != 0 && worker.draftFrom() >= 0
+               && juce::Time::getMillisecondCounterHiRes() - stopped < 30000.0)
+            juce::Thread::sleep (1);
+        resumed = playInRealTime (*p, head, seconds, 10);
+        head.info.setIsPlaying (false);
+        const double again = juce::Time::getMillisecondCounterHiRes();
+        while (worker.draftFrom() >= 0 && juce::Time::getMillisecondCounterHiRes() - again < 120000.0)
+            juce::Thread::sleep (5);
+        refine = (juce::Time::getMillisecondCounterHiRes() - again) / 1000.0;
+    }
+    state.counters["streamed_mean_s"] = streamed.measured > 0 ? streamed.sum / streamed.measured : -1.0;
+    state.counters["resumed_first_s"] = resumed.first;
+    state.counters["resumed_mean_s"] = resumed.measured > 0 ? resumed.sum / resumed.measured : -1.0;
+    state.counters["refine_s"] = refine;
+    state.SetLabel (model.isNotEmpty() ? p->worker().model().id : "procedural stand-in");
+    p->setPlayHead (nullptr);
+}
+BENCHMARK (BM_PlayDuringRefinement)->Arg (30)->Iterations (1)->Unit (benchmark::kSecond);
 
 int main (int argc, char** argv)
 {

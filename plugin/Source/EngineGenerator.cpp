@@ -22,7 +22,7 @@ public:
 
     ModelInfo info() const override
     {
-        return { conductor->modelId(), conductor->modelHash(), modelPath, conductor->info().supportsGuidance };
+        return { conductor->modelId(), conductor->modelHash(), modelPath, conductor->info().supportsGuidance, true };
     }
 
     Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,

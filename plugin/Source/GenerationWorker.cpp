@@ -108,7 +108,7 @@ void GenerationWorker::setMotion (Motion m, BeatGrid followed)
     auto shown = std::make_shared<const Motion> (presentMotion (m, Presentation {})); // outside the lock
     std::lock_guard<std::mutex> guard (lock);
     store (std::make_shared<const Motion> (std::move (m)), std::move (shown),
-           std::make_shared<const BeatGrid> (std::move (followed)));
+           std::make_shared<const BeatGrid> (std::move (followed)), -1);
     if (settingsSource)
         settings = settingsSource(); // the motion belongs to the parameters as they are now, not as last polled
     usedSettings = settings;
@@ -154,6 +154,12 @@ WorkerStatus GenerationWorker::status() const
     auto s = stat;
     s.progress = progress.load();
     return s;
+}
+
+int GenerationWorker::draftFrom() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return drafts;
 }
 
 ModelInfo GenerationWorker::model() const
@@ -227,13 +233,14 @@ void GenerationWorker::loadRequestedModel()
 }
 
 int GenerationWorker::framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
-                                    std::uint64_t& startedEpoch)
+                                    std::uint64_t& startedEpoch, int& haveDrafts)
 {
     const auto changed = timeline.takeChangedFrom();
     if (changed >= 0)
         unreadChange = unreadChange < 0 ? changed : std::min (unreadChange, changed);
     std::lock_guard<std::mutex> guard (lock);
-    have = current, haveBeats = beats, startedEpoch = epoch; // one snapshot: a setMotion in between cannot pair them
+    have = current, haveBeats = beats, startedEpoch = epoch, haveDrafts = drafts; // one snapshot: a setMotion in
+                                                                                  // between cannot pair them
     const int currentFrames = have->frames;
     if (restartRequested)
     {
@@ -246,22 +253,42 @@ int GenerationWorker::framesToKeep (std::shared_ptr<const Motion>& have, std::sh
     return currentFrames;
 }
 
+void GenerationWorker::noteGrowth (int targetFrames)
+{
+    if (targetFrames != lastTarget)
+        lastTarget = targetFrames, grewAt = juce::Time::getMillisecondCounterHiRes();
+}
+
+GenerationSettings GenerationWorker::settingsForCall()
+{
+    std::lock_guard<std::mutex> guard (lock);
+    usedSettings = settings;
+    if (threadShouldExit() || pendingModel || restartRequested)
+        cancel = true; // a request that raced with the reset in framesToKeep still cancels
+    return settings;
+}
+
 bool GenerationWorker::generateStep()
 {
     std::shared_ptr<const Motion> have;
     std::shared_ptr<const BeatGrid> haveBeats;
     std::uint64_t started = 0;
-    const int keep = framesToKeep (have, haveBeats, started);
+    int draft = -1;
+    const int keep = framesToKeep (have, haveBeats, started, draft);
     const int target = int (timeline.end() / samplesPerMotionFrame);
+    noteGrowth (target);
     if (generator == nullptr || target <= keep)
     {
         if (keep < have->frames)
             publish (
                 Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } },
-                joinedBeats (*haveBeats, {}, keep, keep), keep, started);
+                joinedBeats (*haveBeats, {}, keep, keep), keep, started, draft < keep ? draft : -1);
+        else if (const auto refined = refineStep (have, haveBeats, started, draft); refined != Refined::nothing)
+            return refined == Refined::step;
         setState (WorkerStatus::State::ready, target > 0 ? "Ready" : "Listening");
         return false;
     }
+    refinement.reset(); // audio came or changed: the stream goes on, refined when the host stops again
     const int chunkEnd = std::min (target, keep + 20 * layout::motionFps);
     Motion sofar { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } };
     AudioSpan span { std::int64_t (chunkEnd) * samplesPerMotionFrame,
@@ -274,13 +301,7 @@ bool GenerationWorker::generateStep()
         stat.text = "Generating, " + juce::String (stat.behindSeconds, 1).toStdString() + " s behind";
     }
     cancel = false;
-    GenerationSettings s;
-    {
-        std::lock_guard<std::mutex> guard (lock);
-        s = usedSettings = settings;
-        if (threadShouldExit() || pendingModel || restartRequested)
-            cancel = true; // a request that raced with the reset above still cancels
-    }
+    const auto s = settingsForCall();
     progress = 0.0f;
     auto result = generator->extend (
         sofar, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
@@ -291,11 +312,60 @@ bool GenerationWorker::generateStep()
     const bool progressed = result.frames > keep;
     framesProduced += result.frames - keep;
     auto followed = joinedBeats (*haveBeats, generator->followedBeats(), keep, result.frames);
-    publish (std::move (result), std::move (followed), target, started);
+    const bool drafted = progressed && result.frames - keep < draftFrames;
+    publish (std::move (result), std::move (followed), target, started,
+             draft >= 0 && draft < keep ? draft : (drafted ? keep : -1));
     return progressed; // no new frames (the mel needs more audio): wait for it
 }
 
-void GenerationWorker::publish (Motion m, BeatGrid followed, int targetFrames, std::uint64_t startedEpoch)
+GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<const Motion>& have,
+                                                        const std::shared_ptr<const BeatGrid>& haveBeats,
+                                                        std::uint64_t startedEpoch, int draft)
+{
+    const double delay = refineDelay.load();
+    const bool idle = delay >= 0.0 && juce::Time::getMillisecondCounterHiRes() - grewAt >= delay * 1000.0;
+    if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! model().refinesStreams)
+        return Refined::nothing;
+    if (! refinement || refinement->of != have)
+        refinement = Refinement {
+            have,
+            Motion { draft, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (draft) * layout::joints * 2 } },
+            {},
+            draft
+        };
+    auto& r = *refinement;
+    const int chunkEnd = std::min (have->frames, r.made.frames + refineFrames);
+    AudioSpan span { timeline.end(),
+                     [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
+                     [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
+    setState (WorkerStatus::State::generating,
+              "Refining the streamed motion, "
+                  + juce::String (double (have->frames - r.made.frames) / layout::motionFps, 1).toStdString()
+                  + " s to go");
+    cancel = false;
+    const auto s = settingsForCall();
+    progress = 0.0f;
+    auto result = generator->extend (
+        r.made, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
+    unreadChange = -1;
+    progress = 1.0f;
+    if (result.frames < r.made.frames || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
+        throw std::runtime_error ("the generator returned malformed motion");
+    if (result.frames == r.made.frames)
+        return Refined::waiting; // the generator waits to see the stream end: try again after the pause
+    framesProduced += result.frames - r.made.frames;
+    r.beats = joinedBeats (r.beats, generator->followedBeats(), r.made.frames, result.frames);
+    r.made = std::move (result);
+    if (r.made.frames < have->frames)
+        return Refined::step;
+    auto followed = joinedBeats (*haveBeats, r.beats, r.from, r.made.frames);
+    auto made = std::move (r.made);
+    refinement.reset();
+    publish (std::move (made), std::move (followed), have->frames, startedEpoch, -1);
+    return Refined::step;
+}
+
+void GenerationWorker::publish (Motion m, BeatGrid followed, int targetFrames, std::uint64_t startedEpoch, int draft)
 {
     auto shown = std::make_shared<const Motion> (
         presentMotion (m, Presentation {})); // before the lock: readers never wait for it
@@ -303,16 +373,17 @@ void GenerationWorker::publish (Motion m, BeatGrid followed, int targetFrames, s
     std::lock_guard<std::mutex> guard (lock);
     if (startedEpoch != epoch)
         return; // the motion was replaced (restored state) while this step ran
-    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::move (grid));
+    store (std::make_shared<const Motion> (std::move (m)), std::move (shown), std::move (grid), draft);
     stat.behindSeconds = double (std::max (0, targetFrames - current->frames)) / layout::motionFps;
 }
 
 void GenerationWorker::store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown,
-                              std::shared_ptr<const BeatGrid> followed)
+                              std::shared_ptr<const BeatGrid> followed, int draft)
 {
     current = std::move (motion);
     presented = std::move (shown);
     beats = std::move (followed);
+    drafts = draft;
     stat.motionFrames = current->frames;
 }
 

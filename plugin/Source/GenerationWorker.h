@@ -32,7 +32,8 @@ struct WorkerStatus
 };
 
 /** The background thread (below audio priority) that extends the motion as captured audio arrives, regenerates
-    re-captured sections, and loads models. Every exception from a generator becomes a status message. */
+    re-captured sections, refines streamed motion once the host has stopped, and loads models. Every exception from a
+    generator becomes a status message. */
 class GenerationWorker : private juce::Thread
 {
 public:
@@ -87,17 +88,45 @@ public:
     /** Counts of generation calls made and motion frames produced (for tests and the benchmark). */
     std::int64_t generatedFrames() const { return framesProduced.load(); }
 
+    /** Extensions of fewer new frames than this (6 s) are drafts: while the host plays, each adds a few frames after
+        the motion so far, and a diffusion model's motion made so moves less than whole windows of it. */
+    static constexpr int draftFrames = 6 * layout::motionFps;
+
+    /** When no audio has come for this long (the host stopped), a model with ModelInfo::refinesStreams conducts the
+        drafts again, in extensions of refineFrames (10 s: about 0.5 s each with the bundled model on 2 cores, the
+        most a press of play waits), and the motion is replaced once they are all made. */
+    static constexpr double refineAfterSeconds = 1.0;
+
+    /** Frames of each refining extension. */
+    static constexpr int refineFrames = 10 * layout::motionFps;
+
+    /** How long no audio must have come before drafts are refined (default refineAfterSeconds; negative: never). */
+    void setRefineDelay (double seconds) { refineDelay = seconds; }
+
+    /** The first frame of the motion ready now that a draft made (-1: none; refined or made in whole windows). */
+    int draftFrom() const;
+
 private:
     void run() override;
     void loadRequestedModel();
     void pollSettings();
     void applySettings (const GenerationSettings& s); // lock held
     bool generateStep();
+    enum class Refined
+    {
+        nothing, // no drafts, a model that keeps them, or the host not stopped long enough
+        step,    // an extension made (or the refined motion published)
+        waiting  // the generator waits to see the stream end
+    };
+    Refined refineStep (const std::shared_ptr<const Motion>& have, const std::shared_ptr<const BeatGrid>& haveBeats,
+                        std::uint64_t startedEpoch, int draft);
+    void noteGrowth (int targetFrames);
+    GenerationSettings settingsForCall(); // what the next call uses (usedSettings); cancels a raced request
     int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
-                      std::uint64_t& startedEpoch);
-    void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch);
+                      std::uint64_t& startedEpoch, int& haveDrafts);
+    void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch, int draft);
     void store (std::shared_ptr<const Motion> motion, std::shared_ptr<const Motion> shown,
-                std::shared_ptr<const BeatGrid> followed); // lock held
+                std::shared_ptr<const BeatGrid> followed, int draft); // lock held
     void setState (WorkerStatus::State state, const std::string& text);
 
     CaptureTimeline& timeline;
@@ -108,10 +137,24 @@ private:
     std::atomic<bool> cancel { false };
     std::atomic<std::int64_t> framesProduced { 0 };
     std::atomic<float> progress { 0.0f };
+    std::atomic<double> refineDelay { refineAfterSeconds };
+
+    /** A refinement in progress (worker thread only): the motion before the drafts, then what is made again. */
+    struct Refinement
+    {
+        std::shared_ptr<const Motion> of; // the motion being refined (another one ends the refinement)
+        Motion made;                      // its frames before the drafts, then the refined ones
+        BeatGrid beats;                   // the beats the refined frames follow
+        int from = 0;                     // the first frame made again
+    };
+    std::optional<Refinement> refinement;
+    int lastTarget = -1; // worker thread only: the frames the audio asked for at the last step
+    double grewAt = 0.0; // worker thread only: when (ms) they last changed
 
     mutable std::mutex lock;                          // guards everything below
     std::shared_ptr<const Motion> current, presented; // presented: current smoothed and limbs held
     std::shared_ptr<const BeatGrid> beats;            // the beats current follows
+    int drafts = -1;                                  // current's first frame a draft made (-1: none)
     std::optional<std::string> pendingModel;
     GenerationSettings settings, usedSettings;
     bool restartRequested = false;

@@ -38,6 +38,8 @@ struct ModelInfo
     std::string path; ///< where it was loaded from (empty for built-in generators)
     bool usesGuidance = false; ///< the Guidance setting changes its motion (trained for guidance; a distilled
                                ///< model has its guidance in its weights)
+    bool refinesStreams = false; ///< once the host stops, its streamed motion is conducted again in whole windows
+                                 ///< (a diffusion model: a few frames at a time after the motion so far move less)
 };
 
 /** Captured audio handed to a generator: the engine's session audio (mono 22.05 kHz from the timeline's start). */

@@ -1,0 +1,184 @@
+// Refining a streamed take: while the host plays, the worker extends the motion a few frames at a time (drafts);
+// once the host has stopped, a model that asks for it (ModelInfo::refinesStreams) conducts the drafts again in
+// whole windows and the refined motion replaces them.
+
+#include "PluginTestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <mutex>
+
+using namespace ictus;
+using namespace ictus::test;
+
+namespace
+{
+/** The procedural stand-in marking every frame it adds with its call's number (the nose's x), noting each call's
+    frames and following a beat every half second moved by 0.001 s times the call's number. */
+class CallMarkingGenerator : public ProceduralGenerator
+{
+public:
+    explicit CallMarkingGenerator (bool refines) : refinesStreams (refines) {}
+
+    struct Call
+    {
+        int first = 0, end = 0;
+    };
+
+    ModelInfo info() const override { return { "marking", "", "", false, refinesStreams }; }
+
+    Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
+                   const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
+    {
+        auto m = ProceduralGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
+        std::lock_guard<std::mutex> guard (lock);
+        const int number = int (calls.size());
+        for (int f = sofar.frames; f < m.frames; ++f)
+            m.xy[std::size_t (f) * layout::joints * 2] = float (number);
+        grid = {};
+        for (int k = 0; k < 200; ++k)
+            grid.seconds.push_back (0.001 * number + 0.5 * k);
+        calls.push_back ({ sofar.frames, m.frames });
+        return m;
+    }
+
+    BeatGrid followedBeats() const override
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        return grid;
+    }
+
+    /** The calls so far. */
+    std::vector<Call> made() const
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        return calls;
+    }
+
+private:
+    bool refinesStreams;
+    mutable std::mutex lock;
+    std::vector<Call> calls;
+    BeatGrid grid;
+};
+
+struct Rig
+{
+    CallMarkingGenerator* generator = nullptr;
+    std::unique_ptr<IctusProcessor> processor;
+    FakePlayHead head;
+};
+
+std::unique_ptr<Rig> makeRig (bool refines)
+{
+    auto rig = std::make_unique<Rig>();
+    auto generator = std::make_unique<CallMarkingGenerator> (refines);
+    rig->generator = generator.get();
+    rig->processor = std::make_unique<IctusProcessor> (GeneratorFactory {}, std::move (generator));
+    rig->processor->worker().setRefineDelay (-1.0); // never until the test says so
+    rig->processor->setPlayHead (&rig->head);
+    rig->processor->setRateAndBufferSizeDetails (44100, 512);
+    rig->processor->prepareToPlay (44100, 512);
+    return rig;
+}
+
+/** Plays [from, to) seconds half a second at a time, each conducted before the next comes, as a host plays. */
+bool playInDrafts (Rig& rig, double from, double to)
+{
+    for (double t = from; t < to - 1e-9; t += 0.5)
+    {
+        play (*rig.processor, &rig.head, 44100, 512, juce::int64 (t * 44100), 0.5, 440.0);
+        const int frames = int (std::lround ((t + 0.5) * layout::motionFps));
+        if (! waitFor ([&] { return rig.processor->worker().motion()->frames == frames; }))
+            return false;
+    }
+    return true;
+}
+
+/** The call number that made each frame of the motion. */
+std::vector<int> makers (const Motion& m)
+{
+    std::vector<int> out;
+    for (int f = 0; f < m.frames; ++f)
+        out.push_back (int (m.xy[std::size_t (f) * layout::joints * 2]));
+    return out;
+}
+} // namespace
+
+TEST (Refine, OnceTheHostStopsTheDraftsAreConductedAgainAndReplaceTheStream)
+{
+    auto rig = makeRig (true);
+    auto& worker = rig->processor->worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 4.0));
+    EXPECT_EQ (worker.draftFrom(), 0);
+    const auto streamedCalls = rig->generator->made().size();
+    EXPECT_GE (streamedCalls, 8u) << "a call for each half second";
+
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor ([&] { return worker.draftFrom() == -1; }));
+    const auto calls = rig->generator->made();
+    ASSERT_EQ (calls.size(), streamedCalls + 1) << "4 s refined in one extension";
+    EXPECT_EQ (calls.back().first, 0);
+    EXPECT_EQ (calls.back().end, 120);
+    const auto motion = worker.motion();
+    EXPECT_EQ (makers (*motion), std::vector<int> (120, int (streamedCalls))) << "every frame the refined one";
+    const auto beats = worker.followedBeats();
+    ASSERT_FALSE (beats->seconds.empty());
+    EXPECT_NEAR (beats->seconds.front(), 0.001 * double (streamedCalls), 1e-9) << "the refining call's beats";
+    EXPECT_TRUE (waitFor ([&] { return worker.status().text == "Ready"; })) << worker.status().text;
+
+    worker.setRefineDelay (-1.0);
+    ASSERT_TRUE (playInDrafts (*rig, 4.0, 5.0)); // the host plays on: drafts after the refined motion
+    EXPECT_EQ (worker.draftFrom(), 120);
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor ([&] { return worker.draftFrom() == -1; }));
+    const auto after = makers (*worker.motion());
+    ASSERT_EQ (after.size(), 150u);
+    EXPECT_EQ (std::vector<int> (after.begin(), after.begin() + 120), makers (*motion)) << "refined frames kept";
+    EXPECT_EQ (rig->generator->made().back().first, 120) << "only the new drafts refined";
+}
+
+TEST (Refine, ALongTakeIsRefinedInTenSecondExtensionsAndReplacedOnlyWhenAllAreMade)
+{
+    auto rig = makeRig (true);
+    auto& worker = rig->processor->worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 12.0));
+    const auto streamedCalls = int (rig->generator->made().size());
+    const auto streamed = makers (*worker.motion());
+    std::vector<std::vector<int>> seen; // every motion published while refining
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor (
+        [&]
+        {
+            seen.push_back (makers (*worker.motion()));
+            return worker.draftFrom() == -1;
+        }));
+    const auto calls = rig->generator->made();
+    ASSERT_EQ (int (calls.size()), streamedCalls + 2);
+    EXPECT_EQ (calls[std::size_t (streamedCalls)].first, 0);
+    EXPECT_EQ (calls[std::size_t (streamedCalls)].end, GenerationWorker::refineFrames);
+    EXPECT_EQ (calls.back().first, GenerationWorker::refineFrames);
+    EXPECT_EQ (calls.back().end, 360);
+    const auto refined = makers (*worker.motion());
+    ASSERT_EQ (refined.size(), 360u);
+    EXPECT_EQ (refined.front(), streamedCalls);
+    EXPECT_EQ (refined.back(), streamedCalls + 1);
+    for (const auto& m : seen)
+        EXPECT_TRUE (m == streamed || m == refined) << "never half refined";
+}
+
+TEST (Refine, AModelThatKeepsItsStreamAndARestoredMotionAreNotRefined)
+{
+    auto rig = makeRig (false);
+    auto& worker = rig->processor->worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
+    const auto calls = rig->generator->made().size();
+    worker.setRefineDelay (0.05);
+    juce::Thread::sleep (400);
+    EXPECT_EQ (rig->generator->made().size(), calls);
+    EXPECT_EQ (worker.draftFrom(), 0) << "drafts, kept";
+
+    auto refining = makeRig (true);
+    refining->processor->worker().setMotion (*worker.motion());
+    EXPECT_EQ (refining->processor->worker().draftFrom(), -1) << "a restored motion is taken as it is";
+}
