@@ -6,7 +6,8 @@
 # Usage: docs/default-model/real-recordings.sh MODEL OUT   (apt-get install wesnoth-1.16-music first;
 #        GUIDANCE=G for another guidance scale than generate's default, STEPS=N for another number of steps,
 #        SEED=S for another seed than 1, SEED=each for a seed per track, 1..31 in the order below: every track of one
-#        seed starts from the same noise and so gets the same camera, session 29)
+#        seed starts from the same noise and so gets the same camera, session 29; GENERATE_ARGS="..." for any other
+#        options of generate, e.g. "--guidance-interval 0 0.5")
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 model=$1 out=$2
@@ -26,7 +27,7 @@ for t in "${tracks[@]}"; do
   index=$((index + 1))
   seed=${SEED:-1}
   [ "$seed" = each ] && seed=$index
-  line=$($ictus generate --audio "$music/$t.ogg" --model "$model" --out "$out" --duration 60 --seed "$seed" ${GUIDANCE:+--guidance "$GUIDANCE"} ${STEPS:+--steps "$STEPS"} --report | grep "beat consistency")
+  line=$($ictus generate --audio "$music/$t.ogg" --model "$model" --out "$out" --duration 60 --seed "$seed" ${GUIDANCE:+--guidance "$GUIDANCE"} ${STEPS:+--steps "$STEPS"} ${GENERATE_ARGS:-} --report | grep "beat consistency")
   bc=$(echo "$line" | sed -E 's/.*music->motion ([0-9.]+), motion->music ([0-9.]+) to the beat tracker.*/\1\t\2/')
   printf '%s\t%s\n' "$t" "$bc" | tee -a "$out/bc.tsv"
 done
