@@ -339,8 +339,7 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
                      [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
                      [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
     setState (WorkerStatus::State::generating,
-              "Refining the streamed motion, "
-                  + juce::String (double (have->frames - r.made.frames) / layout::motionFps, 1).toStdString()
+              "Refining, " + juce::String (double (have->frames - r.made.frames) / layout::motionFps, 1).toStdString()
                   + " s to go");
     cancel = false;
     const auto s = settingsForCall();

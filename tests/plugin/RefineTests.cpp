@@ -14,7 +14,7 @@ using namespace ictus::test;
 namespace
 {
 /** The procedural stand-in marking every frame it adds with its call's number (the nose's x), noting each call's
-    frames and following a beat every half second moved by 0.001 s times the call's number. */
+    frames and following a beat every half second moved by 0.001 s times the call's number; each call takes 50 ms. */
 class CallMarkingGenerator : public ProceduralGenerator
 {
 public:
@@ -31,6 +31,7 @@ public:
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
         auto m = ProceduralGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
+        juce::Thread::sleep (50); // a call takes a while, as a model's does: long enough to see what the worker says
         std::lock_guard<std::mutex> guard (lock);
         const int number = int (calls.size());
         for (int f = sofar.frames; f < m.frames; ++f)
@@ -146,13 +147,16 @@ TEST (Refine, ALongTakeIsRefinedInTenSecondExtensionsAndReplacedOnlyWhenAllAreMa
     const auto streamedCalls = int (rig->generator->made().size());
     const auto streamed = makers (*worker.motion());
     std::vector<std::vector<int>> seen; // every motion published while refining
+    bool said = false;                  // the status line said so
     worker.setRefineDelay (0.05);
     ASSERT_TRUE (waitFor (
         [&]
         {
             seen.push_back (makers (*worker.motion()));
+            said = said || worker.status().text.rfind ("Refining, ", 0) == 0;
             return worker.draftFrom() == -1;
         }));
+    EXPECT_TRUE (said);
     const auto calls = rig->generator->made();
     ASSERT_EQ (int (calls.size()), streamedCalls + 2);
     EXPECT_EQ (calls[std::size_t (streamedCalls)].first, 0);
