@@ -8,7 +8,8 @@
 # Then the students (inference copies) are evaluated beside the teacher on unseen clips of another seed (synth-data --hours 2
 # --seed 99, its train folders as the test split, as the model card does).
 # Usage: scripts/distill-default-model.sh [work-dir]     (ROUND_STEPS, STUDENT_STEPS, ROUNDS to change the recipe;
-# ROUND_STEPS is one count for every round or one for each, as distill's --round-steps: 2400,1200,1200)
+# ROUND_STEPS is one count for every round or one for each, as distill's --round-steps: 2400,1200,1200;
+# GUIDANCE_INTERVAL="LOW HIGH" folds the teacher's guidance in only at those steps, as distill's --guidance-interval)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-/tmp/ictus-distill}
@@ -21,7 +22,7 @@ SEED=${SEED:-2026}
 mkdir -p "$work"
 [ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours 5 --seed "$SEED"
 $ictus distill --model "$teacher" --data "$work/data" --out "$work/fast.ictus" --resume --student-steps "$STUDENT_STEPS" \
-  --rounds "$ROUNDS" --round-steps "$ROUND_STEPS" --batch 16 --lr 1e-4 --seed "$SEED" --checkpoint-every 200 \
+  --rounds "$ROUNDS" --round-steps "$ROUND_STEPS" ${GUIDANCE_INTERVAL:+--guidance-interval $GUIDANCE_INTERVAL} --batch 16 --lr 1e-4 --seed "$SEED" --checkpoint-every 200 \
   --val-every 400 --log-every 50
 # Inference copies of each round's student (no optimizer state: loads in 0.14 s instead of 0.5 s), named by steps.
 students=()

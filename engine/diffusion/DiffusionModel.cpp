@@ -18,10 +18,13 @@ namespace ictus
 
 nlohmann::json DistilledSampling::toJson() const
 {
-    return { { "timesteps", timesteps },
-             { "guidance", guidance },
-             { "teacher", teacher },
-             { "teacher_sha256", teacherSha256 } };
+    nlohmann::json j { { "timesteps", timesteps },
+                       { "guidance", guidance },
+                       { "teacher", teacher },
+                       { "teacher_sha256", teacherSha256 } };
+    if (guidanceLow != 0.0 || guidanceHigh != 1.0) // written only when not every step: other files read as before
+        j["guidance_interval"] = { guidanceLow, guidanceHigh };
+    return j;
 }
 
 DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diffusionSteps)
@@ -38,6 +41,15 @@ DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diff
     d.guidance = float (guidance);
     d.teacher = j.value ("teacher", d.teacher);
     d.teacherSha256 = j.value ("teacher_sha256", d.teacherSha256);
+    if (j.contains ("guidance_interval"))
+    {
+        const auto& v = j["guidance_interval"];
+        check (v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number(),
+               "diffusion config: distilled.guidance_interval must be [low, high]");
+        d.guidanceLow = v[0].get<double>(), d.guidanceHigh = v[1].get<double>();
+        check (d.guidanceLow >= 0.0 && d.guidanceLow <= d.guidanceHigh && d.guidanceHigh <= 1.0,
+               "diffusion config: distilled.guidance_interval must lie in [0, 1] with low <= high");
+    }
     return d;
 }
 

@@ -32,6 +32,8 @@ struct DistilledSampling
     float guidance = 1.0f;          ///< the teacher's guidance scale it reproduces without guidance
     std::string teacher;            ///< the teacher checkpoint's file name
     std::string teacherSha256;      ///< and its hex SHA-256
+    double guidanceLow = 0.0;       ///< the teacher was guided at steps whose t / T lies in [guidanceLow,
+    double guidanceHigh = 1.0;      ///< guidanceHigh] only (distill --guidance-interval; [0, 1]: every step)
 
     nlohmann::json toJson() const;
     static DistilledSampling fromJson (const nlohmann::json& json, int diffusionSteps);

@@ -48,7 +48,8 @@ torch::Tensor alphaBarOf (const GaussianDiffusion& d, const torch::Tensor& t)
     return torch::tensor (values).view ({ -1, 1, 1 });
 }
 
-/** A teacher's x0 at (x, t), guided when its guidance is not 1. */
+/** A teacher's x0 at (x, t), guided when its guidance is not 1, at each sample's step whose t / T lies in the
+    teacher's interval (the sampler's rule). */
 torch::Tensor teacherX0 (const DistillationTeacher& teacher, const GaussianDiffusion& d, const MusicCondition& cond,
                          const MusicCondition* uncond, const torch::Tensor& x, const torch::Tensor& t)
 {
@@ -57,7 +58,10 @@ torch::Tensor teacherX0 (const DistillationTeacher& teacher, const GaussianDiffu
     if (teacher.guidance == 1.0)
         return x0;
     auto x0u = d.predictX0 (den->forward (x, t, *uncond), x, t);
-    return x0u + (x0 - x0u) * teacher.guidance;
+    const auto where = t.to (torch::kFloat64) / double (d.steps());
+    const auto inside = (where >= teacher.guidanceLow).logical_and (where <= teacher.guidanceHigh);
+    const auto scale = torch::where (inside, teacher.guidance, 1.0).to (x0.scalar_type()).view ({ -1, 1, 1 });
+    return x0u + (x0 - x0u) * scale;
 }
 } // namespace
 

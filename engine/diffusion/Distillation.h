@@ -42,6 +42,8 @@ struct DistillationTeacher
     Denoiser* denoiser = nullptr;
     double guidance = 1.0;
     std::vector<int64_t> timesteps; ///< its schedule: the student's with the midpoints (teacherTimesteps)
+    double guidanceLow = 0.0;       ///< guided only at steps whose t / T lies in [guidanceLow, guidanceHigh], as
+    double guidanceHigh = 1.0;      ///< SampleOptions' interval; elsewhere conditional only
 };
 
 /** The loss of one distillation step and what it is made of. */

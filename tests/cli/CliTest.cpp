@@ -281,10 +281,11 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     const auto distill =
         "distill --data " + dir + "/data --model " + dir
         + "/first.ictus --rounds 2 --round-steps 2,1 --student-steps 2 --batch 2 --workers 1 --threads 1 "
-          "--log-every 1 --val-every 2 --val-batches 1 --out ";
+          "--log-every 1 --val-every 2 --val-batches 1 --guidance-interval 0 0.6 --out ";
     const auto run = runIctus (distill + dir + "/fast.ictus");
     ASSERT_EQ (run.exitCode, 0) << run.err;
     EXPECT_NE (run.out.find ("round 2 of 2: 2 steps from a teacher of 4"), std::string::npos) << run.out;
+    EXPECT_NE (run.out.find ("(guidance 2, guided at t / T in [0, 0.6])"), std::string::npos) << run.out;
     // each round's student is kept (rounds of 2 and 1 steps: at steps 2 and 3), a model with its own schedule,
     // guidance folded in, its teacher named
     EXPECT_TRUE (fs::exists (dir + "/fast.step3.ictus"));
@@ -295,6 +296,7 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
         ASSERT_TRUE (config.contains ("distilled")) << file;
         EXPECT_EQ (config["distilled"]["timesteps"].size(), steps) << file;
         EXPECT_EQ (config["distilled"]["teacher"], "first.ictus");
+        EXPECT_EQ (config["distilled"]["guidance_interval"], nlohmann::json ({ 0.0, 0.6 })) << file;
         EXPECT_FALSE (config["guidance_trained"].get<bool>()) << "one call a step";
     }
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
@@ -335,6 +337,7 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     EXPECT_EQ (fast["denoiser"]["stylization"], "per_frame");
     EXPECT_EQ (split["distilled"]["timesteps"], fast["distilled"]["timesteps"]);
     EXPECT_EQ (split["distilled"]["guidance"], fast["distilled"]["guidance"]);
+    EXPECT_EQ (split["distilled"]["guidance_interval"], fast["distilled"]["guidance_interval"]);
     EXPECT_EQ (split["distilled"]["teacher"], "fast.ictus");
     const auto splitRun = runIctus (generate.substr (0, generate.find (" --model ")) + " --model " + dir
                                     + "/split.ictus --out " + dir + "/g");

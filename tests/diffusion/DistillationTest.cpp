@@ -117,6 +117,27 @@ TEST (Distillation, AStudentLearnsToTakeInOneStepWhatItsGuidedTeacherTakesInTwo)
         EXPECT_FALSE (q.grad().defined()); // the teacher only teaches
 }
 
+TEST (Distillation, AGuidanceIntervalLeavesTheTeacherUnguidedAtTheStepsOutsideIt)
+{
+    GaussianDiffusion d;
+    auto p = twins (9);
+    torch::manual_seed (4);
+    const auto x0 = torch::randn ({ 4, 24, 26 }) * 0.5, features = torch::randn ({ 4, 24, 64 });
+    const std::vector<int64_t> student { 999, 499 }; // the teacher's steps: 999, 749, 499, 249
+    const auto loss = [&] (double guidance, double low, double high)
+    {
+        DistillationTeacher teacher { &p.teacher, guidance, teacherTimesteps (student), low, high };
+        SampleDraws draws (std::vector<uint64_t> { 21, 22, 23, 24 });
+        return distillationStep (p.student, d, x0, features, student, teacher, draws).total.item<double>();
+    };
+    const double unguided = loss (1.0, 0.0, 1.0), guided = loss (3.0, 0.0, 1.0);
+    EXPECT_GT (std::abs (guided - unguided), 1e-6);
+    EXPECT_NEAR (loss (3.0, 0.0, 0.2), unguided, 1e-9) << "no step's t / T in [0, 0.2]: guided nowhere";
+    const double noisy = loss (3.0, 0.6, 1.0); // 999 and 749 guided, 499 and 249 not
+    EXPECT_GT (std::abs (noisy - unguided), 1e-6);
+    EXPECT_GT (std::abs (noisy - guided), 1e-6);
+}
+
 TEST (Distillation, ADistilledModelsScheduleIsReadBackAndABadOneIsRefused)
 {
     DiffusionModelConfig c;
@@ -129,6 +150,17 @@ TEST (Distillation, ADistilledModelsScheduleIsReadBackAndABadOneIsRefused)
     EXPECT_EQ (back.distilled->teacherSha256, "ab12");
     EXPECT_FALSE (DiffusionModelConfig::fromJson (DiffusionModelConfig().toJson()).distilled.has_value());
     EXPECT_FALSE (DiffusionModelConfig().toJson().contains ("distilled")); // other models' configs read as before
+    EXPECT_FALSE (c.toJson()["distilled"].contains ("guidance_interval")) << "every step guided: written as before";
+    c.distilled->guidanceLow = 0.0, c.distilled->guidanceHigh = 0.5;
+    const auto interval = DiffusionModelConfig::fromJson (c.toJson());
+    EXPECT_EQ (interval.distilled->guidanceLow, 0.0);
+    EXPECT_EQ (interval.distilled->guidanceHigh, 0.5);
+    for (auto bad : { R"([0.6, 0.5])", R"([0, 2])", R"([0.5])", R"("half")" })
+    {
+        auto j = c.toJson();
+        j["distilled"]["guidance_interval"] = nlohmann::json::parse (bad);
+        EXPECT_THROW (DiffusionModelConfig::fromJson (j), Error) << bad;
+    }
     for (auto bad : { R"([249, 499])", R"([1000])", R"([-1])", R"([])", R"([999.5])" })
     {
         auto j = c.toJson();

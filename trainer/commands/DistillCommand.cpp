@@ -3,6 +3,7 @@
 // teacher; the student kept at the end of each round (OUT.stepN.ictus) teaches the next. Every kept checkpoint is a
 // normal Ictus model that generates with its own schedule.
 #include "commands/Commands.h"
+#include "core/Format.h"
 #include "core/Sha256.h"
 #include "diffusion/DiffusionCheckpoint.h"
 #include "diffusion/Distillation.h"
@@ -15,6 +16,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -41,6 +44,7 @@ struct DistillArgs
     }
     std::optional<float> guidance; ///< the first teacher's (default: generate's for that model)
     float guidanceGiven = 1.0f;    ///< --guidance, when given
+    std::pair<double, double> guidanceInterval { 0.0, 1.0 }; ///< --guidance-interval: the first teacher's steps guided
     std::string beatsFrom = "truth";
     bool splitStylization = false; ///< the student in the split stylization (DenoiserConfig::splitStylization)
     bool stepsGiven = false;       ///< --rounds or --student-steps given
@@ -65,6 +69,7 @@ public:
             schedules = distillationSchedules (
                 respacedTimesteps (config.diffusionSteps, args.studentSteps, Spacing::trailing), args.rounds);
             distilled.guidance = guidance;
+            std::tie (distilled.guidanceLow, distilled.guidanceHigh) = args.guidanceInterval;
         }
         teacherModel->eval();
         for (auto& p : teacherModel->parameters())
@@ -114,8 +119,8 @@ public:
             std::printf ("one round: the split stylization learns the %zu steps of %s\n", schedules[1].size(),
                          args.model.c_str());
         else if (r == 0)
-            std::printf ("round 1 of %d: %zu steps from a teacher of %zu (guidance %g)\n", args.rounds,
-                         schedules[1].size(), schedules[0].size(), double (guidance));
+            std::printf ("round 1 of %d: %zu steps from a teacher of %zu (guidance %g%s)\n", args.rounds,
+                         schedules[1].size(), schedules[0].size(), double (guidance), intervalText().c_str());
         else
             std::printf ("round %d of %d: %zu steps from a teacher of %zu (the last round's student)\n", r + 1,
                          args.rounds, schedules[std::size_t (r) + 1].size(), schedules[std::size_t (r)].size());
@@ -129,6 +134,8 @@ public:
         DistillationTeacher teacher;
         teacher.denoiser = round == 0 ? &teacherModel->denoiser : &roundTeacher;
         teacher.guidance = round == 0 ? guidance : 1.0;
+        if (round == 0)
+            std::tie (teacher.guidanceLow, teacher.guidanceHigh) = args.guidanceInterval;
         teacher.timesteps = schedules[std::size_t (round)];
         SampleDraws draws (batch.keys);
         auto terms = distillationStep (student->denoiser, student->diffusion, x0, features,
@@ -153,10 +160,21 @@ public:
                               { "rounds", args.rounds },
                               { "steps", distilled.timesteps.size() },
                               { "teacher_steps", schedules.front().size() } };
+        if (distilled.guidanceLow != 0.0 || distilled.guidanceHigh != 1.0)
+            m["distillation"]["guidance_interval"] = { distilled.guidanceLow, distilled.guidanceHigh };
         return makeDiffusionCheckpoint (student, m);
     }
 
 private:
+    /** ", guided at t / T in [LOW, HIGH]" for an interval that is not every step, else empty. */
+    std::string intervalText() const
+    {
+        const auto [low, high] = args.guidanceInterval;
+        return low == 0.0 && high == 1.0
+                   ? std::string()
+                   : ", guided at t / T in [" + formatNumber (low) + ", " + formatNumber (high) + "]";
+    }
+
     /** A distilled teacher is only converted: the student takes its steps, unguided, in the split stylization. */
     void prepareConversion (const DistilledSampling& teacherSampling)
     {
@@ -166,16 +184,17 @@ private:
                      "convert it (one round at its own steps)");
         check (! teacherModel->config.denoiser.splitStylization,
                args.model + " is distilled and in the split stylization already: nothing to convert");
-        check (! args.stepsGiven && ! args.guidance,
+        check (! args.stepsGiven && ! args.guidance && args.guidanceInterval == std::pair (0.0, 1.0),
                "distill: converting " + args.model
-                   + " keeps its own steps and guidance (no --rounds, --student-steps "
-                     "or --guidance)");
+                   + " keeps its own steps and guidance (no --rounds, --student-steps, "
+                     "--guidance or --guidance-interval)");
         converting = true;
         args.rounds = 1;
         args.studentSteps = static_cast<int> (teacherSampling.timesteps.size());
         guidance = 1.0f; // the teacher's guidance is already in its weights
         schedules = { teacherSampling.timesteps, teacherSampling.timesteps };
         distilled.guidance = teacherSampling.guidance;
+        distilled.guidanceLow = teacherSampling.guidanceLow, distilled.guidanceHigh = teacherSampling.guidanceHigh;
     }
 
     DistillArgs& args;
@@ -195,6 +214,9 @@ void runDistill (DistillArgs& a, CLI::App& command)
            "distill: the run's length is --rounds x --round-steps (not --steps or --epochs)");
     check (a.run.ema == 0.0, "distill: no moving average (each round's student teaches the next as trained)");
     a.stepsGiven = command.count ("--rounds") > 0 || command.count ("--student-steps") > 0;
+    check (a.guidanceInterval.first <= a.guidanceInterval.second, "--guidance-interval: LOW must not exceed HIGH, got "
+                                                                      + formatNumber (a.guidanceInterval.first) + " "
+                                                                      + formatNumber (a.guidanceInterval.second));
     torch::manual_seed (a.run.seed);
     DistillTask task (a); // a distilled teacher makes it one round
     check (a.roundSteps.size() == 1 || int (a.roundSteps.size()) == a.rounds,
@@ -216,6 +238,8 @@ void runDistill (DistillArgs& a, CLI::App& command)
                      { "beat_phase_from", a.beatsFrom },
                      { "spacing", "trailing" },
                      { "weighting", "truncated SNR" } };
+    if (command.count ("--guidance-interval") > 0) // only when given: runs before it resume with their recipe
+        a.run.recipe["guidance_interval"] = { a.guidanceInterval.first, a.guidanceInterval.second };
     runTraining (task, a.run);
 }
 } // namespace
@@ -252,6 +276,11 @@ void addDistillCommand (CLI::App& app)
     command->add_option ("--guidance", args->guidanceGiven,
                          "The first teacher's guidance scale, folded into the student (default: as generate, 2 for a "
                          "model trained for guidance)");
+    command
+        ->add_option ("--guidance-interval", args->guidanceInterval,
+                      "Fold in the first teacher's guidance only at the steps whose t / 1000 lies in [LOW, HIGH] (as "
+                      "generate's --guidance-interval; default 0 1: every step)")
+        ->check (between (0.0, 1.0));
     command->add_flag ("--split-stylization", args->splitStylization,
                        "The student in the split stylization: the music's part of each scale and shift computed once "
                        "per window, not at every step. A distilled --model is converted at its own steps in one round");
