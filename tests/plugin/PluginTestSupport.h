@@ -11,8 +11,10 @@
 #include <cstdlib>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ictus::test
 {
@@ -158,6 +160,76 @@ inline GeneratorFactory namedGenerators()
         return std::make_unique<NamedGenerator> (juce::File (path).getFileName() == "guided.ictus");
     };
 }
+
+/** A procedural generator that says, after each call, that it followed a beat every half second over the whole
+    timeline (past its frames too), in 3/4, each call's grid moved by 0.01 s times its number so that a beat shows
+    which call it came from. Notes every call's new frames and grid. */
+class BeatReportingGenerator : public ProceduralGenerator
+{
+public:
+    struct Call
+    {
+        int first = 0, end = 0;
+        BeatGrid grid;
+    };
+
+    Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
+                   const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
+    {
+        auto m = ProceduralGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
+        std::lock_guard<std::mutex> guard (lock);
+        const double shift = 0.01 * double (calls.size() % 40);
+        Call call { sofar.frames, m.frames, {} };
+        for (int k = 0; k < 200; ++k)
+        {
+            call.grid.seconds.push_back (shift + 0.5 * k);
+            call.grid.indexInBar.push_back (k % 3);
+            call.grid.beatsPerBar.push_back (3);
+        }
+        grid = call.grid;
+        calls.push_back (std::move (call));
+        return m;
+    }
+
+    BeatGrid followedBeats() const override
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        return grid;
+    }
+
+    /** The calls so far. */
+    std::vector<Call> made() const
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        return calls;
+    }
+
+    /** The beats the motion follows after these calls: each call's beats over the frames it made, those of the
+        calls before it kept before its first frame. */
+    static BeatGrid expected (const std::vector<Call>& calls)
+    {
+        BeatGrid out;
+        for (const auto& c : calls)
+        {
+            const double from = c.first / 30.0, to = c.end / 30.0;
+            while (! out.seconds.empty() && out.seconds.back() >= from)
+                out.seconds.pop_back(), out.indexInBar.pop_back(), out.beatsPerBar.pop_back();
+            for (std::size_t i = 0; i < c.grid.seconds.size(); ++i)
+                if (c.grid.seconds[i] >= from && c.grid.seconds[i] < to)
+                {
+                    out.seconds.push_back (c.grid.seconds[i]);
+                    out.indexInBar.push_back (c.grid.indexInBar[i]);
+                    out.beatsPerBar.push_back (c.grid.beatsPerBar[i]);
+                }
+        }
+        return out;
+    }
+
+private:
+    mutable std::mutex lock;
+    std::vector<Call> calls;
+    BeatGrid grid;
+};
 
 /** A processor with the procedural generator and a loader that refuses everything. */
 inline std::unique_ptr<IctusProcessor> makeProcessor (GeneratorFactory factory = {})

@@ -6,61 +6,33 @@
 
 #include <gtest/gtest.h>
 
-#include <mutex>
-
 using namespace ictus;
 using namespace ictus::test;
 
 namespace
 {
-/** The procedural stand-in marking every frame it adds with its call's number (the nose's x), noting each call's
-    frames and following a beat every half second moved by 0.001 s times the call's number; each call takes 50 ms. */
-class CallMarkingGenerator : public ProceduralGenerator
+/** The beat-reporting stand-in marking every frame it adds with its call's number (the nose's x); each call takes
+    50 ms, as a model's takes a while. */
+class CallMarkingGenerator : public BeatReportingGenerator
 {
 public:
     explicit CallMarkingGenerator (bool refines) : refinesStreams (refines) {}
-
-    struct Call
-    {
-        int first = 0, end = 0;
-    };
 
     ModelInfo info() const override { return { "marking", "", "", false, refinesStreams }; }
 
     Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
-        auto m = ProceduralGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
-        juce::Thread::sleep (50); // a call takes a while, as a model's does: long enough to see what the worker says
-        std::lock_guard<std::mutex> guard (lock);
-        const int number = int (calls.size());
+        auto m = BeatReportingGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
+        const int number = int (made().size()) - 1;
         for (int f = sofar.frames; f < m.frames; ++f)
             m.xy[std::size_t (f) * layout::joints * 2] = float (number);
-        grid = {};
-        for (int k = 0; k < 200; ++k)
-            grid.seconds.push_back (0.001 * number + 0.5 * k);
-        calls.push_back ({ sofar.frames, m.frames });
+        juce::Thread::sleep (50); // long enough to see what the worker says while it runs
         return m;
-    }
-
-    BeatGrid followedBeats() const override
-    {
-        std::lock_guard<std::mutex> guard (lock);
-        return grid;
-    }
-
-    /** The calls so far. */
-    std::vector<Call> made() const
-    {
-        std::lock_guard<std::mutex> guard (lock);
-        return calls;
     }
 
 private:
     bool refinesStreams;
-    mutable std::mutex lock;
-    std::vector<Call> calls;
-    BeatGrid grid;
 };
 
 struct Rig
@@ -125,7 +97,7 @@ TEST (Refine, OnceTheHostStopsTheDraftsAreConductedAgainAndReplaceTheStream)
     EXPECT_EQ (makers (*motion), std::vector<int> (120, int (streamedCalls))) << "every frame the refined one";
     const auto beats = worker.followedBeats();
     ASSERT_FALSE (beats->seconds.empty());
-    EXPECT_NEAR (beats->seconds.front(), 0.001 * double (streamedCalls), 1e-9) << "the refining call's beats";
+    EXPECT_NEAR (beats->seconds.front(), 0.01 * double (streamedCalls % 40), 1e-9) << "the refining call's beats";
     EXPECT_TRUE (waitFor ([&] { return worker.status().text == "Ready"; })) << worker.status().text;
 
     worker.setRefineDelay (-1.0);
