@@ -2,7 +2,6 @@
 
 #include "ExportControl.h"
 #include "core/Npy.h"
-#include "data/Skeleton.h"
 #include "ictus/Error.h"
 
 #include <nlohmann/json.hpp>

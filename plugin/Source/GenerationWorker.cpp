@@ -33,6 +33,12 @@ BeatGrid joinedBeats (const BeatGrid& before, const BeatGrid& after, int fromFra
         out.indexInBar.clear(), out.beatsPerBar.clear();
     return out;
 }
+
+/** The first `frames` frames of a motion. */
+Motion leading (const Motion& m, int frames)
+{
+    return { frames, { m.xy.begin(), m.xy.begin() + std::ptrdiff_t (frames) * layout::joints * 2 } };
+}
 } // namespace
 
 GenerationWorker::GenerationWorker (CaptureTimeline& t, GeneratorFactory f, std::unique_ptr<MotionGenerator> initial)
@@ -259,13 +265,27 @@ void GenerationWorker::noteGrowth (int targetFrames)
         lastTarget = targetFrames, grewAt = juce::Time::getMillisecondCounterHiRes();
 }
 
-GenerationSettings GenerationWorker::settingsForCall()
+Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames)
 {
-    std::lock_guard<std::mutex> guard (lock);
-    usedSettings = settings;
-    if (threadShouldExit() || pendingModel || restartRequested)
-        cancel = true; // a request that raced with the reset in framesToKeep still cancels
-    return settings;
+    const AudioSpan span { audioEnd,
+                           [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
+                           [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
+    cancel = false;
+    GenerationSettings s;
+    {
+        std::lock_guard<std::mutex> guard (lock);
+        s = usedSettings = settings;
+        if (threadShouldExit() || pendingModel || restartRequested)
+            cancel = true; // a request that raced with the reset in framesToKeep still cancels
+    }
+    progress = 0.0f;
+    auto result = generator->extend (
+        sofar, span, targetFrames, s, [this] (float p) { progress = p; }, cancel);
+    unreadChange = -1;
+    progress = 1.0f;
+    if (result.frames < sofar.frames || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
+        throw std::runtime_error ("the generator returned malformed motion");
+    return result;
 }
 
 bool GenerationWorker::generateStep()
@@ -280,9 +300,8 @@ bool GenerationWorker::generateStep()
     if (generator == nullptr || target <= keep)
     {
         if (keep < have->frames)
-            publish (
-                Motion { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } },
-                joinedBeats (*haveBeats, {}, keep, keep), keep, started, draft < keep ? draft : -1);
+            publish (leading (*have, keep), joinedBeats (*haveBeats, {}, keep, keep), keep, started,
+                     draft < keep ? draft : -1);
         else if (const auto refined = refineStep (have, haveBeats, started, draft); refined != Refined::nothing)
             return refined == Refined::step;
         setState (WorkerStatus::State::ready, target > 0 ? "Ready" : "Listening");
@@ -290,25 +309,13 @@ bool GenerationWorker::generateStep()
     }
     refinement.reset(); // audio came or changed: the stream goes on, refined when the host stops again
     const int chunkEnd = std::min (target, keep + 20 * layout::motionFps);
-    Motion sofar { keep, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (keep) * layout::joints * 2 } };
-    AudioSpan span { std::int64_t (chunkEnd) * samplesPerMotionFrame,
-                     [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
-                     [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
     {
         std::lock_guard<std::mutex> guard (lock);
         stat.state = WorkerStatus::State::generating;
         stat.behindSeconds = double (target - keep) / layout::motionFps;
         stat.text = "Generating, " + juce::String (stat.behindSeconds, 1).toStdString() + " s behind";
     }
-    cancel = false;
-    const auto s = settingsForCall();
-    progress = 0.0f;
-    auto result = generator->extend (
-        sofar, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
-    unreadChange = -1;
-    progress = 1.0f;
-    if (result.frames < keep || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
-        throw std::runtime_error ("the generator returned malformed motion");
+    auto result = callGenerator (leading (*have, keep), std::int64_t (chunkEnd) * samplesPerMotionFrame, chunkEnd);
     const bool progressed = result.frames > keep;
     framesProduced += result.frames - keep;
     auto followed = joinedBeats (*haveBeats, generator->followedBeats(), keep, result.frames);
@@ -327,29 +334,13 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! model().refinesStreams)
         return Refined::nothing;
     if (! refinement || refinement->of != have)
-        refinement = Refinement {
-            have,
-            Motion { draft, { have->xy.begin(), have->xy.begin() + std::ptrdiff_t (draft) * layout::joints * 2 } },
-            {},
-            draft
-        };
+        refinement = Refinement { have, leading (*have, draft), {}, draft };
     auto& r = *refinement;
     const int chunkEnd = std::min (have->frames, r.made.frames + refineFrames);
-    AudioSpan span { timeline.end(),
-                     [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
-                     [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
     setState (WorkerStatus::State::generating,
               "Refining, " + juce::String (double (have->frames - r.made.frames) / layout::motionFps, 1).toStdString()
                   + " s to go");
-    cancel = false;
-    const auto s = settingsForCall();
-    progress = 0.0f;
-    auto result = generator->extend (
-        r.made, span, chunkEnd, s, [this] (float p) { progress = p; }, cancel);
-    unreadChange = -1;
-    progress = 1.0f;
-    if (result.frames < r.made.frames || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
-        throw std::runtime_error ("the generator returned malformed motion");
+    auto result = callGenerator (r.made, timeline.end(), chunkEnd);
     if (result.frames == r.made.frames)
         return Refined::waiting; // the generator waits to see the stream end: try again after the pause
     framesProduced += result.frames - r.made.frames;

@@ -121,7 +121,7 @@ private:
     Refined refineStep (const std::shared_ptr<const Motion>& have, const std::shared_ptr<const BeatGrid>& haveBeats,
                         std::uint64_t startedEpoch, int draft);
     void noteGrowth (int targetFrames);
-    GenerationSettings settingsForCall(); // what the next call uses (usedSettings); cancels a raced request
+    Motion callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames); // checked; tells changes
     int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
                       std::uint64_t& startedEpoch, int& haveDrafts);
     void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch, int draft);

@@ -49,10 +49,21 @@ void checkOutputs (const RenderArgs& args)
     }
 }
 
-/** The music under the motion: its mel from --start for the motion's length (empty without --audio). */
+/** Whether any output has this extension. */
+bool writes (const RenderArgs& args, const std::string& ext)
+{
+    for (const auto& out : args.outs)
+        if (lowerExtension (out) == ext)
+            return true;
+    return false;
+}
+
+/** The music under the motion: its mel from --start for the motion's length (empty without --audio, or when no
+    output reads it: the page does, and a video's flashes when no --beats are given). */
 Music listenUnder (const RenderArgs& args, const Motion& motion)
 {
-    if (args.audio.empty())
+    const bool flashesTracked = writes (args, ".mp4") && args.beatFlash && args.beats.empty();
+    if (args.audio.empty() || ! (writes (args, ".html") || flashesTracked))
         return {};
     Request request;
     request.start = args.start;
@@ -62,10 +73,11 @@ Music listenUnder (const RenderArgs& args, const Motion& motion)
     return music;
 }
 
-/** The beats to flash, in seconds from the motion's first frame: --beats, else the beat tracker's of the music. */
+/** The beats to flash, in seconds from the motion's first frame: --beats, else the beat tracker's of the music
+    (found only for a video, the one output that flashes them). */
 std::vector<double> flashedBeats (const RenderArgs& args, const Music& music)
 {
-    if (! args.beatFlash)
+    if (! args.beatFlash || ! writes (args, ".mp4"))
         return {};
     if (! args.beats.empty())
         return shiftedBeats (readBeatFile (args.beats), -args.start, 0.0).seconds;
