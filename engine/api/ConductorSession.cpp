@@ -18,17 +18,19 @@ struct ConductorSession::State
 
     StreamingMel streaming;
     MelFrames mel;
-    std::int64_t fed = 0;
+    std::int64_t fed = 0, heard = 0;
     bool finished = false;
     Clock::time_point lastAudio = Clock::now();
     BeatGrid followed;
 
     /** Feeds the streaming mel the audio it has not had; starts it again when audio it had changed (told by the
-        caller, or implied by motion cut back beyond the look-ahead) or when audio comes after it was finished. */
+        caller, or implied by motion cut back beyond the look-ahead when not re-conducting) or when audio comes after it
+       was finished. */
     void update (std::int64_t unchangedSamples, const SessionAudio& audio, int lookaheadFrames)
     {
         const auto slack = std::int64_t (streaming.latencySamples()) + (3 + lookaheadFrames) * samplesPerMotionFrame;
-        const bool changed = (audio.changedFrom >= 0 && audio.changedFrom < fed) || fed > unchangedSamples + slack;
+        const bool cutBack = ! audio.reconducting && fed > unchangedSamples + slack;
+        const bool changed = (audio.changedFrom >= 0 && audio.changedFrom < fed) || cutBack;
         if (changed || (finished && audio.end > fed))
             streaming.reset(), mel = {}, fed = 0, finished = false;
         const auto count = audio.end - fed;
@@ -38,6 +40,7 @@ struct ConductorSession::State
         const auto samples = audio.read (fed, count);
         streaming.push (samples.data(), samples.size(), mel);
         fed += count;
+        heard += count;
     }
 
     /** When no audio came for a while (the host stopped), ends the stream so that the last frames, which wait for
@@ -96,6 +99,11 @@ Motion ConductorSession::extend (const Motion& sofar, const SessionAudio& audio,
         r.guidance.reset();
     r.beats = followHostBeats && info.followsBeats ? hostBeatsOf (audio, input.frames) : BeatGrid {};
     return conductor.extend (sofar, input, r, progress, cancel, &s.followed);
+}
+
+std::int64_t ConductorSession::melSamplesHeard() const
+{
+    return state->heard;
 }
 
 BeatGrid ConductorSession::followedBeats() const

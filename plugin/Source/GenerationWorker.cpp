@@ -162,6 +162,12 @@ WorkerStatus GenerationWorker::status() const
     return s;
 }
 
+bool GenerationWorker::refineWanted() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return settings.refine;
+}
+
 int GenerationWorker::draftFrom() const
 {
     std::lock_guard<std::mutex> guard (lock);
@@ -265,11 +271,12 @@ void GenerationWorker::noteGrowth (int targetFrames)
         lastTarget = targetFrames, grewAt = juce::Time::getMillisecondCounterHiRes();
 }
 
-Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames)
+Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames, bool again)
 {
     const AudioSpan span { audioEnd,
                            [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
-                           [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange };
+                           [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange,
+                           again };
     cancel = false;
     GenerationSettings s;
     {
@@ -279,8 +286,13 @@ Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioE
             cancel = true; // a request that raced with the reset in framesToKeep still cancels
     }
     progress = 0.0f;
-    auto result = generator->extend (
-        sofar, span, targetFrames, s, [this] (float p) { progress = p; }, cancel);
+    const auto onProgress = [this, again, audioEnd] (float p)
+    {
+        progress = p;
+        if (again && timeline.end() > audioEnd)
+            cancel = true; // the host plays again: the stream comes first, the take is refined at the next stop
+    };
+    auto result = generator->extend (sofar, span, targetFrames, s, onProgress, cancel);
     unreadChange = -1;
     progress = 1.0f;
     if (result.frames < sofar.frames || result.xy.size() != std::size_t (result.frames) * layout::joints * 2)
@@ -315,7 +327,8 @@ bool GenerationWorker::generateStep()
         stat.behindSeconds = double (target - keep) / layout::motionFps;
         stat.text = "Generating, " + juce::String (stat.behindSeconds, 1).toStdString() + " s behind";
     }
-    auto result = callGenerator (leading (*have, keep), std::int64_t (chunkEnd) * samplesPerMotionFrame, chunkEnd);
+    auto result =
+        callGenerator (leading (*have, keep), std::int64_t (chunkEnd) * samplesPerMotionFrame, chunkEnd, false);
     const bool progressed = result.frames > keep;
     framesProduced += result.frames - keep;
     auto followed = joinedBeats (*haveBeats, generator->followedBeats(), keep, result.frames);
@@ -331,7 +344,8 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
 {
     const double delay = refineDelay.load();
     const bool idle = delay >= 0.0 && juce::Time::getMillisecondCounterHiRes() - grewAt >= delay * 1000.0;
-    if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! model().refinesStreams)
+    if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! model().refinesStreams
+        || ! refineWanted())
         return Refined::nothing;
     if (! refinement || refinement->of != have)
         refinement = Refinement { have, leading (*have, draft), {}, draft };
@@ -340,7 +354,10 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     setState (WorkerStatus::State::generating,
               "Refining, " + juce::String (double (have->frames - r.made.frames) / layout::motionFps, 1).toStdString()
                   + " s to go");
-    auto result = callGenerator (r.made, timeline.end(), chunkEnd);
+    const auto heard = timeline.end();
+    auto result = callGenerator (r.made, heard, chunkEnd, true);
+    if (timeline.end() > heard)
+        return Refined::step; // audio came (the call was cancelled): stream it now, without the idle wait
     if (result.frames == r.made.frames)
         return Refined::waiting; // the generator waits to see the stream end: try again after the pause
     framesProduced += result.frames - r.made.frames;

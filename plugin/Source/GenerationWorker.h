@@ -93,8 +93,9 @@ public:
     static constexpr int draftFrames = 6 * layout::motionFps;
 
     /** When no audio has come for this long (the host stopped), a model with ModelInfo::refinesStreams conducts the
-        drafts again, in extensions of refineFrames (10 s: about 0.5 s each with the bundled model on 2 cores, the
-        most a press of play waits), and the motion is replaced once they are all made. */
+        drafts again, in extensions of refineFrames (10 s: about 0.5 s each with the bundled model on 2 cores), and
+        the motion is replaced once they are all made. Audio arriving cancels the extension under way (the stream
+        goes on; the refinement starts again at the next stop). GenerationSettings::refine off: never. */
     static constexpr double refineAfterSeconds = 1.0;
 
     /** Frames of each refining extension. */
@@ -121,7 +122,9 @@ private:
     Refined refineStep (const std::shared_ptr<const Motion>& have, const std::shared_ptr<const BeatGrid>& haveBeats,
                         std::uint64_t startedEpoch, int draft);
     void noteGrowth (int targetFrames);
-    Motion callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames); // checked; tells changes
+    // Checked; tells changes. again: frames conducted anew over heard audio (a refinement), cancelled when more comes.
+    Motion callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames, bool again);
+    bool refineWanted() const;
     int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
                       std::uint64_t& startedEpoch, int& haveDrafts);
     void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch, int draft);

@@ -22,8 +22,11 @@ struct GenerationSettings
     int seed = 0;                       ///< sampling seed
     bool smoothing = true;  ///< the motion shown and exported smoothed, limbs held (GenerationWorker::presentedMotion)
     bool hostTempo = false; ///< a beat-phase model follows the host's tempo and bars instead of finding the beats
+    bool refine = true; ///< once the host stops, a streamed take is conducted again (GenerationWorker; no new motion
+                        ///< for a take made in one piece)
 
-    /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, not here). */
+    /** Whether two settings give the same motion (smoothing is applied when drawing and exporting, refining after
+        a take, not here). */
     bool operator== (const GenerationSettings& o) const
     {
         return steps == o.steps && guidance == o.guidance && seed == o.seed && hostTempo == o.hostTempo;

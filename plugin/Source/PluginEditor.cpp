@@ -33,13 +33,15 @@ IctusEditor::~IctusEditor()
 void IctusEditor::addControls()
 {
     for (auto* c : std::initializer_list<juce::Component*> { &view, &timeline, &steps, &guidance, &seed, &smoothing,
-                                                             &hostTempo, &modelButton, &gltfButton, &mp4Button,
+                                                             &hostTempo, &refine, &modelButton, &gltfButton, &mp4Button,
                                                              &beatsButton, &cancelButton, &status, &progressBar })
         addAndMakeVisible (c);
     if (standalone)
         addAndMakeVisible (openButton), addAndMakeVisible (playButton);
     hostTempo.setTooltip (
         "Follow the host's tempo and bars instead of the beats the model finds (for music played to the grid)");
+    refine.setTooltip ("Once the host stops, conduct the motion made while it played again in whole windows (it "
+                       "moves as fully as a take conducted in one piece); off: keep it as it was made live");
     beatsButton.setTooltip (
         "Write the beats the model follows: a list for ictus generate --beats, Audacity labels and a MIDI tempo map");
     modelButton.setTooltip ("Load an Ictus checkpoint or one of the authors' files (or drop one on the editor)");
@@ -72,6 +74,7 @@ void IctusEditor::attachParameters()
     steps.slider.setSkewFactorFromMidPoint (100.0); // 0 (Auto)..1000: the usual 4..100 steps get most of the track
     smoothingAttachment = std::make_unique<ButtonAttachment> (params, "smoothing", smoothing);
     hostTempoAttachment = std::make_unique<ButtonAttachment> (params, "hostTempo", hostTempo);
+    refineAttachment = std::make_unique<ButtonAttachment> (params, "refine", refine);
 }
 
 void IctusEditor::paint (juce::Graphics& g)
@@ -101,8 +104,8 @@ std::vector<juce::Button*> IctusEditor::buttons()
     std::vector<juce::Button*> list; // in reading order: the player, the settings and the model, the exports
     if (standalone)
         list = { &openButton, &playButton };
-    list.insert (list.end(),
-                 { &smoothing, &hostTempo, &modelButton, &gltfButton, &mp4Button, &beatsButton, &cancelButton });
+    list.insert (list.end(), { &smoothing, &hostTempo, &refine, &modelButton, &gltfButton, &mp4Button, &beatsButton,
+                               &cancelButton });
     return list;
 }
 
@@ -173,7 +176,7 @@ ViewFrame IctusEditor::currentFrame() const
     return f;
 }
 
-TimelineState IctusEditor::timelineState (double positionSeconds) const
+TimelineState IctusEditor::timelineState (double positionSeconds, const ModelInfo& model) const
 {
     TimelineState s;
     s.beats = ictus.worker().followedBeats();
@@ -182,6 +185,9 @@ TimelineState IctusEditor::timelineState (double positionSeconds) const
     s.spanSeconds =
         juce::jmax (s.capturedSeconds, s.generatedSeconds, standalone ? ictus.player().lengthSeconds() : 0.0);
     s.positionSeconds = positionSeconds;
+    const int draft = ictus.worker().draftFrom();
+    if (draft >= 0 && model.refinesStreams && ictus.settings().refine)
+        s.draftSeconds = double (draft) / layout::motionFps;
     return s;
 }
 
@@ -226,11 +232,11 @@ void IctusEditor::updateProgress (const WorkerStatus& w)
 void IctusEditor::refresh()
 {
     auto frame = currentFrame();
-    const auto state = timelineState (playheadSeconds (ictus.shownMotion()->seconds()));
+    const auto model = ictus.worker().model(); // one read a frame (it locks and copies)
+    const auto state = timelineState (playheadSeconds (ictus.shownMotion()->seconds()), model);
     timeline.update (ictus.timeline(), state);
     view.show (std::move (frame));
     const auto w = ictus.worker().status();
-    const auto model = ictus.worker().model(); // one read a frame (it locks and copies)
     status.setText (composeStatus (w, model), juce::dontSendNotification);
     status.setTooltip (status.getText());
     updateProgress (w);

@@ -80,7 +80,7 @@ private:
     void exportMotion (bool video);
     void chooseBeatsFile();
     double playheadSeconds (double motionSeconds) const;
-    TimelineState timelineState (double positionSeconds) const;
+    TimelineState timelineState (double positionSeconds, const ModelInfo& model) const;
     void openAudio();
     void updateProgress (const WorkerStatus& w);
     juce::String composeStatus (const WorkerStatus& w, const ModelInfo& model) const;
@@ -98,14 +98,14 @@ private:
     TimelineStrip timeline;
     LabelledSlider steps { "Steps" }, guidance { "Guidance" }, seed { "Seed" };
     juce::Label status;
-    juce::ToggleButton smoothing { "Smoothing" }, hostTempo { "Host tempo" };
+    juce::ToggleButton smoothing { "Smoothing" }, hostTempo { "Host tempo" }, refine { "Refine" };
     juce::TextButton modelButton { "Model..." }, gltfButton { "Export glTF" }, mp4Button { "Export MP4" },
         beatsButton { "Export beats" }, cancelButton { "Cancel" }, openButton { "Open audio..." },
         playButton { "Play" };
     double progressValue = 0.0;
     juce::ProgressBar progressBar { progressValue };
     std::unique_ptr<SliderAttachment> stepsAttachment, guidanceAttachment, seedAttachment;
-    std::unique_ptr<ButtonAttachment> smoothingAttachment, hostTempoAttachment;
+    std::unique_ptr<ButtonAttachment> smoothingAttachment, hostTempoAttachment, refineAttachment;
     std::unique_ptr<juce::FileChooser> chooser;
     juce::TooltipWindow tooltips { this, 600 };
     juce::String editorMessage; // the last beat export's or drop's outcome, shown until another export starts

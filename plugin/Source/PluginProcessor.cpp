@@ -22,6 +22,7 @@ static juce::AudioProcessorValueTreeState::ParameterLayout createLayout()
     layout.add (std::make_unique<AudioParameterInt> (ParameterID { "seed", 1 }, "Seed", 0, 9999, 0));
     layout.add (std::make_unique<AudioParameterBool> (ParameterID { "smoothing", 1 }, "Smoothing", true));
     layout.add (std::make_unique<AudioParameterBool> (ParameterID { "hostTempo", 1 }, "Host tempo", false));
+    layout.add (std::make_unique<AudioParameterBool> (ParameterID { "refine", 1 }, "Refine when stopped", true));
     return layout;
 }
 
@@ -63,6 +64,7 @@ GenerationSettings IctusProcessor::settings() const
     s.seed = juce::roundToInt (params.getRawParameterValue ("seed")->load());
     s.smoothing = params.getRawParameterValue ("smoothing")->load() > 0.5f;
     s.hostTempo = params.getRawParameterValue ("hostTempo")->load() > 0.5f;
+    s.refine = params.getRawParameterValue ("refine")->load() > 0.5f;
     return s;
 }
 

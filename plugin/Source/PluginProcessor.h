@@ -59,7 +59,7 @@ public:
     void getStateInformation (juce::MemoryBlock& destData) override;
     void setStateInformation (const void* data, int sizeInBytes) override;
 
-    /** The automatable parameters: steps, guidance, seed, smoothing, host tempo. */
+    /** The automatable parameters: steps, guidance, seed, smoothing, host tempo, refine when stopped. */
     juce::AudioProcessorValueTreeState& parameters() { return params; }
 
     /** The settings the parameters hold now. */

@@ -94,6 +94,12 @@ void TimelineStrip::paintProgress (juce::Graphics& g, juce::Rectangle<float> bar
     const float captured = xOf (juce::jmin (shown.capturedSeconds, shown.spanSeconds), shown.spanSeconds, w);
     g.setColour (generatedColour());
     g.fillRect (bar.withWidth (generated));
+    if (shown.draftSeconds >= 0.0 && shown.draftSeconds < shown.generatedSeconds)
+    {
+        const float draft = xOf (juce::jmin (shown.draftSeconds, shown.spanSeconds), shown.spanSeconds, w);
+        g.setColour (draftColour());
+        g.fillRect (bar.withX (draft).withWidth (generated - draft));
+    }
     if (captured > generated)
     {
         g.setColour (pendingColour());

@@ -19,12 +19,15 @@ struct TimelineState
     double generatedSeconds = 0.0; ///< motion exists up to here
     double capturedSeconds = 0.0;  ///< audio captured up to here: [generated, captured) is still pending
     double positionSeconds = -1.0; ///< the playhead (negative: none)
+    double draftSeconds = -1.0;    ///< [draft, generated) was made live and is refined once the host stops (negative:
+                                   ///< none)
 
     /** Whether two states draw the same. */
     bool operator== (const TimelineState& o) const
     {
         return beats == o.beats && spanSeconds == o.spanSeconds && generatedSeconds == o.generatedSeconds
-               && capturedSeconds == o.capturedSeconds && positionSeconds == o.positionSeconds;
+               && capturedSeconds == o.capturedSeconds && positionSeconds == o.positionSeconds
+               && draftSeconds == o.draftSeconds;
     }
 };
 
@@ -67,6 +70,9 @@ public:
 
     /** The colour of the part of the bar that is generated. */
     static juce::Colour generatedColour() { return juce::Colour (0, 128, 255); }
+
+    /** The colour of the generated part that is refined once the host stops (a lighter generatedColour). */
+    static juce::Colour draftColour() { return juce::Colour (128, 191, 255); }
 
     /** The colour of the part of the bar still pending (captured, no motion yet). */
     static juce::Colour pendingColour() { return juce::Colour (255, 176, 32); }

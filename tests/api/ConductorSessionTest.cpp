@@ -180,3 +180,37 @@ TEST (ConductorSession, AGuidanceTheModelWasNotTrainedForIsLeftOutWhereTheConduc
     EXPECT_THROW (conductor->generate (y, layout::sampleRate, r), Error)
         << "the one-shot path says the guidance is wrong";
 }
+
+TEST (ConductorSession, ConductingAgainOverTheSameAudioKeepsItsMelAndMakesWhatAFreshHearingMakes)
+{
+    auto conductor = tinyConductor (false);
+    const auto y = clicks (8.0);
+    const auto end = std::int64_t (y.size());
+    const int all = 8 * layout::motionFps;
+    ConductorSession session (*conductor);
+    Motion streamed;
+    for (std::int64_t e = layout::sampleRate / 2; e <= end; e += layout::sampleRate / 2) // as a host plays
+        streamed = session.extend (streamed, audioOf (y, e), int (e / samplesPerMotionFrame), quick(), false);
+    waitForTheHostToStop();
+    streamed = session.extend (streamed, audioOf (y, end), all, quick(), false);
+    ASSERT_EQ (streamed.frames, all);
+    EXPECT_EQ (session.melSamplesHeard(), end) << "each sample heard once while streaming";
+
+    const Motion before { 60, { streamed.xy.begin(), streamed.xy.begin() + 60 * layout::joints * 2 } };
+    auto again = audioOf (y, end);
+    again.reconducting = true;
+    const auto refined = session.extend (before, again, all, quick(), false);
+    EXPECT_EQ (refined.frames, all) << "the stream's end is known: nothing held back";
+    EXPECT_EQ (session.melSamplesHeard(), end) << "the mel kept, not made again";
+
+    ConductorSession fresh (*conductor); // the whole take heard in one piece, then conducted again the same way
+    fresh.extend (streamed, audioOf (y, end), all, quick(), false);
+    waitForTheHostToStop();
+    EXPECT_EQ (fresh.extend (before, again, all, quick(), false).xy, refined.xy);
+
+    ConductorSession hearing (*conductor); // the same cut back, not said to be re-conducting: taken as new audio
+    hearing.extend (streamed, audioOf (y, end), all, quick(), false);
+    waitForTheHostToStop();
+    hearing.extend (before, audioOf (y, end), all, quick(), false);
+    EXPECT_EQ (hearing.melSamplesHeard(), 2 * end);
+}

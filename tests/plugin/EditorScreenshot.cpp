@@ -1,6 +1,7 @@
 // The editor's pictures for the documentation (scripts/editor-screenshot.sh): with ICTUS_EDITOR_SCREENSHOTS set to a
 // folder, the plugin as a host loads it (the bundled model, $ICTUS_DEFAULT_MODEL) is snapshotted at rest, then while
-// conducting the example piece, at 720 x 480, 960 x 600 and 1600 x 1000, and with the Standalone's controls at the
+// conducting the example piece (while the take is refined after the host stopped, then refined) at 720 x 480,
+// 960 x 600 and 1600 x 1000, and with the Standalone's controls at the
 // smallest size and 720 x 480. Skipped otherwise (ctest).
 
 #include "PluginEditor.h"
@@ -70,6 +71,11 @@ TEST (EditorScreenshot, WritesTheEditorAtRestAndConductingTheExamplePiece)
     head.playAt (juce::int64 (9.3 * p.getSampleRate()), p.getSampleRate());
     head.info.setIsPlaying (false); // stopped at 9.3 s: a stopped host's silence is not captured
     p.processBlock (silence, midi);
+    const auto refining = [&] { return p.worker().status().text.rfind ("Refining", 0) == 0; };
+    ASSERT_TRUE (waitFor (refining, 120000)) << p.worker().status().text;
+    snapshot (editor, out, 960, 600, "editor-refining"); // the streamed take conducted again after the stop
+    ASSERT_TRUE (waitFor ([&] { return p.worker().draftFrom() < 0 && ! refining(); }, 120000))
+        << p.worker().status().text;
     snapshot (editor, out, 960, 600, "editor");
     snapshot (editor, out, 720, 480, "editor-720x480");
     snapshot (editor, out, 1600, 1000, "editor-1600x1000");

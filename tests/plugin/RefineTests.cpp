@@ -23,6 +23,8 @@ public:
     Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
                    const std::function<void (float)>& progress, const std::atomic<bool>& cancel) override
     {
+        if (audio.reconducting && holdRefining)
+            return hold (sofar, progress, cancel);
         auto m = BeatReportingGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
         const int number = int (made().size()) - 1;
         for (int f = sofar.frames; f < m.frames; ++f)
@@ -31,7 +33,23 @@ public:
         return m;
     }
 
+    std::atomic<bool> holdRefining { false }; ///< a refining call runs (telling its progress) until cancelled
+    std::atomic<int> held { 0 }, cancelledHolds { 0 };
+
 private:
+    /** Up to 10 s of progress without motion, or until cancelled. */
+    Motion hold (const Motion& sofar, const std::function<void (float)>& progress, const std::atomic<bool>& cancel)
+    {
+        ++held;
+        for (int i = 0; i < 1000 && ! cancel.load(); ++i)
+        {
+            progress (float (i) / 1000.0f);
+            juce::Thread::sleep (10);
+        }
+        cancelledHolds += cancel.load() ? 1 : 0;
+        return sofar;
+    }
+
     bool refinesStreams;
 };
 
@@ -157,4 +175,49 @@ TEST (Refine, AModelThatKeepsItsStreamAndARestoredMotionAreNotRefined)
     auto refining = makeRig (true);
     refining->processor->worker().setMotion (*worker.motion());
     EXPECT_EQ (refining->processor->worker().draftFrom(), -1) << "a restored motion is taken as it is";
+}
+
+TEST (Refine, PlayResumedDuringARefiningExtensionCancelsItAndTheTakeIsRefinedAtTheNextStop)
+{
+    auto rig = makeRig (true);
+    auto& worker = rig->processor->worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 4.0));
+    rig->generator->holdRefining = true;
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor ([&] { return rig->generator->held.load() == 1; }));
+    worker.setRefineDelay (-1.0); // no second refinement until the held one is let go
+    ASSERT_TRUE (playInDrafts (*rig, 4.0, 4.5)) << "the stream goes on";
+    EXPECT_EQ (rig->generator->cancelledHolds.load(), 1) << "the refining extension cancelled, not waited for";
+    EXPECT_EQ (worker.draftFrom(), 0) << "still the streamed take";
+
+    rig->generator->holdRefining = false;
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor ([&] { return worker.draftFrom() == -1; }));
+    const auto calls = rig->generator->made();
+    EXPECT_EQ (calls.back().first, 0);
+    EXPECT_EQ (calls.back().end, 135);
+    EXPECT_TRUE (calls.back().again) << "the refinement says it conducts heard audio again";
+    EXPECT_FALSE (calls.front().again) << "the stream does not";
+}
+
+TEST (Refine, SwitchedOffTheTakeIsKeptAsMadeLiveAndSwitchedOnItIsRefined)
+{
+    auto rig = makeRig (true);
+    auto& p = *rig->processor;
+    auto& worker = p.worker();
+    EXPECT_TRUE (p.settings().refine) << "on by default";
+    p.parameters().getParameter ("refine")->setValueNotifyingHost (0.0f);
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
+    const auto calls = rig->generator->made().size();
+    const auto streamed = makers (*worker.motion());
+    worker.setRefineDelay (0.05);
+    juce::Thread::sleep (400);
+    EXPECT_EQ (rig->generator->made().size(), calls);
+    EXPECT_EQ (makers (*worker.motion()), streamed);
+    EXPECT_EQ (worker.draftFrom(), 0);
+
+    p.parameters().getParameter ("refine")->setValueNotifyingHost (1.0f);
+    ASSERT_TRUE (waitFor ([&] { return worker.draftFrom() == -1; }));
+    EXPECT_EQ (rig->generator->made().size(), calls + 1) << "refined, not generated again from the start";
+    EXPECT_EQ (makers (*worker.motion()), std::vector<int> (60, int (calls)));
 }

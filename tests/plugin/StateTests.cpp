@@ -35,6 +35,7 @@ TEST (State, RoundTripKeepsParametersEditorSizeModelAndMotion)
     setParameter (*a, "guidance", 2.5f);
     setParameter (*a, "seed", 1234);
     setParameter (*a, "smoothing", 0);
+    setParameter (*a, "refine", 0);
     a->setEditorSize (800, 600);
     a->worker().setMotion (someMotion (45));
     juce::MemoryBlock saved;
@@ -47,6 +48,7 @@ TEST (State, RoundTripKeepsParametersEditorSizeModelAndMotion)
     EXPECT_NEAR (parameter (*b, "guidance"), 2.5f, 1.0e-6);
     EXPECT_EQ (parameter (*b, "seed"), 1234.0f);
     EXPECT_EQ (parameter (*b, "smoothing"), 0.0f);
+    EXPECT_EQ (parameter (*b, "refine"), 0.0f);
     EXPECT_EQ (b->editorSize(), juce::Rectangle<int> (800, 600));
     EXPECT_EQ (b->worker().motion()->xy, someMotion (45).xy);
     EXPECT_EQ (b->cacheFile(), a->cacheFile()) << "the same instance id names the audio cache";
@@ -54,6 +56,28 @@ TEST (State, RoundTripKeepsParametersEditorSizeModelAndMotion)
     juce::String error;
     ASSERT_TRUE (PluginState::read (saved.getData(), saved.getSize(), parsed, error)) << error;
     EXPECT_EQ (parsed.modelId, juce::String (a->worker().model().id));
+}
+
+TEST (State, AProjectSavedBeforeAParameterExistedRestoresItsDefault)
+{
+    auto a = makeProcessor();
+    setParameter (*a, "seed", 77);
+    juce::MemoryBlock saved;
+    a->getStateInformation (saved);
+    PluginState old;
+    juce::String error;
+    ASSERT_TRUE (PluginState::read (saved.getData(), saved.getSize(), old, error)) << error;
+    const auto refine = old.parameters.getChildWithProperty ("id", "refine");
+    ASSERT_TRUE (refine.isValid());
+    old.parameters.removeChild (refine, nullptr); // as Ictus before session 33 saved it
+    const auto written = old.write();
+
+    auto b = makeProcessor();
+    setParameter (*b, "refine", 0);
+    b->setStateInformation (written.getData(), int (written.getSize()));
+    EXPECT_TRUE (b->stateMessage().isEmpty()) << b->stateMessage();
+    EXPECT_EQ (parameter (*b, "seed"), 77.0f);
+    EXPECT_EQ (parameter (*b, "refine"), 1.0f) << "the default, not what the instance had";
 }
 
 TEST (State, CapturedAudioIsKeptInACacheFileAndComesBack)

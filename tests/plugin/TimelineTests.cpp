@@ -74,6 +74,25 @@ TEST (Timeline, DrawsTheBeatsDownbeatsTallWhatIsGeneratedWhatIsPendingAndThePlay
         << "nothing captured after 6 s";
 }
 
+TEST (Timeline, MotionMadeLiveThatIsRefinedWhenTheHostStopsIsDrawnLighter)
+{
+    CaptureTimeline silence;
+    TimelineStrip strip;
+    strip.setSize (200, 30);
+    TimelineState state { std::make_shared<const BeatGrid>(), 8.0, 6.0, 6.0, -1.0 };
+    state.draftSeconds = 4.0;
+    strip.update (silence, state);
+    const auto image = painted (strip);
+    const int bar = 30 - TimelineStrip::barHeight (30) / 2;
+    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (3.5, 8.0, 200)), bar), TimelineStrip::generatedColour());
+    EXPECT_EQ (image.getPixelAt (int (TimelineStrip::xOf (4.5, 8.0, 200)), bar), TimelineStrip::draftColour())
+        << "made live from 4 s";
+    state.draftSeconds = -1.0; // refined
+    strip.update (silence, state);
+    EXPECT_EQ (painted (strip).getPixelAt (int (TimelineStrip::xOf (4.5, 8.0, 200)), bar),
+               TimelineStrip::generatedColour());
+}
+
 TEST (Timeline, TheWaveformOverviewIsTheCapturedAudiosEnvelopeAndFollowsARecapture)
 {
     FakePlayHead head;

@@ -29,6 +29,10 @@ struct SessionAudio
     /** The earliest sample captured again with other audio since the previous call (-1: none): anything derived from
         the audio there (the mel the session keeps) is stale, even beyond the motion so far. */
     std::int64_t changedFrom = -1;
+    /** The motion is being conducted again over audio the session has heard (a take refined once the host stopped):
+        only changedFrom tells of changed audio, and the mel is kept. false: motion cut back beyond the look-ahead
+        means the audio there changed, and the mel is made again from the start. */
+    bool reconducting = false;
 };
 
 /**
@@ -61,6 +65,9 @@ public:
 
     /** The beats and bars (seconds from the timeline's start) the frames of the last extend call follow. */
     BeatGrid followedBeats() const;
+
+    /** Audio samples the session's mel has been fed in all (a restart feeds them again; for tests and benchmarks). */
+    std::int64_t melSamplesHeard() const;
 
     /** The motion frames held back as look-ahead while audio keeps coming. */
     int lookaheadFrames() const { return lookahead; }
