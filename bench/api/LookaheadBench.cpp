@@ -4,7 +4,7 @@
 // clip's true beats (a synthetic clip's truth.json beside the audio) or else the beat tracker's, over the frames every
 // run made. Prints one row per recording and the means, each look-ahead paired against the first one given.
 // Usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1|each] [given=1]
-//        [refine=SECONDS] [out=DIR] AUDIO...
+//        [refine=SECONDS] [reconduct=1|0] [out=DIR] AUDIO...
 // given=1: the streamed runs follow the beats and bars the one-shot run found over the whole clip (what finding them
 // as the audio arrives costs); given=2: its beats only. Each cell also gives the F-measure (+-70 ms) of the beats the
 // run's frames followed against the reference beats and the mean offset of the matched ones (+: later). out=DIR
@@ -12,7 +12,9 @@
 // the i-th recording at seed i (each window's noise comes from the seed and its start only, so at one seed every
 // recording is drawn from the same noise and their means do not average it out). refine=S: after the first
 // look-ahead's stream, its session conducts the whole recording again in extensions of S seconds, as the plugin's
-// worker refines a streamed take once the host has stopped (a column "refined").
+// worker refines a streamed take once the host has stopped (a column "refined"); reconduct=0: its extensions not said
+// to re-conduct heard audio (SessionAudio::reconducting), so the session makes its mel again for each, as before
+// session 33.
 // Not part of Ictus: a measurement for ConductorSession::defaultLookaheadFrames.
 #include "audio/MelSpectrogram.h"
 #include "beats/Beats.h"
@@ -49,6 +51,7 @@ struct Options
     bool givenBeats = false; ///< the streamed runs follow the beats the one-shot run found (over the whole clip)
     bool givenBars = false;  ///< and its bars (given=1; given=2: the beats only, bars found as the audio arrives)
     double refine = 0.0;     ///< refine=S: the first stream conducted again in S-second extensions (0: not)
+    bool reconduct = true;   ///< the refining extensions say they re-conduct heard audio (the plugin's worker does)
     std::string out;         ///< where to write the motions as shown (none: not written)
     std::vector<std::string> audio;
 };
@@ -75,6 +78,8 @@ Options parse (int argc, char** argv)
             o.out = value;
         else if (key == "refine")
             o.refine = std::stod (value);
+        else if (key == "reconduct")
+            o.reconduct = value != "0";
         else if (key == "given")
             o.givenBeats = value == "1" || value == "2", o.givenBars = value == "1";
         else if (key == "lookahead")
@@ -89,7 +94,7 @@ Options parse (int argc, char** argv)
     }
     check (! o.audio.empty() && ! o.lookaheads.empty() && o.step > 0.0,
            "usage: bench_lookahead [model=PATH] [lookahead=30,15] [step=0.25] [duration=20] [seed=1|each] [given=1] "
-           "[refine=SECONDS] [out=DIR] AUDIO...");
+           "[refine=SECONDS] [reconduct=1|0] [out=DIR] AUDIO...");
     return o;
 }
 
@@ -105,8 +110,10 @@ struct Run
 /** The whole audio so far conducted again on the session in extensions of `seconds`, from the first frame, as the
     plugin's worker refines a streamed take when the host has stopped (an extension that waits for the session to
     see the stream end is tried again after 0.35 s). */
-Run refined (ConductorSession& session, const SessionAudio& audio, double seconds, const Request& r, bool hostBeats)
+Run refined (ConductorSession& session, SessionAudio audio, double seconds, bool reconduct, const Request& r,
+             bool hostBeats)
 {
+    audio.reconducting = reconduct;
     Run run;
     const int total = int (audio.end / samplesPerMotionFrame), chunk = int (std::lround (seconds * layout::motionFps));
     for (int waits = 0; run.raw.frames < total && waits < 10;)
@@ -173,7 +180,7 @@ Run streamed (Conductor& conductor, const std::vector<float>& y, int lookahead, 
         ++run.calls;
     }
     if (refinedRun != nullptr)
-        *refinedRun = refined (session, audio, o.refine, r, ! given.seconds.empty());
+        *refinedRun = refined (session, audio, o.refine, o.reconduct, r, ! given.seconds.empty());
     return run;
 }
 
@@ -267,14 +274,14 @@ std::string columnFile (const std::string& name)
 
 void printSummary (const std::vector<Column>& columns)
 {
-    std::printf ("\n%-14s %9s %9s %22s %22s %12s\n", "run", "m->motion", "motion->m", "paired m->motion",
-                 "paired motion->m", "s per call");
+    std::printf ("\n%-14s %9s %9s %22s %22s %12s %9s\n", "run", "m->motion", "motion->m", "paired m->motion",
+                 "paired motion->m", "s per call", "s in all");
     for (const auto& c : columns)
     {
         const auto a = paired (c.m2m, columns.front().m2m), b = paired (c.m2mu, columns.front().m2mu);
-        std::printf ("%-14s %9.3f %9.3f %+12.3f +- %.3f %+12.3f +- %.3f %12.3f\n", c.name.c_str(), mean (c.m2m),
+        std::printf ("%-14s %9.3f %9.3f %+12.3f +- %.3f %+12.3f +- %.3f %12.3f %9.1f\n", c.name.c_str(), mean (c.m2m),
                      mean (c.m2mu), a.first, a.second, b.first, b.second,
-                     c.calls > 0 ? c.seconds / double (c.calls) : 0.0);
+                     c.calls > 0 ? c.seconds / double (c.calls) : 0.0, c.seconds);
     }
 }
 } // namespace

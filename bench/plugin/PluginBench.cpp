@@ -208,9 +208,10 @@ static void BM_CaptureToMotion (benchmark::State& state)
 BENCHMARK (BM_CaptureToMotion)->Arg (10)->Arg (60)->Iterations (1)->Unit (benchmark::kSecond);
 
 /** S seconds played in real time, the host stopped; once the worker refines the streamed take, play resumes for
-    10 s, then stops. resumed_first_s / resumed_mean_s: capture to motion after the resumed play (a refining
-    extension in progress is finished first); streamed_mean_s: before the first stop; refine_s: from the second stop
-    until the whole take (S + 10 s) is refined (the worker waits GenerationWorker::refineAfterSeconds first). */
+    10 s, then stops. resumed_first_s / resumed_mean_s: capture to motion after the resumed play (the refining
+    extension in progress is cancelled when the audio arrives); streamed_mean_s: before the first stop; refine_s: from
+   the second stop until the whole take (S + 10 s) is refined (the worker waits GenerationWorker::refineAfterSeconds
+   first). */
 static void BM_PlayDuringRefinement (benchmark::State& state)
 {
     juce::String model;

@@ -128,7 +128,9 @@ void CaptureTimeline::writeSample (std::int64_t k, float value)
             maxSamples, std::max<std::int64_t> (k + 1, std::int64_t (audio.size()) * 3 / 2 + rate * 10))));
     const auto h = std::size_t (k / hop);
     float& slot = audio[std::size_t (k)];
-    if (covered[h] && k >= seg.warmupEnd && k < furthest && std::abs (value - slot) > 0.01f + 0.05f * std::abs (slot))
+    // Before the furthest audio, a place never captured read as silence (a jump forward left it): audio filed there
+    // first is a change too.
+    if (k >= seg.warmupEnd && k < furthest && std::abs (value - slot) > 0.01f + 0.05f * std::abs (slot))
         changedFrom = changedFrom < 0 ? k : std::min (changedFrom, k);
     slot = value;
     covered[h] = 1;

@@ -162,10 +162,16 @@ WorkerStatus GenerationWorker::status() const
     return s;
 }
 
-bool GenerationWorker::refineWanted() const
+bool GenerationWorker::refinesDrafts() const
 {
     std::lock_guard<std::mutex> guard (lock);
-    return settings.refine;
+    return modelInfo.refinesStreams && settings.refine;
+}
+
+int GenerationWorker::refineFrom() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return modelInfo.refinesStreams && settings.refine ? drafts : -1;
 }
 
 int GenerationWorker::draftFrom() const
@@ -271,8 +277,10 @@ void GenerationWorker::noteGrowth (int targetFrames)
         lastTarget = targetFrames, grewAt = juce::Time::getMillisecondCounterHiRes();
 }
 
-Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames, bool again)
+Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames,
+                                        std::int64_t heard)
 {
+    const bool again = heard >= 0;
     const AudioSpan span { audioEnd,
                            [this] (std::int64_t start, std::int64_t count) { return timeline.copy (start, count); },
                            [this] (double from, double to) { return timeline.hostBeats (from, to); }, unreadChange,
@@ -286,10 +294,10 @@ Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioE
             cancel = true; // a request that raced with the reset in framesToKeep still cancels
     }
     progress = 0.0f;
-    const auto onProgress = [this, again, audioEnd] (float p)
+    const auto onProgress = [this, again, heard] (float p)
     {
         progress = p;
-        if (again && timeline.end() > audioEnd)
+        if (again && timeline.end() > heard)
             cancel = true; // the host plays again: the stream comes first, the take is refined at the next stop
     };
     auto result = generator->extend (sofar, span, targetFrames, s, onProgress, cancel);
@@ -327,8 +335,7 @@ bool GenerationWorker::generateStep()
         stat.behindSeconds = double (target - keep) / layout::motionFps;
         stat.text = "Generating, " + juce::String (stat.behindSeconds, 1).toStdString() + " s behind";
     }
-    auto result =
-        callGenerator (leading (*have, keep), std::int64_t (chunkEnd) * samplesPerMotionFrame, chunkEnd, false);
+    auto result = callGenerator (leading (*have, keep), std::int64_t (chunkEnd) * samplesPerMotionFrame, chunkEnd, -1);
     const bool progressed = result.frames > keep;
     framesProduced += result.frames - keep;
     auto followed = joinedBeats (*haveBeats, generator->followedBeats(), keep, result.frames);
@@ -344,8 +351,7 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
 {
     const double delay = refineDelay.load();
     const bool idle = delay >= 0.0 && juce::Time::getMillisecondCounterHiRes() - grewAt >= delay * 1000.0;
-    if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! model().refinesStreams
-        || ! refineWanted())
+    if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! refinesDrafts())
         return Refined::nothing;
     if (! refinement || refinement->of != have)
         refinement = Refinement { have, leading (*have, draft), {}, draft };
@@ -354,8 +360,11 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     setState (WorkerStatus::State::generating,
               "Refining, " + juce::String (double (have->frames - r.made.frames) / layout::motionFps, 1).toStdString()
                   + " s to go");
+    // The audio the stream was conducted over (its frames'), not the few samples after them: more audio than the
+    // session has heard would start its finished mel again from the timeline's start.
     const auto heard = timeline.end();
-    auto result = callGenerator (r.made, heard, chunkEnd, true);
+    const auto upTo = std::min (heard, std::int64_t (have->frames) * samplesPerMotionFrame);
+    auto result = callGenerator (r.made, upTo, chunkEnd, heard);
     if (timeline.end() > heard)
         return Refined::step; // audio came (the call was cancelled): stream it now, without the idle wait
     if (result.frames == r.made.frames)

@@ -94,8 +94,8 @@ public:
 
     /** When no audio has come for this long (the host stopped), a model with ModelInfo::refinesStreams conducts the
         drafts again, in extensions of refineFrames (10 s: about 0.5 s each with the bundled model on 2 cores), and
-        the motion is replaced once they are all made. Audio arriving cancels the extension under way (the stream
-        goes on; the refinement starts again at the next stop). GenerationSettings::refine off: never. */
+        the motion is replaced once they are all made. Audio arriving after the end cancels the extension under way (the
+        stream goes on; the refinement starts again at the next stop). GenerationSettings::refine off: never. */
     static constexpr double refineAfterSeconds = 1.0;
 
     /** Frames of each refining extension. */
@@ -106,6 +106,10 @@ public:
 
     /** The first frame of the motion ready now that a draft made (-1: none; refined or made in whole windows). */
     int draftFrom() const;
+
+    /** draftFrom() where those frames are conducted again once the host stops (-1: none, a model that keeps its
+        stream, or refining switched off). */
+    int refineFrom() const;
 
 private:
     void run() override;
@@ -122,9 +126,10 @@ private:
     Refined refineStep (const std::shared_ptr<const Motion>& have, const std::shared_ptr<const BeatGrid>& haveBeats,
                         std::uint64_t startedEpoch, int draft);
     void noteGrowth (int targetFrames);
-    // Checked; tells changes. again: frames conducted anew over heard audio (a refinement), cancelled when more comes.
-    Motion callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames, bool again);
-    bool refineWanted() const;
+    // Checked; tells changes. heard >= 0: frames conducted again over audio heard up to there (a refinement), the call
+    // cancelled when the timeline grows past it.
+    Motion callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames, std::int64_t heard);
+    bool refinesDrafts() const; // the model asks for it and the refine setting is on
     int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
                       std::uint64_t& startedEpoch, int& haveDrafts);
     void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch, int draft);

@@ -176,7 +176,7 @@ ViewFrame IctusEditor::currentFrame() const
     return f;
 }
 
-TimelineState IctusEditor::timelineState (double positionSeconds, const ModelInfo& model) const
+TimelineState IctusEditor::timelineState (double positionSeconds) const
 {
     TimelineState s;
     s.beats = ictus.worker().followedBeats();
@@ -185,8 +185,7 @@ TimelineState IctusEditor::timelineState (double positionSeconds, const ModelInf
     s.spanSeconds =
         juce::jmax (s.capturedSeconds, s.generatedSeconds, standalone ? ictus.player().lengthSeconds() : 0.0);
     s.positionSeconds = positionSeconds;
-    const int draft = ictus.worker().draftFrom();
-    if (draft >= 0 && model.refinesStreams && ictus.settings().refine)
+    if (const int draft = ictus.worker().refineFrom(); draft >= 0)
         s.draftSeconds = double (draft) / layout::motionFps;
     return s;
 }
@@ -232,11 +231,11 @@ void IctusEditor::updateProgress (const WorkerStatus& w)
 void IctusEditor::refresh()
 {
     auto frame = currentFrame();
-    const auto model = ictus.worker().model(); // one read a frame (it locks and copies)
-    const auto state = timelineState (playheadSeconds (ictus.shownMotion()->seconds()), model);
+    const auto state = timelineState (playheadSeconds (ictus.shownMotion()->seconds()));
     timeline.update (ictus.timeline(), state);
     view.show (std::move (frame));
     const auto w = ictus.worker().status();
+    const auto model = ictus.worker().model(); // one read a frame (it locks and copies)
     status.setText (composeStatus (w, model), juce::dontSendNotification);
     status.setTooltip (status.getText());
     updateProgress (w);

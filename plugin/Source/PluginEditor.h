@@ -80,7 +80,7 @@ private:
     void exportMotion (bool video);
     void chooseBeatsFile();
     double playheadSeconds (double motionSeconds) const;
-    TimelineState timelineState (double positionSeconds, const ModelInfo& model) const;
+    TimelineState timelineState (double positionSeconds) const;
     void openAudio();
     void updateProgress (const WorkerStatus& w);
     juce::String composeStatus (const WorkerStatus& w, const ModelInfo& model) const;

@@ -133,7 +133,7 @@ void expectLaidOut (IctusEditor& editor, const std::string& where)
     int buttons = 0, fewest = 1000, most = 0;
     for (const auto& [y, count] : buttonsPerRow)
         fewest = std::min (fewest, count), most = std::max (most, count), buttons += count;
-    EXPECT_GE (buttons, 7) << where;
+    EXPECT_GE (buttons, 8) << where << ": smoothing, host tempo, refine, the model, three exports and cancel";
     EXPECT_LE (most - fewest, 1) << where << ": the button rows are balanced (no button alone on a row)";
 }
 } // namespace

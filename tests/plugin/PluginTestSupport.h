@@ -171,7 +171,8 @@ public:
     {
         int first = 0, end = 0;
         BeatGrid grid;
-        bool again = false; ///< the span said the frames are conducted again over heard audio
+        bool again = false;        ///< the span said the frames are conducted again over heard audio
+        std::int64_t audioEnd = 0; ///< the span's end
     };
 
     Motion extend (const Motion& sofar, const AudioSpan& audio, int targetFrames, const GenerationSettings& settings,
@@ -180,7 +181,7 @@ public:
         auto m = ProceduralGenerator::extend (sofar, audio, targetFrames, settings, progress, cancel);
         std::lock_guard<std::mutex> guard (lock);
         const double shift = 0.01 * double (calls.size() % 40);
-        Call call { sofar.frames, m.frames, {}, audio.reconducting };
+        Call call { sofar.frames, m.frames, {}, audio.reconducting, audio.end };
         for (int k = 0; k < 200; ++k)
         {
             call.grid.seconds.push_back (shift + 0.5 * k);

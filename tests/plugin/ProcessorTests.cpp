@@ -153,6 +153,24 @@ TEST (Processor, AJumpForwardLeavesSilenceBetween)
     EXPECT_LT (toneError (p->timeline(), 5.05, 5.95, 440.0), 0.01);
 }
 
+TEST (Processor, MusicFirstCapturedInAGapLeftByAJumpIsAChangeSilenceThereIsNot)
+{
+    auto p = makeProcessor();
+    p->worker().stop(); // the test reads the timeline's changes itself
+    FakePlayHead head;
+    p->setPlayHead (&head);
+    prepare (*p, 44100, 512);
+    play (*p, &head, 44100, 512, 44100 * 3, 1.0, 440.0); // the host starts at 3 s: 0-3 s read as silence
+    p->writer().drain();
+    p->timeline().takeChangedFrom();
+    play (*p, &head, 44100, 512, 44100 * 2, 0.5, 0.0); // silence filed at 2-2.5 s: nothing new there
+    p->writer().drain();
+    EXPECT_EQ (p->timeline().takeChangedFrom(), -1);
+    play (*p, &head, 44100, 512, 44100, 0.5, 440.0); // music at 1-1.5 s, where silence was read
+    p->writer().drain();
+    EXPECT_NEAR (double (p->timeline().takeChangedFrom()) / CaptureTimeline::rate, 1.0, 0.05);
+}
+
 TEST (Processor, WithoutAPlayHeadTheTimelineRunsFree)
 {
     auto p = makeProcessor();

@@ -102,6 +102,7 @@ TEST (Refine, OnceTheHostStopsTheDraftsAreConductedAgainAndReplaceTheStream)
     auto& worker = rig->processor->worker();
     ASSERT_TRUE (playInDrafts (*rig, 0.0, 4.0));
     EXPECT_EQ (worker.draftFrom(), 0);
+    EXPECT_EQ (worker.refineFrom(), 0) << "to be refined (the timeline draws it so)";
     const auto streamedCalls = rig->generator->made().size();
     EXPECT_GE (streamedCalls, 8u) << "a call for each half second";
 
@@ -171,6 +172,7 @@ TEST (Refine, AModelThatKeepsItsStreamAndARestoredMotionAreNotRefined)
     juce::Thread::sleep (400);
     EXPECT_EQ (rig->generator->made().size(), calls);
     EXPECT_EQ (worker.draftFrom(), 0) << "drafts, kept";
+    EXPECT_EQ (worker.refineFrom(), -1);
 
     auto refining = makeRig (true);
     refining->processor->worker().setMotion (*worker.motion());
@@ -189,6 +191,8 @@ TEST (Refine, PlayResumedDuringARefiningExtensionCancelsItAndTheTakeIsRefinedAtT
     ASSERT_TRUE (playInDrafts (*rig, 4.0, 4.5)) << "the stream goes on";
     EXPECT_EQ (rig->generator->cancelledHolds.load(), 1) << "the refining extension cancelled, not waited for";
     EXPECT_EQ (worker.draftFrom(), 0) << "still the streamed take";
+    play (*rig->processor, &rig->head, 44100, 512, juce::int64 (4.5 * 44100), 0.01, 440.0); // less than a frame more
+    ASSERT_TRUE (waitFor ([&] { return rig->processor->timeline().end() > 135 * samplesPerMotionFrame; }));
 
     rig->generator->holdRefining = false;
     worker.setRefineDelay (0.05);
@@ -198,6 +202,8 @@ TEST (Refine, PlayResumedDuringARefiningExtensionCancelsItAndTheTakeIsRefinedAtT
     EXPECT_EQ (calls.back().end, 135);
     EXPECT_TRUE (calls.back().again) << "the refinement says it conducts heard audio again";
     EXPECT_FALSE (calls.front().again) << "the stream does not";
+    EXPECT_EQ (calls.back().audioEnd, calls[calls.size() - 2].audioEnd)
+        << "over the audio the stream heard, not the samples after its last frame (a restart of the mel)";
 }
 
 TEST (Refine, SwitchedOffTheTakeIsKeptAsMadeLiveAndSwitchedOnItIsRefined)
@@ -215,6 +221,7 @@ TEST (Refine, SwitchedOffTheTakeIsKeptAsMadeLiveAndSwitchedOnItIsRefined)
     EXPECT_EQ (rig->generator->made().size(), calls);
     EXPECT_EQ (makers (*worker.motion()), streamed);
     EXPECT_EQ (worker.draftFrom(), 0);
+    EXPECT_EQ (worker.refineFrom(), -1) << "kept as made live";
 
     p.parameters().getParameter ("refine")->setValueNotifyingHost (1.0f);
     ASSERT_TRUE (waitFor ([&] { return worker.draftFrom() == -1; }));
