@@ -204,6 +204,12 @@ std::int64_t CaptureTimeline::takeChangedFrom()
     return std::exchange (changedFrom, -1);
 }
 
+bool CaptureTimeline::hasChanged() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return changedFrom >= 0;
+}
+
 std::uint64_t CaptureTimeline::revision() const
 {
     std::lock_guard<std::mutex> guard (lock);

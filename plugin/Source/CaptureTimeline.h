@@ -31,6 +31,9 @@ public:
     /** The earliest sample re-captured with different audio since the last call, or -1 when none. */
     std::int64_t takeChangedFrom();
 
+    /** Whether takeChangedFrom() would report a change now (it is left to report it). */
+    bool hasChanged() const;
+
     /** How many times anything was filed (for idle detection). */
     std::uint64_t revision() const;
 

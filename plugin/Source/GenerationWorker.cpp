@@ -297,8 +297,8 @@ Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioE
     const auto onProgress = [this, again, heard] (float p)
     {
         progress = p;
-        if (again && timeline.end() > heard)
-            cancel = true; // the host plays again: the stream comes first, the take is refined at the next stop
+        if (again && (timeline.end() > heard || timeline.hasChanged()))
+            cancel = true; // the host plays on or captures a part again: that first, the take refined at the next stop
     };
     auto result = generator->extend (sofar, span, targetFrames, s, onProgress, cancel);
     unreadChange = -1;
@@ -365,8 +365,8 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     const auto heard = timeline.end();
     const auto upTo = std::min (heard, std::int64_t (have->frames) * samplesPerMotionFrame);
     auto result = callGenerator (r.made, upTo, chunkEnd, heard);
-    if (timeline.end() > heard)
-        return Refined::step; // audio came (the call was cancelled): stream it now, without the idle wait
+    if (timeline.end() > heard || timeline.hasChanged())
+        return Refined::step; // audio came (the call was cancelled): conduct it now, without the idle wait
     if (result.frames == r.made.frames)
         return Refined::waiting; // the generator waits to see the stream end: try again after the pause
     framesProduced += result.frames - r.made.frames;

@@ -94,8 +94,9 @@ public:
 
     /** When no audio has come for this long (the host stopped), a model with ModelInfo::refinesStreams conducts the
         drafts again, in extensions of refineFrames (10 s: about 0.5 s each with the bundled model on 2 cores), and
-        the motion is replaced once they are all made. Audio arriving after the end cancels the extension under way (the
-        stream goes on; the refinement starts again at the next stop). GenerationSettings::refine off: never. */
+        the motion is replaced once they are all made. Audio arriving after the end or changing a part cancels the
+       extension under way (the stream goes on; the refinement starts again at the next stop).
+       GenerationSettings::refine off: never. */
     static constexpr double refineAfterSeconds = 1.0;
 
     /** Frames of each refining extension. */

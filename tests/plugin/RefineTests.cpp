@@ -228,3 +228,22 @@ TEST (Refine, SwitchedOffTheTakeIsKeptAsMadeLiveAndSwitchedOnItIsRefined)
     EXPECT_EQ (rig->generator->made().size(), calls + 1) << "refined, not generated again from the start";
     EXPECT_EQ (makers (*worker.motion()), std::vector<int> (60, int (calls)));
 }
+
+TEST (Refine, APartCapturedAgainWithOtherMusicCancelsARefiningExtension)
+{
+    auto rig = makeRig (true);
+    auto& worker = rig->processor->worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 4.0));
+    const auto streamedCalls = rig->generator->made().size();
+    rig->generator->holdRefining = true;
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor ([&] { return rig->generator->held.load() == 1; }));
+    worker.setRefineDelay (-1.0);
+    play (*rig->processor, &rig->head, 44100, 512, 44100, 1.0, 660.0); // 1-2 s again, other music: no new end
+    ASSERT_TRUE (waitFor ([&] { return rig->generator->cancelledHolds.load() == 1; }))
+        << "the refining extension cancelled, not waited for";
+    ASSERT_TRUE (waitFor ([&] { return rig->generator->made().size() > streamedCalls; }));
+    const auto again = rig->generator->made()[streamedCalls];
+    EXPECT_FALSE (again.again) << "the changed part conducted as the stream conducts it";
+    EXPECT_NEAR (again.first, 30, 2) << "from the change at 1 s";
+}
