@@ -30,15 +30,27 @@ TEST (Cli, RendersGeneratedMotionAsVideoGltfPageAndRawLayoutsAsGenerateDid)
     const auto made = runIctus ("generate --audio " + dir + "/clicks.wav --out " + dir + "/g --report --threads 1");
     ASSERT_EQ (made.exitCode, 0) << made.err;
     const auto motion = dir + "/g/clicks.npy";
-    const auto r = runIctus ("render --motion " + motion + " --audio " + dir + "/clicks.wav --beats " + dir
-                             + "/g/clicks.beats.txt --out " + dir + "/r/c.mp4 --out " + dir + "/r/c.glb --out " + dir
-                             + "/r/c.html --out " + dir + "/r/c.json");
+    const auto r =
+        runIctus ("render --motion " + motion + " --audio " + dir + "/clicks.wav --out " + dir + "/r/c.mp4 --out " + dir
+                  + "/r/c.glb --out " + dir + "/r/c.html --out " + dir + "/r/c.json");
     ASSERT_EQ (r.exitCode, 0) << r.err;
     for (auto file : { "c.mp4", "c.glb", "c.html", "c.beats.svg", "c.json" })
         EXPECT_GT (fs::file_size (dir + "/r/" + file), 1000u) << file;
     EXPECT_EQ (printedAfter (r.out, "music->motion "), printedAfter (made.out, "music->motion ")) << r.out;
     EXPECT_EQ (printedAfter (r.out, "motion->music "), printedAfter (made.out, "motion->music ")) << r.out;
     EXPECT_NE (r.out.find ("with the music"), std::string::npos) << r.out;
+    EXPECT_NE (r.out.find ("beats: " + dir + "/g/clicks.beats.txt"), std::string::npos)
+        << "the beats generate wrote beside the motion: " << r.out;
+    const auto followedScore = [] (const std::string& out)
+    { return printedAfter (out.substr (std::min (out.size(), out.find ("motion->music "))), "; "); };
+    EXPECT_NEAR (followedScore (r.out), followedScore (made.out), 0.005)
+        << "the followed beats' consistency (the beat file keeps milliseconds)";
+    std::ifstream listed (dir + "/g/clicks.beats.txt");
+    int followed = 0;
+    for (std::string line; std::getline (listed, line);)
+        followed += ! line.empty() && line[0] != '#';
+    EXPECT_GT (followed, 8);
+    EXPECT_EQ (printedAfter (r.out, "with the music, "), followed) << "the video flashes the beats followed";
 
     std::ifstream in (dir + "/r/c.json");
     const auto json = nlohmann::json::parse (in);

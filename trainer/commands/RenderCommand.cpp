@@ -73,15 +73,34 @@ Music listenUnder (const RenderArgs& args, const Motion& motion)
     return music;
 }
 
-/** The beats to flash, in seconds from the motion's first frame: --beats, else the beat tracker's of the music
+/** The beats of --beats (or the file generate wrote beside the motion), in seconds from the motion's first frame. */
+std::vector<double> givenBeats (const RenderArgs& args)
+{
+    return shiftedBeats (readBeatFile (args.beats), -args.start, 0.0).seconds;
+}
+
+/** The beats to flash, in seconds from the motion's first frame: the given ones, else the beat tracker's of the music
     (found only for a video, the one output that flashes them). */
 std::vector<double> flashedBeats (const RenderArgs& args, const Music& music)
 {
     if (! args.beatFlash || ! writes (args, ".mp4"))
         return {};
     if (! args.beats.empty())
-        return shiftedBeats (readBeatFile (args.beats), -args.start, 0.0).seconds;
+        return givenBeats (args);
     return music.mel.frames > 0 ? musicBeats (music.mel).seconds : std::vector<double> {};
+}
+
+/** --beats, else the beats generate wrote beside the motion (NAME.beats.txt for NAME.npy or NAME.json), when there. */
+std::string beatsFileFor (const RenderArgs& args)
+{
+    if (! args.beats.empty())
+        return args.beats;
+    auto beside = fs::path (args.motion).replace_extension (".beats.txt");
+    if (! fs::is_regular_file (beside))
+        return {};
+    std::printf ("beats: %s, the beats generate wrote beside the motion (--beats to give others)\n",
+                 beside.string().c_str());
+    return beside.string();
 }
 
 void writeVideo (const std::string& path, const Motion& motion, const std::vector<double>& beats,
@@ -115,12 +134,16 @@ void writeOne (const std::string& path, const Motion& motion, const Music& music
     if (ext == ".html")
     {
         const auto svg = (fs::path (path).parent_path() / fs::path (path).stem()).string() + ".beats.svg";
+        const auto followed = args.beats.empty() ? std::vector<double> {} : givenBeats (args);
         const auto bc = writeBeatReport (path, svg, fs::path (args.audio).filename().string(), music.mel, motion,
-                                         args.beats.empty() ? std::vector<double> {} : beats,
-                                         ReportMusic { args.audio, args.start, false });
+                                         followed, ReportMusic { args.audio, args.start, false });
         std::printf ("wrote %s and %s (beat consistency to the beat tracker's beats: music->motion %.3f, "
-                     "motion->music %.3f)\n",
+                     "motion->music %.3f",
                      path.c_str(), svg.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
+        if (! followed.empty())
+            std::printf ("; %.3f / %.3f to the %zu beats followed (%s)", bc.followed.musicToMotion.score,
+                         bc.followed.motionToMusic.score, followed.size(), args.beats.c_str());
+        std::printf (")\n");
         return;
     }
     if (ext == ".glb" || ext == ".gltf")
@@ -134,10 +157,11 @@ void writeOne (const std::string& path, const Motion& motion, const Music& music
     std::printf ("wrote %s\n", path.c_str());
 }
 
-void runRender (const RenderArgs& args)
+void runRender (RenderArgs args)
 {
     checkOutputs (args);
     auto motion = readMotionFile (args.motion);
+    args.beats = beatsFileFor (args);
     if (args.smooth)
         motion = presentMotion (motion, Presentation {});
     std::printf ("%s: %d frames (%.1f s at 30 fps)%s\n", args.motion.c_str(), motion.frames, motion.seconds(),
@@ -177,8 +201,9 @@ void addRenderCommand (CLI::App& app)
         ->check (nonNegative());
     command
         ->add_option ("--beats", args->beats,
-                      "Flash these beats (seconds from the audio's start, as generate's --beats and .beats.txt) "
-                      "instead of the beat tracker's of the music")
+                      "The beats the motion follows (seconds from the audio's start, as generate's --beats and "
+                      ".beats.txt): flashed in the video instead of the beat tracker's, and shown on the report "
+                      "page; default: the NAME.beats.txt generate wrote beside the motion, when there")
         ->check (CLI::ExistingFile);
     command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video");
     command->add_flag ("--smooth", args->smooth,
