@@ -80,8 +80,30 @@ void ExportJob::setMessage (const juce::String& m)
     lastMessage = m;
 }
 
+bool ExportJob::waitAsAsked()
+{
+    if (job.waitWhile)
+    {
+        setMessage ("Export waits for " + job.waitingFor);
+        while (! cancelled && ! threadShouldExit() && job.waitWhile())
+            wait (20);
+        if (cancelled || threadShouldExit())
+            return false;
+        setMessage ("Exporting " + job.target.getFileName());
+    }
+    if (job.fill)
+        job.fill (job);
+    return true;
+}
+
 void ExportJob::run()
 {
+    if (! waitAsAsked())
+    {
+        setMessage ("Export cancelled");
+        fraction = 1.0;
+        return;
+    }
 #if ICTUS_HAVE_EXPORTERS
     ExportControl control;
     control.progress = [this] (double f) { fraction = f; };

@@ -5,6 +5,7 @@
 #include <juce_core/juce_core.h>
 
 #include <atomic>
+#include <functional>
 #include <mutex>
 
 namespace ictus
@@ -30,6 +31,12 @@ public:
         std::vector<float> audio;
         std::string modelId;
         std::vector<double> beatTimes;
+        /** When set, the export first waits (cancellable) while this says so, saying what for, then takes the
+            motion, audio and beats with fill (an export asked for while the take is refined writes the refined take).
+         */
+        std::function<bool()> waitWhile;
+        juce::String waitingFor;
+        std::function<void (Request&)> fill;
     };
 
     ExportJob() : juce::Thread ("Ictus export") {}
@@ -52,6 +59,9 @@ public:
     /** The fraction done, 0..1. */
     double progress() const { return fraction.load(); }
 
+    /** The motion the last export wrote or is writing (read it once running() is false; tests). */
+    const Motion& writtenMotion() const { return job.motion; }
+
     /** The last result: "Exported <file>", "Export cancelled", or the error. */
     juce::String message() const;
 
@@ -65,6 +75,7 @@ public:
 
 private:
     void run() override;
+    bool waitAsAsked();
     void setMessage (const juce::String& m);
 
     Request job;

@@ -328,6 +328,7 @@ bool GenerationWorker::generateStep()
         return false;
     }
     refinement.reset(); // audio came or changed: the stream goes on, refined when the host stops again
+    refiningNow = false;
     const int chunkEnd = std::min (target, keep + 20 * layout::motionFps);
     {
         std::lock_guard<std::mutex> guard (lock);
@@ -351,7 +352,8 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
 {
     const double delay = refineDelay.load();
     const bool idle = delay >= 0.0 && juce::Time::getMillisecondCounterHiRes() - grewAt >= delay * 1000.0;
-    if (generator == nullptr || draft < 0 || draft >= have->frames || ! idle || ! refinesDrafts())
+    refiningNow = generator != nullptr && draft >= 0 && draft < have->frames && idle && refinesDrafts();
+    if (! refiningNow)
         return Refined::nothing;
     if (! refinement || refinement->of != have)
         refinement = Refinement { have, leading (*have, draft), {}, draft };
@@ -366,7 +368,10 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     const auto upTo = std::min (heard, std::int64_t (have->frames) * samplesPerMotionFrame);
     auto result = callGenerator (r.made, upTo, chunkEnd, heard);
     if (timeline.end() > heard || timeline.hasChanged())
+    {
+        refiningNow = false;
         return Refined::step; // audio came (the call was cancelled): conduct it now, without the idle wait
+    }
     if (result.frames == r.made.frames)
         return Refined::waiting; // the generator waits to see the stream end: try again after the pause
     framesProduced += result.frames - r.made.frames;
@@ -378,6 +383,7 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     auto made = std::move (r.made);
     refinement.reset();
     publish (std::move (made), std::move (followed), have->frames, startedEpoch, -1);
+    refiningNow = false;
     return Refined::step;
 }
 

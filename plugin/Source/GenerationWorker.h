@@ -108,6 +108,10 @@ public:
     /** The first frame of the motion ready now that a draft made (-1: none; refined or made in whole windows). */
     int draftFrom() const;
 
+    /** Whether the streamed take is being conducted again now (an extension under way, or waiting to see the stream
+        end); false once the refined take is published, when audio cancels it or refining is switched off. */
+    bool isRefining() const { return refiningNow.load(); }
+
     /** draftFrom() where those frames are conducted again once the host stops (-1: none, a model that keeps its
         stream, or refining switched off). */
     int refineFrom() const;
@@ -147,6 +151,7 @@ private:
     std::atomic<std::int64_t> framesProduced { 0 };
     std::atomic<float> progress { 0.0f };
     std::atomic<double> refineDelay { refineAfterSeconds };
+    std::atomic<bool> refiningNow { false };
 
     /** A refinement in progress (worker thread only): the motion before the drafts, then what is made again. */
     struct Refinement

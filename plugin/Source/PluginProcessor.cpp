@@ -159,14 +159,21 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
     ExportJob::Request r;
     r.kind = video ? ExportJob::Kind::mp4 : ExportJob::Kind::gltf;
     r.target = target;
-    r.motion = *shownMotion();
     r.modelId = generation.model().id;
-    if (video)
+    const auto take = [this, video] (ExportJob::Request& q)
     {
-        r.audio = captured.copy (0, std::int64_t (r.motion.frames) * samplesPerMotionFrame);
-        r.beatTimes =
-            generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
-    }
+        q.motion = *shownMotion();
+        if (video)
+        {
+            q.audio = captured.copy (0, std::int64_t (q.motion.frames) * samplesPerMotionFrame);
+            q.beatTimes =
+                generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
+        }
+    };
+    if (generation.isRefining()) // the take is replaced in a moment: export that one
+        r.waitWhile = [this] { return generation.isRefining(); }, r.waitingFor = "the refinement", r.fill = take;
+    else
+        take (r); // what is shown now
     return exportJob.start (std::move (r));
 }
 

@@ -37,11 +37,11 @@ public:
     std::atomic<int> held { 0 }, cancelledHolds { 0 };
 
 private:
-    /** Up to 10 s of progress without motion, or until cancelled. */
+    /** Up to 10 s of progress without motion, or until cancelled or let go. */
     Motion hold (const Motion& sofar, const std::function<void (float)>& progress, const std::atomic<bool>& cancel)
     {
         ++held;
-        for (int i = 0; i < 1000 && ! cancel.load(); ++i)
+        for (int i = 0; i < 1000 && ! cancel.load() && holdRefining; ++i)
         {
             progress (float (i) / 1000.0f);
             juce::Thread::sleep (10);
@@ -246,4 +246,34 @@ TEST (Refine, APartCapturedAgainWithOtherMusicCancelsARefiningExtension)
     const auto again = rig->generator->made()[streamedCalls];
     EXPECT_FALSE (again.again) << "the changed part conducted as the stream conducts it";
     EXPECT_NEAR (again.first, 30, 2) << "from the change at 1 s";
+}
+
+TEST (Refine, AnExportAskedForWhileTheTakeIsRefinedWaitsAndWritesTheRefinedTake)
+{
+    if (! ExportJob::available())
+        GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
+    auto rig = makeRig (true);
+    auto& p = *rig->processor;
+    auto& worker = p.worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
+    const auto streamed = makers (*worker.motion());
+    rig->generator->holdRefining = true;
+    worker.setRefineDelay (0.05);
+    ASSERT_TRUE (waitFor ([&] { return rig->generator->held.load() == 1; }));
+    EXPECT_TRUE (worker.isRefining());
+    const auto file = juce::File (tempDir ("plugin-export-refining")).getChildFile ("take.glb");
+    ASSERT_TRUE (p.startExport (file, false));
+    ASSERT_TRUE (waitFor ([&] { return p.exporter().message().contains ("waits for the refinement"); }))
+        << p.exporter().message();
+    EXPECT_TRUE (p.exporter().running());
+
+    rig->generator->holdRefining = false; // the refinement goes on and publishes the refined take
+    ASSERT_TRUE (waitFor ([&] { return ! p.exporter().running(); }, 60000));
+    EXPECT_TRUE (p.exporter().message().startsWith ("Exported")) << p.exporter().message();
+    EXPECT_FALSE (worker.isRefining());
+    EXPECT_EQ (worker.draftFrom(), -1);
+    const auto written = makers (p.exporter().writtenMotion());
+    EXPECT_NE (written, streamed);
+    EXPECT_EQ (written, makers (*worker.motion())) << "the refined take, not the one shown when asked";
+    EXPECT_GT (file.getSize(), 1000);
 }
