@@ -13,6 +13,12 @@
 namespace ictus
 {
 
+std::mutex& inferenceMutex()
+{
+    static std::mutex m;
+    return m;
+}
+
 Motion toMotion (const torch::Tensor& xy)
 {
     auto c = xy.to (torch::kFloat32).contiguous();
@@ -80,7 +86,9 @@ std::unique_ptr<Conductor> Conductor::load (const std::string& given)
     std::error_code ec;
     if (! std::filesystem::is_regular_file (path, ec))
         throw Error (path, "model not found");
+    std::unique_lock<std::mutex> lock (inferenceMutex());
     auto loaded = loadDiffusionModelWithId (path);
+    lock.unlock();
     return makeConductor (std::move (loaded.model), loaded.id, loaded.fileSha256);
 }
 
@@ -157,7 +165,7 @@ Result Conductor::generate (const MelFrames& mel, const Request& request, const 
 Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const Request& request,
                           const GenerateProgress& progress, const std::atomic<bool>* cancel, BeatGrid* followed)
 {
-    std::lock_guard<std::mutex> lock (impl->mutex);
+    std::lock_guard<std::mutex> lock (inferenceMutex());
     auto mel = fromMel (melSoFar);
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     const auto o = longFormOptions (request, impl->model->config);
@@ -173,7 +181,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
 
 BeatGrid Conductor::followedBeats (const MelFrames& mel, const Request& request) const
 {
-    std::lock_guard<std::mutex> lock (impl->mutex);
+    std::lock_guard<std::mutex> lock (inferenceMutex());
     if (! impl->model->config.beatPhase)
         return {};
     checkMel (mel);

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <thread>
 
@@ -283,4 +284,36 @@ TEST (Conductor, TheShippedModelsTakeTheirOwnStepsAndFollowTheBeat)
     more.duration = 8.0;
     more.steps = 20; // more steps when asked, on a respaced schedule
     EXPECT_EQ (fast->generate (test::repoPath ("resources/example/example.ogg"), more).steps, 20);
+}
+
+TEST (Conductor, CallsOnTwoInstancesInOneProcessTakeTurns)
+{
+    // Two plugin instances' workers at once could hang OpenBLAS's pthreads server: each call runs alone.
+    auto a = tinyConductor(), b = tinyConductor();
+    using Clock = std::chrono::steady_clock;
+    struct Span
+    {
+        Clock::time_point first, last;
+        bool seen = false;
+    };
+    Span spans[2];
+    std::vector<std::thread> workers;
+    for (int i = 0; i < 2; ++i)
+        workers.emplace_back (
+            [&, i]
+            {
+                auto& c = i == 0 ? *a : *b;
+                c.generate (mel (90 * 20), fast(),
+                            [&, i] (double)
+                            {
+                                const auto now = Clock::now();
+                                if (! spans[i].seen)
+                                    spans[i].first = now, spans[i].seen = true;
+                                spans[i].last = now;
+                            });
+            });
+    for (auto& w : workers)
+        w.join();
+    ASSERT_TRUE (spans[0].seen && spans[1].seen);
+    EXPECT_TRUE (spans[0].last < spans[1].first || spans[1].last < spans[0].first) << "their model work overlapped";
 }

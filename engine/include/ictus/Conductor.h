@@ -107,8 +107,9 @@ std::string defaultModelPath();
 /**
     A loaded Diffusion-Conductor model that generates 30 fps conductor motion from music.
 
-    Threads: one instance may be used from any one thread at a time (a background worker); calls on the same
-    instance from several threads are serialized by an internal mutex. Instances are independent.
+    Threads: an instance may be used from any thread. Loading and every call that runs the model take one lock for
+    the whole process, so calls on all instances (two plugin instances' workers) run one at a time: libtorch's and
+    OpenBLAS's thread pools are the process's, and two callers at once could hang OpenBLAS's pthreads build.
     Errors: every failure (bad file, bad input such as an empty mel, NaN/Inf values, a Motion whose size does not
     match its frame count, options out of range) throws ictus::Error with a message saying what was wrong.
     Cancellation: when *cancel becomes true the call stops at the next denoising step and returns the motion of
