@@ -41,8 +41,9 @@ Motion leading (const Motion& m, int frames)
 }
 } // namespace
 
+// "Ictus worker": Linux names a thread only with 15 characters or fewer (what debuggers and top show).
 GenerationWorker::GenerationWorker (CaptureTimeline& t, GeneratorFactory f, std::unique_ptr<MotionGenerator> initial)
-    : juce::Thread ("Ictus generation"), timeline (t), factory (std::move (f)), generator (std::move (initial)),
+    : juce::Thread ("Ictus worker"), timeline (t), factory (std::move (f)), generator (std::move (initial)),
       current (std::make_shared<const Motion>()), presented (current), beats (std::make_shared<const BeatGrid>())
 {
     modelInfo = generator != nullptr ? generator->info() : ModelInfo { "none", {}, {} };
