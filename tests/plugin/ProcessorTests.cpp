@@ -42,6 +42,15 @@ void prepare (IctusProcessor& p, double rate, int block, bool offline = false)
     p.setNonRealtime (offline);
     p.prepareToPlay (rate, block);
 }
+/** A processor at 44.1 kHz with the play head, its worker stopped: the test reads the timeline's changes itself. */
+std::unique_ptr<IctusProcessor> capturingOnly (FakePlayHead& head, int block)
+{
+    auto p = makeProcessor();
+    p->worker().stop();
+    p->setPlayHead (&head);
+    prepare (*p, 44100, block);
+    return p;
+}
 } // namespace
 
 TEST (Processor, PassesStereoAndMonoAudioThroughUnchangedWithZeroLatency)
@@ -108,11 +117,8 @@ TEST (Processor, FilesAudioAtItsTimelinePosition)
 
 TEST (Processor, ReplayingASectionReplacesItAndMarksItChanged)
 {
-    auto p = makeProcessor();
-    p->worker().stop(); // the test reads the timeline's changes itself
     FakePlayHead head;
-    p->setPlayHead (&head);
-    prepare (*p, 44100, 256);
+    auto p = capturingOnly (head, 256);
     play (*p, &head, 44100, 256, 0, 3.0, 440.0);
     p->writer().drain();
     p->timeline().takeChangedFrom();
@@ -127,11 +133,8 @@ TEST (Processor, ReplayingASectionReplacesItAndMarksItChanged)
 
 TEST (Processor, LoopingTheSameMusicIsNotAChange)
 {
-    auto p = makeProcessor();
-    p->worker().stop(); // the test reads the timeline's changes itself
     FakePlayHead head;
-    p->setPlayHead (&head);
-    prepare (*p, 44100, 512);
+    auto p = capturingOnly (head, 512);
     for (int pass = 0; pass < 3; ++pass)
         play (*p, &head, 44100, 512, 44100, 1.0, 440.0); // a loop over 1 s .. 2 s
     p->writer().drain();
@@ -155,11 +158,8 @@ TEST (Processor, AJumpForwardLeavesSilenceBetween)
 
 TEST (Processor, MusicFirstCapturedInAGapLeftByAJumpIsAChangeSilenceThereIsNot)
 {
-    auto p = makeProcessor();
-    p->worker().stop(); // the test reads the timeline's changes itself
     FakePlayHead head;
-    p->setPlayHead (&head);
-    prepare (*p, 44100, 512);
+    auto p = capturingOnly (head, 512);
     play (*p, &head, 44100, 512, 44100 * 3, 1.0, 440.0); // the host starts at 3 s: 0-3 s read as silence
     p->writer().drain();
     p->timeline().takeChangedFrom();
