@@ -7,15 +7,16 @@
 #include "ictus/Presentation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
 namespace ictus
 {
 
-std::mutex& inferenceMutex()
+std::timed_mutex& inferenceMutex()
 {
-    static std::mutex m;
+    static std::timed_mutex m;
     return m;
 }
 
@@ -86,7 +87,7 @@ std::unique_ptr<Conductor> Conductor::load (const std::string& given)
     std::error_code ec;
     if (! std::filesystem::is_regular_file (path, ec))
         throw Error (path, "model not found");
-    std::unique_lock<std::mutex> lock (inferenceMutex());
+    std::unique_lock<std::timed_mutex> lock (inferenceMutex());
     auto loaded = loadDiffusionModelWithId (path);
     lock.unlock();
     return makeConductor (std::move (loaded.model), loaded.id, loaded.fileSha256);
@@ -165,7 +166,10 @@ Result Conductor::generate (const MelFrames& mel, const Request& request, const 
 Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const Request& request,
                           const GenerateProgress& progress, const std::atomic<bool>* cancel, BeatGrid* followed)
 {
-    std::lock_guard<std::mutex> lock (inferenceMutex());
+    std::unique_lock<std::timed_mutex> lock (inferenceMutex(), std::defer_lock);
+    while (! lock.try_lock_for (std::chrono::milliseconds (10)))
+        if (cancel != nullptr && cancel->load())
+            return sofar; // cancelled while another instance's call ran: nothing new
     auto mel = fromMel (melSoFar);
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     const auto o = longFormOptions (request, impl->model->config);
@@ -181,7 +185,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
 
 BeatGrid Conductor::followedBeats (const MelFrames& mel, const Request& request) const
 {
-    std::lock_guard<std::mutex> lock (inferenceMutex());
+    std::lock_guard<std::timed_mutex> lock (inferenceMutex());
     if (! impl->model->config.beatPhase)
         return {};
     checkMel (mel);

@@ -21,8 +21,8 @@ struct Conductor::Impl
 /** The lock every Conductor's model work in the process takes, one call at a time: libtorch's intra-op pool and
     OpenBLAS's pthreads server are the process's, and two callers at once (two plugin instances in one host, each
     with its worker) could hang OpenBLAS for good (plugin.vst3, session 33: a worker spinning in exec_blas while every
-    later call waited on OpenBLAS's lock). */
-std::mutex& inferenceMutex();
+    later call waited on OpenBLAS's lock). A cancellable call that waits for it gives up when cancelled. */
+std::timed_mutex& inferenceMutex();
 
 /** A Conductor around an in-memory model (tests, the trainer's previews). */
 std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::string& id, const std::string& hash,

@@ -98,9 +98,24 @@ bool ExportJob::waitAsAsked()
 
 void ExportJob::run()
 {
-    if (! waitAsAsked())
+    try
     {
-        setMessage ("Export cancelled");
+        if (! waitAsAsked())
+        {
+            setMessage ("Export cancelled");
+            fraction = 1.0;
+            return;
+        }
+    }
+    catch (const std::exception& e) // taking the motion and audio (out of memory): never past this thread
+    {
+        setMessage ("Export failed: " + juce::String (e.what()));
+        fraction = 1.0;
+        return;
+    }
+    catch (...)
+    {
+        setMessage ("Export failed: unknown error");
         fraction = 1.0;
         return;
     }

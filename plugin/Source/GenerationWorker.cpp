@@ -207,10 +207,12 @@ void GenerationWorker::run()
         }
         catch (const std::exception& e)
         {
+            refiningNow = false; // tried again at the next step, if still wanted
             setState (WorkerStatus::State::error, std::string ("Generation failed: ") + e.what());
         }
         catch (...)
         {
+            refiningNow = false;
             setState (WorkerStatus::State::error, "Generation failed: unknown error");
         }
         if (! worked)

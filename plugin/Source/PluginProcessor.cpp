@@ -170,8 +170,10 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
                 generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
         }
     };
-    if (generation.isRefining()) // the take is replaced in a moment: export that one
-        r.waitWhile = [this] { return generation.isRefining(); }, r.waitingFor = "the refinement", r.fill = take;
+    const auto refining = [this]
+    { return generation.isRefining() && generation.status().state != WorkerStatus::State::error; };
+    if (refining()) // the take is replaced in a moment: export that one
+        r.waitWhile = refining, r.waitingFor = "the refinement", r.fill = take;
     else
         take (r); // what is shown now
     return exportJob.start (std::move (r));

@@ -286,34 +286,43 @@ TEST (Conductor, TheShippedModelsTakeTheirOwnStepsAndFollowTheBeat)
     EXPECT_EQ (fast->generate (test::repoPath ("resources/example/example.ogg"), more).steps, 20);
 }
 
-TEST (Conductor, CallsOnTwoInstancesInOneProcessTakeTurns)
+TEST (Conductor, CallsOnTwoInstancesInOneProcessTakeTurnsAndAWaitingOneCanBeCancelled)
 {
     // Two plugin instances' workers at once could hang OpenBLAS's pthreads server: each call runs alone.
     auto a = tinyConductor(), b = tinyConductor();
-    using Clock = std::chrono::steady_clock;
-    struct Span
-    {
-        Clock::time_point first, last;
-        bool seen = false;
-    };
-    Span spans[2];
-    std::vector<std::thread> workers;
-    for (int i = 0; i < 2; ++i)
-        workers.emplace_back (
-            [&, i]
-            {
-                auto& c = i == 0 ? *a : *b;
-                c.generate (mel (90 * 20), fast(),
-                            [&, i] (double)
-                            {
-                                const auto now = Clock::now();
-                                if (! spans[i].seen)
-                                    spans[i].first = now, spans[i].seen = true;
-                                spans[i].last = now;
-                            });
-            });
-    for (auto& w : workers)
-        w.join();
-    ASSERT_TRUE (spans[0].seen && spans[1].seen);
-    EXPECT_TRUE (spans[0].last < spans[1].first || spans[1].last < spans[0].first) << "their model work overlapped";
+    std::atomic<bool> aInside { false }, bCalling { false }, bProgressed { false }, release { false };
+    std::atomic<bool> overlapped { false }, cancelB { false };
+    Motion fromB;
+    std::thread first (
+        [&]
+        {
+            a->generate (mel (90 * 20), fast(),
+                         [&] (double)
+                         {
+                             if (! aInside.exchange (true)) // hold the call until b has asked (or 5 s)
+                                 for (int i = 0; i < 500 && ! release; ++i)
+                                     std::this_thread::sleep_for (std::chrono::milliseconds (10));
+                             overlapped = overlapped || bProgressed;
+                         });
+        });
+    while (! aInside)
+        std::this_thread::yield();
+    std::thread second (
+        [&]
+        {
+            bCalling = true;
+            fromB = b->extend (
+                Motion(), mel (90 * 20), fast(), [&] (double) { bProgressed = true; }, &cancelB);
+        });
+    while (! bCalling)
+        std::this_thread::yield();
+    std::this_thread::sleep_for (std::chrono::milliseconds (200)); // b would be sampling by now without the lock
+    EXPECT_FALSE (bProgressed) << "b's model work began while a's ran";
+    cancelB = true; // b gives up waiting
+    second.join();
+    EXPECT_EQ (fromB.frames, 0) << "cancelled while waiting: nothing new";
+    release = true;
+    first.join();
+    EXPECT_FALSE (overlapped);
+    EXPECT_EQ (b->extend (Motion(), mel (90 * 20), fast()).frames, 600) << "the lock is free again";
 }

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -61,6 +62,12 @@ TEST (Cli, RendersGeneratedMotionAsVideoGltfPageAndRawLayoutsAsGenerateDid)
     const auto again = runIctus ("render --motion " + dir + "/r/c.json --out " + dir + "/r/back.npy");
     ASSERT_EQ (again.exitCode, 0) << again.err;
     EXPECT_EQ (readNpy (dir + "/r/back.npy").toFloats(), values);
+
+    // The motion made again later without --report: the beats beside it are an earlier run's.
+    fs::last_write_time (motion, fs::last_write_time (dir + "/g/clicks.beats.txt") + std::chrono::seconds (2));
+    const auto stale = runIctus ("render --motion " + motion + " --out " + dir + "/r/s.glb");
+    ASSERT_EQ (stale.exitCode, 0) << stale.err;
+    EXPECT_NE (stale.out.find ("older than the motion"), std::string::npos) << stale.out;
 }
 
 TEST (Cli, RenderRefusesAnUnknownOutputOrAPageWithoutMusicBeforeWritingAnything)

@@ -90,14 +90,30 @@ std::vector<double> flashedBeats (const RenderArgs& args, const Music& music)
     return music.mel.frames > 0 ? musicBeats (music.mel).seconds : std::vector<double> {};
 }
 
-/** --beats, else the beats generate wrote beside the motion (NAME.beats.txt for NAME.npy or NAME.json), when there. */
+/** --beats, else the beats `generate --report` wrote beside the motion (NAME.beats.txt for NAME.npy, .json or
+    .csv) when there, readable and not older than the motion (a file left by an earlier run is not its beats). */
 std::string beatsFileFor (const RenderArgs& args)
 {
     if (! args.beats.empty())
         return args.beats;
-    auto beside = fs::path (args.motion).replace_extension (".beats.txt");
+    const auto beside = fs::path (args.motion).replace_extension (".beats.txt");
     if (! fs::is_regular_file (beside))
         return {};
+    if (fs::last_write_time (beside) < fs::last_write_time (args.motion))
+    {
+        std::printf ("beats: %s is older than the motion, so not its beats: not used (--beats to use it)\n",
+                     beside.string().c_str());
+        return {};
+    }
+    try
+    {
+        readBeatFile (beside.string());
+    }
+    catch (const std::exception& e)
+    {
+        std::printf ("beats: %s not used: %s\n", beside.string().c_str(), e.what());
+        return {};
+    }
     std::printf ("beats: %s, the beats generate wrote beside the motion (--beats to give others)\n",
                  beside.string().c_str());
     return beside.string();
@@ -203,7 +219,8 @@ void addRenderCommand (CLI::App& app)
         ->add_option ("--beats", args->beats,
                       "The beats the motion follows (seconds from the audio's start, as generate's --beats and "
                       ".beats.txt): flashed in the video instead of the beat tracker's, and shown on the report "
-                      "page; default: the NAME.beats.txt generate wrote beside the motion, when there")
+                      "page; default: the NAME.beats.txt `generate --report` wrote beside the motion, when there "
+                      "and not older (give render generate's --start too)")
         ->check (CLI::ExistingFile);
     command->add_flag ("!--no-beat-flash", args->beatFlash, "No flash on the beats in the video");
     command->add_flag ("--smooth", args->smooth,

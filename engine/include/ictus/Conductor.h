@@ -109,10 +109,12 @@ std::string defaultModelPath();
 
     Threads: an instance may be used from any thread. Loading and every call that runs the model take one lock for
     the whole process, so calls on all instances (two plugin instances' workers) run one at a time: libtorch's and
-    OpenBLAS's thread pools are the process's, and two callers at once could hang OpenBLAS's pthreads build.
+    OpenBLAS's thread pools are the process's, and two callers at once could hang OpenBLAS's pthreads build. A call
+    waiting for another's to end stops waiting when cancelled.
     Errors: every failure (bad file, bad input such as an empty mel, NaN/Inf values, a Motion whose size does not
     match its frame count, options out of range) throws ictus::Error with a message saying what was wrong.
-    Cancellation: when *cancel becomes true the call stops at the next denoising step and returns the motion of
+    Cancellation: when *cancel becomes true the call stops at the next denoising step (or stops waiting for the
+    lock) and returns the motion of
     the windows already finished (for generate: a prefix, possibly 0 frames; for extend: `sofar` plus the finished
     new windows). Finished frames are final: calling extend with the returned motion continues seamlessly.
 */

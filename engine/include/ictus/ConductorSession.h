@@ -37,7 +37,7 @@ struct SessionAudio
 
 /**
     One piece conducted as its audio arrives, on one Conductor. Call extend from one thread (a background worker);
-    the Conductor may be shared with other sessions (its calls are serialized).
+    the Conductor may be shared with other sessions (calls on every Conductor in the process are serialized).
 */
 class ConductorSession
 {
