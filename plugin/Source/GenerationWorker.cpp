@@ -163,6 +163,11 @@ WorkerStatus GenerationWorker::status() const
     return s;
 }
 
+bool GenerationWorker::audioCameSince (std::int64_t heard) const
+{
+    return timeline.end() > heard || timeline.hasChanged();
+}
+
 bool GenerationWorker::refinesDrafts() const
 {
     std::lock_guard<std::mutex> guard (lock);
@@ -300,7 +305,7 @@ Motion GenerationWorker::callGenerator (const Motion& sofar, std::int64_t audioE
     const auto onProgress = [this, again, heard] (float p)
     {
         progress = p;
-        if (again && (timeline.end() > heard || timeline.hasChanged()))
+        if (again && audioCameSince (heard))
             cancel = true; // the host plays on or captures a part again: that first, the take refined at the next stop
     };
     auto result = generator->extend (sofar, span, targetFrames, s, onProgress, cancel);
@@ -370,7 +375,7 @@ GenerationWorker::Refined GenerationWorker::refineStep (const std::shared_ptr<co
     const auto heard = timeline.end();
     const auto upTo = std::min (heard, std::int64_t (have->frames) * samplesPerMotionFrame);
     auto result = callGenerator (r.made, upTo, chunkEnd, heard);
-    if (timeline.end() > heard || timeline.hasChanged())
+    if (audioCameSince (heard))
     {
         refiningNow = false;
         return Refined::step; // audio came (the call was cancelled): conduct it now, without the idle wait

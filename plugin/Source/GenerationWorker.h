@@ -135,6 +135,7 @@ private:
     // cancelled when the timeline grows past it.
     Motion callGenerator (const Motion& sofar, std::int64_t audioEnd, int targetFrames, std::int64_t heard);
     bool refinesDrafts() const; // the model asks for it and the refine setting is on
+    bool audioCameSince (std::int64_t heard) const; // past that end, or a part captured again with other music
     int framesToKeep (std::shared_ptr<const Motion>& have, std::shared_ptr<const BeatGrid>& haveBeats,
                       std::uint64_t& startedEpoch, int& haveDrafts);
     void publish (Motion m, BeatGrid beats, int targetFrames, std::uint64_t startedEpoch, int draft);

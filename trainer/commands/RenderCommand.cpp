@@ -73,29 +73,25 @@ Music listenUnder (const RenderArgs& args, const Motion& motion)
     return music;
 }
 
-/** The beats of --beats (or the file generate wrote beside the motion), in seconds from the motion's first frame. */
-std::vector<double> givenBeats (const RenderArgs& args)
-{
-    return shiftedBeats (readBeatFile (args.beats), -args.start, 0.0).seconds;
-}
-
 /** The beats to flash, in seconds from the motion's first frame: the given ones, else the beat tracker's of the music
     (found only for a video, the one output that flashes them). */
-std::vector<double> flashedBeats (const RenderArgs& args, const Music& music)
+std::vector<double> flashedBeats (const RenderArgs& args, const std::vector<double>& given, const Music& music)
 {
     if (! args.beatFlash || ! writes (args, ".mp4"))
         return {};
     if (! args.beats.empty())
-        return givenBeats (args);
+        return given;
     return music.mel.frames > 0 ? musicBeats (music.mel).seconds : std::vector<double> {};
 }
 
-/** --beats, else the beats `generate --report` wrote beside the motion (NAME.beats.txt for NAME.npy, .json or
-    .csv) when there, readable and not older than the motion (a file left by an earlier run is not its beats). */
-std::string beatsFileFor (const RenderArgs& args)
+/** The beats the motion follows, in seconds from its first frame, read once: --beats, else the ones `generate
+    --report` wrote beside the motion (NAME.beats.txt for NAME.npy, .json or .csv) when there, readable and not older
+    than the motion (a file left by an earlier run is not its beats). Sets args.beats to the file used (or none). */
+std::vector<double> readGivenBeats (RenderArgs& args)
 {
+    const auto shifted = [&] (const std::string& file) { return shiftedBeats (readBeatFile (file), -args.start, 0.0); };
     if (! args.beats.empty())
-        return args.beats;
+        return shifted (args.beats).seconds;
     const auto beside = fs::path (args.motion).replace_extension (".beats.txt");
     if (! fs::is_regular_file (beside))
         return {};
@@ -107,16 +103,17 @@ std::string beatsFileFor (const RenderArgs& args)
     }
     try
     {
-        readBeatFile (beside.string());
+        auto beats = shifted (beside.string()).seconds;
+        std::printf ("beats: %s, the beats generate wrote beside the motion (--beats to give others)\n",
+                     beside.string().c_str());
+        args.beats = beside.string();
+        return beats;
     }
     catch (const std::exception& e)
     {
         std::printf ("beats: %s not used: %s\n", beside.string().c_str(), e.what());
         return {};
     }
-    std::printf ("beats: %s, the beats generate wrote beside the motion (--beats to give others)\n",
-                 beside.string().c_str());
-    return beside.string();
 }
 
 void writeVideo (const std::string& path, const Motion& motion, const std::vector<double>& beats,
@@ -139,8 +136,8 @@ void writeVideo (const std::string& path, const Motion& motion, const std::vecto
                  args.audio.empty() ? ", no sound" : ", with the music", beats.size());
 }
 
-void writeOne (const std::string& path, const Motion& motion, const Music& music, const std::vector<double>& beats,
-               const RenderArgs& args)
+void writeOne (const std::string& path, const Motion& motion, const Music& music, const std::vector<double>& given,
+               const std::vector<double>& beats, const RenderArgs& args)
 {
     const auto ext = lowerExtension (path);
     if (! fs::path (path).parent_path().empty())
@@ -150,7 +147,7 @@ void writeOne (const std::string& path, const Motion& motion, const Music& music
     if (ext == ".html")
     {
         const auto svg = (fs::path (path).parent_path() / fs::path (path).stem()).string() + ".beats.svg";
-        const auto followed = args.beats.empty() ? std::vector<double> {} : givenBeats (args);
+        const auto& followed = given;
         const auto bc = writeBeatReport (path, svg, fs::path (args.audio).filename().string(), music.mel, motion,
                                          followed, ReportMusic { args.audio, args.start, false });
         std::printf ("wrote %s and %s (beat consistency to the beat tracker's beats: music->motion %.3f, "
@@ -177,15 +174,15 @@ void runRender (RenderArgs args)
 {
     checkOutputs (args);
     auto motion = readMotionFile (args.motion);
-    args.beats = beatsFileFor (args);
+    const auto given = readGivenBeats (args);
     if (args.smooth)
         motion = presentMotion (motion, Presentation {});
     std::printf ("%s: %d frames (%.1f s at 30 fps)%s\n", args.motion.c_str(), motion.frames, motion.seconds(),
                  args.smooth ? ", smoothed and limbs held as generate presents motion" : "");
     const auto music = listenUnder (args, motion);
-    const auto beats = flashedBeats (args, music);
+    const auto beats = flashedBeats (args, given, music);
     for (const auto& out : args.outs)
-        writeOne (out, motion, music, beats, args);
+        writeOne (out, motion, music, given, beats, args);
 }
 } // namespace
 
