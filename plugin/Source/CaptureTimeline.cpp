@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ictus
 {
@@ -43,6 +44,7 @@ void CaptureTimeline::file (const CaptureBlock& block, const float* samples)
         if (! seg.active || seg.hostRate != pos.sampleRate || seg.positioned)
             startSegment (seg.active ? segmentEndSeconds() : double (furthest) / rate, pos.sampleRate, false);
     }
+    lastAudioMs = juce::Time::getMillisecondCounterHiRes();
     appendFiltered (samples, block.numSamples);
     produceOutputs();
     received = std::max (
@@ -216,6 +218,13 @@ std::uint64_t CaptureTimeline::revision() const
     return revisions;
 }
 
+double CaptureTimeline::secondsSinceAudio() const
+{
+    std::lock_guard<std::mutex> guard (lock);
+    return lastAudioMs < 0.0 ? std::numeric_limits<double>::infinity()
+                             : (juce::Time::getMillisecondCounterHiRes() - lastAudioMs) / 1000.0;
+}
+
 std::int64_t CaptureTimeline::overflowed() const
 {
     std::lock_guard<std::mutex> guard (lock);
@@ -249,6 +258,7 @@ void CaptureTimeline::clear()
     tempo.clear();
     furthest = received = 0;
     changedFrom = -1;
+    lastAudioMs = -1.0;
     ++revisions;
 }
 

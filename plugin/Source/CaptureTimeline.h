@@ -37,6 +37,9 @@ public:
     /** How many times anything was filed (for idle detection). */
     std::uint64_t revision() const;
 
+    /** Seconds since audio was last filed (a stopped host's silence is not; infinite before any). */
+    double secondsSinceAudio() const;
+
     /** A copy of [start, start + count) (silence where nothing was captured). */
     std::vector<float> copy (std::int64_t start, std::int64_t count) const;
 
@@ -94,6 +97,7 @@ private:
     HostTempoMap tempo;
     std::int64_t furthest = 0, received = 0, changedFrom = -1, dropped = 0;
     std::uint64_t revisions = 0;
+    double lastAudioMs = -1.0; // when audio was last filed (juce::Time::getMillisecondCounterHiRes), -1: never
 };
 
 } // namespace ictus

@@ -180,6 +180,15 @@ int GenerationWorker::refineFrom() const
     return modelInfo.refinesStreams && settings.refine ? drafts : -1;
 }
 
+bool GenerationWorker::refinementComing() const
+{
+    if (status().state == WorkerStatus::State::error)
+        return false;
+    if (refiningNow.load())
+        return true;
+    return refineDelay.load() >= 0.0 && refineFrom() >= 0 && timeline.secondsSinceAudio() >= quietSeconds;
+}
+
 int GenerationWorker::draftFrom() const
 {
     std::lock_guard<std::mutex> guard (lock);

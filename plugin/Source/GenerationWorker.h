@@ -116,6 +116,15 @@ public:
         stream, or refining switched off). */
     int refineFrom() const;
 
+    /** Whether the motion shown now is about to be replaced by its refinement without more audio: a refinement under
+        way, or drafts to refine and no audio for quietSeconds (the host stopped; the refinement starts once
+        refineAfterSeconds have passed). False after an error. */
+    bool refinementComing() const;
+
+    /** No audio for this long tells refinementComing() that the host has stopped (while it plays, blocks come every
+        few milliseconds). */
+    static constexpr double quietSeconds = 0.1;
+
 private:
     void run() override;
     void loadRequestedModel();

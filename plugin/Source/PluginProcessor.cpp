@@ -170,9 +170,8 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
                 generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
         }
     };
-    const auto refining = [this]
-    { return generation.isRefining() && generation.status().state != WorkerStatus::State::error; };
-    if (refining()) // the take is replaced in a moment: export that one
+    const auto refining = [this] { return generation.refinementComing(); };
+    if (refining()) // the take is replaced in a moment (being refined, or the host just stopped): export that one
         r.waitWhile = refining, r.waitingFor = "the refinement", r.fill = take;
     else
         take (r); // what is shown now

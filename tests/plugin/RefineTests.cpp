@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 using namespace ictus;
 using namespace ictus::test;
 
@@ -276,4 +279,61 @@ TEST (Refine, AnExportAskedForWhileTheTakeIsRefinedWaitsAndWritesTheRefinedTake)
     EXPECT_NE (written, streamed);
     EXPECT_EQ (written, makers (*worker.motion())) << "the refined take, not the one shown when asked";
     EXPECT_GT (file.getSize(), 1000);
+}
+
+TEST (Refine, AnExportAskedForAfterTheStopButBeforeTheRefinementStartsWaitsForTheRefinedTake)
+{
+    if (! ExportJob::available())
+        GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
+    auto rig = makeRig (true);
+    auto& p = *rig->processor;
+    auto& worker = p.worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
+    const auto streamed = makers (*worker.motion());
+    ASSERT_TRUE (waitFor ([&] { return p.timeline().secondsSinceAudio() >= GenerationWorker::quietSeconds; }));
+    worker.setRefineDelay (3.0); // the host has stopped; the refinement is still seconds away
+    ASSERT_FALSE (worker.isRefining());
+    EXPECT_TRUE (worker.refinementComing());
+    const auto file = juce::File (tempDir ("plugin-export-before-refining")).getChildFile ("take.glb");
+    ASSERT_TRUE (p.startExport (file, false));
+    ASSERT_TRUE (waitFor ([&] { return p.exporter().message().contains ("waits for the refinement"); }))
+        << p.exporter().message();
+
+    ASSERT_TRUE (waitFor ([&] { return ! p.exporter().running(); }, 60000));
+    EXPECT_TRUE (p.exporter().message().startsWith ("Exported")) << p.exporter().message();
+    EXPECT_EQ (worker.draftFrom(), -1);
+    const auto written = makers (p.exporter().writtenMotion());
+    EXPECT_NE (written, streamed) << "not the live take shown when asked";
+    EXPECT_EQ (written, makers (*worker.motion()));
+}
+
+TEST (Refine, AnExportAskedForWhileTheHostPlaysOnWritesTheTakeAsItIs)
+{
+    if (! ExportJob::available())
+        GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
+    auto rig = makeRig (true);
+    auto& p = *rig->processor;
+    auto& worker = p.worker();
+    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
+    worker.setRefineDelay (0.05);
+    std::atomic<bool> playing { true };
+    std::thread host (
+        [&] // plays on in real time, 10 ms blocks, as a host's audio thread does
+        {
+            for (int i = 0; playing && i < 3000; ++i)
+            {
+                play (p, &rig->head, 44100, 441, juce::int64 (2.0 * 44100) + i * 441, 0.01, 440.0);
+                juce::Thread::sleep (10);
+            }
+        });
+    ASSERT_TRUE (waitFor ([&] { return p.timeline().end() > 2 * CaptureTimeline::rate; }));
+    const bool started =
+        p.startExport (juce::File (tempDir ("plugin-export-playing")).getChildFile ("take.glb"), false);
+    const bool finished = started && waitFor ([&] { return ! p.exporter().running(); }, 20000);
+    playing = false;
+    host.join();
+    ASSERT_TRUE (finished) << "waited for a refinement that the playing host never lets start: "
+                           << p.exporter().message();
+    EXPECT_TRUE (p.exporter().message().startsWith ("Exported")) << p.exporter().message();
+    EXPECT_GE (p.exporter().writtenMotion().frames, 60);
 }
