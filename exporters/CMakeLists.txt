@@ -15,3 +15,4 @@ target_link_libraries(ictus_exporters PUBLIC ictus_painter ictus_audio ictus_dat
 target_compile_definitions(ictus_exporters PUBLIC TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE)
 ictus_warnings(ictus_exporters)
 set_source_files_properties(TinyGltf.cpp PROPERTIES COMPILE_OPTIONS "-w")
+set_source_files_properties(GltfExporter.cpp PROPERTIES COMPILE_DEFINITIONS "ICTUS_VERSION=\"${PROJECT_VERSION}\"")

@@ -231,6 +231,23 @@ void addAnimation (Document& doc, const Motion& motion, const Rig& rig, const Me
     addChannel (animation, input, pointStream (hipCentrePoint), 0, "translation");
     for (std::size_t n = 0; n < nodes.size(); ++n)
     {
+        if (! rig.stretches[n])
+            continue;
+        const int output = addStream (
+            doc, motion, TINYGLTF_TYPE_VEC3, 3,
+            [&motion, &rig, map, n] (int first, int count, float* out)
+            {
+                for (int i = 0; i < count; ++i)
+                {
+                    const Vec2 offset = localOffsetAt (rig, motion, first + i, int (n), map);
+                    out[3 * i] = float (offset.x), out[3 * i + 1] = float (offset.y), out[3 * i + 2] = 0.0f;
+                }
+            },
+            control, path);
+        addChannel (animation, input, output, int (n), "translation");
+    }
+    for (std::size_t n = 0; n < nodes.size(); ++n)
+    {
         if (! nodes[n].aims())
             continue;
         auto track = std::make_shared<RotationTrack> (rig, int (n), map);
@@ -248,11 +265,12 @@ void addAnimation (Document& doc, const Motion& motion, const Rig& rig, const Me
             control, path);
         addChannel (animation, input, output, int (n), "rotation");
     }
-    for (std::size_t j = 0; j < markerNodes.size(); ++j)
+    for (std::size_t j = 0; j < std::size_t (layout::joints) && j < markerNodes.size(); ++j)
         addChannel (animation, input, pointStream (int (j)), markerNodes[j], "translation");
     doc.model.animations.push_back (animation);
 }
 
+/** The 13 marker nodes, children of one "keypoint_markers" node (at the origin) whose index ends the list. */
 std::vector<int> addMarkers (Document& doc)
 {
     const int mesh = addMesh (doc, buildMarker (0.015), 1, "keypoint_marker", false);
@@ -265,19 +283,34 @@ std::vector<int> addMarkers (Document& doc)
         doc.model.nodes.push_back (node);
         indices.push_back (int (doc.model.nodes.size() - 1));
     }
+    tinygltf::Node group;
+    group.name = "keypoint_markers";
+    group.children = indices;
+    doc.model.nodes.push_back (group);
+    indices.push_back (int (doc.model.nodes.size() - 1));
     return indices;
 }
 
 void addAsset (Document& doc, const Motion& motion, const GltfOptions& options)
 {
     doc.model.asset.version = "2.0";
-    doc.model.asset.generator = options.generator;
+    doc.model.asset.generator = options.generator.empty() ? std::string ("Ictus " ICTUS_VERSION) : options.generator;
     tinygltf::Value::Object extras;
-    extras["generator"] = tinygltf::Value (options.generator);
-    extras["model_id"] = tinygltf::Value (options.modelId);
-    extras["source_audio"] = tinygltf::Value (options.sourceAudio);
+    extras["generator"] = tinygltf::Value (doc.model.asset.generator);
+    if (! options.modelId.empty())
+        extras["model_id"] = tinygltf::Value (options.modelId);
+    if (! options.sourceAudio.empty())
+        extras["source_audio"] = tinygltf::Value (options.sourceAudio);
+    extras["start_seconds"] = tinygltf::Value (options.startSeconds);
     extras["frames"] = tinygltf::Value (motion.frames);
     extras["fps"] = tinygltf::Value (layout::motionFps);
+    if (! options.beatSeconds.empty())
+    {
+        tinygltf::Value::Array beats;
+        for (double t : options.beatSeconds)
+            beats.emplace_back (t);
+        extras["beat_seconds"] = tinygltf::Value (beats);
+    }
     extras["coordinates"] = tinygltf::Value (
         std::string ("metres, Y up, figure in z = 0 facing +z; from ConductorMotion100 (x right, y down)"));
     doc.model.asset.extras = tinygltf::Value (extras);
@@ -339,7 +372,8 @@ void exportGltf (const std::string& path, const Motion& motion, const GltfOption
     tinygltf::Scene scene;
     scene.name = "conductor";
     scene.nodes = { 0, int (nodes.size()) };
-    scene.nodes.insert (scene.nodes.end(), markers.begin(), markers.end());
+    if (! markers.empty())
+        scene.nodes.push_back (markers.back());
     doc.model.scenes.push_back (scene);
     doc.model.defaultScene = 0;
     check (doc.plan.size() < (std::size_t (1) << 32) - 4096, path + ": motion too long for one glTF buffer (4 GiB)");

@@ -33,6 +33,7 @@ const std::array<RigNode, 21> nodes { {
 namespace
 {
 constexpr double degenerate = 1e-9;
+constexpr double stretchTolerance = 1e-5; // metres: a bone this steady keeps its rest length (no track)
 
 double wrapAngle (double a)
 {
@@ -46,29 +47,24 @@ double median (std::vector<double> values)
     return *middle;
 }
 
-struct BoneStats
-{
-    double angle = 0, length = 0;
-};
-
-/** The circular mean direction and the median length of the bone a -> b over the piece. */
-BoneStats measureBone (const Motion& motion, int a, int b, const MetreMap& map)
+/** The median length of the bone a -> b over the piece. */
+double medianLength (const Motion& motion, int a, int b, const MetreMap& map)
 {
     std::vector<double> lengths (std::size_t (motion.frames));
-    double sumSin = 0, sumCos = 0;
     for (int f = 0; f < motion.frames; ++f)
     {
         const Vec2 pa = pointAt (motion, f, a, map), pb = pointAt (motion, f, b, map);
-        const double dx = pb.x - pa.x, dy = pb.y - pa.y, length = std::hypot (dx, dy);
-        lengths[std::size_t (f)] = length;
-        if (length > degenerate)
-        {
-            sumSin += dy / length;
-            sumCos += dx / length;
-        }
+        lengths[std::size_t (f)] = std::hypot (pb.x - pa.x, pb.y - pa.y);
     }
-    const bool any = std::hypot (sumSin, sumCos) > degenerate;
-    return { any ? std::atan2 (sumSin, sumCos) : 0.0, median (lengths) };
+    return median (lengths);
+}
+
+/** The direction of the bone a -> b in ConductorMotion100's mean pose, radians: every take's rest direction. */
+double meanPoseAngle (int a, int b, const MetreMap& map)
+{
+    const Motion pose { 1, { std::begin (datasetMeanPose), std::end (datasetMeanPose) } };
+    const Vec2 pa = pointAt (pose, 0, a, map), pb = pointAt (pose, 0, b, map);
+    return std::atan2 (pb.y - pa.y, pb.x - pa.x);
 }
 
 Vec2 meanPoint (const Motion& motion, int point, const MetreMap& map)
@@ -83,14 +79,12 @@ Vec2 meanPoint (const Motion& motion, int point, const MetreMap& map)
     return { sum.x / motion.frames, sum.y / motion.frames };
 }
 
-/** A child's rest position under an aiming parent: along the bone, or half a bar either side of its centre. */
-Vec2 restUnder (const RigNode& aim, const Vec2& aimRest, const BoneStats& bone, int childPoint)
+/** A child's signed reach for its parent's bone length: along the bone, or half a bar either side of its centre. */
+double reachFor (const RigNode& aim, int childPoint, double length)
 {
-    const double dx = std::cos (bone.angle), dy = std::sin (bone.angle);
-    double reach = bone.length;
     if (aim.point != aim.aimFrom)
-        reach = childPoint == aim.aimTo ? bone.length / 2 : -bone.length / 2;
-    return { aimRest.x + reach * dx, aimRest.y + reach * dy };
+        return childPoint == aim.aimTo ? length / 2 : -length / 2;
+    return length;
 }
 } // namespace
 
@@ -105,31 +99,62 @@ Vec2 pointAt (const Motion& motion, int frame, int point, const MetreMap& map)
     return map.map (motion.x (frame, point), motion.y (frame, point));
 }
 
+bool alongParent (int node)
+{
+    const RigNode& n = nodes[std::size_t (node)];
+    return n.parent >= 0 && nodes[std::size_t (n.parent)].aims() && n.point != nodes[std::size_t (n.parent)].point;
+}
+
+double reachAt (const Motion& motion, int frame, int node, const MetreMap& map)
+{
+    if (! alongParent (node))
+        return 0.0;
+    const RigNode& aim = nodes[std::size_t (nodes[std::size_t (node)].parent)];
+    const Vec2 a = pointAt (motion, frame, aim.aimFrom, map), b = pointAt (motion, frame, aim.aimTo, map);
+    return reachFor (aim, nodes[std::size_t (node)].point, std::hypot (b.x - a.x, b.y - a.y));
+}
+
+Vec2 localOffsetAt (const Rig& rig, const Motion& motion, int frame, int node, const MetreMap& map)
+{
+    const int parent = nodes[std::size_t (node)].parent;
+    if (! alongParent (node))
+        return {};
+    const double reach = reachAt (motion, frame, node, map), angle = rig.restAngle[std::size_t (parent)];
+    return { reach * std::cos (angle), reach * std::sin (angle) };
+}
+
 Rig buildRig (const Motion& motion, const MetreMap& map)
 {
     Rig rig;
     rig.rest.resize (nodes.size());
     rig.restAngle.assign (nodes.size(), 0.0);
     rig.rotationParent.assign (nodes.size(), -1);
-    std::vector<BoneStats> bones (nodes.size());
+    rig.restReach.assign (nodes.size(), 0.0);
+    rig.stretches.assign (nodes.size(), false);
+    std::vector<double> lengths (nodes.size(), 0.0);
     for (std::size_t i = 0; i < nodes.size(); ++i)
     {
         const RigNode& node = nodes[i];
         if (node.aims())
         {
-            bones[i] = measureBone (motion, node.aimFrom, node.aimTo, map);
-            rig.restAngle[i] = bones[i].angle;
+            lengths[i] = medianLength (motion, node.aimFrom, node.aimTo, map);
+            rig.restAngle[i] = meanPoseAngle (node.aimFrom, node.aimTo, map);
         }
         if (node.parent < 0)
         {
             rig.rest[i] = meanPoint (motion, node.point, map);
             continue;
         }
-        const RigNode& parent = nodes[std::size_t (node.parent)];
-        const bool moves = parent.aims() && node.point != parent.point;
-        rig.rest[i] = moves ? restUnder (parent, rig.rest[std::size_t (node.parent)], bones[std::size_t (node.parent)],
-                                         node.point)
-                            : rig.rest[std::size_t (node.parent)];
+        const auto parent = std::size_t (node.parent);
+        if (alongParent (int (i)))
+        {
+            rig.restReach[i] = reachFor (nodes[parent], node.point, lengths[parent]);
+            for (int f = 0; f < motion.frames && ! rig.stretches[i]; ++f)
+                rig.stretches[i] = std::abs (reachAt (motion, f, int (i), map) - rig.restReach[i]) > stretchTolerance;
+        }
+        const double angle = rig.restAngle[parent];
+        rig.rest[i] = { rig.rest[parent].x + rig.restReach[i] * std::cos (angle),
+                        rig.rest[parent].y + rig.restReach[i] * std::sin (angle) };
         int above = node.parent;
         while (above >= 0 && ! nodes[std::size_t (above)].aims())
             above = nodes[std::size_t (above)].parent;

@@ -31,7 +31,7 @@ struct MetreMap
 };
 
 /** One node of the armature. An aiming node rotates (about Z) so that the bone aimFrom -> aimTo points as in the
-    frame; its children keep the rest offsets, so bone lengths stay at their median. */
+    frame; a child placed along that bone moves along it (a translation track) where the bone's length changes. */
 struct RigNode
 {
     const char* name;
@@ -47,19 +47,32 @@ struct RigNode
     hip_centre -> pelvis -> hips. Joints are named after the COCO keypoints. */
 extern const std::array<RigNode, 21> nodes;
 
-/** The rest pose and constant bone data measured over a piece. */
+/** The rest pose: the same bone directions in every take (ConductorMotion100's mean pose), the take's lengths. */
 struct Rig
 {
     std::vector<Vec2> rest;          ///< per node, global rest position (rest rotations are identity)
-    std::vector<double> restAngle;   ///< per node, the rest angle of its aimed bone (circular mean), radians
+    std::vector<double> restAngle;   ///< per node, the rest angle of its aimed bone (the mean pose's), radians
     std::vector<int> rotationParent; ///< per node, the nearest aiming node above it, -1 if none
+    std::vector<double> restReach;   ///< per node, its signed distance from its parent along the parent's bone
+    std::vector<bool> stretches;     ///< per node, whether that distance changes over the take (a translation track)
 };
 
 /** A rig point in metres at a frame. */
 Vec2 pointAt (const Motion& motion, int frame, int point, const MetreMap& map);
 
-/** The rest pose: mean hip centre, mean bone directions, median bone lengths. */
+/** The rest pose: mean hip centre, the mean pose's bone directions, the take's median bone lengths. */
 Rig buildRig (const Motion& motion, const MetreMap& map);
+
+/** Whether a node sits along its parent's aimed bone (away from the parent's point), so that it can move along it. */
+bool alongParent (int node);
+
+/** A node's signed distance from its parent along the parent's bone at a frame (a bar's children: half its length
+    either side); 0 for a node at its parent's point. */
+double reachAt (const Motion& motion, int frame, int node, const MetreMap& map);
+
+/** A node's local translation at a frame: its reach along the parent's rest direction (rest rotations are
+    identity, so the parent's rotation turns it onto the bone as it is in the frame). */
+Vec2 localOffsetAt (const Rig& rig, const Motion& motion, int frame, int node, const MetreMap& map);
 
 /** Streams one aiming node's local rotation angle, frame after frame, continuous (unwrapped). */
 class RotationTrack

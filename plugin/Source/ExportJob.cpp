@@ -131,6 +131,7 @@ void ExportJob::run()
             GltfOptions options;
             options.modelId = job.modelId;
             options.sourceAudio = "captured host audio";
+            options.beatSeconds = job.beatTimes;
             exportGltf (path, job.motion, options, control);
         }
         else

@@ -163,12 +163,10 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
     const auto take = [this, video] (ExportJob::Request& q)
     {
         q.motion = *shownMotion();
+        q.beatTimes =
+            generation.followedBeats()->seconds; // the video flashes on them, as the CLI's; the glTF lists them
         if (video)
-        {
             q.audio = captured.copy (0, std::int64_t (q.motion.frames) * samplesPerMotionFrame);
-            q.beatTimes =
-                generation.followedBeats()->seconds; // the frame flashes on the beats the model followed, as the CLI's
-        }
     };
     const auto refining = [this] { return generation.refinementComing(); };
     if (refining()) // the take is replaced in a moment (being refined, or the host just stopped): export that one

@@ -7,11 +7,7 @@ namespace ictus
 
 const float* RestPose::mean()
 {
-    static const float pose[layout::joints * 2] = { 0.506f, 0.409f, 0.527f, 0.387f, 0.487f, 0.385f, 0.554f,
-                                                    0.383f, 0.452f, 0.378f, 0.601f, 0.479f, 0.399f, 0.483f,
-                                                    0.652f, 0.596f, 0.344f, 0.612f, 0.625f, 0.603f, 0.344f,
-                                                    0.632f, 0.563f, 0.751f, 0.437f, 0.750f };
-    return pose;
+    return datasetMeanPose;
 }
 
 Motion RestPose::at (double seconds)

@@ -129,29 +129,57 @@ TEST (Gltf, AnimatedJointsReproduceKeypointsWhenBonesKeepTheirLength)
     EXPECT_LT (markerError, 1e-6) << "markers sit at the exact keypoints (float precision)";
 }
 
-TEST (Gltf, BoneLengthsAreHeldAtTheMedianWhenKeypointsJitter)
+TEST (Gltf, JointsLandOnTheKeypointsWhereBonesChangeLengthAndSteadyBonesGetNoTranslationTrack)
 {
-    const std::string path = test::tempDir ("gltf-jitter") + "/conductor.glb";
-    const Motion motion = jitteredMotion (200);
-    exportGltf (path, motion);
-    const tinygltf::Model model = load (path);
-    const int elbow = nodeNamed (model, "left_elbow"), wrist = nodeNamed (model, "left_wrist");
-    double minLength = 1e9, maxLength = 0, worstOther = 0;
-    for (int k = 0; k < 200; k += 7)
+    const std::string dir = test::tempDir ("gltf-jitter");
+    const Motion jittered = jitteredMotion (200), steady = test::conductingMotion (200);
+    exportGltf (dir + "/jittered.glb", jittered);
+    exportGltf (dir + "/steady.glb", steady);
+    const tinygltf::Model model = load (dir + "/jittered.glb"), steadyModel = load (dir + "/steady.glb");
+    const double error = worstError (model, jittered, { 0, 3, 50, 120, 199 }, "");
+    std::printf ("glTF joints vs jittered keypoints: worst %.3g m\n", error);
+    EXPECT_LT (error, 2e-5) << "the wrist's bone follows its length: the joint lands on the jittered keypoint";
+    const auto tracked = [] (const tinygltf::Model& m)
     {
-        const auto p = globalPositions (model, k);
-        const double length = glm::length (p[std::size_t (wrist)] - p[std::size_t (elbow)]);
-        minLength = std::min (minLength, length);
-        maxLength = std::max (maxLength, length);
-        double x, y;
-        gltfPosition ({}, motion.x (k, skeleton::rightWrist), motion.y (k, skeleton::rightWrist), x, y);
-        worstOther = std::max (worstOther,
-                               glm::length (p[std::size_t (nodeNamed (model, "right_wrist"))] - glm::dvec3 (x, y, 0)));
+        std::vector<std::string> names;
+        for (const auto& channel : m.animations.at (0).channels)
+            if (channel.target_path == "translation" && m.nodes[std::size_t (channel.target_node)].name != "hip_centre"
+                && m.nodes[std::size_t (channel.target_node)].name.rfind ("marker_", 0) != 0)
+                names.push_back (m.nodes[std::size_t (channel.target_node)].name);
+        return names;
+    };
+    EXPECT_EQ (tracked (model), std::vector<std::string> { "left_wrist" }) << "only the jittered bone's child moves";
+    EXPECT_TRUE (tracked (steadyModel).empty()) << "bones of constant length keep their rest offsets";
+}
+
+TEST (Gltf, EveryTakeHasTheSameRestDirectionsSoOneTakesRotationsPlayOnAnothersArmature)
+{
+    const std::string dir = test::tempDir ("gltf-rest");
+    Motion other = jitteredMotion (150);
+    for (int f = 0; f < other.frames; ++f) // another camera, another pose: moved, larger, the arm raised
+        for (int j = 0; j < layout::joints; ++j)
+        {
+            float* p = other.xy.data() + (std::size_t (f) * layout::joints + std::size_t (j)) * 2;
+            p[0] = 0.45f + 1.2f * (p[0] - 0.5f), p[1] = 0.7f + 1.2f * (p[1] - 0.75f) - (j == 9 ? 0.05f : 0.0f);
+        }
+    exportGltf (dir + "/a.glb", test::conductingMotion (90));
+    exportGltf (dir + "/b.glb", other);
+    const tinygltf::Model a = load (dir + "/a.glb"), b = load (dir + "/b.glb");
+    int compared = 0;
+    for (std::size_t i = 1; i < a.nodes.size() && a.nodes[i].name != "conductor_figure"; ++i)
+    {
+        const auto& ta = a.nodes[i].translation;
+        const auto& tb = b.nodes[i].translation;
+        ASSERT_EQ (a.nodes[i].name, b.nodes[i].name);
+        const double la = std::hypot (ta[0], ta[1]), lb = std::hypot (tb[0], tb[1]);
+        if (la < 1e-9 || lb < 1e-9)
+            continue;
+        EXPECT_NEAR ((ta[0] * tb[0] + ta[1] * tb[1]) / (la * lb), 1.0, 1e-9) << a.nodes[i].name << ": rest direction";
+        EXPECT_GT (std::abs (la - lb), 1e-4) << a.nodes[i].name << ": each take keeps its own bone lengths";
+        ++compared;
     }
-    EXPECT_LT (maxLength - minLength, 1e-5) << "the forearm's length is constant in the rig";
-    EXPECT_LT (worstOther, 2e-5) << "joints whose bones do not jitter still land on their keypoints";
-    EXPECT_LT (worstError (model, motion, { 3, 50, 120 }, ""), 2 * 0.004 * 2 * std::sqrt (2.0) + 2e-5)
-        << "the jittered wrist is off by at most its jitter (scaled to metres)";
+    EXPECT_GE (compared, 12);
+    EXPECT_LT (worstError (b, other, { 0, 77, 149 }, ""), 2e-5) << "and the joints still land on the keypoints";
 }
 
 TEST (Gltf, FileHoldsAnArmatureSkinMeshAndOneLinearAnimationInSeconds)
@@ -161,6 +189,8 @@ TEST (Gltf, FileHoldsAnArmatureSkinMeshAndOneLinearAnimationInSeconds)
     GltfOptions options;
     options.modelId = "ictus-default-1";
     options.sourceAudio = "symphony.wav";
+    options.startSeconds = 12.5;
+    options.beatSeconds = { 0.5, 1.25, 1.75 };
     exportGltf (path, motion, options);
     const tinygltf::Model model = load (path);
     ASSERT_EQ (model.animations.size(), 1u);
@@ -196,8 +226,24 @@ TEST (Gltf, FileHoldsAnArmatureSkinMeshAndOneLinearAnimationInSeconds)
     }
     EXPECT_EQ (model.asset.extras.Get ("model_id").Get<std::string>(), "ictus-default-1");
     EXPECT_EQ (model.asset.extras.Get ("source_audio").Get<std::string>(), "symphony.wav");
-    EXPECT_FALSE (model.asset.generator.empty());
+    EXPECT_NEAR (model.asset.extras.Get ("start_seconds").GetNumberAsDouble(), 12.5, 1e-12);
+    const auto& beats = model.asset.extras.Get ("beat_seconds");
+    ASSERT_TRUE (beats.IsArray());
+    ASSERT_EQ (beats.ArrayLen(), 3u);
+    EXPECT_NEAR (beats.Get (2).GetNumberAsDouble(), 1.75, 1e-12);
+    EXPECT_EQ (model.asset.generator.rfind ("Ictus ", 0), 0u) << model.asset.generator;
+    EXPECT_GT (model.asset.generator.size(), 6u) << "with the version";
     EXPECT_EQ (model.meshes.size(), 2u) << "the skinned figure and the marker";
+    ASSERT_EQ (model.scenes.at (0).nodes.size(), 3u) << "the armature, the figure and the markers' group";
+    const auto& group = model.nodes[std::size_t (model.scenes[0].nodes[2])];
+    EXPECT_EQ (group.name, "keypoint_markers");
+    EXPECT_EQ (group.children.size(), std::size_t (layout::joints));
+
+    exportGltf (path, motion); // no model or audio named: the fields are left out, not written empty
+    const tinygltf::Model bare = load (path);
+    EXPECT_FALSE (bare.asset.extras.Has ("model_id"));
+    EXPECT_FALSE (bare.asset.extras.Has ("source_audio"));
+    EXPECT_FALSE (bare.asset.extras.Has ("beat_seconds"));
 }
 
 TEST (Gltf, EveryExportPassesTheKhronosValidatorWithoutErrorsOrWarnings)

@@ -18,6 +18,13 @@ constexpr int melPerMotion = melFps / motionFps;
 constexpr int sampleRate = 22050; ///< the rate audio is resampled to before the mel
 } // namespace layout
 
+/** ConductorMotion100's mean pose, (x, y) per keypoint 0..12 in its coordinates: the dataset's per-keypoint means
+    (Chen et al. 2021, as the VirtualConductor authors' M2S-Net stores them in its input normalisation). */
+constexpr float datasetMeanPose[layout::joints * layout::coords] = {
+    0.506f, 0.409f, 0.527f, 0.387f, 0.487f, 0.385f, 0.554f, 0.383f, 0.452f, 0.378f, 0.601f, 0.479f, 0.399f,
+    0.483f, 0.652f, 0.596f, 0.344f, 0.612f, 0.625f, 0.603f, 0.344f, 0.632f, 0.563f, 0.751f, 0.437f, 0.750f
+};
+
 /** A mel spectrogram as ConductorMotion100 stores it: frames x 128 values in [0, 1] at 90 Hz, row-major. */
 struct MelFrames
 {
