@@ -2,6 +2,7 @@
 
 #include "ExportControl.h"
 #include "core/Npy.h"
+#include "data/Skeleton.h"
 #include "ictus/Error.h"
 
 #include <nlohmann/json.hpp>
@@ -31,6 +32,27 @@ Motion readNpyMotion (const std::string& path)
     return motion;
 }
 
+/** What the file says of itself, where it says it, agrees with what it holds (ictus-motion version 1, the
+    joints in COCO order, its frame count): a cut-off or hand-edited file is refused, not read as something else. */
+void checkJsonHeader (const nlohmann::json& json, int frames, const std::string& path)
+{
+    if (json.contains ("format") && json["format"] != "ictus-motion")
+        throw Error (path, "not an Ictus motion file", "\"format\": \"ictus-motion\"", json["format"].dump());
+    if (json.contains ("version") && json["version"] != 1)
+        throw Error (path, "a motion file version this Ictus does not read", "version 1", json["version"].dump());
+    if (json.contains ("frames") && json["frames"] != frames)
+        throw Error (path, "the file says " + json["frames"].dump() + " frames but holds " + std::to_string (frames)
+                               + " (cut off?)");
+    if (json.contains ("joints"))
+    {
+        auto expected = nlohmann::json::array();
+        for (const char* name : skeleton::jointNames)
+            expected.push_back (name);
+        if (json["joints"] != expected)
+            throw Error (path, "joints in another order or set", expected.dump(), json["joints"].dump());
+    }
+}
+
 Motion readJsonMotion (const std::string& path)
 {
     std::ifstream in (path);
@@ -57,6 +79,7 @@ Motion readJsonMotion (const std::string& path)
         }
         ++motion.frames;
     }
+    checkJsonHeader (json, motion.frames, path);
     return motion;
 }
 
@@ -96,8 +119,10 @@ Motion readCsvMotion (const std::string& path)
 
 Motion readMotionFile (const std::string& path)
 {
-    if (! std::filesystem::is_regular_file (path))
+    if (! std::filesystem::exists (path))
         throw Error (path, "no such motion file");
+    if (! std::filesystem::is_regular_file (path))
+        throw Error (path, "not a motion file: a folder or a device, not a regular file");
     const std::string ext = lowerExtension (path);
     Motion motion;
     if (ext == ".npy")

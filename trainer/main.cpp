@@ -2,6 +2,7 @@
 #include "commands/Commands.h"
 #include "ictus/Error.h"
 #include "support/FfmpegLog.h"
+#include "support/Interrupt.h"
 
 #include <cstdio>
 #include <exception>
@@ -17,6 +18,7 @@ int main (int argc, char** argv)
                   "Every message of FFmpeg's decoders and encoders, warnings too (default: each kind of error once, "
                   "with a count)");
     ictus::cli::installFfmpegLog (&verbose);
+    ictus::cli::installCleanupOnInterrupt(); // training commands put their own in place (save, then stop)
     ictus::cli::addGenerateCommand (app);
     ictus::cli::addRenderCommand (app);
     ictus::cli::addBeatsCommand (app);

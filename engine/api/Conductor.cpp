@@ -110,8 +110,13 @@ std::string Conductor::modelHash() const
 ConductorInfo Conductor::info() const
 {
     const auto& c = impl->model->config;
-    return { impl->id, impl->hash, c.maxWindow(), c.guidanceTrained, c.beatPhase,
-             c.distilled ? int (c.distilled->timesteps.size()) : 0 };
+    return { impl->id,
+             impl->hash,
+             c.maxWindow(),
+             c.guidanceTrained,
+             c.beatPhase,
+             c.distilled ? int (c.distilled->timesteps.size()) : 0,
+             c.distilled ? c.distilled->guidance : 1.0f };
 }
 
 int Conductor::motionFramesFor (int melFrames)
@@ -137,7 +142,8 @@ Result Conductor::generate (const Music& music, const Request& request, const Ge
     r.steps = stepsFor (request);
     auto resolved = request;
     resolved.guidance = r.guidance;
-    resolved.beats = beatsForExcerpt (request, music.start, impl->model->config);
+    resolved.beats =
+        beatsForExcerpt (request, music.start, music.mel.frames / double (layout::melFps), impl->model->config);
     r.raw = extend (Motion(), music.mel, resolved, progress, cancel, &r.beats);
     r.motion = presentMotion (r.raw, { request.smooth, request.holdLimbs });
     return r;

@@ -15,12 +15,25 @@ namespace ictus
 
 namespace
 {
+/** The fewest mel frames the music encoder takes (MusicEncoderImpl::minFrames: its convolutions' reach). */
+constexpr int fewestMelFrames = 4;
+
 Music musicOf (const std::vector<float>& y22k, double start, const std::string& source)
 {
-    if (melFrameCount (y22k.size()) < 1)
+    if (y22k.empty() && start > 0.0)
         throw Error (source,
                      "nothing to conduct: the audio ends before the excerpt's start, " + formatNumber (start) + " s");
-    return { melSpectrogram (y22k), start, y22k.size() / double (layout::sampleRate) };
+    const double seconds = y22k.size() / double (layout::sampleRate);
+    const double fewest = double (fewestMelFrames * 245) / layout::sampleRate; // a mel frame each 245 samples
+    if (melFrameCount (y22k.size()) < fewestMelFrames)
+        throw Error (source, "too short to conduct: " + formatNumber (seconds, 3) + " s of audio"
+                                 + (start > 0.0 ? " from " + formatNumber (start) + " s" : std::string())
+                                 + " (at least " + formatNumber (fewest, 2) + " s)");
+    for (std::size_t i = 0; i < y22k.size(); ++i)
+        if (! std::isfinite (y22k[i]))
+            throw Error (source, "the audio holds samples that are not numbers (NaN or infinite), the first at "
+                                     + formatNumber (start + double (i) / layout::sampleRate, 3) + " s");
+    return { melSpectrogram (y22k), start, seconds };
 }
 } // namespace
 

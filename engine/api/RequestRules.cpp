@@ -4,6 +4,7 @@
 #include "data/BeatFile.h"
 #include "ictus/Error.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ictus
@@ -11,10 +12,18 @@ namespace ictus
 
 float resolvedGuidance (const Request& request, const DiffusionModelConfig& config)
 {
+    const float folded = config.distilled ? config.distilled->guidance : 1.0f;
+    if (! config.guidanceTrained && request.guidance && *request.guidance == folded)
+        return 1.0f; // the guidance its weights hold, asked for by name: sampled unguided
     const float g = request.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
-    check (g == 1.0f || config.guidanceTrained,
-           "generate: this model was not trained with condition dropout, so guidance must be 1 (got "
-               + std::to_string (g) + ")");
+    if (g != 1.0f && ! config.guidanceTrained)
+        throw Error (folded != 1.0f
+                         ? "generate: this model is a distilled student with guidance " + formatNumber (folded, 6)
+                               + " folded into its weights, so it conducts at that guidance only (got "
+                               + formatNumber (g, 6) + "; the many-step model it was distilled from takes any guidance)"
+                         : "generate: this model was not trained with condition dropout, so guidance "
+                           "must be 1 (got "
+                               + formatNumber (g, 6) + ")");
     return g;
 }
 
@@ -88,7 +97,7 @@ LongFormOptions longFormOptions (const Request& r, const DiffusionModelConfig& c
     return o;
 }
 
-BeatGrid beatsForExcerpt (const Request& r, double start, const DiffusionModelConfig& config)
+BeatGrid beatsForExcerpt (const Request& r, double start, double seconds, const DiffusionModelConfig& config)
 {
     if (r.beats.seconds.empty())
         return {};
@@ -99,6 +108,12 @@ BeatGrid beatsForExcerpt (const Request& r, double start, const DiffusionModelCo
     auto beats = shiftedBeats (r.beats, -start, -1.0);
     check (beats.seconds.size() >= 2, "generate: fewer than two of the given beats lie after the excerpt's start ("
                                           + formatNumber (start) + " s): " + std::to_string (beats.seconds.size()));
+    const auto inside = std::count_if (beats.seconds.begin(), beats.seconds.end(),
+                                       [seconds] (double t) { return t >= 0.0 && t < seconds; });
+    check (inside >= 2, "generate: fewer than two of the given beats lie in the music conducted ("
+                            + formatNumber (start) + " to " + formatNumber (start + seconds, 3)
+                            + " s): " + std::to_string (inside) + "; the first given is at "
+                            + formatNumber (r.beats.seconds.front(), 3) + " s");
     return beats;
 }
 

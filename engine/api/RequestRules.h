@@ -28,7 +28,7 @@ void validateExcerpt (const Request& request);
 LongFormOptions longFormOptions (const Request& request, const DiffusionModelConfig& config);
 
 /** The given beats moved to an excerpt starting at `start` s (those more than 1 s before it dropped); ictus::Error
-    when beats were given to a model that does not follow them or fewer than two remain. */
-BeatGrid beatsForExcerpt (const Request& request, double start, const DiffusionModelConfig& config);
+    when beats were given to a model that does not follow them or fewer than two lie in its `seconds` of music. */
+BeatGrid beatsForExcerpt (const Request& request, double start, double seconds, const DiffusionModelConfig& config);
 
 } // namespace ictus

@@ -165,9 +165,15 @@ BeatGrid readBeatFile (const std::string& path)
     std::ifstream in (path, std::ios::binary);
     if (! in)
         throw Error (path, "cannot read the beat file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parseBeatList (text.str(), path);
+    constexpr std::size_t largest = std::size_t (16) << 20; // a million beats' lines; more is not a beat list
+    std::string text (largest + 1, '\0');
+    in.read (text.data(), std::streamsize (text.size()));
+    text.resize (std::size_t (in.gcount()));
+    if (text.size() > largest)
+        throw Error (path, "too large for a beat list (over 16 MiB)");
+    if (text.find ('\0') != std::string::npos)
+        throw Error (path, "not a text file: a beat list is text, one beat's seconds per line");
+    return parseBeatList (text, path);
 }
 
 std::string formatBeatList (const BeatGrid& grid)

@@ -8,6 +8,7 @@
 #include "ictus/Types.h"
 
 #include <cstring>
+#include <cerrno>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -233,11 +234,13 @@ void saveCheckpoint (const std::string& path, Checkpoint& checkpoint)
     writeFileAtomically (path,
                          [&] (const std::string& temp)
                          {
+                             errno = 0;
                              std::ofstream out (temp, std::ios::binary);
                              out << prologue << headerText << data;
                              out.close();
                              if (! out)
-                                 throw Error (temp, "write failed");
+                                 throw Error (path, std::string ("cannot write the checkpoint: ")
+                                                        + (errno != 0 ? std::strerror (errno) : "write failed"));
                          });
 }
 

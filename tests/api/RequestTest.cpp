@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 #include <functional>
 
 using namespace ictus;
@@ -37,6 +39,18 @@ std::vector<float> tone (double seconds, int rate)
         y[i] = float (0.3 * std::sin (2 * M_PI * 440.0 * double (i) / rate)
                       * (1.0 + std::sin (2 * M_PI * 2.0 * double (i) / rate)));
     return y;
+}
+
+/** Writes mono 32-bit float samples as a WAV file (format 3, IEEE float), NaN and all. */
+void writeFloatWav (const std::string& path, const std::vector<float>& y, int rate)
+{
+    std::ofstream out (path, std::ios::binary);
+    const auto put = [&] (std::uint32_t v, int bytes) { out.write (reinterpret_cast<const char*> (&v), bytes); };
+    const auto data = std::uint32_t (y.size() * 4);
+    out.write ("RIFF", 4), put (36 + data, 4), out.write ("WAVEfmt ", 8), put (16, 4), put (3, 2), put (1, 2);
+    put (std::uint32_t (rate), 4), put (std::uint32_t (rate * 4), 4), put (4, 2), put (32, 2);
+    out.write ("data", 4), put (data, 4);
+    out.write (reinterpret_cast<const char*> (y.data()), std::streamsize (data));
 }
 
 Request quick()
@@ -137,6 +151,37 @@ TEST (Request, GivenBeatsAreMovedToTheExcerptAndRefusedByAModelThatDoesNotFollow
     expectErrorMentioning ([&] { tinyConductor (true)->generate (y, 22050, r); }, "does not follow beats");
     r.beats.seconds = { 0.1, 0.2 };
     expectErrorMentioning ([&] { follower->generate (y, 22050, r); }, "fewer than two of the given beats");
+    r.beats.seconds = { 100.0, 200.0, 300.0 }; // after the excerpt: none of them is in the music conducted
+    expectErrorMentioning ([&] { follower->generate (y, 22050, r); }, "lie in the music conducted (2 to 6 s): 0");
+}
+
+TEST (Request, ADistilledModelTakesTheGuidanceInItsWeightsByNameAndRefusesAnotherSayingWhy)
+{
+    DiffusionModelConfig c;
+    c.distilled = DistilledSampling { { 999, 749, 499, 249 }, 2.0f, "full.ictus", "" };
+    Request r;
+    EXPECT_EQ (resolvedGuidance (r, c), 1.0f) << "sampled unguided: the guidance is in its weights";
+    r.guidance = 2.0f;
+    EXPECT_EQ (resolvedGuidance (r, c), 1.0f) << "--guidance 2 names the guidance it has";
+    r.guidance = 3.0f;
+    expectErrorMentioning ([&] { resolvedGuidance (r, c); },
+                           "distilled student with guidance 2 folded into its weights");
+    expectErrorMentioning ([&] { resolvedGuidance (r, c); }, "(got 3; the many-step model it was distilled from");
+    c.distilled.reset();
+    expectErrorMentioning ([&] { resolvedGuidance (r, c); }, "guidance must be 1");
+}
+
+TEST (Request, AudioTooShortOrNotNumbersIsRefusedNamingWhatIsWrong)
+{
+    expectErrorMentioning ([&] { Conductor::listen (tone (0.02, 22050), 22050, quick()); },
+                           "too short to conduct: 0.02 s of audio (at least 0.04 s)");
+    auto y = tone (2.0, 22050);
+    y[22050] = std::nanf (""); // one second in
+    const auto path = test::tempDir ("request-nan") + "/nan.wav";
+    writeFloatWav (path, y, 22050);
+    expectErrorMentioning ([&] { Conductor::listen (path, quick()); }, "nan.wav: the audio holds samples that are not "
+                                                                       "numbers (NaN or infinite), the first at 1 s");
+    expectErrorMentioning ([&] { Conductor::listen (y, 22050, quick()); }, "NaN or infinite");
 }
 
 TEST (Conductor, GenerateGivesTheMotionAsPresentedAndAsMadeWithTheBeatsItFollowed)

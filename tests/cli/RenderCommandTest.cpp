@@ -5,7 +5,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -83,5 +82,62 @@ TEST (Cli, RenderRefusesAnUnknownOutputOrAPageWithoutMusicBeforeWritingAnything)
     writeNpy (dir + "/flat.npy", still.data(), { 3, 26 });
     expectCleanError (runIctus ("render --motion " + dir + "/flat.npy --out " + dir + "/o/a.glb"),
                       "expected (frames, 13, 2), got (3, 26)");
+    expectCleanError (
+        runIctus ("render --motion " + dir + "/m.npy --out " + dir + "/o/a.glb --out " + dir + "/o/a.mp4 --width 1279"),
+        "--width: must be even (H.264 video needs even sizes), got 1279");
     EXPECT_FALSE (fs::exists (dir + "/o"));
+
+    // A video of the same name as its music (an .mp4 in, an .mp4 out) would replace the music.
+    test::writeClickWav (dir + "/in.mp4", 1.0, 120.0);
+    const auto before = fs::file_size (dir + "/in.mp4");
+    expectCleanError (runIctus ("render --motion " + dir + "/m.npy --audio " + dir + "/in.mp4 --out " + dir
+                                + "/o/a.glb --out " + dir + "/./in.mp4"),
+                      "would overwrite the audio it is made from");
+    EXPECT_EQ (fs::file_size (dir + "/in.mp4"), before);
+    EXPECT_FALSE (fs::exists (dir + "/o"));
+}
+
+TEST (Cli, GenerateChecksWhereItWritesBeforeAnyWorkAndNeverReplacesItsMusic)
+{
+    const auto dir = test::tempDir ("cli-generate-outputs");
+    test::writeClickWav (dir + "/song.mp4", 1.0, 120.0); // a video file is audio to generate, too
+    const auto before = fs::file_size (dir + "/song.mp4");
+    expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + " --mp4"),
+                      "song.mp4: would overwrite the audio it is made from");
+    EXPECT_EQ (fs::file_size (dir + "/song.mp4"), before);
+    EXPECT_FALSE (fs::exists (dir + "/song.npy")) << "nothing written";
+    std::ofstream (dir + "/afile") << "a file, not a folder";
+    expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/afile"),
+                      "afile: the output folder is a file");
+    expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/o --mp4 --height 719"),
+                      "--height: must be even");
+    expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/o --seed -1"),
+                      "--seed: must be a whole number from 0 to 18446744073709551615, got -1");
+    expectCleanError (
+        runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/o --seed 18446744073709551616"),
+        "got 18446744073709551616");
+    EXPECT_FALSE (fs::exists (dir + "/o"));
+}
+
+TEST (Cli, ASignalDuringAWriteLeavesNoTemporaryFileAndKeepsTheFileItWouldReplace)
+{
+    const auto dir = test::tempDir ("cli-interrupt");
+    const std::vector<float> still (std::size_t (3600) * 13 * 2, 0.5f); // two minutes: seconds of encoding
+    writeNpy (dir + "/m.npy", still.data(), { 3600, 13, 2 });
+    std::ofstream (dir + "/take.mp4") << "the earlier take";
+    const auto script = "sh -c '" + std::string (ICTUS_EXECUTABLE) + " render --motion " + dir + "/m.npy --out " + dir
+                        + "/take.mp4 >" + dir + "/out 2>" + dir + "/err & p=$!; " + "for i in $(seq 1200); do ls " + dir
+                        + " | grep -q tmp- && break; sleep 0.05; done; " + "kill -TERM $p; wait $p; echo $? >" + dir
+                        + "/status'"; // a shell's background job ignores SIGINT
+    ASSERT_EQ (std::system (script.c_str()), 0);
+    const auto slurp = [] (const std::string& path)
+    {
+        std::ifstream in (path);
+        return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
+    };
+    EXPECT_EQ (slurp (dir + "/status"), "143\n") << "ended by the signal: " << slurp (dir + "/err");
+    EXPECT_NE (slurp (dir + "/err").find ("interrupted"), std::string::npos) << slurp (dir + "/err");
+    EXPECT_EQ (slurp (dir + "/take.mp4"), "the earlier take");
+    for (const auto& entry : fs::directory_iterator (dir))
+        EXPECT_EQ (entry.path().filename().string().find ("tmp-"), std::string::npos) << entry.path();
 }

@@ -42,3 +42,33 @@ TEST (AtomicFile, TextIsWrittenWholeAndAnUnwritablePlaceIsAnError)
     EXPECT_EQ (std::string (std::istreambuf_iterator<char> (in), {}), "two\nlines\n");
     EXPECT_THROW (writeTextAtomically ("/nonexistent-dir/t.txt", "x"), Error);
 }
+
+TEST (AtomicFile, TheTemporaryFilesOfWritesUnderWayCanBeRemovedAtOnceAndOnlyThose)
+{
+    const auto dir = test::tempDir ("atomic-pending");
+    std::ofstream (dir + "/earlier.txt.tmp-1") << "not a write of this process";
+    bool seen = false, gone = false;
+    EXPECT_THROW (writeFileAtomically (dir + "/outer.bin",
+                                       [&] (const std::string& outer)
+                                       {
+                                           std::ofstream (outer) << "half";
+                                           writeFileAtomically (dir + "/inner.txt",
+                                                                [&] (const std::string& inner)
+                                                                {
+                                                                    std::ofstream (inner) << "half";
+                                                                    seen = std::filesystem::exists (outer)
+                                                                           && std::filesystem::exists (inner);
+                                                                    removeTemporaryFilesNow(); // as a signal would
+                                                                    gone = ! std::filesystem::exists (outer)
+                                                                           && ! std::filesystem::exists (inner);
+                                                                    throw Error ("the process ends here");
+                                                                });
+                                       }),
+                  Error);
+    EXPECT_TRUE (seen);
+    EXPECT_TRUE (gone) << "both writes' temporary files, the nested one too";
+    EXPECT_TRUE (std::filesystem::exists (dir + "/earlier.txt.tmp-1")) << "a file no write of ours made stays";
+    writeTextAtomically (dir + "/after.txt", "done");
+    removeTemporaryFilesNow(); // no write under way: nothing to remove
+    EXPECT_TRUE (std::filesystem::exists (dir + "/after.txt"));
+}

@@ -69,6 +69,15 @@ TEST (MotionReader, RejectsWhatIsNotMotionNamingTheFileAndTheProblem)
     writeText (dir + "/short.csv", "time,nose_x\n0,0.5\n");
     writeText (dir + "/header.csv", "0,0.5\n");
     writeText (dir + "/m.bvh", "HIERARCHY\n");
+    std::string joints13 = "[";
+    for (int j = 0; j < 13; ++j)
+        joints13 += std::string (j > 0 ? ", " : "") + "[0.5, 0.5]";
+    joints13 += "]";
+    writeText (dir + "/cut.json",
+               "{\"format\": \"ictus-motion\", \"version\": 1, \"frames\": 999, \"motion\": [" + joints13 + "]}");
+    writeText (dir + "/later.json", "{\"format\": \"ictus-motion\", \"version\": 99, \"motion\": [" + joints13 + "]}");
+    writeText (dir + "/other.json", "{\"format\": \"bvh-ish\", \"motion\": [" + joints13 + "]}");
+    writeText (dir + "/order.json", "{\"joints\": [\"right_ear\"], \"motion\": [" + joints13 + "]}");
     const std::pair<const char*, const char*> cases[] = {
         { "shape.npy", "expected (frames, 13, 2), got (4, 26)" },
         { "nan.npy", "non-finite coordinate at frame 2, joint 5" },
@@ -79,6 +88,10 @@ TEST (MotionReader, RejectsWhatIsNotMotionNamingTheFileAndTheProblem)
         { "short.csv", "expected 27 columns" },
         { "header.csv", "not a motion CSV file" },
         { "m.bvh", "unknown motion file type" },
+        { "cut.json", "the file says 999 frames but holds 1" },
+        { "later.json", "a motion file version this Ictus does not read" },
+        { "other.json", "not an Ictus motion file" },
+        { "order.json", "joints in another order or set" },
         { "missing.npy", "no such motion file" },
     };
     for (const auto& [name, problem] : cases)

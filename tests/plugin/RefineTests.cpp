@@ -97,6 +97,28 @@ std::vector<int> makers (const Motion& m)
         out.push_back (int (m.xy[std::size_t (f) * layout::joints * 2]));
     return out;
 }
+
+/** Asks for a glTF export and expects it to say that it waits for the refinement. */
+juce::File startExportThatWaits (IctusProcessor& p, const std::string& name)
+{
+    const auto file = juce::File (tempDir (name)).getChildFile ("take.glb");
+    EXPECT_TRUE (p.startExport (file, false));
+    EXPECT_TRUE (waitFor ([&] { return p.exporter().message().contains ("waits for the refinement"); }))
+        << p.exporter().message();
+    return file;
+}
+
+/** Waits for the export to end and expects the refined take written, not `streamed` (the live one shown when asked). */
+void expectRefinedTakeExported (IctusProcessor& p, const std::vector<int>& streamed)
+{
+    ASSERT_TRUE (waitFor ([&] { return ! p.exporter().running(); }, 60000));
+    EXPECT_TRUE (p.exporter().message().startsWith ("Exported")) << p.exporter().message();
+    EXPECT_FALSE (p.worker().isRefining());
+    EXPECT_EQ (p.worker().draftFrom(), -1);
+    const auto written = makers (p.exporter().writtenMotion());
+    EXPECT_NE (written, streamed) << "not the live take";
+    EXPECT_EQ (written, makers (*p.worker().motion())) << "the refined take";
+}
 } // namespace
 
 TEST (Refine, OnceTheHostStopsTheDraftsAreConductedAgainAndReplaceTheStream)
@@ -264,20 +286,11 @@ TEST (Refine, AnExportAskedForWhileTheTakeIsRefinedWaitsAndWritesTheRefinedTake)
     worker.setRefineDelay (0.05);
     ASSERT_TRUE (waitFor ([&] { return rig->generator->held.load() == 1; }));
     EXPECT_TRUE (worker.isRefining());
-    const auto file = juce::File (tempDir ("plugin-export-refining")).getChildFile ("take.glb");
-    ASSERT_TRUE (p.startExport (file, false));
-    ASSERT_TRUE (waitFor ([&] { return p.exporter().message().contains ("waits for the refinement"); }))
-        << p.exporter().message();
+    const auto file = startExportThatWaits (p, "plugin-export-refining");
     EXPECT_TRUE (p.exporter().running());
 
     rig->generator->holdRefining = false; // the refinement goes on and publishes the refined take
-    ASSERT_TRUE (waitFor ([&] { return ! p.exporter().running(); }, 60000));
-    EXPECT_TRUE (p.exporter().message().startsWith ("Exported")) << p.exporter().message();
-    EXPECT_FALSE (worker.isRefining());
-    EXPECT_EQ (worker.draftFrom(), -1);
-    const auto written = makers (p.exporter().writtenMotion());
-    EXPECT_NE (written, streamed);
-    EXPECT_EQ (written, makers (*worker.motion())) << "the refined take, not the one shown when asked";
+    expectRefinedTakeExported (p, streamed);
     EXPECT_GT (file.getSize(), 1000);
 }
 
@@ -294,17 +307,8 @@ TEST (Refine, AnExportAskedForAfterTheStopButBeforeTheRefinementStartsWaitsForTh
     worker.setRefineDelay (3.0); // the host has stopped; the refinement is still seconds away
     ASSERT_FALSE (worker.isRefining());
     EXPECT_TRUE (worker.refinementComing());
-    const auto file = juce::File (tempDir ("plugin-export-before-refining")).getChildFile ("take.glb");
-    ASSERT_TRUE (p.startExport (file, false));
-    ASSERT_TRUE (waitFor ([&] { return p.exporter().message().contains ("waits for the refinement"); }))
-        << p.exporter().message();
-
-    ASSERT_TRUE (waitFor ([&] { return ! p.exporter().running(); }, 60000));
-    EXPECT_TRUE (p.exporter().message().startsWith ("Exported")) << p.exporter().message();
-    EXPECT_EQ (worker.draftFrom(), -1);
-    const auto written = makers (p.exporter().writtenMotion());
-    EXPECT_NE (written, streamed) << "not the live take shown when asked";
-    EXPECT_EQ (written, makers (*worker.motion()));
+    startExportThatWaits (p, "plugin-export-before-refining");
+    expectRefinedTakeExported (p, streamed);
 }
 
 TEST (Refine, AnExportAskedForWhileTheHostPlaysOnWritesTheTakeAsItIs)

@@ -102,7 +102,9 @@ void addEvaluateCommand (CLI::App& app)
     command->add_flag ("!--float32", s.bfloat16,
                        "Generate as the reference computes: float32 throughout, in its layout (default: bfloat16 "
                        "stylization products where the CPU has them, the music encoder in channels-last layout)");
-    command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")->capture_default_str();
+    command->add_option ("--seed", s.seed, "Seed of generation and of the Diversity pairs")
+        ->check (seedValue())
+        ->capture_default_str();
     command
         ->add_option ("--overlap", s.overlap,
                       "Motion frames each window shares with the one before (0 = a quarter of the window)")

@@ -77,11 +77,35 @@ void writeVideo (const std::string& stem, const Music& music, const Result& resu
     std::printf ("\n");
 }
 
+/** Where the outputs go: --out / the audio's name without its extension. */
+std::string outputStem (const GenerateArgs& args)
+{
+    return (fs::path (args.out) / fs::path (args.audio).stem()).string();
+}
+
+/** Every file the run may write, checked before the model is loaded: the folder can be written in, and no output
+    is the audio itself (a video input and --mp4 in its own folder would replace the music by the video). */
+void checkOutputs (const GenerateArgs& args)
+{
+    const auto stem = outputStem (args);
+    std::vector<std::string> outputs { stem + ".npy", stem + ".json" };
+    if (args.report)
+        outputs.insert (outputs.end(), { stem + ".beats.txt", stem + ".report.html", stem + ".beats.svg" });
+    if (args.gltf)
+        outputs.push_back (stem + ".glb");
+    if (args.mp4)
+        outputs.push_back (stem + ".mp4");
+    refuseOverwritingInput (outputs, args.audio, "audio");
+    if (! args.beats.empty())
+        refuseOverwritingInput ({ stem + ".npy", stem + ".json", stem + ".glb", stem + ".mp4" }, args.beats, "beats");
+    checkOutputFolder (args.out);
+}
+
 void writeOutputs (const Music& music, const Result& result, const Conductor& conductor, const GenerateArgs& args)
 {
     const auto& motion = result.motion;
     fs::create_directories (args.out);
-    const auto stem = (fs::path (args.out) / fs::path (args.audio).stem()).string();
+    const auto stem = outputStem (args);
     exportNpy (stem + ".npy", motion);
     exportJson (stem + ".json", motion);
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames,
@@ -93,6 +117,8 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
         GltfOptions options;
         options.modelId = conductor.modelId();
         options.sourceAudio = fs::path (args.audio).filename().string();
+        options.startSeconds = music.start;
+        options.beatSeconds = result.beats.seconds;
         exportGltf (stem + ".glb", motion, options);
         std::printf ("wrote %s.glb\n", stem.c_str());
     }
@@ -103,6 +129,7 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
 void runGenerate (GenerateArgs& args)
 {
     StageTimes times;
+    checkOutputs (args);
     setThreadCount (args.threads);
     auto conductor = Conductor::load (args.model);
     times.mark ("model");
@@ -113,8 +140,11 @@ void runGenerate (GenerateArgs& args)
     const auto music = Conductor::listen (args.audio, request);
     warnIfAudioEndsEarly (args.audio, request.start, request.duration, music.seconds);
     times.mark ("music");
-    std::printf ("model %s, %d steps, guidance %g, %s; %d mel frames (%.1f s of music)\n",
-                 conductor->modelId().c_str(), conductor->stepsFor (request), double (conductor->guidanceFor (request)),
+    const float folded = conductor->info().foldedGuidance;
+    std::printf ("model %s, %d steps, guidance %g%s, %s; %d mel frames (%.1f s of music)\n",
+                 conductor->modelId().c_str(), conductor->stepsFor (request),
+                 double (folded != 1.0f ? folded : conductor->guidanceFor (request)),
+                 folded != 1.0f ? " (in its weights)" : "",
                  request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32", music.mel.frames,
                  music.mel.frames / 90.0);
     const double seconds = music.mel.frames / double (layout::melFps);
@@ -149,12 +179,15 @@ void addGenerateCommand (CLI::App& app)
                       "all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")
         ->check (between (0.0f, 1.0f));
     command->add_option ("--guidance", args->guidance,
-                         "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as the "
-                         "bundled one, else 1)");
+                         "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as "
+                         "full.ictus, else 1; a distilled model, as the bundled one, has its guidance in its weights "
+                         "and takes only that value)");
     command->add_option ("--eta", args->request.eta, "DDIM eta (0 = deterministic)")
         ->check (between (0.0, 1.0))
         ->capture_default_str();
-    command->add_option ("--seed", args->request.seed, "Random seed")->capture_default_str();
+    command->add_option ("--seed", args->request.seed, "Random seed (0 .. 2^64 - 1)")
+        ->check (seedValue())
+        ->capture_default_str();
     command
         ->add_option ("--overlap", args->request.overlapFrames,
                       "Motion frames each window shares with the one before (0 = a quarter of the window)")
@@ -195,8 +228,8 @@ void addGenerateCommand (CLI::App& app)
     command->add_flag ("!--no-beat-flash", args->beatFlash,
                        "No flash on the beats in the video (the beats the model follows, given or found; the beat "
                        "tracker's for a model without beat phase)");
-    command->add_option ("--width", args->width, "Video width")->check (between (16, 7680));
-    command->add_option ("--height", args->height, "Video height")->check (between (16, 4320));
+    command->add_option ("--width", args->width, "Video width (even)")->check (evenBetween (16, 7680));
+    command->add_option ("--height", args->height, "Video height (even)")->check (evenBetween (16, 4320));
     command->add_option ("--threads", args->threads, "libtorch intra-op threads (0 = all cores)")
         ->check (nonNegative());
     command->callback (

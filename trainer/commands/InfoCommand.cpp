@@ -4,6 +4,7 @@
 #include "models/Checkpoint.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 
@@ -35,6 +36,10 @@ void printInfo (const std::string& path, bool json)
 /** Puts a run's raw (not averaged) weights, kept for --resume, in place of the averaged ones. */
 void useRawWeights (Checkpoint& checkpoint)
 {
+    if (! checkpoint.hasBlob ("raw-weights"))
+        throw Error (checkpoint.path, "no raw weights to take", "a checkpoint written during a run with --ema",
+                     checkpoint.blobs.empty() ? "an inference-only checkpoint (no training state)"
+                                              : "no raw-weights blob");
     const auto raw = readTrainingState (checkpoint).rawWeights;
     if (raw.empty())
         throw Error (checkpoint.path, "no raw weights to take", "a checkpoint of a run with --ema",
@@ -58,6 +63,8 @@ void stripCheckpoint (const std::string& path, const std::string& out, bool raw)
         useRawWeights (checkpoint);
     const auto before = checkpoint.blobs.size();
     checkpoint.blobs.clear();
+    if (const auto folder = std::filesystem::path (out).parent_path(); ! folder.empty())
+        std::filesystem::create_directories (folder); // as generate and render make their --out
     saveCheckpoint (out, checkpoint);
     std::printf ("wrote %s: %s without its %zu training blob(s) (sha256 %s)\n", out.c_str(), path.c_str(), before,
                  checkpoint.contentHash.c_str());

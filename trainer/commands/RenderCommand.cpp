@@ -46,7 +46,11 @@ void checkOutputs (const RenderArgs& args)
                          ext.empty() ? "no extension" : ext);
         if (ext == ".html" && args.audio.empty())
             throw Error (out, "a report page needs the music", "--audio", "none");
+        if (fs::is_directory (out))
+            throw Error (out, "is a folder: give a file name with one of .mp4, .html, .glb, .gltf, .npy, .json, .csv");
     }
+    if (! args.audio.empty())
+        refuseOverwritingInput (args.outs, args.audio, "audio");
 }
 
 /** Whether any output has this extension. */
@@ -163,6 +167,8 @@ void writeOne (const std::string& path, const Motion& motion, const Music& music
     {
         GltfOptions options;
         options.sourceAudio = args.audio.empty() ? std::string() : fs::path (args.audio).filename().string();
+        options.startSeconds = args.start;
+        options.beatSeconds = given;
         exportGltf (path, motion, options);
     }
     else
@@ -224,8 +230,8 @@ void addRenderCommand (CLI::App& app)
                        "Present the motion as generate does (Savitzky-Golay smoothing, limbs held at their mean "
                        "lengths) before writing it; off by default: the motion as the file holds it");
     command->add_option ("--title", args->title, "The video's title (default: the motion file's name)");
-    command->add_option ("--width", args->width, "Video width")->check (between (16, 7680));
-    command->add_option ("--height", args->height, "Video height")->check (between (16, 4320));
+    command->add_option ("--width", args->width, "Video width (even)")->check (evenBetween (16, 7680));
+    command->add_option ("--height", args->height, "Video height (even)")->check (evenBetween (16, 4320));
     command->callback ([args] { runRender (*args); });
 }
 

@@ -38,7 +38,9 @@ void addSynthDataCommand (CLI::App& app)
     command->add_option ("--hours", options->hours, "Hours of data (one 60 s folder per minute, 90/5/5 split)")
         ->check (positive())
         ->capture_default_str();
-    command->add_option ("--seed", options->seed, "Seed: the dataset is a function of it")->capture_default_str();
+    command->add_option ("--seed", options->seed, "Seed: the dataset is a function of it")
+        ->check (seedValue())
+        ->capture_default_str();
     command->add_option ("--threads", options->threads, "Worker threads (0 = all cores)")->check (nonNegative());
     command->add_flag ("--audio", options->keepAudio, "Also write each folder's rendered audio (audio.wav)");
     command

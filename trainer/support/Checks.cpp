@@ -1,8 +1,13 @@
 #include "support/Checks.h"
 
 #include "core/Format.h"
+#include "ictus/Error.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <unistd.h>
 
 namespace ictus::cli
 {
@@ -56,6 +61,59 @@ CLI::Validator between (double low, double high)
     return numberCheck (
         "[" + lo + " - " + hi + "]", [=] (double v, const std::string& text)
         { return v >= low && v <= high ? std::string() : "must be from " + lo + " to " + hi + ", got " + text; });
+}
+
+CLI::Validator evenBetween (int low, int high)
+{
+    const auto lo = std::to_string (low), hi = std::to_string (high);
+    return numberCheck ("EVEN in [" + lo + " - " + hi + "]",
+                        [=] (double v, const std::string& text)
+                        {
+                            if (v < low || v > high || v != std::floor (v))
+                                return "must be a whole number from " + lo + " to " + hi + ", got " + text;
+                            return std::fmod (v, 2.0) == 0.0
+                                       ? std::string()
+                                       : "must be even (H.264 video needs even sizes), got " + text;
+                        });
+}
+
+CLI::Validator seedValue()
+{
+    return CLI::Validator (
+        [] (std::string& text) -> std::string
+        {
+            const std::string largest = "18446744073709551615";
+            const bool digits = ! text.empty() && text.find_first_not_of ("0123456789") == std::string::npos;
+            const auto trimmed = digits ? text.substr (std::min (text.find_first_not_of ('0'), text.size() - 1)) : "";
+            if (! digits || trimmed.size() > largest.size() || (trimmed.size() == largest.size() && trimmed > largest))
+                return "must be a whole number from 0 to " + largest + ", got " + text;
+            return {};
+        },
+        "UINT64");
+}
+
+void refuseOverwritingInput (const std::vector<std::string>& outputs, const std::string& input, const std::string& what)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    for (const auto& out : outputs)
+        if (fs::exists (out, ec) && fs::equivalent (out, input, ec))
+            throw Error (out, "would overwrite the " + what + " it is made from (" + input + "): give another --out");
+}
+
+void checkOutputFolder (const std::string& folder)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    auto place = fs::absolute (folder, ec);
+    while (! place.empty() && ! fs::exists (place, ec) && place.has_parent_path() && place.parent_path() != place)
+        place = place.parent_path(); // the folder, or the nearest one above it that exists (made at the end)
+    if (fs::exists (place, ec) && ! fs::is_directory (place, ec))
+        throw Error (place.string(), place == fs::absolute (folder, ec)
+                                         ? "the output folder is a file"
+                                         : "a file stands where the output folder " + folder + " would be made");
+    if (::access (place.c_str(), W_OK) != 0)
+        throw Error (place.string(), std::string ("cannot write in the output folder: ") + std::strerror (errno));
 }
 
 } // namespace ictus::cli

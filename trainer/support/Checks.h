@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 namespace ictus::cli
 {
@@ -15,5 +16,21 @@ CLI::Validator nonNegative();
 
 /** An option's check: a number from `low` to `high`, both included ("must be from 1 to 1000, got 0"). */
 CLI::Validator between (double low, double high);
+
+/** An option's check: an even whole number from `low` to `high` (a video's size: H.264 needs even sizes). */
+CLI::Validator evenBetween (int low, int high);
+
+/** An option's check: a whole number from 0 to 2^64 - 1, as typed (no sign, no wrap-around, no exponent). */
+CLI::Validator seedValue();
+
+/** Refuses outputs that would replace an input (the same file by another name too): "OUT would overwrite the
+    audio it is made from". */
+void refuseOverwritingInput (const std::vector<std::string>& outputs, const std::string& input,
+                             const std::string& what);
+
+/** Checks, before any work, that the output folder can be written in (or made where it is not yet: the nearest
+    folder above it that exists can be written in), or says why not: a file stands there, not writable. Makes
+    nothing. */
+void checkOutputFolder (const std::string& folder);
 
 } // namespace ictus::cli

@@ -1,5 +1,7 @@
 #include "support/Interrupt.h"
 
+#include "core/AtomicFile.h"
+
 #include <atomic>
 #include <csignal>
 #include <unistd.h>
@@ -11,14 +13,48 @@ namespace
 {
 std::atomic<bool> requested { false };
 
+/** Removes the writes' temporary files, says so, and ends the process as the signal would have. */
+void endOnSignal (int signal)
+{
+    ictus::removeTemporaryFilesNow();
+    const char message[] = "\ninterrupted: stopped, no file left half-written (one being replaced is kept as it was)\n";
+    [[maybe_unused]] auto written = ::write (2, message, sizeof message - 1);
+    ::signal (signal, SIG_DFL);
+    ::raise (signal);
+    ::_exit (128 + signal);
+}
+
+extern "C" void onCleanupSignal (int signal)
+{
+    endOnSignal (signal);
+}
+
 extern "C" void onSignal (int signal)
 {
     if (requested.exchange (true))
-        ::_exit (128 + signal);
+        endOnSignal (signal);
     const char message[] = "\ninterrupted: saving a checkpoint, then stopping (press again to quit at once)\n";
     [[maybe_unused]] auto written = ::write (2, message, sizeof message - 1);
 }
 } // namespace
+
+void installCleanupOnInterrupt()
+{
+    struct sigaction action
+    {
+    };
+    action.sa_handler = onCleanupSignal;
+    sigemptyset (&action.sa_mask);
+    for (int signal : { SIGINT, SIGTERM })
+    {
+        struct sigaction before
+        {
+        };
+        ::sigaction (signal, nullptr, &before);
+        if (before.sa_handler != SIG_IGN) // ignored as it came (nohup, a shell's background job): stays so
+            ::sigaction (signal, &action, nullptr);
+    }
+}
 
 void installInterruptHandlers()
 {

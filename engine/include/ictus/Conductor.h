@@ -97,6 +97,7 @@ struct ConductorInfo
     bool supportsGuidance = false; ///< trained with whole-sample condition dropout (otherwise guidance != 1 is refused)
     bool followsBeats = false;     ///< conditioned on the beat phase, so Request::beats steers it
     int ownSteps = 0; ///< a distilled model's number of steps, taken when a request names none (0: not distilled)
+    float foldedGuidance = 1.0f; ///< a distilled model's guidance, held in its weights (a request may name only it)
 };
 
 /** The bundled default model: $ICTUS_DEFAULT_MODEL, else default.ictus where the program or plugin that holds the
