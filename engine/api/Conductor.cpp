@@ -10,6 +10,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
+#include <optional>
+#include <pthread.h>
+#include <thread>
 
 namespace ictus
 {
@@ -19,6 +23,49 @@ std::timed_mutex& inferenceMutex()
     static std::timed_mutex m;
     return m;
 }
+
+namespace
+{
+// OpenBLAS's pthread_atfork handler shuts its thread pool down before any fork() in the process; a product under way
+// in another thread then waits for the pool's threads forever (exec_blas spinning: a plugin instance's worker and
+// every one after it stuck, seen in plugin.vst3 when the test forked a validator during a refinement). So a fork
+// first waits for the model call under way to step aside: a cancellable one stops at its next sampling step.
+std::atomic<bool> forkWaiting { false };
+thread_local int inferenceHeld = 0; // this thread holds inferenceMutex (it may fork itself: never wait for it)
+bool lockedForFork = false;         // touched only by the forking thread's handlers
+
+void beforeFork() noexcept
+{
+    if (inferenceHeld > 0)
+        return;
+    forkWaiting = true;
+    lockedForFork = inferenceMutex().try_lock_for (std::chrono::seconds (5)); // a call that cannot stop: up to 5 s
+}
+
+void afterFork() noexcept
+{
+    if (lockedForFork)
+        inferenceMutex().unlock(), lockedForFork = false;
+    forkWaiting = false;
+}
+
+/** Puts beforeFork first among the process's fork handlers (they run last registered first; OpenBLAS's was
+    registered when it loaded). */
+void watchForks()
+{
+    static std::once_flag once;
+    std::call_once (once, [] { ::pthread_atfork (beforeFork, afterFork, afterFork); });
+}
+
+/** inferenceMutex held by this thread (taken by the caller), for beforeFork. */
+struct Held
+{
+    Held() { ++inferenceHeld; }
+    ~Held() { --inferenceHeld; }
+    Held (const Held&) = delete;
+    Held& operator= (const Held&) = delete;
+};
+} // namespace
 
 Motion toMotion (const torch::Tensor& xy)
 {
@@ -69,6 +116,7 @@ torch::Tensor fromMel (const MelFrames& mel)
 std::unique_ptr<Conductor> makeConductor (DiffusionModel model, const std::string& id, const std::string& hash,
                                           MusicFeaturizer featurizer)
 {
+    watchForks();
     auto impl = std::make_unique<Conductor::Impl>();
     model->eval();
     impl->featurizer = featurizer ? featurizer : model->featurizer();
@@ -87,8 +135,11 @@ std::unique_ptr<Conductor> Conductor::load (const std::string& given)
     std::error_code ec;
     if (! std::filesystem::is_regular_file (path, ec))
         throw Error (path, "model not found");
+    watchForks(); // before the first model call
     std::unique_lock<std::timed_mutex> lock (inferenceMutex());
+    std::optional<Held> held (std::in_place);
     auto loaded = loadDiffusionModelWithId (path);
+    held.reset();
     lock.unlock();
     return makeConductor (std::move (loaded.model), loaded.id, loaded.fileSha256);
 }
@@ -173,16 +224,31 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
                           const GenerateProgress& progress, const std::atomic<bool>* cancel, BeatGrid* followed)
 {
     std::unique_lock<std::timed_mutex> lock (inferenceMutex(), std::defer_lock);
-    while (! lock.try_lock_for (std::chrono::milliseconds (10)))
+    for (;;)
+    {
         if (cancel != nullptr && cancel->load())
             return sofar; // cancelled while another instance's call ran: nothing new
+        if (cancel != nullptr && forkWaiting) // a fork goes first: a cancellable call waits for it
+            std::this_thread::sleep_for (std::chrono::milliseconds (10));
+        else if (lock.try_lock_for (std::chrono::milliseconds (10)))
+            break;
+    }
+    const Held held;
+    std::atomic<bool> stop { false }; // the caller's cancel, or a fork waiting (a cancellable call steps aside)
+    const GenerateProgress stepped = [&] (double p)
+    {
+        if (progress)
+            progress (p);
+        stop = cancel->load() || forkWaiting.load();
+    };
     auto mel = fromMel (melSoFar);
     auto past = impl->model->normalizeMotion (fromMotion (sofar));
     const auto o = longFormOptions (request, impl->model->config);
     impl->model->denoiser->useBfloat16Stylization (request.bfloat16);
     impl->model->music_encoder->useChannelsLast (request.bfloat16); // the fast arithmetic, or the reference's
     auto xy = generateLongForm (
-        impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o, { progress, cancel },
+        impl->model->denoiser, impl->model->diffusion, impl->featurizer, mel, past, o,
+        cancel != nullptr ? LongFormControl { stepped, &stop } : LongFormControl { progress, nullptr },
         impl->model->pieceFeatures (melSoFar, sofar.frames - o.window, request.beats, followed));
     auto out = toMotion (impl->model->denormalizeMotion (xy));
     std::copy (sofar.xy.begin(), sofar.xy.end(), out.xy.begin()); // the past exactly, not through a float round trip
@@ -192,6 +258,7 @@ Motion Conductor::extend (const Motion& sofar, const MelFrames& melSoFar, const 
 BeatGrid Conductor::followedBeats (const MelFrames& mel, const Request& request) const
 {
     std::lock_guard<std::timed_mutex> lock (inferenceMutex());
+    const Held held;
     if (! impl->model->config.beatPhase)
         return {};
     checkMel (mel);

@@ -13,6 +13,9 @@
 #include <cstdio>
 #include <thread>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace ictus;
 
 namespace
@@ -284,6 +287,33 @@ TEST (Conductor, TheShippedModelsTakeTheirOwnStepsAndFollowTheBeat)
     more.duration = 8.0;
     more.steps = 20; // more steps when asked, on a respaced schedule
     EXPECT_EQ (fast->generate (test::repoPath ("resources/example/example.ogg"), more).steps, 20);
+}
+
+TEST (Conductor, AForkWaitsForTheModelCallUnderWayWhichStepsAsideAndTheNextCallRuns)
+{
+    // OpenBLAS stops its thread pool before a fork; a product under way in another thread would wait forever.
+    auto c = tinyConductor();
+    std::atomic<bool> inside { false }, neverCancelled { false };
+    Motion made;
+    auto slow = fast();
+    slow.steps = 200;
+    std::thread worker (
+        [&]
+        {
+            made = c->extend (
+                Motion(), mel (90 * 60), slow, [&] (double) { inside = true; }, &neverCancelled);
+        });
+    while (! inside)
+        std::this_thread::yield();
+    const pid_t child = ::fork();
+    if (child == 0)
+        ::_exit (0);
+    ASSERT_GT (child, 0);
+    int status = 0;
+    ::waitpid (child, &status, 0);
+    worker.join();
+    EXPECT_LT (made.frames, 1800) << "the call under way stepped aside for the fork (its own cancel never set)";
+    EXPECT_EQ (c->extend (Motion(), mel (90 * 20), fast(), {}, &neverCancelled).frames, 600) << "the next call runs";
 }
 
 TEST (Conductor, CallsOnTwoInstancesInOneProcessTakeTurnsAndAWaitingOneCanBeCancelled)
