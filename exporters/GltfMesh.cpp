@@ -16,13 +16,16 @@ struct Limb
     int from, to, fromNode, toNode;
 };
 
-/** The drawn limbs (§8) with the nodes that carry each end rigidly. */
+/** The drawn limbs (§8) with the nodes that carry each end rigidly. An end sits on the joint at its keypoint where
+    that joint turns with the limb (the wrists, the hips: nodes that only move along their parent's bone), so the
+    figure follows a bone that changes length; elsewhere on the limb's own node (the limb keeps its rest length
+    there: the arms' and the face's bones, which `generate` holds at their length by default, and the shoulders). */
 constexpr Limb limbs[] = {
     { 0, 1, 12, 12 }, { 0, 2, 15, 15 }, { 1, 3, 13, 13 }, { 2, 4, 16, 16 },   { 5, 6, 3, 3 },   { 5, 7, 4, 4 },
-    { 7, 9, 5, 5 },   { 6, 8, 7, 7 },   { 8, 10, 8, 8 },  { 11, 12, 18, 18 }, { 5, 11, 3, 18 }, { 6, 12, 3, 18 },
+    { 7, 9, 5, 6 },   { 6, 8, 7, 7 },   { 8, 10, 8, 9 },  { 11, 12, 19, 20 }, { 5, 11, 3, 19 }, { 6, 12, 3, 20 },
 };
 
-constexpr int headNode = 10;
+constexpr int headNode = 11; // the nose: the head moves with it, nods that shorten the neck to nose too
 
 Vec2 restPoint (const Rig& rig, int point)
 {

@@ -108,12 +108,12 @@ BeatGrid beatsForExcerpt (const Request& r, double start, double seconds, const 
     auto beats = shiftedBeats (r.beats, -start, -1.0);
     check (beats.seconds.size() >= 2, "generate: fewer than two of the given beats lie after the excerpt's start ("
                                           + formatNumber (start) + " s): " + std::to_string (beats.seconds.size()));
-    const auto inside = std::count_if (beats.seconds.begin(), beats.seconds.end(),
-                                       [seconds] (double t) { return t >= 0.0 && t < seconds; });
-    check (inside >= 2, "generate: fewer than two of the given beats lie in the music conducted ("
-                            + formatNumber (start) + " to " + formatNumber (start + seconds, 3)
-                            + " s): " + std::to_string (inside) + "; the first given is at "
-                            + formatNumber (r.beats.seconds.front(), 3) + " s");
+    const auto near = std::count_if (beats.seconds.begin(), beats.seconds.end(), // a slow beat's neighbours count
+                                     [seconds] (double t) { return t < seconds + 2.0; });
+    check (near >= 2, "generate: fewer than two of the given beats lie in or beside the music conducted ("
+                          + formatNumber (start) + " to " + formatNumber (start + seconds, 3)
+                          + " s): " + std::to_string (near) + "; the first given is at "
+                          + formatNumber (r.beats.seconds.front(), 3) + " s");
     return beats;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <string_view>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -18,7 +19,9 @@ namespace
     marked in use, so a signal handler never reads half a path). */
 struct PendingSlot
 {
-    std::atomic<bool> claimed { false }, inUse { false };
+    std::atomic<bool> claimed { false };
+    std::atomic<unsigned> version { 0 }; // odd while the path is written; even and non-zero: a write under way
+    std::atomic<bool> inUse { false };
     char path[4096] = {};
 };
 PendingSlot pending[16];
@@ -34,7 +37,9 @@ public:
         for (auto& s : pending)
             if (! s.claimed.exchange (true))
             {
+                s.version.fetch_add (1); // odd: the path is being written
                 std::memcpy (s.path, path.c_str(), path.size() + 1);
+                s.version.fetch_add (1);
                 s.inUse.store (true);
                 slot = &s;
                 return;
@@ -87,9 +92,23 @@ void writeFileAtomically (const std::string& path, const std::function<void (con
 
 void removeTemporaryFilesNow() noexcept
 {
+    const std::string_view marker = ".tmp-";
+    char path[sizeof (pending[0].path)];
     for (auto& s : pending)
-        if (s.inUse.load())
-            ::unlink (s.path);
+    {
+        const unsigned before = s.version.load();
+        if (! s.inUse.load() || before % 2 != 0)
+            continue;
+        std::size_t n = 0;
+        for (; n + 1 < sizeof path && s.path[n] != '\0'; ++n)
+            path[n] = s.path[n];
+        path[n] = '\0';
+        if (s.version.load() != before || ! s.inUse.load())
+            continue; // the slot was let go or taken again while read: not this write's path
+        const std::string_view name (path, n);
+        if (name.find (marker) != std::string_view::npos) // only ever a temporary file, never a finished one
+            ::unlink (path);
+    }
 }
 
 void writeTextAtomically (const std::string& path, const std::string& text)

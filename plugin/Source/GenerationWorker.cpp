@@ -149,10 +149,11 @@ std::shared_ptr<const BeatGrid> GenerationWorker::followedBeats() const
     return beats;
 }
 
-std::pair<std::shared_ptr<const Motion>, std::shared_ptr<const BeatGrid>> GenerationWorker::motionAndBeats() const
+std::pair<std::shared_ptr<const Motion>, std::shared_ptr<const BeatGrid>>
+GenerationWorker::motionAndBeats (bool presentedToo) const
 {
     std::lock_guard<std::mutex> guard (lock);
-    return { current, beats };
+    return { presentedToo ? presented : current, beats };
 }
 
 WorkerStatus GenerationWorker::status() const
@@ -186,7 +187,7 @@ bool GenerationWorker::refinementComing() const
         return false;
     if (refiningNow.load())
         return true;
-    return refineDelay.load() >= 0.0 && refineFrom() >= 0 && timeline.secondsSinceAudio() >= quietSeconds;
+    return refinePending.load() && refineFrom() >= 0 && timeline.secondsSinceAudio() >= quietSeconds;
 }
 
 int GenerationWorker::draftFrom() const
@@ -336,6 +337,8 @@ bool GenerationWorker::generateStep()
     noteGrowth (target);
     if (generator == nullptr || target <= keep)
     {
+        refinePending = generator != nullptr && keep == have->frames && draft >= 0 && draft < have->frames
+                        && refineDelay.load() >= 0.0 && refinesDrafts(); // all it waits for is the host's stop
         if (keep < have->frames)
             publish (leading (*have, keep), joinedBeats (*haveBeats, {}, keep, keep), keep, started,
                      draft < keep ? draft : -1);
@@ -346,6 +349,7 @@ bool GenerationWorker::generateStep()
     }
     refinement.reset(); // audio came or changed: the stream goes on, refined when the host stops again
     refiningNow = false;
+    refinePending = false;
     const int chunkEnd = std::min (target, keep + 20 * layout::motionFps);
     {
         std::lock_guard<std::mutex> guard (lock);

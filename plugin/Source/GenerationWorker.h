@@ -76,8 +76,10 @@ public:
         none, or for a motion restored without them until it is generated again). Not for the audio thread. */
     std::shared_ptr<const BeatGrid> followedBeats() const;
 
-    /** The motion and the beats it follows, read together (what the host project saves). */
-    std::pair<std::shared_ptr<const Motion>, std::shared_ptr<const BeatGrid>> motionAndBeats() const;
+    /** The motion and the beats it follows, read together (what the host project saves); `presented`: the motion
+        as presentedMotion() gives it (what an export writes while smoothing is on). */
+    std::pair<std::shared_ptr<const Motion>, std::shared_ptr<const BeatGrid>>
+    motionAndBeats (bool presented = false) const;
 
     /** The status now. */
     WorkerStatus status() const;
@@ -117,8 +119,9 @@ public:
     int refineFrom() const;
 
     /** Whether the motion shown now is about to be replaced by its refinement without more audio: a refinement under
-        way, or drafts to refine and no audio for quietSeconds (the host stopped; the refinement starts once
-        refineAfterSeconds have passed). False after an error. */
+        way, or the worker's last step found all the audio conducted and drafts to refine, and no audio has come
+        for quietSeconds (the host stopped; the refinement starts once refineAfterSeconds have passed). False after
+        an error. */
     bool refinementComing() const;
 
     /** No audio for this long tells refinementComing() that the host has stopped (while it plays, blocks come every
@@ -162,6 +165,7 @@ private:
     std::atomic<float> progress { 0.0f };
     std::atomic<double> refineDelay { refineAfterSeconds };
     std::atomic<bool> refiningNow { false };
+    std::atomic<bool> refinePending { false }; // drafts to refine, waiting only for the host to stop (last step)
 
     /** A refinement in progress (worker thread only): the motion before the drafts, then what is made again. */
     struct Refinement

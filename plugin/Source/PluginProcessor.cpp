@@ -162,9 +162,9 @@ bool IctusProcessor::startExport (const juce::File& target, bool video)
     r.modelId = generation.model().id;
     const auto take = [this, video] (ExportJob::Request& q)
     {
-        q.motion = *shownMotion();
-        q.beatTimes =
-            generation.followedBeats()->seconds; // the video flashes on them, as the CLI's; the glTF lists them
+        const auto [motion, beats] = generation.motionAndBeats (settings().smoothing); // one moment's pair
+        q.motion = *motion;
+        q.beatTimes = beats->seconds; // the video flashes on them, as the CLI's; the glTF lists them
         if (video)
             q.audio = captured.copy (0, std::int64_t (q.motion.frames) * samplesPerMotionFrame);
     };

@@ -152,7 +152,11 @@ TEST (Request, GivenBeatsAreMovedToTheExcerptAndRefusedByAModelThatDoesNotFollow
     r.beats.seconds = { 0.1, 0.2 };
     expectErrorMentioning ([&] { follower->generate (y, 22050, r); }, "fewer than two of the given beats");
     r.beats.seconds = { 100.0, 200.0, 300.0 }; // after the excerpt: none of them is in the music conducted
-    expectErrorMentioning ([&] { follower->generate (y, 22050, r); }, "lie in the music conducted (2 to 6 s): 0");
+    expectErrorMentioning ([&] { follower->generate (y, 22050, r); },
+                           "lie in or beside the music conducted (2 to 6 s): 0");
+    r.beats.seconds = { 1.1, 2.6, 4.1, 5.6, 7.1 }; // 40 bpm: one beat in a 1 s excerpt, its neighbours beside it
+    r.duration = 1.0;
+    EXPECT_NO_THROW (follower->generate (y, 22050, r));
 }
 
 TEST (Request, ADistilledModelTakesTheGuidanceInItsWeightsByNameAndRefusesAnotherSayingWhy)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -303,7 +304,7 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     const auto generate = "generate --audio " + dir + "/clicks.wav --model " + dir + "/fast.ictus --out " + dir + "/g";
     const auto own = runIctus (generate);
     ASSERT_EQ (own.exitCode, 0) << own.err;
-    EXPECT_NE (own.out.find ("2 steps, guidance 1"), std::string::npos) << own.out;
+    EXPECT_NE (own.out.find ("2 steps, guidance 2 (in its weights)"), std::string::npos) << own.out;
     EXPECT_NE (runIctus (generate + " --steps 5").out.find ("5 steps"), std::string::npos);
     EXPECT_NE (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/first.ictus --out " + dir + "/g")
                    .out.find ("50 steps, guidance 2"),
@@ -342,7 +343,7 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     const auto splitRun = runIctus (generate.substr (0, generate.find (" --model ")) + " --model " + dir
                                     + "/split.ictus --out " + dir + "/g");
     ASSERT_EQ (splitRun.exitCode, 0) << splitRun.err;
-    EXPECT_NE (splitRun.out.find ("2 steps, guidance 1"), std::string::npos) << splitRun.out;
+    EXPECT_NE (splitRun.out.find ("2 steps, guidance 2 (in its weights)"), std::string::npos) << splitRun.out;
     expectCleanError (runIctus (convert + "/fast.ictus --out " + dir + "/x.ictus --rounds 2"), "keeps its own steps");
     expectCleanError (runIctus (convert + "/split.ictus --out " + dir + "/x.ictus"), "split stylization already");
 }
@@ -592,6 +593,19 @@ TEST (Cli, BeatsWritesARecordingsBeatsAsABeatListLabelsATempoMapAndAPage)
     EXPECT_TRUE (std::filesystem::exists (dir + "/b/clicks.beats.html"));
     expectCleanError (runIctus ("beats --audio " + dir + "/clicks.wav --out " + dir + "/c --start 30"),
                       "the audio ends before --start 30 s");
+    {
+        std::ofstream silence (dir + "/silence.wav", std::ios::binary); // 8 s of 16-bit zeros at 22.05 kHz
+        const auto put = [&] (std::uint32_t v, int bytes)
+        { silence.write (reinterpret_cast<const char*> (&v), bytes); };
+        const std::uint32_t data = 8 * 22050 * 2;
+        silence.write ("RIFF", 4), put (36 + data, 4), silence.write ("WAVEfmt ", 8), put (16, 4), put (1, 2),
+            put (1, 2);
+        put (22050, 4), put (44100, 4), put (2, 2), put (16, 2), silence.write ("data", 4), put (data, 4);
+        silence << std::string (data, '\0');
+    }
+    expectCleanError (runIctus ("beats --audio " + dir + "/silence.wav --out " + dir + "/s"),
+                      "no beats to find: the audio is silent");
+    EXPECT_FALSE (fs::exists (dir + "/s"));
 }
 
 TEST (Cli, ImportsTheAuthorsCheckpoints)

@@ -5,6 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <csignal>
+#include <thread>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 
@@ -119,25 +125,42 @@ TEST (Cli, GenerateChecksWhereItWritesBeforeAnyWorkAndNeverReplacesItsMusic)
     EXPECT_FALSE (fs::exists (dir + "/o"));
 }
 
-TEST (Cli, ASignalDuringAWriteLeavesNoTemporaryFileAndKeepsTheFileItWouldReplace)
+TEST (Cli, ASignalDuringAWriteLeavesNoTemporaryFileKeepsTheFileItWouldReplaceAndEndsTheProcessAsTheSignalDoes)
 {
     const auto dir = test::tempDir ("cli-interrupt");
     const std::vector<float> still (std::size_t (3600) * 13 * 2, 0.5f); // two minutes: seconds of encoding
     writeNpy (dir + "/m.npy", still.data(), { 3600, 13, 2 });
     std::ofstream (dir + "/take.mp4") << "the earlier take";
-    const auto script = "sh -c '" + std::string (ICTUS_EXECUTABLE) + " render --motion " + dir + "/m.npy --out " + dir
-                        + "/take.mp4 >" + dir + "/out 2>" + dir + "/err & p=$!; " + "for i in $(seq 1200); do ls " + dir
-                        + " | grep -q tmp- && break; sleep 0.05; done; " + "kill -TERM $p; wait $p; echo $? >" + dir
-                        + "/status'"; // a shell's background job ignores SIGINT
-    ASSERT_EQ (std::system (script.c_str()), 0);
+    const auto motion = dir + "/m.npy", out = dir + "/take.mp4", err = dir + "/err";
+    const pid_t child = ::fork();
+    ASSERT_GE (child, 0);
+    if (child == 0)
+    {
+        const int fd = ::open (err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        ::dup2 (fd, 2);
+        ::execl (ICTUS_EXECUTABLE, "ictus", "render", "--motion", motion.c_str(), "--out", out.c_str(), nullptr);
+        ::_exit (127);
+    }
+    const auto writing = [&]
+    {
+        for (const auto& entry : fs::directory_iterator (dir))
+            if (entry.path().filename().string().find ("tmp-") != std::string::npos)
+                return true;
+        return false;
+    };
+    for (int i = 0; i < 1200 && ! writing(); ++i)
+        std::this_thread::sleep_for (std::chrono::milliseconds (50));
+    ::kill (child, SIGTERM);
+    int status = 0;
+    ASSERT_EQ (::waitpid (child, &status, 0), child);
     const auto slurp = [] (const std::string& path)
     {
         std::ifstream in (path);
         return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
     };
-    EXPECT_EQ (slurp (dir + "/status"), "143\n") << "ended by the signal: " << slurp (dir + "/err");
-    EXPECT_NE (slurp (dir + "/err").find ("interrupted"), std::string::npos) << slurp (dir + "/err");
-    EXPECT_EQ (slurp (dir + "/take.mp4"), "the earlier take");
-    for (const auto& entry : fs::directory_iterator (dir))
-        EXPECT_EQ (entry.path().filename().string().find ("tmp-"), std::string::npos) << entry.path();
+    EXPECT_TRUE (WIFSIGNALED (status) && WTERMSIG (status) == SIGTERM)
+        << "killed by the signal, as a shell loop or a parent expects, not exit " << WEXITSTATUS (status);
+    EXPECT_NE (slurp (err).find ("interrupted"), std::string::npos) << slurp (err);
+    EXPECT_EQ (slurp (out), "the earlier take");
+    EXPECT_FALSE (writing()) << "no temporary file left";
 }

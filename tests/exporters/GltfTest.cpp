@@ -46,8 +46,8 @@ int nodeNamed (const tinygltf::Model& model, const std::string& name)
     return 0;
 }
 
-/** Every node's global position at keyframe k, by forward kinematics over the file's own hierarchy and tracks. */
-std::vector<glm::dvec3> globalPositions (const tinygltf::Model& model, int k)
+/** Every node's global transform at keyframe k, by forward kinematics over the file's own hierarchy and tracks. */
+std::vector<glm::dmat4> globalMatrices (const tinygltf::Model& model, int k)
 {
     const std::size_t n = model.nodes.size();
     std::vector<glm::dvec3> t (n, glm::dvec3 (0));
@@ -79,9 +79,17 @@ std::vector<glm::dvec3> globalPositions (const tinygltf::Model& model, int k)
         const glm::dmat4 local = glm::translate (glm::dmat4 (1), t[i]) * glm::mat4_cast (r[i]);
         return parent[i] < 0 ? local : matrixOf (std::size_t (parent[i])) * local;
     };
-    std::vector<glm::dvec3> positions;
     for (std::size_t i = 0; i < n; ++i)
-        positions.push_back (glm::dvec3 (matrixOf (i)[3]));
+        global[i] = matrixOf (i);
+    return global;
+}
+
+/** Every node's global position at keyframe k. */
+std::vector<glm::dvec3> globalPositions (const tinygltf::Model& model, int k)
+{
+    std::vector<glm::dvec3> positions;
+    for (const auto& m : globalMatrices (model, k))
+        positions.push_back (glm::dvec3 (m[3]));
     return positions;
 }
 
@@ -150,6 +158,42 @@ TEST (Gltf, JointsLandOnTheKeypointsWhereBonesChangeLengthAndSteadyBonesGetNoTra
     };
     EXPECT_EQ (tracked (model), std::vector<std::string> { "left_wrist" }) << "only the jittered bone's child moves";
     EXPECT_TRUE (tracked (steadyModel).empty()) << "bones of constant length keep their rest offsets";
+}
+
+TEST (Gltf, TheSkinnedFigureFollowsABoneThatChangesLength)
+{
+    const std::string path = test::tempDir ("gltf-figure") + "/conductor.glb";
+    const Motion motion = jitteredMotion (120);
+    exportGltf (path, motion);
+    const tinygltf::Model model = load (path);
+    const int figure = nodeNamed (model, "conductor_figure"), wrist = nodeNamed (model, "left_wrist");
+    const auto& primitive = model.meshes.at (std::size_t (model.nodes[std::size_t (figure)].mesh)).primitives.at (0);
+    const float* positions = floatsOf (model, primitive.attributes.at ("POSITION"));
+    const auto& joints = model.accessors[std::size_t (primitive.attributes.at ("JOINTS_0"))];
+    const auto& view = model.bufferViews[std::size_t (joints.bufferView)];
+    const auto* jointOf = model.buffers[0].data.data() + view.byteOffset + joints.byteOffset;
+    const float* inverseBind = floatsOf (model, model.skins[0].inverseBindMatrices);
+    double worst = 0;
+    int onWrist = 0;
+    for (int k : { 0, 31, 77, 119 })
+    {
+        const auto global = globalMatrices (model, k);
+        glm::dvec3 sum (0);
+        onWrist = 0;
+        for (std::size_t v = 0; v < joints.count; ++v)
+            if (jointOf[4 * v] == wrist)
+            {
+                glm::dmat4 ibm;
+                for (int c = 0; c < 16; ++c)
+                    ibm[c / 4][c % 4] = inverseBind[16 * wrist + c];
+                sum += glm::dvec3 (global[std::size_t (wrist)] * ibm
+                                   * glm::dvec4 (positions[3 * v], positions[3 * v + 1], positions[3 * v + 2], 1.0));
+                ++onWrist;
+            }
+        ASSERT_GT (onWrist, 0) << "the forearm's wrist end is skinned to the wrist";
+        worst = std::max (worst, glm::length (sum / double (onWrist) - glm::dvec3 (global[std::size_t (wrist)][3])));
+    }
+    EXPECT_LT (worst, 1e-5) << "the forearm's wrist end is centred on the wrist joint as the forearm's length changes";
 }
 
 TEST (Gltf, EveryTakeHasTheSameRestDirectionsSoOneTakesRotationsPlayOnAnothersArmature)

@@ -306,7 +306,7 @@ TEST (Refine, AnExportAskedForAfterTheStopButBeforeTheRefinementStartsWaitsForTh
     ASSERT_TRUE (waitFor ([&] { return p.timeline().secondsSinceAudio() >= GenerationWorker::quietSeconds; }));
     worker.setRefineDelay (3.0); // the host has stopped; the refinement is still seconds away
     ASSERT_FALSE (worker.isRefining());
-    EXPECT_TRUE (worker.refinementComing());
+    EXPECT_TRUE (waitFor ([&] { return worker.refinementComing(); })) << "the worker's next step sees the stop";
     startExportThatWaits (p, "plugin-export-before-refining");
     expectRefinedTakeExported (p, streamed);
 }

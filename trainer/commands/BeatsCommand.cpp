@@ -12,6 +12,7 @@
 #include "support/Checks.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -70,6 +71,13 @@ void runBeats (const BeatsArgs& args)
     if (melFrameCount (samples.size()) < 1)
         throw Error (args.audio, "no beats to find: the audio ends before --start " + formatNumber (args.start) + " s");
     warnIfAudioEndsEarly (args.audio, args.start, args.duration, samples.size() / double (layout::sampleRate));
+    float peak = 0.0f;
+    for (float v : samples)
+        peak = std::max (peak, std::abs (v));
+    if (peak < 1e-4f) // -80 dBFS: digital silence or dither (the mel is relative to the loudest frame: it cannot tell)
+        throw Error (args.audio,
+                     "no beats to find: the audio is silent (its loudest sample "
+                         + (peak > 0.0f ? "at " + formatNumber (20.0 * std::log10 (peak), 3) + " dBFS)" : "is 0)"));
     const auto grid = shiftedBeats (conductor->followedBeats (melSpectrogram (samples), Request {}), args.start, 0.0);
     if (grid.seconds.size() < 2)
         throw Error (args.audio, "fewer than two beats found", "music with a beat",

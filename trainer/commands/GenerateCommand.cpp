@@ -38,7 +38,12 @@ struct GenerateArgs
 void writeReport (const std::string& stem, const Music& music, const Result& result, const GenerateArgs& args)
 {
     const auto& followed = result.beats.seconds;
-    if (! followed.empty())
+    std::error_code ec;
+    const bool given = ! args.beats.empty() && fs::exists (stem + ".beats.txt", ec)
+                       && fs::equivalent (args.beats, stem + ".beats.txt", ec);
+    if (given) // the --beats file itself: kept whole, not cut to this excerpt's beats
+        std::printf ("%s.beats.txt is the --beats file: left as it is\n", stem.c_str());
+    if (! followed.empty() && ! given)
         writeTextAtomically (stem + ".beats.txt", "# beats the model followed: seconds from the audio's start, place "
                                                   "in the bar (1 = downbeat)\n"
                                                       + formatBeatList (shiftedBeats (result.beats, music.start, 0.0)));

@@ -143,7 +143,8 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
         request.overlapFrames = s.overlap;
         request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
         std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
-        r.metrics["guidance"] = conductor->guidanceFor (request);
+        const float folded = conductor->info().foldedGuidance; // a distilled model's, in its weights
+        r.metrics["guidance"] = folded != 1.0f ? folded : conductor->guidanceFor (request);
         r.metrics["steps"] = conductor->stepsFor (request);
         const bool followsBeats = conductor->info().followsBeats;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (double (i)))

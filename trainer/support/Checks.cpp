@@ -104,6 +104,8 @@ void refuseOverwritingInput (const std::vector<std::string>& outputs, const std:
 void checkOutputFolder (const std::string& folder)
 {
     namespace fs = std::filesystem;
+    if (folder.empty())
+        throw Error ("--out: an empty name is not a folder");
     std::error_code ec;
     auto place = fs::absolute (folder, ec);
     while (! place.empty() && ! fs::exists (place, ec) && place.has_parent_path() && place.parent_path() != place)

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <pthread.h>
 #include <unistd.h>
 
 namespace ictus::cli
@@ -20,6 +21,10 @@ void endOnSignal (int signal)
     const char message[] = "\ninterrupted: stopped, no file left half-written (one being replaced is kept as it was)\n";
     [[maybe_unused]] auto written = ::write (2, message, sizeof message - 1);
     ::signal (signal, SIG_DFL);
+    sigset_t only;
+    sigemptyset (&only);
+    sigaddset (&only, signal);
+    ::pthread_sigmask (SIG_UNBLOCK, &only, nullptr); // blocked while its handler runs: raised, it would only pend
     ::raise (signal);
     ::_exit (128 + signal);
 }
@@ -45,7 +50,7 @@ void installCleanupOnInterrupt()
     };
     action.sa_handler = onCleanupSignal;
     sigemptyset (&action.sa_mask);
-    for (int signal : { SIGINT, SIGTERM })
+    for (int signal : { SIGINT, SIGTERM, SIGHUP })
     {
         struct sigaction before
         {
