@@ -171,7 +171,10 @@ BeatGrid readBeatFile (const std::string& path)
     text.resize (std::size_t (in.gcount()));
     if (text.size() > largest)
         throw Error (path, "too large for a beat list (over 16 MiB)");
-    if (text.find ('\0') != std::string::npos)
+    const auto control =
+        std::find_if (text.begin(), text.end(),
+                      [] (char c) { return (unsigned char) c < 0x20 && c != '\n' && c != '\r' && c != '\t'; });
+    if (control != text.end()) // a NUL or another control byte: binary, whose bytes no message should echo
         throw Error (path, "not a text file: a beat list is text, one beat's seconds per line");
     return parseBeatList (text, path);
 }

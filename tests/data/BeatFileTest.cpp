@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 using namespace ictus;
@@ -82,4 +84,25 @@ TEST (BeatFile, ShiftingMovesBeatsAndBarsAndDropsThoseBeforeTheStart)
     const auto moved = shiftedBeats (grid, -1.5, 0.0);
     EXPECT_EQ (moved.seconds, (std::vector<double> { 0.5, 1.5 }));
     EXPECT_EQ (moved.indexInBar, (std::vector<int> { 1, 0 }));
+}
+
+TEST (BeatFile, ABinaryFileIsRefusedAsNotTextWithoutEchoingItsBytes)
+{
+    const auto path = std::string (::testing::TempDir()) + "ictus-beats-binary.txt";
+    {
+        std::ofstream out (path, std::ios::binary);
+        out << "0.5\n1.0\n" << '\x01' << "\xff\xfe garbage";
+    }
+    try
+    {
+        readBeatFile (path);
+        ADD_FAILURE() << "a binary file was read as beats";
+    }
+    catch (const Error& e)
+    {
+        const std::string message = e.what();
+        EXPECT_NE (message.find ("not a text file"), std::string::npos) << message;
+        EXPECT_EQ (message.find ('\x01'), std::string::npos) << "no raw bytes in the message";
+    }
+    std::remove (path.c_str());
 }
