@@ -273,15 +273,27 @@ TEST (Refine, APartCapturedAgainWithOtherMusicCancelsARefiningExtension)
     EXPECT_NEAR (again.first, 30, 2) << "from the change at 1 s";
 }
 
-TEST (Refine, AnExportAskedForWhileTheTakeIsRefinedWaitsAndWritesTheRefinedTake)
+/** Exports of a streamed take: a refining model's rig after two seconds played in drafts. */
+class RefineExport : public ::testing::Test
 {
-    if (! ExportJob::available())
-        GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
-    auto rig = makeRig (true);
+protected:
+    void SetUp() override
+    {
+        if (! ExportJob::available())
+            GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
+        rig = makeRig (true);
+        ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
+        streamed = makers (*rig->processor->worker().motion());
+    }
+
+    std::unique_ptr<Rig> rig;
+    std::vector<int> streamed; ///< the live take, made in drafts
+};
+
+TEST_F (RefineExport, AnExportAskedForWhileTheTakeIsRefinedWaitsAndWritesTheRefinedTake)
+{
     auto& p = *rig->processor;
     auto& worker = p.worker();
-    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
-    const auto streamed = makers (*worker.motion());
     rig->generator->holdRefining = true;
     worker.setRefineDelay (0.05);
     ASSERT_TRUE (waitFor ([&] { return rig->generator->held.load() == 1; }));
@@ -294,15 +306,10 @@ TEST (Refine, AnExportAskedForWhileTheTakeIsRefinedWaitsAndWritesTheRefinedTake)
     EXPECT_GT (file.getSize(), 1000);
 }
 
-TEST (Refine, AnExportAskedForAfterTheStopButBeforeTheRefinementStartsWaitsForTheRefinedTake)
+TEST_F (RefineExport, AnExportAskedForAfterTheStopButBeforeTheRefinementStartsWaitsForTheRefinedTake)
 {
-    if (! ExportJob::available())
-        GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
-    auto rig = makeRig (true);
     auto& p = *rig->processor;
     auto& worker = p.worker();
-    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
-    const auto streamed = makers (*worker.motion());
     ASSERT_TRUE (waitFor ([&] { return p.timeline().secondsSinceAudio() >= GenerationWorker::quietSeconds; }));
     worker.setRefineDelay (3.0); // the host has stopped; the refinement is still seconds away
     ASSERT_FALSE (worker.isRefining());
@@ -311,14 +318,10 @@ TEST (Refine, AnExportAskedForAfterTheStopButBeforeTheRefinementStartsWaitsForTh
     expectRefinedTakeExported (p, streamed);
 }
 
-TEST (Refine, AnExportAskedForWhileTheHostPlaysOnWritesTheTakeAsItIs)
+TEST_F (RefineExport, AnExportAskedForWhileTheHostPlaysOnWritesTheTakeAsItIs)
 {
-    if (! ExportJob::available())
-        GTEST_SKIP() << "this build has no exporters (ICTUS_PLUGIN_LINK_ENGINE=OFF)";
-    auto rig = makeRig (true);
     auto& p = *rig->processor;
     auto& worker = p.worker();
-    ASSERT_TRUE (playInDrafts (*rig, 0.0, 2.0));
     worker.setRefineDelay (0.05);
     std::atomic<bool> playing { true };
     std::thread host (
@@ -330,9 +333,10 @@ TEST (Refine, AnExportAskedForWhileTheHostPlaysOnWritesTheTakeAsItIs)
                 juce::Thread::sleep (10);
             }
         });
-    ASSERT_TRUE (waitFor ([&] { return p.timeline().end() > 2 * CaptureTimeline::rate; }));
+    const bool playsOn = waitFor ([&] { return p.timeline().end() > 2 * CaptureTimeline::rate; });
     const bool started =
-        p.startExport (juce::File (tempDir ("plugin-export-playing")).getChildFile ("take.glb"), false);
+        playsOn // no ASSERT before the join: a joinable thread's destructor would end the binary
+        && p.startExport (juce::File (tempDir ("plugin-export-playing")).getChildFile ("take.glb"), false);
     const bool finished = started && waitFor ([&] { return ! p.exporter().running(); }, 20000);
     playing = false;
     host.join();
