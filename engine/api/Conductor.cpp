@@ -11,7 +11,6 @@
 #include <cmath>
 #include <filesystem>
 #include <mutex>
-#include <optional>
 #include <pthread.h>
 #include <thread>
 
@@ -28,7 +27,7 @@ namespace
 {
 // OpenBLAS's pthread_atfork handler shuts its thread pool down before any fork() in the process; a product under way
 // in another thread then waits for the pool's threads forever (exec_blas spinning: a plugin instance's worker and
-// every one after it stuck, seen in plugin.vst3 when the test forked a validator during a refinement). So a fork
+// every one after it stuck, seen in plugin.vst3 when JUCE forked gsettings for its dark-mode query). So a fork
 // first waits for the model call under way to step aside: a cancellable one stops at its next sampling step.
 std::atomic<bool> forkWaiting { false };
 thread_local int inferenceHeld = 0; // this thread holds inferenceMutex (it may fork itself: never wait for it)
@@ -136,11 +135,12 @@ std::unique_ptr<Conductor> Conductor::load (const std::string& given)
     if (! std::filesystem::is_regular_file (path, ec))
         throw Error (path, "model not found");
     watchForks(); // before the first model call
-    std::unique_lock<std::timed_mutex> lock (inferenceMutex());
-    std::optional<Held> held (std::in_place);
-    auto loaded = loadDiffusionModelWithId (path);
-    held.reset();
-    lock.unlock();
+    auto loaded = [&]
+    {
+        const std::lock_guard<std::timed_mutex> lock (inferenceMutex());
+        const Held held;
+        return loadDiffusionModelWithId (path);
+    }();
     return makeConductor (std::move (loaded.model), loaded.id, loaded.fileSha256);
 }
 

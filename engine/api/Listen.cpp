@@ -4,6 +4,7 @@
 #include "api/RequestRules.h"
 #include "audio/MelSpectrogram.h"
 #include "audio/Resampler.h"
+#include "models/MusicEncoder.h"
 #include "core/Format.h"
 #include "ictus/Error.h"
 
@@ -15,32 +16,36 @@ namespace ictus
 
 namespace
 {
-/** The fewest mel frames the music encoder takes (MusicEncoderImpl::minFrames: its convolutions' reach). */
-constexpr int fewestMelFrames = 4;
-
 Music musicOf (const std::vector<float>& y22k, double start, const std::string& source)
 {
     if (y22k.empty() && start > 0.0)
         throw Error (source,
                      "nothing to conduct: the audio ends before the excerpt's start, " + formatNumber (start) + " s");
     const double seconds = y22k.size() / double (layout::sampleRate);
-    const double fewest = double (fewestMelFrames * 245) / layout::sampleRate; // a mel frame each 245 samples
-    if (melFrameCount (y22k.size()) < fewestMelFrames)
+    const auto fewest = MusicEncoderImpl::minFrames; // the music encoder's convolutions' reach
+    if (melFrameCount (y22k.size()) < fewest)
         throw Error (source, "too short to conduct: " + formatNumber (seconds, 3) + " s of audio"
                                  + (start > 0.0 ? " from " + formatNumber (start) + " s" : std::string())
-                                 + " (at least " + formatNumber (fewest, 2) + " s)");
+                                 + " (at least " + formatNumber (double (fewest) / layout::melFps, 2) + " s)");
+    return { melSpectrogram (y22k), start, seconds };
+}
+
+/** A decoded file's samples, all numbers (a float file may hold NaN or infinities), at 22.05 kHz. */
+const std::vector<float>& finite (const std::vector<float>& y22k, double start, const std::string& source)
+{
     for (std::size_t i = 0; i < y22k.size(); ++i)
         if (! std::isfinite (y22k[i]))
             throw Error (source, "the audio holds samples that are not numbers (NaN or infinite), the first at "
                                      + formatNumber (start + double (i) / layout::sampleRate, 3) + " s");
-    return { melSpectrogram (y22k), start, seconds };
+    return y22k;
 }
 } // namespace
 
 Music Conductor::listen (const std::string& audioPath, const Request& request)
 {
     validateExcerpt (request);
-    return musicOf (loadExcerptForMel (audioPath, request.start, request.duration), request.start, audioPath);
+    return musicOf (finite (loadExcerptForMel (audioPath, request.start, request.duration), request.start, audioPath),
+                    request.start, audioPath);
 }
 
 Music Conductor::listen (const std::vector<float>& samples, double sampleRate, const Request& request)

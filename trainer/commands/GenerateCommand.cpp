@@ -38,9 +38,7 @@ struct GenerateArgs
 void writeReport (const std::string& stem, const Music& music, const Result& result, const GenerateArgs& args)
 {
     const auto& followed = result.beats.seconds;
-    std::error_code ec;
-    const bool given = ! args.beats.empty() && fs::exists (stem + ".beats.txt", ec)
-                       && fs::equivalent (args.beats, stem + ".beats.txt", ec);
+    const bool given = ! args.beats.empty() && sameFile (args.beats, stem + ".beats.txt");
     if (given) // the --beats file itself: kept whole, not cut to this excerpt's beats
         std::printf ("%s.beats.txt is the --beats file: left as it is\n", stem.c_str());
     if (! followed.empty() && ! given)

@@ -92,12 +92,16 @@ CLI::Validator seedValue()
         "UINT64");
 }
 
+bool sameFile (const std::string& a, const std::string& b)
+{
+    std::error_code ec;
+    return std::filesystem::exists (a, ec) && std::filesystem::exists (b, ec) && std::filesystem::equivalent (a, b, ec);
+}
+
 void refuseOverwritingInput (const std::vector<std::string>& outputs, const std::string& input, const std::string& what)
 {
-    namespace fs = std::filesystem;
-    std::error_code ec;
     for (const auto& out : outputs)
-        if (fs::exists (out, ec) && fs::equivalent (out, input, ec))
+        if (sameFile (out, input))
             throw Error (out, "would overwrite the " + what + " it is made from (" + input + "): give another --out");
 }
 

@@ -23,6 +23,9 @@ CLI::Validator evenBetween (int low, int high);
 /** An option's check: a whole number from 0 to 2^64 - 1, as typed (no sign, no wrap-around, no exponent). */
 CLI::Validator seedValue();
 
+/** Whether two paths name one existing file (by another name, a link, "./" too). */
+bool sameFile (const std::string& a, const std::string& b);
+
 /** Refuses outputs that would replace an input (the same file by another name too): "OUT would overwrite the
     audio it is made from". */
 void refuseOverwritingInput (const std::vector<std::string>& outputs, const std::string& input,

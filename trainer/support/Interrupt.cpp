@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <initializer_list>
 #include <pthread.h>
 #include <unistd.h>
 
@@ -41,35 +42,35 @@ extern "C" void onSignal (int signal)
     const char message[] = "\ninterrupted: saving a checkpoint, then stopping (press again to quit at once)\n";
     [[maybe_unused]] auto written = ::write (2, message, sizeof message - 1);
 }
-} // namespace
-
-void installCleanupOnInterrupt()
+/** Puts `handler` on each signal; keepIgnored: a signal ignored as the process came (nohup, a shell's background
+    job) stays ignored. */
+void install (void (*handler) (int), std::initializer_list<int> signals, bool keepIgnored)
 {
     struct sigaction action
     {
     };
-    action.sa_handler = onCleanupSignal;
+    action.sa_handler = handler;
     sigemptyset (&action.sa_mask);
-    for (int signal : { SIGINT, SIGTERM, SIGHUP })
+    for (int signal : signals)
     {
         struct sigaction before
         {
         };
         ::sigaction (signal, nullptr, &before);
-        if (before.sa_handler != SIG_IGN) // ignored as it came (nohup, a shell's background job): stays so
+        if (! keepIgnored || before.sa_handler != SIG_IGN)
             ::sigaction (signal, &action, nullptr);
     }
+}
+} // namespace
+
+void installCleanupOnInterrupt()
+{
+    install (onCleanupSignal, { SIGINT, SIGTERM, SIGHUP }, true);
 }
 
 void installInterruptHandlers()
 {
-    struct sigaction action
-    {
-    };
-    action.sa_handler = onSignal;
-    sigemptyset (&action.sa_mask);
-    ::sigaction (SIGINT, &action, nullptr);
-    ::sigaction (SIGTERM, &action, nullptr);
+    install (onSignal, { SIGINT, SIGTERM }, false); // as before: a training run takes Ctrl-C even when ignored
 }
 
 bool interruptRequested()
