@@ -1,5 +1,6 @@
 #include "diffusion/Losses.h"
 
+#include "data/Skeleton.h"
 #include "ictus/Error.h"
 
 #include <algorithm>
@@ -15,6 +16,17 @@ torch::Tensor headDims()
 torch::Tensor elbowDims()
 {
     return torch::arange (14, 22, torch::kInt64);
+}
+
+torch::Tensor limbLengths (const torch::Tensor& motion)
+{
+    std::vector<int64_t> parents, children;
+    for (const auto& [parent, child] : skeleton::drawnLimbs)
+        parents.push_back (parent), children.push_back (child);
+    const auto joints = motion.reshape ({ motion.size (0), motion.size (1), 13, 2 });
+    const auto d = joints.index_select (2, torch::tensor (children).to (motion.device()))
+                   - joints.index_select (2, torch::tensor (parents).to (motion.device()));
+    return (d.pow (2).sum (-1) + 1e-8).sqrt(); // the epsilon keeps the gradient finite at a limb of length 0
 }
 
 namespace
@@ -49,10 +61,11 @@ LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, c
     l.velocity = (frameDiff (x0) - dp).pow (2).mean();
     l.elbow = dp.index_select (2, elbowDims()).pow (2).mean();
     l.head = dp.index_select (2, headDims()).pow (2).mean();
+    l.bone = w.bone != 0.0 ? (limbLengths (pred) - limbLengths (x0)).pow (2).mean() : torch::zeros ({}, pred.options());
     l.feature = features ? (features (pred) - features (x0)).abs().mean() : torch::zeros ({}, pred.options());
     const double elbowSign = w.elbowSign == ElbowSign::code ? -1.0 : 1.0;
     l.total = w.reconstruction * l.reconstruction + w.feature * l.feature + w.velocity * l.velocity
-              + elbowSign * w.elbow * l.elbow.clamp (-w.elbowClamp, w.elbowClamp) + w.head * l.head;
+              + elbowSign * w.elbow * l.elbow.clamp (-w.elbowClamp, w.elbowClamp) + w.head * l.head + w.bone * l.bone;
     return l;
 }
 

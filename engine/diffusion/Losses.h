@@ -28,6 +28,7 @@ struct LossWeights
     double elbow = 0.1;
     double elbowClamp = 2e-4;
     double head = 0.1;
+    double bone = 0.0; ///< not in the reference: the 12 drawn limbs' lengths in the predicted x0 against the target's
     ElbowSign elbowSign = ElbowSign::code;
 };
 
@@ -43,7 +44,7 @@ struct TrainingSwitches
 /** The loss terms of one step, each a scalar tensor (total carries the gradient). */
 struct LossTerms
 {
-    torch::Tensor total, reconstruction, feature, velocity, elbow, head, mse;
+    torch::Tensor total, reconstruction, feature, velocity, elbow, head, bone, mse;
 };
 
 /** The frozen ST-GCN motion encoder used by the feature loss: motion (B, T, 26) -> features (any shape). */
@@ -52,6 +53,9 @@ using MotionFeatureFn = std::function<torch::Tensor (const torch::Tensor&)>;
 /** Index groups in the 26 flattened dimensions (spec §5): head joints 0-4, "elbow" = joints 7-10. */
 torch::Tensor headDims();
 torch::Tensor elbowDims();
+
+/** Per-frame lengths of the 12 drawn limbs of motion (B, T, 26): (B, T, 12), differentiable everywhere. */
+torch::Tensor limbLengths (const torch::Tensor& motion);
 
 /** The §6 terms for a prediction of x0; mask (B, T) of 0/1 for the reconstruction MSE (undefined = all). */
 LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& mask,

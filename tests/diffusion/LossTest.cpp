@@ -192,3 +192,44 @@ TEST (SampleDraws, ATrainingStepWithKeysGivesEachSampleTheSameLossInAnyBatch)
     o.sampleKeys = { 7, 8, 9 };
     EXPECT_THROW (trainingStep (den, d, x0, music, o, gen), Error) << "a key per sample";
 }
+
+TEST (Losses, BoneTermIsZeroForAMotionMovedRigidlyAndCountsAStretchedLimb)
+{
+    auto x0 = torch::rand ({ 2, 4, 26 });
+    LossWeights w;
+    w.bone = 2.0;
+    auto shifted = x0 + torch::tensor ({ 0.3f, -0.2f }).repeat ({ 13 }); // every joint moved alike: no limb changes
+    auto rigid = diffusionLosses (shifted, x0, {}, w);
+    EXPECT_NEAR (value (rigid.bone), 0.0f, 1e-6);
+
+    auto zero = torch::zeros ({ 1, 2, 26 });
+    auto stretched = zero.clone();
+    stretched[0][1][2 * 10] = 0.5f; // the right wrist 0.5 away from its elbow in frame 1: limb (8, 10) of 12
+    auto l = diffusionLosses (stretched, zero, {}, w);
+    const double length = std::sqrt (0.25 + 1e-8) - std::sqrt (1e-8);
+    EXPECT_NEAR (value (l.bone), length * length / (2 * 12), 1e-6);
+    w.velocity = w.elbow = w.head = 0.0;
+    EXPECT_NEAR (value (diffusionLosses (stretched, zero, {}, w).total),
+                 value (l.reconstruction) + 2.0 * value (l.bone), 1e-6);
+    EXPECT_FLOAT_EQ (value (diffusionLosses (stretched, zero, {}, {}).bone), 0.0f); // off by default, as the reference
+}
+
+TEST (Losses, BoneTermPullsAStretchedLimbBackToItsLength)
+{
+    auto x0 = torch::rand ({ 1, 3, 26 });
+    auto pred = x0.clone();
+    pred.index_put_ ({ 0, torch::indexing::Slice(), 2 * 10 },
+                     pred.index ({ 0, torch::indexing::Slice(), 2 * 10 }) + 0.4f);
+    pred.requires_grad_ (true);
+    LossWeights w;
+    w.reconstruction = w.velocity = w.elbow = w.head = w.feature = 0.0;
+    w.bone = 1.0;
+    diffusionLosses (pred, x0, {}, w).total.backward();
+    auto stepped = (pred - 0.5 * pred.grad()).detach();
+    EXPECT_LT (value (limbLengths (stepped).sub (limbLengths (x0)).abs().max()),
+               value (limbLengths (pred.detach()).sub (limbLengths (x0)).abs().max()));
+
+    auto collapsed = torch::zeros ({ 1, 1, 26 }, torch::requires_grad()); // every limb of length 0
+    limbLengths (collapsed).sum().backward();
+    EXPECT_TRUE (torch::isfinite (collapsed.grad()).all().item<bool>());
+}

@@ -186,7 +186,8 @@ public:
             terms.total.backward();
         return { { "loss", terms.total.item<double>() },   { "rec", terms.reconstruction.item<double>() },
                  { "vel", terms.velocity.item<double>() }, { "elbow", terms.elbow.item<double>() },
-                 { "head", terms.head.item<double>() },    { "feat", terms.feature.item<double>() } };
+                 { "head", terms.head.item<double>() },    { "feat", terms.feature.item<double>() },
+                 { "bone", terms.bone.item<double>() } };
     }
 
     Checkpoint checkpoint (const nlohmann::json& metadata) override
@@ -259,6 +260,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
                             { "vel", args.step.weights.velocity },
                             { "elbow", args.step.weights.elbow },
                             { "head", args.step.weights.head },
+                            { "bone", args.step.weights.bone },
                             { "paper_elbow_sign", args.paperElbow } } } };
     runTraining (task, args.run);
 }
@@ -319,6 +321,11 @@ void addTrainDiffusionCommand (CLI::App& app)
     command->add_option ("--w-elbow", args->step.weights.elbow, "Weight of the elbow/wrist term")
         ->capture_default_str();
     command->add_option ("--w-head", args->step.weights.head, "Weight of the head-velocity term")
+        ->capture_default_str();
+    command
+        ->add_option ("--w-bone", args->step.weights.bone,
+                      "Weight of the bone-length term: each drawn limb's length in the predicted x0 against the "
+                      "target's, frame by frame (not in the reference; 0 = off)")
         ->capture_default_str();
     command->add_flag ("--paper-elbow-sign", args->paperElbow,
                        "The elbow term as a penalty (the paper's sign) instead of the code's reward");
