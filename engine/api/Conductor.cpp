@@ -177,7 +177,7 @@ int Conductor::motionFramesFor (int melFrames)
 
 float Conductor::guidanceFor (const Request& request) const
 {
-    return resolvedGuidance (request, impl->model->config);
+    return conductedGuidance (request, impl->model->config);
 }
 
 int Conductor::stepsFor (const Request& request) const

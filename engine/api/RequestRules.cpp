@@ -12,11 +12,11 @@ namespace ictus
 
 float resolvedGuidance (const Request& request, const DiffusionModelConfig& config)
 {
+    if (config.guidanceTrained)
+        return request.guidance.value_or (suggestedGuidance);
     const float folded = config.distilled ? config.distilled->guidance : 1.0f;
-    if (! config.guidanceTrained && request.guidance && *request.guidance == folded)
-        return 1.0f; // the guidance its weights hold, asked for by name: sampled unguided
-    const float g = request.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
-    if (g != 1.0f && ! config.guidanceTrained)
+    const float g = request.guidance.value_or (folded);
+    if (g != folded)
         throw Error (folded != 1.0f
                          ? "generate: this model is a distilled student with guidance " + formatNumber (folded, 6)
                                + " folded into its weights, so it conducts at that guidance only (got "
@@ -24,7 +24,13 @@ float resolvedGuidance (const Request& request, const DiffusionModelConfig& conf
                          : "generate: this model was not trained with condition dropout, so guidance "
                            "must be 1 (got "
                                + formatNumber (g, 6) + ")");
-    return g;
+    return 1.0f; // sampled unguided: the guidance it has, if any, is in its weights
+}
+
+float conductedGuidance (const Request& request, const DiffusionModelConfig& config)
+{
+    const float sampled = resolvedGuidance (request, config);
+    return config.distilled && ! config.guidanceTrained ? config.distilled->guidance : sampled;
 }
 
 int resolvedSteps (const Request& request, const DiffusionModelConfig& config)
@@ -61,6 +67,10 @@ float validateRequest (const Request& r, const DiffusionModelConfig& config)
     check (r.guidanceLow >= 0.0f && r.guidanceLow <= r.guidanceHigh && r.guidanceHigh <= 1.0f,
            "generate: the guidance interval must lie in [0, 1] with low <= high, got ["
                + formatNumber (r.guidanceLow, 6) + ", " + formatNumber (r.guidanceHigh, 6) + "]");
+    check (config.guidanceTrained || (r.guidanceLow == 0.0f && r.guidanceHigh == 1.0f),
+           "generate: a guidance interval needs a model trained for guidance; this one "
+               + std::string (config.distilled ? "has its guidance in its weights" : "samples without guidance")
+               + " (got [" + formatNumber (r.guidanceLow, 6) + ", " + formatNumber (r.guidanceHigh, 6) + "])");
     check (std::isfinite (r.eta) && r.eta >= 0.0f && r.eta <= 1.0f,
            "generate: eta must be in [0, 1], got " + formatNumber (r.eta, 6));
     const int longest = r.faithfulPositions ? config.denoiser.numFrames : config.maxWindow();

@@ -9,9 +9,13 @@
 namespace ictus
 {
 
-/** The guidance a request gets with a model of this config: its own, else suggestedGuidance for a model trained for
-    guidance and 1 for the others; ictus::Error when the model was not trained for the guidance asked. */
+/** The guidance the sampler uses with a model of this config: the request's, else suggestedGuidance, for a model
+    trained for guidance; 1 for the others, which take only the guidance they have (a distilled model's, in its
+    weights, or none); ictus::Error for another. */
 float resolvedGuidance (const Request& request, const DiffusionModelConfig& config);
+
+/** The guidance the motion is conducted at: resolvedGuidance, or a distilled model's, held in its weights. */
+float conductedGuidance (const Request& request, const DiffusionModelConfig& config);
 
 /** The steps a request gets with a model of this config: its own, else a distilled model's own count, else
     defaultSteps. */

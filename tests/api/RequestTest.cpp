@@ -159,7 +159,7 @@ TEST (Request, GivenBeatsAreMovedToTheExcerptAndRefusedByAModelThatDoesNotFollow
     EXPECT_NO_THROW (follower->generate (y, 22050, r));
 }
 
-TEST (Request, ADistilledModelTakesTheGuidanceInItsWeightsByNameAndRefusesAnotherSayingWhy)
+TEST (Request, ADistilledModelTakesTheGuidanceInItsWeightsByNameAndRefusesAnotherOrAnIntervalSayingWhy)
 {
     DiffusionModelConfig c;
     c.distilled = DistilledSampling { { 999, 749, 499, 249 }, 2.0f, "full.ictus", "" };
@@ -167,10 +167,23 @@ TEST (Request, ADistilledModelTakesTheGuidanceInItsWeightsByNameAndRefusesAnothe
     EXPECT_EQ (resolvedGuidance (r, c), 1.0f) << "sampled unguided: the guidance is in its weights";
     r.guidance = 2.0f;
     EXPECT_EQ (resolvedGuidance (r, c), 1.0f) << "--guidance 2 names the guidance it has";
+    EXPECT_EQ (conductedGuidance (r, c), 2.0f) << "what it conducts at, as generate prints and evaluate records";
     r.guidance = 3.0f;
     expectErrorMentioning ([&] { resolvedGuidance (r, c); },
                            "distilled student with guidance 2 folded into its weights");
     expectErrorMentioning ([&] { resolvedGuidance (r, c); }, "(got 3; the many-step model it was distilled from");
+    r.guidance = 1.0f; // no guidance: it has 2 in its weights, so asking for none is refused, not ignored
+    expectErrorMentioning ([&] { resolvedGuidance (r, c); }, "conducts at that guidance only (got 1;");
+    r.guidance.reset();
+    r.guidanceLow = 0.5f;
+    expectErrorMentioning ([&] { validateRequest (r, c); },
+                           "a guidance interval needs a model trained for guidance; this one has its guidance in its "
+                           "weights (got [0.5, 1])");
+    c.guidanceTrained = true;
+    EXPECT_NO_THROW (validateRequest (r, c));
+    c.guidanceTrained = false;
+    r.guidanceLow = 0.0f;
+    r.guidance = 3.0f;
     c.distilled.reset();
     expectErrorMentioning ([&] { resolvedGuidance (r, c); }, "guidance must be 1");
 }

@@ -126,13 +126,18 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
                                      + "/m2snet.ictus --out " + dir + "/dc.ictus --steps 4" + tinyDenoiser);
     ASSERT_EQ (diffusion.exitCode, 0) << diffusion.err;
     EXPECT_TRUE (fs::exists (dir + "/dc.ictus.log.jsonl"));
+    const auto intoNewFolder =
+        runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                  + "/runs/one/dc.ictus --steps 1" + tinyDenoiser);
+    EXPECT_EQ (intoNewFolder.exitCode, 0) << intoNewFolder.err;
+    EXPECT_TRUE (fs::exists (dir + "/runs/one/dc.ictus")) << "--out's folder made, as generate's is";
     const auto wrongKind = runIctus ("generate --audio x --model " + dir + "/m2snet.ictus --out " + dir + "/g");
     EXPECT_NE (wrongKind.exitCode, 0);
 
-    const auto eval =
-        runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
-                  + "/m2snet.ictus --steps 2 --json " + dir + "/eval.json --report " + dir + "/report.html --log " + dir
-                  + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3 --motions " + dir + "/motions");
+    const auto eval = runIctus (
+        "evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
+        + "/m2snet.ictus --steps 2 --json " + dir + "/results/eval.json --report " + dir + "/report.html --log " + dir
+        + "/dc.ictus.log.jsonl --threads 1 --smooth --fgd-floor 3 --motions " + dir + "/motions");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
     for (auto folder : { "0-ground-truth", "3-dc-diffusion-conductor", "4-dc-diffusion-conductor-smoothed-limbs-held" })
         for (auto clip : { "0", "1" })
@@ -142,7 +147,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
         << "the ground truth row is the clip's own motion";
     for (auto row : { "ground truth", "mean pose", "random other clip", "dc", "dc (diffusion-conductor) smoothed" })
         EXPECT_NE (eval.out.find (row), std::string::npos) << row << "\n" << eval.out;
-    const auto evalJson = nlohmann::json::parse (std::ifstream (dir + "/eval.json"));
+    const auto evalJson = nlohmann::json::parse (std::ifstream (dir + "/results/eval.json")); // its folder made
     const auto systems = evalJson["systems"];
     ASSERT_TRUE (evalJson.contains ("fgd_floor")) << "5 train and val clips can be drawn as 2";
     EXPECT_EQ (evalJson["fgd_floor"]["draws"], 3);
@@ -172,6 +177,10 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
                                  + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
     EXPECT_EQ (paper.exitCode, 0) << paper.err;
+    const auto unmakeable = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
+                                      + "/m2snet.ictus --json /proc/ictus-none/eval.json");
+    expectCleanError (unmakeable, "/proc/ictus-none: cannot make the output folder");
+    EXPECT_EQ (unmakeable.out.find ("ground truth"), std::string::npos) << "refused before the evaluation";
     expectCleanError (runIctus ("evaluate --data " + dir + "/data --features " + dir
                                 + "/m2snet.ictus --protocol paper --fgd-floor 2"),
                       "--fgd-floor");

@@ -50,10 +50,16 @@ void writeMotions (const Evaluation& e, const std::string& dir)
 
 void runEvaluate (const EvaluateArgs& args)
 {
+    for (const auto& file : { args.json, args.report })
+        if (! file.empty())
+            checkOutputFolder (folderOf (file)); // before the evaluation's minutes, not after
+    if (! args.motions.empty())
+        checkOutputFolder (args.motions);
     const auto evaluation = evaluate (args.settings);
     std::fputs (metricTable (evaluation).c_str(), stdout);
     if (! args.json.empty())
     {
+        makeFolderFor (args.json);
         writeTextAtomically (args.json, evaluationJson (evaluation).dump (2) + '\n');
         std::printf ("wrote %s\n", args.json.c_str());
     }
@@ -61,6 +67,7 @@ void runEvaluate (const EvaluateArgs& args)
         writeMotions (evaluation, args.motions);
     if (! args.report.empty())
     {
+        makeFolderFor (args.report);
         writeHtmlReport (args.report, evaluation, args.log);
         std::printf ("wrote %s\n", args.report.c_str());
     }

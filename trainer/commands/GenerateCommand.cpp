@@ -143,11 +143,9 @@ void runGenerate (GenerateArgs& args)
     const auto music = Conductor::listen (args.audio, request);
     warnIfAudioEndsEarly (args.audio, request.start, request.duration, music.seconds);
     times.mark ("music");
-    const float folded = conductor->info().foldedGuidance;
     std::printf ("model %s, %d steps, guidance %g%s, %s; %d mel frames (%.1f s of music)\n",
-                 conductor->modelId().c_str(), conductor->stepsFor (request),
-                 double (folded != 1.0f ? folded : conductor->guidanceFor (request)),
-                 folded != 1.0f ? " (in its weights)" : "",
+                 conductor->modelId().c_str(), conductor->stepsFor (request), double (conductor->guidanceFor (request)),
+                 conductor->info().foldedGuidance != 1.0f ? " (in its weights)" : "",
                  request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32", music.mel.frames,
                  music.mel.frames / 90.0);
     const double seconds = music.mel.frames / double (layout::melFps);

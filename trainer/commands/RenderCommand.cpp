@@ -48,8 +48,7 @@ void checkOutputs (const RenderArgs& args)
             throw Error (out, "a report page needs the music", "--audio", "none");
         if (fs::is_directory (out))
             throw Error (out, "is a folder: give a file name with one of .mp4, .html, .glb, .gltf, .npy, .json, .csv");
-        const auto folder = fs::path (out).parent_path();
-        checkOutputFolder (folder.empty() ? "." : folder.string());
+        checkOutputFolder (folderOf (out));
     }
     if (! args.audio.empty())
         refuseOverwritingInput (args.outs, args.audio, "audio");

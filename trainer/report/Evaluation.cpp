@@ -137,14 +137,13 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
             request.steps = s.steps;
         if (s.guidance >= 0.0f)
             request.guidance = s.guidance;
-        else if (s.protocol == "paper")
+        else if (s.protocol == "paper" && conductor->info().supportsGuidance)
             request.guidance = 1.0f; // as generate, unless faithful
         request.bfloat16 = s.bfloat16;
         request.overlapFrames = s.overlap;
         request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
         std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
-        const float folded = conductor->info().foldedGuidance; // a distilled model's, in its weights
-        r.metrics["guidance"] = folded != 1.0f ? folded : conductor->guidanceFor (request);
+        r.metrics["guidance"] = conductor->guidanceFor (request); // a distilled model's: the one in its weights
         r.metrics["steps"] = conductor->stepsFor (request);
         const bool followsBeats = conductor->info().followsBeats;
         for (std::size_t i = 0; i < e.mels.size(); ++i, progress.update (double (i)))

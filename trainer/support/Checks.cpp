@@ -111,15 +111,35 @@ void checkOutputFolder (const std::string& folder)
     if (folder.empty())
         throw Error ("--out: an empty name is not a folder");
     std::error_code ec;
-    auto place = fs::absolute (folder, ec);
+    const auto wanted = fs::absolute (folder, ec);
+    auto place = wanted, missing = fs::path();
     while (! place.empty() && ! fs::exists (place, ec) && place.has_parent_path() && place.parent_path() != place)
-        place = place.parent_path(); // the folder, or the nearest one above it that exists (made at the end)
+        missing = place, place = place.parent_path(); // the nearest folder above it that exists (the rest made later)
     if (fs::exists (place, ec) && ! fs::is_directory (place, ec))
-        throw Error (place.string(), place == fs::absolute (folder, ec)
+        throw Error (place.string(), place == wanted
                                          ? "the output folder is a file"
                                          : "a file stands where the output folder " + folder + " would be made");
     if (::access (place.c_str(), W_OK) != 0)
         throw Error (place.string(), std::string ("cannot write in the output folder: ") + std::strerror (errno));
+    if (missing.empty())
+        return;
+    if (! fs::create_directory (missing, ec) || ec) // tried, then taken away again: a refusal leaves nothing behind
+        throw Error (missing.string(), "cannot make the output folder: " + ec.message());
+    fs::remove (missing, ec);
+}
+
+std::string folderOf (const std::string& file)
+{
+    const auto folder = std::filesystem::path (file).parent_path();
+    return folder.empty() ? "." : folder.string();
+}
+
+void makeFolderFor (const std::string& file)
+{
+    std::error_code ec;
+    std::filesystem::create_directories (folderOf (file), ec);
+    if (ec)
+        throw Error (file, "cannot make its folder " + folderOf (file) + ": " + ec.message());
 }
 
 } // namespace ictus::cli

@@ -31,9 +31,14 @@ bool sameFile (const std::string& a, const std::string& b);
 void refuseOverwritingInput (const std::vector<std::string>& outputs, const std::string& input,
                              const std::string& what);
 
-/** Checks, before any work, that the output folder can be written in (or made where it is not yet: the nearest
-    folder above it that exists can be written in), or says why not: a file stands there, not writable. Makes
-    nothing. */
+/** Checks, before any work, that the output folder can be written in, or made where it is not yet (tried, then
+    taken away), or says why not: a file stands there, not writable, cannot be made. Leaves nothing behind. */
 void checkOutputFolder (const std::string& folder);
+
+/** The folder a file is written in ("." for a bare name). */
+std::string folderOf (const std::string& file);
+
+/** Makes the folder a file is to be written in, or says why it cannot be made. */
+void makeFolderFor (const std::string& file);
 
 } // namespace ictus::cli

@@ -375,7 +375,10 @@ void setUp (Run& run)
                      place.size, (long long) run.globalBatch(), double (run.sync->parameterCount()) / 1e6,
                      run.sync->bucketCount(), run.sync->bucketCount() == 1 ? "" : "s");
     if (run.isMain())
+    {
+        makeFolderFor (args.out); // --out may name a folder not made yet, as generate's --out may
         run.log = std::make_unique<JsonLog> (args.out + ".log.jsonl", resuming);
+    }
 }
 } // namespace
 

@@ -85,7 +85,7 @@ struct Result
     int steps = 0;  ///< the denoising steps taken per window
     BeatGrid beats; ///< the beats and bars the motion follows, seconds from the excerpt's start as the motion's frames
                     ///< (add Music::start for the audio's time); none for a model without the beat phase
-    float guidance = 1.0f; ///< the guidance scale used
+    float guidance = 1.0f; ///< the guidance conducted at (a distilled model's: the one in its weights)
 };
 
 /** What a loaded model is: its identity and the limits of generation. */
@@ -140,8 +140,8 @@ public:
     /** The number of motion frames produced for a mel of this many frames: ceil(melFrames / 3). */
     static int motionFramesFor (int melFrames);
 
-    /** The guidance a request gets with this model (its own, else the model's default); ictus::Error when the model
-        was not trained for the guidance asked. */
+    /** The guidance a request is conducted at with this model (its own, else the model's default; a distilled
+        model's is the one in its weights); ictus::Error when the model cannot conduct at the guidance asked. */
     float guidanceFor (const Request& request) const;
 
     /** The denoising steps a request gets with this model: its own, else the model's (ConductorInfo::ownSteps) or
