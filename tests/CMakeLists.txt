@@ -3,7 +3,7 @@ include(GoogleTest)
 
 add_library(ictus_testsupport STATIC support/TestSupport.cpp)
 target_include_directories(ictus_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(ictus_testsupport PUBLIC GTest::gtest)
+target_link_libraries(ictus_testsupport PUBLIC GTest::gtest ictus_core)
 target_compile_definitions(ictus_testsupport PUBLIC ICTUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB ictus_test_areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -1,4 +1,6 @@
 #include "data/Dataset.h"
+
+#include "core/Format.h"
 #include "ictus/Error.h"
 #include "core/Npy.h"
 
@@ -226,10 +228,11 @@ ClipInfo ConductorDataset::inspectFolder (const std::string& folder)
     const auto motionFrames = checkMotionShape (motion, c.motionPath);
     c.melFile = layoutOf (c.melPath, mel);
     c.motionFile = layoutOf (c.motionPath, motion);
-    if (melFrames != motionFrames * layout::melPerMotion)
-        throw Error (c.melPath, "mel and motion lengths disagree",
-                     std::to_string (motionFrames * layout::melPerMotion) + " mel frames (3 per motion frame)",
-                     std::to_string (melFrames));
+    if (melFrames != motionFrames * layout::melPerMotion) // neither file is wrong alone: the clip is
+        throw Error (c.folder, "mel.npy and motion.npy disagree in length: " + std::to_string (melFrames)
+                                   + " mel frames (" + formatNumber (double (melFrames) / layout::melFps, 2)
+                                   + " s at 90 Hz) against " + std::to_string (motionFrames) + " motion frames ("
+                                   + formatNumber (double (motionFrames) / layout::motionFps, 2) + " s at 30 fps)");
     c.motionFrames = int (motionFrames);
     return c;
 }

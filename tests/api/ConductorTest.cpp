@@ -48,18 +48,7 @@ Request fast()
     return o;
 }
 
-void expectErrorMentioning (const std::function<void()>& f, const std::string& words)
-{
-    try
-    {
-        f();
-        ADD_FAILURE() << "no error; expected one about " << words;
-    }
-    catch (const Error& e)
-    {
-        EXPECT_NE (std::string (e.what()).find (words), std::string::npos) << e.what();
-    }
-}
+using test::expectErrorMentioning;
 
 std::string sha256sumOf (const std::string& path)
 {

@@ -60,18 +60,7 @@ Request quick()
     return r;
 }
 
-void expectErrorMentioning (const std::function<void()>& f, const std::string& words)
-{
-    try
-    {
-        f();
-        ADD_FAILURE() << "no error; expected one mentioning \"" << words << "\"";
-    }
-    catch (const Error& e)
-    {
-        EXPECT_NE (std::string (e.what()).find (words), std::string::npos) << e.what();
-    }
-}
+using test::expectErrorMentioning;
 } // namespace
 
 TEST (Request, GuidanceIsTheModelsDefaultUnlessGivenAndRefusedWhereTheModelWasNotTrainedForIt)

@@ -177,6 +177,30 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
                                  + "/m2snet.ictus --steps 1 --protocol paper --threads 1");
     EXPECT_EQ (paper.exitCode, 0) << paper.err;
+    // A test split with a folder that is not a clip is refused, naming it, unless asked to evaluate the others.
+    test::writeTinyDataset (dir + "/broken", 2, 1, 3, 4);
+    fs::remove (dir + "/broken/test/1/motion.npy");
+    const auto evaluateBroken = "evaluate --data " + dir + "/broken --model " + dir + "/dc.ictus --features " + dir
+                                + "/m2snet.ictus --steps 1 --threads 1";
+    expectCleanError (runIctus (evaluateBroken), "1 folder of " + dir + "/broken/test cannot be evaluated");
+    const auto skipping = runIctus (evaluateBroken + " --skip-bad-clips --json " + dir + "/broken.json");
+    ASSERT_EQ (skipping.exitCode, 0) << skipping.err;
+    EXPECT_NE (skipping.err.find ("warning: not evaluated: " + dir + "/broken/test/1/motion.npy"), std::string::npos)
+        << skipping.err;
+    const auto brokenJson = nlohmann::json::parse (std::ifstream (dir + "/broken.json"));
+    EXPECT_EQ (brokenJson["clips"], 2);
+    EXPECT_EQ (brokenJson["skipped_clips"].size(), 1u);
+    EXPECT_EQ (brokenJson["systems"][3]["model"]["file"], dir + "/dc.ictus") << "which model made the figures";
+    EXPECT_EQ (brokenJson["systems"][3]["model"]["sha256"].get<std::string>().size(), 64u);
+    EXPECT_NE (skipping.out.find (dir + "/broken/test: 2 clips, corrected protocol, seed 0"), std::string::npos)
+        << skipping.out;
+    expectCleanError (runIctus (evaluateBroken + " --skip-bad-clips --clips 1"), "need at least 2 clips");
+    const auto wrongFeatures = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features "
+                                         + dir + "/dc.ictus --steps 1");
+    EXPECT_NE (wrongFeatures.exitCode, 0);
+    EXPECT_EQ (wrongFeatures.err.find ("clips"), std::string::npos)
+        << "refused before generating: " << wrongFeatures.err;
+
     const auto unmakeable = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
                                       + "/m2snet.ictus --json /proc/ictus-none/eval.json");
     expectCleanError (unmakeable, "/proc/ictus-none: cannot make the output folder");
@@ -262,6 +286,20 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
     ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
     EXPECT_NE (resumed.out.find ("resumed"), std::string::npos);
     expectSameTensors (dir + "/whole.ictus", dir + "/parts.ictus");
+
+    // A resume that would not continue the run is refused, naming why; so is starting over on a run by mistake.
+    const auto before = fs::last_write_time (dir + "/parts.ictus");
+    expectCleanError (
+        runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8 --resume --lr 1e-3"),
+        "--resume would not continue this run (lr: 0.0002 in the run, 0.001 now)");
+    expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 4 --resume"),
+                      "steps: the run has made 6, more than the 4 asked");
+    expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8"),
+                      "parts.ictus: holds a run already: --resume continues it");
+    EXPECT_EQ (fs::last_write_time (dir + "/parts.ictus"), before) << "the run as it was";
+    const auto fresh = runIctus ("train-diffusion" + common + " --out " + dir + "/fresh.ictus --steps 1 --resume");
+    EXPECT_NE (fresh.out.find ("nothing to resume in " + dir + "/fresh.ictus: a new run"), std::string::npos)
+        << fresh.out;
 
     // --keep-every keeps complete checkpoints of its steps: one resumes to the same weights too.
     for (int step = 1; step <= 6; ++step)

@@ -275,7 +275,9 @@ TEST (Distributed, CtrlCToTheLauncherStopsEveryProcessAfterTheSameStepAndRankZer
         std::ifstream in (path);
         return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
     };
-    EXPECT_EQ (slurp (dir + "/status"), "0\n") << slurp (dir + "/err");
+    EXPECT_EQ (slurp (dir + "/status"), "130\n")
+        << slurp (dir + "/err"); // interrupted, saved: as a shell reports Ctrl-C
+    EXPECT_EQ (slurp (dir + "/err").find ("launch: rank"), std::string::npos) << "no process failed";
     const auto out = slurp (dir + "/out");
     const auto saved = out.find ("interrupted: saved " + dir + "/m.ictus at step ");
     ASSERT_NE (saved, std::string::npos) << out;

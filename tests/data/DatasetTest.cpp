@@ -58,7 +58,7 @@ const std::vector<BadCase>& badCases()
           [] (const std::string& f) {
               writeNpy (f + "/motion.npy", zeros (45 * 26).data(), { 45, 13, 2 });
           } },
-        { "mel and motion lengths disagree", "mel.npy",
+        { "mel and motion lengths disagree", "", // the clip's folder is named: neither file is wrong alone
           [] (const std::string& f) {
               writeNpy (f + "/mel.npy", zeros (90 * 128).data(), { 90, 128 });
           } },
@@ -160,7 +160,7 @@ TEST (Dataset, EveryBadFileGivesOneLineErrorNamingItWhenFailing)
         const auto root = test::tempDir ("ds-bad-fail");
         test::writeSplit (root, "train", { 2, 2, 2 });
         c.spoil (root + "/train/1");
-        const auto file = root + "/train/1/" + c.badFile;
+        const auto file = root + "/train/1" + (c.badFile.empty() ? "" : "/" + c.badFile);
         try
         {
             ConductorDataset d (root, "train", BadFolderPolicy::fail);
@@ -176,6 +176,21 @@ TEST (Dataset, EveryBadFileGivesOneLineErrorNamingItWhenFailing)
     }
 }
 
+TEST (Dataset, AClipWhoseMelAndMotionDisagreeNamesItsFolderAndBothLengthsInSeconds)
+{
+    const auto root = test::tempDir ("ds-lengths");
+    test::writeSplit (root, "train", { 2 });
+    const std::vector<float> motion (45 * 26 * 2, 0.0f);
+    writeNpy (root + "/train/0/motion.npy", motion.data(), { 60, 13, 2 }); // 2 s of motion, 2 s of mel: agrees
+    EXPECT_NO_THROW (ConductorDataset (root, "train", BadFolderPolicy::fail));
+    writeNpy (root + "/train/0/motion.npy", motion.data(), { 90, 13, 2 }); // 3 s of motion against 2 s of mel
+    test::expectErrorMentioning (
+        [&] { ConductorDataset (root, "train", BadFolderPolicy::fail); },
+        root
+            + "/train/0: mel.npy and motion.npy disagree in length: 180 mel frames (2 s at 90 Hz) "
+              "against 90 motion frames (3 s at 30 fps)");
+}
+
 TEST (Dataset, EveryBadFolderIsSkippedWithItsReasonWhenSkipping)
 {
     for (const auto& c : badCases())
@@ -189,7 +204,8 @@ TEST (Dataset, EveryBadFolderIsSkippedWithItsReasonWhenSkipping)
         EXPECT_EQ (d.clip (1).name, "2");
         EXPECT_EQ (d.clip (1).seconds(), 4);
         ASSERT_EQ (d.problems().size(), 1u) << c.name;
-        EXPECT_EQ (d.problems()[0].rfind (root + "/train/1/" + c.badFile, 0), 0u) << c.name << ": " << d.problems()[0];
+        EXPECT_EQ (d.problems()[0].rfind (root + "/train/1" + (c.badFile.empty() ? "" : "/" + c.badFile), 0), 0u)
+            << c.name << ": " << d.problems()[0];
     }
 }
 

@@ -1,5 +1,7 @@
 #include "TestSupport.h"
 
+#include "ictus/Error.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -62,6 +64,19 @@ std::string writtenTo (std::FILE* file)
     for (int c; (c = std::fgetc (file)) != EOF;)
         text += char (c);
     return text;
+}
+
+void expectErrorMentioning (const std::function<void()>& f, const std::string& words)
+{
+    try
+    {
+        f();
+        ADD_FAILURE() << "no error; expected one mentioning \"" << words << "\"";
+    }
+    catch (const Error& e)
+    {
+        EXPECT_NE (std::string (e.what()).find (words), std::string::npos) << e.what();
+    }
 }
 
 } // namespace ictus::test

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <functional>
 #include <string>
 
 namespace ictus::test
@@ -16,6 +17,9 @@ std::string referencePath (const std::string& relative = {});
 
 /** A fresh, empty temporary folder for one test, removed when the process exits. */
 std::string tempDir (const std::string& name);
+
+/** Runs f and expects it to throw ictus::Error with words in its message. */
+void expectErrorMentioning (const std::function<void()>& f, const std::string& words);
 
 /** Everything written to a file so far (a tmpfile() that code under test printed to), read from its start. */
 std::string writtenTo (std::FILE* file);

@@ -3,6 +3,7 @@
 #include "report/Evaluation.h"
 #include "report/HtmlReport.h"
 #include "core/AtomicFile.h"
+#include "core/Format.h"
 #include "ictus/Error.h"
 #include "RawExporter.h"
 #include "support/Checks.h"
@@ -56,7 +57,18 @@ void runEvaluate (const EvaluateArgs& args)
     if (! args.motions.empty())
         checkOutputFolder (args.motions);
     const auto evaluation = evaluate (args.settings);
+    const auto& s = evaluation.settings;
+    std::printf ("%s/%s: %zu clips, %s protocol, seed %llu, features %s\n", s.data.c_str(), s.split.c_str(),
+                 evaluation.clipNames.size(), s.protocol.c_str(), (unsigned long long) s.seed, s.features.c_str());
     std::fputs (metricTable (evaluation).c_str(), stdout);
+    for (const auto& system : evaluation.systems)
+        if (! system.file.empty())
+            std::printf ("%s: %s (sha256 %.12s)%s\n", system.name.c_str(), system.file.c_str(), system.sha256.c_str(),
+                         system.metrics.contains ("steps")
+                             ? (", " + formatNumber (system.metrics["steps"].get<double>()) + " steps, guidance "
+                                + formatNumber (system.metrics["guidance"].get<double>()))
+                                   .c_str()
+                             : "");
     if (! args.json.empty())
     {
         makeFolderFor (args.json);
@@ -131,6 +143,9 @@ void addEvaluateCommand (CLI::App& app)
         "--smooth", s.presented,
         "Also score each generated system as generate presents it: smoothed (Savitzky-Golay 19/5) and limbs held");
     command->add_flag ("!--no-hold-limbs", s.presentation.holdLimbs, "With --smooth: smoothing only, limbs not held");
+    command->add_flag ("--skip-bad-clips", s.skipBadClips,
+                       "Evaluate the split's valid clips when some folders are not clips (default: refuse the split), "
+                       "naming the others in a warning and the JSON's skipped_clips");
     command->add_option ("--json", args->json, "Write the results as JSON");
     command->add_option ("--motions", args->motions,
                          "Also write every system's motion of every clip as DIR/<row>-<system>/<clip>.npy");

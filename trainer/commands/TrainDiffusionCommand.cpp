@@ -6,6 +6,7 @@
 #include "diffusion/DiffusionTraining.h"
 #include "diffusion/FeatureCache.h"
 #include "beats/BeatPhase.h"
+#include "core/Sha256.h"
 #include "models/MotionEncoder.h"
 #include "support/Checks.h"
 
@@ -244,6 +245,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     args.run.recipe = { { "stage", "diffusion" },
                         { "preset", args.preset },
                         { "music_encoder", fs::path (args.musicEncoder).filename().string() },
+                        { "music_encoder_sha256", fileSha256 (args.musicEncoder) }, // a resume refuses another
                         { "b1", args.b1 },
                         { "b4", args.b4 },
                         { "b10", args.b10 },

@@ -131,11 +131,12 @@ int launch (LaunchOptions o)
         children.push_back ({ o.nodeRank * o.processes + local, pid, true });
     }
     int result = 0, left = int (children.size());
+    bool interrupted = false; // the launcher passed on a Ctrl-C (or TERM, HUP): each process saves and exits with 130
     auto failedAt = std::chrono::steady_clock::time_point::max();
     while (left > 0)
     {
         if (const int signal = pendingSignal.exchange (0); signal != 0)
-            signalAll (children, signal);
+            signalAll (children, signal), interrupted = true;
         if (failedAt != std::chrono::steady_clock::time_point::max()
             && std::chrono::steady_clock::now() - failedAt > std::chrono::duration<double> (o.graceSeconds))
             signalAll (children, SIGKILL);
@@ -151,6 +152,8 @@ int launch (LaunchOptions o)
             {
                 c.running = false;
                 --left;
+                if (interrupted && statusCode (status) == 128 + SIGINT)
+                    continue; // stopped as asked: the others stop after the same step, rank 0 saving
                 if (statusCode (status) != 0 && result == 0)
                 {
                     result = statusCode (status);
@@ -161,7 +164,7 @@ int launch (LaunchOptions o)
                 }
             }
     }
-    return result;
+    return result != 0 ? result : interrupted ? 128 + SIGINT : 0;
 }
 
 } // namespace ictus::cli

@@ -2,6 +2,7 @@
 #include "report/OtherClips.h"
 #include "ictus/Conductor.h"
 #include "ictus/Error.h"
+#include "core/Sha256.h"
 #include "core/Threads.h"
 #include "data/Dataset.h"
 #include "data/Skeleton.h"
@@ -18,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -115,6 +117,8 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
     const auto checkpoint = loadCheckpoint (path);
     SystemResult r;
     r.name = fs::path (path).stem().string() + " (" + checkpoint.kind + ")";
+    r.file = path;
+    r.sha256 = fileSha256 (path);
     Progress progress ("generate " + fs::path (path).filename().string(), double (e.mels.size()), { "clips" });
     if (checkpoint.kind == "m2sgan")
     {
@@ -248,7 +252,20 @@ Evaluation evaluate (const EvaluationSettings& settings)
     Evaluation e;
     e.settings = settings;
     const ConductorDataset data (settings.data, settings.split, BadFolderPolicy::skip);
+    e.skippedClips = data.problems();
+    if (! e.skippedClips.empty() && ! settings.skipBadClips)
+        throw Error ("evaluate: " + std::to_string (e.skippedClips.size()) + " folder"
+                     + (e.skippedClips.size() == 1 ? "" : "s") + " of " + data.folder()
+                     + " cannot be evaluated, so its figures would not be the split's; the first: "
+                     + e.skippedClips.front() + " (--skip-bad-clips evaluates the other " + std::to_string (data.size())
+                     + ", naming these in the results)");
     const int n = settings.clips > 0 ? std::min (settings.clips, data.size()) : data.size();
+    check (n >= 2, "evaluate: FGD and Diversity need at least 2 clips; " + data.folder() + " gives "
+                       + std::to_string (n)
+                       + " (a small synth-data run writes 1 test clip: more --hours, or --split train)");
+    for (const auto& problem : e.skippedClips)
+        std::fprintf (stderr, "warning: not evaluated: %s\n", problem.c_str());
+    auto encoder = featureExtractor (settings.features); // its kind checked before the generation's minutes
     std::vector<Motion> truth;
     for (int i = 0; i < n; ++i)
     {
@@ -271,7 +288,6 @@ Evaluation evaluate (const EvaluationSettings& settings)
     for (std::size_t i = firstGenerated, generatedCount = e.systems.size(); settings.presented && i < generatedCount;
          ++i)
         e.systems.push_back (presentedCopy (e.systems[i], settings.presentation));
-    auto encoder = featureExtractor (settings.features);
     const auto truthFeatures = featuresOf (encoder, truth);
     ClipTensors truthMotion;
     for (const auto& m : truth)
@@ -328,8 +344,15 @@ nlohmann::json evaluationJson (const Evaluation& e)
         { "presented", s.presented },
         { "limbs_held", s.presentation.holdLimbs }
     };
+    if (! e.skippedClips.empty())
+        out["skipped_clips"] = e.skippedClips;
     for (const auto& system : e.systems)
-        out["systems"].push_back ({ { "name", system.name }, { "metrics", system.metrics } });
+    {
+        nlohmann::json row { { "name", system.name }, { "metrics", system.metrics } };
+        if (! system.file.empty())
+            row["model"] = { { "file", system.file }, { "sha256", system.sha256 } };
+        out["systems"].push_back (row);
+    }
     if (! e.fgdFloor.is_null())
         out["fgd_floor"] = e.fgdFloor;
     return out;

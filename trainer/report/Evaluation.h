@@ -32,6 +32,7 @@ struct EvaluationSettings
     bool bfloat16 = true;          ///< generation's bfloat16 stylization where the CPU has it (Request::bfloat16)
     bool conditionOnTruth = false; ///< beat-phase models follow truth.json's beats (a perfect beat source's bound)
     bool presented = false;        ///< also score each generated system as `presentation` shows it
+    bool skipBadClips = false;     ///< evaluate the split's valid clips, naming the others (default: refuse the split)
     Presentation presentation;     ///< generate's default: smoothed, limbs held
 };
 
@@ -41,6 +42,7 @@ struct SystemResult
     std::string name;
     std::vector<Motion> motions;
     nlohmann::json metrics = nlohmann::json::object();
+    std::string file, sha256; ///< a generated system's model file and the SHA-256 of its bytes
 };
 
 /** Everything an evaluation produced (for the table, the JSON and the HTML report). */
@@ -48,6 +50,7 @@ struct Evaluation
 {
     EvaluationSettings settings;
     std::vector<std::string> clipNames;
+    std::vector<std::string> skippedClips; ///< with skipBadClips: the split's folders not evaluated, and why
     std::vector<MelFrames> mels;
     std::vector<BeatGrid> truthBeats; ///< per clip, truth.json's beats and bars (none where it has none)
     std::vector<std::vector<double>> musicBeatSeconds; ///< per clip, the beats the corrected BC used

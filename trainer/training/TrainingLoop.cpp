@@ -12,8 +12,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 namespace fs = std::filesystem;
 
@@ -175,13 +177,70 @@ void saveFromMain (Run& run, bool final)
         save (run, final);
 }
 
+/** "key: A in the run, B now" for each leaf where saved and now differ, keys joined by dots. */
+void listDifferences (const nlohmann::json& saved, const nlohmann::json& now, const std::string& key,
+                      std::vector<std::string>& out)
+{
+    if (saved.is_object() && now.is_object())
+    {
+        std::set<std::string> keys;
+        for (const auto& [k, v] : saved.items())
+            keys.insert (k);
+        for (const auto& [k, v] : now.items())
+            keys.insert (k);
+        for (const auto& k : keys)
+            listDifferences (saved.value (k, nlohmann::json()), now.value (k, nlohmann::json()),
+                             key.empty() ? k : key + "." + k, out);
+    }
+    else if (saved != now)
+        out.push_back (key + ": " + (saved.is_null() ? "none" : saved.dump()) + " in the run, "
+                       + (now.is_null() ? "none" : now.dump()) + " now");
+}
+
+/** Refuses a resume that would not continue the run: another schedule, seed, window or music encoder, or fewer steps
+    than it has made; names the other changed options in a warning. */
+void checkResumable (const Run& run, const Checkpoint& checkpoint, const TrainingState& state)
+{
+    const auto& a = run.args;
+    const auto training = checkpoint.metadata.value ("training", nlohmann::json::object());
+    const nlohmann::json now = {
+        { "lr", a.lr },     { "lr_decay_from", a.lrDecayFrom },   { "lr_final", a.lrFinal }, { "ema", a.ema },
+        { "seed", a.seed }, { "window_seconds", a.windowSeconds }
+    };
+    std::vector<std::string> refused, changed;
+    for (const auto& [key, value] : now.items())
+        if (training.contains (key) && training[key] != value)
+            listDifferences (training[key], value, key, refused);
+    listDifferences (state.recipe, a.recipe, "", changed);
+    const auto encoderOf = [] (const nlohmann::json& recipe)
+    { return recipe.is_object() ? recipe.value ("music_encoder_sha256", std::string()) : std::string(); };
+    const auto savedEncoder = encoderOf (state.recipe), nowEncoder = encoderOf (a.recipe);
+    changed.erase (std::remove_if (changed.begin(), changed.end(),
+                                   [] (const std::string& d) { return d.rfind ("music_encoder_sha256: ", 0) == 0; }),
+                   changed.end());
+    if (! savedEncoder.empty() && ! nowEncoder.empty() && savedEncoder != nowEncoder)
+        refused.push_back ("music encoder: another file's weights (sha256 " + savedEncoder.substr (0, 12)
+                           + " in the run, " + nowEncoder.substr (0, 12) + " now)");
+    if (state.step > run.total)
+        refused.push_back ("steps: the run has made " + std::to_string (state.step) + ", more than the "
+                           + std::to_string (run.total) + " asked");
+    if (! refused.empty())
+    {
+        std::string list;
+        for (const auto& r : refused)
+            list += (list.empty() ? "" : "; ") + r;
+        throw Error (a.out, "--resume would not continue this run (" + list
+                                + "): give the options it was started with, or start a new run in another --out");
+    }
+    for (const auto& c : changed)
+        std::fprintf (stderr, "warning: resuming with an option changed: %s\n", c.c_str());
+}
+
 void resume (Run& run)
 {
     const auto checkpoint = loadCheckpoint (run.args.out, run.task.kind());
     const auto state = readTrainingState (checkpoint);
-    if (state.recipe != run.args.recipe)
-        std::fprintf (stderr, "warning: resuming with options that differ from the run's: %s\n",
-                      state.recipe.dump().c_str());
+    checkResumable (run, checkpoint, state);
     run.task.load (checkpoint);
     if (! state.rawWeights.empty())
     {
@@ -346,9 +405,14 @@ void setUp (Run& run)
     const int threads = args.threads > 0 ? args.threads : std::max (1, hardwareThreads() / place.localSize);
     std::printf ("threads: %d%s\n", setThreadCount (threads),
                  place.distributed() ? (" per process, " + std::to_string (place.size) + " processes").c_str() : "");
+    if (! args.resume && fs::exists (args.out))
+        throw Error (args.out, "holds a run already: --resume continues it; to start anew, remove it or give "
+                               "another --out");
     run.train = openSplit (args.data, "train");
     if (fs::is_directory (fs::path (args.data) / "val"))
         run.val = openSplit (args.data, "val");
+    else if (run.world->isMain())
+        std::printf ("%s has no val split: no validation passes\n", args.data.c_str());
     run.task.attachData (*run.train, run.val.get());
     run.loader = std::make_unique<BatchLoader> (run.train, loaderOptions (args, run.task, false, *run.world));
     run.total = args.steps > 0 ? args.steps : std::max<int64_t> (1, args.epochs) * run.loader->batchesPerEpoch();
@@ -366,6 +430,8 @@ void setUp (Run& run)
         checkJob (run);
     if (resuming && run.isMain())
         resume (run);
+    else if (args.resume && run.isMain())
+        std::printf ("nothing to resume in %s: a new run\n", args.out.c_str());
     if (place.distributed())
         shareStart (run, resuming);
     run.sync = std::make_unique<GradientSync> (*run.world, run.task.trainableParameters());
@@ -419,9 +485,14 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
             saveFromMain (run, false);
     }
     saveFromMain (run, run.step >= run.total);
-    progress.finish();
-    std::printf ("%s %s at step %lld/%lld\n", interruptRequested() ? "interrupted: saved" : "saved", args.out.c_str(),
+    const bool interrupted = interruptRequested() && run.step < run.total;
+    if (interrupted)
+        progress.update (double (run.step)); // the line ends at the step saved, not at the run's last
+    progress.finish (interrupted ? "interrupted" : "");
+    std::printf ("%s %s at step %lld/%lld\n", interrupted ? "interrupted: saved" : "saved", args.out.c_str(),
                  (long long) run.step, (long long) run.total);
+    if (interrupted)
+        throw CLI::RuntimeError (128 + SIGINT); // as a shell reports Ctrl-C: a script tells it from a finished run
 }
 
 } // namespace ictus::cli
