@@ -83,7 +83,7 @@ void exportCsv (const std::string& path, const Motion& motion, const ExportContr
     control.update (1.0, path);
 }
 
-void exportJson (const std::string& path, const Motion& motion, const ExportControl& control)
+void exportJson (const std::string& path, const Motion& motion, const ExportControl& control, const std::string& madeBy)
 {
     checkExportableMotion (motion, path);
     writeFileAtomically (path,
@@ -96,7 +96,10 @@ void exportJson (const std::string& path, const Motion& motion, const ExportCont
                                  out.append (std::string (j > 0 ? ", \"" : "\"") + skeleton::jointNames[std::size_t (j)]
                                              + "\"");
                              out.append ("],\n \"coordinates\": \"ConductorMotion100: x right, y down, shoulder width "
-                                         "0.2, hip centre (0.5, 0.75)\",\n \"motion\": [\n");
+                                         "0.2, hip centre (0.5, 0.75)\",\n");
+                             if (! madeBy.empty())
+                                 out.append (" \"made_by\": " + madeBy + ",\n");
+                             out.append (" \"motion\": [\n");
                              for (int f = 0; f < motion.frames; ++f)
                              {
                                  if (f % 4096 == 0)

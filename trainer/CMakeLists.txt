@@ -19,6 +19,7 @@ ictus_warnings(ictus_distributed)
 file(GLOB ictus_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/training/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cpp)
 add_executable(ictus main.cpp ${ictus_command_sources})
+set_source_files_properties(commands/GenerateCommand.cpp PROPERTIES COMPILE_DEFINITIONS "ICTUS_VERSION=\"${PROJECT_VERSION}\"")
 target_link_libraries(ictus PRIVATE ictus_cli_support ictus_distributed ictus_engine CLI11::CLI11)
 ictus_link_torch(ictus PRIVATE)
 foreach(lib ictus_synth ictus_exporters)

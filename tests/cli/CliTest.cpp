@@ -216,6 +216,14 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     for (auto ext : { ".npy", ".json", ".glb", ".mp4", ".report.html", ".beats.svg" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
     EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
+    const auto madeBy = nlohmann::json::parse (std::ifstream (dir + "/g/clicks.json"))["made_by"];
+    EXPECT_EQ (madeBy["model_file"], "dc.ictus") << "the motion file says what made it";
+    EXPECT_EQ (madeBy["model_sha256"].get<std::string>().size(), 64u);
+    EXPECT_EQ (madeBy["steps"], 2);
+    EXPECT_EQ (madeBy["seed"], 0);
+    EXPECT_EQ (madeBy["audio"], "clicks.wav");
+    EXPECT_EQ (runIctus ("render --motion " + dir + "/g/clicks.json --out " + dir + "/g/again.csv").exitCode, 0)
+        << "and reads back";
     const auto interval = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
                                     + "/gi --steps 4 --guidance-interval 0 0.5 --threads 1");
     EXPECT_EQ (interval.exitCode, 0) << interval.err;
