@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <string>
+#include <thread>
 
 using namespace ictus;
 using namespace ictus::cli;
@@ -73,10 +74,23 @@ TEST (Progress, CountsTheRateFromWhereAResumedRunStarted)
 {
     std::FILE* file = std::tmpfile();
     Progress progress ("train", 5000, { "steps" }, file);
-    progress.update (2500);
+    progress.startFrom (2500);
     const auto line = progress.describe (3000, 10.0, "loss 0.1", false);
     EXPECT_NE (line.find (", 50 steps/s"), std::string::npos) << "500 steps in 10 s, not 3000: " << line;
     EXPECT_NE (line.find ("ETA 40.0s"), std::string::npos) << line;
     EXPECT_NE (line.find ("loss 0.1"), std::string::npos) << line;
+    std::fclose (file);
+}
+
+TEST (Progress, TheTimeItTookCountsFromTheStartNotFromTheFirstReport)
+{
+    std::FILE* file = std::tmpfile();
+    Progress progress ("generating", 8, { "s of music", 1 }, file);
+    std::this_thread::sleep_for (std::chrono::milliseconds (250)); // the work before the first report (one window)
+    progress.update (8);
+    progress.finish();
+    const auto text = test::writtenTo (file);
+    EXPECT_EQ (text.find ("in 0.0s"), std::string::npos) << text;
+    EXPECT_EQ (text.find ("in 0.1s"), std::string::npos) << text;
     std::fclose (file);
 }

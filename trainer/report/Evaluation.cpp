@@ -276,7 +276,7 @@ Evaluation evaluate (const EvaluationSettings& settings)
         const auto& beats = settings.trueBeats ? e.truthBeats.back().seconds : std::vector<double> {};
         e.musicBeatSeconds.push_back (beats.empty() ? musicBeats (e.mels.back()).seconds : beats);
     }
-    e.systems.push_back ({ "ground truth", truth });
+    e.systems.push_back ({ "ground truth", truth, nlohmann::json::object(), {}, {} });
     e.systems.push_back (meanPose (truth));
     const OtherClips others (settings.data, settings.split);
     e.systems.push_back (randomOtherClip (truth, otherSplitMotions (others, n, settings.seed), settings.seed));
@@ -310,14 +310,18 @@ std::string metricTable (const Evaluation& e)
     for (const auto& s : e.systems)
     {
         const auto& m = s.metrics;
+        const double fgd = m.value ("fgd", NAN); // ground truth's is a rounding error below 0: shown as 0, not "-0.000"
         std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8.5f %8d %7.1f%%\n",
-                       s.name.c_str(), m.value ("mse", NAN), m.value ("fgd", NAN), m.value ("bc", NAN),
+                       s.name.c_str(), m.value ("mse", NAN), fgd < 0.0 ? 0.0 : fgd, m.value ("bc", NAN),
                        paper ? "" : std::to_string (m.value ("bc_motion_to_music", NAN)).substr (0, 6).c_str(),
                        m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("jitter", NAN),
                        m.value ("frames_outside", 0),
                        100.0 * m.value ("frames_stretched_10pc", 0.0) / std::max (1.0, m.value ("frames", 1.0)));
         out << line;
     }
+    out << "(BC: the music's beats the motion's meet" << (paper ? "" : "; m->M: the motion's the music's")
+        << "; SE: L1 of the ST-GCN features against the truth's; jitter: mean |second difference| of the coordinates;"
+           " outside: frames with a keypoint outside the image; >10%: frames with a limb 10 % off its mean length)\n";
     if (! e.fgdFloor.is_null())
         out << "FGD of other ground-truth clips (" << e.fgdFloor["draws"] << " draws of " << e.fgdFloor["clips"]
             << " from " << e.fgdFloor["pool"] << "): mean " << e.fgdFloor["mean"].get<double>() << ", 5-95 % "

@@ -67,13 +67,18 @@ void Progress::update (double done, const std::string& status)
         return;
     lastDone = done;
     if (startDone < 0)
-        startDone = done, rateStartDone = done, start = Clock::now();
+        startDone = 0;
     const auto now = Clock::now();
     const auto interval = terminal ? std::chrono::milliseconds (200) : plainInterval;
     if (now - lastDraw < interval || (! terminal && done >= total))
         return; // the end is finish()'s to write, once
     lastDraw = now;
     draw (done, status, false);
+}
+
+void Progress::startFrom (double done)
+{
+    startDone = rateStartDone = lastDone = done;
 }
 
 void Progress::finish (const std::string& status)

@@ -23,6 +23,9 @@ public:
     /** A task of `total` units named `label`, drawn on out (null: silent). */
     Progress (std::string label, double total, ProgressUnit unit, std::FILE* out = stderr);
 
+    /** Says that `done` units were finished before this task began (a resumed run): the rate counts from there. */
+    void startFrom (double done);
+
     /** Reports that `done` units are finished, with an optional short status ("loss 0.0123"). */
     void update (double done, const std::string& status = {});
 
@@ -52,7 +55,7 @@ private:
     std::chrono::milliseconds plainInterval { 10000 };
     Clock::time_point start = Clock::now(), lastDraw {};
     double startDone = -1, lastDone = 0;
-    double rateStartDone = 0; ///< progress at `start`: what was done before (a resumed run) does not count in the rate
+    double rateStartDone = 0; ///< startFrom's: what was done before (a resumed run) does not count in the rate
 };
 
 /** Formats seconds as "1h02m", "3m05s" or "12.3s". */

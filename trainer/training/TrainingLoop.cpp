@@ -455,6 +455,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
     SyncBatchNormScope syncedNorms (*run.world); // the encoders' BatchNorms see the global batch, as in one process
     installInterruptHandlers();
     Progress progress ("train", double (run.total), { "steps" }, run.isMain() ? stderr : nullptr);
+    progress.startFrom (double (run.step)); // a resumed run's rate counts its own steps
     auto params = task.trainableParameters();
     auto last = Clock::now();
     ScopedBlasThreading blasFirst; // measured: diffusion steps 0.77 -> 2.0 per s, contrastive 0.52 -> 0.61
