@@ -4,7 +4,7 @@
 # trained on) for STEPS steps, twice: with --w-bone W and, as the control, without it (so that what the fine-tune
 # itself does is told apart from what the term does). Then each conducts the first 60 s of TRACKS wesnoth recordings
 # raw (--no-smooth --no-hold-limbs) for the limbs' coefficient of variation (bone-cv.py).
-# Usage: docs/default-model/bone-loss/finetune.sh WORK   (STEPS=1200 W=1 TRACKS="battle suspense ..." to change)
+# Usage: docs/default-model/bone-loss/finetune.sh WORK   (STEPS=1200 W=1 to change; RUNS=bone for the first run only)
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 work=$1
@@ -13,7 +13,8 @@ STEPS=${STEPS:-1200}
 W=${W:-1}
 mkdir -p "$work"
 [ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours 1 --seed 2031 --audio
-for run in bone control; do
+RUNS=${RUNS:-bone control}
+for run in $RUNS; do
   weight=$W
   [ $run = control ] && weight=0
   $ictus train-diffusion --data "$work/data" --init resources/models/full.ictus --music-encoder resources/models/full.ictus \

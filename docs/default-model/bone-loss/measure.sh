@@ -8,7 +8,8 @@ work=$1
 ictus=${ICTUS:-./build/trainer/ictus}
 music=/usr/share/games/wesnoth/1.16/data/core/music
 TRACKS=${TRACKS:-"battle breaking_the_chains elvish-theme into_the_shadows knalgan_theme suspense the_dangerous_symphony weight_of_revenge"}
-for model in full=resources/models/full.ictus bone="$work/bone-inference.ictus" control="$work/control-inference.ictus"; do
+MODELS=${MODELS:-full=resources/models/full.ictus bone=$work/bone-inference.ictus control=$work/control-inference.ictus}
+for model in $MODELS; do
   name=${model%%=*} file=${model#*=}
   mkdir -p "$work/raw-$name"
   for t in $TRACKS; do
@@ -17,4 +18,4 @@ for model in full=resources/models/full.ictus bone="$work/bone-inference.ictus" 
     printf '%s\t%s\t%s\n' "$name" "$t" "$bc" | tee -a "$work/bc.tsv"
   done
 done
-/usr/bin/python3 docs/default-model/bone-loss/bone-cv.py full="$work/raw-full" bone="$work/raw-bone" control="$work/raw-control"
+/usr/bin/python3 docs/default-model/bone-loss/bone-cv.py $(for model in $MODELS; do echo "${model%%=*}=$work/raw-${model%%=*}"; done)
