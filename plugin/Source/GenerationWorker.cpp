@@ -67,7 +67,11 @@ void GenerationWorker::stop()
     signalThreadShouldExit();
     cancel = true;
     notify();
-    stopThread (10000);
+    // Waited for, never killed: every call ends within a sampling step once cancelled (a model load within a second),
+    // and a thread killed inside the engine could leave its model lock held, stopping every other instance.
+    for (int seconds = 1; ! waitForThreadToExit (1000); ++seconds)
+        if (seconds == 10)
+            juce::Logger::writeToLog ("Ictus: the worker is still finishing its model call after 10 s");
 }
 
 void GenerationWorker::requestModel (const std::string& path)

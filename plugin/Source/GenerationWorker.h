@@ -46,7 +46,7 @@ public:
     /** Starts the thread at low priority. */
     void start();
 
-    /** Cancels the current generation and joins the thread. */
+    /** Cancels the current generation and joins the thread, waiting as long as its call takes (never killing it). */
     void stop();
 
     /** Asks for a model file to be loaded on the worker; a failure keeps the current model. */

@@ -11,7 +11,7 @@ if(ICTUS_XVFB_RUN)
 endif()
 
 add_executable(test_plugin
-  ProcessorTests.cpp StateTests.cpp CacheTests.cpp ParserSafetyTests.cpp EditorTests.cpp TimelineTests.cpp EditorScreenshot.cpp MatrixTests.cpp ExportTests.cpp HostTempoTests.cpp BeatTests.cpp BeatPathTests.cpp RefineTests.cpp
+  ProcessorTests.cpp StateTests.cpp CacheTests.cpp ParserSafetyTests.cpp EditorTests.cpp TimelineTests.cpp EditorScreenshot.cpp MatrixTests.cpp ExportTests.cpp HostTempoTests.cpp BeatTests.cpp BeatPathTests.cpp RefineTests.cpp LifetimeTests.cpp
   AllocationCounter.cpp)
 target_link_libraries(test_plugin PRIVATE ictus_plugin ictus_testsupport GTest::gtest_main)
 target_include_directories(test_plugin PRIVATE $<TARGET_PROPERTY:ictus_plugin,INCLUDE_DIRECTORIES>)
