@@ -216,6 +216,13 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     for (auto ext : { ".npy", ".json", ".glb", ".mp4", ".report.html", ".beats.svg" })
         EXPECT_TRUE (fs::exists (dir + "/g/clicks" + ext)) << ext;
     EXPECT_NE (gen.out.find ("beat consistency music->motion"), std::string::npos) << gen.out;
+    test::writeClickWav (dir + "/blip.wav", 0.1, 120.0); // 3 frames of motion: no beat to compare
+    const auto blip = runIctus ("generate --audio " + dir + "/blip.wav --model " + dir + "/dc.ictus --out " + dir
+                                + "/g --steps 1 --report --threads 1");
+    ASSERT_EQ (blip.exitCode, 0) << blip.err;
+    EXPECT_NE (blip.out.find ("beat consistency not measurable: too few beats in 3 frames"), std::string::npos)
+        << blip.out;
+    EXPECT_EQ (blip.out.find ("nan"), std::string::npos) << blip.out;
     const auto madeBy = nlohmann::json::parse (std::ifstream (dir + "/g/clicks.json"))["made_by"];
     EXPECT_EQ (madeBy["model_file"], "dc.ictus") << "the motion file says what made it";
     EXPECT_EQ (madeBy["model_sha256"].get<std::string>().size(), 64u);

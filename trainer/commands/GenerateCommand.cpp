@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
@@ -51,10 +52,13 @@ void writeReport (const std::string& stem, const Music& music, const Result& res
     const auto bc =
         writeBeatReport (stem + ".report.html", stem + ".beats.svg", fs::path (args.audio).filename().string(),
                          music.mel, result.motion, followed, audio);
-    std::printf ("wrote %s.report.html and %s.beats.svg (beat consistency music->motion %.3f, motion->music %.3f to "
-                 "the beat tracker's beats",
-                 stem.c_str(), stem.c_str(), bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
-    if (! followed.empty())
+    std::printf ("wrote %s.report.html and %s.beats.svg (", stem.c_str(), stem.c_str());
+    if (std::isnan (bc.tracker.musicToMotion.score) || std::isnan (bc.tracker.motionToMusic.score))
+        std::printf ("beat consistency not measurable: too few beats in %d frames of motion", result.motion.frames);
+    else
+        std::printf ("beat consistency music->motion %.3f, motion->music %.3f to the beat tracker's beats",
+                     bc.tracker.musicToMotion.score, bc.tracker.motionToMusic.score);
+    if (! followed.empty() && ! std::isnan (bc.followed.musicToMotion.score))
         std::printf ("; %.3f / %.3f to the %zu beats the model followed, written to %s.beats.txt for --beats",
                      bc.followed.musicToMotion.score, bc.followed.motionToMusic.score, followed.size(), stem.c_str());
     std::printf (")\n");
