@@ -122,6 +122,9 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto contrastive = runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus"));
     ASSERT_EQ (contrastive.exitCode, 0) << contrastive.err;
     EXPECT_NE (contrastive.out.find ("hard"), std::string::npos) << contrastive.out;
+    const auto training = loadCheckpoint (dir + "/m2snet.ictus").metadata["training"];
+    EXPECT_EQ (training["recipe"]["epochs"], 0) << "a run of --steps records no epochs it did not run: " << training;
+    EXPECT_EQ (training["recipe"]["seed"], training["seed"]) << training;
     const auto diffusion = runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir
                                      + "/m2snet.ictus --out " + dir + "/dc.ictus --steps 4" + tinyDenoiser);
     ASSERT_EQ (diffusion.exitCode, 0) << diffusion.err;

@@ -84,6 +84,8 @@ void runTrainContrastive (ContrastiveArgs& args, CLI::App& command)
     auto& run = args.run;
     if (command.count ("--steps") == 0 && command.count ("--epochs") == 0)
         run.epochs = args.recipe.epochs;
+    args.recipe.epochs = run.epochs; // the recipe says what ran: 0 when --steps counts the run instead
+    args.recipe.seed = run.seed;
     args.recipe.batchSize = run.batch;
     args.recipe.learningRate = run.lr;
     args.recipe.sampleSeconds = run.windowSeconds;
