@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 int main (int argc, char** argv)
 {
@@ -51,6 +52,15 @@ int main (int argc, char** argv)
         {
             std::fprintf (stderr, "error: unknown command '%s' (ictus --help lists the commands)\n", argv[1]);
             return 2;
+        }
+        if (e.get_exit_code() != 0 && argc > 1 && std::string (argv[1]) == "launch"
+            && std::string (e.what()).find ("not expected") != std::string::npos)
+        {
+            std::fprintf (stderr,
+                          "error: %s (the training command and its options go after --: ictus launch --nproc 2 "
+                          "-- train-diffusion --data ...)\n",
+                          e.what());
+            return e.get_exit_code();
         }
         if (e.get_exit_code() != 0)
         {

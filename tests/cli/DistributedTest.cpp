@@ -252,6 +252,13 @@ TEST (Distributed, LaunchRefusesWhatIsNotATrainingCommandAndReportsAFailedProces
 {
     expectCleanError (runIctus ("launch --nproc 2 -- info x.ictus"), "'info' is not a training command");
     expectCleanError (runIctus ("launch --nproc 2"), "command");
+    const auto distill = runIctus ("launch --nproc 2 --master-port 0 -- distill --data /nonexistent --out x.ictus");
+    EXPECT_EQ (distill.err.find ("not a training command"), std::string::npos) << "distill is one: " << distill.err;
+    EXPECT_NE (distill.err.find ("--data: Directory does not exist"), std::string::npos) << distill.err;
+    expectCleanError (runIctus ("launch --nproc 2 -- train-diffusion --data x --out x.ictus --rank 0"),
+                      "--rank is launch's to give each process");
+    expectCleanError (runIctus ("launch --nproc 2 train-diffusion --data x --out x.ictus --val-batches 2"),
+                      "the training command and its options go after --");
     const auto failed =
         runIctus ("launch --nproc 2 --master-port 0 -- train-diffusion --data /nonexistent --out x.ictus");
     EXPECT_NE (failed.exitCode, 0);

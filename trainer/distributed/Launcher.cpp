@@ -82,9 +82,14 @@ void check (const LaunchOptions& o)
         throw Error ("launch: --nproc and --nnodes must be at least 1 and --node-rank below --nnodes");
     if (o.command.empty())
         throw Error ("launch: no command to run (ictus launch --nproc 2 -- train-diffusion ...)");
-    if (o.command.front().rfind ("train-", 0) != 0)
+    if (o.command.front().rfind ("train-", 0) != 0 && o.command.front() != "distill")
         throw Error ("launch: '" + o.command.front()
-                     + "' is not a training command (train-contrastive, train-diffusion, train-beats)");
+                     + "' is not a training command (train-contrastive, train-diffusion, train-beats, distill)");
+    for (const auto& word : o.command)
+        for (const char* own : { "--rank", "--world-size", "--master" })
+            if (word == own || word.rfind (std::string (own) + "=", 0) == 0)
+                throw Error ("launch: " + std::string (own)
+                             + " is launch's to give each process: leave it out of the training command");
     if (o.masterPort == 0 && o.nodes > 1)
         throw Error ("launch: a job of several machines needs an agreed --master-port");
 }
