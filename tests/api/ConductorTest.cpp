@@ -267,7 +267,7 @@ TEST (Conductor, TheShippedModelsTakeTheirOwnStepsAndFollowTheBeat)
         request.steps = m.guided ? std::optional<int> (8) : std::nullopt; // the teacher at fewer steps: a quick check
         const auto result = conductor->generate (test::repoPath ("resources/example/example.ogg"), request);
         EXPECT_EQ (result.steps, m.guided ? 8 : m.steps) << m.file;
-        EXPECT_EQ (result.guidance, m.guided ? 2.0f : 1.0f) << m.file;
+        EXPECT_EQ (result.guidance, 2.0f) << m.file << ": conducted at 2 (a student's, in its weights)";
         EXPECT_EQ (result.motion.frames, 240) << m.file;
         EXPECT_GE (result.beats.seconds.size(), 8u) << m.file << ": the example's beats over 8 s";
     }

@@ -110,9 +110,11 @@ void addEvaluateCommand (CLI::App& app)
                       "DDIM steps (default 50, or a distilled model's own; the paper protocol's reference uses 1000)")
         ->check (between (1, 1000));
     command
-        ->add_option ("--guidance", s.guidance,
-                      "Guidance scale (default: as generate, 2 for a model trained for guidance such as the bundled "
-                      "one, else 1; 1 under --protocol paper)")
+        ->add_option (
+            "--guidance", s.guidance,
+            "Guidance scale (default: as generate, 2 for a model trained for guidance such as full.ictus, "
+            "1 under --protocol paper; a distilled model, as the bundled one, conducts at the guidance in its "
+            "weights and takes no other)")
         ->check (between (0.0f, 20.0f));
     command
         ->add_option ("--guidance-interval", s.guidanceInterval,
