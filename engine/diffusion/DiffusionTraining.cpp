@@ -50,6 +50,8 @@ LossTerms trainingStepFromFeatures (DiffusionModel& model, const torch::Tensor& 
     if (options.motionFeatures)
         o.motionFeatures = [&] (const torch::Tensor& x)
         { return options.motionFeatures (model->denormalizeMotion (x)); };
+    const double scale = model->config.motionScale;
+    o.limbSpace = [&model, scale] (const torch::Tensor& x) { return model->denormalizeMotion (x) / scale; };
     return trainingStep (model->denoiser, model->diffusion, model->normalizeMotion (x0), features, o, gen);
 }
 

@@ -49,7 +49,7 @@ torch::Tensor maskedMse (const torch::Tensor& a, const torch::Tensor& b, const t
 } // namespace
 
 LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& mask,
-                           const LossWeights& w, const MotionFeatureFn& features)
+                           const LossWeights& w, const MotionFeatureFn& features, const MotionFeatureFn& limbSpace)
 {
     check (pred.sizes() == x0.sizes() && pred.dim() == 3 && pred.size (2) == 26 && pred.size (1) >= 2,
            "losses: prediction and target must both be (B, T >= 2, 26), got " + c10::str (pred.sizes()) + " and "
@@ -61,7 +61,10 @@ LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, c
     l.velocity = (frameDiff (x0) - dp).pow (2).mean();
     l.elbow = dp.index_select (2, elbowDims()).pow (2).mean();
     l.head = dp.index_select (2, headDims()).pow (2).mean();
-    l.bone = w.bone != 0.0 ? (limbLengths (pred) - limbLengths (x0)).pow (2).mean() : torch::zeros ({}, pred.options());
+    const auto inLimbSpace = [&] (const torch::Tensor& x) { return limbSpace ? limbSpace (x) : x; };
+    l.bone = w.bone != 0.0
+                 ? (limbLengths (inLimbSpace (pred)) - limbLengths (inLimbSpace (x0))).pow (2).mean()
+                 : torch::zeros ({}, pred.options()); // lengths of the coordinates, not of the normalized offsets
     l.feature = features ? (features (pred) - features (x0)).abs().mean() : torch::zeros ({}, pred.options());
     const double elbowSign = w.elbowSign == ElbowSign::code ? -1.0 : 1.0;
     l.total = w.reconstruction * l.reconstruction + w.feature * l.feature + w.velocity * l.velocity
@@ -144,7 +147,7 @@ LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, 
     }
     auto out = denoiser->forward (xt, t, cond, mask, given);
     auto pred = diffusion.predictX0 (out, xt, t);
-    auto terms = diffusionLosses (pred, x0, lossMask, o.weights, o.motionFeatures);
+    auto terms = diffusionLosses (pred, x0, lossMask, o.weights, o.motionFeatures, o.limbSpace);
     if (diffusion.prediction() == Prediction::epsilon)
     {
         // the epsilon ablation regresses the noise; the other terms act on the implied x0

@@ -57,9 +57,11 @@ torch::Tensor elbowDims();
 /** Per-frame lengths of the 12 drawn limbs of motion (B, T, 26): (B, T, 12), differentiable everywhere. */
 torch::Tensor limbLengths (const torch::Tensor& motion);
 
-/** The §6 terms for a prediction of x0; mask (B, T) of 0/1 for the reconstruction MSE (undefined = all). */
+/** The §6 terms for a prediction of x0; mask (B, T) of 0/1 for the reconstruction MSE (undefined = all). limbSpace
+    maps the diffused motion to coordinates (up to one scale) for the bone term; empty: it is in coordinates. */
 LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& mask,
-                           const LossWeights& weights, const MotionFeatureFn& features = {});
+                           const LossWeights& weights, const MotionFeatureFn& features = {},
+                           const MotionFeatureFn& limbSpace = {});
 
 /** Everything one training step needs besides the model and the batch. */
 struct TrainingStepOptions
@@ -67,6 +69,8 @@ struct TrainingStepOptions
     LossWeights weights;
     TrainingSwitches switches;
     MotionFeatureFn motionFeatures;    ///< empty: the feature term is 0
+    MotionFeatureFn
+        limbSpace; ///< normalized motion -> coordinates / scale, where limbs have lengths (empty: raw motion)
     double contextDropout = 1.0 / 3.0; ///< a context model (contextFrames > 0): the share of samples given no frames
     std::vector<uint64_t>
         sampleKeys; ///< one per sample: its draws from its own key (Batch::keys); empty: all from the generator

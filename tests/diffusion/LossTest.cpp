@@ -233,3 +233,20 @@ TEST (Losses, BoneTermPullsAStretchedLimbBackToItsLength)
     limbLengths (collapsed).sum().backward();
     EXPECT_TRUE (torch::isfinite (collapsed.grad()).all().item<bool>());
 }
+
+TEST (Losses, BoneTermMeasuresLimbsInCoordinatesNotInTheNormalizedOffsetsFromTheMeanPose)
+{
+    // x0 is the mean pose itself (normalized: all zeros); the prediction is that pose turned a quarter turn about the
+    // origin, which keeps every limb's length: no bone error once the motion is mapped back to coordinates.
+    const double scale = 0.07;
+    auto pose = torch::rand ({ 1, 2, 13, 2 }); // two frames: the losses need a velocity
+    auto turned = torch::stack ({ -pose.select (3, 1), pose.select (3, 0) }, 3);
+    const auto mean = pose.reshape ({ 1, 2, 26 });
+    auto normalized = [&] (const torch::Tensor& x) { return (x.reshape ({ 1, 2, 26 }) - mean) / scale; };
+    const MotionFeatureFn toCoordinates = [&] (const torch::Tensor& x) { return (x * scale + mean) / scale; };
+    LossWeights w;
+    w.bone = 1.0;
+    const auto x0 = normalized (pose), pred = normalized (turned);
+    EXPECT_NEAR (value (diffusionLosses (pred, x0, {}, w, {}, toCoordinates).bone), 0.0f, 1e-6);
+    EXPECT_GT (value (diffusionLosses (pred, x0, {}, w).bone), 1e-3) << "the offsets' lengths are not the limbs'";
+}
