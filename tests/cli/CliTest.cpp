@@ -204,9 +204,15 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_EQ (wrongFeatures.err.find ("clips"), std::string::npos)
         << "refused before generating: " << wrongFeatures.err;
 
+    const auto distilledGuided = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --baseline "
+                                           + test::repoPath ("resources/models/default.ictus") + " --features " + dir
+                                           + "/m2snet.ictus --steps 1 --guidance 1.5");
+    expectCleanError (distilledGuided, "folded into its weights");
+    EXPECT_EQ (distilledGuided.err.find ("clips"), std::string::npos) << "refused before dc.ictus generated";
     const auto unmakeable = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
                                       + "/m2snet.ictus --json /proc/ictus-none/eval.json");
-    expectCleanError (unmakeable, "/proc/ictus-none: cannot make the output folder");
+    expectCleanError (unmakeable, "the output folder"); // cannot be made (root), or /proc cannot be written in
+    EXPECT_NE (unmakeable.err.find ("/proc"), std::string::npos) << unmakeable.err;
     EXPECT_EQ (unmakeable.out.find ("ground truth"), std::string::npos) << "refused before the evaluation";
     expectCleanError (runIctus ("evaluate --data " + dir + "/data --features " + dir
                                 + "/m2snet.ictus --protocol paper --fgd-floor 2"),
@@ -309,12 +315,20 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
     const auto before = fs::last_write_time (dir + "/parts.ictus");
     expectCleanError (
         runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8 --resume --lr 1e-3"),
-        "--resume would not continue this run (lr: 0.0002 in the run, 0.001 now)");
+        "--resume would not continue this run (the learning rate at step 6: 0.0002 in the run, 0.001 now");
     expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 4 --resume"),
                       "steps: the run has made 6, more than the 4 asked");
     expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8"),
                       "parts.ictus: holds a run already: --resume continues it");
     EXPECT_EQ (fs::last_write_time (dir + "/parts.ictus"), before) << "the run as it was";
+    const auto intoDecay = runIctus ("train-diffusion" + common + " --out " + dir
+                                     + "/parts.ictus --steps 8 --resume --lr-decay-from 6 --lr-final 1e-5");
+    EXPECT_EQ (intoDecay.exitCode, 0) << "a constant run resumed into a decay: " << intoDecay.err;
+    EXPECT_NE (intoDecay.err.find ("warning: resuming with an option changed: lr_decay_from: -1 in the run, 6 now"),
+               std::string::npos)
+        << intoDecay.err;
+    expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 10 --resume"),
+                      "the learning rate at step 8: 0.00001 in the run, 0.0002 now"); // the decay dropped
     const auto fresh = runIctus ("train-diffusion" + common + " --out " + dir + "/fresh.ictus --steps 1 --resume");
     EXPECT_NE (fresh.out.find ("nothing to resume in " + dir + "/fresh.ictus: a new run"), std::string::npos)
         << fresh.out;

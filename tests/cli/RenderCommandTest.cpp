@@ -115,8 +115,9 @@ TEST (Cli, GenerateChecksWhereItWritesBeforeAnyWorkAndNeverReplacesItsMusic)
     std::ofstream (dir + "/afile") << "a file, not a folder";
     expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/afile"),
                       "afile: the output folder is a file");
-    expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out /proc/ictus-none/o"),
-                      "/proc/ictus-none: cannot make the output folder: No such file or directory");
+    const auto unmakeable = runIctus ("generate --audio " + dir + "/song.mp4 --out /proc/ictus-none/o");
+    expectCleanError (unmakeable, "the output folder"); // cannot be made (root), or /proc cannot be written in
+    EXPECT_NE (unmakeable.err.find ("/proc"), std::string::npos) << unmakeable.err;
     expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/o --mp4 --height 719"),
                       "--height: must be even");
     expectCleanError (runIctus ("generate --audio " + dir + "/song.mp4 --out " + dir + "/o --seed -1"),

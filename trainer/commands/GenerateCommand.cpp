@@ -116,18 +116,20 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
     fs::create_directories (args.out);
     const auto stem = outputStem (args);
     exportNpy (stem + ".npy", motion);
-    const nlohmann::json madeBy = { { "generator", "Ictus " ICTUS_VERSION },
-                                    { "model", conductor.modelId() },
-                                    { "model_file", fs::path (args.model).filename().string() },
-                                    { "model_sha256", conductor.modelHash() },
-                                    { "steps", result.steps },
-                                    { "guidance", result.guidance },
-                                    { "seed", args.request.seed },
-                                    { "audio", fs::path (args.audio).filename().string() },
-                                    { "start_seconds", music.start },
-                                    { "smoothed", args.request.smooth },
-                                    { "limbs_held", args.request.holdLimbs },
-                                    { "beats_given", ! args.beats.empty() } };
+    const nlohmann::json madeBy = {
+        { "generator", "Ictus " ICTUS_VERSION },
+        { "model", conductor.modelId() },
+        { "model_file", fs::path (args.model.empty() ? defaultModelPath() : args.model).filename().string() },
+        { "model_sha256", conductor.modelHash() },
+        { "steps", result.steps },
+        { "guidance", result.guidance },
+        { "seed", args.request.seed },
+        { "audio", fs::path (args.audio).filename().string() },
+        { "start_seconds", music.start },
+        { "smoothed", args.request.smooth },
+        { "limbs_held", args.request.holdLimbs },
+        { "beats_given", ! args.beats.empty() }
+    };
     exportJson (stem + ".json", motion, {}, madeBy.dump());
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames,
                  motion.seconds());

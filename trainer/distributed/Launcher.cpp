@@ -136,7 +136,7 @@ int launch (LaunchOptions o)
         children.push_back ({ o.nodeRank * o.processes + local, pid, true });
     }
     int result = 0, left = int (children.size());
-    bool interrupted = false; // the launcher passed on a Ctrl-C (or TERM, HUP): each process saves and exits with 130
+    bool interrupted = false, stoppedAsAsked = false; // the launcher passed on a signal; a process saved and gave 130
     auto failedAt = std::chrono::steady_clock::time_point::max();
     while (left > 0)
     {
@@ -158,7 +158,10 @@ int launch (LaunchOptions o)
                 c.running = false;
                 --left;
                 if (interrupted && statusCode (status) == 128 + SIGINT)
-                    continue; // stopped as asked: the others stop after the same step, rank 0 saving
+                {
+                    stoppedAsAsked = true; // the others stop after the same step, rank 0 saving
+                    continue;
+                }
                 if (statusCode (status) != 0 && result == 0)
                 {
                     result = statusCode (status);
@@ -169,7 +172,7 @@ int launch (LaunchOptions o)
                 }
             }
     }
-    return result != 0 ? result : interrupted ? 128 + SIGINT : 0;
+    return result != 0 ? result : stoppedAsAsked ? 128 + SIGINT : 0;
 }
 
 } // namespace ictus::cli

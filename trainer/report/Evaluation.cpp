@@ -111,6 +111,37 @@ SystemResult randomOtherClip (const std::vector<Motion>& truth, const std::vecto
     return r;
 }
 
+/** What a diffusion model is asked for in this evaluation; ictus::Error when it cannot conduct so. */
+Request requestFor (const EvaluationSettings& s, const Conductor& conductor)
+{
+    Request request;
+    if (s.steps > 0)
+        request.steps = s.steps;
+    if (s.guidance >= 0.0f)
+        request.guidance = s.guidance;
+    else if (s.protocol == "paper" && conductor.info().supportsGuidance)
+        request.guidance = 1.0f; // as generate, unless faithful
+    request.bfloat16 = s.bfloat16;
+    request.overlapFrames = s.overlap;
+    request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
+    std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
+    if (! conductor.info().supportsGuidance && (request.guidanceLow != 0.0f || request.guidanceHigh != 1.0f))
+        throw Error (conductor.modelId() + ": --guidance-interval needs a model trained for guidance");
+    conductor.guidanceFor (request); // refuses a guidance it cannot conduct at
+    return request;
+}
+
+/** Refuses, before any generation, a system that could not be conducted as asked. */
+void checkSystems (const EvaluationSettings& s)
+{
+    std::vector<std::string> paths = s.baselines;
+    if (! s.model.empty())
+        paths.insert (paths.begin(), s.model);
+    for (const auto& path : paths)
+        if (loadCheckpoint (path).kind != "m2sgan")
+            requestFor (s, *Conductor::load (path));
+}
+
 SystemResult generated (const std::string& path, const Evaluation& e, const std::vector<Motion>& truth)
 {
     const auto& s = e.settings;
@@ -136,17 +167,7 @@ SystemResult generated (const std::string& path, const Evaluation& e, const std:
     else
     {
         auto conductor = Conductor::load (path);
-        Request request;
-        if (s.steps > 0)
-            request.steps = s.steps;
-        if (s.guidance >= 0.0f)
-            request.guidance = s.guidance;
-        else if (s.protocol == "paper" && conductor->info().supportsGuidance)
-            request.guidance = 1.0f; // as generate, unless faithful
-        request.bfloat16 = s.bfloat16;
-        request.overlapFrames = s.overlap;
-        request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
-        std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
+        auto request = requestFor (s, *conductor);
         r.metrics["guidance"] = conductor->guidanceFor (request); // a distilled model's: the one in its weights
         r.metrics["steps"] = conductor->stepsFor (request);
         const bool followsBeats = conductor->info().followsBeats;
@@ -266,6 +287,7 @@ Evaluation evaluate (const EvaluationSettings& settings)
     for (const auto& problem : e.skippedClips)
         std::fprintf (stderr, "warning: not evaluated: %s\n", problem.c_str());
     auto encoder = featureExtractor (settings.features); // its kind checked before the generation's minutes
+    checkSystems (settings);
     std::vector<Motion> truth;
     for (int i = 0; i < n; ++i)
     {

@@ -123,9 +123,10 @@ void checkOutputFolder (const std::string& folder)
         throw Error (place.string(), std::string ("cannot write in the output folder: ") + std::strerror (errno));
     if (missing.empty())
         return;
-    if (! fs::create_directory (missing, ec) || ec) // tried, then taken away again: a refusal leaves nothing behind
+    if (fs::create_directory (missing, ec)) // tried, then taken away again: a refusal leaves nothing behind
+        fs::remove (missing, ec);
+    else if (ec)
         throw Error (missing.string(), "cannot make the output folder: " + ec.message());
-    fs::remove (missing, ec);
 }
 
 std::string folderOf (const std::string& file)

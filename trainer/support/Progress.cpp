@@ -65,7 +65,7 @@ void Progress::update (double done, const std::string& status)
 {
     if (finished)
         return;
-    lastDone = done;
+    lastDone = done, reported = true;
     if (startDone < 0)
         startDone = 0;
     const auto now = Clock::now();
@@ -87,7 +87,7 @@ void Progress::finish (const std::string& status)
         return;
     if (startDone < 0)
         startDone = 0, rateStartDone = 0;
-    draw (lastDone > 0 ? lastDone : total, status, true);
+    draw (reported ? lastDone : total, status, true);
     finished = true;
 }
 

@@ -51,7 +51,7 @@ private:
     ProgressUnit unit;
     std::FILE* out;
     bool terminal;
-    bool finished = false;
+    bool finished = false, reported = false; ///< reported: update was called (finish ends at its amount)
     std::chrono::milliseconds plainInterval { 10000 };
     Clock::time_point start = Clock::now(), lastDraw {};
     double startDone = -1, lastDone = 0;

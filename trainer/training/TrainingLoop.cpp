@@ -2,6 +2,7 @@
 #include "training/TrainingState.h"
 #include "ictus/Error.h"
 #include "models/ConfigJson.h"
+#include "core/Format.h"
 #include "core/Threads.h"
 #include "distributed/GradientSync.h"
 #include "distributed/SyncBatchNorm.h"
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -177,6 +179,8 @@ void saveFromMain (Run& run, bool final)
         save (run, final);
 }
 
+double learningRateAt (const TrainingArgs& args, int64_t step, int64_t total);
+
 /** "key: A in the run, B now" for each leaf where saved and now differ, keys joined by dots. */
 void listDifferences (const nlohmann::json& saved, const nlohmann::json& now, const std::string& key,
                       std::vector<std::string>& out)
@@ -203,14 +207,27 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
 {
     const auto& a = run.args;
     const auto training = checkpoint.metadata.value ("training", nlohmann::json::object());
-    const nlohmann::json now = {
-        { "lr", a.lr },     { "lr_decay_from", a.lrDecayFrom },   { "lr_final", a.lrFinal }, { "ema", a.ema },
-        { "seed", a.seed }, { "window_seconds", a.windowSeconds }
-    };
+    const nlohmann::json now = { { "ema", a.ema }, { "seed", a.seed }, { "window_seconds", a.windowSeconds } };
     std::vector<std::string> refused, changed;
     for (const auto& [key, value] : now.items())
         if (training.contains (key) && training[key] != value)
             listDifferences (training[key], value, key, refused);
+    // The schedule may change what is to come (a constant run resumed into a decay), not the rate it has reached.
+    auto saved = a;
+    saved.lr = training.value ("lr", a.lr);
+    saved.lrDecayFrom = training.value ("lr_decay_from", a.lrDecayFrom);
+    saved.lrFinal = training.value ("lr_final", a.lrFinal);
+    const auto savedTotal = training.value ("total_steps", run.total);
+    const double before = learningRateAt (saved, state.step, savedTotal),
+                 after = learningRateAt (a, state.step, run.total);
+    if (std::abs (before - after) > 1e-9 * std::max (std::abs (before), std::abs (after)))
+        refused.push_back ("the learning rate at step " + std::to_string (state.step) + ": " + formatNumber (before, 9)
+                           + " in the run, " + formatNumber (after, 9) + " now (--lr, --lr-decay-from, --lr-final and "
+                           + "--steps set it)");
+    else
+        listDifferences ({ { "lr", saved.lr }, { "lr_decay_from", saved.lrDecayFrom }, { "lr_final", saved.lrFinal } },
+                         { { "lr", a.lr }, { "lr_decay_from", a.lrDecayFrom }, { "lr_final", a.lrFinal } }, "",
+                         changed);
     listDifferences (state.recipe, a.recipe, "", changed);
     const auto encoderOf = [] (const nlohmann::json& recipe)
     { return recipe.is_object() ? recipe.value ("music_encoder_sha256", std::string()) : std::string(); };
@@ -218,9 +235,10 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
     changed.erase (std::remove_if (changed.begin(), changed.end(),
                                    [] (const std::string& d) { return d.rfind ("music_encoder_sha256: ", 0) == 0; }),
                    changed.end());
-    if (! savedEncoder.empty() && ! nowEncoder.empty() && savedEncoder != nowEncoder)
-        refused.push_back ("music encoder: another file's weights (sha256 " + savedEncoder.substr (0, 12)
-                           + " in the run, " + nowEncoder.substr (0, 12) + " now)");
+    if (! savedEncoder.empty() && ! nowEncoder.empty() && savedEncoder != nowEncoder) // a stripped copy differs too
+        changed.push_back ("music encoder: another file than the run's (sha256 " + savedEncoder.substr (0, 12)
+                           + " in the run, " + nowEncoder.substr (0, 12)
+                           + " now): its features are the new file's from here on");
     if (state.step > run.total)
         refused.push_back ("steps: the run has made " + std::to_string (state.step) + ", more than the "
                            + std::to_string (run.total) + " asked");
@@ -486,7 +504,7 @@ void runTraining (TrainingTask& task, TrainingArgs& args)
             saveFromMain (run, false);
     }
     saveFromMain (run, run.step >= run.total);
-    const bool interrupted = interruptRequested() && run.step < run.total;
+    const bool interrupted = stop && run.step < run.total; // every rank's verdict, as the loop's
     if (interrupted)
         progress.update (double (run.step)); // the line ends at the step saved, not at the run's last
     progress.finish (interrupted ? "interrupted" : "");
