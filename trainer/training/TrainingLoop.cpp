@@ -201,8 +201,8 @@ void listDifferences (const nlohmann::json& saved, const nlohmann::json& now, co
                        + (now.is_null() ? "none" : now.dump()) + " now");
 }
 
-/** Refuses a resume that would not continue the run: another schedule, seed, window or music encoder, or fewer steps
-    than it has made; names the other changed options in a warning. */
+/** Refuses a resume that would not continue the run: another learning rate at the step reached, seed, window or EMA,
+    or fewer steps than it has made; names the other changed options (another music-encoder file too) in a warning. */
 void checkResumable (const Run& run, const Checkpoint& checkpoint, const TrainingState& state)
 {
     const auto& a = run.args;
@@ -228,13 +228,16 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
         listDifferences ({ { "lr", saved.lr }, { "lr_decay_from", saved.lrDecayFrom }, { "lr_final", saved.lrFinal } },
                          { { "lr", a.lr }, { "lr_decay_from", a.lrDecayFrom }, { "lr_final", a.lrFinal } }, "",
                          changed);
-    listDifferences (state.recipe, a.recipe, "", changed);
-    const auto encoderOf = [] (const nlohmann::json& recipe)
-    { return recipe.is_object() ? recipe.value ("music_encoder_sha256", std::string()) : std::string(); };
-    const auto savedEncoder = encoderOf (state.recipe), nowEncoder = encoderOf (a.recipe);
-    changed.erase (std::remove_if (changed.begin(), changed.end(),
-                                   [] (const std::string& d) { return d.rfind ("music_encoder_sha256: ", 0) == 0; }),
-                   changed.end());
+    auto savedRecipe = state.recipe, nowRecipe = a.recipe; // the encoder's file hash is named on its own below
+    const auto encoderOf = [] (nlohmann::json& recipe)
+    {
+        std::string hash;
+        if (recipe.is_object() && recipe.contains ("music_encoder_sha256"))
+            hash = recipe["music_encoder_sha256"].get<std::string>(), recipe.erase ("music_encoder_sha256");
+        return hash;
+    };
+    const auto savedEncoder = encoderOf (savedRecipe), nowEncoder = encoderOf (nowRecipe);
+    listDifferences (savedRecipe, nowRecipe, "", changed);
     if (! savedEncoder.empty() && ! nowEncoder.empty() && savedEncoder != nowEncoder) // a stripped copy differs too
         changed.push_back ("music encoder: another file than the run's (sha256 " + savedEncoder.substr (0, 12)
                            + " in the run, " + nowEncoder.substr (0, 12)
