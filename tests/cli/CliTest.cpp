@@ -171,10 +171,14 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_EQ (trainJson["systems"][2]["name"], "random other clip (same split)")
         << "val and test hold 3 clips, fewer than train's 4";
     EXPECT_FALSE (trainJson.contains ("fgd_floor")) << "no floor from fewer clips than evaluated";
+    EXPECT_NE (sameSplit.err.find ("warning: --fgd-floor: no floor: the other splits hold 3 clips, fewer than the 4"),
+               std::string::npos)
+        << sameSplit.err;
+    EXPECT_NE (eval.err.find ("warning: --fgd-floor 3: its 5-95 % come from under 20 draws"), std::string::npos)
+        << eval.err;
     EXPECT_LT (systems[4]["metrics"]["jitter"].get<double>(), 0.5 * systems[3]["metrics"]["jitter"].get<double>())
         << "the smoothed copy of a barely trained model's noisy motion";
-    std::ifstream report (dir + "/report.html");
-    const std::string html ((std::istreambuf_iterator<char> (report)), std::istreambuf_iterator<char>());
+    const auto html = test::fileText (dir + "/report.html");
     EXPECT_NE (html.find ("<canvas"), std::string::npos) << "plots drawn by the page's script";
     EXPECT_NE (html.find ("class='sortable'"), std::string::npos);
     const auto paper = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
@@ -186,7 +190,8 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto evaluateBroken = "evaluate --data " + dir + "/broken --model " + dir + "/dc.ictus --features " + dir
                                 + "/m2snet.ictus --steps 1 --threads 1";
     expectCleanError (runIctus (evaluateBroken), "1 folder of " + dir + "/broken/test cannot be evaluated");
-    const auto skipping = runIctus (evaluateBroken + " --skip-bad-clips --json " + dir + "/broken.json");
+    const auto skipping = runIctus (evaluateBroken + " --skip-bad-clips --json " + dir + "/broken.json --report " + dir
+                                    + "/broken.html --seed 7");
     ASSERT_EQ (skipping.exitCode, 0) << skipping.err;
     EXPECT_NE (skipping.err.find ("warning: not evaluated: " + dir + "/broken/test/1/motion.npy"), std::string::npos)
         << skipping.err;
@@ -195,8 +200,14 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_EQ (brokenJson["skipped_clips"].size(), 1u);
     EXPECT_EQ (brokenJson["systems"][3]["model"]["file"], dir + "/dc.ictus") << "which model made the figures";
     EXPECT_EQ (brokenJson["systems"][3]["model"]["sha256"].get<std::string>().size(), 64u);
-    EXPECT_NE (skipping.out.find (dir + "/broken/test: 2 clips, corrected protocol, seed 0"), std::string::npos)
+    EXPECT_NE (skipping.out.find (dir + "/broken/test: 2 clips, corrected protocol, seed 7"), std::string::npos)
         << skipping.out;
+    const auto brokenHtml = test::fileText (dir + "/broken.html");
+    EXPECT_NE (brokenHtml.find (", seed 7."), std::string::npos) << "the report says what its figures were drawn with";
+    EXPECT_NE (brokenHtml.find (dir + "/dc.ictus (sha256 <code>"
+                                + brokenJson["systems"][3]["model"]["sha256"].get<std::string>()),
+               std::string::npos);
+    EXPECT_NE (brokenHtml.find ("1 of the split's folders were not evaluated"), std::string::npos);
     expectCleanError (runIctus (evaluateBroken + " --skip-bad-clips --clips 1"), "need at least 2 clips");
     const auto wrongFeatures = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features "
                                          + dir + "/dc.ictus --steps 1");
@@ -313,9 +324,12 @@ TEST (Cli, ResumedRunOrKeptCheckpointEndsWithTheSameWeightsAsAnUninterruptedOne)
 
     // A resume that would not continue the run is refused, naming why; so is starting over on a run by mistake.
     const auto before = fs::last_write_time (dir + "/parts.ictus");
+    const auto otherRate =
+        runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8 --resume --lr 1e-3");
     expectCleanError (
-        runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8 --resume --lr 1e-3"),
-        "--resume would not continue this run (the learning rate at step 6: 0.0002 in the run, 0.001 now");
+        otherRate, "--resume would not continue this run (the learning rate at step 6: 0.0002 in the run, 0.001 now");
+    EXPECT_EQ (otherRate.out.find (" clips, "), std::string::npos)
+        << "refused before reading the data: " << otherRate.out;
     expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 4 --resume"),
                       "steps: the run has made 6, more than the 4 asked");
     expectCleanError (runIctus ("train-diffusion" + common + " --out " + dir + "/parts.ictus --steps 8"),
@@ -445,6 +459,31 @@ TEST (Cli, TheLearningRateHoldsThenFallsLinearlyToTheFinalRateAtTheLastStep)
     ASSERT_EQ (rates.size(), 6u);
     for (const auto& [step, rate] : rates)
         EXPECT_NEAR (rate, step <= 2 ? 1e-3 : 1e-3 - 8e-4 * (step - 2) / 4.0, 1e-12) << "step " << step;
+}
+
+TEST (Cli, LogsTheBoneTermOnlyWhenItIsWeighted)
+{
+    const auto dir = test::tempDir ("cli-bone-log");
+    test::writeTinyDataset (dir + "/data", 3, 1, 1, 6);
+    ASSERT_EQ (runIctus (trainContrastive (dir + "/data", dir + "/m2snet.ictus")).exitCode, 0);
+    const auto boneTerms = [&] (const std::string& name, const std::string& weight)
+    {
+        const auto run =
+            runIctus ("train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                      + "/" + name + ".ictus --steps 2 --w-feat 0" + weight + tinyDenoiser);
+        EXPECT_EQ (run.exitCode, 0) << run.err;
+        std::ifstream log (dir + "/" + name + ".ictus.log.jsonl");
+        std::vector<double> terms;
+        for (std::string line; std::getline (log, line);)
+            if (const auto record = nlohmann::json::parse (line); record.contains ("bone"))
+                terms.push_back (record["bone"].get<double>());
+        return terms;
+    };
+    const auto weighted = boneTerms ("weighted", " --w-bone 1");
+    ASSERT_FALSE (weighted.empty());
+    for (const double term : weighted)
+        EXPECT_GT (term, 0.0);                          // an untrained denoiser's limbs are not the data's
+    EXPECT_TRUE (boneTerms ("unweighted", "").empty()); // at weight 0 it is not computed, so not logged as 0
 }
 
 TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)

@@ -78,11 +78,12 @@ std::string jobOf (int rank, int port)
     return "RANK=" + std::to_string (rank) + " WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string (port);
 }
 
-/** Starts `ictus <arguments>` as rank 1 of a job of two in the background (output discarded), `wrapper` before it. */
-void startRankOne (int port, const std::string& arguments, const std::string& wrapper = {})
+/** Starts `ictus <arguments>` as a rank (1 unless said) of a job of two in the background (output discarded),
+    `wrapper` before it. */
+void startRankOne (int port, const std::string& arguments, const std::string& wrapper = {}, int rank = 1)
 {
     const auto command =
-        "(" + jobOf (1, port) + " " + wrapper + " " + ICTUS_EXECUTABLE + " " + arguments + " >/dev/null 2>&1 &)";
+        "(" + jobOf (rank, port) + " " + wrapper + " " + ICTUS_EXECUTABLE + " " + arguments + " >/dev/null 2>&1 &)";
     ASSERT_EQ (std::system (command.c_str()), 0);
 }
 
@@ -216,6 +217,20 @@ TEST (Distributed, ARankThatDiesMakesTheOthersFailWithAClearErrorWithinTheTimeou
                       "distributed training, rank 0 of 2"); // after progress lines
     EXPECT_NE (r.err.find ("a process of the job stopped"), std::string::npos) << r.err;
     EXPECT_LT (seconds, 60.0) << "a dead peer is noticed at once, not after the timeout";
+}
+
+TEST (Distributed, EveryRankRefusesAResumeThatRankZeroRefusesGivingItsReason)
+{
+    const auto dir = test::tempDir ("dist-refused-resume");
+    const auto common = prepare (dir);
+    ASSERT_EQ (runIctus ("train-diffusion" + common + " --batch 2 --steps 2 --out " + dir + "/m.ictus").exitCode, 0);
+    const int port = cli::freePort();
+    const auto resume = "train-diffusion" + common + " --batch 2 --steps 4 --lr 1e-3 --resume --dist-timeout 120 --out "
+                        + dir + "/m.ictus";
+    startRankOne (port, resume, {}, 0);
+    const auto r = runIctusWith (jobOf (1, port), resume); // rank 1 does not check: it is told rank 0's verdict
+    expectCleanError (r, "--resume would not continue this run (the learning rate at step 2");
+    EXPECT_EQ (r.out.find (" clips, "), std::string::npos) << "refused before reading the data: " << r.out;
 }
 
 TEST (Distributed, RanksRunningDifferentCommandsAreRefusedAtStartNamingTheDifference)

@@ -20,12 +20,6 @@ namespace
 {
 constexpr int windowWidth = 1100, windowHeight = 1500;
 
-std::string slurp (const std::string& path)
-{
-    std::ifstream in (path);
-    return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
-}
-
 bool haveChromium()
 {
     return std::system ("command -v chromium >/dev/null 2>&1") == 0;
@@ -53,8 +47,8 @@ PageRun loadPage (const std::string& page, const std::string& fragment, const st
     fs::remove (dir + "/shot.png");
     std::system ((flags + "--dump-dom " + url + " >" + dir + "/dom.html 2>" + dir + "/dom.log").c_str());
     std::system ((flags + "--screenshot=" + dir + "/shot.png " + url + " >/dev/null 2>" + dir + "/shot.log").c_str());
-    run.dom = slurp (dir + "/dom.html");
-    run.log = slurp (dir + "/dom.log") + slurp (dir + "/shot.log");
+    run.dom = test::fileText (dir + "/dom.html");
+    run.log = test::fileText (dir + "/dom.log") + test::fileText (dir + "/shot.log");
     const auto at = run.dom.find ("id=\"ictus-status\"");
     if (at != std::string::npos)
     {
@@ -138,7 +132,7 @@ TEST (ReportPage, GeneratePagePlaysTheConductorWithItsMusicBesideIt)
                         "a browser";
     const auto dir = test::tempDir ("report-page-link");
     const auto page = generateReport (dir);
-    const auto html = slurp (page);
+    const auto html = test::fileText (page);
     EXPECT_NE (html.find ("src='../clicks.wav'"), std::string::npos) << "the music by its path relative to the page";
     EXPECT_EQ (html.find ("http"), std::string::npos) << "nothing fetched from the network";
     const auto run = loadPage (page, "play&clock", dir);
@@ -154,7 +148,7 @@ TEST (ReportPage, GeneratePageWithEmbeddedAudioPlaysWithoutTheAudioFile)
                         "a browser";
     const auto dir = test::tempDir ("report-page-embed");
     const auto page = generateReport (dir, " --report-audio embed");
-    EXPECT_NE (slurp (page).find ("src='data:audio/wav;base64,UklGR"), std::string::npos)
+    EXPECT_NE (test::fileText (page).find ("src='data:audio/wav;base64,UklGR"), std::string::npos)
         << "the WAV file inside the page";
     fs::remove (dir + "/clicks.wav");
     const auto run = loadPage (page, "play&clock", dir);
@@ -193,7 +187,7 @@ TEST (ReportPage, EvaluatePagePlaysEachSystemsConductorAndSortsItsTable)
                         + " --features " + dir + "/m2snet.ictus --steps 2 --threads 1 --report " + dir
                         + "/report.html --log " + dir + "/m2snet.ictus.log.jsonl");
     ASSERT_EQ (eval.exitCode, 0) << eval.err;
-    const auto html = slurp (dir + "/report.html");
+    const auto html = test::fileText (dir + "/report.html");
     for (const char* shown : { "time (s)", "training step", "class='sortable'", "MSE (unit square&sup2;)" })
         EXPECT_NE (html.find (shown), std::string::npos) << shown;
     const auto run = loadPage (dir + "/report.html", "play&sort=1", dir);

@@ -4,6 +4,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <unistd.h>
 #include <vector>
@@ -54,6 +56,12 @@ std::string tempDir (const std::string& name)
     fs::create_directories (dir);
     createdDirs().push_back (dir.string());
     return dir.string();
+}
+
+std::string fileText (const std::string& path)
+{
+    std::ifstream in (path, std::ios::binary);
+    return std::string ((std::istreambuf_iterator<char> (in)), std::istreambuf_iterator<char>());
 }
 
 std::string writtenTo (std::FILE* file)

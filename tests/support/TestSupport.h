@@ -21,6 +21,9 @@ std::string tempDir (const std::string& name);
 /** Runs f and expects it to throw ictus::Error with words in its message. */
 void expectErrorMentioning (const std::function<void()>& f, const std::string& words);
 
+/** A file's whole text (empty when it cannot be read). */
+std::string fileText (const std::string& path);
+
 /** Everything written to a file so far (a tmpfile() that code under test printed to), read from its start. */
 std::string writtenTo (std::FILE* file);
 

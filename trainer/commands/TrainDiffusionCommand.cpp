@@ -185,10 +185,16 @@ public:
                 : trainingStepFromFeatures (model, features.batch (batch.windows, int (x0.size (1))), x0, options, gen);
         if (training)
             terms.total.backward();
-        return { { "loss", terms.total.item<double>() },   { "rec", terms.reconstruction.item<double>() },
-                 { "vel", terms.velocity.item<double>() }, { "elbow", terms.elbow.item<double>() },
-                 { "head", terms.head.item<double>() },    { "feat", terms.feature.item<double>() },
-                 { "bone", terms.bone.item<double>() } };
+        std::map<std::string, double> logged { { "loss", terms.total.item<double>() },
+                                               { "rec", terms.reconstruction.item<double>() },
+                                               { "vel", terms.velocity.item<double>() },
+                                               { "elbow", terms.elbow.item<double>() },
+                                               { "head", terms.head.item<double>() } };
+        if (args.step.weights.feature != 0.0) // a term at weight 0 is not computed: a logged 0 would read as perfect
+            logged["feat"] = terms.feature.item<double>();
+        if (args.step.weights.bone != 0.0)
+            logged["bone"] = terms.bone.item<double>();
+        return logged;
     }
 
     Checkpoint checkpoint (const nlohmann::json& metadata) override

@@ -259,6 +259,20 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
     if (! paper)
         out["bc_motion_to_music"] = meanBeatScore (backward).mean;
 }
+
+/** Says when --fgd-floor gave no floor, or one whose 5-95 % rest on too few draws to mean much. */
+void warnAboutFloor (int draws, const nlohmann::json& floor, int pool, int clips)
+{
+    constexpr int fewDraws = 20;
+    if (draws > 0 && floor.is_null())
+        std::fprintf (stderr,
+                      "warning: --fgd-floor: no floor: the other splits hold %d clips, fewer than the %d evaluated\n",
+                      pool, clips);
+    else if (draws > 0 && draws < fewDraws)
+        std::fprintf (stderr,
+                      "warning: --fgd-floor %d: its 5-95 %% come from under %d draws (the model card uses 200)\n",
+                      draws, fewDraws);
+}
 } // namespace
 
 Evaluation evaluate (const EvaluationSettings& settings)
@@ -318,6 +332,7 @@ Evaluation evaluate (const EvaluationSettings& settings)
         scoreSystem (system, e, truthMotion, truthFeatures, featuresOf (encoder, system.motions));
     const auto clipMean = [&] (const Motion& m) { return featuresOf (encoder, { m }).front().mean (1, true); };
     e.fgdFloor = fgdFloor (others, truthFeatures, clipMean, settings.fgdFloorDraws, settings.seed);
+    warnAboutFloor (settings.fgdFloorDraws, e.fgdFloor, others.size(), int (truth.size()));
     return e;
 }
 

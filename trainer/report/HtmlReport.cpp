@@ -239,6 +239,25 @@ std::string lossCurves (const std::string& log, json& data)
     data["plots"].push_back (plot);
     return "<p>From " + escapeHtml (log) + ".</p>" + canvas ("loss", 1000, 300);
 }
+
+/** Which model files made the figures (path and SHA-256) and which of the split's folders were left out. */
+std::string provenance (const Evaluation& e)
+{
+    std::string html; // paragraphs, not list items: the page's script lists its errors as those
+    for (const auto& system : e.systems)
+        if (! system.file.empty())
+            html += "<p class='model'>" + escapeHtml (system.name) + ": " + escapeHtml (system.file) + " (sha256 <code>"
+                    + escapeHtml (system.sha256) + "</code>)</p>";
+    if (! e.skippedClips.empty())
+    {
+        html += "<p><b>" + std::to_string (e.skippedClips.size()) + " of the split's folders were not evaluated</b>:";
+        for (const auto& why : e.skippedClips)
+            html += "<br>" + escapeHtml (why);
+        html += "</p>";
+    }
+    return html;
+}
+
 } // namespace
 
 BeatReportScores writeBeatReport (const std::string& htmlPath, const std::string& svgPath, const std::string& title,
@@ -307,7 +326,7 @@ void writeHtmlReport (const std::string& path, const Evaluation& e, const std::s
         h << e.settings.guidance;
     else
         h << "as each model's default";
-    h << ".</p>" << table (e);
+    h << ", seed " << e.settings.seed << ".</p>" << provenance (e) << table (e);
     for (std::size_t c = 0; c < std::min<std::size_t> (std::size_t (std::max (clips, 0)), e.clipNames.size()); ++c)
         h << clipSection (e, c, data);
     if (! trainingLog.empty())

@@ -257,11 +257,37 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
         std::fprintf (stderr, "warning: resuming with an option changed: %s\n", c.c_str());
 }
 
-void resume (Run& run)
+/** Rank 0 checks a resume of a run of --steps before any data is read (caching a split's music takes minutes) and
+    every rank refuses with its reason, instead of waiting out --dist-timeout for a rank 0 that stopped. A run of
+    epochs knows its length only from the data: it is checked as it resumes. Returns whether it was checked. */
+bool checkResumeEarly (Run& run)
+{
+    if (run.args.steps <= 0 || run.args.lrDecayFrom >= run.args.steps) // the latter refused below, as without --resume
+        return false;
+    std::string refusal;
+    if (run.isMain())
+        try
+        {
+            run.total = run.args.steps;
+            const auto checkpoint = loadCheckpoint (run.args.out, run.task.kind());
+            checkResumable (run, checkpoint, readTrainingState (checkpoint));
+        }
+        catch (const Error& e)
+        {
+            refusal = e.what();
+        }
+    refusal = run.world->broadcastText (refusal, "rank 0's resume check");
+    if (! refusal.empty())
+        throw Error (refusal);
+    return true;
+}
+
+void resume (Run& run, bool checked)
 {
     const auto checkpoint = loadCheckpoint (run.args.out, run.task.kind());
     const auto state = readTrainingState (checkpoint);
-    checkResumable (run, checkpoint, state);
+    if (! checked)
+        checkResumable (run, checkpoint, state);
     run.task.load (checkpoint);
     if (! state.rawWeights.empty())
     {
@@ -429,6 +455,10 @@ void setUp (Run& run)
     if (! args.resume && fs::exists (args.out))
         throw Error (args.out, "holds a run already: --resume continues it; to start anew, remove it or give "
                                "another --out");
+    const bool resuming =
+        run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume")
+        == "resume";
+    const bool checked = resuming && checkResumeEarly (run);
     run.train = openSplit (args.data, "train");
     if (fs::is_directory (fs::path (args.data) / "val"))
         run.val = openSplit (args.data, "val");
@@ -444,13 +474,10 @@ void setUp (Run& run)
         std::make_unique<torch::optim::Adam> (run.task.trainableParameters(), torch::optim::AdamOptions (args.lr));
     run.ema = std::make_unique<WeightAverage> (valuesOf (trainableNamed (run.task.module())), args.ema);
     run.gen.set_current_seed (args.seed);
-    const bool resuming =
-        run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume")
-        == "resume";
     if (place.distributed())
         checkJob (run);
     if (resuming && run.isMain())
-        resume (run);
+        resume (run, checked);
     else if (args.resume && run.isMain())
         std::printf ("nothing to resume in %s: a new run\n", args.out.c_str());
     if (place.distributed())
