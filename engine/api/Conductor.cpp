@@ -180,6 +180,11 @@ float Conductor::guidanceFor (const Request& request) const
     return conductedGuidance (request, impl->model->config);
 }
 
+void Conductor::validate (const Request& request) const
+{
+    validateRequest (request, impl->model->config);
+}
+
 int Conductor::stepsFor (const Request& request) const
 {
     return resolvedSteps (request, impl->model->config);

@@ -220,6 +220,11 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
                                            + "/m2snet.ictus --steps 1 --guidance 1.5");
     expectCleanError (distilledGuided, "folded into its weights");
     EXPECT_EQ (distilledGuided.err.find ("clips"), std::string::npos) << "refused before dc.ictus generated";
+    const auto distilledInterval = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --baseline "
+                                             + test::repoPath ("resources/models/default.ictus") + " --features " + dir
+                                             + "/m2snet.ictus --steps 1 --guidance-interval 0 0.5");
+    expectCleanError (distilledInterval, "a guidance interval needs a model trained for guidance");
+    EXPECT_EQ (distilledInterval.err.find ("clips"), std::string::npos) << "refused before dc.ictus generated";
     const auto unmakeable = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features " + dir
                                       + "/m2snet.ictus --json /proc/ictus-none/eval.json");
     expectCleanError (unmakeable, "the output folder"); // cannot be made (root), or /proc cannot be written in

@@ -125,9 +125,14 @@ Request requestFor (const EvaluationSettings& s, const Conductor& conductor)
     request.overlapFrames = s.overlap;
     request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
     std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
-    if (! conductor.info().supportsGuidance && (request.guidanceLow != 0.0f || request.guidanceHigh != 1.0f))
-        throw Error (conductor.modelId() + ": --guidance-interval needs a model trained for guidance");
-    conductor.guidanceFor (request); // refuses a guidance it cannot conduct at
+    try
+    {
+        conductor.validate (request); // a guidance, an interval or steps it cannot conduct at
+    }
+    catch (const Error& e)
+    {
+        throw Error (conductor.modelId() + ": " + e.what());
+    }
     return request;
 }
 

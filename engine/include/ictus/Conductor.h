@@ -144,6 +144,9 @@ public:
         model's is the one in its weights); ictus::Error when the model cannot conduct at the guidance asked. */
     float guidanceFor (const Request& request) const;
 
+    /** Throws ictus::Error for the first option of the request this model cannot conduct (generate's own check). */
+    void validate (const Request& request) const;
+
     /** The denoising steps a request gets with this model: its own, else the model's (ConductorInfo::ownSteps) or
         defaultSteps. */
     int stepsFor (const Request& request) const;
