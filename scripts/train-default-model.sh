@@ -23,6 +23,7 @@ BEATS=${BEATS:-}                 # empty: train the beat network; a model file: 
                                  # was trained on this very music: the generator's music does not depend on its conductor)
 WEIGHTS=${WEIGHTS:-}   # empty: the moving average (EMA 0.995); --raw-weights for the raw weights
 W_BONE=${W_BONE:-0}    # weight of the limbs' length term (train-diffusion --w-bone; 0 as bundled, session 36 tried 10)
+W_BONE_BELOW=${W_BONE_BELOW:-1} # that term only at noise levels t / T below this (--w-bone-below; 1: every level)
 SYNTH=${SYNTH:-$ictus} # the ictus that writes the data: another commit's build reproduces that commit's generator
 mkdir -p "$work"
 
@@ -37,7 +38,7 @@ $ictus train-contrastive --data "$work/data" --out "$work/features.ictus" --resu
   --window 6 --clip-seconds 2 --seed $((SEED + 1)) --shuffle --val-every 50 --log-every 10 --checkpoint-every 25 --threads 1
 $ictus train-diffusion --data "$work/data" --music-encoder "$MUSIC_ENCODER" --out "$work/default.ictus" --resume \
   --steps "$DIFFUSION_STEPS" --layers 4 --positions 180 --window 6 --batch 16 --lr 5e-4 --ema 0.995 --w-feat 0 \
-  --w-bone "$W_BONE" --seed "$SEED" --checkpoint-every 250 --keep-every 1000 --val-every 250 --log-every 50 --local-kernel "$LOCAL_KERNEL" \
+  --w-bone "$W_BONE" --w-bone-below "$W_BONE_BELOW" --seed "$SEED" --checkpoint-every 250 --keep-every 1000 --val-every 250 --log-every 50 --local-kernel "$LOCAL_KERNEL" \
   $([ "$BEAT_PHASE" = 1 ] && echo --beat-phase --beat-phase-from "$BEAT_FROM") $([ "$BEAT_PHASE" = 2 ] && echo --bar-phase --beat-phase-from "$BEAT_FROM")
 $ictus strip "$work/default.ictus" --out "$work/default-inference.ictus" $WEIGHTS
 if [ "$BEAT_PHASE" != 0 ]; then

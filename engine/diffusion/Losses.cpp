@@ -46,10 +46,21 @@ torch::Tensor maskedMse (const torch::Tensor& a, const torch::Tensor& b, const t
     auto m = mask.to (perFrame.dtype());
     return (perFrame * m).sum() / m.sum();
 }
+
+/** Mean squared difference of the limbs' lengths, over the samples of rows (all when undefined). */
+torch::Tensor boneTerm (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& rows)
+{
+    const auto perSample = (limbLengths (pred) - limbLengths (x0)).pow (2).mean ({ 1, 2 });
+    if (! rows.defined())
+        return perSample.mean();
+    const auto r = rows.to (perSample.dtype());
+    return (perSample * r).sum() / r.sum().clamp_min (1.0);
+}
 } // namespace
 
 LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& mask,
-                           const LossWeights& w, const MotionFeatureFn& features, const MotionFeatureFn& limbSpace)
+                           const LossWeights& w, const MotionFeatureFn& features, const MotionFeatureFn& limbSpace,
+                           const torch::Tensor& boneRows)
 {
     check (pred.sizes() == x0.sizes() && pred.dim() == 3 && pred.size (2) == 26 && pred.size (1) >= 2,
            "losses: prediction and target must both be (B, T >= 2, 26), got " + c10::str (pred.sizes()) + " and "
@@ -63,7 +74,7 @@ LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, c
     l.head = dp.index_select (2, headDims()).pow (2).mean();
     const auto inLimbSpace = [&] (const torch::Tensor& x) { return limbSpace ? limbSpace (x) : x; };
     l.bone = w.bone != 0.0
-                 ? (limbLengths (inLimbSpace (pred)) - limbLengths (inLimbSpace (x0))).pow (2).mean()
+                 ? boneTerm (inLimbSpace (pred), inLimbSpace (x0), boneRows)
                  : torch::zeros ({}, pred.options()); // lengths of the coordinates, not of the normalized offsets
     l.feature = features ? (features (pred) - features (x0)).abs().mean() : torch::zeros ({}, pred.options());
     const double elbowSign = w.elbowSign == ElbowSign::code ? -1.0 : 1.0;
@@ -147,7 +158,9 @@ LossTerms trainingStep (Denoiser& denoiser, const GaussianDiffusion& diffusion, 
     }
     auto out = denoiser->forward (xt, t, cond, mask, given);
     auto pred = diffusion.predictX0 (out, xt, t);
-    auto terms = diffusionLosses (pred, x0, lossMask, o.weights, o.motionFeatures, o.limbSpace);
+    const auto boneRows =
+        o.weights.boneBelow < 1.0 ? (t < int64_t (o.weights.boneBelow * double (diffusion.steps()))) : torch::Tensor();
+    auto terms = diffusionLosses (pred, x0, lossMask, o.weights, o.motionFeatures, o.limbSpace, boneRows);
     if (diffusion.prediction() == Prediction::epsilon)
     {
         // the epsilon ablation regresses the noise; the other terms act on the implied x0

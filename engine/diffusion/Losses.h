@@ -29,6 +29,7 @@ struct LossWeights
     double elbowClamp = 2e-4;
     double head = 0.1;
     double bone = 0.0; ///< not in the reference: the 12 drawn limbs' lengths in the predicted x0 against the target's
+    double boneBelow = 1.0; ///< the bone term only for samples whose noise level t / T lies below this (1: all)
     ElbowSign elbowSign = ElbowSign::code;
 };
 
@@ -58,10 +59,11 @@ torch::Tensor elbowDims();
 torch::Tensor limbLengths (const torch::Tensor& motion);
 
 /** The §6 terms for a prediction of x0; mask (B, T) of 0/1 for the reconstruction MSE (undefined = all). limbSpace
-    maps the diffused motion to coordinates (up to one scale) for the bone term; empty: it is in coordinates. */
+    maps the diffused motion to coordinates (up to one scale) for the bone term; empty: it is in coordinates.
+    boneRows (B) of 0/1: the samples the bone term averages over (undefined = all; none: the term is 0). */
 LossTerms diffusionLosses (const torch::Tensor& pred, const torch::Tensor& x0, const torch::Tensor& mask,
                            const LossWeights& weights, const MotionFeatureFn& features = {},
-                           const MotionFeatureFn& limbSpace = {});
+                           const MotionFeatureFn& limbSpace = {}, const torch::Tensor& boneRows = {});
 
 /** Everything one training step needs besides the model and the batch. */
 struct TrainingStepOptions

@@ -125,6 +125,34 @@ TEST (Losses, GivenFramesAreLeadingRunsDrawnAtTheDropoutRate)
         << "at least one frame is left to learn";
 }
 
+TEST (Losses, BoneTermBelowANoiseLevelCountsOnlyTheSamplesDrawnBelowIt)
+{
+    auto c = DenoiserConfig();
+    c.layers = 1;
+    c.latent = 32;
+    c.ffn = 16;
+    c.heads = 4;
+    c.numFrames = 8;
+    Denoiser den (c); // zero-initialised output: predicts x0 = 0, whose limbs have no length
+    GaussianDiffusion d;
+    auto x0 = torch::rand ({ 64, 2, 26 });
+    TrainingStepOptions o;
+    o.switches.conditionDropout = 0.0;
+    o.weights.bone = 1.0;
+    const auto bone = [&] (double below)
+    {
+        o.weights.boneBelow = below;
+        auto gen = seededGenerator (3); // the same draws of t each time
+        return value (trainingStep (den, d, x0, torch::zeros ({ 64, 2, 64 }), o, gen).bone);
+    };
+    const auto all = bone (1.0);
+    EXPECT_GT (all, 0.0f);
+    EXPECT_FLOAT_EQ (bone (0.0), 0.0f) << "no sample is drawn below t = 0";
+    const auto low = bone (0.5);
+    EXPECT_GT (low, 0.0f);
+    EXPECT_NE (low, all) << "half of 64 samples' t, each with its own x0";
+}
+
 TEST (Losses, AContextModelIsNotScoredOnTheFramesItIsGiven)
 {
     auto c = DenoiserConfig();
@@ -212,6 +240,22 @@ TEST (Losses, BoneTermIsZeroForAMotionMovedRigidlyAndCountsAStretchedLimb)
     EXPECT_NEAR (value (diffusionLosses (stretched, zero, {}, w).total),
                  value (l.reconstruction) + 2.0 * value (l.bone), 1e-6);
     EXPECT_FLOAT_EQ (value (diffusionLosses (stretched, zero, {}, {}).bone), 0.0f); // off by default, as the reference
+}
+
+TEST (Losses, BoneTermAveragesOnlyOverTheSamplesItIsGivenAndIsZeroForNone)
+{
+    LossWeights w;
+    w.bone = 1.0;
+    auto zero = torch::zeros ({ 2, 2, 26 });
+    auto stretched = zero.clone();
+    stretched[1][1][2 * 10] = 0.5f; // only the second sample's right wrist leaves its elbow
+    const auto all = value (diffusionLosses (stretched, zero, {}, w).bone);
+    const auto second = value (diffusionLosses (stretched, zero, {}, w, {}, {}, torch::tensor ({ 0.0f, 1.0f })).bone);
+    const auto first = value (diffusionLosses (stretched, zero, {}, w, {}, {}, torch::tensor ({ 1.0f, 0.0f })).bone);
+    EXPECT_GT (all, 0.0f);
+    EXPECT_NEAR (second, 2.0f * all, 1e-6) << "the mean over the one sample given, not over the batch";
+    EXPECT_NEAR (first, 0.0f, 1e-6);
+    EXPECT_FLOAT_EQ (value (diffusionLosses (stretched, zero, {}, w, {}, {}, torch::zeros ({ 2 })).bone), 0.0f);
 }
 
 TEST (Losses, BoneTermPullsAStretchedLimbBackToItsLength)

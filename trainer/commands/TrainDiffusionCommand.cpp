@@ -269,6 +269,7 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
                             { "elbow", args.step.weights.elbow },
                             { "head", args.step.weights.head },
                             { "bone", args.step.weights.bone },
+                            { "bone_below", args.step.weights.boneBelow },
                             { "paper_elbow_sign", args.paperElbow } } } };
     runTraining (task, args.run);
 }
@@ -334,6 +335,12 @@ void addTrainDiffusionCommand (CLI::App& app)
         ->add_option ("--w-bone", args->step.weights.bone,
                       "Weight of the bone-length term: each drawn limb's length in the predicted x0 against the "
                       "target's, frame by frame (not in the reference; 0 = off)")
+        ->capture_default_str();
+    command
+        ->add_option ("--w-bone-below", args->step.weights.boneBelow,
+                      "The bone-length term only at noise levels t / T below this, where the predicted x0 is sharp "
+                      "(1 = at every step)")
+        ->check (CLI::Range (0.0, 1.0))
         ->capture_default_str();
     command->add_flag ("--paper-elbow-sign", args->paperElbow,
                        "The elbow term as a penalty (the paper's sign) instead of the code's reward");

@@ -6,6 +6,7 @@
 # Usage: docs/default-model/bone-loss/full-run.sh WORK   (OLD: a build of commit cb6f3cd's ictus, made as below)
 #   git worktree add OLDTREE cb6f3cd && cmake -S OLDTREE -B OLDTREE/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 #     -DICTUS_BUILD_PLUGIN=OFF -DICTUS_BUILD_TESTS=OFF -DICTUS_BUILD_BENCH=OFF && ninja -C OLDTREE/build ictus
+#   W_BONE=W (default 10) and W_BONE_BELOW=F (default 1) pass on to train-default-model.sh
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 work=$1
