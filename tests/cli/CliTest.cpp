@@ -207,7 +207,7 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     EXPECT_NE (brokenHtml.find (dir + "/dc.ictus (sha256 <code>"
                                 + brokenJson["systems"][3]["model"]["sha256"].get<std::string>()),
                std::string::npos);
-    EXPECT_NE (brokenHtml.find ("1 of the split's folders were not evaluated"), std::string::npos);
+    EXPECT_NE (brokenHtml.find ("Not evaluated: 1 of the split's folders"), std::string::npos);
     expectCleanError (runIctus (evaluateBroken + " --skip-bad-clips --clips 1"), "need at least 2 clips");
     const auto wrongFeatures = runIctus ("evaluate --data " + dir + "/data --model " + dir + "/dc.ictus --features "
                                          + dir + "/dc.ictus --steps 1");
@@ -489,6 +489,10 @@ TEST (Cli, LogsTheBoneTermOnlyWhenItIsWeighted)
     for (const double term : weighted)
         EXPECT_GT (term, 0.0);                          // an untrained denoiser's limbs are not the data's
     EXPECT_TRUE (boneTerms ("unweighted", "").empty()); // at weight 0 it is not computed, so not logged as 0
+    const auto limited = "train-diffusion --data " + dir + "/data --music-encoder " + dir + "/m2snet.ictus --out " + dir
+                         + "/limited.ictus --steps 1" + tinyDenoiser;
+    expectCleanError (runIctus (limited + " --w-bone-below 0.5"), "limits a bone term that is off: give --w-bone");
+    expectCleanError (runIctus (limited + " --w-bone 1 --w-bone-below 0"), "must be above 0");
 }
 
 TEST (Cli, ReusesADiffusionModelsMusicEncoderWhenTheFeatureLossIsOff)

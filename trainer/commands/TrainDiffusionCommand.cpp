@@ -6,6 +6,7 @@
 #include "diffusion/DiffusionTraining.h"
 #include "diffusion/FeatureCache.h"
 #include "beats/BeatPhase.h"
+#include "core/Format.h"
 #include "core/Sha256.h"
 #include "models/MotionEncoder.h"
 #include "support/Checks.h"
@@ -228,6 +229,9 @@ void runTrainDiffusion (DiffusionArgs& args, CLI::App& command)
     if (args.beatsFrom == "truth" && (! (args.beatPhase || args.barPhase) || args.b10 || args.noFeatureCache))
         throw Error ("--beat-phase-from truth needs --beat-phase and the feature cache (not --faithful-b10 or "
                      "--no-feature-cache)");
+    if (args.step.weights.boneBelow < 1.0 && args.step.weights.bone == 0.0)
+        throw Error ("--w-bone-below " + formatNumber (args.step.weights.boneBelow)
+                     + " limits a bone term that is off: give --w-bone too");
     if (args.musicEncoder.empty())
         throw Error (
             "--music-encoder is required: the contrastive stage's checkpoint (from train-contrastive or import)");
@@ -341,6 +345,7 @@ void addTrainDiffusionCommand (CLI::App& app)
                       "The bone-length term only at noise levels t / T below this, where the predicted x0 is sharp "
                       "(1 = at every step)")
         ->check (CLI::Range (0.0, 1.0))
+        ->check ([] (const std::string& v) { return std::stod (v) > 0.0 ? "" : "must be above 0 (0 leaves no term)"; })
         ->capture_default_str();
     command->add_flag ("--paper-elbow-sign", args->paperElbow,
                        "The elbow term as a penalty (the paper's sign) instead of the code's reward");

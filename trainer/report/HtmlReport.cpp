@@ -250,7 +250,7 @@ std::string provenance (const Evaluation& e)
                     + escapeHtml (system.sha256) + "</code>)</p>";
     if (! e.skippedClips.empty())
     {
-        html += "<p><b>" + std::to_string (e.skippedClips.size()) + " of the split's folders were not evaluated</b>:";
+        html += "<p><b>Not evaluated: " + std::to_string (e.skippedClips.size()) + " of the split's folders</b>";
         for (const auto& why : e.skippedClips)
             html += "<br>" + escapeHtml (why);
         html += "</p>";

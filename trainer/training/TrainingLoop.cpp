@@ -257,15 +257,17 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
         std::fprintf (stderr, "warning: resuming with an option changed: %s\n", c.c_str());
 }
 
-/** Rank 0 checks a resume of a run of --steps before any data is read (caching a split's music takes minutes) and
-    every rank refuses with its reason, instead of waiting out --dist-timeout for a rank 0 that stopped. A run of
-    epochs knows its length only from the data: it is checked as it resumes. Returns whether it was checked. */
+/** Rank 0 checks a resume of a run of --steps before the music is cached (minutes on a large split) and every rank
+    refuses with its reason, instead of waiting out --dist-timeout for a rank 0 that stopped. A run of epochs knows
+    its length only from the data: it is checked as it resumes. Every resuming rank makes the one broadcast, rank 0
+    deciding (the ranks' options may differ: checkJob names that later). Returns whether it was checked. */
 bool checkResumeEarly (Run& run)
 {
-    if (run.args.steps <= 0 || run.args.lrDecayFrom >= run.args.steps) // the latter refused below, as without --resume
-        return false;
-    std::string refusal;
-    if (run.isMain())
+    const std::string later = "(checked as it resumes)";
+    std::string verdict; // rank 0's: empty when it would continue the run, `later`, or the refusal
+    if (run.isMain() && (run.args.steps <= 0 || run.args.lrDecayFrom >= run.args.steps)) // the latter refused below
+        verdict = later;
+    else if (run.isMain())
         try
         {
             run.total = run.args.steps;
@@ -274,11 +276,17 @@ bool checkResumeEarly (Run& run)
         }
         catch (const Error& e)
         {
-            refusal = e.what();
+            verdict = e.what();
         }
-    refusal = run.world->broadcastText (refusal, "rank 0's resume check");
-    if (! refusal.empty())
-        throw Error (refusal);
+        catch (const std::exception& e) // a damaged checkpoint's JSON or tensors
+        {
+            verdict = run.args.out + ": cannot be resumed: " + e.what();
+        }
+    verdict = run.world->broadcastText (verdict, "rank 0's resume check");
+    if (verdict == later)
+        return false;
+    if (! verdict.empty())
+        throw Error (verdict);
     return true;
 }
 
