@@ -18,6 +18,18 @@ float value (const torch::Tensor& t)
 {
     return t.item<float>();
 }
+
+/** A one-layer denoiser of 8 frames: its zero-initialised output predicts x0 = 0 whatever it is given. */
+DenoiserConfig tinyConfig()
+{
+    auto c = DenoiserConfig();
+    c.layers = 1;
+    c.latent = 32;
+    c.ffn = 16;
+    c.heads = 4;
+    c.numFrames = 8;
+    return c;
+}
 } // namespace
 
 TEST (Losses, PerfectPredictionOfARampLeavesOnlyTheElbowAndHeadTerms)
@@ -127,13 +139,7 @@ TEST (Losses, GivenFramesAreLeadingRunsDrawnAtTheDropoutRate)
 
 TEST (Losses, BoneTermBelowANoiseLevelCountsOnlyTheSamplesDrawnBelowIt)
 {
-    auto c = DenoiserConfig();
-    c.layers = 1;
-    c.latent = 32;
-    c.ffn = 16;
-    c.heads = 4;
-    c.numFrames = 8;
-    Denoiser den (c); // zero-initialised output: predicts x0 = 0, whose limbs have no length
+    Denoiser den (tinyConfig()); // zero-initialised output: predicts x0 = 0, whose limbs have no length
     GaussianDiffusion d;
     auto x0 = torch::rand ({ 64, 2, 26 });
     TrainingStepOptions o;
@@ -155,12 +161,7 @@ TEST (Losses, BoneTermBelowANoiseLevelCountsOnlyTheSamplesDrawnBelowIt)
 
 TEST (Losses, AContextModelIsNotScoredOnTheFramesItIsGiven)
 {
-    auto c = DenoiserConfig();
-    c.layers = 1;
-    c.latent = 32;
-    c.ffn = 16;
-    c.heads = 4;
-    c.numFrames = 8;
+    auto c = tinyConfig();
     c.contextFrames = 1;
     Denoiser den (c); // zero-initialised output: predicts x0 = 0 whatever it is given
     GaussianDiffusion d;
