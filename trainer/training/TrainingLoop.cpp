@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -41,6 +42,7 @@ struct Run
     std::unique_ptr<World> world;
     std::unique_ptr<GradientSync> sync;
     int64_t step = 0, total = 0;
+    std::optional<Checkpoint> checkedCheckpoint; ///< rank 0's, read and checked before the data (checkResumeEarly)
 
     Run (TrainingTask& t, TrainingArgs& a) : task (t), args (a) {}
 
@@ -260,8 +262,8 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
 /** Rank 0 checks a resume of a run of --steps before the music is cached (minutes on a large split) and every rank
     refuses with its reason, instead of waiting out --dist-timeout for a rank 0 that stopped. A run of epochs knows
     its length only from the data: it is checked as it resumes. Every resuming rank makes the one broadcast, rank 0
-    deciding (the ranks' options may differ: checkJob names that later). Returns whether it was checked. */
-bool checkResumeEarly (Run& run)
+    deciding (the ranks' options may differ: checkJob names that later). Rank 0 keeps the checkpoint for resume. */
+void checkResumeEarly (Run& run)
 {
     const std::string later = "(checked as it resumes)";
     std::string verdict; // rank 0's: empty when it would continue the run, `later`, or the refusal
@@ -271,8 +273,8 @@ bool checkResumeEarly (Run& run)
         try
         {
             run.total = run.args.steps;
-            const auto checkpoint = loadCheckpoint (run.args.out, run.task.kind());
-            checkResumable (run, checkpoint, readTrainingState (checkpoint));
+            run.checkedCheckpoint = loadCheckpoint (run.args.out, run.task.kind());
+            checkResumable (run, *run.checkedCheckpoint, readTrainingState (*run.checkedCheckpoint));
         }
         catch (const Error& e)
         {
@@ -283,16 +285,16 @@ bool checkResumeEarly (Run& run)
             verdict = run.args.out + ": cannot be resumed: " + e.what();
         }
     verdict = run.world->broadcastText (verdict, "rank 0's resume check");
-    if (verdict == later)
-        return false;
-    if (! verdict.empty())
+    if (! verdict.empty() && verdict != later)
         throw Error (verdict);
-    return true;
 }
 
-void resume (Run& run, bool checked)
+void resume (Run& run)
 {
-    const auto checkpoint = loadCheckpoint (run.args.out, run.task.kind());
+    const bool checked = run.checkedCheckpoint.has_value();
+    const auto checkpoint =
+        checked ? std::move (*run.checkedCheckpoint) : loadCheckpoint (run.args.out, run.task.kind());
+    run.checkedCheckpoint.reset();
     const auto state = readTrainingState (checkpoint);
     if (! checked)
         checkResumable (run, checkpoint, state);
@@ -466,7 +468,8 @@ void setUp (Run& run)
     const bool resuming =
         run.world->broadcastText (args.resume && fs::exists (args.out) ? "resume" : "fresh", "whether to resume")
         == "resume";
-    const bool checked = resuming && checkResumeEarly (run);
+    if (resuming)
+        checkResumeEarly (run);
     run.train = openSplit (args.data, "train");
     if (fs::is_directory (fs::path (args.data) / "val"))
         run.val = openSplit (args.data, "val");
@@ -485,7 +488,7 @@ void setUp (Run& run)
     if (place.distributed())
         checkJob (run);
     if (resuming && run.isMain())
-        resume (run, checked);
+        resume (run);
     else if (args.resume && run.isMain())
         std::printf ("nothing to resume in %s: a new run\n", args.out.c_str());
     if (place.distributed())
