@@ -232,7 +232,8 @@ void scoreSystem (SystemResult& r, const Evaluation& e, const ClipTensors& truth
     out["jitter"] = motionJitter (motion);
     out["se_l1"] = featureL1 (features, truthFeatures);
     out["latent_mse"] = featureMse (features, truthFeatures);
-    out["fgd"] = (paper ? fgdPaper (truthFeatures, features) : fgdCorrected (truthFeatures, features)).distance;
+    const double fgd = (paper ? fgdPaper (truthFeatures, features) : fgdCorrected (truthFeatures, features)).distance;
+    out["fgd"] = std::max (fgd, 0.0); // a distance: the ground truth's own is a rounding error below 0, shown as 0
     if (features.size() >= 2)
         out["diversity"] =
             paper ? diversityPaper (features, e.settings.seed) : diversityCorrected (features, e.settings.seed);
@@ -352,9 +353,8 @@ std::string metricTable (const Evaluation& e)
     for (const auto& s : e.systems)
     {
         const auto& m = s.metrics;
-        const double fgd = m.value ("fgd", NAN); // ground truth's is a rounding error below 0: shown as 0, not "-0.000"
         std::snprintf (line, sizeof line, "%-34s %10.5f %12.3f %8.4f %8s %12.3f %10.4f %8.5f %8d %7.1f%%\n",
-                       s.name.c_str(), m.value ("mse", NAN), fgd < 0.0 ? 0.0 : fgd, m.value ("bc", NAN),
+                       s.name.c_str(), m.value ("mse", NAN), m.value ("fgd", NAN), m.value ("bc", NAN),
                        paper ? "" : std::to_string (m.value ("bc_motion_to_music", NAN)).substr (0, 6).c_str(),
                        m.value ("diversity", NAN), m.value ("se_l1", NAN), m.value ("jitter", NAN),
                        m.value ("frames_outside", 0),
