@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Distils the 50-step model (resources/models/full.ictus) into the bundled default, its 16-step student
 # (resources/models/default.ictus), and the 8-step resources/models/fast.ictus (issue 29, session 27): progressive
-# distillation with its guidance (2, generate's default for it) folded in, 64 -> 32 -> 16 -> 8 steps in rounds of
+# distillation with its guidance (2, generate's default for it) folded in at the less noisy half of the steps and at
+# every step for the left arm (--guidance-interval 0 0.5 --always-guided 7 9, session 37: the interval lowers the
+# beat arm to real conductors' mean pose, the left arm guided throughout keeps its reach), 64 -> 32 -> 16 -> 8 steps in rounds of
 # 2400, 1200 and 1200 optimizer steps (the first, which folds the guidance in, is the hard one), each round's student kept
 # (fast.stepN.ictus, a normal model with its own schedule) and teaching the next. The data is the bundled model's
 # recipe (synth-data --hours 5 --seed 2026); the run resumes where it stopped when run again.
@@ -9,7 +11,9 @@
 # --seed 99, its train folders as the test split, as the model card does).
 # Usage: scripts/distill-default-model.sh [work-dir]     (ROUND_STEPS, STUDENT_STEPS, ROUNDS to change the recipe;
 # ROUND_STEPS is one count for every round or one for each, as distill's --round-steps: 2400,1200,1200;
-# GUIDANCE_INTERVAL="LOW HIGH" folds the teacher's guidance in only at those steps, as distill's --guidance-interval)
+# GUIDANCE_INTERVAL="LOW HIGH" folds the teacher's guidance in only at those steps, as distill's --guidance-interval,
+# default "0 0.5"; ALWAYS_GUIDED="K ..." the keypoints folded in at every step, as distill's --always-guided, default
+# "7 9"; GUIDANCE_INTERVAL="0 1" ALWAYS_GUIDED="" for session 27's students, guided at every step)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-/tmp/ictus-distill}
@@ -19,10 +23,13 @@ ROUND_STEPS=${ROUND_STEPS:-2400,1200,1200}
 STUDENT_STEPS=${STUDENT_STEPS:-8}
 ROUNDS=${ROUNDS:-3}
 SEED=${SEED:-2026}
+GUIDANCE_INTERVAL=${GUIDANCE_INTERVAL-0 0.5}
+ALWAYS_GUIDED=${ALWAYS_GUIDED-7 9}
 mkdir -p "$work"
 [ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours 5 --seed "$SEED"
 $ictus distill --model "$teacher" --data "$work/data" --out "$work/fast.ictus" --resume --student-steps "$STUDENT_STEPS" \
-  --rounds "$ROUNDS" --round-steps "$ROUND_STEPS" ${GUIDANCE_INTERVAL:+--guidance-interval $GUIDANCE_INTERVAL} --batch 16 --lr 1e-4 --seed "$SEED" --checkpoint-every 200 \
+  --rounds "$ROUNDS" --round-steps "$ROUND_STEPS" ${GUIDANCE_INTERVAL:+--guidance-interval $GUIDANCE_INTERVAL} \
+  ${ALWAYS_GUIDED:+--always-guided $ALWAYS_GUIDED} --batch 16 --lr 1e-4 --seed "$SEED" --checkpoint-every 200 \
   --val-every 400 --log-every 50
 # Inference copies of each round's student (no optimizer state: loads in 0.14 s instead of 0.5 s), named by steps.
 students=()

@@ -71,6 +71,10 @@ float validateRequest (const Request& r, const DiffusionModelConfig& config)
            "generate: a guidance interval needs a model trained for guidance; this one "
                + std::string (config.distilled ? "has its guidance in its weights" : "samples without guidance")
                + " (got [" + formatNumber (r.guidanceLow, 6) + ", " + formatNumber (r.guidanceHigh, 6) + "])");
+    checkGuidedKeypoints (r.alwaysGuided, "generate");
+    check (config.guidanceTrained || r.alwaysGuided.empty(),
+           "generate: always-guided keypoints need a model trained for guidance; this one "
+               + std::string (config.distilled ? "has its guidance in its weights" : "samples without guidance"));
     check (std::isfinite (r.eta) && r.eta >= 0.0f && r.eta <= 1.0f,
            "generate: eta must be in [0, 1], got " + formatNumber (r.eta, 6));
     const int longest = r.faithfulPositions ? config.denoiser.numFrames : config.maxWindow();
@@ -96,6 +100,7 @@ LongFormOptions longFormOptions (const Request& r, const DiffusionModelConfig& c
     o.sample.guidance = guidance;
     o.sample.guidanceLow = r.guidanceLow;
     o.sample.guidanceHigh = r.guidanceHigh;
+    o.sample.alwaysGuided = r.alwaysGuided;
     o.holdFraming = r.holdFraming;
     for (float m : config.motionMean)
         o.sample.imageOffset.push_back (float (m / config.motionScale));

@@ -1,5 +1,7 @@
 #include "diffusion/DiffusionModel.h"
 
+#include "diffusion/Sampler.h"
+
 #include "ictus/Error.h"
 #include "data/BeatFile.h"
 #include "beats/BeatDecoder.h"
@@ -24,6 +26,8 @@ nlohmann::json DistilledSampling::toJson() const
                        { "teacher_sha256", teacherSha256 } };
     if (guidanceLow != 0.0 || guidanceHigh != 1.0) // written only when not every step: other files read as before
         j["guidance_interval"] = { guidanceLow, guidanceHigh };
+    if (! alwaysGuided.empty())
+        j["always_guided"] = alwaysGuided;
     return j;
 }
 
@@ -49,6 +53,13 @@ DistilledSampling DistilledSampling::fromJson (const nlohmann::json& j, int diff
         d.guidanceLow = v[0].get<double>(), d.guidanceHigh = v[1].get<double>();
         check (d.guidanceLow >= 0.0 && d.guidanceLow <= d.guidanceHigh && d.guidanceHigh <= 1.0,
                "diffusion config: distilled.guidance_interval must lie in [0, 1] with low <= high");
+    }
+    if (j.contains ("always_guided"))
+    {
+        check (j["always_guided"].is_array(), "diffusion config: distilled.always_guided must be a list of keypoints");
+        for (const auto& k : j["always_guided"])
+            d.alwaysGuided.push_back (wholeNumber<int> (k, "diffusion config: distilled.always_guided"));
+        checkGuidedKeypoints (d.alwaysGuided, "diffusion config: distilled");
     }
     return d;
 }

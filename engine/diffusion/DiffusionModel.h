@@ -34,6 +34,7 @@ struct DistilledSampling
     std::string teacherSha256;      ///< and its hex SHA-256
     double guidanceLow = 0.0;       ///< the teacher was guided at steps whose t / T lies in [guidanceLow,
     double guidanceHigh = 1.0;      ///< guidanceHigh] only (distill --guidance-interval; [0, 1]: every step)
+    std::vector<int> alwaysGuided;  ///< and at these keypoints at every step (distill --always-guided)
 
     nlohmann::json toJson() const;
     static DistilledSampling fromJson (const nlohmann::json& json, int diffusionSteps);

@@ -1,5 +1,7 @@
 #include "diffusion/Distillation.h"
 
+#include "diffusion/Sampler.h"
+
 #include "ictus/Error.h"
 
 #include <algorithm>
@@ -49,7 +51,7 @@ torch::Tensor alphaBarOf (const GaussianDiffusion& d, const torch::Tensor& t)
 }
 
 /** A teacher's x0 at (x, t), guided when its guidance is not 1, at each sample's step whose t / T lies in the
-    teacher's interval (the sampler's rule). */
+    teacher's interval and at its always-guided keypoints (the sampler's rule). */
 torch::Tensor teacherX0 (const DistillationTeacher& teacher, const GaussianDiffusion& d, const MusicCondition& cond,
                          const MusicCondition* uncond, const torch::Tensor& x, const torch::Tensor& t)
 {
@@ -59,9 +61,9 @@ torch::Tensor teacherX0 (const DistillationTeacher& teacher, const GaussianDiffu
         return x0;
     auto x0u = d.predictX0 (den->forward (x, t, *uncond), x, t);
     const auto where = t.to (torch::kFloat64) / double (d.steps());
-    const auto inside = (where >= teacher.guidanceLow).logical_and (where <= teacher.guidanceHigh);
-    const auto scale = torch::where (inside, teacher.guidance, 1.0).to (x0.scalar_type()).view ({ -1, 1, 1 });
-    return x0u + (x0 - x0u) * scale;
+    const auto scale = guidanceScales (where, teacher.guidance, teacher.guidanceLow, teacher.guidanceHigh,
+                                       teacher.alwaysGuided, x0.size (2));
+    return x0u + (x0 - x0u) * scale.to (x0.scalar_type());
 }
 } // namespace
 

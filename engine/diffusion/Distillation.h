@@ -44,6 +44,7 @@ struct DistillationTeacher
     std::vector<int64_t> timesteps; ///< its schedule: the student's with the midpoints (teacherTimesteps)
     double guidanceLow = 0.0;       ///< guided only at steps whose t / T lies in [guidanceLow, guidanceHigh], as
     double guidanceHigh = 1.0;      ///< SampleOptions' interval; elsewhere conditional only
+    std::vector<int> alwaysGuided;  ///< keypoints guided at every step, outside the interval too (SampleOptions)
 };
 
 /** The loss of one distillation step and what it is made of. */

@@ -26,6 +26,25 @@ void SampleOptions::validate (int T) const
     check (guidanceLow >= 0.0 && guidanceLow <= guidanceHigh && guidanceHigh <= 1.0,
            "sampler: the guidance interval must lie in [0, 1] with low <= high, got [" + formatNumber (guidanceLow, 6)
                + ", " + formatNumber (guidanceHigh, 6) + "]");
+    checkGuidedKeypoints (alwaysGuided, "sampler");
+}
+
+void checkGuidedKeypoints (const std::vector<int>& keypoints, const std::string& what)
+{
+    for (int k : keypoints)
+        check (k >= 0 && k < 13, what + ": an always-guided keypoint must be in 0..12, got " + std::to_string (k));
+}
+
+torch::Tensor guidanceScales (const torch::Tensor& where, double guidance, double low, double high,
+                              const std::vector<int>& alwaysGuided, int64_t coordinates)
+{
+    checkGuidedKeypoints (alwaysGuided, "guidance");
+    auto always = torch::zeros ({ coordinates }, torch::kBool);
+    for (int k : alwaysGuided)
+        always.narrow (0, 2 * k, 2).fill_ (true);
+    const auto w = where.to (torch::kFloat64).view ({ -1, 1, 1 });
+    const auto guided = (w >= low).logical_and (w <= high).logical_or (always.view ({ 1, 1, -1 }));
+    return torch::where (guided, guidance, 1.0).to (torch::kFloat32);
 }
 
 std::vector<int64_t> SampleOptions::schedule (int T) const
@@ -62,16 +81,30 @@ torch::Tensor leading (const torch::Tensor& known, int most)
     return known.defined() && known.size (1) > most ? known.narrow (1, 0, most) : known;
 }
 
+/** x0 at (x, t): conditional where `scale` is undefined, else x0(uncond) + scale (x0(cond) - x0(uncond)). */
 torch::Tensor predict (Denoiser& den, const GaussianDiffusion& d, const torch::Tensor& x, int64_t t,
-                       const MusicCondition& cond, const MusicCondition* uncond, double guidance,
+                       const MusicCondition& cond, const MusicCondition* uncond, const torch::Tensor& scale,
                        const torch::Tensor& given)
 {
     auto tt = torch::full ({ x.size (0) }, t, torch::kInt64);
     auto x0 = d.predictX0 (den->forward (x, tt, cond, {}, given), x, tt);
-    if (guidance == 1.0)
+    if (! scale.defined())
         return x0;
     auto x0u = d.predictX0 (den->forward (x, tt, *uncond, {}, given), x, tt);
-    return x0u + (x0 - x0u) * guidance;
+    return x0u + (x0 - x0u) * scale;
+}
+
+/** The guidance of the step at t / T = `where`: undefined (conditional only), one scale, or one per coordinate. */
+torch::Tensor stepScale (const SampleOptions& o, double where, int64_t coordinates)
+{
+    if (o.guidance == 1.0)
+        return {};
+    if (where >= o.guidanceLow && where <= o.guidanceHigh)
+        return torch::scalar_tensor (o.guidance, torch::kFloat32);
+    if (o.alwaysGuided.empty())
+        return {};
+    return guidanceScales (torch::full ({ 1 }, where, torch::kFloat64), o.guidance, o.guidanceLow, o.guidanceHigh,
+                           o.alwaysGuided, coordinates);
 }
 } // namespace
 
@@ -98,8 +131,7 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
             return {};
         x = constrain (x, known, d, ts[i], gen);
         const double where = double (ts[i]) / double (d.steps());
-        const bool guided = where >= o.guidanceLow && where <= o.guidanceHigh;
-        auto x0 = predict (den, d, x, ts[i], cond, uncond, guided ? o.guidance : 1.0, given);
+        auto x0 = predict (den, d, x, ts[i], cond, uncond, stepScale (o, where, x.size (2)), given);
         if (o.framingSize.defined())
             x0 = holdFraming (x0, o.framingSize, o.imageOffset);
         const int64_t tPrev = i + 1 < ts.size() ? ts[i + 1] : -1;

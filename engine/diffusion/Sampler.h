@@ -7,6 +7,7 @@
 #include "diffusion/GaussianDiffusion.h"
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace ictus
@@ -23,6 +24,7 @@ struct SampleOptions
     double guidance = 1.0;          ///< x0 = x0(uncond) + s (x0(cond) - x0(uncond)); 1 = conditional only
     double guidanceLow = 0.0;       ///< guidance only at steps whose t / T lies in [guidanceLow, guidanceHigh]
     double guidanceHigh = 1.0;      ///< (Kynkaanniemi et al. 2024's limited interval); elsewhere conditional only
+    std::vector<int> alwaysGuided;  ///< keypoints (0..12) guided at every step, outside the interval too
     torch::Tensor framingSize;      ///< (B, 2) when defined: each step's x0 scaled to this torso width and height
                                     ///< (diffusion/Framing.h)
     std::vector<float> imageOffset; ///< the model's motion mean / motion scale, for framingSize (empty = 0)
@@ -33,6 +35,14 @@ struct SampleOptions
     /** The timesteps sampled, in order: `timesteps`, else `steps` respaced over T. */
     std::vector<int64_t> schedule (int T) const;
 };
+
+/** The guidance scale of each sample's step and coordinate, (B, 1, coordinates) for t / T given per sample (B):
+    `guidance` where t / T lies in [low, high] and at the always-guided keypoints' x and y, 1 elsewhere. */
+torch::Tensor guidanceScales (const torch::Tensor& where, double guidance, double low, double high,
+                              const std::vector<int>& alwaysGuided, int64_t coordinates);
+
+/** Throws ictus::Error naming `what` unless every keypoint lies in 0..12. */
+void checkGuidedKeypoints (const std::vector<int>& keypoints, const std::string& what);
 
 /** Called before each step with (step index, number of steps); returning false cancels the sampling. */
 using StepCallback = std::function<bool (int, int)>;

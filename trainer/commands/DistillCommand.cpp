@@ -45,6 +45,7 @@ struct DistillArgs
     std::optional<float> guidance; ///< the first teacher's (default: generate's for that model)
     float guidanceGiven = 1.0f;    ///< --guidance, when given
     std::pair<double, double> guidanceInterval { 0.0, 1.0 }; ///< --guidance-interval: the first teacher's steps guided
+    std::vector<int> alwaysGuided; ///< --always-guided: the first teacher's keypoints guided at every step
     std::string beatsFrom = "truth";
     bool splitStylization = false; ///< the student in the split stylization (DenoiserConfig::splitStylization)
     bool stepsGiven = false;       ///< --rounds or --student-steps given
@@ -70,6 +71,7 @@ public:
                 respacedTimesteps (config.diffusionSteps, args.studentSteps, Spacing::trailing), args.rounds);
             distilled.guidance = guidance;
             std::tie (distilled.guidanceLow, distilled.guidanceHigh) = args.guidanceInterval;
+            distilled.alwaysGuided = args.alwaysGuided;
         }
         teacherModel->eval();
         for (auto& p : teacherModel->parameters())
@@ -135,7 +137,10 @@ public:
         teacher.denoiser = round == 0 ? &teacherModel->denoiser : &roundTeacher;
         teacher.guidance = round == 0 ? guidance : 1.0;
         if (round == 0)
+        {
             std::tie (teacher.guidanceLow, teacher.guidanceHigh) = args.guidanceInterval;
+            teacher.alwaysGuided = args.alwaysGuided;
+        }
         teacher.timesteps = schedules[std::size_t (round)];
         SampleDraws draws (batch.keys);
         auto terms = distillationStep (student->denoiser, student->diffusion, x0, features,
@@ -162,17 +167,28 @@ public:
                               { "teacher_steps", schedules.front().size() } };
         if (distilled.guidanceLow != 0.0 || distilled.guidanceHigh != 1.0)
             m["distillation"]["guidance_interval"] = { distilled.guidanceLow, distilled.guidanceHigh };
+        if (! distilled.alwaysGuided.empty())
+            m["distillation"]["always_guided"] = distilled.alwaysGuided;
         return makeDiffusionCheckpoint (student, m);
     }
 
 private:
-    /** ", guided at t / T in [LOW, HIGH]" for an interval that is not every step, else empty. */
+    /** ", guided at t / T in [LOW, HIGH]" for an interval that is not every step (and ", keypoints K ... at every
+        step" for always-guided ones), else empty. */
     std::string intervalText() const
     {
         const auto [low, high] = args.guidanceInterval;
-        return low == 0.0 && high == 1.0
-                   ? std::string()
-                   : ", guided at t / T in [" + formatNumber (low) + ", " + formatNumber (high) + "]";
+        if (low == 0.0 && high == 1.0)
+            return {};
+        std::string text = ", guided at t / T in [" + formatNumber (low) + ", " + formatNumber (high) + "]";
+        if (! args.alwaysGuided.empty())
+        {
+            text += ", keypoints";
+            for (int k : args.alwaysGuided)
+                text += " " + std::to_string (k);
+            text += " at every step";
+        }
+        return text;
     }
 
     /** A distilled teacher is only converted: the student takes its steps, unguided, in the split stylization. */
@@ -184,10 +200,11 @@ private:
                      "convert it (one round at its own steps)");
         check (! teacherModel->config.denoiser.splitStylization,
                args.model + " is distilled and in the split stylization already: nothing to convert");
-        check (! args.stepsGiven && ! args.guidance && args.guidanceInterval == std::pair (0.0, 1.0),
+        check (! args.stepsGiven && ! args.guidance && args.guidanceInterval == std::pair (0.0, 1.0)
+                   && args.alwaysGuided.empty(),
                "distill: converting " + args.model
                    + " keeps its own steps and guidance (no --rounds, --student-steps, "
-                     "--guidance or --guidance-interval)");
+                     "--guidance, --guidance-interval or --always-guided)");
         converting = true;
         args.rounds = 1;
         args.studentSteps = static_cast<int> (teacherSampling.timesteps.size());
@@ -195,6 +212,7 @@ private:
         schedules = { teacherSampling.timesteps, teacherSampling.timesteps };
         distilled.guidance = teacherSampling.guidance;
         distilled.guidanceLow = teacherSampling.guidanceLow, distilled.guidanceHigh = teacherSampling.guidanceHigh;
+        distilled.alwaysGuided = teacherSampling.alwaysGuided;
     }
 
     DistillArgs& args;
@@ -240,6 +258,8 @@ void runDistill (DistillArgs& a, CLI::App& command)
                      { "weighting", "truncated SNR" } };
     if (command.count ("--guidance-interval") > 0) // only when given: runs before it resume with their recipe
         a.run.recipe["guidance_interval"] = { a.guidanceInterval.first, a.guidanceInterval.second };
+    if (! a.alwaysGuided.empty()) // likewise
+        a.run.recipe["always_guided"] = a.alwaysGuided;
     runTraining (task, a.run);
 }
 } // namespace
@@ -281,6 +301,11 @@ void addDistillCommand (CLI::App& app)
                       "Fold in the first teacher's guidance only at the steps whose t / 1000 lies in [LOW, HIGH] (as "
                       "generate's --guidance-interval; default 0 1: every step)")
         ->check (between (0.0, 1.0));
+    command
+        ->add_option ("--always-guided", args->alwaysGuided,
+                      "Keypoints (0-12) whose guidance is folded in at every step, outside --guidance-interval too "
+                      "(as generate's --always-guided)")
+        ->check (between (0, 12));
     command->add_flag ("--split-stylization", args->splitStylization,
                        "The student in the split stylization: the music's part of each scale and shift computed once "
                        "per window, not at every step. A distilled --model is converted at its own steps in one round");

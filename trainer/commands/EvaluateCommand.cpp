@@ -120,6 +120,10 @@ void addEvaluateCommand (CLI::App& app)
         ->add_option ("--guidance-interval", s.guidanceInterval,
                       "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all)")
         ->check (between (0.0f, 1.0f));
+    command
+        ->add_option ("--always-guided", s.alwaysGuided,
+                      "Keypoints (0-12) guided at every step, outside --guidance-interval too (as generate's)")
+        ->check (between (0, 12));
     command->add_flag ("!--float32", s.bfloat16,
                        "Generate as the reference computes: float32 throughout, in its layout (default: bfloat16 "
                        "stylization products where the CPU has them, the music encoder in channels-last layout)");

@@ -199,6 +199,11 @@ void addGenerateCommand (CLI::App& app)
                       "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly "
                       "all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")
         ->check (between (0.0f, 1.0f));
+    command
+        ->add_option ("--always-guided", args->request.alwaysGuided,
+                      "Keypoints (0-12) guided at every step, outside --guidance-interval too; 7 9 (the left arm) with "
+                      "--guidance-interval 0 0.5 keeps the left hand's reach where the interval lowers the beat arm")
+        ->check (between (0, 12));
     command->add_option ("--guidance", args->guidance,
                          "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as "
                          "full.ictus, else 1; a distilled model, as the bundled one, has its guidance in its weights "

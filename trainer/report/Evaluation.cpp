@@ -125,6 +125,7 @@ Request requestFor (const EvaluationSettings& s, const Conductor& conductor)
     request.overlapFrames = s.overlap;
     request.smooth = request.holdLimbs = false; // scored raw here; presentedCopy makes the "as shown" rows
     std::tie (request.guidanceLow, request.guidanceHigh) = s.guidanceInterval;
+    request.alwaysGuided = s.alwaysGuided;
     try
     {
         conductor.validate (request); // a guidance, an interval or steps it cannot conduct at
@@ -384,6 +385,7 @@ nlohmann::json evaluationJson (const Evaluation& e)
         { "steps", s.steps > 0 ? nlohmann::json (s.steps) : nlohmann::json ("each model's default") },
         { "guidance", s.guidance >= 0.0f ? nlohmann::json (s.guidance) : nlohmann::json ("each model's default") },
         { "guidance_interval", { s.guidanceInterval.first, s.guidanceInterval.second } },
+        { "always_guided", s.alwaysGuided },
         { "bfloat16", s.bfloat16 && nativeBfloat16() },
         { "seed", s.seed },
         { "overlap", s.overlap },

@@ -26,6 +26,7 @@ struct EvaluationSettings
     float guidance = -1.0f; ///< < 0: each model's default, as generate gives it (suggestedGuidance for a model trained
                             ///< for guidance, else 1; 1 under the paper protocol)
     std::pair<float, float> guidanceInterval { 0.0f, 1.0f }; ///< t / 1000 range of the guided steps (Request)
+    std::vector<int> alwaysGuided; ///< keypoints guided at every step, outside the interval too (Request)
     uint64_t seed = 0;
     int overlap = 0;               ///< motion frames each long-form window shares with the one before (Request)
     bool trueBeats = true;         ///< corrected protocol: use a clip's truth.json beats when present (synthetic data)

@@ -42,6 +42,8 @@ struct Request
                                    ///< suggestedGuidance for a model trained for guidance, else 1
     float guidanceLow = 0.0f, guidanceHigh = 1.0f; ///< guidance only where t / 1000 lies in [low, high] (a limited
                                                    ///< interval); conditional sampling at the other steps
+    std::vector<int> alwaysGuided; ///< keypoints (0-12) guided at every step, outside the interval too ({7, 9}: the
+                                   ///< left arm, so that a limited interval lowers the beat arm but keeps its reach)
     float eta = 0.0f;        ///< DDIM eta in [0, 1]: 0 = deterministic given the seed, 1 = DDPM-like noise
     uint64_t seed = 0;       ///< the same seed, music and options give the same motion on the same machine
     bool bfloat16 = true;    ///< the fast arithmetic: the denoiser's stylization products in bfloat16 where the CPU
