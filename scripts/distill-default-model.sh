@@ -1,9 +1,7 @@
 #!/usr/bin/env bash
 # Distils the 50-step model (resources/models/full.ictus) into the bundled default, its 16-step student
 # (resources/models/default.ictus), and the 8-step resources/models/fast.ictus (issue 29, session 27): progressive
-# distillation with its guidance (2, generate's default for it) folded in at the less noisy half of the steps and at
-# every step for the left arm (--guidance-interval 0 0.5 --always-guided 7 9, session 37: the interval lowers the
-# beat arm to real conductors' mean pose, the left arm guided throughout keeps its reach), 64 -> 32 -> 16 -> 8 steps in rounds of
+# distillation with its guidance (2, generate's default for it) folded in, 64 -> 32 -> 16 -> 8 steps in rounds of
 # 2400, 1200 and 1200 optimizer steps (the first, which folds the guidance in, is the hard one), each round's student kept
 # (fast.stepN.ictus, a normal model with its own schedule) and teaching the next. The data is the bundled model's
 # recipe (synth-data --hours 5 --seed 2026); the run resumes where it stopped when run again.
@@ -11,9 +9,9 @@
 # --seed 99, its train folders as the test split, as the model card does).
 # Usage: scripts/distill-default-model.sh [work-dir]     (ROUND_STEPS, STUDENT_STEPS, ROUNDS to change the recipe;
 # ROUND_STEPS is one count for every round or one for each, as distill's --round-steps: 2400,1200,1200;
-# GUIDANCE_INTERVAL="LOW HIGH" folds the teacher's guidance in only at those steps, as distill's --guidance-interval,
-# default "0 0.5"; ALWAYS_GUIDED="K ..." the keypoints folded in at every step, as distill's --always-guided, default
-# "7 9"; GUIDANCE_INTERVAL="0 1" ALWAYS_GUIDED="" for session 27's students, guided at every step)
+# GUIDANCE_INTERVAL="LOW HIGH" folds the teacher's guidance in only at those steps, as distill's --guidance-interval;
+# ALWAYS_GUIDED="K ..." also at these keypoints at every step, as distill's --always-guided: GUIDANCE_INTERVAL="0 0.5"
+# ALWAYS_GUIDED="7 9" made session 37's student, measured and not bundled, the model card's "Session 37")
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-/tmp/ictus-distill}
@@ -23,8 +21,6 @@ ROUND_STEPS=${ROUND_STEPS:-2400,1200,1200}
 STUDENT_STEPS=${STUDENT_STEPS:-8}
 ROUNDS=${ROUNDS:-3}
 SEED=${SEED:-2026}
-GUIDANCE_INTERVAL=${GUIDANCE_INTERVAL-0 0.5}
-ALWAYS_GUIDED=${ALWAYS_GUIDED-7 9}
 mkdir -p "$work"
 [ -d "$work/data/train" ] || $ictus synth-data --out "$work/data" --hours 5 --seed "$SEED"
 $ictus distill --model "$teacher" --data "$work/data" --out "$work/fast.ictus" --resume --student-steps "$STUDENT_STEPS" \

@@ -167,7 +167,10 @@ ConductorInfo Conductor::info() const
              c.guidanceTrained,
              c.beatPhase,
              c.distilled ? int (c.distilled->timesteps.size()) : 0,
-             c.distilled ? c.distilled->guidance : 1.0f };
+             c.distilled ? c.distilled->guidance : 1.0f,
+             c.distilled ? float (c.distilled->guidanceLow) : 0.0f,
+             c.distilled ? float (c.distilled->guidanceHigh) : 1.0f,
+             c.distilled ? c.distilled->alwaysGuided : std::vector<int>() };
 }
 
 int Conductor::motionFramesFor (int melFrames)

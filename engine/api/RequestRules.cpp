@@ -75,6 +75,9 @@ float validateRequest (const Request& r, const DiffusionModelConfig& config)
     check (config.guidanceTrained || r.alwaysGuided.empty(),
            "generate: always-guided keypoints need a model trained for guidance; this one "
                + std::string (config.distilled ? "has its guidance in its weights" : "samples without guidance"));
+    check (r.alwaysGuided.empty() || (g != 1.0f && (r.guidanceLow != 0.0f || r.guidanceHigh != 1.0f)),
+           "generate: always-guided keypoints change nothing "
+               + std::string (g == 1.0f ? "with guidance 1" : "when every step is guided (no limited interval)"));
     check (std::isfinite (r.eta) && r.eta >= 0.0f && r.eta <= 1.0f,
            "generate: eta must be in [0, 1], got " + formatNumber (r.eta, 6));
     const int longest = r.faithfulPositions ? config.denoiser.numFrames : config.maxWindow();

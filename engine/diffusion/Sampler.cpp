@@ -3,6 +3,7 @@
 #include "diffusion/Framing.h"
 
 #include "ictus/Error.h"
+#include "ictus/Types.h"
 #include "core/Format.h"
 #include "core/Threads.h"
 
@@ -32,16 +33,21 @@ void SampleOptions::validate (int T) const
 void checkGuidedKeypoints (const std::vector<int>& keypoints, const std::string& what)
 {
     for (int k : keypoints)
-        check (k >= 0 && k < 13, what + ": an always-guided keypoint must be in 0..12, got " + std::to_string (k));
+        check (k >= 0 && k < layout::joints, what + ": an always-guided keypoint must be in 0.."
+                                                 + std::to_string (layout::joints - 1) + ", got " + std::to_string (k));
 }
 
 torch::Tensor guidanceScales (const torch::Tensor& where, double guidance, double low, double high,
                               const std::vector<int>& alwaysGuided, int64_t coordinates)
 {
     checkGuidedKeypoints (alwaysGuided, "guidance");
-    auto always = torch::zeros ({ coordinates }, torch::kBool);
+    auto always = torch::zeros ({ coordinates }, torch::TensorOptions (torch::kBool).device (where.device()));
     for (int k : alwaysGuided)
-        always.narrow (0, 2 * k, 2).fill_ (true);
+    {
+        check (coordinates >= layout::coords * (k + 1), "guidance: keypoint " + std::to_string (k) + " lies outside "
+                                                            + std::to_string (coordinates) + " coordinates");
+        always.narrow (0, layout::coords * k, layout::coords).fill_ (true);
+    }
     const auto w = where.to (torch::kFloat64).view ({ -1, 1, 1 });
     const auto guided = (w >= low).logical_and (w <= high).logical_or (always.view ({ 1, 1, -1 }));
     return torch::where (guided, guidance, 1.0).to (torch::kFloat32);

@@ -172,9 +172,36 @@ TEST (Request, ADistilledModelTakesTheGuidanceInItsWeightsByNameAndRefusesAnothe
     EXPECT_NO_THROW (validateRequest (r, c));
     c.guidanceTrained = false;
     r.guidanceLow = 0.0f;
+    r.alwaysGuided = { 7, 9 };
+    expectErrorMentioning ([&] { validateRequest (r, c); },
+                           "always-guided keypoints need a model trained for guidance; this one has its guidance in "
+                           "its weights");
+    r.alwaysGuided.clear();
     r.guidance = 3.0f;
     c.distilled.reset();
     expectErrorMentioning ([&] { resolvedGuidance (r, c); }, "guidance must be 1");
+}
+
+TEST (Request, AlwaysGuidedKeypointsGoToTheSamplerWithAGuidedLimitedIntervalAndAreRefusedWhereTheyChangeNothing)
+{
+    DiffusionModelConfig c;
+    c.guidanceTrained = true;
+    Request r;
+    r.guidanceHigh = 0.5f;
+    r.alwaysGuided = { 7, 9 };
+    EXPECT_EQ (longFormOptions (r, c).sample.alwaysGuided, r.alwaysGuided) << "passed to the sampler";
+    r.alwaysGuided = { 7, 13 };
+    expectErrorMentioning ([&] { validateRequest (r, c); }, "an always-guided keypoint must be in 0..12, got 13");
+    r.alwaysGuided = { 7, 9 };
+    r.guidance = 1.0f;
+    expectErrorMentioning ([&] { validateRequest (r, c); }, "always-guided keypoints change nothing with guidance 1");
+    r.guidance.reset();
+    r.guidanceHigh = 1.0f;
+    expectErrorMentioning ([&] { validateRequest (r, c); },
+                           "change nothing when every step is guided (no limited interval)");
+    c.guidanceTrained = false; // the interval at every step: what is refused is the keypoints
+    expectErrorMentioning ([&] { validateRequest (r, c); },
+                           "need a model trained for guidance; this one samples without guidance");
 }
 
 TEST (Request, AudioTooShortOrNotNumbersIsRefusedNamingWhatIsWrong)

@@ -259,12 +259,20 @@ TEST (Cli, TrainsBothStagesEvaluatesAndGeneratesEndToEnd)
     const auto interval = runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
                                     + "/gi --steps 4 --guidance-interval 0 0.5 --threads 1");
     EXPECT_EQ (interval.exitCode, 0) << interval.err;
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
-                                + "/gb --guidance-interval 0.6 0.4"),
-                      "guidance interval");
-    expectCleanError (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir
-                                + "/go --overlap 100000"),
-                      "overlap");
+    const auto generateDc = [&] (const std::string& options) {
+        return runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/dc.ictus --out " + dir + options);
+    };
+    const auto arm = generateDc ("/ga --steps 4 --guidance-interval 0 0.5 --always-guided 7 9 --threads 1");
+    ASSERT_EQ (arm.exitCode, 0) << arm.err;
+    const auto armMadeBy = nlohmann::json::parse (std::ifstream (dir + "/ga/clicks.json"))["made_by"];
+    EXPECT_EQ (armMadeBy["guidance_interval"], nlohmann::json ({ 0.0, 0.5 }));
+    EXPECT_EQ (armMadeBy["always_guided"], nlohmann::json ({ 7, 9 }));
+    EXPECT_FALSE (madeBy.contains ("always_guided")) << "written only when given";
+    expectCleanError (generateDc ("/gb --always-guided 7 9"),
+                      "always-guided keypoints change nothing when every step is guided");
+    expectCleanError (generateDc ("/gb --always-guided 13"), "--always-guided");
+    expectCleanError (generateDc ("/gb --guidance-interval 0.6 0.4"), "guidance interval");
+    expectCleanError (generateDc ("/go --overlap 100000"), "overlap");
     char guided[32];
     std::snprintf (guided, sizeof (guided), "guidance %g,", double (suggestedGuidance));
     EXPECT_NE (gen.out.find (guided), std::string::npos) << "a model trained for guidance is guided by default\n"
@@ -380,11 +388,13 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     const auto distill =
         "distill --data " + dir + "/data --model " + dir
         + "/first.ictus --rounds 2 --round-steps 2,1 --student-steps 2 --batch 2 --workers 1 --threads 1 "
-          "--log-every 1 --val-every 2 --val-batches 1 --guidance-interval 0 0.6 --out ";
+          "--log-every 1 --val-every 2 --val-batches 1 --guidance-interval 0 0.6 --always-guided 7 9 --out ";
     const auto run = runIctus (distill + dir + "/fast.ictus");
     ASSERT_EQ (run.exitCode, 0) << run.err;
     EXPECT_NE (run.out.find ("round 2 of 2: 2 steps from a teacher of 4"), std::string::npos) << run.out;
-    EXPECT_NE (run.out.find ("(guidance 2, guided at t / T in [0, 0.6])"), std::string::npos) << run.out;
+    EXPECT_NE (run.out.find ("(guidance 2, guided at t / T in [0, 0.6], keypoints 7 9 at every step)"),
+               std::string::npos)
+        << run.out;
     // each round's student is kept (rounds of 2 and 1 steps: at steps 2 and 3), a model with its own schedule,
     // guidance folded in, its teacher named
     EXPECT_TRUE (fs::exists (dir + "/fast.step3.ictus"));
@@ -396,13 +406,17 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
         EXPECT_EQ (config["distilled"]["timesteps"].size(), steps) << file;
         EXPECT_EQ (config["distilled"]["teacher"], "first.ictus");
         EXPECT_EQ (config["distilled"]["guidance_interval"], nlohmann::json ({ 0.0, 0.6 })) << file;
+        EXPECT_EQ (config["distilled"]["always_guided"], nlohmann::json ({ 7, 9 })) << file;
         EXPECT_FALSE (config["guidance_trained"].get<bool>()) << "one call a step";
     }
     test::writeClickWav (dir + "/clicks.wav", 3.0, 120.0);
     const auto generate = "generate --audio " + dir + "/clicks.wav --model " + dir + "/fast.ictus --out " + dir + "/g";
     const auto own = runIctus (generate);
     ASSERT_EQ (own.exitCode, 0) << own.err;
-    EXPECT_NE (own.out.find ("2 steps, guidance 2 (in its weights)"), std::string::npos) << own.out;
+    EXPECT_NE (own.out.find ("2 steps, guidance 2 (in its weights, at t / T in [0, 0.6] and keypoints 7 9 at every "
+                             "step)"),
+               std::string::npos)
+        << own.out;
     EXPECT_NE (runIctus (generate + " --steps 5").out.find ("5 steps"), std::string::npos);
     EXPECT_NE (runIctus ("generate --audio " + dir + "/clicks.wav --model " + dir + "/first.ictus --out " + dir + "/g")
                    .out.find ("50 steps, guidance 2"),
@@ -416,6 +430,11 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     ASSERT_EQ (resumed.exitCode, 0) << resumed.err;
     expectSameTensors (dir + "/fast.ictus", dir + "/parts.ictus", "denoiser.");
 
+    const auto otherArm = runIctus (distill + dir + "/parts.ictus --resume --always-guided 10");
+    expectCleanError (otherArm, "--resume would not continue this run (always_guided: [7,9] in the run, [7,9,10] now");
+    expectCleanError (runIctus ("distill --data " + dir + "/data --model " + dir
+                                + "/first.ictus --always-guided 9 --out " + dir + "/x.ictus"),
+                      "--always-guided: every step is guided already");
     expectCleanError (runIctus (distill + dir + "/x.ictus --steps 3"), "--rounds x --round-steps");
     expectCleanError (runIctus (distill + dir + "/x.ictus --ema 0.9"), "moving average");
     expectCleanError (runIctus (distill + dir + "/x.ictus --round-steps 1,1,1"), "one for each of the 2 rounds");
@@ -437,12 +456,18 @@ TEST (Cli, DistilsAModelIntoFewStepStudentsThatGenerateWithTheirOwnScheduleAndRe
     EXPECT_EQ (split["distilled"]["timesteps"], fast["distilled"]["timesteps"]);
     EXPECT_EQ (split["distilled"]["guidance"], fast["distilled"]["guidance"]);
     EXPECT_EQ (split["distilled"]["guidance_interval"], fast["distilled"]["guidance_interval"]);
+    EXPECT_EQ (split["distilled"]["always_guided"], fast["distilled"]["always_guided"]);
     EXPECT_EQ (split["distilled"]["teacher"], "fast.ictus");
     const auto splitRun = runIctus (generate.substr (0, generate.find (" --model ")) + " --model " + dir
                                     + "/split.ictus --out " + dir + "/g");
     ASSERT_EQ (splitRun.exitCode, 0) << splitRun.err;
-    EXPECT_NE (splitRun.out.find ("2 steps, guidance 2 (in its weights)"), std::string::npos) << splitRun.out;
+    EXPECT_NE (splitRun.out.find ("2 steps, guidance 2 (in its weights, at t / T in [0, 0.6] and keypoints 7 9"),
+               std::string::npos)
+        << splitRun.out;
     expectCleanError (runIctus (convert + "/fast.ictus --out " + dir + "/x.ictus --rounds 2"), "keeps its own steps");
+    expectCleanError (
+        runIctus (convert + "/fast.ictus --out " + dir + "/x.ictus --guidance-interval 0 0.5 --always-guided 9"),
+        "--always-guided)");
     expectCleanError (runIctus (convert + "/split.ictus --out " + dir + "/x.ictus"), "split stylization already");
 }
 

@@ -117,25 +117,52 @@ TEST (Distillation, AStudentLearnsToTakeInOneStepWhatItsGuidedTeacherTakesInTwo)
         EXPECT_FALSE (q.grad().defined()); // the teacher only teaches
 }
 
-TEST (Distillation, AGuidanceIntervalLeavesTheTeacherUnguidedAtTheStepsOutsideIt)
+namespace
+{
+/** One distillation loss of a fixed student, batch and draw against teachers guided in different ways. */
+struct GuidedTeachers
 {
     GaussianDiffusion d;
-    auto p = twins (9);
-    torch::manual_seed (4);
-    const auto x0 = torch::randn ({ 4, 24, 26 }) * 0.5, features = torch::randn ({ 4, 24, 64 });
+    Pair p = twins (9);
+    torch::Tensor x0, features;
     const std::vector<int64_t> student { 999, 499 }; // the teacher's steps: 999, 749, 499, 249
-    const auto loss = [&] (double guidance, double low, double high)
+
+    GuidedTeachers()
     {
-        DistillationTeacher teacher { &p.teacher, guidance, teacherTimesteps (student), low, high };
+        torch::manual_seed (4);
+        x0 = torch::randn ({ 4, 24, 26 }) * 0.5, features = torch::randn ({ 4, 24, 64 });
+    }
+
+    double loss (double guidance, double low, double high, std::vector<int> alwaysGuided = {})
+    {
+        DistillationTeacher teacher { &p.teacher, guidance, teacherTimesteps (student),
+                                      low,        high,     std::move (alwaysGuided) };
         SampleDraws draws (std::vector<uint64_t> { 21, 22, 23, 24 });
         return distillationStep (p.student, d, x0, features, student, teacher, draws).total.item<double>();
-    };
-    const double unguided = loss (1.0, 0.0, 1.0), guided = loss (3.0, 0.0, 1.0);
+    }
+};
+} // namespace
+
+TEST (Distillation, AGuidanceIntervalLeavesTheTeacherUnguidedAtTheStepsOutsideIt)
+{
+    GuidedTeachers t;
+    const double unguided = t.loss (1.0, 0.0, 1.0), guided = t.loss (3.0, 0.0, 1.0);
     EXPECT_GT (std::abs (guided - unguided), 1e-6);
-    EXPECT_NEAR (loss (3.0, 0.0, 0.2), unguided, 1e-9) << "no step's t / T in [0, 0.2]: guided nowhere";
-    const double noisy = loss (3.0, 0.6, 1.0); // 999 and 749 guided, 499 and 249 not
+    EXPECT_NEAR (t.loss (3.0, 0.0, 0.2), unguided, 1e-9) << "no step's t / T in [0, 0.2]: guided nowhere";
+    const double noisy = t.loss (3.0, 0.6, 1.0); // 999 and 749 guided, 499 and 249 not
     EXPECT_GT (std::abs (noisy - unguided), 1e-6);
     EXPECT_GT (std::abs (noisy - guided), 1e-6);
+}
+
+TEST (Distillation, AlwaysGuidedKeypointsTakeTheTeachersGuidanceAtStepsOutsideTheInterval)
+{
+    GuidedTeachers t;
+    const double unguided = t.loss (1.0, 0.0, 1.0), guided = t.loss (3.0, 0.0, 1.0);
+    ASSERT_NEAR (t.loss (3.0, 0.0, 0.2), unguided, 1e-9) << "no step in [0, 0.2]";
+    const double arm = t.loss (3.0, 0.0, 0.2, { 7, 9 });
+    EXPECT_GT (std::abs (arm - unguided), 1e-6) << "the arm's coordinates guided at every step";
+    EXPECT_GT (std::abs (arm - guided), 1e-6) << "and only the arm's";
+    EXPECT_NEAR (t.loss (3.0, 0.0, 1.0, { 7, 9 }), guided, 1e-9) << "every step guided anyway";
 }
 
 TEST (Distillation, ADistilledModelsScheduleIsReadBackAndABadOneIsRefused)
@@ -155,6 +182,15 @@ TEST (Distillation, ADistilledModelsScheduleIsReadBackAndABadOneIsRefused)
     const auto interval = DiffusionModelConfig::fromJson (c.toJson());
     EXPECT_EQ (interval.distilled->guidanceLow, 0.0);
     EXPECT_EQ (interval.distilled->guidanceHigh, 0.5);
+    EXPECT_FALSE (c.toJson()["distilled"].contains ("always_guided")) << "none: written as before";
+    c.distilled->alwaysGuided = { 7, 9 };
+    EXPECT_EQ (DiffusionModelConfig::fromJson (c.toJson()).distilled->alwaysGuided, (std::vector<int> { 7, 9 }));
+    for (auto bad : { R"([13])", R"([-1])", R"([7.5])", R"(7)", R"(["left"])" })
+    {
+        auto j = c.toJson();
+        j["distilled"]["always_guided"] = nlohmann::json::parse (bad);
+        EXPECT_THROW (DiffusionModelConfig::fromJson (j), Error) << bad;
+    }
     for (auto bad : { R"([0.6, 0.5])", R"([0, 2])", R"([0.5])", R"("half")" })
     {
         auto j = c.toJson();

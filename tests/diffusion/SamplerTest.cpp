@@ -26,7 +26,7 @@ struct Fixture
     }
 
     torch::Tensor sample (double guidance, int steps = 10, uint64_t seed = 1, double eta = 0.0, double low = 0.0,
-                          double high = 1.0)
+                          double high = 1.0, std::vector<int> alwaysGuided = {})
     {
         SampleOptions o;
         o.steps = steps;
@@ -34,6 +34,7 @@ struct Fixture
         o.eta = eta;
         o.guidanceLow = low;
         o.guidanceHigh = high;
+        o.alwaysGuided = std::move (alwaysGuided);
         auto gen = seededGenerator (seed);
         return ddimSample (den, diffusion, cond, &uncond, xT, o, gen);
     }
@@ -53,6 +54,21 @@ struct Fixture
     }
 };
 } // namespace
+
+TEST (Sampler, GuidanceIsTheUnconditionalPredictionPushedTowardsTheConditionalOneByTheScale)
+{
+    Fixture f;
+    torch::NoGradGuard noGrad;
+    auto ts = respacedTimesteps (1000, 10, Spacing::evenly);
+    auto x = f.xT;
+    for (size_t i = 0; i < ts.size(); ++i)
+    {
+        const auto t = torch::tensor ({ ts[i] });
+        const auto c = f.den->forward (x, t, f.cond), u = f.den->forward (x, t, f.uncond);
+        x = f.diffusion.ddimStep (x, u + (c - u) * 2.5, ts[i], i + 1 < ts.size() ? ts[i + 1] : -1, 0.0, {});
+    }
+    EXPECT_TRUE (torch::equal (f.sample (2.5), x)) << "written out from the definition, to the bit";
+}
 
 TEST (Sampler, GuidanceScaleOneEqualsConditionalSampling)
 {
@@ -86,6 +102,45 @@ TEST (Sampler, GuidanceIntervalGuidesOnlyTheStepsInsideIt)
     bad.guidanceLow = 0.6;
     bad.guidanceHigh = 0.4;
     EXPECT_THROW (bad.validate (1000), Error);
+}
+
+TEST (Sampler, AlwaysGuidedKeypointsAreGuidedOutsideTheIntervalAndTheOthersAreNot)
+{
+    Fixture f;
+    // one step lands on its x0: the left arm's coordinates (keypoints 7 and 9: columns 14, 15, 18, 19) are the
+    // guided x0's, the rest the conditional x0's, though no step lies in the interval
+    const auto mixed = f.sample (2.0, 1, 1, 0.0, 0.05, 0.06, { 7, 9 });
+    const auto guided = f.sample (2.0, 1), plain = f.sample (1.0, 1);
+    auto arm = torch::zeros ({ 26 }, torch::kBool);
+    for (int c : { 14, 15, 18, 19 })
+        arm[c] = true;
+    const auto expected = torch::where (arm, guided, plain);
+    EXPECT_TRUE (torch::allclose (mixed, expected, 1e-6, 1e-6)) << (mixed - expected).abs().max().item<float>();
+    EXPECT_GT ((guided - plain).index ({ "...", arm }).abs().max().item<float>(), 1e-4f) << "guidance shows there";
+    // over many steps: neither the interval alone nor guidance throughout; inside the interval everything is guided
+    const auto interval = f.sample (2.0, 10, 1, 0.0, 0.0, 0.5), both = f.sample (2.0, 10, 1, 0.0, 0.0, 0.5, { 7, 9 });
+    EXPECT_GT ((both - interval).abs().max().item<float>(), 1e-4f);
+    EXPECT_GT ((both - f.sample (2.0)).abs().max().item<float>(), 1e-4f);
+    EXPECT_TRUE (torch::equal (f.sample (2.0, 10, 1, 0.0, 0.0, 1.0, { 7, 9 }), f.sample (2.0)))
+        << "every step in the interval: ordinary guidance";
+    EXPECT_TRUE (torch::equal (f.sample (1.0, 10, 1, 0.0, 0.0, 0.5, { 7, 9 }), f.sample (1.0))) << "scale 1: none";
+    for (int bad : { -1, 13 })
+    {
+        SampleOptions o;
+        o.alwaysGuided = { 7, bad };
+        EXPECT_THROW (o.validate (1000), Error) << bad;
+    }
+}
+
+TEST (Sampler, GuidanceScalesHoldTheScaleInsideTheIntervalAndAtTheAlwaysGuidedKeypointsOnly)
+{
+    const auto scales = guidanceScales (torch::tensor ({ 0.25, 0.75 }), 3.0, 0.0, 0.5, { 1 }, 26);
+    ASSERT_EQ (scales.sizes(), (std::vector<int64_t> { 2, 1, 26 }));
+    EXPECT_TRUE (torch::equal (scales[0], torch::full ({ 1, 26 }, 3.0f))) << "t / T 0.25 lies in [0, 0.5]";
+    auto outside = torch::ones ({ 1, 26 });
+    outside.narrow (1, 2, 2).fill_ (3.0f); // keypoint 1's x and y
+    EXPECT_TRUE (torch::equal (scales[1], outside));
+    EXPECT_THROW (guidanceScales (torch::tensor ({ 0.5 }), 2.0, 0.0, 1.0, { 13 }, 26), Error);
 }
 
 TEST (Sampler, GuidanceWithoutAnUnconditionalBranchIsRefused)

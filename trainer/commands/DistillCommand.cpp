@@ -67,6 +67,8 @@ public:
             guidance = args.guidance.value_or (config.guidanceTrained ? suggestedGuidance : 1.0f);
             check (guidance == 1.0f || config.guidanceTrained,
                    "--guidance: " + args.model + " was not trained with condition dropout, so its guidance must be 1");
+            check (guidance != 1.0f || args.alwaysGuided.empty(),
+                   "--always-guided: with guidance 1 nothing is guided (" + args.model + ")");
             schedules = distillationSchedules (
                 respacedTimesteps (config.diffusionSteps, args.studentSteps, Spacing::trailing), args.rounds);
             distilled.guidance = guidance;
@@ -235,6 +237,8 @@ void runDistill (DistillArgs& a, CLI::App& command)
     check (a.guidanceInterval.first <= a.guidanceInterval.second, "--guidance-interval: LOW must not exceed HIGH, got "
                                                                       + formatNumber (a.guidanceInterval.first) + " "
                                                                       + formatNumber (a.guidanceInterval.second));
+    check (a.alwaysGuided.empty() || a.guidanceInterval != std::pair (0.0, 1.0),
+           "--always-guided: every step is guided already; it needs a limited --guidance-interval");
     torch::manual_seed (a.run.seed);
     DistillTask task (a); // a distilled teacher makes it one round
     check (a.roundSteps.size() == 1 || int (a.roundSteps.size()) == a.rounds,
@@ -260,6 +264,7 @@ void runDistill (DistillArgs& a, CLI::App& command)
         a.run.recipe["guidance_interval"] = { a.guidanceInterval.first, a.guidanceInterval.second };
     if (! a.alwaysGuided.empty()) // likewise
         a.run.recipe["always_guided"] = a.alwaysGuided;
+    a.run.fixedRecipe = { "guidance", "guidance_interval", "always_guided" }; // what the first round's teacher taught
     runTraining (task, a.run);
 }
 } // namespace
@@ -303,8 +308,8 @@ void addDistillCommand (CLI::App& app)
         ->check (between (0.0, 1.0));
     command
         ->add_option ("--always-guided", args->alwaysGuided,
-                      "Keypoints (0-12) whose guidance is folded in at every step, outside --guidance-interval too "
-                      "(as generate's --always-guided)")
+                      "Fold in the first teacher's guidance at these keypoints (0-12) at every step, outside "
+                      "--guidance-interval too (as generate's --always-guided)")
         ->check (between (0, 12));
     command->add_flag ("--split-stylization", args->splitStylization,
                        "The student in the split stylization: the music's part of each scale and shift computed once "

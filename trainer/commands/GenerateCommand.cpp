@@ -2,6 +2,7 @@
 #include "report/HtmlReport.h"
 #include "beats/Beats.h"
 #include "core/AtomicFile.h"
+#include "core/Format.h"
 #include "core/Threads.h"
 #include "data/BeatFile.h"
 #include "ictus/Conductor.h"
@@ -116,20 +117,24 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
     fs::create_directories (args.out);
     const auto stem = outputStem (args);
     exportNpy (stem + ".npy", motion);
-    const nlohmann::json madeBy = {
-        { "generator", "Ictus " ICTUS_VERSION },
-        { "model", conductor.modelId() },
-        { "model_file", fs::path (args.model.empty() ? defaultModelPath() : args.model).filename().string() },
-        { "model_sha256", conductor.modelHash() },
-        { "steps", result.steps },
-        { "guidance", result.guidance },
-        { "seed", args.request.seed },
-        { "audio", fs::path (args.audio).filename().string() },
-        { "start_seconds", music.start },
-        { "smoothed", args.request.smooth },
-        { "limbs_held", args.request.holdLimbs },
-        { "beats_given", ! args.beats.empty() }
-    };
+    nlohmann::json madeBy = { { "generator", "Ictus " ICTUS_VERSION },
+                              { "model", conductor.modelId() },
+                              { "model_file",
+                                fs::path (args.model.empty() ? defaultModelPath() : args.model).filename().string() },
+                              { "model_sha256", conductor.modelHash() },
+                              { "steps", result.steps },
+                              { "guidance", result.guidance },
+                              { "seed", args.request.seed },
+                              { "audio", fs::path (args.audio).filename().string() },
+                              { "start_seconds", music.start },
+                              { "smoothed", args.request.smooth },
+                              { "limbs_held", args.request.holdLimbs },
+                              { "beats_given", ! args.beats.empty() } };
+    const auto& r = args.request;
+    if (r.guidanceLow != 0.0f || r.guidanceHigh != 1.0f) // written only when limited: other files read as before
+        madeBy["guidance_interval"] = { r.guidanceLow, r.guidanceHigh };
+    if (! r.alwaysGuided.empty())
+        madeBy["always_guided"] = r.alwaysGuided;
     exportJson (stem + ".json", motion, {}, madeBy.dump());
     std::printf ("wrote %s.npy and %s.json (%d frames, %.1f s)\n", stem.c_str(), stem.c_str(), motion.frames,
                  motion.seconds());
@@ -149,6 +154,20 @@ void writeOutputs (const Music& music, const Result& result, const Conductor& co
         writeVideo (stem, music, result, args);
 }
 
+/** " (in its weights)" for a distilled model, with where it was folded in when not at every step; else empty. */
+std::string foldedText (const ConductorInfo& info)
+{
+    if (info.foldedGuidance == 1.0f)
+        return {};
+    if (info.foldedLow == 0.0f && info.foldedHigh == 1.0f)
+        return " (in its weights)";
+    std::string text =
+        " (in its weights, at t / T in [" + formatNumber (info.foldedLow) + ", " + formatNumber (info.foldedHigh) + "]";
+    for (std::size_t i = 0; i < info.foldedAlwaysGuided.size(); ++i)
+        text += (i == 0 ? " and keypoints " : " ") + std::to_string (info.foldedAlwaysGuided[i]);
+    return text + (info.foldedAlwaysGuided.empty() ? ")" : " at every step)");
+}
+
 void runGenerate (GenerateArgs& args)
 {
     StageTimes times;
@@ -165,7 +184,7 @@ void runGenerate (GenerateArgs& args)
     times.mark ("music");
     std::printf ("model %s, %d steps, guidance %g%s, %s; %d mel frames (%.1f s of music)\n",
                  conductor->modelId().c_str(), conductor->stepsFor (request), double (conductor->guidanceFor (request)),
-                 conductor->info().foldedGuidance != 1.0f ? " (in its weights)" : "",
+                 foldedText (conductor->info()).c_str(),
                  request.bfloat16 && nativeBfloat16() ? "bfloat16 stylization" : "float32", music.mel.frames,
                  music.mel.frames / 90.0);
     const double seconds = music.mel.frames / double (layout::melFps);
@@ -197,12 +216,14 @@ void addGenerateCommand (CLI::App& app)
     command
         ->add_option ("--guidance-interval", args->guidanceInterval,
                       "Guide only the steps whose t / 1000 lies in [LOW, HIGH] (default 0 1: all); 0 0.5 gave nearly "
-                      "all of guidance 2's beat consistency with less FGD and a quarter less work on the bundled model")
+                      "all of guidance 2's beat consistency with less FGD and a quarter less work on full.ictus")
         ->check (between (0.0f, 1.0f));
     command
-        ->add_option ("--always-guided", args->request.alwaysGuided,
-                      "Keypoints (0-12) guided at every step, outside --guidance-interval too; 7 9 (the left arm) with "
-                      "--guidance-interval 0 0.5 keeps the left hand's reach where the interval lowers the beat arm")
+        ->add_option (
+            "--always-guided", args->request.alwaysGuided,
+            "Keypoints (0-12) guided at every step, outside a limited --guidance-interval too: with "
+            "--guidance-interval "
+            "0 0.5, 7 9 (left elbow and wrist) keep the left hand's reach where the interval lowers the beat arm")
         ->check (between (0, 12));
     command->add_option ("--guidance", args->guidance,
                          "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as "

@@ -203,8 +203,9 @@ void listDifferences (const nlohmann::json& saved, const nlohmann::json& now, co
                        + (now.is_null() ? "none" : now.dump()) + " now");
 }
 
-/** Refuses a resume that would not continue the run: another learning rate at the step reached, seed, window or EMA,
-    or fewer steps than it has made; names the other changed options (another music-encoder file too) in a warning. */
+/** Refuses a resume that would not continue the run: another learning rate at the step reached, seed, window, EMA
+    or fixed recipe key (TrainingArgs::fixedRecipe), or fewer steps than it has made; names the other changed options
+   (another music-encoder file too) in a warning. */
 void checkResumable (const Run& run, const Checkpoint& checkpoint, const TrainingState& state)
 {
     const auto& a = run.args;
@@ -239,6 +240,13 @@ void checkResumable (const Run& run, const Checkpoint& checkpoint, const Trainin
         return hash;
     };
     const auto savedEncoder = encoderOf (savedRecipe), nowEncoder = encoderOf (nowRecipe);
+    for (const auto& key : a.fixedRecipe)
+        if (savedRecipe.is_object() && nowRecipe.is_object())
+        {
+            listDifferences (savedRecipe.value (key, nlohmann::json()), nowRecipe.value (key, nlohmann::json()), key,
+                             refused);
+            savedRecipe.erase (key), nowRecipe.erase (key);
+        }
     listDifferences (savedRecipe, nowRecipe, "", changed);
     if (! savedEncoder.empty() && ! nowEncoder.empty() && savedEncoder != nowEncoder) // a stripped copy differs too
         changed.push_back ("music encoder: another file than the run's (sha256 " + savedEncoder.substr (0, 12)

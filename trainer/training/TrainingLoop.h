@@ -35,6 +35,7 @@ struct TrainingArgs
     WorldFlags
         world; ///< data parallelism: --rank, --world-size, --master (else torchrun's variables; else one process)
     nlohmann::json recipe; ///< the stage's own options, stored in the checkpoint
+    std::vector<std::string> fixedRecipe; ///< recipe keys a resume may not change (they shaped what was learnt)
 };
 
 /** What a stage supplies to the loop. */

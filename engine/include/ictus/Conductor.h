@@ -100,6 +100,8 @@ struct ConductorInfo
     bool followsBeats = false;     ///< conditioned on the beat phase, so Request::beats steers it
     int ownSteps = 0; ///< a distilled model's number of steps, taken when a request names none (0: not distilled)
     float foldedGuidance = 1.0f; ///< a distilled model's guidance, held in its weights (a request may name only it)
+    float foldedLow = 0.0f, foldedHigh = 1.0f; ///< the steps (t / 1000) where that guidance was folded in
+    std::vector<int> foldedAlwaysGuided;       ///< and the keypoints where it was folded in at every step
 };
 
 /** The bundled default model: $ICTUS_DEFAULT_MODEL, else default.ictus where the program or plugin that holds the
