@@ -222,8 +222,8 @@ void addGenerateCommand (CLI::App& app)
         ->add_option (
             "--always-guided", args->request.alwaysGuided,
             "Keypoints (0-12) guided at every step, outside a limited --guidance-interval too: with "
-            "--guidance-interval "
-            "0 0.5, 7 9 (left elbow and wrist) keep the left hand's reach where the interval lowers the beat arm")
+            "--guidance-interval 0 0.5, 7 9 (left elbow and wrist) keep more of the left hand's reach while the "
+            "interval lowers the beat arm")
         ->check (between (0, 12));
     command->add_option ("--guidance", args->guidance,
                          "Classifier-free guidance scale (1 = none; default 2 for a model trained for guidance, as "
