@@ -100,17 +100,14 @@ torch::Tensor predict (Denoiser& den, const GaussianDiffusion& d, const torch::T
     return x0u + (x0 - x0u) * scale;
 }
 
-/** The guidance of the step at t / T = `where`: undefined (conditional only), one scale, or one per coordinate. */
-torch::Tensor stepScale (const SampleOptions& o, double where, int64_t coordinates)
+/** The scale of a guided step outside the interval: per coordinate where keypoints are always guided (undefined:
+    conditional only). Made once per sampling. */
+torch::Tensor outsideScale (const SampleOptions& o, int64_t coordinates)
 {
-    if (o.guidance == 1.0)
+    if (o.guidance == 1.0 || o.alwaysGuided.empty())
         return {};
-    if (where >= o.guidanceLow && where <= o.guidanceHigh)
-        return torch::scalar_tensor (o.guidance, torch::kFloat32);
-    if (o.alwaysGuided.empty())
-        return {};
-    return guidanceScales (torch::full ({ 1 }, where, torch::kFloat64), o.guidance, o.guidanceLow, o.guidanceHigh,
-                           o.alwaysGuided, coordinates);
+    return guidanceScales (torch::full ({ 1 }, -1.0, torch::kFloat64), o.guidance, 0.0, 1.0, o.alwaysGuided,
+                           coordinates); // t / T = -1 lies in no interval: only the keypoints are guided
 }
 } // namespace
 
@@ -131,13 +128,16 @@ torch::Tensor ddimSample (Denoiser& den, const GaussianDiffusion& d, const Music
     // trained to be given (the rest of a longer known part is only inpainted)
     const auto given =
         den->context_embed ? givenPrefix (leading (known, den->config.contextFrames), xT) : torch::Tensor();
+    const auto inside = o.guidance == 1.0 ? torch::Tensor() : torch::scalar_tensor (o.guidance, torch::kFloat32);
+    const auto outside = outsideScale (o, xT.size (2));
     for (size_t i = 0; i < ts.size(); ++i)
     {
         if (onStep && ! onStep (static_cast<int> (i), static_cast<int> (ts.size())))
             return {};
         x = constrain (x, known, d, ts[i], gen);
         const double where = double (ts[i]) / double (d.steps());
-        auto x0 = predict (den, d, x, ts[i], cond, uncond, stepScale (o, where, x.size (2)), given);
+        const bool guided = where >= o.guidanceLow && where <= o.guidanceHigh;
+        auto x0 = predict (den, d, x, ts[i], cond, uncond, guided ? inside : outside, given);
         if (o.framingSize.defined())
             x0 = holdFraming (x0, o.framingSize, o.imageOffset);
         const int64_t tPrev = i + 1 < ts.size() ? ts[i + 1] : -1;
